@@ -27,9 +27,12 @@ impl LightState {
     }
 }
 
-/// How the groups take turns.
+/// How the groups take turns. Its names (`crosswalk`, `four-way`,
+/// `manual`) are one table, [`Mode::ALL`] with [`Mode::name`]: `Display`,
+/// `FromStr`, serde, the nodes' arguments and parameters, the console and
+/// the launch files all read it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(try_from = "String", into = "&'static str")]
 pub enum Mode {
     /// All groups green together, then all red while pedestrians cross.
     Crosswalk,
@@ -38,6 +41,55 @@ pub enum Mode {
     FourWay,
     /// The operator holds a display until told otherwise.
     Manual,
+}
+
+impl Mode {
+    /// Every mode, in the order the console cycles through them.
+    pub const ALL: [Self; 3] = [Self::Crosswalk, Self::FourWay, Self::Manual];
+
+    /// The mode's name in files, on the command line and on the wire.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Crosswalk => "crosswalk",
+            Self::FourWay => "four-way",
+            Self::Manual => "manual",
+        }
+    }
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A mode name that is not one of [`Mode::ALL`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown mode {0:?}: expected crosswalk, four-way or manual")]
+pub struct UnknownMode(pub String);
+
+impl std::str::FromStr for Mode {
+    type Err = UnknownMode;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| UnknownMode(s.to_owned()))
+    }
+}
+
+impl TryFrom<String> for Mode {
+    type Error = UnknownMode;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        s.parse()
+    }
+}
+
+impl From<Mode> for &'static str {
+    fn from(m: Mode) -> Self {
+        m.name()
+    }
 }
 
 /// What manual mode holds.
@@ -115,17 +167,38 @@ fn duration(field: &'static str, value: f64) -> Result<Duration, PlanError> {
     }
 }
 
-impl SignalPlan {
-    /// A fixed-time plan with no conflicts declared (the paper's lot).
-    pub fn fixed(groups: &[&str], mode: Mode, green_s: f64, red_s: f64) -> Result<Self, PlanError> {
-        Self::new(PlanConfig {
-            groups: groups.iter().map(|g| (*g).to_owned()).collect(),
+impl PlanConfig {
+    /// The fixed-time plan of the paper's lot: these groups, a mode, green
+    /// and red durations, no conflicts declared, manual mode holding all
+    /// red. Every part of the project that builds a plan from a mode and
+    /// two durations builds it here.
+    #[must_use]
+    pub fn fixed<S: Into<String>>(
+        groups: impl IntoIterator<Item = S>,
+        mode: Mode,
+        green_s: f64,
+        red_s: f64,
+    ) -> Self {
+        Self {
+            groups: groups.into_iter().map(Into::into).collect(),
             mode,
             green_s,
             red_s,
             conflicts: Vec::new(),
             hold: Hold::AllRed,
-        })
+        }
+    }
+}
+
+impl SignalPlan {
+    /// [`PlanConfig::fixed`], validated.
+    pub fn fixed(groups: &[&str], mode: Mode, green_s: f64, red_s: f64) -> Result<Self, PlanError> {
+        Self::new(PlanConfig::fixed(
+            groups.iter().copied(),
+            mode,
+            green_s,
+            red_s,
+        ))
     }
 
     pub fn new(config: PlanConfig) -> Result<Self, PlanError> {
@@ -305,6 +378,26 @@ mod tests {
         let states: Vec<_> = phases.iter().map(|p| p.states.clone()).collect();
         assert_eq!(states, vec![vec![G, R], vec![R, R], vec![R, G], vec![R, R]]);
         assert_eq!(phases[plan.entry_phase()].states, vec![R, R]);
+    }
+
+    #[test]
+    fn mode_names_are_one_table() {
+        for m in Mode::ALL {
+            assert_eq!(m.to_string().parse::<Mode>(), Ok(m));
+            let yaml = format!("{:?}", m.name());
+            let back: Mode = serde_json::from_str(&yaml).unwrap();
+            assert_eq!(back, m);
+            assert_eq!(serde_json::to_string(&m).unwrap(), yaml);
+        }
+        assert_eq!(
+            "flying".parse::<Mode>().unwrap_err().to_string(),
+            "unknown mode \"flying\": expected crosswalk, four-way or manual"
+        );
+        let err = serde_json::from_str::<Mode>("\"Four-Way\"").unwrap_err();
+        assert!(
+            err.to_string().contains("unknown mode \"Four-Way\""),
+            "{err}"
+        );
     }
 
     #[test]

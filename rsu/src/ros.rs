@@ -17,8 +17,6 @@ pub fn state_code(s: LightState) -> u8 {
     }
 }
 
-pub use crate::{parse_mode, ros_mode_name as mode_name};
-
 fn ros_time(base: rosrust::Time, d: std::time::Duration) -> rosrust::Time {
     rosrust::Time::from_nanos(base.nanos() + i64::try_from(d.as_nanos()).unwrap_or(i64::MAX))
 }
@@ -34,7 +32,7 @@ pub fn spat_msg(spat: &Spat, intersection: &str, epoch: rosrust::Time) -> SpatMs
         },
         intersection: intersection.to_owned(),
         phase_count: spat.seq,
-        mode: mode_name(spat.mode).to_owned(),
+        mode: spat.mode.name().to_owned(),
         cycle_s: spat.cycle.map_or(-1.0, |c| c.as_secs_f64()),
         groups: spat
             .groups

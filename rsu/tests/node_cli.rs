@@ -19,7 +19,7 @@ fn bad_arguments_are_refused_before_touching_ros() {
     let (ok, err) = rsu(&["--mode", "flying"]);
     assert!(!ok);
     assert!(
-        err.contains("--mode \"flying\": expected crosswalk, four-way or manual"),
+        err.contains("unknown mode \"flying\": expected crosswalk, four-way or manual"),
         "{err}"
     );
     let (ok, err) = rsu(&["--green-s", "0"]);

@@ -150,9 +150,9 @@ pub fn run(
                 lane: v.spec.lane.clone(),
                 light_offset_s: cfg.light_offset_s,
                 figures: figures(&t, &speed).unwrap_or_default(),
-                red_light_violations: v.red_light_violations,
+                red_light_violations: v.red_light_violations(),
                 min_gap_m,
-                finished: v.finished_at_s.is_some(),
+                finished: v.finished_at_s().is_some(),
                 trajectory: v.trajectory,
             }
         })

@@ -16,9 +16,9 @@ use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rsu::LightState;
 
-use crate::driver::{stop_line_guard, Advisory, Command, Perception};
 use crate::dynamics::SPEED_GAIN_PER_S;
 use crate::params::Limits;
+use crate::perception::{stop_line_guard, Advisory, Command, Perception};
 use crate::signal::Signal;
 
 /// A human driver's parameters.

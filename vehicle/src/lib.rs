@@ -25,16 +25,20 @@ pub mod metrics;
 pub mod onboard;
 pub mod paper;
 pub mod params;
+pub mod perception;
 pub mod plant;
 pub mod signal;
 pub mod sim;
 
-pub use driver::{Advisory, Command, Driver, DriverKind, Perception};
+pub use driver::{Driver, DriverKind};
+pub use perception::{Advisory, Command, Perception};
 pub use sim::{SimConfig, VehicleSpec, World};
 
 /// A SPaT older than this is treated as lost (the paper's rule then keeps
 /// its target velocity).
 pub const DEFAULT_SPAT_TIMEOUT: Duration = Duration::from_millis(300);
 
+#[cfg(feature = "ros")]
+pub mod node;
 #[cfg(feature = "ros")]
 pub mod ros;

@@ -5,9 +5,10 @@
 use rsu::LightState;
 use waypoints::{Enu, LaneRoute, Tracker};
 
-use crate::driver::{Command, Driver, Perception, StopAhead};
+use crate::driver::Driver;
 use crate::dynamics::{pure_pursuit, Pose};
 use crate::params::Limits;
+use crate::perception::{Command, Perception, StopAhead};
 use crate::signal::{LightInput, Signal};
 
 /// The last SPaT a car received: each group's light, and when.

@@ -14,9 +14,9 @@
 
 use rsu::LightState;
 
-use crate::driver::{stop_line_guard, Advisory, Command, Perception};
 use crate::dynamics::speed_keeping;
 use crate::params::Limits;
+use crate::perception::{stop_line_guard, Advisory, Command, Perception};
 use crate::signal::Signal;
 
 /// Added to Δt by the paper's code, seconds.

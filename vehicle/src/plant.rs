@@ -1,12 +1,19 @@
-//! The simulator node's car body: it follows velocity commands (a ROS
-//! `geometry_msgs/Twist`: forward speed and yaw rate) within the car's
-//! limits, as GazelleSim's cars do. The driving logic lives in the vehicle
-//! node ([`crate::onboard`]).
+//! The simulator node's world as pure logic. [`Plant`] is a car body that
+//! follows velocity commands (a ROS `geometry_msgs/Twist`: forward speed
+//! and yaw rate) within the car's limits, as GazelleSim's cars do;
+//! [`Fleet`] steps many of them on a route and judges them with the
+//! simulator's one [`Progress`] rule; [`RunSummary`] is the end-of-run
+//! summary the node writes and `station run` reads. The driving logic
+//! lives in the vehicle node ([`crate::onboard`]).
 
-use waypoints::{LaneRoute, Tracker};
+use rsu::LightState;
+use serde::{Deserialize, Serialize};
+use waypoints::{LaneRoute, Route, Tracker};
 
 use crate::dynamics::{Longitudinal, Pose};
+use crate::metrics::figures;
 use crate::params::Limits;
+use crate::sim::{Judged, Progress, SimError};
 
 /// How quickly the drive-by-wire closes a speed error, s (a first-order
 /// response, then the car's acceleration and jerk limits).
@@ -52,5 +59,342 @@ impl Plant {
         };
         self.pose.step(v, kappa, dt_s);
         self.tracker.update(lane, self.pose.position());
+    }
+}
+
+/// One car of a [`Fleet`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FleetCar {
+    pub name: String,
+    /// Index of its lane in the route.
+    pub lane: usize,
+    pub plant: Plant,
+    pub progress: Progress,
+    /// The signal group of each of its lane's stops.
+    groups: Vec<String>,
+    /// (time since the start s, speed m/s) of every step, for the figures.
+    trace_t: Vec<f64>,
+    trace_v: Vec<f64>,
+}
+
+/// The simulator node's world: car bodies on a route that follow the
+/// commands their drivers send, judged by the same [`Progress`] rule as
+/// [`crate::sim::World`]. Time is a parameter: the node steps it at its
+/// own pace and feeds it the lamps it hears.
+#[derive(Debug, Clone)]
+pub struct Fleet {
+    route: Route,
+    cars: Vec<FleetCar>,
+    limits: Limits,
+    /// Simulated time since the start, s.
+    t_s: f64,
+}
+
+/// Where a car of a [`Fleet`] starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarStart {
+    pub name: String,
+    pub lane: String,
+    /// Metres along the lane; `None`: 1 m before its first stop point.
+    pub start_m: Option<f64>,
+}
+
+impl Fleet {
+    /// Cars at rest where `starts` put them, each to drive `laps` laps (0:
+    /// until stopped).
+    pub fn new(
+        route: Route,
+        starts: &[CarStart],
+        laps: f64,
+        limits: Limits,
+    ) -> Result<Self, SimError> {
+        if !(laps.is_finite() && laps >= 0.0) {
+            return Err(SimError::Bad {
+                field: "laps",
+                value: laps.to_string(),
+                why: "must be a finite number of laps, at least 0",
+            });
+        }
+        let mut cars = Vec::new();
+        for s in starts {
+            let lane = route
+                .lanes()
+                .iter()
+                .position(|l| l.name == s.lane)
+                .ok_or_else(|| SimError::UnknownLane {
+                    vehicle: s.name.clone(),
+                    lane: s.lane.clone(),
+                })?;
+            if cars.iter().any(|c: &FleetCar| c.name == s.name) {
+                return Err(SimError::Bad {
+                    field: "cars",
+                    value: s.name.clone(),
+                    why: "a car's name may appear only once",
+                });
+            }
+            let lr = &route.lanes()[lane];
+            let start_m = s
+                .start_m
+                .unwrap_or_else(|| lr.stops().first().map_or(0.0, |st| st.stop_m - 1.0));
+            if !start_m.is_finite() {
+                return Err(SimError::Bad {
+                    field: "start_m",
+                    value: start_m.to_string(),
+                    why: "must be a finite distance along the lane",
+                });
+            }
+            let plant = Plant::at(lr, start_m);
+            cars.push(FleetCar {
+                name: s.name.clone(),
+                lane,
+                progress: Progress::new(lr, &plant.tracker, laps),
+                plant,
+                groups: lr
+                    .stops()
+                    .iter()
+                    .map(|st| st.signal_group.clone())
+                    .collect(),
+                trace_t: Vec::new(),
+                trace_v: Vec::new(),
+            });
+        }
+        Ok(Self {
+            route,
+            cars,
+            limits,
+            t_s: 0.0,
+        })
+    }
+
+    #[must_use]
+    pub fn route(&self) -> &Route {
+        &self.route
+    }
+
+    #[must_use]
+    pub fn cars(&self) -> &[FleetCar] {
+        &self.cars
+    }
+
+    /// Simulated time since the start, s.
+    #[must_use]
+    pub fn t_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// Car `i`'s latest command (forward speed m/s, yaw rate rad/s), held
+    /// until the next one.
+    pub fn command(&mut self, i: usize, speed_mps: f64, yaw_rate: f64) {
+        if let Some(c) = self.cars.get_mut(i) {
+            c.plant.command = (speed_mps, yaw_rate);
+        }
+    }
+
+    /// Whether every car has done its laps (never, with 0 laps).
+    #[must_use]
+    pub fn done(&self) -> bool {
+        !self.cars.is_empty() && self.cars.iter().all(|c| c.progress.finished())
+    }
+
+    /// Advance every car by `dt_s` under its held command; `lamps` is what
+    /// each signal group shows during the step. A car that has finished
+    /// is held at rest. Returns what each car did (same order as
+    /// [`cars`](Self::cars)).
+    pub fn step(&mut self, dt_s: f64, lamps: &[(String, LightState)]) -> Vec<Judged> {
+        let t_end = self.t_s + dt_s;
+        let lim = self.limits;
+        let out = self
+            .cars
+            .iter_mut()
+            .map(|c| {
+                if c.progress.finished() {
+                    c.plant.command = (0.0, 0.0);
+                }
+                let lane = &self.route.lanes()[c.lane];
+                let before = c.plant.tracker.odometer_m(lane);
+                c.plant.step(lane, dt_s, &lim);
+                let groups = &c.groups;
+                let judged = c
+                    .progress
+                    .judge(lane, &c.plant.tracker, before, t_end, |stop| {
+                        lamps
+                            .iter()
+                            .any(|(g, s)| *g == groups[stop] && *s == LightState::Green)
+                    });
+                c.trace_t.push(t_end);
+                c.trace_v.push(c.plant.lon.v_mps);
+                judged
+            })
+            .collect();
+        self.t_s = t_end;
+        out
+    }
+
+    /// The run's summary, one entry per car.
+    #[must_use]
+    pub fn summary(&self) -> RunSummary {
+        RunSummary {
+            cars: self
+                .cars
+                .iter()
+                .map(|c| {
+                    let lane = &self.route.lanes()[c.lane];
+                    let f = figures(&c.trace_t, &c.trace_v).unwrap_or_default();
+                    CarSummary {
+                        name: c.name.clone(),
+                        lane: lane.name.clone(),
+                        finished: c.progress.finished(),
+                        finished_s: c.progress.finished_at_s,
+                        red_light_violations: c.progress.red_light_violations,
+                        stops: f.stops,
+                        distance_m: c.progress.distance_m(lane, &c.plant.tracker),
+                        speed_mps: c.plant.lon.v_mps,
+                        avg_velocity_mps: f.avg_velocity_mps,
+                        abs_accel_run: f.abs_accel_run,
+                        abs_accel_window: f.abs_accel_window,
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+/// One car's figures at the end of a simulator node's run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarSummary {
+    pub name: String,
+    pub lane: String,
+    pub finished: bool,
+    /// When it finished its laps, s since the start.
+    pub finished_s: Option<f64>,
+    pub red_light_violations: u32,
+    pub stops: u32,
+    pub distance_m: f64,
+    /// Its speed at the end, m/s.
+    pub speed_mps: f64,
+    pub avg_velocity_mps: f64,
+    /// ∫|a|dt over the run and in the paper's window, m/s.
+    pub abs_accel_run: f64,
+    pub abs_accel_window: f64,
+}
+
+/// The simulator node's end-of-run summary: written by the node (JSON, to
+/// stdout and to `--summary FILE`), read back by `station run`. One type
+/// for the writer and the reader.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSummary {
+    pub cars: Vec<CarSummary>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fleet(laps: f64) -> Fleet {
+        let route = Route::new(&waypoints::builtin::campus_lot()).unwrap();
+        let starts = [CarStart {
+            name: "car1".into(),
+            lane: "northbound".into(),
+            start_m: None,
+        }];
+        Fleet::new(route, &starts, laps, Limits::default()).unwrap()
+    }
+
+    /// Command car 0 to `speed` along its lane (pure pursuit steers).
+    fn drive(f: &mut Fleet, speed: f64) {
+        let c = &f.cars()[0];
+        let lane = &f.route().lanes()[c.lane];
+        let v = c.plant.lon.v_mps.max(0.1);
+        let kappa = crate::dynamics::pure_pursuit(
+            lane,
+            c.plant.tracker.segment(),
+            c.plant.tracker.progress_m(),
+            &c.plant.pose,
+            v,
+            Limits::default().max_curvature(),
+        );
+        f.command(0, speed, v * kappa);
+    }
+
+    #[test]
+    fn a_car_driven_into_a_red_zone_is_counted_once_and_finishes_its_lap() {
+        let mut f = fleet(1.0);
+        let group = f.route().lanes()[0].stops()[0].signal_group.clone();
+        let red = [(group.clone(), LightState::Red)];
+        let mut entered = 0;
+        // Full speed ahead through the red light, then one lap.
+        for _ in 0..2000 {
+            drive(&mut f, 3.0);
+            let j = f.step(0.05, &red);
+            entered += u32::from(j[0].entered_on_red);
+            if f.done() {
+                break;
+            }
+        }
+        assert!(f.done(), "the lap ends");
+        // Once per passage of the stop point: the start (1 m before it) and
+        // the lap's end (it finishes 1 m before it again).
+        assert_eq!(entered, 1);
+        let s = f.summary();
+        assert_eq!(s.cars[0].red_light_violations, 1);
+        assert!(s.cars[0].finished);
+        let lap = f.route().lanes()[0].length_m();
+        assert!(
+            (s.cars[0].distance_m - lap).abs() < 0.5,
+            "{}",
+            s.cars[0].distance_m
+        );
+        // A finished car is held at rest.
+        for _ in 0..100 {
+            drive(&mut f, 3.0);
+            f.step(0.05, &red);
+        }
+        assert!(f.cars()[0].plant.lon.v_mps < 0.01);
+    }
+
+    #[test]
+    fn on_green_nothing_is_counted() {
+        let mut f = fleet(1.0);
+        let group = f.route().lanes()[0].stops()[0].signal_group.clone();
+        let green = [(group, LightState::Green)];
+        for _ in 0..200 {
+            drive(&mut f, 3.0);
+            assert!(!f.step(0.05, &green)[0].entered_on_red);
+        }
+    }
+
+    #[test]
+    fn the_summary_reads_back_as_written() {
+        let s = fleet(1.0).summary();
+        let json = serde_json::to_string(&s).unwrap();
+        let back: RunSummary = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn bad_fleets_are_refused() {
+        let route = Route::new(&waypoints::builtin::campus_lot()).unwrap();
+        let car = |lane: &str| CarStart {
+            name: "car1".into(),
+            lane: lane.into(),
+            start_m: None,
+        };
+        let err = Fleet::new(route.clone(), &[car("west")], 1.0, Limits::default()).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "vehicle \"car1\": lane \"west\" is not in the course"
+        );
+        let err = Fleet::new(
+            route.clone(),
+            &[car("northbound"), car("southbound")],
+            1.0,
+            Limits::default(),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("only once"), "{err}");
+        let err = Fleet::new(route, &[car("northbound")], f64::NAN, Limits::default()).unwrap_err();
+        assert!(err.to_string().starts_with("laps: NaN"), "{err}");
     }
 }

@@ -9,11 +9,12 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rsu::{Controller, LightState, SignalPlan};
-use waypoints::{Course, Enu, LatLon, LocalFrame, Route, Tracker};
+use waypoints::{Course, Enu, LaneRoute, LatLon, LocalFrame, Route, Tracker};
 
-use crate::driver::{Command, Driver, DriverKind, Perception, StopAhead};
+use crate::driver::{Driver, DriverKind};
 use crate::dynamics::{pure_pursuit, Longitudinal, Pose};
 use crate::params::Limits;
+use crate::perception::{Command, Perception, StopAhead};
 use crate::signal::{LightInput, Signal};
 
 /// Simulated GPS.
@@ -133,6 +134,93 @@ pub struct GpsFix {
     pub position: LatLon,
 }
 
+/// A car's progress as the simulator judges it from its true motion: the
+/// distance since its start, the next stop ahead, entries into a crossing
+/// zone while its lamp is not green, and the end of its laps. One rule for
+/// every simulator: [`World`] and the simulator node ([`crate::plant::Fleet`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Progress {
+    start_odometer_m: f64,
+    /// The next stop ahead (stop index, distance m) at the end of the last step.
+    to_stop: Option<(usize, f64)>,
+    /// Laps to drive (0: never done).
+    laps: f64,
+    /// When it finished its laps, s.
+    pub finished_at_s: Option<f64>,
+    /// Entries into a crossing zone while its lamp was not green.
+    pub red_light_violations: u32,
+}
+
+/// What one step did, as [`Progress::judge`] saw it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Judged {
+    /// It entered a crossing zone while the lamp was not green.
+    pub entered_on_red: bool,
+    /// It finished its last lap in this step.
+    pub finished: bool,
+}
+
+impl Progress {
+    /// A car whose tracker is at its start.
+    #[must_use]
+    pub fn new(lane: &LaneRoute, tracker: &Tracker, laps: f64) -> Self {
+        Self {
+            start_odometer_m: tracker.odometer_m(lane),
+            to_stop: lane.next_stop_index(tracker.progress_m()),
+            laps,
+            finished_at_s: None,
+            red_light_violations: 0,
+        }
+    }
+
+    /// The next stop ahead: (stop index, distance m).
+    #[must_use]
+    pub fn to_stop(&self) -> Option<(usize, f64)> {
+        self.to_stop
+    }
+
+    /// Distance driven since the start, m.
+    #[must_use]
+    pub fn distance_m(&self, lane: &LaneRoute, tracker: &Tracker) -> f64 {
+        tracker.odometer_m(lane) - self.start_odometer_m
+    }
+
+    #[must_use]
+    pub fn finished(&self) -> bool {
+        self.finished_at_s.is_some()
+    }
+
+    /// Judge a step that moved the car from odometer `before_m` to where
+    /// `tracker` is now, ending at `t_end_s`; `green(stop)` tells whether
+    /// the lamp of the lane's stop number `stop` was green during it.
+    pub fn judge(
+        &mut self,
+        lane: &LaneRoute,
+        tracker: &Tracker,
+        before_m: f64,
+        t_end_s: f64,
+        green: impl Fn(usize) -> bool,
+    ) -> Judged {
+        let after = tracker.odometer_m(lane);
+        let mut out = Judged::default();
+        if let Some((stop, d)) = self.to_stop {
+            if d >= 0.0 && after - before_m >= d && !green(stop) {
+                self.red_light_violations += 1;
+                out.entered_on_red = true;
+            }
+        }
+        self.to_stop = lane.next_stop_index(tracker.progress_m());
+        if self.finished_at_s.is_none()
+            && self.laps > 0.0
+            && after - self.start_odometer_m >= self.laps * lane.length_m()
+        {
+            self.finished_at_s = Some(t_end_s);
+            out.finished = true;
+        }
+        out
+    }
+}
+
 /// A vehicle in the world.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
@@ -143,15 +231,11 @@ pub struct Vehicle {
     pub pose: Pose,
     pub lon: Longitudinal,
     pub tracker: Tracker,
-    start_odometer_m: f64,
+    pub progress: Progress,
     pub driver: Driver,
     pub last: Option<Command>,
-    pub finished_at_s: Option<f64>,
-    pub red_light_violations: u32,
     pub trajectory: Vec<Sample>,
     pub gps: Vec<GpsFix>,
-    /// Distance to the next stop point at the end of the last step.
-    to_stop_m: Option<(usize, f64)>,
 }
 
 impl Vehicle {
@@ -196,22 +280,32 @@ impl Vehicle {
                 v_mps: spec.start_speed_mps.max(0.0),
                 a_mps2: 0.0,
             },
-            start_odometer_m: tracker.odometer_m(lr),
+            progress: Progress::new(lr, &tracker, spec.laps),
             tracker,
             driver: Driver::new(spec.driver, seed),
             last: None,
-            finished_at_s: None,
-            red_light_violations: 0,
             trajectory: Vec::new(),
             gps: Vec::new(),
-            to_stop_m: lr.next_stop_index(tracker.progress_m()),
         })
     }
 
     /// Distance driven since the start, m.
     #[must_use]
     pub fn distance_m(&self, route: &Route) -> f64 {
-        self.tracker.odometer_m(&route.lanes()[self.lane]) - self.start_odometer_m
+        self.progress
+            .distance_m(&route.lanes()[self.lane], &self.tracker)
+    }
+
+    /// When it finished its laps, s.
+    #[must_use]
+    pub fn finished_at_s(&self) -> Option<f64> {
+        self.progress.finished_at_s
+    }
+
+    /// Entries into a crossing zone while its lamp was not green.
+    #[must_use]
+    pub fn red_light_violations(&self) -> u32 {
+        self.progress.red_light_violations
     }
 
     #[must_use]
@@ -222,7 +316,7 @@ impl Vehicle {
     /// The next stop ahead: (stop index, distance m).
     #[must_use]
     pub fn to_stop(&self) -> Option<(usize, f64)> {
-        self.to_stop_m
+        self.progress.to_stop()
     }
 }
 
@@ -449,7 +543,7 @@ impl World {
     pub fn done(&self) -> bool {
         self.vehicles
             .iter()
-            .all(|v| v.spec.laps <= 0.0 || v.finished_at_s.is_some())
+            .all(|v| v.spec.laps <= 0.0 || v.progress.finished())
     }
 
     /// Run until every vehicle is done or the time limit.
@@ -488,11 +582,11 @@ impl World {
         let heard_now = self.radio(t, timeout);
         let gps_due = record && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
         for veh in &mut self.vehicles {
-            if veh.finished_at_s.is_some() {
+            if veh.progress.finished() {
                 continue;
             }
             let lane = &self.route.lanes()[veh.lane];
-            let next = veh.to_stop_m;
+            let next = veh.progress.to_stop();
             let group = next.map(|(i, _)| veh.groups[i]);
             let lamp = group.map_or(
                 Signal {
@@ -533,15 +627,13 @@ impl World {
             );
             veh.pose.step(v, kappa, dt);
             veh.tracker.update(lane, veh.pose.position());
-            let after = veh.tracker.odometer_m(lane);
-            // Entering a crossing zone while its lamp is not green.
-            if let (Some((_, d)), Some(g)) = (next, group) {
-                if after - before >= d && d >= 0.0 && self.lamps[g].state != LightState::Green {
-                    veh.red_light_violations += 1;
-                }
-            }
-            veh.to_stop_m = lane.next_stop_index(veh.tracker.progress_m());
-            let driven = after - veh.start_odometer_m;
+            let lamps = &self.lamps;
+            let groups = &veh.groups;
+            veh.progress
+                .judge(lane, &veh.tracker, before, t + dt, |stop| {
+                    lamps[groups[stop]].state == LightState::Green
+                });
+            let driven = veh.progress.distance_m(lane, &veh.tracker);
             if record {
                 veh.trajectory.push(Sample {
                     t_s: t + dt,
@@ -550,7 +642,7 @@ impl World {
                     a_mps2: veh.lon.a_mps2,
                     x_m: veh.pose.x_m,
                     y_m: veh.pose.y_m,
-                    to_stop_m: veh.to_stop_m.map_or(f64::NAN, |(_, d)| d),
+                    to_stop_m: veh.progress.to_stop().map_or(f64::NAN, |(_, d)| d),
                     lamp: lamp.state,
                     target_mps: cmd.target_mps,
                 });
@@ -564,9 +656,6 @@ impl World {
                     t + dt,
                 );
                 veh.gps.push(fix);
-            }
-            if veh.spec.laps > 0.0 && driven >= veh.spec.laps * lane.length_m() {
-                veh.finished_at_s = Some(t + dt);
             }
         }
         self.step += 1;

@@ -5,10 +5,16 @@
 //!   to the value ROS computes).
 //! - [`master`]: use the master at `ROS_MASTER_URI` if one answers, or host
 //!   one in process (ros-core-rs) on that address.
-//! - [`node`]: logging, exit status and course loading shared by the nodes.
+//! - [`node`]: what every node does alike: logging and exit status, joining
+//!   ROS (with `/use_sim_time` set first when asked), advertising and
+//!   subscribing with errors that name the topic, service or parameter, and
+//!   loading its course.
 
 pub mod master;
 pub mod node;
+
+/// The XML-RPC values parameters arrive as (rosrust's own version).
+pub use xml_rpc;
 
 /// Generated message types: `msg::std_msgs::Bool`, `msg::intersection_msgs::Spat`, ...
 pub mod msg {

@@ -102,7 +102,7 @@ fn gps_fixes_follow_the_car_with_the_configured_noise() {
     let mut world = World::new(&course, plan, &[spec], cfg).unwrap();
     world.run();
     let v = &world.vehicles[0];
-    assert!(v.finished_at_s.is_some());
+    assert!(v.finished_at_s().is_some());
     let frame = world.route().frame();
     // 10 Hz fixes at a 50 ms step: one fix every other sample.
     assert!((v.gps.len() as f64 - v.trajectory.len() as f64 / 2.0).abs() <= 1.0);

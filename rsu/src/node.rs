@@ -1,0 +1,300 @@
+//! The `rsu` node: a thin shell that serves a [`Light`] on ROS1. It runs
+//! the light in ROS time (so `/clock` drives it under `use_sim_time`) and
+//! publishes, per approach, the paper's three topics under
+//! `/light/<approach>/` (latched, and again every second), and the full
+//! `intersection_msgs/Spat` on `/spat` (latched, at 10 Hz and at every
+//! phase boundary). Edits arrive through the `~set_plan` service or the
+//! `~green_s`, `~red_s`, `~mode` parameters; [`Light`] decides, and a
+//! refusal puts the parameters back.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Duration;
+
+use anyhow::{anyhow, Context, Result};
+use ros_glue::msg::intersection_msgs::{SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg};
+use ros_glue::msg::std_msgs;
+use ros_glue::node::{publish_latched, set_param};
+use ros_glue::xml_rpc::Value;
+
+use crate::light::{
+    Edit, Light, ParamValue, Params, Reconciled, GREEN_PARAM, MODE_PARAM, RED_PARAM,
+};
+use crate::ros::{paper_msgs, spat_msg};
+use crate::{Mode, PlanConfig, SignalPlan};
+
+/// The roadside unit: a fixed-time traffic light on ROS1.
+///
+/// Example: `rsu --embedded-master --mode four-way --green-s 25 --red-s 5`
+#[derive(Debug, clap::Parser)]
+#[command(version, about, long_about = None)]
+pub struct Args {
+    /// Course file whose signal groups the light controls
+    /// (`builtin:campus-lot` for the built-in lot).
+    #[arg(long, default_value = "builtin:campus-lot")]
+    pub course: String,
+    /// Signal plan file (YAML keys: groups, mode, `green_s`, `red_s`,
+    /// conflicts, hold); overrides --mode, --green-s and --red-s.
+    #[arg(long)]
+    pub plan: Option<PathBuf>,
+    /// crosswalk, four-way or manual.
+    #[arg(long, default_value = "crosswalk")]
+    pub mode: Mode,
+    /// Green, seconds.
+    #[arg(long, default_value_t = 25.0)]
+    pub green_s: f64,
+    /// Red (in four-way mode: the all-red clearance), seconds.
+    #[arg(long, default_value_t = 25.0)]
+    pub red_s: f64,
+    /// Host a ROS master in this process when none answers at `ROS_MASTER_URI`.
+    #[arg(long)]
+    pub embedded_master: bool,
+    /// Follow `/clock` (sets `/use_sim_time` before joining, so it does not
+    /// matter whether the simulator starts first).
+    #[arg(long)]
+    pub sim_time: bool,
+    /// The node's name.
+    #[arg(long, default_value = "rsu")]
+    pub name: String,
+    /// ROS time, in seconds, at which the light's cycle starts (default: when
+    /// the node starts). A simulation that holds /clock at 1 s while its
+    /// nodes connect passes 1 so the light starts with the cars.
+    #[arg(long)]
+    pub epoch_s: Option<f64>,
+    /// Stop after this many seconds of ROS time (0: run until killed).
+    #[arg(long, default_value_t = 0.0)]
+    pub run_for_s: f64,
+}
+
+/// Re-publish the paper's topics this often even without a change, so a
+/// subscriber that missed the latch is never blind long.
+const REPUBLISH: Duration = Duration::from_secs(1);
+/// The SPaT rate.
+const SPAT_PERIOD: Duration = Duration::from_millis(100);
+/// How often the parameters are read back: an operator's `rosparam set`
+/// takes effect within this.
+const PARAM_CHECK: Duration = Duration::from_secs(1);
+/// The shortest sleep of the loop, so a boundary that is due now does not
+/// spin it.
+const MIN_SLEEP: Duration = Duration::from_micros(200);
+
+/// The plan the arguments ask for, checked before any ROS traffic.
+pub fn plan_config(a: &Args) -> Result<PlanConfig> {
+    if let Some(path) = &a.plan {
+        let text = waypoints::yaml::read(path)?;
+        return Ok(waypoints::yaml::from_str(
+            &text,
+            &path.display().to_string(),
+        )?);
+    }
+    let (_, course) = waypoints::yaml::load_course_or_builtin(&a.course)?;
+    Ok(PlanConfig::fixed(
+        course.signal_groups(),
+        a.mode,
+        a.green_s,
+        a.red_s,
+    ))
+}
+
+/// The shared state of the node's threads.
+struct Node {
+    light: Light,
+    /// ROS time of the light's t = 0.
+    epoch: rosrust::Time,
+}
+
+impl Node {
+    fn now(&self) -> Duration {
+        let ns = rosrust::now().nanos() - self.epoch.nanos();
+        Duration::from_nanos(u64::try_from(ns).unwrap_or(0))
+    }
+}
+
+fn lock(s: &Mutex<Node>) -> Result<MutexGuard<'_, Node>> {
+    s.lock()
+        .map_err(|_| anyhow!("the RSU state lock is poisoned"))
+}
+
+/// A parameter as the server holds it, whatever its type.
+fn read_param(name: &str) -> ParamValue {
+    let Some(p) = rosrust::param(name) else {
+        return ParamValue::Missing;
+    };
+    if !p.exists().unwrap_or(false) {
+        return ParamValue::Missing;
+    }
+    match p.get_raw() {
+        Ok(Value::Int(i)) => ParamValue::Number(f64::from(i)),
+        Ok(Value::Double(x)) => ParamValue::Number(x),
+        Ok(Value::String(s)) => ParamValue::Text(s),
+        Ok(Value::Bool(b)) => ParamValue::Other(format!("{b} (a bool)")),
+        Ok(other) => ParamValue::Other(format!("{other:?}")),
+        Err(_) => ParamValue::Missing,
+    }
+}
+
+fn read_params() -> Params {
+    Params {
+        green_s: read_param(GREEN_PARAM),
+        red_s: read_param(RED_PARAM),
+        mode: read_param(MODE_PARAM),
+    }
+}
+
+/// Show `cfg` in the parameters.
+fn write_params(cfg: &PlanConfig) {
+    let results = [
+        set_param(GREEN_PARAM, &cfg.green_s),
+        set_param(RED_PARAM, &cfg.red_s),
+        set_param(MODE_PARAM, &cfg.mode.name()),
+    ];
+    for e in results.into_iter().filter_map(Result::err) {
+        tracing::warn!("{e:#}");
+    }
+}
+
+fn log_accepted(a: &crate::light::Accepted, via: &str) {
+    tracing::info!(
+        via,
+        mode = %a.plan.mode,
+        green_s = a.plan.green_s,
+        red_s = a.plan.red_s,
+        takes_effect_in_s = a.takes_effect_in.as_secs_f64(),
+        "plan edit accepted"
+    );
+}
+
+/// The `~set_plan` service's answer to `req`.
+fn answer(state: &Mutex<Node>, req: &SetPlanReq) -> Result<SetPlanRes, String> {
+    let mut s = state
+        .lock()
+        .map_err(|_| "the RSU state lock is poisoned".to_owned())?;
+    let now = s.now();
+    let result =
+        Edit::from_request(&req.mode, req.green_s, req.red_s).and_then(|e| s.light.edit(e, now));
+    Ok(match result {
+        Ok(a) => {
+            log_accepted(&a, "~set_plan");
+            write_params(&a.plan);
+            SetPlanRes {
+                ok: true,
+                message: a.message(),
+                takes_effect_in_s: a.takes_effect_in.as_secs_f64(),
+            }
+        }
+        Err(why) => {
+            tracing::warn!(%why, "plan edit refused");
+            SetPlanRes {
+                ok: false,
+                message: why.to_string(),
+                takes_effect_in_s: -1.0,
+            }
+        }
+    })
+}
+
+/// Run the node until ROS shuts down (or `--run-for-s`).
+pub fn run(a: &Args) -> Result<()> {
+    let cfg = plan_config(a)?;
+    let plan = SignalPlan::new(cfg.clone()).context("the signal plan")?;
+    if let Some(t) = a.epoch_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
+    }
+    ros_glue::master::default_to_loopback();
+    // Kept for the node's life: the master's thread runs until the process ends.
+    let master = ros_glue::master::ensure(a.embedded_master)?;
+    if master.is_some() {
+        tracing::info!(uri = %ros_glue::master::master_uri(), "hosting an embedded ROS master");
+    }
+    ros_glue::node::init(&a.name, a.sim_time)?;
+    let epoch = a.epoch_s.map_or_else(rosrust::now, |t| {
+        rosrust::Time::from_nanos((t * 1e9).round() as i64)
+    });
+    let groups = plan.groups().to_vec();
+    let state = Arc::new(Mutex::new(Node {
+        light: Light::new(plan, Duration::ZERO),
+        epoch,
+    }));
+
+    let mut paper_pubs = Vec::new();
+    for g in &groups {
+        let topic = |leaf: &str| format!("/light/{g}/{leaf}");
+        paper_pubs.push((
+            publish_latched::<std_msgs::Bool>(&topic("state"), 10)?,
+            publish_latched::<std_msgs::Time>(&topic("time_to_next_state"), 10)?,
+            publish_latched::<std_msgs::Int32>(&topic("duration_of_next_state"), 10)?,
+        ));
+    }
+    // Latched: a simulator that holds /clock until it hears the light gets
+    // the last SPaT when it connects, however late that is.
+    let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
+    write_params(&cfg);
+    let service_state = Arc::clone(&state);
+    let _service = ros_glue::node::service::<SetPlan, _>("~set_plan", move |req| {
+        answer(&service_state, &req)
+    })?;
+
+    tracing::info!(groups = ?groups, mode = %cfg.mode, green_s = cfg.green_s, red_s = cfg.red_s, "RSU running");
+    let mut last_seq = None;
+    let mut last_paper = Duration::ZERO;
+    let mut last_param_check = Duration::ZERO;
+    while rosrust::is_ok() {
+        let mut s = lock(&state)?;
+        let now = s.now();
+        if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
+            break;
+        }
+        let spat = s.light.snapshot(now);
+        if spat_pub
+            .send(spat_msg(&spat, "intersection", epoch))
+            .is_err()
+        {
+            tracing::warn!("could not publish /spat");
+        }
+        let changed = last_seq != Some(spat.seq);
+        if changed || now.saturating_sub(last_paper) >= REPUBLISH {
+            if changed {
+                let states: Vec<String> = spat
+                    .groups
+                    .iter()
+                    .map(|g| format!("{}={:?}", g.name, g.state))
+                    .collect();
+                tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
+            }
+            for (g, (st, left, next)) in spat.groups.iter().zip(&paper_pubs) {
+                if let Some((state_msg, left_msg, next_msg)) = paper_msgs(g) {
+                    let sent = [st.send(state_msg), left.send(left_msg), next.send(next_msg)];
+                    if sent.iter().any(Result::is_err) {
+                        tracing::warn!(group = %g.name, "could not publish /light/{}/*", g.name);
+                    }
+                }
+            }
+            last_seq = Some(spat.seq);
+            last_paper = now;
+        }
+        if now.saturating_sub(last_param_check) >= PARAM_CHECK {
+            last_param_check = now;
+            match s.light.reconcile(&read_params(), now) {
+                Reconciled::Unchanged => {}
+                Reconciled::Accepted(acc) => log_accepted(&acc, "parameters"),
+                Reconciled::Refused { why, restore } => {
+                    tracing::warn!(%why, "parameter change refused; parameters restored");
+                    write_params(&restore);
+                }
+            }
+        }
+        // Wake at the next 10 Hz tick, or at the phase boundary if that
+        // comes first: a change goes out the moment it happens.
+        let to_boundary = s
+            .light
+            .controller()
+            .phase_end()
+            .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
+        drop(s);
+        let wait = SPAT_PERIOD.min(to_boundary).max(MIN_SLEEP);
+        rosrust::sleep(rosrust::Duration::from_nanos(
+            i64::try_from(wait.as_nanos()).unwrap_or(i64::MAX),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,134 @@
+//! The `vehicle` node: one car, for the lot and the simulator alike; a
+//! thin shell around [`Onboard`]. Subscribes its odometry
+//! (`/<name>/odom`) and the SPaT (`/spat`), runs its driver on its lane,
+//! and publishes `/<name>/cmd_vel` and `/<name>/status` at 20 Hz of ROS
+//! time (so `/clock` paces it in a faster-than-real-time simulation).
+
+use std::sync::{Arc, Mutex};
+
+use anyhow::{anyhow, Result};
+use ros_glue::msg::{geometry_msgs, intersection_msgs, nav_msgs};
+use ros_glue::node::{publish, subscribe};
+
+use crate::onboard::Onboard;
+use crate::{Driver, DriverKind};
+
+/// A connected vehicle on ROS1.
+///
+/// Example: `vehicle --name car1 --lane northbound --driver glide`
+#[derive(Debug, clap::Parser)]
+#[command(version, about, long_about = None)]
+pub struct Args {
+    /// The vehicle's name: its topics are under /<name>/.
+    #[arg(long)]
+    pub name: String,
+    /// Its lane in the course.
+    #[arg(long)]
+    pub lane: String,
+    /// Course file (`builtin:campus-lot` for the built-in lot).
+    #[arg(long, default_value = "builtin:campus-lot")]
+    pub course: String,
+    /// human, non-adaptive, paper or glide.
+    #[arg(long, default_value = "glide")]
+    pub driver: DriverKind,
+    /// Control rate, Hz of ROS time.
+    #[arg(long, default_value_t = 20.0)]
+    pub rate_hz: f64,
+    /// Seed of a human driver's noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Follow `/clock` (sets `/use_sim_time` before joining, so it does not
+    /// matter whether the simulator starts first).
+    #[arg(long)]
+    pub sim_time: bool,
+}
+
+/// Run the node until ROS shuts down.
+pub fn run(a: &Args) -> Result<()> {
+    if !(a.rate_hz.is_finite() && a.rate_hz > 0.0 && a.rate_hz <= 1000.0) {
+        return Err(anyhow!(
+            "--rate-hz {}: expected a rate in (0, 1000] Hz",
+            a.rate_hz
+        ));
+    }
+    let (course, route) = ros_glue::node::course(&a.course)?;
+    let lane_index = route
+        .lanes()
+        .iter()
+        .position(|l| l.name == a.lane)
+        .ok_or_else(|| anyhow!("--lane {:?} is not in the course {:?}", a.lane, course.name))?;
+    let route = Arc::new(route);
+    ros_glue::master::default_to_loopback();
+    ros_glue::node::init(&a.name, a.sim_time)?;
+    let onboard = Arc::new(Mutex::new(Onboard::new(
+        Driver::new(a.driver, a.seed),
+        crate::params::Limits::default(),
+        course.speed_limit_mps,
+    )));
+    let ob = Arc::clone(&onboard);
+    let rt = Arc::clone(&route);
+    let _odom = subscribe(
+        &format!("/{}/odom", a.name),
+        2,
+        move |o: nav_msgs::Odometry| {
+            let (pose, speed) = crate::ros::from_odometry(&o);
+            if let Ok(mut ob) = ob.lock() {
+                ob.on_odometry(&rt.lanes()[lane_index], pose, speed);
+            }
+        },
+    )?;
+    let ob = Arc::clone(&onboard);
+    let _spat = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
+        let t = rosrust::now().seconds();
+        if let Ok(mut ob) = ob.lock() {
+            ob.on_spat(crate::ros::heard(&s, t));
+        }
+    })?;
+    let cmd_topic = format!("/{}/cmd_vel", a.name);
+    let status_topic = format!("/{}/status", a.name);
+    let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
+    let status_pub = publish::<intersection_msgs::VehicleStatus>(&status_topic, 2)?;
+    tracing::info!(name = %a.name, lane = %a.lane, driver = %a.driver, "vehicle running");
+    let rate = rosrust::rate(a.rate_hz);
+    let dt = 1.0 / a.rate_hz;
+    let mut last_advisory = None;
+    while rosrust::is_ok() {
+        let now = rosrust::now();
+        let control = onboard
+            .lock()
+            .map_err(|_| anyhow!("the onboard lock is poisoned"))?
+            .control(&route.lanes()[lane_index], now.seconds(), dt);
+        if let Some(c) = control {
+            let status = intersection_msgs::VehicleStatus {
+                header: crate::ros::header(now),
+                vehicle: a.name.clone(),
+                lane: a.lane.clone(),
+                driver: a.driver.to_string(),
+                speed_mps: c.speed_mps,
+                target_mps: c.command.target_mps,
+                distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
+                advisory: c.command.advisory.to_string(),
+                spat_age_s: c.spat_age_s.unwrap_or(-1.0),
+            };
+            if cmd_pub
+                .send(crate::ros::twist(c.speed_mps, c.yaw_rate))
+                .is_err()
+                || status_pub.send(status).is_err()
+            {
+                tracing::warn!("could not publish {cmd_topic} or {status_topic}");
+            }
+            if last_advisory != Some(c.command.advisory) {
+                tracing::info!(
+                    advisory = %c.command.advisory,
+                    speed_mps = c.speed_mps,
+                    ros_time_s = now.seconds(),
+                    spat_age_s = c.spat_age_s.unwrap_or(-1.0),
+                    "advisory"
+                );
+                last_advisory = Some(c.command.advisory);
+            }
+        }
+        rate.sleep();
+    }
+    Ok(())
+}

@@ -1,0 +1,264 @@
+//! The `sim` node, in GazelleSim's role: a thin shell around
+//! [`Fleet`]. Per car it subscribes `/<car>/cmd_vel`
+//! (`geometry_msgs/Twist`, the last command held) and publishes
+//! `/<car>/gps` (`sensor_msgs/NavSatFix`) and `/<car>/odom`
+//! (`nav_msgs/Odometry`) at 20 Hz. With a speed factor other than 1 it runs
+//! faster (or slower) than real time and drives `/clock` (and sets
+//! `/use_sim_time`), so every node follows its time. When every car has
+//! done its laps it prints the [`RunSummary`] as JSON (and writes it to
+//! `--summary FILE`) and exits.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{anyhow, Context, Result};
+use ros_glue::msg::{geometry_msgs, intersection_msgs, nav_msgs, rosgraph_msgs, sensor_msgs};
+use ros_glue::node::{publish, subscribe};
+use rsu::LightState;
+
+use crate::plant::{CarStart, Fleet, RunSummary};
+
+/// The simulator node.
+///
+/// Example: `sim --embedded-master --speed-factor 10 --cars car1:northbound,car2:southbound`
+#[derive(Debug, clap::Parser)]
+#[command(version, about, long_about = None)]
+pub struct Args {
+    /// Course file (`builtin:campus-lot` for the built-in lot).
+    #[arg(long, default_value = "builtin:campus-lot")]
+    pub course: String,
+    /// Cars as `NAME:LANE[:START_M]`, comma separated; `START_M` defaults to
+    /// 1 m before the lane's first stop point.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub cars: Vec<String>,
+    /// Simulated seconds per wall second.
+    #[arg(long, default_value_t = 1.0)]
+    pub speed_factor: f64,
+    /// Step, milliseconds.
+    #[arg(long, default_value_t = 50)]
+    pub dt_ms: u64,
+    /// Laps each car drives before the run ends (0: run until killed).
+    #[arg(long, default_value_t = 2.0)]
+    pub laps: f64,
+    /// Give up after this much simulated time, s.
+    #[arg(long, default_value_t = 600.0)]
+    pub max_s: f64,
+    /// Wait this long (wall) for every car's node and the RSU to connect.
+    #[arg(long, default_value_t = 60.0)]
+    pub wait_s: f64,
+    /// Also write the end-of-run summary (JSON) to this file.
+    #[arg(long)]
+    pub summary: Option<PathBuf>,
+    /// Host a ROS master in this process when none answers.
+    #[arg(long)]
+    pub embedded_master: bool,
+}
+
+/// Simulated time at the start: /clock at zero reads as "no time yet".
+pub const T0_S: f64 = 1.0;
+/// Odometry and GPS rate, Hz of simulated time.
+const SENSOR_HZ: f64 = 20.0;
+/// How often the sim looks again while it waits for the others.
+const WAIT_POLL: Duration = Duration::from_millis(50);
+
+fn stamp(t_s: f64) -> rosrust::Time {
+    rosrust::Time::from_nanos((t_s * 1e9).round() as i64)
+}
+
+/// `NAME:LANE[:START_M]`.
+fn car_start(spec: &str) -> Result<CarStart> {
+    let parts: Vec<&str> = spec.split(':').collect();
+    let ([name, lane] | [name, lane, _]) = parts[..] else {
+        return Err(anyhow!("--cars {spec:?}: expected NAME:LANE[:START_M]"));
+    };
+    let start_m = parts
+        .get(2)
+        .map(|s| {
+            s.parse::<f64>()
+                .map_err(|_| anyhow!("--cars {spec:?}: START_M {s:?} is not a number"))
+        })
+        .transpose()?;
+    Ok(CarStart {
+        name: name.to_owned(),
+        lane: lane.to_owned(),
+        start_m,
+    })
+}
+
+/// One car's ROS ends.
+struct Wire {
+    command: Arc<Mutex<(f64, f64)>>,
+    cmd_sub: rosrust::Subscriber,
+    odom_pub: rosrust::Publisher<nav_msgs::Odometry>,
+    gps_pub: rosrust::Publisher<sensor_msgs::NavSatFix>,
+}
+
+fn check(a: &Args) -> Result<()> {
+    if !(a.speed_factor.is_finite() && a.speed_factor > 0.0 && a.speed_factor <= 1000.0) {
+        return Err(anyhow!(
+            "--speed-factor {}: expected a factor in (0, 1000]",
+            a.speed_factor
+        ));
+    }
+    if a.dt_ms == 0 || a.dt_ms > 1000 {
+        return Err(anyhow!("--dt-ms {}: expected 1..=1000", a.dt_ms));
+    }
+    if !(a.max_s.is_finite() && a.max_s > 0.0) {
+        return Err(anyhow!(
+            "--max-s {}: expected seconds, more than 0",
+            a.max_s
+        ));
+    }
+    Ok(())
+}
+
+/// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
+pub fn run(a: &Args) -> Result<()> {
+    check(a)?;
+    let (_course, route) = ros_glue::node::course(&a.course)?;
+    let starts = a
+        .cars
+        .iter()
+        .map(|s| car_start(s))
+        .collect::<Result<Vec<_>>>()?;
+    let mut fleet = Fleet::new(route, &starts, a.laps, crate::params::Limits::default())
+        .map_err(|e| anyhow!("--cars: {e}"))?;
+    ros_glue::master::default_to_loopback();
+    let master = ros_glue::master::ensure(a.embedded_master)?;
+    if master.is_some() {
+        tracing::info!(uri = %ros_glue::master::master_uri(), "hosting an embedded ROS master");
+    }
+    let sim_time = (a.speed_factor - 1.0).abs() > 1e-9;
+    ros_glue::node::init("sim", sim_time)?;
+    let clock_pub = if sim_time {
+        Some(publish::<rosgraph_msgs::Clock>("/clock", 1)?)
+    } else {
+        None
+    };
+    let lamps: Arc<Mutex<Vec<(String, LightState)>>> = Arc::default();
+    let heard = Arc::clone(&lamps);
+    let spat_sub = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
+        if let Ok(mut l) = heard.lock() {
+            *l = s
+                .groups
+                .iter()
+                .map(|g| (g.name.clone(), crate::ros::state_of(g.state)))
+                .collect();
+        }
+    })?;
+    let mut wires = Vec::new();
+    for c in fleet.cars() {
+        let command = Arc::new(Mutex::new((0.0, 0.0)));
+        let c2 = Arc::clone(&command);
+        let name = &c.name;
+        let cmd_sub = subscribe(
+            &format!("/{name}/cmd_vel"),
+            2,
+            move |t: geometry_msgs::Twist| {
+                if let Ok(mut c) = c2.lock() {
+                    *c = (t.linear.x, t.angular.z);
+                }
+            },
+        )?;
+        wires.push(Wire {
+            command,
+            cmd_sub,
+            odom_pub: publish(&format!("/{name}/odom"), 2)?,
+            gps_pub: publish(&format!("/{name}/gps"), 2)?,
+        });
+    }
+    let frame = *fleet.route().frame();
+    let publish_sensors = |fleet: &Fleet, t: f64| {
+        for (c, w) in fleet.cars().iter().zip(&wires) {
+            let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
+            let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
+            let fix = crate::ros::nav_sat_fix(&frame, c.plant.pose.position(), stamp(t), &c.name);
+            if w.odom_pub.send(odom).is_err() || w.gps_pub.send(fix).is_err() {
+                tracing::warn!(car = %c.name, "could not publish odometry or GPS");
+            }
+        }
+    };
+    let send_clock = |t: f64| {
+        if let Some(p) = &clock_pub {
+            if p.send(rosgraph_msgs::Clock { clock: stamp(t) }).is_err() {
+                tracing::warn!("could not publish /clock");
+            }
+        }
+    };
+    // Hold the clock at the start until the RSU and every car's node are
+    // connected and the light is heard (the RSU's /spat is latched, so a
+    // late connection still brings the last one), so the run is the same
+    // however fast the others start, and in whatever order.
+    let waited = Instant::now();
+    loop {
+        send_clock(T0_S);
+        publish_sensors(&fleet, T0_S);
+        let connected =
+            spat_sub.publisher_count() > 0 && wires.iter().all(|w| w.cmd_sub.publisher_count() > 0);
+        if connected && lamps.lock().is_ok_and(|l| !l.is_empty()) {
+            break;
+        }
+        if waited.elapsed().as_secs_f64() > a.wait_s {
+            return Err(anyhow!(
+                "the RSU or a car's node did not connect within {} s (RSU on /spat: {}, cars on cmd_vel: {}/{})",
+                a.wait_s,
+                spat_sub.publisher_count() > 0,
+                wires.iter().filter(|w| w.cmd_sub.publisher_count() > 0).count(),
+                wires.len()
+            ));
+        }
+        std::thread::sleep(WAIT_POLL);
+    }
+    tracing::info!(
+        cars = wires.len(),
+        speed_factor = a.speed_factor,
+        "simulation running"
+    );
+    let dt_s = Duration::from_millis(a.dt_ms).as_secs_f64();
+    let sensor_every = ((1.0 / SENSOR_HZ) / dt_s).round().max(1.0) as u64;
+    let wall_start = Instant::now();
+    let mut k: u64 = 0;
+    while rosrust::is_ok() {
+        let lamp_now = lamps.lock().map(|l| l.clone()).unwrap_or_default();
+        for (i, w) in wires.iter().enumerate() {
+            let (v, yaw) = w.command.lock().map_or((0.0, 0.0), |x| *x);
+            fleet.command(i, v, yaw);
+        }
+        let judged = fleet.step(dt_s, &lamp_now);
+        let t_s = fleet.t_s();
+        for (c, j) in fleet.cars().iter().zip(judged) {
+            if j.entered_on_red {
+                tracing::warn!(car = %c.name, t_s, "entered the crossing zone on red");
+            }
+            if j.finished {
+                tracing::info!(car = %c.name, t_s, "finished");
+            }
+        }
+        k += 1;
+        let t_next = T0_S + fleet.t_s();
+        send_clock(t_next);
+        if k.is_multiple_of(sensor_every) {
+            publish_sensors(&fleet, t_next);
+        }
+        if (a.laps > 0.0 && fleet.done()) || fleet.t_s() >= a.max_s {
+            break;
+        }
+        // Pace: simulated time runs `speed_factor` times the wall clock.
+        let due = wall_start + Duration::from_secs_f64(fleet.t_s() / a.speed_factor);
+        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(wait);
+        }
+    }
+    write_summary(&fleet.summary(), a.summary.as_deref())
+}
+
+fn write_summary(summary: &RunSummary, file: Option<&std::path::Path>) -> Result<()> {
+    let json = serde_json::to_string(summary).context("encoding the summary")?;
+    println!("{json}");
+    if let Some(path) = file {
+        std::fs::write(path, &json)
+            .with_context(|| format!("writing the summary to {}", path.display()))?;
+    }
+    Ok(())
+}
