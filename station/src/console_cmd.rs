@@ -9,38 +9,33 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, Context, Result};
 
 use crate::console::{self, Action, App, Process};
-use crate::launch::Launch;
+use crate::launch::{Launch, Programs};
 use crate::supervisor::{EventKind, Supervisor};
+
+/// How long the console waits for the session's master to answer before
+/// it shows "no ROS link" (the embedded master is up in well under 1 s).
+pub const MASTER_WAIT: Duration = Duration::from_secs(10);
+/// How often the master is probed meanwhile.
+const MASTER_POLL: Duration = Duration::from_millis(100);
+/// The chart's clock.
+const TICK: Duration = Duration::from_millis(100);
 
 /// Run the console until the operator quits; everything started is
 /// stopped on the way out.
-pub fn console(scenario: &Path, bin_dir: &Path, journal_dir: &Path, spacing_m: f64) -> Result<()> {
+pub fn console(
+    scenario: &str,
+    programs: &Programs,
+    journal_dir: &Path,
+    spacing_m: f64,
+) -> Result<()> {
     if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
         return Err(anyhow!(
             "--spacing-m {spacing_m}: expected metres in (0, 50]"
         ));
     }
     let launch = Launch::load(scenario)?;
-    let (_, course) = waypoints::yaml::load_course_or_builtin(&launch.course)?;
-    let route = waypoints::Route::new(&course)
-        .map_err(|p| anyhow!("{}: {}", launch.course, waypoints::validate::describe(&p)))?;
-    let mode = rsu::parse_mode(&launch.light.mode).ok_or_else(|| {
-        anyhow!(
-            "light.mode {:?}: expected crosswalk, four-way or manual",
-            launch.light.mode
-        )
-    })?;
-    let groups = course.signal_groups();
-    let course_name = course.name.clone();
-    let plan = rsu::PlanConfig {
-        groups,
-        mode,
-        green_s: launch.light.green_s,
-        red_s: launch.light.red_s,
-        conflicts: Vec::new(),
-        hold: rsu::Hold::AllRed,
-    };
-    let mut app = App::new(&format!("{} ({course_name})", launch.name), &route, &plan);
+    let title = format!("{} ({})", launch.file.name, launch.course.name);
+    let mut app = App::new(&title, &launch.route, &launch.plan);
     app.recorder_config.spacing_m = spacing_m;
     let (tx, rx) = mpsc::channel::<Action>();
 
@@ -49,18 +44,19 @@ pub fn console(scenario: &Path, bin_dir: &Path, journal_dir: &Path, spacing_m: f
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    let (stop_tx, supervisor) = supervise(&rt, launch.processes(bin_dir), tx.clone());
+    let (stop_tx, supervisor) = supervise(&rt, launch.processes(programs, None), tx.clone());
 
     // Join ROS once the master is up.
     let cars: Vec<(String, String, String)> = launch
+        .file
         .vehicles
         .iter()
-        .map(|v| (v.name.clone(), v.lane.clone(), v.driver.clone()))
+        .map(|v| (v.name.clone(), v.lane.clone(), v.driver.to_string()))
         .collect();
     let addr = ros_glue::master::socket_addr(&ros_glue::master::master_uri())?;
     let started = Instant::now();
-    while !ros_glue::master::answers(&addr) && started.elapsed() < Duration::from_secs(10) {
-        std::thread::sleep(Duration::from_millis(100));
+    while !ros_glue::master::answers(&addr) && started.elapsed() < MASTER_WAIT {
+        std::thread::sleep(MASTER_POLL);
     }
     let link = console::link::connect(&tx, &cars);
 
@@ -146,10 +142,8 @@ fn spawn_input(tx: &mpsc::Sender<Action>) {
             Ok(ratatui::crossterm::event::Event::Key(k))
                 if k.kind == ratatui::crossterm::event::KeyEventKind::Press =>
             {
-                if let Some(a) = console::key_action(k.code) {
-                    if key_tx.send(a).is_err() {
-                        return;
-                    }
+                if key_tx.send(Action::Key(k.code)).is_err() {
+                    return;
                 }
             }
             Ok(_) => {}
@@ -163,7 +157,7 @@ fn spawn_input(tx: &mpsc::Sender<Action>) {
             .send(Action::Tick(t0.elapsed().as_secs_f64()))
             .is_ok()
         {
-            std::thread::sleep(Duration::from_millis(100));
+            std::thread::sleep(TICK);
         }
     });
 }
@@ -221,19 +215,16 @@ impl Requests {
                         Ok(())
                     })
             }
-            R::Resume(path) => crate::journal::recover(
-                Path::new(&path),
-                waypoints::record::RecorderConfig::default(),
-            )
-            .and_then(|r| {
-                self.journal = Some(crate::journal::Journal::reopen(Path::new(&path))?);
-                // The car is the first one on the recorded lane, if any.
-                let _ = self.tx.send(Action::Resumed {
-                    car: String::new(),
-                    recorder: Box::new(r.recorder),
-                });
-                Ok(())
-            }),
+            R::Resume { path, config } => crate::journal::recover(Path::new(&path), config)
+                .and_then(|r| {
+                    self.journal = Some(crate::journal::Journal::reopen(Path::new(&path))?);
+                    // The car is the first one on the recorded lane, if any.
+                    let _ = self.tx.send(Action::Resumed {
+                        car: String::new(),
+                        recorder: Box::new(r.recorder),
+                    });
+                    Ok(())
+                }),
         };
         if let Err(e) = result {
             let _ = self.tx.send(Action::Notice(format!("{e:#}")));

@@ -1,13 +1,41 @@
 //! Launch files: which processes make up a session (the master, the RSU,
 //! the simulator when simulated, the vehicles), as serde structs read
-//! through the project's one YAML module.
+//! through the project's one YAML module, typed down to the light's
+//! [`Mode`] and each car's [`DriverKind`].
+//!
+//! [`Launch::load`] checks everything before any process starts (the
+//! course and its lanes, the light's mode and durations, unique names, the
+//! speed factor and laps, the ssh fields) and loads the course once; every
+//! error names the file, the field's path and the value.
+//!
+//! Scenarios ship inside the binary as `builtin:<name>` ([`BUILTIN`]), so
+//! `station` works from any directory. A relative `course:` path is read
+//! from the launch file's folder.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, bail, Result};
+use anyhow::{anyhow, bail, Context, Result};
+use rsu::{Mode, PlanConfig, SignalPlan};
 use serde::Deserialize;
+use vehicle::DriverKind;
 
 use crate::supervisor::{Restart, Spec};
+
+/// The scenarios shipped in the binary: (name, launch file).
+pub const BUILTIN: [(&str, &str); 3] = [
+    (
+        "sim-crosswalk",
+        include_str!("../scenarios/sim-crosswalk.yaml"),
+    ),
+    (
+        "sim-four-way",
+        include_str!("../scenarios/sim-four-way.yaml"),
+    ),
+    ("real-lot", include_str!("../scenarios/real-lot.yaml")),
+];
+
+/// The scenario `station` opens with no arguments.
+pub const DEFAULT_SCENARIO: &str = "builtin:sim-crosswalk";
 
 /// Where the ROS master comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -20,10 +48,11 @@ pub enum MasterMode {
     Existing,
 }
 
+/// The light's fixed-time plan.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Light {
-    pub mode: String,
+    pub mode: Mode,
     pub green_s: f64,
     pub red_s: f64,
 }
@@ -31,7 +60,9 @@ pub struct Light {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sim {
+    /// Simulated seconds per wall second, in (0, 1000].
     pub speed_factor: f64,
+    /// Laps each car drives before the run ends.
     pub laps: f64,
 }
 
@@ -40,7 +71,7 @@ pub struct Sim {
 pub struct VehicleEntry {
     pub name: String,
     pub lane: String,
-    pub driver: String,
+    pub driver: DriverKind,
     /// Run this car's node on another machine over ssh (`user@host`), as
     /// roslaunch's machine entries do; key-based only.
     #[serde(default)]
@@ -54,12 +85,13 @@ pub struct RestartEntry {
     pub max_restarts: u32,
 }
 
-/// A launch file.
+/// A launch file, as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Launch {
+pub struct LaunchFile {
     pub name: String,
     pub master: MasterMode,
+    /// A course file, or `builtin:campus-lot`.
     pub course: String,
     pub light: Light,
     /// Absent for the real lot.
@@ -70,43 +102,138 @@ pub struct Launch {
     /// Options for every ssh connection (`-i KEY`, `-p PORT`, ...).
     #[serde(default)]
     pub ssh_options: Vec<String>,
-    /// Where the binaries are on remote hosts (default: the local path).
+    /// Where the binaries are on remote hosts (an absolute path).
     #[serde(default)]
     pub remote_bin_dir: Option<PathBuf>,
 }
 
+/// A checked launch file with its course, loaded once.
+#[derive(Debug, Clone)]
+pub struct Launch {
+    pub file: LaunchFile,
+    /// Where it came from (a path, or `builtin:<name>`), for messages.
+    pub source: String,
+    /// The course argument the nodes get (a relative path resolved).
+    pub course_arg: String,
+    pub course: waypoints::Course,
+    pub route: waypoints::Route,
+    /// The light's plan over the course's signal groups, validated.
+    pub plan: PlanConfig,
+}
+
+/// Most laps a simulated session may ask for (a lap of the lot is a
+/// minute; this is more than a day).
+const MAX_LAPS: f64 = 2000.0;
+/// Most restarts a launch file may allow a child in a row.
+const MAX_RESTARTS: u32 = 1000;
+
+/// A ROS graph name's base: a letter, then letters, digits or `_`.
+fn ros_name_ok(s: &str) -> bool {
+    let mut c = s.chars();
+    c.next().is_some_and(|f| f.is_ascii_alphabetic())
+        && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
 impl Launch {
-    /// Read and check a launch file.
-    pub fn load(path: &Path) -> Result<Self> {
-        let text = waypoints::yaml::read(path)?;
-        let source = path.display().to_string();
-        let launch: Self = waypoints::yaml::from_str(&text, &source)?;
-        launch.check(&source)?;
-        Ok(launch)
+    /// Read and check a launch file: a path, or `builtin:<name>`.
+    pub fn load(arg: &str) -> Result<Self> {
+        let (text, dir) = if let Some(name) = arg.strip_prefix("builtin:") {
+            let text = BUILTIN
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, t)| (*t).to_owned())
+                .ok_or_else(|| {
+                    let names: Vec<String> = BUILTIN
+                        .iter()
+                        .map(|(n, _)| format!("builtin:{n}"))
+                        .collect();
+                    anyhow!(
+                        "{arg}: no such built-in scenario (there are {})",
+                        names.join(", ")
+                    )
+                })?;
+            (text, None)
+        } else {
+            let path = Path::new(arg);
+            (
+                waypoints::yaml::read(path)?,
+                path.parent().map(Path::to_path_buf),
+            )
+        };
+        let file: LaunchFile = waypoints::yaml::from_str(&text, arg)?;
+        Self::check(file, arg, dir.as_deref())
     }
 
-    fn check(&self, source: &str) -> Result<()> {
-        let (_, course) = waypoints::yaml::load_course_or_builtin(&self.course)?;
-        for (i, v) in self.vehicles.iter().enumerate() {
-            if course.lane(&v.lane).is_none() {
-                bail!(
-                    "{source}: vehicles[{i}] ({:?}): lane {:?} is not in course {:?}",
-                    v.name,
-                    v.lane,
-                    self.course
-                );
+    fn check(file: LaunchFile, source: &str, dir: Option<&Path>) -> Result<Self> {
+        if file.name.trim().is_empty() {
+            bail!("{source}: name: {:?} is empty", file.name);
+        }
+        let course_arg = match dir {
+            Some(d)
+                if !file.course.starts_with("builtin:")
+                    && Path::new(&file.course).is_relative() =>
+            {
+                d.join(&file.course).display().to_string()
             }
-            v.driver
-                .parse::<vehicle::DriverKind>()
-                .map_err(|e| anyhow!("{source}: vehicles[{i}] ({:?}): {e}", v.name))?;
-            if self.vehicles[..i].iter().any(|o| o.name == v.name) {
+            _ => file.course.clone(),
+        };
+        let (_, course) = waypoints::yaml::load_course_or_builtin(&course_arg)
+            .with_context(|| format!("{source}: course: {:?}", file.course))?;
+        let route = waypoints::Route::new(&course).map_err(|p| {
+            anyhow!(
+                "{source}: course: {:?}: {}",
+                file.course,
+                waypoints::validate::describe(&p)
+            )
+        })?;
+        let plan = PlanConfig::fixed(
+            course.signal_groups(),
+            file.light.mode,
+            file.light.green_s,
+            file.light.red_s,
+        );
+        SignalPlan::new(plan.clone()).map_err(|e| anyhow!("{source}: light.{e}"))?;
+        for (i, v) in file.vehicles.iter().enumerate() {
+            let at = format!("{source}: vehicles[{i}]");
+            if !ros_name_ok(&v.name) {
                 bail!(
-                    "{source}: vehicles[{i}]: the name {:?} is used twice",
+                    "{at}.name: {:?} is not a ROS name (a letter, then letters, digits or _)",
                     v.name
                 );
             }
+            if file.vehicles[..i].iter().any(|o| o.name == v.name) {
+                bail!("{at}.name: {:?} is used twice", v.name);
+            }
+            if course.lane(&v.lane).is_none() {
+                let lanes: Vec<&str> = course.lanes.iter().map(|l| l.name.as_str()).collect();
+                bail!(
+                    "{at}.lane: {:?} is not a lane of course {:?} (it has {})",
+                    v.lane,
+                    course.name,
+                    lanes.join(", ")
+                );
+            }
+            if let Some(h) = &v.host {
+                // ssh would read a leading '-' as an option.
+                if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
+                    bail!("{at}.host: {h:?} is not an ssh destination (user@host)");
+                }
+            }
         }
-        if let Some(sim) = &self.sim {
+        for (i, o) in file.ssh_options.iter().enumerate() {
+            if o.is_empty() || o.contains(['\n', '\r', '\0']) {
+                bail!("{source}: ssh_options[{i}]: {o:?} is not an ssh argument");
+            }
+        }
+        if let Some(d) = &file.remote_bin_dir {
+            if !d.is_absolute() {
+                bail!(
+                    "{source}: remote_bin_dir: {:?} must be an absolute path",
+                    d.display().to_string()
+                );
+            }
+        }
+        if let Some(sim) = &file.sim {
             if !(sim.speed_factor.is_finite()
                 && sim.speed_factor > 0.0
                 && sim.speed_factor <= 1000.0)
@@ -116,38 +243,72 @@ impl Launch {
                     sim.speed_factor
                 );
             }
+            if !(sim.laps.is_finite() && sim.laps > 0.0 && sim.laps <= MAX_LAPS) {
+                bail!("{source}: sim.laps: {} is not in (0, {MAX_LAPS}]", sim.laps);
+            }
+            if file.vehicles.is_empty() {
+                bail!("{source}: vehicles: a simulated lot needs at least one vehicle");
+            }
         }
-        Ok(())
+        if file.restart.max_restarts > MAX_RESTARTS {
+            bail!(
+                "{source}: restart.max_restarts: {} is more than {MAX_RESTARTS}",
+                file.restart.max_restarts
+            );
+        }
+        Ok(Self {
+            file,
+            source: source.to_owned(),
+            course_arg,
+            course,
+            route,
+            plan,
+        })
+    }
+
+    /// Whether the nodes follow the simulator's `/clock`.
+    #[must_use]
+    pub fn sim_time(&self) -> bool {
+        self.file
+            .sim
+            .as_ref()
+            .is_some_and(|s| (s.speed_factor - 1.0).abs() > 1e-9)
     }
 
     /// The processes, in start order (the one that may host the master
-    /// first). `bin_dir` holds the `rsu`, `sim` and `vehicle` binaries.
+    /// first). `summary`: where the simulator writes its end-of-run summary.
     #[must_use]
-    pub fn processes(&self, bin_dir: &Path) -> Vec<Spec> {
+    pub fn processes(&self, programs: &Programs, summary: Option<&Path>) -> Vec<Spec> {
+        let f = &self.file;
         let restart = Restart {
-            on_failure: self.restart.on_failure,
-            max_restarts: self.restart.max_restarts,
+            on_failure: f.restart.on_failure,
+            max_restarts: f.restart.max_restarts,
             ..Restart::default()
         };
-        let spec = |name: &str, bin: &str, args: Vec<String>| Spec {
-            name: name.to_owned(),
-            program: bin_dir.join(bin),
-            args,
-            env: Vec::new(),
-            restart,
-            remote: None,
+        let spec = |name: &str, node: Node, args: Vec<String>| {
+            let (program, mut all) = programs.command(node);
+            all.extend(args);
+            Spec {
+                name: name.to_owned(),
+                program,
+                args: all,
+                env: Vec::new(),
+                restart,
+                remote: None,
+            }
         };
-        let embed = self.master == MasterMode::Embedded;
+        let embed = f.master == MasterMode::Embedded;
+        let sim_time = self.sim_time();
         let mut out = Vec::new();
-        if let Some(sim) = &self.sim {
-            let cars: Vec<String> = self
+        if let Some(sim) = &f.sim {
+            let cars: Vec<String> = f
                 .vehicles
                 .iter()
                 .map(|v| format!("{}:{}", v.name, v.lane))
                 .collect();
             let mut args = vec![
                 "--course".into(),
-                self.course.clone(),
+                self.course_arg.clone(),
                 "--cars".into(),
                 cars.join(","),
                 "--speed-factor".into(),
@@ -155,56 +316,62 @@ impl Launch {
                 "--laps".into(),
                 sim.laps.to_string(),
             ];
+            if let Some(s) = summary {
+                args.extend(["--summary".into(), s.display().to_string()]);
+            }
             if embed {
                 args.push("--embedded-master".into());
             }
             // The sim's run ends the session: it is not restarted when done.
-            let mut s = spec("sim", "sim", args);
+            let mut s = spec("sim", Node::Sim, args);
             s.restart.on_failure = false;
             out.push(s);
         }
         let mut rsu = vec![
             "--course".into(),
-            self.course.clone(),
+            self.course_arg.clone(),
             "--mode".into(),
-            self.light.mode.clone(),
+            f.light.mode.to_string(),
             "--green-s".into(),
-            self.light.green_s.to_string(),
+            f.light.green_s.to_string(),
             "--red-s".into(),
-            self.light.red_s.to_string(),
+            f.light.red_s.to_string(),
         ];
-        if self.sim.is_some() {
+        if f.sim.is_some() {
             // The sim holds /clock at 1 s until every node is up.
             rsu.extend(["--epoch-s".into(), "1".into()]);
         } else if embed {
             rsu.push("--embedded-master".into());
         }
-        out.push(spec("rsu", "rsu", rsu));
-        for v in &self.vehicles {
-            let mut s = spec(
-                &v.name,
-                "vehicle",
-                vec![
-                    "--name".into(),
-                    v.name.clone(),
-                    "--lane".into(),
-                    v.lane.clone(),
-                    "--driver".into(),
-                    v.driver.clone(),
-                    "--course".into(),
-                    self.course.clone(),
-                ],
-            );
+        if sim_time {
+            rsu.push("--sim-time".into());
+        }
+        out.push(spec("rsu", Node::Rsu, rsu));
+        for v in &f.vehicles {
+            let mut args = vec![
+                "--name".into(),
+                v.name.clone(),
+                "--lane".into(),
+                v.lane.clone(),
+                "--driver".into(),
+                v.driver.to_string(),
+                "--course".into(),
+                self.course_arg.clone(),
+            ];
+            if sim_time {
+                args.push("--sim-time".into());
+            }
+            let mut s = spec(&v.name, Node::Vehicle, args.clone());
             if let Some(host) = &v.host {
                 s.remote = Some(crate::supervisor::Remote {
                     destination: host.clone(),
-                    options: self.ssh_options.clone(),
+                    options: f.ssh_options.clone(),
                 });
-                s.program = self
-                    .remote_bin_dir
-                    .as_deref()
-                    .unwrap_or(bin_dir)
-                    .join("vehicle");
+                // Without `remote_bin_dir`, the same program as here.
+                if let Some(dir) = &f.remote_bin_dir {
+                    s.program = dir.join(Node::Vehicle.binary());
+                    s.args = args;
+                }
                 // The car's node must find the master this session uses;
                 // its own ROS_IP is set on its machine.
                 s.env = std::env::var("ROS_MASTER_URI")
@@ -217,69 +384,55 @@ impl Launch {
     }
 }
 
-/// Where the node binaries are: beside this executable, unless told.
-#[must_use]
-pub fn default_bin_dir() -> PathBuf {
-    std::env::current_exe()
-        .ok()
-        .and_then(|p| p.parent().map(Path::to_path_buf))
-        .unwrap_or_else(|| PathBuf::from("."))
+/// The three nodes a session runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Node {
+    Rsu,
+    Sim,
+    Vehicle,
+}
+
+impl Node {
+    /// Its binary's name, and its `station node` subcommand.
+    #[must_use]
+    pub fn binary(self) -> &'static str {
+        match self {
+            Self::Rsu => "rsu",
+            Self::Sim => "sim",
+            Self::Vehicle => "vehicle",
+        }
+    }
+}
+
+/// How the nodes are started.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Programs {
+    /// As `station node <name>` of this executable: nothing else to build
+    /// or install.
+    Station(PathBuf),
+    /// The `rsu`, `sim` and `vehicle` binaries in this folder.
+    BinDir(PathBuf),
+}
+
+impl Programs {
+    /// `--bin-dir` if given, else this executable.
+    #[must_use]
+    pub fn new(bin_dir: Option<PathBuf>) -> Self {
+        bin_dir.map_or_else(
+            || Self::Station(std::env::current_exe().unwrap_or_else(|_| PathBuf::from("station"))),
+            Self::BinDir,
+        )
+    }
+
+    /// The program and its first arguments for `node`.
+    #[must_use]
+    pub fn command(&self, node: Node) -> (PathBuf, Vec<String>) {
+        match self {
+            Self::Station(exe) => (exe.clone(), vec!["node".into(), node.binary().into()]),
+            Self::BinDir(dir) => (dir.join(node.binary()), Vec::new()),
+        }
+    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn shipped(name: &str) -> Launch {
-        Launch::load(
-            &Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("scenarios")
-                .join(name),
-        )
-        .unwrap()
-    }
-
-    #[test]
-    fn shipped_scenarios_load() {
-        let l = shipped("sim-crosswalk.yaml");
-        let names: Vec<String> = l
-            .processes(Path::new("/bin"))
-            .into_iter()
-            .map(|p| p.name)
-            .collect();
-        assert_eq!(names, ["sim", "rsu", "car1", "car2"]);
-        assert_eq!(shipped("sim-four-way.yaml").light.mode, "four-way");
-        let real = shipped("real-lot.yaml").processes(Path::new("/bin"));
-        assert_eq!(real.len(), 1);
-        assert!(real[0].args.contains(&"--embedded-master".to_owned()));
-    }
-
-    #[test]
-    fn bad_launch_files_say_where() {
-        let dir = std::env::temp_dir().join(format!("launch-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("bad.yaml");
-        let base = std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml"),
-        )
-        .unwrap();
-        std::fs::write(
-            &path,
-            base.replace("driver: glide }\nrestart", "driver: robot }\nrestart"),
-        )
-        .unwrap();
-        let err = Launch::load(&path).unwrap_err().to_string();
-        assert!(
-            err.contains("vehicles[1] (\"car2\"): unknown driver \"robot\""),
-            "{err}"
-        );
-        std::fs::write(
-            &path,
-            base.replace("name: sim-crosswalk", "name: x\ncolour: red"),
-        )
-        .unwrap();
-        let err = format!("{:#}", Launch::load(&path).unwrap_err());
-        assert!(err.contains("unknown field `colour`"), "{err}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-}
+mod tests;

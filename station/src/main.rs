@@ -7,11 +7,18 @@ use clap::{Parser, Subcommand};
 use station::course_cmd;
 
 /// The operator's station for infrastructure-assisted intersection control.
+///
+/// With no command it opens the console on the built-in simulated crosswalk
+/// lot (`station console builtin:sim-crosswalk`): no ROS install needed.
 #[derive(Debug, Parser)]
-#[command(version, about)]
+#[command(
+    version,
+    about,
+    after_help = "Examples:\n  station                                  the console on the simulated lot\n  station console builtin:sim-four-way     the four-way light\n  station run builtin:sim-crosswalk        the same lot headless, with a summary\n  station experiment --out results         the paper's experiment"
+)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -21,29 +28,37 @@ enum Command {
     Course(CourseCmd),
     /// The paper's experiment in the simulator: light configs × drivers, one
     /// car per lane, two laps; prints the paper's tables beside ours.
+    #[command(
+        after_help = "Example: station experiment --configs 25/25 --drivers human,glide --out results"
+    )]
     Experiment(ExperimentArgs),
-    /// The operator's console: launch a scenario and show it live.
+    /// The operator's console: launch a scenario, supervise its processes
+    /// and show the lot, the light, the cars and the processes live; edit
+    /// the light and record lanes.
+    #[command(after_help = "Example: station console builtin:sim-four-way --journal-dir lanes")]
     Console {
-        scenario: PathBuf,
+        /// A launch file, or a built-in scenario: builtin:sim-crosswalk,
+        /// builtin:sim-four-way, builtin:real-lot.
+        #[arg(default_value = station::launch::DEFAULT_SCENARIO)]
+        scenario: String,
+        #[command(flatten)]
+        session: SessionArgs,
         /// Where recordings are journaled and saved.
         #[arg(long, default_value = ".")]
         journal_dir: PathBuf,
         /// Travel between recorded waypoints, m.
         #[arg(long, default_value_t = 3.0)]
         spacing_m: f64,
-        /// Where the rsu, sim and vehicle binaries are (default: beside
-        /// this one).
-        #[arg(long)]
-        bin_dir: Option<PathBuf>,
     },
-    /// Run a scenario (launch file) headless: start its processes, supervise
-    /// them, print a summary when the simulation ends.
+    /// Run a scenario headless: start its processes, supervise them, and
+    /// print the processes' final states and each car's figures when the
+    /// simulation ends.
+    #[command(after_help = "Example: station run builtin:sim-crosswalk")]
     Run {
-        scenario: PathBuf,
-        /// Where the rsu, sim and vehicle binaries are (default: beside
-        /// this one).
-        #[arg(long)]
-        bin_dir: Option<PathBuf>,
+        /// A launch file, or a built-in scenario (see `station console --help`).
+        scenario: String,
+        #[command(flatten)]
+        session: SessionArgs,
         /// Stop after this many seconds (the real lot has no end of its own).
         #[arg(long)]
         duration_s: Option<f64>,
@@ -53,10 +68,33 @@ enum Command {
     Record(RecordCmd),
     /// Figures of the paper's real drive CSVs (same metrics as the
     /// simulator's runs).
+    #[command(after_help = "Example: station analyze ../shared/reference/reu2024/drives/*.csv")]
     Analyze {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Run one ROS node, as the `rsu`, `sim` and `vehicle` binaries do (the
+    /// console and `station run` start their nodes this way).
+    #[command(subcommand)]
+    Node(NodeCmd),
+}
+
+#[derive(Debug, clap::Args)]
+struct SessionArgs {
+    /// Start the nodes from the `rsu`, `sim` and `vehicle` binaries in this
+    /// folder (default: as `station node ...` of this executable).
+    #[arg(long)]
+    bin_dir: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+enum NodeCmd {
+    /// The roadside unit: the light, its SPaT and the paper's topics.
+    Rsu(rsu::node::Args),
+    /// The simulator, in GazelleSim's role.
+    Sim(vehicle::node::sim::Args),
+    /// One connected car.
+    Vehicle(vehicle::node::car::Args),
 }
 
 #[derive(Debug, Subcommand)]
@@ -183,7 +221,20 @@ fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let command = cli.command.unwrap_or(Command::Console {
+        scenario: station::launch::DEFAULT_SCENARIO.to_owned(),
+        session: SessionArgs { bin_dir: None },
+        journal_dir: PathBuf::from("."),
+        spacing_m: waypoints::record::RecorderConfig::default().spacing_m,
+    });
+    let result = match command {
+        Command::Node(node) => {
+            return match node {
+                NodeCmd::Rsu(a) => ros_glue::node::main(|| rsu::node::run(&a)),
+                NodeCmd::Sim(a) => ros_glue::node::main(|| vehicle::node::sim::run(&a)),
+                NodeCmd::Vehicle(a) => ros_glue::node::main(|| vehicle::node::car::run(&a)),
+            }
+        }
         Command::Course(CourseCmd::Check { files }) => course_cmd::check(&files),
         Command::Course(CourseCmd::Import { name, out, files }) => {
             course_cmd::import(&name, &files, &out).map(|s| {
@@ -194,20 +245,21 @@ fn main() -> ExitCode {
         Command::Experiment(a) => experiment(a),
         Command::Console {
             scenario,
+            session,
             journal_dir,
             spacing_m,
-            bin_dir,
         } => {
-            let dir = bin_dir.unwrap_or_else(station::launch::default_bin_dir);
-            station::console_cmd::console(&scenario, &dir, &journal_dir, spacing_m).map(|()| true)
+            let programs = station::launch::Programs::new(session.bin_dir);
+            station::console_cmd::console(&scenario, &programs, &journal_dir, spacing_m)
+                .map(|()| true)
         }
         Command::Run {
             scenario,
-            bin_dir,
+            session,
             duration_s,
         } => {
-            let dir = bin_dir.unwrap_or_else(station::launch::default_bin_dir);
-            station::run_cmd::run(&scenario, &dir, duration_s, true).map(|s| {
+            let programs = station::launch::Programs::new(session.bin_dir);
+            station::run_cmd::run(&scenario, &programs, duration_s, true).map(|s| {
                 print!("{s}");
                 true
             })

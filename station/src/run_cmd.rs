@@ -6,13 +6,19 @@
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::path::Path;
 use std::time::Duration;
 
 use anyhow::{anyhow, Context, Result};
+use vehicle::plant::RunSummary;
 
-use crate::launch::Launch;
+use crate::launch::{Launch, Programs};
 use crate::supervisor::{EventKind, State, Supervisor};
+
+/// How long a real-lot session runs without `--duration-s`, or a simulated
+/// one at most: an hour is longer than any class's drive.
+pub const DEFAULT_LIMIT: Duration = Duration::from_secs(3600);
+/// How often the spinner redraws.
+const SPINNER_TICK: Duration = Duration::from_millis(200);
 
 #[derive(Debug, Default)]
 struct Child {
@@ -27,27 +33,65 @@ fn state_name(s: Option<&State>) -> String {
 
 /// Run a scenario headless; returns the summary.
 pub fn run(
-    scenario: &Path,
-    bin_dir: &Path,
+    scenario: &str,
+    programs: &Programs,
     duration_s: Option<f64>,
     progress: bool,
 ) -> Result<String> {
+    if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
+        return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
+    }
     let launch = Launch::load(scenario)?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    rt.block_on(session(launch, bin_dir.to_owned(), duration_s, progress))
+    let summary = SummaryFile::new()?;
+    rt.block_on(session(&launch, programs, &summary, duration_s, progress))
+}
+
+/// Where the simulator writes its summary: a file of this session's own,
+/// removed at the end.
+struct SummaryFile(std::path::PathBuf);
+
+impl SummaryFile {
+    fn new() -> Result<Self> {
+        let path = std::env::temp_dir().join(format!(
+            "station-run-{}-{}.json",
+            std::process::id(),
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos())
+        ));
+        Ok(Self(path))
+    }
+
+    fn read(&self) -> Result<Option<RunSummary>> {
+        match std::fs::read_to_string(&self.0) {
+            Ok(text) => serde_json::from_str(&text)
+                .map(Some)
+                .with_context(|| format!("the simulator's summary {}", self.0.display())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(e).with_context(|| format!("reading {}", self.0.display())),
+        }
+    }
+}
+
+impl Drop for SummaryFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 #[allow(clippy::too_many_lines)]
 async fn session(
-    launch: Launch,
-    bin_dir: std::path::PathBuf,
+    launch: &Launch,
+    programs: &Programs,
+    summary_file: &SummaryFile,
     duration_s: Option<f64>,
     progress: bool,
 ) -> Result<String> {
-    let specs = launch.processes(&bin_dir);
+    let specs = launch.processes(programs, Some(&summary_file.0));
     let order: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     let (mut sup, mut rx) = Supervisor::new();
     let bar = if progress {
@@ -55,16 +99,14 @@ async fn session(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    bar.enable_steady_tick(Duration::from_millis(200));
+    bar.enable_steady_tick(SPINNER_TICK);
     let mut children: HashMap<String, Child> = order
         .iter()
         .map(|n| (n.clone(), Child::default()))
         .collect();
-    let mut summary: Option<String> = None;
     sup.start_in_order(specs).await;
-    let has_sim = launch.sim.is_some();
-    let deadline =
-        tokio::time::sleep(duration_s.map_or(Duration::from_secs(3600), Duration::from_secs_f64));
+    let has_sim = launch.file.sim.is_some();
+    let deadline = tokio::time::sleep(duration_s.map_or(DEFAULT_LIMIT, Duration::from_secs_f64));
     tokio::pin!(deadline);
     let outcome: Result<()> = loop {
         tokio::select! {
@@ -72,12 +114,7 @@ async fn session(
                 let Some(ev) = ev else { break Ok(()) };
                 let c = children.entry(ev.name.clone()).or_default();
                 match ev.kind {
-                    EventKind::Line(line) => {
-                        if ev.name == "sim" && line.starts_with("[{") {
-                            summary = Some(line.clone());
-                        }
-                        c.last_line = line;
-                    }
+                    EventKind::Line(line) => c.last_line = line,
                     EventKind::State(s) => {
                         if matches!(s, State::Restarting { .. }) {
                             c.restarts += 1;
@@ -112,7 +149,7 @@ async fn session(
         }
     }
     let mut out = String::new();
-    let _ = writeln!(out, "scenario {}", launch.name);
+    let _ = writeln!(out, "scenario {}", launch.file.name);
     let _ = writeln!(
         out,
         "{:<10} {:<28} {:>8}",
@@ -127,25 +164,23 @@ async fn session(
             c.restarts
         );
     }
-    if let Some(json) = summary {
-        let cars: Vec<serde_json::Value> =
-            serde_json::from_str(&json).context("the simulator's summary")?;
+    if let Some(summary) = summary_file.read()? {
         let _ = writeln!(
             out,
             "\n{:<8} {:<12} {:>8} {:>8} {:>6} {:>6} {:>8}",
             "car", "lane", "finished", "time s", "stops", "viol", "v m/s"
         );
-        for c in &cars {
+        for c in &summary.cars {
             let _ = writeln!(
                 out,
                 "{:<8} {:<12} {:>8} {:>8.1} {:>6} {:>6} {:>8.2}",
-                c["name"].as_str().unwrap_or("?"),
-                c["lane"].as_str().unwrap_or("?"),
-                c["finished"].as_bool().unwrap_or(false),
-                c["finished_s"].as_f64().unwrap_or(f64::NAN),
-                c["stops"].as_u64().unwrap_or(0),
-                c["red_light_violations"].as_u64().unwrap_or(0),
-                c["avg_velocity_mps"].as_f64().unwrap_or(f64::NAN)
+                c.name,
+                c.lane,
+                c.finished,
+                c.finished_s.unwrap_or(f64::NAN),
+                c.stops,
+                c.red_light_violations,
+                c.avg_velocity_mps
             );
         }
     }

@@ -28,6 +28,18 @@ pub const TERM_GRACE: Duration = Duration::from_secs(2);
 
 /// How long to wait, after a child exits, for the rest of its output.
 pub const OUTPUT_DRAIN: Duration = Duration::from_secs(1);
+/// How long an ssh that signals a remote child may take before it is
+/// given up: a LAN answers in well under a second.
+pub const REMOTE_SIGNAL_TIMEOUT: Duration = Duration::from_secs(5);
+/// First back-off after a failure: a child killed with -9 is back within
+/// a second.
+pub const FIRST_BACKOFF: Duration = Duration::from_millis(200);
+/// The back-off doubles up to this.
+pub const MAX_BACKOFF: Duration = Duration::from_secs(10);
+/// A child that ran this long before it failed was not crash-looping: the
+/// count of restarts in a row starts again (a node that fails once an hour
+/// is restarted for ever, one that fails at once is given up).
+pub const STABLE_RUN: Duration = Duration::from_secs(60);
 
 /// When and how often to restart a child.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +51,8 @@ pub struct Restart {
     /// First back-off; it doubles after each restart.
     pub backoff: Duration,
     pub backoff_max: Duration,
+    /// A run at least this long resets the count and the back-off.
+    pub stable_after: Duration,
 }
 
 impl Default for Restart {
@@ -46,9 +60,62 @@ impl Default for Restart {
         Self {
             on_failure: true,
             max_restarts: 5,
-            // A child killed with -9 is back within a second.
-            backoff: Duration::from_millis(200),
-            backoff_max: Duration::from_secs(10),
+            backoff: FIRST_BACKOFF,
+            backoff_max: MAX_BACKOFF,
+            stable_after: STABLE_RUN,
+        }
+    }
+}
+
+/// What to do after a child ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Decision {
+    /// Leave it ended (it succeeded, or restarts are off).
+    Done,
+    /// It failed too often in a row.
+    GiveUp,
+    /// Start it again after `after`; this is restart number `attempt` in
+    /// a row.
+    RestartAfter { attempt: u32, after: Duration },
+}
+
+/// The restart rule as a pure type: fed each exit and how long the run
+/// lasted, it says what to do. No processes, no clock.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RestartPolicy {
+    rule: Restart,
+    in_a_row: u32,
+    backoff: Duration,
+}
+
+impl RestartPolicy {
+    #[must_use]
+    pub fn new(rule: Restart) -> Self {
+        Self {
+            rule,
+            in_a_row: 0,
+            backoff: rule.backoff,
+        }
+    }
+
+    /// A run of `ran_for` ended; `failed`: a non-zero exit or a signal.
+    pub fn on_exit(&mut self, failed: bool, ran_for: Duration) -> Decision {
+        if !(failed && self.rule.on_failure) {
+            return Decision::Done;
+        }
+        if ran_for >= self.rule.stable_after {
+            self.in_a_row = 0;
+            self.backoff = self.rule.backoff;
+        }
+        if self.in_a_row >= self.rule.max_restarts {
+            return Decision::GiveUp;
+        }
+        self.in_a_row += 1;
+        let after = self.backoff;
+        self.backoff = (self.backoff * 2).min(self.rule.backoff_max);
+        Decision::RestartAfter {
+            attempt: self.in_a_row,
+            after,
         }
     }
 }
@@ -129,7 +196,7 @@ impl Remote {
             .stdout(Stdio::null())
             .stderr(Stdio::null());
         if let Ok(mut c) = cmd.spawn() {
-            let _ = tokio::time::timeout(Duration::from_secs(5), c.wait()).await;
+            let _ = tokio::time::timeout(REMOTE_SIGNAL_TIMEOUT, c.wait()).await;
         }
     }
 }
@@ -390,8 +457,7 @@ async fn supervise(
     term_grace: Duration,
 ) {
     let name = spec.name.as_str();
-    let mut restarts = 0u32;
-    let mut backoff = spec.restart.backoff;
+    let mut policy = RestartPolicy::new(spec.restart);
     loop {
         send(&events, name, EventKind::State(State::Starting));
         let mut cmd = match &spec.remote {
@@ -425,6 +491,7 @@ async fn supervise(
             }
         };
         let pid = child.id().unwrap_or(0);
+        let started = tokio::time::Instant::now();
         send(&events, name, EventKind::State(State::Running { pid }));
         let remote_pid: Arc<Mutex<Option<u32>>> = Arc::default();
         let readers = stream_output(&mut child, &events, &spec.name, &remote_pid);
@@ -456,37 +523,116 @@ async fn supervise(
             name,
             EventKind::State(State::Exited { code, signal }),
         );
-        let failed = code != Some(0);
-        if !(failed && spec.restart.on_failure) {
-            return;
-        }
-        if restarts >= spec.restart.max_restarts {
-            send(&events, name, EventKind::State(State::GaveUp));
-            return;
-        }
-        restarts += 1;
+        let (attempt, after) = match policy.on_exit(code != Some(0), started.elapsed()) {
+            Decision::Done => return,
+            Decision::GiveUp => {
+                send(&events, name, EventKind::State(State::GaveUp));
+                return;
+            }
+            Decision::RestartAfter { attempt, after } => (attempt, after),
+        };
         send(
             &events,
             name,
-            EventKind::State(State::Restarting {
-                attempt: restarts,
-                after: backoff,
-            }),
+            EventKind::State(State::Restarting { attempt, after }),
         );
         tokio::select! {
-            () = tokio::time::sleep(backoff) => {}
+            () = tokio::time::sleep(after) => {}
             () = stopped(&mut stop) => {
                 send(&events, name, EventKind::State(State::Stopped));
                 return;
             }
         }
-        backoff = (backoff * 2).min(spec.restart.backoff_max);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const MIN: Duration = Duration::from_secs(60);
+
+    #[test]
+    fn a_crash_loop_backs_off_doubling_and_is_given_up() {
+        let mut p = RestartPolicy::new(Restart {
+            max_restarts: 3,
+            ..Restart::default()
+        });
+        let quick = Duration::from_millis(50);
+        let decisions: Vec<Decision> = (0..5).map(|_| p.on_exit(true, quick)).collect();
+        let ms = Duration::from_millis;
+        assert_eq!(
+            decisions,
+            [
+                Decision::RestartAfter {
+                    attempt: 1,
+                    after: ms(200)
+                },
+                Decision::RestartAfter {
+                    attempt: 2,
+                    after: ms(400)
+                },
+                Decision::RestartAfter {
+                    attempt: 3,
+                    after: ms(800)
+                },
+                Decision::GiveUp,
+                Decision::GiveUp,
+            ]
+        );
+    }
+
+    #[test]
+    fn a_node_that_fails_once_an_hour_is_restarted_for_ever() {
+        let mut p = RestartPolicy::new(Restart::default());
+        for _ in 0..24 {
+            assert_eq!(
+                p.on_exit(true, 60 * MIN),
+                Decision::RestartAfter {
+                    attempt: 1,
+                    after: FIRST_BACKOFF
+                }
+            );
+        }
+    }
+
+    #[test]
+    fn the_back_off_is_capped_and_a_stable_run_resets_it() {
+        let mut p = RestartPolicy::new(Restart {
+            max_restarts: 100,
+            ..Restart::default()
+        });
+        let mut last = Duration::ZERO;
+        for _ in 0..20 {
+            if let Decision::RestartAfter { after, .. } = p.on_exit(true, Duration::ZERO) {
+                last = after;
+            }
+        }
+        assert_eq!(last, MAX_BACKOFF);
+        // Just short of stable: still counting.
+        assert!(matches!(
+            p.on_exit(true, STABLE_RUN - Duration::from_millis(1)),
+            Decision::RestartAfter { attempt: 21, .. }
+        ));
+        assert_eq!(
+            p.on_exit(true, STABLE_RUN),
+            Decision::RestartAfter {
+                attempt: 1,
+                after: FIRST_BACKOFF
+            }
+        );
+    }
+
+    #[test]
+    fn success_or_restarts_off_ends_it() {
+        let mut p = RestartPolicy::new(Restart::default());
+        assert_eq!(p.on_exit(false, Duration::ZERO), Decision::Done);
+        let mut off = RestartPolicy::new(Restart {
+            on_failure: false,
+            ..Restart::default()
+        });
+        assert_eq!(off.on_exit(true, Duration::ZERO), Decision::Done);
+    }
 
     fn sh(name: &str, script: &str, restart: Restart) -> Spec {
         Spec {
@@ -585,7 +731,7 @@ mod tests {
     }
 
     #[tokio::test]
-    async fn a_child_killed_with_9_is_back_within_a_second() {
+    async fn a_child_killed_with_9_is_restarted_after_the_first_backoff() {
         let (mut sup, mut rx) = Supervisor::new();
         sup.start(sh("sleeper", "sleep 30", Restart::default()));
         let seen = until(&mut rx, Duration::from_secs(5), |e| {
@@ -596,14 +742,12 @@ mod tests {
         else {
             panic!("{seen:?}")
         };
-        let killed_at = std::time::Instant::now();
         nix::sys::signal::kill(Pid::from_raw(i32::try_from(pid).unwrap()), Signal::SIGKILL)
             .unwrap();
         let seen = until(&mut rx, Duration::from_secs(5), |e| {
             matches!(e.kind, EventKind::State(State::Running { .. }))
         })
         .await;
-        let back = killed_at.elapsed();
         assert!(
             seen.iter().any(|e| e.kind
                 == EventKind::State(State::Exited {
@@ -618,7 +762,14 @@ mod tests {
             panic!("{seen:?}")
         };
         assert_ne!(pid, again);
-        assert!(back < Duration::from_secs(1), "back after {back:?}");
+        assert!(
+            seen.iter().any(|e| e.kind
+                == EventKind::State(State::Restarting {
+                    attempt: 1,
+                    after: FIRST_BACKOFF
+                })),
+            "restarted after the first back-off: {seen:?}"
+        );
         sup.shutdown().await;
         assert!(!alive(again));
     }

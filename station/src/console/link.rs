@@ -11,9 +11,12 @@ use anyhow::{anyhow, Result};
 use ros_glue::msg::intersection_msgs::{SetPlan, SetPlanReq, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
+use ros_glue::node::subscribe;
 
 use super::{Action, Approach, Car};
 
+/// The RSU's plan service.
+const SET_PLAN: &str = "/rsu/set_plan";
 /// How long to wait for the RSU's service to appear.
 const SERVICE_WAIT: Duration = Duration::from_secs(5);
 
@@ -31,48 +34,47 @@ impl std::fmt::Debug for Link {
 /// Join the ROS graph as node `station` and forward what it hears.
 pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result<Link> {
     ros_glue::master::default_to_loopback();
-    rosrust::try_init_with_options("station", false).map_err(|e| anyhow!("joining ROS: {e}"))?;
+    ros_glue::node::init("station", false)?;
     let mut subs = Vec::new();
     let t = tx.clone();
-    subs.push(
-        rosrust::subscribe("/spat", 2, move |s: Spat| {
-            let lights = s
-                .groups
-                .iter()
-                .map(|g| Approach {
-                    name: g.name.clone(),
-                    state: vehicle::ros::state_of(g.state),
-                    time_left_s: (g.time_left_s >= 0.0).then_some(g.time_left_s),
-                })
-                .collect();
-            let _ = t.send(Action::Lights(lights));
-        })
-        .map_err(|e| anyhow!("subscribing /spat: {e}"))?,
-    );
+    subs.push(subscribe("/spat", 2, move |s: Spat| {
+        let lights = s
+            .groups
+            .iter()
+            .map(|g| Approach {
+                name: g.name.clone(),
+                state: vehicle::ros::state_of(g.state),
+                time_left_s: (g.time_left_s >= 0.0).then_some(g.time_left_s),
+            })
+            .collect();
+        let _ = t.send(Action::Lights(lights));
+    })?);
     let positions: Arc<Mutex<HashMap<String, (f64, f64)>>> = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
-        subs.push(
-            rosrust::subscribe(&format!("/{name}/gps"), 2, move |f: NavSatFix| {
+        subs.push(subscribe(
+            &format!("/{name}/gps"),
+            2,
+            move |f: NavSatFix| {
                 let _ = t.send(Action::Gps {
                     car: n.clone(),
                     t_s: start.elapsed().as_secs_f64(),
                     fix: waypoints::LatLon::new(f.latitude, f.longitude),
                 });
-            })
-            .map_err(|e| anyhow!("subscribing /{name}/gps: {e}"))?,
-        );
+            },
+        )?);
         let p = Arc::clone(&positions);
         let n = name.clone();
-        subs.push(
-            rosrust::subscribe(&format!("/{name}/odom"), 2, move |o: Odometry| {
+        subs.push(subscribe(
+            &format!("/{name}/odom"),
+            2,
+            move |o: Odometry| {
                 if let Ok(mut p) = p.lock() {
                     p.insert(n.clone(), (o.pose.pose.position.x, o.pose.pose.position.y));
                 }
-            })
-            .map_err(|e| anyhow!("subscribing /{name}/odom: {e}"))?,
-        );
+            },
+        )?);
         let (t, p, n, lane, driver) = (
             tx.clone(),
             Arc::clone(&positions),
@@ -80,8 +82,10 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             lane.clone(),
             driver.clone(),
         );
-        subs.push(
-            rosrust::subscribe(&format!("/{name}/status"), 2, move |s: VehicleStatus| {
+        subs.push(subscribe(
+            &format!("/{name}/status"),
+            2,
+            move |s: VehicleStatus| {
                 let position = p.lock().ok().and_then(|p| p.get(&n).copied());
                 let car = Car {
                     lane: lane.clone(),
@@ -98,9 +102,8 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
                     car: n.clone(),
                     car_state: Box::new(car),
                 });
-            })
-            .map_err(|e| anyhow!("subscribing /{name}/status: {e}"))?,
-        );
+            },
+        )?);
     }
     Ok(Link { subs })
 }
@@ -111,17 +114,18 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
     let tx = tx.clone();
     std::thread::spawn(move || {
         let answer = (|| -> Result<(bool, String)> {
-            rosrust::wait_for_service("/rsu/set_plan", Some(SERVICE_WAIT))
-                .map_err(|e| anyhow!("the RSU's service: {e}"))?;
-            let client = rosrust::client::<SetPlan>("/rsu/set_plan").map_err(|e| anyhow!("{e}"))?;
+            rosrust::wait_for_service(SET_PLAN, Some(SERVICE_WAIT))
+                .map_err(|e| anyhow!("waiting for service {SET_PLAN}: {e}"))?;
+            let client = rosrust::client::<SetPlan>(SET_PLAN)
+                .map_err(|e| anyhow!("connecting to service {SET_PLAN}: {e}"))?;
             let res = client
                 .req(&SetPlanReq {
-                    mode: rsu::ros_mode_name(mode).to_owned(),
+                    mode: mode.name().to_owned(),
                     green_s,
                     red_s,
                 })
-                .map_err(|e| anyhow!("{e}"))?
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(|e| anyhow!("calling service {SET_PLAN}: {e}"))?
+                .map_err(|e| anyhow!("service {SET_PLAN} failed: {e}"))?;
             Ok((res.ok, res.message))
         })();
         let (ok, message) = answer.unwrap_or_else(|e| (false, format!("{e:#}")));

@@ -71,6 +71,9 @@ pub struct LightEdit {
 /// What the operator can do.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Action {
+    /// A key as the terminal reports it: [`App::update`] turns it into the
+    /// action it means now (a typed lane name takes every character).
+    Key(ratatui::crossterm::event::KeyCode),
     Quit,
     ToggleHelp,
     NextField,
@@ -94,8 +97,14 @@ pub enum Action {
     },
     /// Pick the next car (for recording).
     SelectNextCar,
-    /// Start or stop recording the selected car's lane.
+    /// Start recording the selected car (asks for the lane's name first),
+    /// or pause / resume the recording in progress.
     ToggleRecording,
+    /// Typing the lane's name: a character, a backspace, enter, escape.
+    PromptChar(char),
+    PromptBackspace,
+    PromptConfirm,
+    PromptCancel,
     /// Mark the crossing zone's begin / end at the recorded car's position.
     Mark(Mark),
     /// Save the recording as a course file.
@@ -124,6 +133,15 @@ pub enum Action {
 pub struct Recording {
     pub car: String,
     pub recorder: Recorder,
+    /// Paused: fixes are not taken (the journal stays as it is).
+    pub paused: bool,
+}
+
+/// The lane name being typed before a recording starts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LanePrompt {
+    pub car: String,
+    pub lane: String,
 }
 
 /// A request the console sends out (to the RSU, or to its journal).
@@ -142,8 +160,12 @@ pub enum Request {
     JournalMark(Mark, LatLon),
     /// Write the course (atomically) and drop the journal.
     Save(Box<waypoints::Course>),
-    /// Recover the journal found at start-up.
-    Resume(String),
+    /// Recover the journal found at start-up, taking waypoints as `config`
+    /// says from then on.
+    Resume {
+        path: String,
+        config: RecorderConfig,
+    },
 }
 
 /// The console's whole state.
@@ -167,6 +189,8 @@ pub struct App {
     /// The car picked for recording (index into `cars`).
     pub selected: usize,
     pub recording: Option<Recording>,
+    /// The lane name being typed, before a recording starts.
+    pub prompt: Option<LanePrompt>,
     /// A journal found at start-up, waiting to be resumed.
     pub journal_found: Option<String>,
     /// How recordings take waypoints (spacing etc.).
@@ -211,6 +235,7 @@ impl App {
             frame: *route.frame(),
             selected: 0,
             recording: None,
+            prompt: None,
             journal_found: None,
             recorder_config: RecorderConfig::default(),
         }
@@ -222,105 +247,11 @@ impl App {
         self.cars.keys().nth(self.selected)
     }
 
-    fn record(&mut self, action: Action) -> Option<Request> {
-        match action {
-            Action::SelectNextCar => {
-                self.selected = (self.selected + 1) % self.cars.len().max(1);
-                None
-            }
-            Action::ToggleRecording => {
-                if let Some(r) = self.recording.take() {
-                    self.message = Some(format!(
-                        "recording of {} paused with {} waypoints (s saves)",
-                        r.car,
-                        r.recorder.points().len()
-                    ));
-                    self.recording = Some(r);
-                    return None;
-                }
-                let car = self.selected_car()?.clone();
-                let lane = self.cars[&car].lane.clone();
-                let lane = if lane.is_empty() { car.clone() } else { lane };
-                self.message = Some(format!("recording {car} as lane {lane:?}"));
-                self.recording = Some(Recording {
-                    car,
-                    recorder: Recorder::new(&lane, self.recorder_config),
-                });
-                Some(Request::StartJournal { lane })
-            }
-            Action::Mark(which) => {
-                let r = self.recording.as_mut()?;
-                let p = r.recorder.position()?;
-                r.recorder.mark(which, p);
-                Some(Request::JournalMark(which, p))
-            }
-            Action::SaveRecording => {
-                let r = self.recording.as_ref()?;
-                match r.recorder.to_course(
-                    &r.recorder.lane,
-                    waypoints::course::DEFAULT_SPEED_LIMIT_MPS,
-                    true,
-                ) {
-                    Ok(course) => {
-                        self.recording = None;
-                        Some(Request::Save(Box::new(course)))
-                    }
-                    Err(p) => {
-                        self.message =
-                            Some(format!("not saved: {}", waypoints::validate::describe(&p)));
-                        None
-                    }
-                }
-            }
-            Action::Gps { car, t_s, fix } => {
-                let r = self.recording.as_mut().filter(|r| r.car == car)?;
-                match r.recorder.push(t_s, fix) {
-                    Outcome::Added(_) => Some(Request::JournalPoint(fix)),
-                    _ => None,
-                }
-            }
-            Action::JournalFound(path) => {
-                self.message = Some(format!(
-                    "found a recording journal {path}: press R to resume it"
-                ));
-                self.journal_found = Some(path);
-                None
-            }
-            Action::ResumeJournal => self.journal_found.take().map(Request::Resume),
-            Action::Resumed { car, recorder } => {
-                // The journal knows the lane, not the car: the car on it.
-                let car = if car.is_empty() {
-                    self.cars
-                        .iter()
-                        .find(|(_, c)| c.lane == recorder.lane)
-                        .map(|(n, _)| n.clone())
-                        .or_else(|| self.selected_car().cloned())
-                        .unwrap_or_default()
-                } else {
-                    car
-                };
-                self.message = Some(format!(
-                    "resumed {:?}: {} waypoints",
-                    recorder.lane,
-                    recorder.points().len()
-                ));
-                self.recording = Some(Recording {
-                    car,
-                    recorder: *recorder,
-                });
-                None
-            }
-            Action::Notice(m) => {
-                self.message = Some(m);
-                None
-            }
-            _ => None,
-        }
-    }
-
-    /// Apply an action; returns a request to send, if any.
+    /// Apply an action; returns a request to send, if any. Every action is
+    /// named here: a new one that nobody handles does not compile.
     pub fn update(&mut self, action: Action) -> Option<Request> {
         match action {
+            Action::Key(code) => return self.key(code),
             Action::Quit => self.quit = true,
             Action::ToggleHelp => self.show_help = !self.show_help,
             Action::NextField => {
@@ -333,12 +264,11 @@ impl App {
             }
             Action::Increase => self.step(1.0),
             Action::Decrease => self.step(-1.0),
-            Action::Digit(c)
-                if self.edit.field != Field::Mode && (c.is_ascii_digit() || c == '.') =>
-            {
-                self.edit.typing.get_or_insert_with(String::new).push(c);
+            Action::Digit(c) => {
+                if self.edit.field != Field::Mode && (c.is_ascii_digit() || c == '.') {
+                    self.edit.typing.get_or_insert_with(String::new).push(c);
+                }
             }
-            Action::Digit(_) => {}
             Action::Backspace => {
                 if let Some(t) = &mut self.edit.typing {
                     t.pop();
@@ -346,33 +276,7 @@ impl App {
             }
             Action::Submit => return self.submit(),
             Action::Tick(t) => self.now_s = t,
-            Action::Status { car, car_state } => {
-                let mut c = *car_state;
-                // A resumed recording whose car was not yet known takes the
-                // first car seen on its lane.
-                if let Some(r) = self
-                    .recording
-                    .as_mut()
-                    .filter(|r| r.car.is_empty() && r.recorder.lane == c.lane)
-                {
-                    r.car.clone_from(&car);
-                }
-                let history = self
-                    .cars
-                    .remove(&car)
-                    .map(|old| old.history)
-                    .unwrap_or_default();
-                c.history = history;
-                c.history.push_back((self.now_s, c.speed_mps));
-                while c
-                    .history
-                    .front()
-                    .is_some_and(|&(t, _)| t < self.now_s - HISTORY_S)
-                {
-                    c.history.pop_front();
-                }
-                self.cars.insert(car, c);
-            }
+            Action::Status { car, car_state } => self.status(car, *car_state),
             Action::Lights(l) => self.lights = l,
             Action::Processes(p) => self.processes = p,
             Action::PlanAnswer { ok, message } => {
@@ -382,9 +286,192 @@ impl App {
                     format!("refused by the RSU: {message}")
                 });
             }
-            other => return self.record(other),
+            Action::SelectNextCar => {
+                self.selected = (self.selected + 1) % self.cars.len().max(1);
+            }
+            Action::ToggleRecording => self.toggle_recording(),
+            Action::PromptChar(c) => {
+                if let Some(p) = &mut self.prompt {
+                    // A lane name becomes a file name: no path separators.
+                    if c.is_alphanumeric() || matches!(c, '-' | '_') {
+                        p.lane.push(c);
+                    }
+                }
+            }
+            Action::PromptBackspace => {
+                if let Some(p) = &mut self.prompt {
+                    p.lane.pop();
+                }
+            }
+            Action::PromptConfirm => return self.start_recording(),
+            Action::PromptCancel => {
+                if self.prompt.take().is_some() {
+                    self.message = Some("recording not started".into());
+                }
+            }
+            Action::Mark(which) => {
+                let r = self.recording.as_mut()?;
+                let p = r.recorder.position()?;
+                r.recorder.mark(which, p);
+                return Some(Request::JournalMark(which, p));
+            }
+            Action::SaveRecording => return self.save_recording(),
+            Action::Gps { car, t_s, fix } => {
+                let r = self
+                    .recording
+                    .as_mut()
+                    .filter(|r| r.car == car && !r.paused)?;
+                return match r.recorder.push(t_s, fix) {
+                    Outcome::Added(_) => Some(Request::JournalPoint(fix)),
+                    Outcome::TooClose
+                    | Outcome::Standing
+                    | Outcome::Jump { .. }
+                    | Outcome::Invalid(_) => None,
+                };
+            }
+            Action::JournalFound(path) => {
+                self.message = Some(format!(
+                    "found a recording journal {path}: press R to resume it"
+                ));
+                self.journal_found = Some(path);
+            }
+            Action::ResumeJournal => {
+                return self.journal_found.take().map(|path| Request::Resume {
+                    path,
+                    config: self.recorder_config,
+                });
+            }
+            Action::Resumed { car, recorder } => self.resumed(car, *recorder),
+            Action::Notice(m) => self.message = Some(m),
         }
         None
+    }
+
+    /// What a key means now: while a lane name is typed, every character
+    /// is part of it.
+    fn key(&mut self, code: ratatui::crossterm::event::KeyCode) -> Option<Request> {
+        use ratatui::crossterm::event::KeyCode;
+        let action = if self.prompt.is_some() {
+            match code {
+                KeyCode::Char(c) => Action::PromptChar(c),
+                KeyCode::Backspace => Action::PromptBackspace,
+                KeyCode::Enter => Action::PromptConfirm,
+                KeyCode::Esc => Action::PromptCancel,
+                _ => return None,
+            }
+        } else {
+            key_action(code)?
+        };
+        self.update(action)
+    }
+
+    fn status(&mut self, car: String, mut c: Car) {
+        // A resumed recording whose car was not yet known takes the first
+        // car seen on its lane.
+        if let Some(r) = self
+            .recording
+            .as_mut()
+            .filter(|r| r.car.is_empty() && r.recorder.lane == c.lane)
+        {
+            r.car.clone_from(&car);
+        }
+        c.history = self
+            .cars
+            .remove(&car)
+            .map(|old| old.history)
+            .unwrap_or_default();
+        c.history.push_back((self.now_s, c.speed_mps));
+        while c
+            .history
+            .front()
+            .is_some_and(|&(t, _)| t < self.now_s - HISTORY_S)
+        {
+            c.history.pop_front();
+        }
+        self.cars.insert(car, c);
+    }
+
+    /// `r`: pause or resume a recording, or ask for a new one's lane name
+    /// (the selected car's lane to start with).
+    fn toggle_recording(&mut self) {
+        if let Some(r) = &mut self.recording {
+            r.paused = !r.paused;
+            self.message = Some(if r.paused {
+                format!(
+                    "recording of {} paused with {} waypoints (r resumes, s saves)",
+                    r.car,
+                    r.recorder.points().len()
+                )
+            } else {
+                format!("recording of {} resumed", r.car)
+            });
+            return;
+        }
+        let Some(car) = self.selected_car().cloned() else {
+            self.message = Some("no car to record yet".into());
+            return;
+        };
+        let lane = self.cars[&car].lane.clone();
+        let lane = if lane.is_empty() { car.clone() } else { lane };
+        self.prompt = Some(LanePrompt { car, lane });
+    }
+
+    /// Enter on the lane name: start recording.
+    fn start_recording(&mut self) -> Option<Request> {
+        let p = self.prompt.take()?;
+        if p.lane.is_empty() {
+            self.message = Some("a lane needs a name: recording not started".into());
+            return None;
+        }
+        self.message = Some(format!("recording {} as lane {:?}", p.car, p.lane));
+        self.recording = Some(Recording {
+            car: p.car,
+            recorder: Recorder::new(&p.lane, self.recorder_config),
+            paused: false,
+        });
+        Some(Request::StartJournal { lane: p.lane })
+    }
+
+    fn save_recording(&mut self) -> Option<Request> {
+        let r = self.recording.as_ref()?;
+        match r.recorder.to_course(
+            &r.recorder.lane,
+            waypoints::course::DEFAULT_SPEED_LIMIT_MPS,
+            true,
+        ) {
+            Ok(course) => {
+                self.recording = None;
+                Some(Request::Save(Box::new(course)))
+            }
+            Err(p) => {
+                self.message = Some(format!("not saved: {}", waypoints::validate::describe(&p)));
+                None
+            }
+        }
+    }
+
+    fn resumed(&mut self, car: String, recorder: Recorder) {
+        // The journal knows the lane, not the car: the car on it.
+        let car = if car.is_empty() {
+            self.cars
+                .iter()
+                .find(|(_, c)| c.lane == recorder.lane)
+                .map(|(n, _)| n.clone())
+                .or_else(|| self.selected_car().cloned())
+                .unwrap_or_default()
+        } else {
+            car
+        };
+        self.message = Some(format!(
+            "resumed {:?}: {} waypoints",
+            recorder.lane,
+            recorder.points().len()
+        ));
+        self.recording = Some(Recording {
+            car,
+            recorder,
+            paused: false,
+        });
     }
 
     fn commit_typing(&mut self) {
@@ -405,7 +492,7 @@ impl App {
         self.edit.typing = None;
         match self.edit.field {
             Field::Mode => {
-                let modes = [Mode::Crosswalk, Mode::FourWay, Mode::Manual];
+                let modes = Mode::ALL;
                 let i = modes.iter().position(|m| *m == self.edit.mode).unwrap_or(0);
                 let n = modes.len();
                 let j = if by > 0.0 {
@@ -424,14 +511,12 @@ impl App {
     /// send it.
     fn submit(&mut self) -> Option<Request> {
         self.commit_typing();
-        let cfg = PlanConfig {
-            groups: self.groups.clone(),
-            mode: self.edit.mode,
-            green_s: self.edit.green_s,
-            red_s: self.edit.red_s,
-            conflicts: Vec::new(),
-            hold: rsu::Hold::AllRed,
-        };
+        let cfg = PlanConfig::fixed(
+            self.groups.iter().cloned(),
+            self.edit.mode,
+            self.edit.green_s,
+            self.edit.red_s,
+        );
         if let Err(e) = SignalPlan::new(cfg) {
             self.message = Some(format!("refused: {e}"));
             None
@@ -455,7 +540,7 @@ pub const KEYS: [(&str, &str); 8] = [
     ("+/-", "change"),
     ("0-9", "type s"),
     ("enter", "send"),
-    ("c/r", "car/rec"),
+    ("c/r", "car/rec/pause"),
     ("b/e/s", "mark/save"),
 ];
 

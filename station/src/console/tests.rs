@@ -1,6 +1,7 @@
 //! Screens at 80×24 and 120×40, driven by synthetic actions.
 
 use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::KeyCode;
 use ratatui::Terminal;
 
 use super::*;
@@ -8,14 +9,7 @@ use super::*;
 fn app() -> App {
     let course = waypoints::builtin::campus_lot();
     let route = waypoints::Route::new(&course).unwrap();
-    let plan = PlanConfig {
-        groups: vec!["northbound".into(), "southbound".into()],
-        mode: Mode::Crosswalk,
-        green_s: 25.0,
-        red_s: 25.0,
-        conflicts: Vec::new(),
-        hold: rsu::Hold::AllRed,
-    };
+    let plan = PlanConfig::fixed(["northbound", "southbound"], Mode::Crosswalk, 25.0, 25.0);
     App::new("sim-crosswalk", &route, &plan)
 }
 
@@ -143,7 +137,6 @@ fn an_invalid_duration_is_refused_on_screen_and_nothing_is_sent() {
 
 #[test]
 fn keys_map_to_actions_and_mode_cycles() {
-    use ratatui::crossterm::event::KeyCode;
     assert_eq!(key_action(KeyCode::Char('q')), Some(Action::Quit));
     assert_eq!(key_action(KeyCode::Char('?')), Some(Action::ToggleHelp));
     assert_eq!(key_action(KeyCode::Char('x')), None);
@@ -235,7 +228,13 @@ fn the_event_loop_draws_the_latest_state_and_sends_requests() {
 fn recording_a_car_journals_each_waypoint_and_saves_a_course() {
     let mut a = with_telemetry();
     assert_eq!(a.selected_car().map(String::as_str), Some("car1"));
-    let req = a.update(Action::ToggleRecording);
+    // `r` asks for the lane's name, the car's lane to start with.
+    assert_eq!(a.update(Action::Key(KeyCode::Char('r'))), None);
+    assert_eq!(
+        a.prompt.as_ref().map(|p| p.lane.as_str()),
+        Some("northbound")
+    );
+    let req = a.update(Action::Key(KeyCode::Enter));
     assert_eq!(
         req,
         Some(Request::StartJournal {
@@ -295,9 +294,17 @@ fn a_found_journal_is_offered_and_resumed_on_the_cars_lane() {
     let mut a = with_telemetry();
     a.update(Action::JournalFound("northbound.journal".into()));
     assert!(a.message.as_deref().unwrap().contains("press R to resume"));
+    a.recorder_config.spacing_m = 5.0;
     assert_eq!(
-        a.update(Action::ResumeJournal),
-        Some(Request::Resume("northbound.journal".into()))
+        a.update(Action::Key(KeyCode::Char('R'))),
+        Some(Request::Resume {
+            path: "northbound.journal".into(),
+            config: RecorderConfig {
+                spacing_m: 5.0,
+                ..RecorderConfig::default()
+            }
+        }),
+        "the journal is resumed with the operator's spacing"
     );
     let mut r = Recorder::new("southbound", RecorderConfig::default());
     r.restore_point(LatLon::new(42.472, -83.25));
@@ -310,4 +317,76 @@ fn a_found_journal_is_offered_and_resumed_on_the_cars_lane() {
         "car2",
         "the car on the journal's lane"
     );
+}
+
+/// Fixes along the northbound lane from `from_m`, 2 m/s at 10 Hz.
+fn drive(a: &mut App, from_m: f64, steps: u32, t0: f64) -> usize {
+    let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).unwrap();
+    let lane = route.lane("northbound").unwrap();
+    let frame = a.frame;
+    (0..steps)
+        .filter(|k| {
+            let (p, _) = lane.line.pose_at(from_m + f64::from(*k) * 0.2);
+            matches!(
+                a.update(Action::Gps {
+                    car: "car1".into(),
+                    t_s: t0 + f64::from(*k) * 0.1,
+                    fix: frame.to_geo(p),
+                }),
+                Some(Request::JournalPoint(_))
+            )
+        })
+        .count()
+}
+
+#[test]
+fn pause_takes_no_points_and_resume_goes_on() {
+    let mut a = with_telemetry();
+    a.update(Action::ToggleRecording);
+    a.update(Action::PromptConfirm);
+    let first = drive(&mut a, 0.0, 100, 0.0);
+    assert!(first >= 5, "{first}");
+    a.update(Action::Key(KeyCode::Char('r')));
+    assert!(a.recording.as_ref().unwrap().paused);
+    assert!(a.message.as_deref().unwrap().contains("paused"));
+    // Paused: nothing journaled, nothing taken, while the car drives on.
+    assert_eq!(drive(&mut a, 20.0, 100, 10.0), 0);
+    assert_eq!(a.recording.as_ref().unwrap().recorder.points().len(), first);
+    assert!(screen(&a, 80, 24).contains("PAUSED car1"));
+    a.update(Action::Key(KeyCode::Char('r')));
+    assert!(!a.recording.as_ref().unwrap().paused);
+    let more = drive(&mut a, 40.0, 100, 20.0);
+    assert!(more >= 5, "{more}");
+    assert_eq!(
+        a.recording.as_ref().unwrap().recorder.points().len(),
+        first + more
+    );
+}
+
+#[test]
+fn the_lane_name_can_be_typed_and_escape_cancels() {
+    let mut a = with_telemetry();
+    a.update(Action::Key(KeyCode::Char('r')));
+    for _ in 0.."northbound".len() {
+        a.update(Action::Key(KeyCode::Backspace));
+    }
+    // While typing, q and digits are letters of the name, not commands.
+    for c in "lot-q2/".chars() {
+        a.update(Action::Key(KeyCode::Char(c)));
+    }
+    assert!(!a.quit);
+    assert_eq!(a.edit.typing, None);
+    assert!(screen(&a, 120, 40).contains("lane name for car1: lot-q2_"));
+    assert_eq!(
+        a.update(Action::Key(KeyCode::Enter)),
+        Some(Request::StartJournal {
+            lane: "lot-q2".into()
+        }),
+        "a path separator is not taken"
+    );
+    assert_eq!(a.recording.as_ref().unwrap().recorder.lane, "lot-q2");
+    let mut b = with_telemetry();
+    b.update(Action::Key(KeyCode::Char('r')));
+    assert_eq!(b.update(Action::Key(KeyCode::Esc)), None);
+    assert!(b.prompt.is_none() && b.recording.is_none() && !b.quit);
 }

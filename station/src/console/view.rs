@@ -20,14 +20,6 @@ fn light_style(s: LightState) -> Style {
     }
 }
 
-fn mode_name(m: rsu::Mode) -> &'static str {
-    match m {
-        rsu::Mode::Crosswalk => "crosswalk",
-        rsu::Mode::FourWay => "four-way",
-        rsu::Mode::Manual => "manual",
-    }
-}
-
 /// Cars drawn in the speed chart: more lines than this are a tangle.
 const CHART_CARS: usize = 8;
 
@@ -190,22 +182,27 @@ impl App {
                 Span::styled(shown, style),
             ])
         };
-        lines.push(field(
-            Field::Mode,
-            "mode",
-            mode_name(self.edit.mode).to_owned(),
-        ));
+        lines.push(field(Field::Mode, "mode", self.edit.mode.to_string()));
         lines.push(field(
             Field::Green,
             "green",
             format!("{} s", self.edit.green_s),
         ));
         lines.push(field(Field::Red, "red", format!("{} s", self.edit.red_s)));
-        if let Some(r) = &self.recording {
+        if let Some(p) = &self.prompt {
+            lines.push(Line::from(Span::styled(
+                format!(
+                    "lane name for {}: {}_ (enter records, esc cancels)",
+                    p.car, p.lane
+                ),
+                Style::new().fg(Color::Cyan),
+            )));
+        } else if let Some(r) = &self.recording {
             let s = r.recorder.spacing();
             lines.push(Line::from(Span::styled(
                 format!(
-                    "REC {} {:?}: {} pts{}{}",
+                    "{} {} {:?}: {} pts{}{}",
+                    if r.paused { "PAUSED" } else { "REC" },
                     r.car,
                     r.recorder.lane,
                     r.recorder.points().len(),

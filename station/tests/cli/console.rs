@@ -51,18 +51,33 @@ fn quit_and_wait(session: &str) {
 /// journals go) against the master at `uri`, as a detached tmux session.
 /// `None` when tmux is missing (which CI does not allow).
 fn start_console(session: &str, uri: &str, dir: &std::path::Path, size: (u16, u16)) -> Option<()> {
+    let scenario =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml");
+    start_station(
+        session,
+        uri,
+        dir,
+        size,
+        &format!("console {}", scenario.display()),
+    )
+}
+
+/// `station ARGS` in `dir` under tmux, as [`start_console`].
+fn start_station(
+    session: &str,
+    uri: &str,
+    dir: &std::path::Path,
+    size: (u16, u16),
+    args: &str,
+) -> Option<()> {
     if Command::new("tmux").arg("-V").output().is_err() {
         assert!(std::env::var("CI").is_err(), "tmux is required in CI");
         eprintln!("skipped: tmux is not installed");
         return None;
     }
-    let _ = system_tests::bin("rsu");
-    let scenario =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml");
     let cmd = format!(
-        "cd {d} && exec env ROS_MASTER_URI={uri} ROS_IP=127.0.0.1 ROS_HOME={d} {} console {}",
+        "cd {d} && exec env ROS_MASTER_URI={uri} ROS_IP=127.0.0.1 ROS_HOME={d} {} {args}",
         env!("CARGO_BIN_EXE_station"),
-        scenario.display(),
         d = dir.display(),
     );
     let (w, h) = (size.0.to_string(), size.1.to_string());
@@ -76,6 +91,36 @@ fn speed_of(screen: &str, car: &str) -> Option<f64> {
         .find(|l| l.trim_start_matches('│').starts_with(&format!("{car} ")))
         .and_then(|l| l.trim_start_matches('│').split_whitespace().nth(2))
         .and_then(|v| v.parse().ok())
+}
+
+/// A new user's first command: `station`, from a folder that is not the
+/// checkout (the scenario and the nodes are inside the binary).
+#[test]
+fn station_with_no_arguments_opens_the_simulated_lot_from_anywhere() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let port = system_tests::free_port();
+    let uri = format!("http://127.0.0.1:{port}/");
+    let session = format!("bare{port}");
+    let dir = crate::scratch("console-bare");
+    assert!(!dir.starts_with(env!("CARGO_MANIFEST_DIR")));
+    if start_station(&session, &uri, &dir, (80, 24), "").is_none() {
+        return;
+    }
+    let screen = wait_for(&session, "both cars moving", Duration::from_secs(40), |s| {
+        speed_of(s, "car1").is_some_and(|v| v > 0.3) && speed_of(s, "car2").is_some_and(|v| v > 0.3)
+    });
+    assert!(screen.contains("sim-crosswalk (campus-lot)"), "{screen}");
+    // Its children are `station node ...` of the same binary.
+    let children = crate::left_behind(&uri);
+    assert!(
+        children.iter().any(|c| c.contains("node rsu")),
+        "{children:?}"
+    );
+    quit_and_wait(&session);
+    let left = left_behind(&uri);
+    assert!(left.is_empty(), "left running: {left:?}");
 }
 
 #[test]
@@ -147,7 +192,15 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
     wait_for(&session, "cars moving", Duration::from_secs(40), |s| {
         speed_of(s, "car1").is_some_and(|v| v > 0.3)
     });
+    // `r` asks for the lane's name (the car's lane): enter takes it.
     tmux(&["send-keys", "-t", &session, "r"]);
+    wait_for(
+        &session,
+        "the lane name asked",
+        Duration::from_secs(10),
+        |s| s.contains("lane name for car1: northbound_"),
+    );
+    tmux(&["send-keys", "-t", &session, "Enter"]);
     let screen = wait_for(&session, "a few waypoints", Duration::from_secs(20), |s| {
         points(s).is_some_and(|n| n >= 5)
     });

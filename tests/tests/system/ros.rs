@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use system_tests::{bin, free_port, ros_tests_enabled, Child};
 use vehicle::experiment::{self, LightConfig};
+use vehicle::plant::RunSummary;
 use vehicle::{DriverKind, SimConfig};
 
 /// The ROS tests run one at a time: each starts several nodes whose timing
@@ -30,55 +31,116 @@ fn ros_env(cmd: &mut Command, port: u16) -> &mut Command {
         .stdin(Stdio::null())
 }
 
-/// rsu + sim + two glide cars at ×10 on the built-in lot; the sim's summary.
-fn run_system(mode: &str, green: f64, red: f64) -> Vec<serde_json::Value> {
-    let port = free_port();
-    let sim = Child::spawn(
-        ros_env(&mut Command::new(bin("sim")), port)
+/// Which node of the README's ×10 recipe starts when.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Order {
+    /// The sim (which may host the master), then the rsu, then the cars.
+    SimFirst,
+    /// The rsu, a second later the sim and the cars.
+    RsuFirst,
+    /// The sim and the cars, and two seconds later the rsu.
+    RsuLast,
+}
+
+/// The README's recipe: rsu + sim + two glide cars at ×10 on the built-in
+/// lot, against the master on `port` (hosted by the sim when `embedded`);
+/// the sim's summary.
+fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) -> RunSummary {
+    let (mode, green, red) = light;
+    let rsu = || {
+        Child::spawn(
+            ros_env(&mut Command::new(bin("rsu")), port)
+                .args(["--epoch-s", "1", "--sim-time", "--mode", mode])
+                .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null()),
+        )
+    };
+    let sim = || {
+        let mut cmd = Command::new(bin("sim"));
+        ros_env(&mut cmd, port)
             .args([
-                "--embedded-master",
                 "--speed-factor",
                 "10",
                 "--cars",
                 "car1:northbound,car2:southbound",
             ])
             .stdout(Stdio::piped())
-            .stderr(Stdio::null()),
-    );
-    // The sim hosts the master and sets /use_sim_time before the others start.
-    std::thread::sleep(Duration::from_millis(800));
-    let _rsu = Child::spawn(
-        ros_env(&mut Command::new(bin("rsu")), port)
-            .args([
-                "--epoch-s",
-                "1",
-                "--mode",
-                mode,
-                "--green-s",
-                &green.to_string(),
-                "--red-s",
-                &red.to_string(),
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
-    let cars: Vec<Child> = [("car1", "northbound"), ("car2", "southbound")]
-        .iter()
-        .map(|(name, lane)| {
-            Child::spawn(
-                ros_env(&mut Command::new(bin("vehicle")), port)
-                    .args(["--name", name, "--lane", lane, "--driver", "glide"])
-                    .stdout(Stdio::null())
-                    .stderr(Stdio::null()),
-            )
-        })
-        .collect();
+            .stderr(Stdio::null());
+        if embedded {
+            cmd.arg("--embedded-master");
+        }
+        Child::spawn(&mut cmd)
+    };
+    let cars = || -> Vec<Child> {
+        [("car1", "northbound"), ("car2", "southbound")]
+            .iter()
+            .map(|(name, lane)| {
+                Child::spawn(
+                    ros_env(&mut Command::new(bin("vehicle")), port)
+                        .args([
+                            "--name",
+                            name,
+                            "--lane",
+                            lane,
+                            "--driver",
+                            "glide",
+                            "--sim-time",
+                        ])
+                        .stdout(Stdio::null())
+                        .stderr(Stdio::null()),
+                )
+            })
+            .collect()
+    };
+    let (sim, _rsu, _cars) = match order {
+        Order::SimFirst => {
+            let s = sim();
+            // The sim hosts the master (if asked) before the others look for it.
+            std::thread::sleep(Duration::from_millis(800));
+            (s, rsu(), cars())
+        }
+        Order::RsuFirst => {
+            let r = rsu();
+            std::thread::sleep(Duration::from_secs(1));
+            (sim(), r, cars())
+        }
+        Order::RsuLast => {
+            let (s, c) = (sim(), cars());
+            std::thread::sleep(Duration::from_secs(2));
+            (s, rsu(), c)
+        }
+    };
     let out = sim
         .wait_timeout(Duration::from_secs(120))
         .expect("the simulation ends within 120 s");
-    drop(cars);
-    assert!(out.status.success(), "sim failed");
-    serde_json::from_slice(&out.stdout).expect("the sim prints a JSON summary")
+    assert!(out.status.success(), "sim failed ({order:?})");
+    serde_json::from_slice(&out.stdout).expect("the sim prints its summary as JSON")
+}
+
+fn run_system(mode: &str, green: f64, red: f64) -> RunSummary {
+    run_recipe(free_port(), true, Order::SimFirst, (mode, green, red))
+}
+
+#[test]
+fn roscore_readme_recipe_finishes_its_laps_in_any_start_order() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    for order in [Order::RsuLast, Order::RsuFirst] {
+        let (port, _core) = roscore();
+        let summary = run_recipe(port, false, order, ("crosswalk", 25.0, 25.0));
+        assert_eq!(summary.cars.len(), 2);
+        for car in &summary.cars {
+            assert!(car.finished, "{order:?}: {car:?}");
+            assert_eq!(car.red_light_violations, 0, "{order:?}: {car:?}");
+            // Two laps of 75.7 or 102 m at ×10 in lock step with the light:
+            // a light on wall time (10× too slow) would hold them at red.
+            let f = car.finished_s.expect("finished");
+            assert!(f < 200.0, "{order:?}: {car:?}");
+        }
+    }
 }
 
 #[test]
@@ -95,13 +157,13 @@ fn embedded_master_crosswalk_two_laps_match_the_in_process_run() {
         &SimConfig::default(),
     )
     .expect("in-process run");
-    assert_eq!(summary.len(), 2);
-    for car in &summary {
-        let lane = car["lane"].as_str().unwrap();
-        assert_eq!(car["finished"], true, "{car}");
-        assert_eq!(car["red_light_violations"], 0, "{car}");
+    assert_eq!(summary.cars.len(), 2);
+    for car in &summary.cars {
+        let lane = car.lane.as_str();
+        assert!(car.finished, "{car:?}");
+        assert_eq!(car.red_light_violations, 0, "{car:?}");
         let ours = reference.iter().find(|r| r.lane == lane).unwrap();
-        let v = car["avg_velocity_mps"].as_f64().unwrap();
+        let v = car.avg_velocity_mps;
         let want = ours.figures.avg_velocity_mps;
         assert!(
             (v - want).abs() / want < 0.1,
@@ -113,9 +175,9 @@ fn embedded_master_crosswalk_two_laps_match_the_in_process_run() {
 #[test]
 fn embedded_master_four_way_two_laps_without_a_red_crossing() {
     let _serial = serial();
-    for car in run_system("four-way", 25.0, 5.0) {
-        assert_eq!(car["finished"], true, "{car}");
-        assert_eq!(car["red_light_violations"], 0, "{car}");
+    for car in run_system("four-way", 25.0, 5.0).cars {
+        assert!(car.finished, "{car:?}");
+        assert_eq!(car.red_light_violations, 0, "{car:?}");
     }
 }
 
@@ -224,6 +286,51 @@ fn real_ros_tools_decode_the_rsu_topics() {
     );
 }
 
+/// ROS time stands still at 1 s (a simulator holding its clock while the
+/// nodes connect): the rsu sends its SPaT and sleeps in ROS time. A node
+/// that subscribes seconds later must still hear the light at once: no node
+/// may wait on a message sent before it connected.
+#[test]
+fn a_late_subscriber_hears_the_light_while_ros_time_stands_still() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let py = python_msgs(&scratch(port));
+    let _clock = Child::spawn(
+        ros_env(&mut Command::new("rostopic"), port)
+            .args([
+                "pub",
+                "-r",
+                "10",
+                "/clock",
+                "rosgraph_msgs/Clock",
+                "clock: {secs: 1}",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let _rsu = Child::spawn(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args(["--sim-time", "--epoch-s", "1"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    // Long enough for the rsu to be up, publish, and fall asleep.
+    std::thread::sleep(Duration::from_secs(4));
+    let out = ros_env(&mut Command::new("timeout"), port)
+        .args(["15", "rostopic", "echo", "-n", "1", "/spat"])
+        .env("PYTHONPATH", &py)
+        .output()
+        .expect("rostopic runs");
+    let spat = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        spat.contains("name: \"northbound\""),
+        "no SPaT for a late subscriber while ROS time stands still: {spat:?}"
+    );
+}
+
 /// rospy plays the RSU: red for the next 60 s. A non-adaptive car 20 m
 /// before the stop line must stop short of it.
 const RED_LIGHT_PY: &str = r#"
@@ -292,15 +399,15 @@ fn a_car_stops_at_a_red_light_published_from_rospy() {
     let out = sim
         .wait_timeout(Duration::from_secs(90))
         .expect("the sim ends");
-    let summary: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).expect("summary");
-    let car = &summary[0];
-    assert_eq!(car["red_light_violations"], 0, "{car}");
-    let driven = car["distance_m"].as_f64().expect("distance");
+    let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("summary");
+    let car = &summary.cars[0];
+    assert_eq!(car.red_light_violations, 0, "{car:?}");
+    let driven = car.distance_m;
     assert!(
         driven > 10.0 && driven < 20.0,
         "stopped short of the line: drove {driven} m of 20"
     );
-    assert!(car["speed_mps"].as_f64().expect("speed") < 0.05, "{car}");
+    assert!(car.speed_mps < 0.05, "{car:?}");
 }
 
 /// The first `advisory=lost` the vehicle logs after `after_s` (Unix s):

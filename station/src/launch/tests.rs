@@ -1,0 +1,188 @@
+use super::*;
+
+fn builtin(name: &str) -> Launch {
+    Launch::load(&format!("builtin:{name}")).unwrap()
+}
+
+#[test]
+fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
+    let l = builtin("sim-crosswalk");
+    let programs = Programs::BinDir("/bin".into());
+    let names: Vec<String> = l
+        .processes(&programs, None)
+        .into_iter()
+        .map(|p| p.name)
+        .collect();
+    assert_eq!(names, ["sim", "rsu", "car1", "car2"]);
+    assert_eq!(builtin("sim-four-way").file.light.mode, Mode::FourWay);
+    let real = builtin("real-lot").processes(&programs, None);
+    assert_eq!(real.len(), 1);
+    assert!(real[0].args.contains(&"--embedded-master".to_owned()));
+    for (name, _) in BUILTIN {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(format!("{name}.yaml"));
+        let from_file = Launch::load(&path.display().to_string()).unwrap();
+        assert_eq!(from_file.file, builtin(name).file);
+    }
+    let err = Launch::load("builtin:nowhere").unwrap_err().to_string();
+    assert!(
+        err.contains("builtin:sim-crosswalk, builtin:sim-four-way"),
+        "{err}"
+    );
+}
+
+#[test]
+fn nodes_run_as_station_subcommands_unless_a_bin_dir_is_given() {
+    let l = builtin("sim-crosswalk");
+    let own = l.processes(
+        &Programs::Station("/opt/station".into()),
+        Some(Path::new("/tmp/s.json")),
+    );
+    assert_eq!(own[0].program, Path::new("/opt/station"));
+    assert_eq!(own[0].args[..2], ["node", "sim"]);
+    assert!(own[0]
+        .args
+        .windows(2)
+        .any(|w| w == ["--summary", "/tmp/s.json"]));
+    assert_eq!(own[1].args[..2], ["node", "rsu"]);
+    // ×10: every node follows /clock whichever starts first.
+    assert!(own[1].args.contains(&"--sim-time".to_owned()));
+    assert!(own[2].args.contains(&"--sim-time".to_owned()));
+    assert!(own[2].args.windows(2).any(|w| w == ["--driver", "glide"]));
+    let bins = l.processes(&Programs::BinDir("/usr/lib/st".into()), None);
+    assert_eq!(bins[1].program, Path::new("/usr/lib/st/rsu"));
+    assert_eq!(bins[1].args[0], "--course");
+}
+
+/// A launch file that is sim-crosswalk with `from` replaced by `to`.
+fn broken(from: &str, to: &str) -> String {
+    let base = BUILTIN[0].1;
+    assert!(base.contains(from), "{from:?} is not in the base file");
+    let dir = std::env::temp_dir().join(format!("launch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("bad-{:x}.yaml", fxhash(from, to)));
+    std::fs::write(&path, base.replace(from, to)).unwrap();
+    let err = format!(
+        "{:#}",
+        Launch::load(&path.display().to_string()).unwrap_err()
+    );
+    std::fs::remove_file(&path).unwrap();
+    // Every error starts with the file it is about.
+    assert!(err.starts_with(&path.display().to_string()), "{err}");
+    err
+}
+
+fn fxhash(a: &str, b: &str) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (a, b).hash(&mut h);
+    h.finish()
+}
+
+#[test]
+fn broken_launch_files_fail_at_load_with_file_field_and_value() {
+    let cases = [
+        // Wrong types and unknown names: serde, with line and column.
+        (
+            "green_s: 25,",
+            "green_s: abc,",
+            "light.green_s: invalid type: string \"abc\"",
+        ),
+        (
+            "mode: crosswalk",
+            "mode: flying",
+            "unknown mode \"flying\": expected crosswalk",
+        ),
+        (
+            "lane: southbound, driver: glide",
+            "lane: southbound, driver: robot",
+            "unknown driver \"robot\": expected one of human",
+        ),
+        (
+            "laps: 2",
+            "laps: two",
+            "sim.laps: invalid type: string \"two\"",
+        ),
+        (
+            "name: sim-crosswalk",
+            "name: x\ncolour: red",
+            "unknown field `colour`",
+        ),
+        // Values: the field's path and the value.
+        (
+            "green_s: 25,",
+            "green_s: -5,",
+            "light.green_s: -5 s is not a duration in (0, 3600] s",
+        ),
+        (
+            "red_s: 25 }",
+            "red_s: 1e9 }",
+            "light.red_s: 1000000000 s is not a duration",
+        ),
+        (
+            "{ name: car2,",
+            "{ name: car1,",
+            "vehicles[1].name: \"car1\" is used twice",
+        ),
+        (
+            "{ name: car2,",
+            "{ name: 2car,",
+            "vehicles[1].name: \"2car\" is not a ROS name",
+        ),
+        (
+            "lane: southbound",
+            "lane: westbound",
+            "vehicles[1].lane: \"westbound\" is not a lane of course \"campus-lot\"",
+        ),
+        (
+            "course: builtin:campus-lot",
+            "course: no-such-course.yaml",
+            "course: \"no-such-course.yaml\": ",
+        ),
+        (
+            "speed_factor: 10",
+            "speed_factor: 0",
+            "sim.speed_factor: 0 is not in (0, 1000]",
+        ),
+        ("laps: 2", "laps: -1", "sim.laps: -1 is not in (0, 2000]"),
+        (
+            "driver: glide }\nrestart",
+            "driver: glide, host: \"-oProxyCommand=x\" }\nrestart",
+            "vehicles[1].host: \"-oProxyCommand=x\" is not an ssh destination",
+        ),
+        (
+            "restart: { on_failure: true, max_restarts: 3 }",
+            "restart: { on_failure: true, max_restarts: 3 }\nremote_bin_dir: bin",
+            "remote_bin_dir: \"bin\" must be an absolute path",
+        ),
+        (
+            "max_restarts: 3",
+            "max_restarts: 99999",
+            "restart.max_restarts: 99999 is more than 1000",
+        ),
+    ];
+    for (from, to, want) in cases {
+        let err = broken(from, to);
+        assert!(err.contains(want), "{to:?}: want {want:?} in\n{err}");
+    }
+}
+
+#[test]
+fn a_relative_course_is_read_beside_the_launch_file() {
+    let dir = std::env::temp_dir().join(format!("launch-rel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("lot.yaml"), waypoints::builtin::CAMPUS_LOT_YAML).unwrap();
+    let path = dir.join("s.yaml");
+    std::fs::write(
+        &path,
+        BUILTIN[0]
+            .1
+            .replace("course: builtin:campus-lot", "course: lot.yaml"),
+    )
+    .unwrap();
+    let l = Launch::load(&path.display().to_string()).unwrap();
+    assert_eq!(l.course_arg, dir.join("lot.yaml").display().to_string());
+    assert_eq!(l.course.name, "campus-lot");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
