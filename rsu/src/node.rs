@@ -24,10 +24,8 @@ use crate::ros::{paper_msgs, spat_msg};
 use crate::{Mode, PlanConfig, SignalPlan};
 
 /// The roadside unit: a fixed-time traffic light on ROS1.
-///
-/// Example: `rsu --embedded-master --mode four-way --green-s 25 --red-s 5`
 #[derive(Debug, clap::Parser)]
-#[command(version, about, long_about = None)]
+#[command(version, about, long_about = None, after_help = "Example: rsu --embedded-master --mode four-way --green-s 25 --red-s 5")]
 pub struct Args {
     /// Course file whose signal groups the light controls
     /// (`builtin:campus-lot` for the built-in lot).

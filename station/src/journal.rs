@@ -182,4 +182,30 @@ mod tests {
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
+
+    #[test]
+    fn a_resumed_journal_keeps_the_operators_spacing() {
+        let dir = std::env::temp_dir().join(format!("journal-sp-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("rec.journal");
+        let mut j = Journal::create(&path, "north").unwrap();
+        // 1e-5 degrees of latitude is 1.11 m.
+        j.point(LatLon::new(42.472, -83.25)).unwrap();
+        drop(j);
+        let config = RecorderConfig {
+            spacing_m: 6.0,
+            ..RecorderConfig::default()
+        };
+        let mut r = recover(&path, config).unwrap().recorder;
+        // Drive on north at 2 m/s, a fix every 0.5 s (1 m apart).
+        for k in 1..=40 {
+            let fix = LatLon::new(42.472 + f64::from(k) * 0.9e-5, -83.25);
+            r.push(f64::from(k) * 0.5, fix);
+        }
+        let s = r.spacing().unwrap();
+        assert!(s.min_m >= 6.0 && s.max_m < 7.1, "{s:?}");
+        assert_eq!(r.points().len(), 1 + 40 / 6);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -90,10 +90,19 @@ struct SessionArgs {
 #[derive(Debug, Subcommand)]
 enum NodeCmd {
     /// The roadside unit: the light, its SPaT and the paper's topics.
+    #[command(
+        after_help = "Example: station node rsu --embedded-master --mode four-way --green-s 25 --red-s 5"
+    )]
     Rsu(rsu::node::Args),
     /// The simulator, in GazelleSim's role.
+    #[command(
+        after_help = "Example: station node sim --embedded-master --speed-factor 10 --cars car1:northbound"
+    )]
     Sim(vehicle::node::sim::Args),
     /// One connected car.
+    #[command(
+        after_help = "Example: station node vehicle --name car1 --lane northbound --driver glide"
+    )]
     Vehicle(vehicle::node::car::Args),
 }
 
@@ -101,6 +110,9 @@ enum NodeCmd {
 enum RecordCmd {
     /// Feed fixes from a CSV (`t_s,lat,lon`) as a drive would; save the
     /// course at the end.
+    #[command(
+        after_help = "Example: station record replay --lane north --fixes drive.csv --journal north.journal --out north.yaml --closed"
+    )]
     Replay {
         #[arg(long)]
         lane: String,
@@ -129,6 +141,9 @@ enum RecordCmd {
         spacing_m: f64,
     },
     /// Recover a journal left by a crash and save the course it holds.
+    #[command(
+        after_help = "Example: station record resume --journal north.journal --out north.yaml --closed"
+    )]
     Resume {
         #[arg(long)]
         journal: PathBuf,
@@ -178,12 +193,16 @@ struct ExperimentArgs {
 enum CourseCmd {
     /// Validate course files (ours or the paper's) and summarise them.
     /// `builtin:campus-lot` names the built-in course.
+    #[command(after_help = "Example: station course check builtin:campus-lot lanes/north.yaml")]
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
     /// Merge the paper's waypoint files (one lane each, named after the
     /// file) into one course file with one intersection.
+    #[command(
+        after_help = "Example: station course import -o lot.yaml northbound.yaml eastbound.yaml"
+    )]
     Import {
         /// The course's name.
         #[arg(long, default_value = "lot")]
@@ -195,6 +214,7 @@ enum CourseCmd {
         files: Vec<PathBuf>,
     },
     /// Print the built-in course file.
+    #[command(after_help = "Example: station course builtin > campus-lot.yaml")]
     Builtin,
 }
 

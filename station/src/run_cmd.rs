@@ -46,7 +46,7 @@ pub fn run(
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    let summary = SummaryFile::new()?;
+    let summary = SummaryFile::new();
     rt.block_on(session(&launch, programs, &summary, duration_s, progress))
 }
 
@@ -55,7 +55,7 @@ pub fn run(
 struct SummaryFile(std::path::PathBuf);
 
 impl SummaryFile {
-    fn new() -> Result<Self> {
+    fn new() -> Self {
         let path = std::env::temp_dir().join(format!(
             "station-run-{}-{}.json",
             std::process::id(),
@@ -63,7 +63,7 @@ impl SummaryFile {
                 .duration_since(std::time::UNIX_EPOCH)
                 .map_or(0, |d| d.as_nanos())
         ));
-        Ok(Self(path))
+        Self(path)
     }
 
     fn read(&self) -> Result<Option<RunSummary>> {

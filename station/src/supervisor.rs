@@ -611,7 +611,7 @@ mod tests {
         assert_eq!(last, MAX_BACKOFF);
         // Just short of stable: still counting.
         assert!(matches!(
-            p.on_exit(true, STABLE_RUN - Duration::from_millis(1)),
+            p.on_exit(true, STABLE_RUN.saturating_sub(Duration::from_millis(1))),
             Decision::RestartAfter { attempt: 21, .. }
         ));
         assert_eq!(

@@ -4,6 +4,7 @@
 mod console;
 mod course;
 mod experiment;
+mod help;
 mod record;
 mod remote;
 mod run;

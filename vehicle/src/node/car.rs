@@ -14,10 +14,8 @@ use crate::onboard::Onboard;
 use crate::{Driver, DriverKind};
 
 /// A connected vehicle on ROS1.
-///
-/// Example: `vehicle --name car1 --lane northbound --driver glide`
 #[derive(Debug, clap::Parser)]
-#[command(version, about, long_about = None)]
+#[command(version, about, long_about = None, after_help = "Example: vehicle --name car1 --lane northbound --driver glide")]
 pub struct Args {
     /// The vehicle's name: its topics are under /<name>/.
     #[arg(long)]

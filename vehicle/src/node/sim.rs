@@ -20,10 +20,8 @@ use rsu::LightState;
 use crate::plant::{CarStart, Fleet, RunSummary};
 
 /// The simulator node.
-///
-/// Example: `sim --embedded-master --speed-factor 10 --cars car1:northbound,car2:southbound`
 #[derive(Debug, clap::Parser)]
-#[command(version, about, long_about = None)]
+#[command(version, about, long_about = None, after_help = "Example: sim --embedded-master --speed-factor 10 --cars car1:northbound,car2:southbound")]
 pub struct Args {
     /// Course file (`builtin:campus-lot` for the built-in lot).
     #[arg(long, default_value = "builtin:campus-lot")]
@@ -94,6 +92,45 @@ struct Wire {
     gps_pub: rosrust::Publisher<sensor_msgs::NavSatFix>,
 }
 
+/// The lamps as the last SPaT says, per signal group.
+type Lamps = Arc<Mutex<Vec<(String, LightState)>>>;
+
+fn listen_to_the_light() -> Result<(rosrust::Subscriber, Lamps)> {
+    let lamps: Lamps = Arc::default();
+    let heard = Arc::clone(&lamps);
+    let sub = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
+        if let Ok(mut l) = heard.lock() {
+            *l = s
+                .groups
+                .iter()
+                .map(|g| (g.name.clone(), crate::ros::state_of(g.state)))
+                .collect();
+        }
+    })?;
+    Ok((sub, lamps))
+}
+
+/// Car `name`'s topics.
+fn wire(name: &str) -> Result<Wire> {
+    let command = Arc::new(Mutex::new((0.0, 0.0)));
+    let c2 = Arc::clone(&command);
+    let cmd_sub = subscribe(
+        &format!("/{name}/cmd_vel"),
+        2,
+        move |t: geometry_msgs::Twist| {
+            if let Ok(mut c) = c2.lock() {
+                *c = (t.linear.x, t.angular.z);
+            }
+        },
+    )?;
+    Ok(Wire {
+        command,
+        cmd_sub,
+        odom_pub: publish(&format!("/{name}/odom"), 2)?,
+        gps_pub: publish(&format!("/{name}/gps"), 2)?,
+    })
+}
+
 fn check(a: &Args) -> Result<()> {
     if !(a.speed_factor.is_finite() && a.speed_factor > 0.0 && a.speed_factor <= 1000.0) {
         return Err(anyhow!(
@@ -113,8 +150,8 @@ fn check(a: &Args) -> Result<()> {
     Ok(())
 }
 
-/// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
-pub fn run(a: &Args) -> Result<()> {
+/// The fleet the arguments ask for, checked before any ROS traffic.
+fn fleet(a: &Args) -> Result<Fleet> {
     check(a)?;
     let (_course, route) = ros_glue::node::course(&a.course)?;
     let starts = a
@@ -122,8 +159,13 @@ pub fn run(a: &Args) -> Result<()> {
         .iter()
         .map(|s| car_start(s))
         .collect::<Result<Vec<_>>>()?;
-    let mut fleet = Fleet::new(route, &starts, a.laps, crate::params::Limits::default())
-        .map_err(|e| anyhow!("--cars: {e}"))?;
+    Fleet::new(route, &starts, a.laps, crate::params::Limits::default())
+        .map_err(|e| anyhow!("--cars: {e}"))
+}
+
+/// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
+pub fn run(a: &Args) -> Result<()> {
+    let mut fleet = fleet(a)?;
     ros_glue::master::default_to_loopback();
     let master = ros_glue::master::ensure(a.embedded_master)?;
     if master.is_some() {
@@ -136,38 +178,12 @@ pub fn run(a: &Args) -> Result<()> {
     } else {
         None
     };
-    let lamps: Arc<Mutex<Vec<(String, LightState)>>> = Arc::default();
-    let heard = Arc::clone(&lamps);
-    let spat_sub = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
-        if let Ok(mut l) = heard.lock() {
-            *l = s
-                .groups
-                .iter()
-                .map(|g| (g.name.clone(), crate::ros::state_of(g.state)))
-                .collect();
-        }
-    })?;
-    let mut wires = Vec::new();
-    for c in fleet.cars() {
-        let command = Arc::new(Mutex::new((0.0, 0.0)));
-        let c2 = Arc::clone(&command);
-        let name = &c.name;
-        let cmd_sub = subscribe(
-            &format!("/{name}/cmd_vel"),
-            2,
-            move |t: geometry_msgs::Twist| {
-                if let Ok(mut c) = c2.lock() {
-                    *c = (t.linear.x, t.angular.z);
-                }
-            },
-        )?;
-        wires.push(Wire {
-            command,
-            cmd_sub,
-            odom_pub: publish(&format!("/{name}/odom"), 2)?,
-            gps_pub: publish(&format!("/{name}/gps"), 2)?,
-        });
-    }
+    let (spat_sub, lamps) = listen_to_the_light()?;
+    let wires = fleet
+        .cars()
+        .iter()
+        .map(|c| wire(&c.name))
+        .collect::<Result<Vec<_>>>()?;
     let frame = *fleet.route().frame();
     let publish_sensors = |fleet: &Fleet, t: f64| {
         for (c, w) in fleet.cars().iter().zip(&wires) {
