@@ -1,7 +1,18 @@
-//! The operator's station: course tools (`station course ...`), the
-//! paper's experiment in the simulator (`station experiment`) with its plots,
-//! and the analysis of the paper's real drives (`station analyze`). The
-//! terminal console and the launcher build on these.
+//! The operator's station, behind the `station` command.
+//!
+//! - [`console`]: the terminal UI as state ([`console::App`], updated by
+//!   actions) and view, its event loop and its ROS link;
+//!   [`console_cmd`] wires them to the terminal, the supervisor and the
+//!   recording journal.
+//! - [`launch`]: launch files (typed, checked at load, shipped scenarios
+//!   inside the binary) and the processes a session runs.
+//! - [`supervisor`]: child processes in their own groups, output as events,
+//!   the restart policy, stops in steps; local or over ssh.
+//! - [`run_cmd`]: a session headless, with its summary.
+//! - [`journal`], [`record_cmd`]: crash-safe recording of a lane.
+//! - [`course_cmd`]: course files (check, import).
+//! - [`experiment_cmd`], [`plot`]: the paper's experiment, its tables and
+//!   plots; [`analyze_cmd`]: the paper's real drives.
 
 pub mod analyze_cmd;
 pub mod console;

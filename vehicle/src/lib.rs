@@ -5,12 +5,23 @@
 //!   pure-pursuit path following.
 //! - [`signal`]: the light as a car knows it (with the age of its last
 //!   message) and the green windows that follow.
-//! - [`driver`]: perception, commands and the stop-line rule; drivers
-//!   [`human`], non-adaptive, [`paper`] (the published rule) and [`glide`]
-//!   (our planner).
-//! - [`sim`]: the deterministic multi-vehicle simulator.
+//! - [`perception`]: what every driver sees ([`Perception`]) and answers
+//!   ([`Command`], [`Advisory`]), and the stop-line rule they share.
+//! - [`driver`]: the drivers by kind ([`DriverKind`], one table of names)
+//!   and the non-adaptive car; [`human`] (fitted model), [`paper`] (the
+//!   published rule) and [`glide`] (our planner) are the others.
+//! - [`onboard`]: one car's logic as the vehicle node runs it (localisation,
+//!   the SPaT with its age, the driver, pure pursuit).
+//! - [`sim`]: the deterministic multi-vehicle simulator ([`World`]) and
+//!   [`sim::Progress`], the one rule for red-light crossings and laps.
+//! - [`plant`]: the simulator node's world: car bodies that follow velocity
+//!   commands ([`plant::Fleet`]) and the end-of-run [`plant::RunSummary`].
+//! - [`experiment`]: the paper's matrix of light configs × drivers.
 //! - [`metrics`], [`energy`]: figures of a run; [`drives`]: the paper's
 //!   real drives (cleaning, figures, the fit of the human model).
+//! - `ros` and `node` (feature `ros`): messages, and the `vehicle` and
+//!   `sim` nodes as library code (thin shells around [`onboard`] and
+//!   [`plant`]).
 
 use std::time::Duration;
 
