@@ -13,7 +13,7 @@ use waypoints::{LaneRoute, Route, Tracker};
 use crate::dynamics::{Longitudinal, Pose};
 use crate::metrics::figures;
 use crate::params::Limits;
-use crate::sim::{Judged, Progress, SimError};
+use crate::sim::{lane_of, Judged, Progress, SimError};
 
 /// How quickly the drive-by-wire closes a speed error, s (a first-order
 /// response, then the car's acceleration and jerk limits).
@@ -117,14 +117,7 @@ impl Fleet {
         }
         let mut cars = Vec::new();
         for s in starts {
-            let lane = route
-                .lanes()
-                .iter()
-                .position(|l| l.name == s.lane)
-                .ok_or_else(|| SimError::UnknownLane {
-                    vehicle: s.name.clone(),
-                    lane: s.lane.clone(),
-                })?;
+            let lane = lane_of(&route, &s.name, &s.lane)?;
             if cars.iter().any(|c: &FleetCar| c.name == s.name) {
                 return Err(SimError::Bad {
                     field: "cars",

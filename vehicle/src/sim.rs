@@ -134,6 +134,18 @@ pub struct GpsFix {
     pub position: LatLon,
 }
 
+/// The index of `vehicle`'s lane `lane` in the route.
+pub(crate) fn lane_of(route: &Route, vehicle: &str, lane: &str) -> Result<usize, SimError> {
+    route
+        .lanes()
+        .iter()
+        .position(|l| l.name == lane)
+        .ok_or_else(|| SimError::UnknownLane {
+            vehicle: vehicle.to_owned(),
+            lane: lane.to_owned(),
+        })
+}
+
 /// A car's progress as the simulator judges it from its true motion: the
 /// distance since its start, the next stop ahead, entries into a crossing
 /// zone while its lamp is not green, and the end of its laps. One rule for
@@ -247,14 +259,7 @@ impl Vehicle {
         spec: &VehicleSpec,
         seed: u64,
     ) -> Result<Self, SimError> {
-        let lane = route
-            .lanes()
-            .iter()
-            .position(|l| l.name == spec.lane)
-            .ok_or_else(|| SimError::UnknownLane {
-                vehicle: spec.name.clone(),
-                lane: spec.lane.clone(),
-            })?;
+        let lane = lane_of(route, &spec.name, &spec.lane)?;
         let lr = &route.lanes()[lane];
         let groups = lr
             .stops()
