@@ -1,8 +1,33 @@
-//! Lesson exercises for the course, rustlings-style: each exercise is a small
-//! file with a `// TODO`, its tests, and a solution kept apart; a checker
-//! asserts that every exercise compiles, that its tests fail as shipped and
-//! that every solution passes them. The exercises arrive with the lessons'
-//! issue; this crate already builds against the library they teach.
+//! The course's lessons, rustlings-style, on the project's real types.
+//!
+//! - [`catalogue`]: every lesson in order: its file, title, minutes,
+//!   objectives, hints (a nudge, then the key idea), and the text of its
+//!   exercise and solution (the shipped copies, for `station lesson reset`
+//!   and for showing the solution once the lesson has passed).
+//! - [`drive`]: the driving lessons' harness: the student's code as a car's
+//!   driver in seeded simulator scenarios, scored (red-light crossings,
+//!   stops, ∫|a|dt, time lost) beside the paper rule and glide, with the
+//!   trajectories for the plots. An exercise's `main` calls it.
+//! - [`data`]: where the paper's real data is, for the lesson on real drives.
+//!
+//! The exercises themselves (`exercises/NN_*.rs`) and the solutions
+//! (`solutions/NN_*.rs`, the instructor's folder) are not part of this
+//! crate's build: `station lesson` compiles a student's copy as its own
+//! binary against this crate and the project's libraries, and `station
+//! lesson check` proves every exercise fails as shipped and every solution
+//! passes its tests and clippy.
 
-/// The library the first lessons are about.
-pub use waypoints;
+pub mod catalogue;
+pub mod data;
+pub mod drive;
+
+pub use catalogue::{Kind, Lesson, LESSONS};
+
+/// The checkout this crate was built from: the exercises build against its
+/// crates, and the shipped exercises and solutions are in it.
+#[must_use]
+pub fn checkout() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| std::path::PathBuf::from("."), std::path::Path::to_path_buf)
+}

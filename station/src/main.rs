@@ -77,6 +77,58 @@ enum Command {
     /// console and `station run` start their nodes this way).
     #[command(subcommand)]
     Node(NodeCmd),
+    /// The lessons: exercises on the project's own code, run, scored and
+    /// tracked offline (rustlings-style).
+    Lesson {
+        /// The folder of your copies and progress (default: lessons/work
+        /// of the checkout, or $STATION_LESSONS_DIR).
+        #[arg(long, global = true)]
+        dir: Option<PathBuf>,
+        #[command(subcommand)]
+        command: LessonCmd,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum LessonCmd {
+    /// Every lesson with its minutes, state and best score.
+    #[command(after_help = "Example: station lesson list")]
+    List,
+    /// Compile your copy of lesson N and run its tests; a driving lesson
+    /// then drives its scenarios beside the paper rule and glide (a score
+    /// table, speed and time-space plots as PNG and SVG); the ROS lesson
+    /// runs your node against an RSU on an embedded master.
+    #[command(after_help = "Example: station lesson run 8")]
+    Run {
+        n: u8,
+        /// Where the plots go (default: out/lNN in the lessons folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run lesson N (default: the first not passed) at every save of its
+    /// file; type h (hint), n (next lesson) or q (quit) and enter.
+    #[command(after_help = "Example: station lesson watch 3")]
+    Watch { n: Option<u8> },
+    /// The next hint of lesson N: a nudge first, then the key idea.
+    #[command(after_help = "Example: station lesson hint 1")]
+    Hint { n: u8 },
+    /// Put the shipped exercise back (your copy is kept as .rs.bak).
+    #[command(after_help = "Example: station lesson reset 4")]
+    Reset { n: u8 },
+    /// The instructor's solution of lesson N, once it has passed.
+    #[command(after_help = "Example: station lesson solution 1")]
+    Solution { n: u8 },
+    /// The maintainer's checker: every exercise compiles and fails its
+    /// tests as shipped; every solution passes them and clippy.
+    #[command(after_help = "Example: station lesson check")]
+    Check,
+    /// The instructor's export: per lesson passed, attempts, best scores,
+    /// time to the first pass (CSV, or JSON with --json).
+    #[command(after_help = "Example: station lesson report --json > alice.json")]
+    Report {
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Debug, clap::Args)]
@@ -239,6 +291,35 @@ fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
+    use station::lesson_cmd as l;
+    let dir = dir.unwrap_or_else(l::default_dir);
+    if let LessonCmd::Check = command {
+        let (report, ok) = l::check(&dir.join("check"))?;
+        print!("{report}");
+        return Ok(ok);
+    }
+    let work = l::Work::open(&dir)?;
+    let (text, ok) = match command {
+        LessonCmd::List => (l::list(&work)?, true),
+        LessonCmd::Run { n, out } => {
+            let o = l::run(&work, n, out.as_deref())?;
+            (o.report, o.passed)
+        }
+        LessonCmd::Watch { n } => {
+            l::watch(&work, n, &mut std::io::stdout())?;
+            (String::new(), true)
+        }
+        LessonCmd::Hint { n } => (l::hint(&work, n)?, true),
+        LessonCmd::Reset { n } => (l::reset(&work, n)?, true),
+        LessonCmd::Solution { n } => (l::solution(&work, n)?, true),
+        LessonCmd::Report { json } => (l::report(&work, json)?, true),
+        LessonCmd::Check => unreachable!("handled above"),
+    };
+    print!("{text}");
+    Ok(ok)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Console {
@@ -317,6 +398,7 @@ fn main() -> ExitCode {
             print!("{s}");
             true
         }),
+        Command::Lesson { dir, command } => lesson(dir, command),
         Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
             print!("{s}");
             true

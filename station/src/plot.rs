@@ -122,3 +122,135 @@ pub fn velocity_and_acceleration(
     .with_context(|| format!("writing {}", svg.display()))?;
     Ok(vec![png, svg])
 }
+
+fn driver_colour(name: &str) -> RGBColor {
+    match name {
+        "paper" => colour(DriverKind::Paper),
+        "glide" => colour(DriverKind::Glide),
+        _ => RGBColor(150, 40, 170),
+    }
+}
+
+/// One driving-lesson scenario: speed against time, and the time-space
+/// diagram (distance to the stop line against time, the light as a bar
+/// on the line), each driver a colour.
+fn draw_lesson<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    s: &lessons::drive::ScenarioScore,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let t_max = s
+        .runs
+        .iter()
+        .filter_map(|r| r.trajectory.last())
+        .map(|p| p.t_s)
+        .fold(10.0, f64::max);
+    let panels = root.split_evenly((2, 1));
+    let mut speed = ChartBuilder::on(&panels[0])
+        .caption(title, ("sans-serif", 18))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0.0..t_max, 0.0..3.5)
+        .map_err(e)?;
+    speed
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("speed (m/s)")
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(e)?;
+    let mut space = ChartBuilder::on(&panels[1])
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0.0..t_max, -2.0..80.0)
+        .map_err(e)?;
+    space
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("to the stop line (m)")
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(e)?;
+    // The light at the line, from the first run's lamp.
+    if let Some(first) = s.runs.first() {
+        for w in first.trajectory.windows(2) {
+            let c = if w[0].green {
+                RGBColor(30, 170, 60)
+            } else {
+                RGBColor(210, 40, 40)
+            };
+            space
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(w[0].t_s, -1.5), (w[1].t_s, 0.0)],
+                    c.filled(),
+                )))
+                .map_err(e)?;
+        }
+    }
+    for r in &s.runs {
+        let c = driver_colour(&r.driver);
+        let width = if r.driver == "yours" { 3 } else { 1 };
+        speed
+            .draw_series(LineSeries::new(
+                r.trajectory.iter().map(|p| (p.t_s, p.v_mps)),
+                c.stroke_width(width),
+            ))
+            .map_err(e)?
+            .label(r.driver.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+        // One line per approach: break it where the distance jumps (a lap).
+        let mut segment: Vec<(f64, f64)> = Vec::new();
+        for p in &r.trajectory {
+            match p.to_stop_m {
+                Some(d) if segment.last().is_none_or(|&(_, last)| d <= last + 1.0) => {
+                    segment.push((p.t_s, d));
+                }
+                other => {
+                    space
+                        .draw_series(LineSeries::new(segment.drain(..), c.stroke_width(width)))
+                        .map_err(e)?;
+                    if let Some(d) = other {
+                        segment.push((p.t_s, d));
+                    }
+                }
+            }
+        }
+        space
+            .draw_series(LineSeries::new(segment, c.stroke_width(width)))
+            .map_err(e)?;
+    }
+    speed
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// Write a driving-lesson scenario's plots, `<stem>.png` and `<stem>.svg`.
+pub fn lesson_scenario(
+    dir: &Path,
+    stem: &str,
+    title: &str,
+    s: &lessons::drive::ScenarioScore,
+) -> Result<Vec<PathBuf>> {
+    font();
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    draw_lesson(&BitMapBackend::new(&png, (900, 700)).into_drawing_area(), title, s)
+        .with_context(|| format!("writing {}", png.display()))?;
+    draw_lesson(&SVGBackend::new(&svg, (900, 700)).into_drawing_area(), title, s)
+        .with_context(|| format!("writing {}", svg.display()))?;
+    Ok(vec![png, svg])
+}

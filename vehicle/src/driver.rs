@@ -116,6 +116,31 @@ impl From<DriverKind> for &'static str {
     }
 }
 
+/// A driver written outside this crate (a lesson's advisor): anything
+/// that turns a perception into a command, step by step.
+pub trait DriverLogic: Send + fmt::Debug {
+    fn command(&mut self, p: &Perception, dt_s: f64, lim: &Limits) -> Command;
+    /// A copy with the same state (a world can be cloned).
+    fn clone_box(&self) -> Box<dyn DriverLogic>;
+}
+
+/// A [`DriverLogic`] as a [`Driver`].
+#[derive(Debug)]
+pub struct Custom(pub Box<dyn DriverLogic>);
+
+impl Clone for Custom {
+    fn clone(&self) -> Self {
+        Self(self.0.clone_box())
+    }
+}
+
+impl PartialEq for Custom {
+    /// Two drivers of unknown logic are never known to be equal.
+    fn eq(&self, _: &Self) -> bool {
+        false
+    }
+}
+
 /// One car's driver, with its state.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Driver {
@@ -123,6 +148,7 @@ pub enum Driver {
     NonAdaptive(NonAdaptive),
     Paper(PaperRule),
     Glide(Glide),
+    Custom(Custom),
 }
 
 impl Driver {
@@ -140,13 +166,15 @@ impl Driver {
         }
     }
 
+    /// Its kind; `None` for a custom driver.
     #[must_use]
-    pub fn kind(&self) -> DriverKind {
+    pub fn kind(&self) -> Option<DriverKind> {
         match self {
-            Self::Human(_) => DriverKind::Human,
-            Self::NonAdaptive(_) => DriverKind::NonAdaptive,
-            Self::Paper(_) => DriverKind::Paper,
-            Self::Glide(_) => DriverKind::Glide,
+            Self::Human(_) => Some(DriverKind::Human),
+            Self::NonAdaptive(_) => Some(DriverKind::NonAdaptive),
+            Self::Paper(_) => Some(DriverKind::Paper),
+            Self::Glide(_) => Some(DriverKind::Glide),
+            Self::Custom(_) => None,
         }
     }
 
@@ -157,6 +185,7 @@ impl Driver {
             Self::NonAdaptive(n) => n.command(p, lim),
             Self::Paper(r) => r.command(p, lim),
             Self::Glide(g) => g.command(p, lim),
+            Self::Custom(c) => c.0.command(p, dt_s, lim),
         }
     }
 }

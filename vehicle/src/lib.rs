@@ -41,7 +41,7 @@ pub mod plant;
 pub mod signal;
 pub mod sim;
 
-pub use driver::{Driver, DriverKind};
+pub use driver::{Custom, Driver, DriverKind, DriverLogic};
 pub use perception::{Advisory, Command, Perception};
 pub use sim::{SimConfig, VehicleSpec, World};
 

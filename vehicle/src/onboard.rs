@@ -135,6 +135,7 @@ impl Onboard {
             }),
             signal: read.and_then(|r| r.0),
             predicted: read.map(|r| r.1),
+            heard_age_s: self.spat.as_ref().map(|h| t_s - h.received_at_s),
             updated: std::mem::take(&mut self.spat_changed),
             lap_m: lane.line.closed().then(|| lane.length_m()),
             lamp,

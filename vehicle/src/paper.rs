@@ -72,6 +72,18 @@ impl PaperRule {
     // ANCHOR_END: evaluate
 
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
+        self.command_with(p, lim, Self::evaluate)
+    }
+
+    /// [`command`](Self::command) with another rule for the speed set at a
+    /// state change (a student's, in the lessons): everything around it,
+    /// when it is asked and the stop-line rule, stays the paper's.
+    pub fn command_with(
+        &mut self,
+        p: &Perception,
+        lim: &Limits,
+        evaluate: impl Fn(&Self, &Perception, &Signal) -> f64,
+    ) -> Command {
         let Some(sig) = p.signal else {
             self.last_state = None;
             self.set_mps = self.target_mps;
@@ -83,7 +95,7 @@ impl PaperRule {
         };
         if self.last_state != Some(sig.state) {
             self.last_state = Some(sig.state);
-            self.set_mps = self.evaluate(p, &sig);
+            self.set_mps = evaluate(self, p, &sig);
         }
         let mut a = speed_keeping(p.v_mps, self.set_mps, lim);
         let mut advisory = if self.set_mps < self.target_mps {

@@ -32,6 +32,8 @@ pub struct Perception {
     pub signal: Option<Signal>,
     /// The last message's prediction, however old; `None` if none came.
     pub predicted: Option<Signal>,
+    /// How old the last light message is, s; `None` if none came.
+    pub heard_age_s: Option<f64>,
     /// A light message with new content (a phase change or a plan edit,
     /// not just the countdown) arrived at this step.
     pub updated: bool,

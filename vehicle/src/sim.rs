@@ -487,6 +487,13 @@ impl World {
         self.now() + Duration::from_secs_f64(self.cfg.light_offset_s)
     }
 
+    /// Give vehicle `i` another driver (a lesson's advisor, say).
+    pub fn set_driver(&mut self, i: usize, driver: Driver) {
+        if let Some(v) = self.vehicles.get_mut(i) {
+            v.driver = driver;
+        }
+    }
+
     /// Ask the light for a new plan (takes effect at the next boundary).
     pub fn edit_plan(&mut self, plan: SignalPlan) -> Result<Duration, rsu::PlanError> {
         let at = self.controller.edit(plan, self.light_time())?;
@@ -585,6 +592,7 @@ impl World {
         let frame = *self.route.frame();
         let record = self.cfg.record;
         let heard_now = self.radio(t, timeout);
+        let heard_age_s = self.heard.as_ref().map(|h| t - h.t_s);
         let gps_due = record && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
         for veh in &mut self.vehicles {
             if veh.progress.finished() {
@@ -612,6 +620,7 @@ impl World {
                 }),
                 signal: read.and_then(|r| r.0),
                 predicted: read.map(|r| r.1),
+                heard_age_s,
                 updated: self.heard_changed,
                 lap_m: lane.line.closed().then(|| lane.length_m()),
                 lamp,

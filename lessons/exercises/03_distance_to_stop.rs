@@ -1,0 +1,83 @@
+//! Lesson 3: how far to the stop point, along the waypoints, ahead only.
+//!
+//! The car measures its distance to the intersection along its lane's
+//! waypoints (about 3 m apart), not as the crow flies: the lane bends. It
+//! finds where it is on the lane (the segment it is on, and how far along
+//! it), then adds the rest of that segment and every segment up to the
+//! stop point. Waypoints behind the car do not count.
+//!
+//! Fill in `distance_to_stop_m`, then `station lesson run 3`.
+
+use waypoints::Enu;
+
+// ANCHOR: exercise
+/// Where `p` falls on the segment `a`→`b`: the share along it in [0, 1],
+/// and how far `p` is from that point, m.
+pub fn project(a: Enu, b: Enu, p: Enu) -> (f64, f64) {
+    let (dx, dy) = (b.east_m - a.east_m, b.north_m - a.north_m);
+    let len2 = dx * dx + dy * dy;
+    let s = if len2 > 0.0 {
+        (((p.east_m - a.east_m) * dx + (p.north_m - a.north_m) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = Enu::new(a.east_m + s * dx, a.north_m + s * dy);
+    (s, q.distance_m(p))
+}
+
+/// The distance from `car` along `points` (an open lane, in driving order)
+/// to `points[stop]`, m; `None` once the car is past the stop point.
+pub fn distance_to_stop_m(points: &[Enu], car: Enu, stop: usize) -> Option<f64> {
+    // TODO: find the segment nearest the car (with `project`), then add what is
+    //   left of it and the segments after it up to `stop`.
+    todo!()
+}
+// ANCHOR_END: exercise
+
+fn main() {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lane along the x axis, a waypoint every 3 m.
+    fn straight() -> Vec<Enu> {
+        (0..10).map(|i| Enu::new(3.0 * f64::from(i), 0.0)).collect()
+    }
+
+    #[test]
+    fn on_a_waypoint_it_is_the_sum_of_the_segments() {
+        let d = distance_to_stop_m(&straight(), Enu::new(6.0, 0.0), 7).unwrap();
+        assert!((d - 15.0).abs() < 1e-9, "from waypoint 2 to 7 is 15 m, got {d}");
+    }
+
+    #[test]
+    fn a_car_just_past_a_waypoint_counts_only_what_is_ahead() {
+        // 0.5 m past waypoint 3, 0.2 m beside the lane.
+        let d = distance_to_stop_m(&straight(), Enu::new(9.5, 0.2), 7).unwrap();
+        assert!(
+            (d - 11.5).abs() < 1e-9,
+            "the car is 0.5 m past waypoint 3: 11.5 m to go, got {d}: the nearest waypoint may be behind the car; start from the car's place on its segment"
+        );
+        // 1.4 m before waypoint 4: the nearest waypoint is ahead.
+        let d = distance_to_stop_m(&straight(), Enu::new(10.6, 0.0), 7).unwrap();
+        assert!((d - 10.4).abs() < 1e-9, "10.4 m to go, got {d}");
+    }
+
+    #[test]
+    fn along_a_bend_it_follows_the_waypoints() {
+        let l = [
+            Enu::new(0.0, 0.0),
+            Enu::new(3.0, 0.0),
+            Enu::new(3.0, 3.0),
+            Enu::new(0.0, 3.0),
+        ];
+        let d = distance_to_stop_m(&l, Enu::new(1.0, 0.0), 3).unwrap();
+        assert!((d - 8.0).abs() < 1e-9, "along the waypoints 8 m (not 3.2 m straight), got {d}");
+    }
+
+    #[test]
+    fn past_the_stop_point_there_is_none() {
+        assert_eq!(distance_to_stop_m(&straight(), Enu::new(25.0, 0.0), 7), None);
+    }
+}

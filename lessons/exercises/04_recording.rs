@@ -1,0 +1,118 @@
+//! Lesson 4: recording a lane, a waypoint every 3 m.
+//!
+//! A student drives the lane while the laptop takes GPS fixes ten times a
+//! second. A waypoint is kept every ~3 m of travel; a fix that implies an
+//! impossible speed is a GPS jump and is ignored; a car standing still
+//! (at a red light) must not pile up waypoints on one spot.
+//!
+//! Fill in `take`, then `station lesson run 4`.
+
+use waypoints::Enu;
+
+// ANCHOR: exercise
+/// A GPS fix in the lot's plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fix {
+    pub t_s: f64,
+    pub at: Enu,
+}
+
+/// What to do with a fix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Take {
+    /// Keep it as the next waypoint.
+    Keep,
+    /// Closer than the spacing to the last waypoint.
+    TooClose,
+    /// It implies a speed no car in the lot drives: a GPS jump.
+    Jump,
+    /// The car is standing still.
+    Standing,
+}
+
+/// Faster than this between two fixes is a jump, m/s.
+pub const MAX_SPEED_MPS: f64 = 15.0;
+/// Slower than this between two fixes is standing still, m/s.
+pub const STANDING_MPS: f64 = 0.2;
+
+/// Decide about `fix`, given the last fix that was not a jump (`last`)
+/// and the last waypoint kept (`kept`).
+pub fn take(last: Option<Fix>, kept: Option<Enu>, fix: Fix, spacing_m: f64) -> Take {
+    // TODO: the first fix is kept; then judge the speed since `last` (a jump, or
+    //   standing), then the distance to `kept`.
+    todo!()
+}
+// ANCHOR_END: exercise
+
+fn main() {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Feed fixes through `take` as the recorder does; the waypoints kept.
+    fn record(fixes: &[Fix]) -> Vec<Enu> {
+        let (mut last, mut kept) = (None, Vec::<Enu>::new());
+        for &f in fixes {
+            let t = take(last, kept.last().copied(), f, 3.0);
+            if t != Take::Jump {
+                last = Some(f);
+            }
+            if t == Take::Keep {
+                kept.push(f.at);
+            }
+        }
+        kept
+    }
+
+    fn drive(from_s: u32, to_s: u32, speed: f64) -> Vec<Fix> {
+        (from_s * 10..to_s * 10)
+            .map(|k| {
+                let t = f64::from(k) / 10.0;
+                Fix { t_s: t, at: Enu::new(speed * t, 0.0) }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_steady_drive_gives_a_waypoint_every_3_m() {
+        let kept = record(&drive(0, 30, 2.0));
+        assert_eq!(kept.len(), 20, "60 m at 3 m spacing: {} waypoints", kept.len());
+        for w in kept.windows(2) {
+            let d = w[0].distance_m(w[1]);
+            assert!((3.0..3.3).contains(&d), "waypoints {d:.2} m apart");
+        }
+    }
+
+    #[test]
+    fn a_gps_jump_is_ignored_and_the_drive_goes_on() {
+        let mut fixes = drive(0, 20, 2.0);
+        fixes[100].at = Enu::new(fixes[100].at.east_m + 25.0, 18.0);
+        let kept = record(&fixes);
+        assert!(
+            kept.iter().all(|p| p.north_m == 0.0),
+            "a fix 30 m off the lane was kept: a jump implies more than {MAX_SPEED_MPS} m/s"
+        );
+        assert!(kept.len() >= 13, "the drive after the jump is recorded: {}", kept.len());
+    }
+
+    #[test]
+    fn standing_at_a_red_light_adds_nothing() {
+        let mut fixes = drive(0, 10, 2.0);
+        // 30 s at the line, the fix wandering by half a centimetre.
+        for k in 0..300 {
+            let wobble = if k % 2 == 0 { 0.005 } else { -0.005 };
+            fixes.push(Fix {
+                t_s: 10.0 + f64::from(k) / 10.0,
+                at: Enu::new(20.0 + wobble, 0.0),
+            });
+        }
+        let kept = record(&fixes);
+        assert!(kept.len() <= 8, "{} waypoints after 20 m and a wait", kept.len());
+        assert_eq!(
+            take(Some(fixes[150]), Some(Enu::new(0.0, 0.0)), fixes[151], 3.0),
+            Take::Standing,
+            "a car that moved 1 cm in 0.1 s is standing still: judge the speed between `last` and this fix"
+        );
+    }
+}

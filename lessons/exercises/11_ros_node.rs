@@ -1,0 +1,65 @@
+//! Lesson 11: a ROS1 node that listens to the light.
+//!
+//! The RSU publishes `/spat` (`intersection_msgs/Spat`) ten times a second
+//! and at every change. A node joins the ROS graph (a master at
+//! `ROS_MASTER_URI`), subscribes to the topic with a callback, and keeps
+//! running (`rosrust::spin`) while the callback prints each message's
+//! countdown. `station lesson run 11` starts an RSU with an embedded master
+//! (no ROS install needed), runs your node against it and reads what it
+//! prints.
+
+use ros_glue::msg::intersection_msgs::{SignalGroup, Spat};
+
+// ANCHOR: exercise
+/// The countdown line for approach `group`: `northbound green 12.3 s`
+/// (state in lower case, time left to a tenth); `None` if the message
+/// does not name the approach.
+pub fn countdown(spat: &Spat, group: &str) -> Option<String> {
+    // TODO: find the group by name; its `state` is SignalGroup::RED, GREEN, YELLOW
+    //   or DARK; its `time_left_s` is the countdown.
+    todo!()
+}
+
+fn main() {
+    ros_glue::master::default_to_loopback();
+    // TODO: join ROS as node "countdown" (rosrust::init), subscribe to "/spat" with
+    //   a callback that prints `countdown(&msg, "northbound")` when there is one,
+    //   then rosrust::spin().
+    todo!()
+}
+// ANCHOR_END: exercise
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spat(state: u8, left: f64) -> Spat {
+        Spat {
+            groups: vec![SignalGroup {
+                name: "northbound".into(),
+                state,
+                time_left_s: left,
+                ..SignalGroup::default()
+            }],
+            ..Spat::default()
+        }
+    }
+
+    #[test]
+    fn a_green_counts_down() {
+        assert_eq!(
+            countdown(&spat(SignalGroup::GREEN, 12.34), "northbound").as_deref(),
+            Some("northbound green 12.3 s")
+        );
+        assert_eq!(
+            countdown(&spat(SignalGroup::RED, 3.0), "northbound").as_deref(),
+            Some("northbound red 3.0 s"),
+            "the state's name in lower case, the time to a tenth"
+        );
+    }
+
+    #[test]
+    fn another_approach_is_not_this_one() {
+        assert_eq!(countdown(&spat(SignalGroup::GREEN, 1.0), "eastbound"), None);
+    }
+}

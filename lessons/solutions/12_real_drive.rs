@@ -1,0 +1,128 @@
+//! Lesson 12: ∫|a|dt, stops and average speed of a real drive.
+//!
+//! The paper's cars logged their speed ten times a second; the paper
+//! compares drivers by ∫|a|dt (every m/s gained or lost, however briefly),
+//! by stops, and by average speed. The logs hold GPS spikes: one sample
+//! jumps by several m/s and comes back. A spike of 5 m/s up and down adds
+//! 10 m/s of ∫|a|dt that no car drove. Drop the impossible samples first.
+//!
+//! Fill in the four functions, then `station lesson run 12` (the tests read
+//! the paper's own human drive from ../shared/reference/reu2024).
+
+// ANCHOR: exercise
+/// More than this from both neighbours, in and out, is a spike, m/s² (a
+/// car in the lot brakes at most ~5 m/s²).
+pub const MAX_ACCEL_MPS2: f64 = 5.0;
+
+/// The samples (time s, speed m/s) without the spikes: a sample whose
+/// speed is more than `MAX_ACCEL_MPS2` away from both its neighbours, over
+/// the time to each, is dropped.
+pub fn drop_spikes(t: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let n = t.len().min(v.len());
+    let spike = |i: usize| {
+        i > 0
+            && i + 1 < n
+            && (v[i] - v[i - 1]).abs() > MAX_ACCEL_MPS2 * (t[i] - t[i - 1])
+            && (v[i] - v[i + 1]).abs() > MAX_ACCEL_MPS2 * (t[i + 1] - t[i])
+    };
+    (0..n).filter(|&i| !spike(i)).map(|i| (t[i], v[i])).unzip()
+}
+
+/// ∫|a|dt, m/s: the sum of every change of speed.
+pub fn abs_accel(v: &[f64]) -> f64 {
+    v.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
+}
+
+/// Moving faster than this, then slower than `STAND_MPS`, is a stop.
+pub const MOVING_MPS: f64 = 0.5;
+pub const STAND_MPS: f64 = 0.1;
+
+/// How many times the car came to a stand after moving.
+pub fn stops(v: &[f64]) -> u32 {
+    let (mut moving, mut count) = (false, 0);
+    for &x in v {
+        if x > MOVING_MPS {
+            moving = true;
+        } else if x < STAND_MPS && moving {
+            moving = false;
+            count += 1;
+        }
+    }
+    count
+}
+
+/// Distance over time from the moment the car first moves faster than
+/// `MOVING_MPS` to the last sample, m/s (the distance from the speeds,
+/// trapezoids): the paper's average velocity.
+pub fn average_speed(t: &[f64], v: &[f64]) -> f64 {
+    let n = t.len().min(v.len());
+    let Some(start) = (0..n).find(|&i| v[i] > MOVING_MPS) else {
+        return 0.0;
+    };
+    if start + 1 >= n {
+        return 0.0;
+    }
+    let d: f64 = (start + 1..n)
+        .map(|i| (v[i] + v[i - 1]) / 2.0 * (t[i] - t[i - 1]))
+        .sum();
+    d / (t[n - 1] - t[start])
+}
+// ANCHOR_END: exercise
+
+fn main() {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_spike_is_dropped_and_costs_nothing() {
+        let t: Vec<f64> = (0..50).map(|k| f64::from(k) / 10.0).collect();
+        let mut v = vec![2.0; 50];
+        v[20] = 7.0;
+        let (t2, v2) = drop_spikes(&t, &v);
+        assert_eq!(t2.len(), 49, "one sample 5 m/s off for 0.1 s is a spike");
+        assert!(
+            abs_accel(&v2) < 1e-9,
+            "a steady 2 m/s has no ∫|a|dt once the spike is gone, got {}",
+            abs_accel(&v2)
+        );
+        // A real braking (2 m/s² over seconds) is kept.
+        let braking: Vec<f64> = t.iter().map(|s| (4.0 - 2.0 * s).max(0.0)).collect();
+        assert_eq!(drop_spikes(&t, &braking).0.len(), 50);
+    }
+
+    #[test]
+    fn stops_and_average_speed_of_a_simple_trace() {
+        let t: Vec<f64> = (0..=40).map(f64::from).collect();
+        let v: Vec<f64> = (0..=40).map(|k| if (10..20).contains(&k) { 0.0 } else { 2.0 }).collect();
+        assert_eq!(stops(&v), 1);
+        assert_eq!(stops(&[0.0, 0.0, 1.0, 2.0]), 0, "standing before leaving is no stop");
+        let avg = average_speed(&t, &v);
+        assert!((avg - 1.5).abs() < 1e-9, "60 m in 40 s is 1.5 m/s, got {avg}");
+        // Waiting at the start does not count: the run starts when it moves.
+        let late: Vec<f64> = (0..=40).map(|k| if k < 20 { 0.0 } else { 2.0 }).collect();
+        let avg = average_speed(&t, &late);
+        assert!((avg - 2.0).abs() < 1e-9, "from when it moves: 2 m/s, got {avg}");
+        assert!((abs_accel(&v) - 4.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_papers_human_drive() {
+        let path = lessons::data::paper_drive("human_10green_40red");
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{}: {e} (set REU2024_DIR to the paper's data)", path.display()));
+        let raw = vehicle::drives::parse_csv(&text, &path.display().to_string(), 1).unwrap();
+        let (t, v) = drop_spikes(&raw.t_s, &raw.v_mps);
+        let avg = average_speed(&t, &v);
+        assert!(
+            (avg - 2.14).abs() < 0.15,
+            "the paper reports 2.14 m/s for this drive, got {avg:.2}"
+        );
+        let (raw_a, clean_a) = (abs_accel(&raw.v_mps), abs_accel(&v));
+        assert!(
+            clean_a < raw_a - 5.0,
+            "this drive's two GPS spikes and one dropout add about 10 m/s to the raw {raw_a:.1} m/s of ∫|a|dt; without them got {clean_a:.1}"
+        );
+    }
+}

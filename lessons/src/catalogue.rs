@@ -1,0 +1,312 @@
+//! Every lesson, in order. An instructor builds the schedule from the
+//! minutes; `station lesson hint N` shows the hints one at a time (a nudge,
+//! then the key idea).
+
+/// How a lesson is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Its tests.
+    Unit,
+    /// Its tests, then its driver in the simulator's scenarios, scored.
+    Driving,
+    /// Its tests, then its node against an RSU on an embedded master.
+    Node,
+}
+
+/// One lesson.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lesson {
+    pub number: u8,
+    /// The exercise's file name (also the solution's).
+    pub file: &'static str,
+    pub title: &'static str,
+    /// For the instructor's schedule: reading, the exercise and the run.
+    pub minutes: u32,
+    pub objectives: &'static [&'static str],
+    /// A nudge first, then the key idea.
+    pub hints: &'static [&'static str],
+    pub kind: Kind,
+    /// The book's chapter (under `book/src/`).
+    pub chapter: &'static str,
+    /// The exercise as shipped.
+    pub exercise: &'static str,
+    /// The instructor's solution.
+    pub solution: &'static str,
+}
+
+impl Lesson {
+    /// The binary a student's copy builds to (`l01`).
+    #[must_use]
+    pub fn bin(&self) -> String {
+        format!("l{:02}", self.number)
+    }
+}
+
+macro_rules! files {
+    ($file:literal) => {
+        (
+            $file,
+            include_str!(concat!("../exercises/", $file)),
+            include_str!(concat!("../solutions/", $file)),
+        )
+    };
+}
+
+const fn lesson(
+    number: u8,
+    (file, exercise, solution): (&'static str, &'static str, &'static str),
+    title: &'static str,
+    minutes: u32,
+    kind: Kind,
+    chapter: &'static str,
+    objectives: &'static [&'static str],
+    hints: &'static [&'static str],
+) -> Lesson {
+    Lesson {
+        number,
+        file,
+        title,
+        minutes,
+        objectives,
+        hints,
+        kind,
+        chapter,
+        exercise,
+        solution,
+    }
+}
+
+/// The lessons, in the order they are taken.
+pub const LESSONS: [Lesson; 12] = [
+    lesson(
+        1,
+        files!("01_haversine.rs"),
+        "Haversine distance and bearing",
+        35,
+        Kind::Unit,
+        "lessons/01-haversine.md",
+        &[
+            "compute the great-circle distance between two GPS fixes",
+            "compute the initial bearing, 0° north, clockwise",
+            "convert degrees to radians before trigonometry",
+        ],
+        &[
+            "Every angle that goes into sin, cos or atan2 must be in radians: f64::to_radians.",
+            "hav = sin²(Δφ/2) + cos φ1 cos φ2 sin²(Δλ/2); d = 2R asin(√hav). The bearing is atan2(y, x) in degrees, then rem_euclid(360.0).",
+        ],
+    ),
+    lesson(
+        2,
+        files!("02_local_plane.rs"),
+        "The local east/north plane",
+        30,
+        Kind::Unit,
+        "lessons/02-local-plane.md",
+        &[
+            "turn GPS fixes into metres east and north of an origin",
+            "see why east-west metres shrink with latitude",
+        ],
+        &[
+            "North is the easy one: R times the latitude difference in radians.",
+            "A degree of longitude is R·cos(φ0)·π/180 metres at latitude φ0: multiply the east difference by the cosine of the origin's latitude.",
+        ],
+    ),
+    lesson(
+        3,
+        files!("03_distance_to_stop.rs"),
+        "Distance along the waypoints to the stop point",
+        45,
+        Kind::Unit,
+        "lessons/03-distance-to-stop.md",
+        &[
+            "project the car onto its lane (the nearest segment)",
+            "measure along the waypoints, not as the crow flies",
+            "count only what is ahead of the car",
+        ],
+        &[
+            "The nearest waypoint may be behind the car. The nearest segment is what tells where the car is.",
+            "With (segment i, share s) from `project`: (1 − s)·|p[i]p[i+1]| + the lengths of segments i+1 .. stop−1. Past the stop (i ≥ stop): None.",
+        ],
+    ),
+    lesson(
+        4,
+        files!("04_recording.rs"),
+        "Recording waypoints at ~3 m spacing",
+        40,
+        Kind::Unit,
+        "lessons/04-recording.md",
+        &[
+            "keep a waypoint every ~3 m of travel",
+            "reject GPS jumps by the speed they imply",
+            "add nothing while the car stands still",
+        ],
+        &[
+            "Judge the speed between the last good fix and this one before anything else: distance over time.",
+            "Order: a jump (> 15 m/s) is ignored, standing (< 0.2 m/s) adds nothing, then a fix closer than the spacing to the last waypoint is too close; else keep it.",
+        ],
+    ),
+    lesson(
+        5,
+        files!("05_crosswalk.rs"),
+        "The crosswalk light as a state machine",
+        30,
+        Kind::Unit,
+        "lessons/05-crosswalk.md",
+        &[
+            "derive a fixed-time light's state from the time alone",
+            "give the time left in the state, as SPaT does",
+        ],
+        &[
+            "The light repeats every green + red seconds: reduce the time into one cycle first.",
+            "t = t_s.rem_euclid(green + red); green while t < green (green − t left), else red (cycle − t left).",
+        ],
+    ),
+    lesson(
+        6,
+        files!("06_four_way.rs"),
+        "Four-way with all-red clearance",
+        40,
+        Kind::Unit,
+        "lessons/06-four-way.md",
+        &[
+            "run approaches in turn with an all-red clearance between them",
+            "state a safety rule as a property and test it with proptest",
+        ],
+        &[
+            "Each approach's turn is green + clearance long; the cycle is that times the number of approaches.",
+            "turn = green + clearance; t = t_s.rem_euclid(turn·n); who = ⌊t / turn⌋; green only for `who`, and only while t − who·turn < green.",
+        ],
+    ),
+    lesson(
+        7,
+        files!("07_spat.rs"),
+        "SPaT: time left and next duration from a plan",
+        45,
+        Kind::Unit,
+        "lessons/07-spat.md",
+        &[
+            "read a signal plan's phases",
+            "compute what SPaT says: state, time left, next state and its duration",
+        ],
+        &[
+            "A state lasts until the approach shows something else: keep adding the following phases while it shows the same.",
+            "Find phase i at t; left = rest of i + following phases with the same state; then the next state's duration is the run of phases that show it.",
+        ],
+    ),
+    lesson(
+        8,
+        files!("08_paper_rule.rs"),
+        "The paper's adaptive rule v = Δx/Δt",
+        45,
+        Kind::Driving,
+        "lessons/08-paper-rule.md",
+        &[
+            "implement the published rule with its 1.5 s tolerance and 8.3 m zone",
+            "drive it in the simulator and compare with the published rule and glide",
+        ],
+        &[
+            "Three cases: a green you can clear, a green you cannot, a red. The rule never speeds up.",
+            "Green and (Δx + ZONE_M)/v ≤ left: the target. Otherwise Δt = left (red) or left + next (green), v = Δx/(Δt + TOLERANCE_S), min(target).",
+        ],
+    ),
+    lesson(
+        9,
+        files!("09_advisor.rs"),
+        "Your own advisor against the paper rule",
+        60,
+        Kind::Driving,
+        "lessons/09-advisor.md",
+        &[
+            "design a speed advisor with everything the car perceives",
+            "score it in the simulator: no red crossing, no stop, less ∫|a|dt than the paper",
+        ],
+        &[
+            "The paper decides once per light change; you may decide every step, and you may speed up to the limit.",
+            "Aim to reach the stop point just after a green opens (or now, if this green lasts): v = Δx / (time until it opens + a margin), within the limit.",
+        ],
+    ),
+    lesson(
+        10,
+        files!("10_fallback.rs"),
+        "A lost or stale SPaT: a safe fallback",
+        35,
+        Kind::Driving,
+        "lessons/10-fallback.md",
+        &[
+            "tell a fresh SPaT from a stale or future-dated one",
+            "fail safe: no evidence of green is a red",
+        ],
+        &[
+            "A prediction from an old message is only right if nobody changed the plan since.",
+            "Trust the prediction only when 0 ≤ age ≤ timeout; otherwise None (the car plans as at red).",
+        ],
+    ),
+    lesson(
+        11,
+        files!("11_ros_node.rs"),
+        "A ROS1 node that prints the countdown",
+        45,
+        Kind::Node,
+        "lessons/11-ros-node.md",
+        &[
+            "join a ROS graph, subscribe a topic with a callback, spin",
+            "read the RSU's SPaT message",
+        ],
+        &[
+            "rosrust::init(name), then rosrust::subscribe(topic, queue, callback) and keep the subscriber alive while rosrust::spin() runs.",
+            "In the callback: if let Some(line) = countdown(&msg, \"northbound\") { println!(\"{line}\") }.",
+        ],
+    ),
+    lesson(
+        12,
+        files!("12_real_drive.rs"),
+        "∫|a|dt, stops and average speed of a real drive",
+        40,
+        Kind::Unit,
+        "lessons/12-real-drive.md",
+        &[
+            "compute the paper's metrics from a speed log",
+            "clean GPS spikes before integrating",
+        ],
+        &[
+            "A spike is a sample far from both its neighbours: physically impossible in 0.1 s.",
+            "Drop sample i when both |v[i] − v[i±1]| > 5 m/s² × Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
+        ],
+    ),
+];
+
+/// Lesson `n` (1-based).
+#[must_use]
+pub fn lesson_by_number(n: u8) -> Option<&'static Lesson> {
+    LESSONS.iter().find(|l| l.number == n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lessons_are_in_order_with_two_hints_and_a_todo() {
+        for (i, l) in LESSONS.iter().enumerate() {
+            assert_eq!(usize::from(l.number), i + 1);
+            assert!(l.hints.len() >= 2, "lesson {}", l.number);
+            assert!(!l.objectives.is_empty() && l.minutes > 0);
+            assert!(l.exercise.contains("// TODO"), "lesson {}", l.number);
+            assert!(!l.solution.contains("todo!()"), "lesson {}", l.number);
+            assert!(l.file.starts_with(&format!("{:02}_", l.number)));
+        }
+    }
+
+    #[test]
+    fn exercise_and_solution_share_their_tests() {
+        for l in &LESSONS {
+            let tests = |s: &'static str| s.split_once("#[cfg(test)]").map(|(_, t)| t);
+            assert_eq!(
+                tests(l.exercise),
+                tests(l.solution),
+                "lesson {}: the solution's tests must be the exercise's",
+                l.number
+            );
+        }
+    }
+}

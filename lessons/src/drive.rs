@@ -1,0 +1,580 @@
+//! The driving lessons' harness. A student's code becomes a car's driver
+//! (a [`vehicle::DriverLogic`]), drives seeded scenarios of the simulator
+//! beside the paper rule and glide, and is scored: red-light crossings,
+//! stops, ∫|a|dt, average speed and time lost. An exercise's `main` calls
+//! [`main`] with its driver; `station lesson run` reads the JSON it prints
+//! and draws the plots.
+//!
+//! The same scenario always gives the same numbers (fixed step, seeded).
+
+use std::fmt;
+
+use rsu::{LightState, Mode, PlanConfig, SignalPlan};
+use serde::{Deserialize, Serialize};
+use vehicle::dynamics::speed_keeping;
+use vehicle::paper::PaperRule;
+use vehicle::params::Limits;
+use vehicle::perception::{stop_line_guard, Advisory, Command, Perception};
+use vehicle::signal::Signal;
+use vehicle::{Custom, Driver, DriverKind, DriverLogic, SimConfig, VehicleSpec, World};
+
+/// The paper's target speed (5 mph), m/s.
+pub const TARGET_MPS: f64 = vehicle::driver::PAPER_TARGET_MPS;
+
+/// A plan edit during a scenario: at `at_s` the operator asks for these
+/// durations (it takes effect at the next phase boundary).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanEdit {
+    pub at_s: f64,
+    pub green_s: f64,
+    pub red_s: f64,
+}
+
+/// One seeded drive: the built-in lot, one car on the northbound loop at
+/// rest 1 m before its stop line, two laps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    pub name: String,
+    pub mode: Mode,
+    pub green_s: f64,
+    pub red_s: f64,
+    /// Where the light is in its cycle at the start, s.
+    pub light_offset_s: f64,
+    /// Radio outages (start, end), s: no SPaT reaches the car.
+    pub outages_s: Vec<(f64, f64)>,
+    pub edits: Vec<PlanEdit>,
+}
+
+impl Scenario {
+    fn crosswalk(name: &str, green_s: f64, red_s: f64, light_offset_s: f64) -> Self {
+        Self {
+            name: name.to_owned(),
+            mode: Mode::Crosswalk,
+            green_s,
+            red_s,
+            light_offset_s,
+            outages_s: Vec::new(),
+            edits: Vec::new(),
+        }
+    }
+}
+
+/// The scenarios of the advisor lessons: the paper's three light configs,
+/// started at different points of the cycle.
+#[must_use]
+pub fn advisor_scenarios() -> Vec<Scenario> {
+    vec![
+        Scenario::crosswalk("25/25 from green", 25.0, 25.0, 0.0),
+        Scenario::crosswalk("25/25 from mid-red", 25.0, 25.0, 37.0),
+        Scenario::crosswalk("40/10 late green", 40.0, 10.0, 30.0),
+        Scenario::crosswalk("10/40 from red", 10.0, 40.0, 12.0),
+    ]
+}
+
+/// The scenarios of the lost-SPaT lesson: the radio drops out, and while
+/// it is out the operator changes the plan, so the last message's
+/// prediction is wrong.
+#[must_use]
+pub fn outage_scenarios() -> Vec<Scenario> {
+    let mut edited = Scenario::crosswalk("outage, plan edited meanwhile", 25.0, 25.0, 0.0);
+    edited.outages_s = vec![(20.0, 90.0)];
+    edited.edits = vec![PlanEdit {
+        at_s: 22.0,
+        green_s: 10.0,
+        red_s: 40.0,
+    }];
+    let mut plain = Scenario::crosswalk("outage, plan unchanged", 25.0, 25.0, 10.0);
+    plain.outages_s = vec![(30.0, 60.0)];
+    vec![edited, plain]
+}
+
+/// A trajectory sample for the plots.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub t_s: f64,
+    /// To the next stop point, m (`None` past the last one).
+    pub to_stop_m: Option<f64>,
+    pub v_mps: f64,
+    pub target_mps: f64,
+    /// The lamp of the next stop's approach is green.
+    pub green: bool,
+}
+
+/// One driver's figures on one scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunScore {
+    pub driver: String,
+    pub red_light_crossings: u32,
+    pub stops: u32,
+    /// ∫|a|dt over the run, m/s.
+    pub abs_accel: f64,
+    pub avg_velocity_mps: f64,
+    /// Finish time beyond two laps at the course's speed limit, s
+    /// (`None`: it did not finish within the scenario's time).
+    pub time_lost_s: Option<f64>,
+    /// Every half second.
+    pub trajectory: Vec<Point>,
+}
+
+/// One scenario: the student's run first, then the paper rule and glide.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioScore {
+    pub scenario: Scenario,
+    pub runs: Vec<RunScore>,
+}
+
+/// What `station lesson run` reads from a driving exercise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LessonScore {
+    pub lesson: u8,
+    pub passed: bool,
+    /// Why it did not pass (empty when it did), each naming the scenario
+    /// and the figure.
+    pub findings: Vec<String>,
+    pub scenarios: Vec<ScenarioScore>,
+}
+
+/// Laps each scenario drives.
+const LAPS: f64 = 2.0;
+/// Longest a scenario runs, s.
+const MAX_S: f64 = 400.0;
+/// Plot samples every this many steps (0.5 s at the 50 ms step).
+const PLOT_EVERY: usize = 10;
+
+/// A driver as the harness names it and builds it.
+pub type MakeDriver<'a> = &'a dyn Fn() -> Driver;
+
+/// Drive `scenario` with `driver`; `name` is how the score calls it.
+///
+/// # Panics
+/// Only if the built-in course or the scenario's plan is broken (a test
+/// holds them valid).
+#[must_use]
+pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
+    let course = waypoints::builtin::campus_lot();
+    let groups = course.signal_groups();
+    let plan = |green_s, red_s| {
+        SignalPlan::new(PlanConfig::fixed(groups.clone(), scenario.mode, green_s, red_s))
+            .expect("a scenario's plan is valid")
+    };
+    let route = waypoints::Route::new(&course).expect("the built-in course is valid");
+    let lane = route.lane("northbound").expect("the built-in lot has northbound");
+    let stop_m = lane.stops()[0].stop_m;
+    let spec = VehicleSpec {
+        name: name.to_owned(),
+        lane: "northbound".into(),
+        driver: DriverKind::NonAdaptive,
+        start_m: stop_m - 1.0,
+        start_speed_mps: 0.0,
+        laps: LAPS,
+    };
+    let cfg = SimConfig {
+        light_offset_s: scenario.light_offset_s,
+        link_outages_s: scenario.outages_s.clone(),
+        t_max_s: MAX_S,
+        ..SimConfig::default()
+    };
+    let mut world = World::new(
+        &course,
+        plan(scenario.green_s, scenario.red_s),
+        &[spec],
+        cfg,
+    )
+    .expect("a scenario's world is valid");
+    world.set_driver(0, driver);
+    let mut edits = scenario.edits.clone();
+    while !world.done() && world.t_s() < MAX_S {
+        if let Some(i) = edits.iter().position(|e| e.at_s <= world.t_s()) {
+            let e = edits.remove(i);
+            // A refused edit (bad durations in a scenario) is a bug there.
+            world
+                .edit_plan(plan(e.green_s, e.red_s))
+                .expect("a scenario's edit is valid");
+        }
+        world.step();
+    }
+    let v = &world.vehicles[0];
+    let t: Vec<f64> = v.trajectory.iter().map(|s| s.t_s).collect();
+    let speed: Vec<f64> = v.trajectory.iter().map(|s| s.v_mps).collect();
+    let f = vehicle::metrics::figures(&t, &speed).unwrap_or_default();
+    let free_s = LAPS * lane.length_m() / course.speed_limit_mps;
+    RunScore {
+        driver: name.to_owned(),
+        red_light_crossings: v.red_light_violations(),
+        stops: f.stops,
+        abs_accel: f.abs_accel_run,
+        avg_velocity_mps: f.avg_velocity_mps,
+        time_lost_s: v.finished_at_s().map(|end| end - free_s),
+        trajectory: v
+            .trajectory
+            .iter()
+            .step_by(PLOT_EVERY)
+            .map(|s| Point {
+                t_s: s.t_s,
+                to_stop_m: s.to_stop_m.is_finite().then_some(s.to_stop_m),
+                v_mps: s.v_mps,
+                target_mps: s.target_mps,
+                green: s.lamp == LightState::Green,
+            })
+            .collect(),
+    }
+}
+
+/// Every scenario with the student's driver, the paper rule and glide.
+#[must_use]
+pub fn compare(scenarios: &[Scenario], student: MakeDriver<'_>) -> Vec<ScenarioScore> {
+    scenarios
+        .iter()
+        .map(|s| ScenarioScore {
+            scenario: s.clone(),
+            runs: vec![
+                drive(s, "yours", student()),
+                drive(s, "paper", Driver::new(DriverKind::Paper, 1)),
+                drive(s, "glide", Driver::new(DriverKind::Glide, 1)),
+            ],
+        })
+        .collect()
+}
+
+// ANCHOR: paper_driver
+/// The paper's rule with a student's `v = Δx/Δt`: everything around it
+/// (when it is asked, the stop-line rule) is the published car's.
+#[derive(Clone)]
+pub struct PaperLesson {
+    rule: PaperRule,
+    speed: fn(f64, f64, f64, &Signal) -> f64,
+}
+// ANCHOR_END: paper_driver
+
+impl fmt::Debug for PaperLesson {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("PaperLesson").finish_non_exhaustive()
+    }
+}
+
+impl DriverLogic for PaperLesson {
+    fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
+        let speed = self.speed;
+        self.rule.command_with(p, lim, |rule, p, sig| match p.stop {
+            None => rule.target_mps,
+            Some(stop) => {
+                // A car standing at the line asks at its target speed.
+                let v = if p.v_mps < 0.1 { rule.target_mps } else { p.v_mps };
+                speed(stop.distance_m, v, rule.target_mps, sig)
+            }
+        })
+    }
+
+    fn clone_box(&self) -> Box<dyn DriverLogic> {
+        Box::new(self.clone())
+    }
+}
+
+/// The driver of lesson 8 from the student's speed function.
+#[must_use]
+pub fn paper_lesson(speed: fn(f64, f64, f64, &Signal) -> f64) -> Driver {
+    Driver::Custom(Custom(Box::new(PaperLesson {
+        rule: PaperRule::new(TARGET_MPS),
+        speed,
+    })))
+}
+
+// ANCHOR: advisor
+/// A speed advisor of your own: at every step (50 ms) it sees what the car
+/// perceives and says the speed to drive. The car keeps that speed within
+/// its limits, and the project's stop-line rule still stops it at a red
+/// it would reach (a stop your score counts).
+pub trait Advisor: Clone + Send + fmt::Debug + 'static {
+    fn advise(&mut self, p: &Perception) -> f64;
+}
+// ANCHOR_END: advisor
+
+#[derive(Debug, Clone)]
+struct Advised<A>(A);
+
+impl<A: Advisor> DriverLogic for Advised<A> {
+    fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
+        let target = self.0.advise(p);
+        let target = if target.is_finite() {
+            target.clamp(0.0, p.speed_limit_mps)
+        } else {
+            0.0
+        };
+        let mut a = speed_keeping(p.v_mps, target, lim);
+        let mut advisory = if target < TARGET_MPS - 0.05 {
+            Advisory::Glide
+        } else {
+            Advisory::Cruise
+        };
+        match p.signal {
+            Some(sig) => {
+                if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, true, lim) {
+                    a = a.min(brake);
+                    advisory = Advisory::Stop;
+                }
+            }
+            None => advisory = Advisory::Lost,
+        }
+        Command {
+            a_mps2: a,
+            target_mps: target,
+            advisory,
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn DriverLogic> {
+        Box::new(self.clone())
+    }
+}
+
+/// The driver of lesson 9 from the student's advisor.
+#[must_use]
+pub fn advised<A: Advisor>(a: A) -> Driver {
+    Driver::Custom(Custom(Box::new(Advised(a))))
+}
+
+// ANCHOR: fallback_driver
+/// A car that holds the paper's 5 mph and stops at a red it would reach,
+/// planning with the light a student's function says it can trust. No
+/// light to trust means red: it cannot know the light is green.
+#[derive(Clone)]
+pub struct FallbackLesson {
+    trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
+}
+// ANCHOR_END: fallback_driver
+
+impl fmt::Debug for FallbackLesson {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("FallbackLesson").finish_non_exhaustive()
+    }
+}
+
+/// A SPaT older than this is lost, s (the vehicle node's timeout).
+pub const TIMEOUT_S: f64 = 0.3;
+
+impl DriverLogic for FallbackLesson {
+    fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
+        let trusted = (self.trusted)(p.predicted, p.heard_age_s, TIMEOUT_S);
+        let sig = trusted.unwrap_or(Signal {
+            state: LightState::Red,
+            time_left_s: None,
+            next_duration_s: None,
+            cycle_s: None,
+        });
+        let mut a = speed_keeping(p.v_mps, TARGET_MPS, lim);
+        let mut advisory = if trusted.is_some() {
+            Advisory::Cruise
+        } else {
+            Advisory::Lost
+        };
+        if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, false, lim) {
+            a = a.min(brake);
+            advisory = Advisory::Stop;
+        }
+        Command {
+            a_mps2: a,
+            target_mps: TARGET_MPS,
+            advisory,
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn DriverLogic> {
+        Box::new(self.clone())
+    }
+}
+
+/// The driver of lesson 10 from the student's trust function.
+#[must_use]
+pub fn fallback_lesson(trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>) -> Driver {
+    Driver::Custom(Custom(Box::new(FallbackLesson { trusted })))
+}
+
+/// How close to the published rule lesson 8 must drive: ∫|a|dt and
+/// average speed within this share of the paper rule's.
+pub const SAME_AS_PAPER: f64 = 0.02;
+
+/// Score lesson 8: the student's rule must drive as the published one.
+#[must_use]
+pub fn score_paper(speed: fn(f64, f64, f64, &Signal) -> f64) -> LessonScore {
+    let scenarios = compare(&advisor_scenarios(), &|| paper_lesson(speed));
+    let mut findings = Vec::new();
+    for s in &scenarios {
+        let (yours, paper) = (&s.runs[0], &s.runs[1]);
+        if yours.red_light_crossings > 0 {
+            findings.push(format!(
+                "{}: your car entered the crossing on red {} time(s)",
+                s.scenario.name, yours.red_light_crossings
+            ));
+        }
+        for (what, y, p) in [
+            ("∫|a|dt", yours.abs_accel, paper.abs_accel),
+            ("average speed", yours.avg_velocity_mps, paper.avg_velocity_mps),
+        ] {
+            if (y - p).abs() > SAME_AS_PAPER * p.abs().max(0.1) {
+                findings.push(format!(
+                    "{}: your rule's {what} is {y:.2}, the published rule's {p:.2}: it does not drive as the paper's code",
+                    s.scenario.name
+                ));
+            }
+        }
+    }
+    LessonScore {
+        lesson: 8,
+        passed: findings.is_empty(),
+        findings,
+        scenarios,
+    }
+}
+
+/// Score lesson 9: no red crossing, no stop, and ∫|a|dt at most the paper
+/// rule's over all scenarios.
+#[must_use]
+pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
+    let scenarios = compare(&advisor_scenarios(), &|| advised(a.clone()));
+    let mut findings = Vec::new();
+    let (mut yours, mut paper) = (0.0, 0.0);
+    for s in &scenarios {
+        let y = &s.runs[0];
+        yours += y.abs_accel;
+        paper += s.runs[1].abs_accel;
+        if y.red_light_crossings > 0 {
+            findings.push(format!(
+                "{}: your car entered the crossing on red {} time(s)",
+                s.scenario.name, y.red_light_crossings
+            ));
+        }
+        if y.stops > 0 {
+            findings.push(format!(
+                "{}: your car stopped {} time(s) (the stop-line rule braked for a red your speed would meet)",
+                s.scenario.name, y.stops
+            ));
+        }
+        if y.time_lost_s.is_none() {
+            findings.push(format!("{}: your car did not finish its laps", s.scenario.name));
+        }
+    }
+    if yours > paper {
+        findings.push(format!(
+            "∫|a|dt over all scenarios: yours {yours:.2} m/s, the paper rule's {paper:.2}: smoother than the paper is the bar"
+        ));
+    }
+    LessonScore {
+        lesson: 9,
+        passed: findings.is_empty(),
+        findings,
+        scenarios,
+    }
+}
+
+/// Score lesson 10: no red crossing while the radio is out, and every lap
+/// driven.
+#[must_use]
+pub fn score_fallback(
+    trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
+) -> LessonScore {
+    let scenarios = compare(&outage_scenarios(), &|| fallback_lesson(trusted));
+    let mut findings = Vec::new();
+    for s in &scenarios {
+        let y = &s.runs[0];
+        if y.red_light_crossings > 0 {
+            findings.push(format!(
+                "{}: your car entered the crossing on red {} time(s): during an outage the last message's green is a guess, not a green",
+                s.scenario.name, y.red_light_crossings
+            ));
+        }
+        if y.time_lost_s.is_none() {
+            findings.push(format!(
+                "{}: your car did not finish its laps: once the SPaT is back it must drive on",
+                s.scenario.name
+            ));
+        }
+    }
+    LessonScore {
+        lesson: 10,
+        passed: findings.is_empty(),
+        findings,
+        scenarios,
+    }
+}
+
+/// An exercise's `main`: with the argument `score`, print the score as JSON
+/// (for `station lesson run`); otherwise say how to run it.
+pub fn main(score: impl FnOnce() -> LessonScore) {
+    if std::env::args().nth(1).as_deref() == Some("score") {
+        match serde_json::to_string(&score()) {
+            Ok(json) => println!("{json}"),
+            Err(e) => {
+                eprintln!("encoding the score: {e}");
+                std::process::exit(2);
+            }
+        }
+    } else {
+        println!("run this exercise with `station lesson run`");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn published(dx: f64, v: f64, target: f64, sig: &Signal) -> f64 {
+        let rule = PaperRule::new(target);
+        let p = Perception {
+            t_s: 0.0,
+            v_mps: v,
+            stop: Some(vehicle::perception::StopAhead {
+                distance_m: dx,
+                zone_m: 8.3,
+            }),
+            signal: Some(*sig),
+            predicted: Some(*sig),
+            heard_age_s: Some(0.0),
+            updated: true,
+            lap_m: None,
+            lamp: *sig,
+            speed_limit_mps: 3.0,
+        };
+        rule.evaluate(&p, sig)
+    }
+
+    #[test]
+    fn the_published_rule_through_the_lesson_harness_is_the_paper_driver() {
+        let score = score_paper(published);
+        assert!(score.passed, "{:?}", score.findings);
+        for s in &score.scenarios {
+            assert_eq!(s.runs[0].abs_accel, s.runs[1].abs_accel, "{}", s.scenario.name);
+        }
+    }
+
+    #[test]
+    fn keeping_a_stale_green_crosses_on_red_and_fails() {
+        let stale = |predicted: Option<Signal>, _age: Option<f64>, _timeout: f64| predicted;
+        let score = score_fallback(stale);
+        assert!(!score.passed);
+        assert!(
+            score.findings[0].contains("outage, plan edited meanwhile"),
+            "{:?}",
+            score.findings
+        );
+        let fresh_only = |predicted: Option<Signal>, age: Option<f64>, timeout: f64| {
+            predicted.filter(|_| age.is_some_and(|a| (0.0..=timeout).contains(&a)))
+        };
+        let score = score_fallback(fresh_only);
+        assert!(score.passed, "{:?}", score.findings);
+    }
+
+    #[test]
+    fn scores_read_back_as_written() {
+        let score = score_fallback(|p, _, _| p);
+        let json = serde_json::to_string(&score).unwrap();
+        let back: LessonScore = serde_json::from_str(&json).unwrap();
+        assert_eq!((back.lesson, back.passed), (10, false));
+        assert_eq!(back.findings, score.findings);
+        assert_eq!(back.scenarios.len(), score.scenarios.len());
+        for (b, s) in back.scenarios.iter().zip(&score.scenarios) {
+            assert_eq!(b.scenario, s.scenario);
+            assert_eq!(b.runs[0].trajectory.len(), s.runs[0].trajectory.len());
+            assert!((b.runs[0].abs_accel - s.runs[0].abs_accel).abs() < 1e-12);
+        }
+    }
+}

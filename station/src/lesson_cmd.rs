@@ -1,0 +1,854 @@
+//! `station lesson`: the lessons, rustlings-style, offline, on plain cargo.
+//!
+//! A student works on copies of the exercises in a work folder
+//! (`lessons/work/` of the checkout, or `--dir`, or `STATION_LESSONS_DIR`).
+//! The folder is a small cargo package this module writes: one binary per
+//! lesson (`l01` ...), built against the project's crates with a target
+//! folder of its own (`target/lessons/`), so a one-line edit rebuilds one
+//! binary. Progress (attempts, passes, best scores, hints seen) is kept in
+//! `progress.json` beside the copies.
+//!
+//! `run N` compiles the copy and runs its tests; a driving lesson then runs
+//! its scenarios (the exercise's `main` prints a [`LessonScore`] as JSON)
+//! and plots them; the ROS lesson runs the node against an RSU on an
+//! embedded master. `check` is the maintainer's: every shipped exercise
+//! compiles and fails its tests, every solution passes them and clippy.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use anyhow::{anyhow, bail, Context, Result};
+use lessons::catalogue::{lesson_by_number, Kind, Lesson, LESSONS};
+use lessons::drive::LessonScore;
+use serde::{Deserialize, Serialize};
+
+/// How often `watch` looks at the file (file events do not arrive on
+/// every file system a class uses; a poll always works).
+pub const WATCH_POLL: Duration = Duration::from_millis(400);
+/// How long the ROS lesson's node is listened to.
+pub const NODE_LISTEN: Duration = Duration::from_secs(5);
+/// How long the ROS lesson waits for its node's first line.
+pub const NODE_FIRST_LINE: Duration = Duration::from_secs(30);
+/// Countdown lines the ROS lesson wants to see.
+const NODE_LINES: usize = 5;
+
+/// Where the student's copies and progress are.
+#[must_use]
+pub fn default_dir() -> PathBuf {
+    std::env::var_os("STATION_LESSONS_DIR").map_or_else(
+        || lessons::checkout().join("lessons").join("work"),
+        PathBuf::from,
+    )
+}
+
+/// The target folder the lesson builds share.
+fn target_dir() -> PathBuf {
+    std::env::var_os("STATION_LESSONS_TARGET")
+        .map_or_else(|| lessons::checkout().join("target").join("lessons"), PathBuf::from)
+}
+
+fn lesson(n: u8) -> Result<&'static Lesson> {
+    lesson_by_number(n).ok_or_else(|| anyhow!("lesson {n}: there are lessons 1 to {}", LESSONS.len()))
+}
+
+/// One lesson's progress.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Progress {
+    pub attempts: u32,
+    pub passed: bool,
+    /// Most tests passed in one attempt, of how many.
+    pub best_tests: Option<(u32, u32)>,
+    /// A driving lesson's lowest ∫|a|dt over its scenarios (a passed run).
+    pub best_abs_accel: Option<f64>,
+    /// Unix seconds of the first attempt and of the first pass.
+    pub first_attempt_unix: Option<f64>,
+    pub first_pass_unix: Option<f64>,
+    pub hints_shown: usize,
+}
+
+/// Every lesson's progress, by number.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct State {
+    pub lessons: BTreeMap<u8, Progress>,
+}
+
+fn now_unix() -> f64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// The student's work folder.
+#[derive(Debug, Clone)]
+pub struct Work {
+    pub dir: PathBuf,
+}
+
+impl Work {
+    /// The folder, with a copy of every exercise not yet copied and its
+    /// cargo package written.
+    pub fn open(dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for l in &LESSONS {
+            let copy = dir.join(l.file);
+            if !copy.exists() {
+                std::fs::write(&copy, l.exercise)
+                    .with_context(|| format!("writing {}", copy.display()))?;
+            }
+        }
+        let bins: Vec<(String, PathBuf)> = LESSONS
+            .iter()
+            .map(|l| (l.bin(), PathBuf::from(l.file)))
+            .collect();
+        write_package(dir, "lesson-work", &bins)?;
+        Ok(Self {
+            dir: dir.to_owned(),
+        })
+    }
+
+    fn state_path(&self) -> PathBuf {
+        self.dir.join("progress.json")
+    }
+
+    pub fn state(&self) -> Result<State> {
+        let path = self.state_path();
+        match std::fs::read_to_string(&path) {
+            Ok(text) => serde_json::from_str(&text)
+                .with_context(|| format!("{}: not a progress file", path.display())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(State::default()),
+            Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
+        }
+    }
+
+    fn save(&self, state: &State) -> Result<()> {
+        let path = self.state_path();
+        let tmp = path.with_extension("json.tmp");
+        let text = serde_json::to_string_pretty(state).context("encoding the progress")?;
+        std::fs::write(&tmp, text)
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .with_context(|| format!("writing {}", path.display()))
+    }
+
+    /// The student's copy of lesson `l`.
+    #[must_use]
+    pub fn file(&self, l: &Lesson) -> PathBuf {
+        self.dir.join(l.file)
+    }
+}
+
+/// Write `dir/Cargo.toml`: a package of `bins` against the checkout.
+fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<()> {
+    let root = lessons::checkout();
+    let path = |p: &str| root.join(p).display().to_string().replace('\\', "/");
+    let mut toml = format!(
+        "# Written by `station lesson`: the exercises, built against the project.\n\
+         [package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+         [workspace]\n\n[dependencies]\n\
+         waypoints = {{ path = \"{}\" }}\nrsu = {{ path = \"{}\" }}\nvehicle = {{ path = \"{}\" }}\n\
+         lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\n\
+         [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n",
+        path("waypoints"),
+        path("rsu"),
+        path("vehicle"),
+        path("lessons"),
+        path("rsu/ros"),
+    );
+    for (bin, file) in bins {
+        let _ = write!(
+            toml,
+            "\n[[bin]]\nname = \"{bin}\"\npath = \"{}\"\n",
+            file.display().to_string().replace('\\', "/")
+        );
+    }
+    let manifest = dir.join("Cargo.toml");
+    if std::fs::read_to_string(&manifest).ok().as_deref() != Some(toml.as_str()) {
+        std::fs::write(&manifest, toml).with_context(|| format!("writing {}", manifest.display()))?;
+    }
+    // The project's own lock: the same versions, nothing to resolve.
+    let lock = dir.join("Cargo.lock");
+    if !lock.exists() {
+        std::fs::copy(root.join("Cargo.lock"), &lock)
+            .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
+    }
+    Ok(())
+}
+
+fn cargo(dir: &Path) -> Command {
+    let mut c = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+    c.current_dir(dir)
+        .env("CARGO_TARGET_DIR", target_dir())
+        .stdin(Stdio::null());
+    c
+}
+
+/// Build `bin`'s test harness (or the binary itself); the executable, or
+/// the compiler's errors.
+fn build(dir: &Path, bin: &str, tests: bool) -> Result<std::result::Result<PathBuf, String>> {
+    let mut c = cargo(dir);
+    if tests {
+        c.args(["test", "--no-run"]);
+    } else {
+        c.arg("build");
+    }
+    let out = c
+        .args(["--bin", bin, "--message-format=json-diagnostic-rendered-ansi"])
+        .env("CARGO_TERM_COLOR", "never")
+        .output()
+        .context("running cargo (is the Rust toolchain installed?)")?;
+    let mut exe = None;
+    let mut errors = String::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Ok(msg) = serde_json::from_str::<serde_json::Value>(line) else {
+            continue;
+        };
+        match msg["reason"].as_str() {
+            Some("compiler-artifact") if msg["target"]["name"] == bin => {
+                if let Some(e) = msg["executable"].as_str() {
+                    exe = Some(PathBuf::from(e));
+                }
+            }
+            Some("compiler-message") if msg["message"]["level"] == "error" => {
+                if let Some(r) = msg["message"]["rendered"].as_str() {
+                    errors.push_str(&strip_ansi(r));
+                }
+            }
+            _ => {}
+        }
+    }
+    if out.status.success() {
+        exe.map(Ok)
+            .ok_or_else(|| anyhow!("cargo built {bin} but named no executable"))
+    } else {
+        if errors.is_empty() {
+            errors = String::from_utf8_lossy(&out.stderr).into_owned();
+        }
+        Ok(Err(errors))
+    }
+}
+
+fn strip_ansi(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// What a test harness run said.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TestRun {
+    pub passed: u32,
+    pub failed: u32,
+    /// Each failing test's name and what it said.
+    pub failures: Vec<(String, String)>,
+}
+
+fn run_tests(exe: &Path) -> Result<TestRun> {
+    let out = Command::new(exe)
+        .args(["--test-threads", "1"])
+        .env("RUST_BACKTRACE", "0")
+        .stdin(Stdio::null())
+        .output()
+        .with_context(|| format!("running {}", exe.display()))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let count = |word: &str| {
+        text.lines()
+            .filter(|l| l.starts_with("test ") && l.ends_with(word))
+            .count() as u32
+    };
+    let mut failures = Vec::new();
+    let mut current: Option<(String, String)> = None;
+    for line in text.lines() {
+        if let Some(name) = line
+            .strip_prefix("---- ")
+            .and_then(|l| l.strip_suffix(" stdout ----"))
+        {
+            failures.extend(current.take());
+            current = Some((name.to_owned(), String::new()));
+        } else if line == "failures:" || line.starts_with("test result:") {
+            failures.extend(current.take());
+        } else if let Some((_, said)) = &mut current {
+            if !line.starts_with("note: run with `RUST_BACKTRACE") {
+                said.push_str(line);
+                said.push('\n');
+            }
+        }
+    }
+    Ok(TestRun {
+        passed: count(" ... ok"),
+        failed: count(" ... FAILED"),
+        failures,
+    })
+}
+
+/// The outcome of `run`.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub passed: bool,
+    pub report: String,
+}
+
+/// `station lesson run N`.
+pub fn run(work: &Work, n: u8, out_dir: Option<&Path>) -> Result<Outcome> {
+    let l = lesson(n)?;
+    let mut state = work.state()?;
+    let progress = state.lessons.entry(n).or_default();
+    progress.attempts += 1;
+    progress.first_attempt_unix.get_or_insert_with(now_unix);
+    let mut report = format!("lesson {n}: {}\n", l.title);
+    let outcome = check_copy(work, l, out_dir, progress, &mut report);
+    let passed = matches!(outcome, Ok(true));
+    if passed && !progress.passed {
+        progress.passed = true;
+        progress.first_pass_unix = Some(now_unix());
+    }
+    work.save(&state)?;
+    outcome?;
+    if passed {
+        let _ = writeln!(
+            report,
+            "passed. `station lesson solution {n}` shows the instructor's solution; next: lesson {}",
+            n + 1
+        );
+    } else {
+        let _ = writeln!(report, "not yet: `station lesson hint {n}` gives a hint");
+    }
+    Ok(Outcome { passed, report })
+}
+
+fn check_copy(
+    work: &Work,
+    l: &Lesson,
+    out_dir: Option<&Path>,
+    progress: &mut Progress,
+    report: &mut String,
+) -> Result<bool> {
+    let bin = l.bin();
+    let exe = match build(&work.dir, &bin, true)? {
+        Ok(exe) => exe,
+        Err(errors) => {
+            let _ = writeln!(report, "{} does not compile:\n{errors}", work.file(l).display());
+            return Ok(false);
+        }
+    };
+    let t = run_tests(&exe)?;
+    let total = t.passed + t.failed;
+    if progress.best_tests.is_none_or(|(p, _)| t.passed > p) {
+        progress.best_tests = Some((t.passed, total));
+    }
+    let _ = writeln!(report, "tests: {} of {total} pass", t.passed);
+    for (name, said) in &t.failures {
+        let _ = writeln!(report, "  {name} failed:\n{}", indent(said.trim_end(), "    "));
+    }
+    if t.failed > 0 || total == 0 {
+        return Ok(false);
+    }
+    match l.kind {
+        Kind::Unit => Ok(true),
+        Kind::Driving => drive(work, l, out_dir, progress, report),
+        Kind::Node => node(work, l, report),
+    }
+}
+
+fn indent(s: &str, by: &str) -> String {
+    s.lines()
+        .map(|l| format!("{by}{l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn drive(
+    work: &Work,
+    l: &Lesson,
+    out_dir: Option<&Path>,
+    progress: &mut Progress,
+    report: &mut String,
+) -> Result<bool> {
+    let exe = match build(&work.dir, &l.bin(), false)? {
+        Ok(exe) => exe,
+        Err(errors) => {
+            let _ = writeln!(report, "does not build:\n{errors}");
+            return Ok(false);
+        }
+    };
+    let out = Command::new(&exe)
+        .arg("score")
+        .stdin(Stdio::null())
+        .output()
+        .with_context(|| format!("running {}", exe.display()))?;
+    if !out.status.success() {
+        let _ = writeln!(
+            report,
+            "the scenarios did not run:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return Ok(false);
+    }
+    let score: LessonScore = serde_json::from_slice(&out.stdout)
+        .with_context(|| format!("{}: the score it printed", exe.display()))?;
+    let _ = writeln!(report, "{}", score_table(&score));
+    let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
+    for (i, s) in score.scenarios.iter().enumerate() {
+        let files = crate::plot::lesson_scenario(
+            &plots,
+            &format!("scenario-{}", i + 1),
+            &format!("lesson {}: {}", l.number, s.scenario.name),
+            s,
+        )?;
+        let _ = writeln!(
+            report,
+            "  plots: {}",
+            files
+                .iter()
+                .map(|f| f.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    for f in &score.findings {
+        let _ = writeln!(report, "  {f}");
+    }
+    if score.passed {
+        let total: f64 = score.scenarios.iter().map(|s| s.runs[0].abs_accel).sum();
+        if progress.best_abs_accel.is_none_or(|b| total < b) {
+            progress.best_abs_accel = Some(total);
+        }
+    }
+    Ok(score.passed)
+}
+
+/// The scores as a table: one row per scenario and driver.
+#[must_use]
+pub fn score_table(score: &LessonScore) -> String {
+    let mut s = format!(
+        "{:<32} {:<6} {:>5} {:>5} {:>8} {:>7} {:>9}\n",
+        "scenario", "driver", "red", "stops", "∫|a|dt", "v m/s", "lost s"
+    );
+    for sc in &score.scenarios {
+        for r in &sc.runs {
+            let _ = writeln!(
+                s,
+                "{:<32} {:<6} {:>5} {:>5} {:>8.2} {:>7.2} {:>9}",
+                sc.scenario.name,
+                r.driver,
+                r.red_light_crossings,
+                r.stops,
+                r.abs_accel,
+                r.avg_velocity_mps,
+                r.time_lost_s
+                    .map_or_else(|| "unfinished".to_owned(), |t| format!("{t:.1}"))
+            );
+        }
+    }
+    s
+}
+
+/// The ROS lesson: an RSU on an embedded master, the student's node
+/// against it; its countdown lines must arrive and count down.
+fn node(work: &Work, l: &Lesson, report: &mut String) -> Result<bool> {
+    let exe = match build(&work.dir, &l.bin(), false)? {
+        Ok(exe) => exe,
+        Err(errors) => {
+            let _ = writeln!(report, "does not build:\n{errors}");
+            return Ok(false);
+        }
+    };
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .map(|a| a.port())
+        .context("finding a free port for the master")?;
+    let uri = format!("http://127.0.0.1:{port}/");
+    let station = std::env::current_exe().context("finding the station executable")?;
+    let env = |c: &mut Command| {
+        c.env("ROS_MASTER_URI", &uri)
+            .env("ROS_IP", "127.0.0.1")
+            .env("ROS_HOME", work.dir.join("ros-home"))
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null());
+    };
+    let mut rsu_cmd = Command::new(&station);
+    rsu_cmd.args(["node", "rsu", "--embedded-master", "--green-s", "6", "--red-s", "6"]);
+    env(&mut rsu_cmd);
+    let rsu = Killed(
+        rsu_cmd
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .context("starting the RSU")?,
+    );
+    std::thread::sleep(Duration::from_millis(800));
+    let mut node_cmd = Command::new(&exe);
+    env(&mut node_cmd);
+    let mut child = Killed(
+        node_cmd
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .with_context(|| format!("starting {}", exe.display()))?,
+    );
+    let lines = read_lines(&mut child.0, NODE_FIRST_LINE, NODE_LISTEN);
+    let stderr = child.0.stderr.take();
+    drop(child);
+    drop(rsu);
+    let good: Vec<(String, f64)> = lines
+        .iter()
+        .filter_map(|line| {
+            let mut w = line.split_whitespace();
+            let (g, state, t, unit) = (w.next()?, w.next()?, w.next()?, w.next()?);
+            (g == "northbound" && matches!(state, "green" | "red") && unit == "s")
+                .then(|| Some((state.to_owned(), t.parse().ok()?)))
+                .flatten()
+        })
+        .collect();
+    let _ = writeln!(report, "your node printed {} lines; the last ones:", lines.len());
+    for line in lines.iter().rev().take(3).rev() {
+        let _ = writeln!(report, "  {line}");
+    }
+    let counts_down = good
+        .windows(2)
+        .any(|w| w[0].0 == w[1].0 && w[1].1 < w[0].1);
+    if good.len() >= NODE_LINES && counts_down {
+        let _ = writeln!(report, "the countdown arrives and counts down");
+        return Ok(true);
+    }
+    if lines.is_empty() {
+        let mut err = String::new();
+        if let Some(mut s) = stderr {
+            let _ = std::io::Read::read_to_string(&mut s, &mut err);
+        }
+        let _ = writeln!(
+            report,
+            "no line within {} s: does it subscribe to /spat and print each countdown?\n{}",
+            NODE_FIRST_LINE.as_secs(),
+            indent(err.trim_end(), "  ")
+        );
+    } else {
+        let _ = writeln!(
+            report,
+            "expected at least {NODE_LINES} lines `northbound green|red <s> s` counting down"
+        );
+    }
+    Ok(false)
+}
+
+/// A child killed when dropped.
+struct Killed(std::process::Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Lines a child prints: wait up to `first` for the first, then listen
+/// for `then`.
+fn read_lines(child: &mut std::process::Child, first: Duration, then: Duration) -> Vec<String> {
+    let Some(out) = child.stdout.take() else {
+        return Vec::new();
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                return;
+            }
+        }
+    });
+    let mut lines = Vec::new();
+    let start = Instant::now();
+    let mut deadline = start + first;
+    while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+        match rx.recv_timeout(left) {
+            Ok(line) => {
+                if lines.is_empty() {
+                    deadline = Instant::now() + then;
+                }
+                lines.push(line);
+            }
+            Err(_) => break,
+        }
+    }
+    lines
+}
+
+/// `station lesson list`.
+pub fn list(work: &Work) -> Result<String> {
+    let state = work.state()?;
+    let mut s = format!(
+        "{:>2}  {:<50} {:>4}  {:<8} {:>8} {:>9}\n",
+        "#", "lesson", "min", "state", "tests", "∫|a|dt"
+    );
+    for l in &LESSONS {
+        let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
+        let st = if p.passed {
+            "passed"
+        } else if p.attempts > 0 {
+            "working"
+        } else {
+            "new"
+        };
+        let _ = writeln!(
+            s,
+            "{:>2}  {:<50} {:>4}  {:<8} {:>8} {:>9}",
+            l.number,
+            l.title,
+            l.minutes,
+            st,
+            p.best_tests
+                .map_or_else(String::new, |(a, b)| format!("{a}/{b}")),
+            p.best_abs_accel
+                .map_or_else(String::new, |a| format!("{a:.2}"))
+        );
+    }
+    let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
+    let _ = writeln!(
+        s,
+        "{} of {} passed; {total} minutes in all. Your copies: {}",
+        state.lessons.values().filter(|p| p.passed).count(),
+        LESSONS.len(),
+        work.dir.display()
+    );
+    Ok(s)
+}
+
+/// `station lesson hint N`: the next hint (all of them once seen).
+pub fn hint(work: &Work, n: u8) -> Result<String> {
+    let l = lesson(n)?;
+    let mut state = work.state()?;
+    let p = state.lessons.entry(n).or_default();
+    p.hints_shown = (p.hints_shown + 1).min(l.hints.len());
+    let shown = p.hints_shown;
+    work.save(&state)?;
+    let mut s = format!("lesson {n}: {}\n", l.title);
+    for (i, h) in l.hints.iter().take(shown).enumerate() {
+        let _ = writeln!(s, "hint {}: {h}", i + 1);
+    }
+    if shown < l.hints.len() {
+        let _ = writeln!(s, "(again for the next hint)");
+    }
+    Ok(s)
+}
+
+/// `station lesson reset N`: the shipped exercise back, the copy kept as
+/// `<file>.bak`.
+pub fn reset(work: &Work, n: u8) -> Result<String> {
+    let l = lesson(n)?;
+    let file = work.file(l);
+    let bak = file.with_extension("rs.bak");
+    if file.exists() {
+        std::fs::copy(&file, &bak).with_context(|| format!("keeping {}", bak.display()))?;
+    }
+    std::fs::write(&file, l.exercise).with_context(|| format!("writing {}", file.display()))?;
+    Ok(format!(
+        "{} is the shipped exercise again (your copy: {})\n",
+        file.display(),
+        bak.display()
+    ))
+}
+
+/// `station lesson solution N`: only once the lesson has passed.
+pub fn solution(work: &Work, n: u8) -> Result<String> {
+    let l = lesson(n)?;
+    if !work.state()?.lessons.get(&n).is_some_and(|p| p.passed) {
+        bail!("lesson {n} has not passed yet: the solution is shown once it has (`station lesson run {n}`)");
+    }
+    Ok(l.solution.to_owned())
+}
+
+/// One row of the instructor's report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportRow {
+    pub lesson: u8,
+    pub title: String,
+    pub passed: bool,
+    pub attempts: u32,
+    pub best_tests: Option<String>,
+    pub best_abs_accel: Option<f64>,
+    /// From the first attempt to the first pass, s.
+    pub first_pass_s: Option<f64>,
+}
+
+/// The report's rows, every lesson.
+pub fn report_rows(work: &Work) -> Result<Vec<ReportRow>> {
+    let state = work.state()?;
+    Ok(LESSONS
+        .iter()
+        .map(|l| {
+            let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
+            ReportRow {
+                lesson: l.number,
+                title: l.title.to_owned(),
+                passed: p.passed,
+                attempts: p.attempts,
+                best_tests: p.best_tests.map(|(a, b)| format!("{a}/{b}")),
+                best_abs_accel: p.best_abs_accel,
+                first_pass_s: p
+                    .first_pass_unix
+                    .zip(p.first_attempt_unix)
+                    .map(|(pass, first)| pass - first),
+            }
+        })
+        .collect())
+}
+
+/// `station lesson report`: CSV or JSON.
+pub fn report(work: &Work, json: bool) -> Result<String> {
+    let rows = report_rows(work)?;
+    if json {
+        return serde_json::to_string_pretty(&rows).context("encoding the report");
+    }
+    let mut s = String::from("lesson,title,passed,attempts,best_tests,best_abs_accel,first_pass_s\n");
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},\"{}\",{},{},{},{},{}",
+            r.lesson,
+            r.title.replace('"', "\"\""),
+            r.passed,
+            r.attempts,
+            r.best_tests.unwrap_or_default(),
+            r.best_abs_accel.map_or_else(String::new, |a| format!("{a:.3}")),
+            r.first_pass_s.map_or_else(String::new, |t| format!("{t:.0}"))
+        );
+    }
+    Ok(s)
+}
+
+/// `station lesson watch [N]`: run the lesson, and again at every save of
+/// its file; `h` + enter shows a hint, `n` moves to the next lesson, `q`
+/// quits. Without N: the first lesson not yet passed.
+pub fn watch(work: &Work, n: Option<u8>, out: &mut dyn std::io::Write) -> Result<()> {
+    let state = work.state()?;
+    let mut n = match n {
+        Some(n) => lesson(n)?.number,
+        None => LESSONS
+            .iter()
+            .find(|l| !state.lessons.get(&l.number).is_some_and(|p| p.passed))
+            .map_or(1, |l| l.number),
+    };
+    let (keys_tx, keys) = std::sync::mpsc::channel::<String>();
+    std::thread::spawn(move || {
+        for line in std::io::stdin().lock().lines().map_while(Result::ok) {
+            if keys_tx.send(line.trim().to_owned()).is_err() {
+                return;
+            }
+        }
+    });
+    let mtime = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let mut seen = None;
+    loop {
+        let l = lesson(n)?;
+        let file = work.file(l);
+        let now = mtime(&file);
+        if now != seen {
+            seen = now;
+            let o = run(work, n, None)?;
+            writeln!(out, "{}", o.report)?;
+            writeln!(
+                out,
+                "watching {} (save to run again; h hint, n next, q quit)",
+                file.display()
+            )?;
+            out.flush()?;
+        }
+        match keys.recv_timeout(WATCH_POLL) {
+            Ok(k) if k == "q" => return Ok(()),
+            Ok(k) if k == "h" => writeln!(out, "{}", hint(work, n)?)?,
+            Ok(k) if k == "n" => {
+                if usize::from(n) < LESSONS.len() {
+                    n += 1;
+                    seen = None;
+                }
+            }
+            Ok(_) | Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+            // Input closed (a pipe): keep watching until killed.
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                std::thread::sleep(WATCH_POLL);
+            }
+        }
+    }
+}
+
+/// The maintainer's checker: every shipped exercise compiles and fails
+/// its tests; every solution passes its tests and clippy. Returns the
+/// report and whether all held.
+pub fn check(dir: &Path) -> Result<(String, bool)> {
+    let root = lessons::checkout().join("lessons");
+    let mut bins = Vec::new();
+    for l in &LESSONS {
+        bins.push((format!("e{:02}", l.number), root.join("exercises").join(l.file)));
+        bins.push((format!("s{:02}", l.number), root.join("solutions").join(l.file)));
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_package(dir, "lesson-check", &bins)?;
+    // One build of every harness, then each run alone.
+    let status = cargo(dir)
+        .args(["test", "--no-run", "--bins", "--quiet"])
+        .status()
+        .context("running cargo")?;
+    let mut s = String::new();
+    let mut ok = status.success();
+    if !ok {
+        let _ = writeln!(s, "the exercises or solutions do not all compile (see above)");
+    }
+    for l in &LESSONS {
+        let mut line = format!("{:>2} {:<50}", l.number, l.title);
+        for (bin, want_pass) in [(format!("e{:02}", l.number), false), (format!("s{:02}", l.number), true)] {
+            let verdict = match build(dir, &bin, true)? {
+                Err(e) => {
+                    ok = false;
+                    format!("{bin} does not compile: {}", e.lines().next().unwrap_or(""))
+                }
+                Ok(exe) => {
+                    let t = run_tests(&exe)?;
+                    let passes = t.failed == 0 && t.passed > 0;
+                    if passes == want_pass {
+                        format!("{bin} {}", if want_pass { "passes" } else { "fails as shipped" })
+                    } else {
+                        ok = false;
+                        format!(
+                            "{bin} {} ({} of {} tests pass)",
+                            if want_pass { "FAILS" } else { "PASSES AS SHIPPED" },
+                            t.passed,
+                            t.passed + t.failed
+                        )
+                    }
+                }
+            };
+            let _ = write!(line, "  {verdict}");
+        }
+        let _ = writeln!(s, "{line}");
+    }
+    let mut clippy = cargo(dir);
+    clippy.args(["clippy", "--quiet"]);
+    for l in &LESSONS {
+        clippy.args(["--bin", &format!("s{:02}", l.number)]);
+    }
+    let clean = clippy
+        .args(["--", "-D", "warnings"])
+        .status()
+        .context("running cargo clippy")?
+        .success();
+    let _ = writeln!(
+        s,
+        "clippy on the solutions: {}",
+        if clean { "clean" } else { "WARNINGS (see above)" }
+    );
+    Ok((s, ok && clean))
+}
