@@ -52,6 +52,8 @@ macro_rules! files {
     };
 }
 
+// A row of the table below: positional, as the table reads.
+#[allow(clippy::too_many_arguments)]
 const fn lesson(
     number: u8,
     (file, exercise, solution): (&'static str, &'static str, &'static str),
@@ -308,5 +310,37 @@ mod tests {
                 l.number
             );
         }
+    }
+
+    #[test]
+    fn the_books_schedule_and_chapters_follow_the_catalogue() {
+        let book = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../book/src");
+        let index = std::fs::read_to_string(book.join("lessons/README.md")).unwrap();
+        for l in &LESSONS {
+            let file = l.chapter.trim_start_matches("lessons/");
+            let row = index
+                .lines()
+                .find(|r| r.starts_with(&format!("| {} | [", l.number)))
+                .unwrap_or_else(|| panic!("no row for lesson {}", l.number));
+            assert!(
+                row.contains(&format!("]({file}) | {} |", l.minutes)),
+                "lesson {}: the book's row {row:?} does not say {} minutes and {file}",
+                l.number,
+                l.minutes
+            );
+            let chapter = std::fs::read_to_string(book.join(l.chapter)).unwrap();
+            assert!(
+                chapter.contains(&format!("lessons/exercises/{}:exercise", l.file)),
+                "{} does not include its exercise",
+                l.chapter
+            );
+            assert!(
+                chapter.contains(&format!("**{} minutes.**", l.minutes)),
+                "{}",
+                l.chapter
+            );
+        }
+        let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
+        assert_eq!(total, 490, "the book says eight hours and ten minutes");
     }
 }

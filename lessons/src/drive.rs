@@ -154,11 +154,18 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
     let course = waypoints::builtin::campus_lot();
     let groups = course.signal_groups();
     let plan = |green_s, red_s| {
-        SignalPlan::new(PlanConfig::fixed(groups.clone(), scenario.mode, green_s, red_s))
-            .expect("a scenario's plan is valid")
+        SignalPlan::new(PlanConfig::fixed(
+            groups.clone(),
+            scenario.mode,
+            green_s,
+            red_s,
+        ))
+        .expect("a scenario's plan is valid")
     };
     let route = waypoints::Route::new(&course).expect("the built-in course is valid");
-    let lane = route.lane("northbound").expect("the built-in lot has northbound");
+    let lane = route
+        .lane("northbound")
+        .expect("the built-in lot has northbound");
     let stop_m = lane.stops()[0].stop_m;
     let spec = VehicleSpec {
         name: name.to_owned(),
@@ -259,7 +266,11 @@ impl DriverLogic for PaperLesson {
             None => rule.target_mps,
             Some(stop) => {
                 // A car standing at the line asks at its target speed.
-                let v = if p.v_mps < 0.1 { rule.target_mps } else { p.v_mps };
+                let v = if p.v_mps < 0.1 {
+                    rule.target_mps
+                } else {
+                    p.v_mps
+                };
                 speed(stop.distance_m, v, rule.target_mps, sig)
             }
         })
@@ -408,7 +419,11 @@ pub fn score_paper(speed: fn(f64, f64, f64, &Signal) -> f64) -> LessonScore {
         }
         for (what, y, p) in [
             ("∫|a|dt", yours.abs_accel, paper.abs_accel),
-            ("average speed", yours.avg_velocity_mps, paper.avg_velocity_mps),
+            (
+                "average speed",
+                yours.avg_velocity_mps,
+                paper.avg_velocity_mps,
+            ),
         ] {
             if (y - p).abs() > SAME_AS_PAPER * p.abs().max(0.1) {
                 findings.push(format!(
@@ -450,7 +465,10 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
             ));
         }
         if y.time_lost_s.is_none() {
-            findings.push(format!("{}: your car did not finish its laps", s.scenario.name));
+            findings.push(format!(
+                "{}: your car did not finish its laps",
+                s.scenario.name
+            ));
         }
     }
     if yours > paper {
@@ -542,7 +560,11 @@ mod tests {
         let score = score_paper(published);
         assert!(score.passed, "{:?}", score.findings);
         for s in &score.scenarios {
-            assert_eq!(s.runs[0].abs_accel, s.runs[1].abs_accel, "{}", s.scenario.name);
+            assert_eq!(
+                s.runs[0].abs_accel, s.runs[1].abs_accel,
+                "{}",
+                s.scenario.name
+            );
         }
     }
 

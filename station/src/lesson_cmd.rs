@@ -47,12 +47,15 @@ pub fn default_dir() -> PathBuf {
 
 /// The target folder the lesson builds share.
 fn target_dir() -> PathBuf {
-    std::env::var_os("STATION_LESSONS_TARGET")
-        .map_or_else(|| lessons::checkout().join("target").join("lessons"), PathBuf::from)
+    std::env::var_os("STATION_LESSONS_TARGET").map_or_else(
+        || lessons::checkout().join("target").join("lessons"),
+        PathBuf::from,
+    )
 }
 
 fn lesson(n: u8) -> Result<&'static Lesson> {
-    lesson_by_number(n).ok_or_else(|| anyhow!("lesson {n}: there are lessons 1 to {}", LESSONS.len()))
+    lesson_by_number(n)
+        .ok_or_else(|| anyhow!("lesson {n}: there are lessons 1 to {}", LESSONS.len()))
 }
 
 /// One lesson's progress.
@@ -168,7 +171,8 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
     }
     let manifest = dir.join("Cargo.toml");
     if std::fs::read_to_string(&manifest).ok().as_deref() != Some(toml.as_str()) {
-        std::fs::write(&manifest, toml).with_context(|| format!("writing {}", manifest.display()))?;
+        std::fs::write(&manifest, toml)
+            .with_context(|| format!("writing {}", manifest.display()))?;
     }
     // The project's own lock: the same versions, nothing to resolve.
     let lock = dir.join("Cargo.lock");
@@ -197,7 +201,11 @@ fn build(dir: &Path, bin: &str, tests: bool) -> Result<std::result::Result<PathB
         c.arg("build");
     }
     let out = c
-        .args(["--bin", bin, "--message-format=json-diagnostic-rendered-ansi"])
+        .args([
+            "--bin",
+            bin,
+            "--message-format=json-diagnostic-rendered-ansi",
+        ])
         .env("CARGO_TERM_COLOR", "never")
         .output()
         .context("running cargo (is the Rust toolchain installed?)")?;
@@ -283,10 +291,23 @@ fn run_tests(exe: &Path) -> Result<TestRun> {
         } else if line == "failures:" || line.starts_with("test result:") {
             failures.extend(current.take());
         } else if let Some((_, said)) = &mut current {
-            if !line.starts_with("note: run with `RUST_BACKTRACE") {
-                said.push_str(line);
-                said.push('\n');
+            if line.starts_with("note: run with `RUST_BACKTRACE") || line.trim().is_empty() {
+                continue;
             }
+            // `thread 'tests::x' (123) panicked at 03_x.rs:65:9:` → `line 65:`
+            if let Some(at) = line
+                .strip_prefix("thread '")
+                .and_then(|l| l.split_once(" panicked at "))
+                .map(|(_, at)| at)
+            {
+                let place: Vec<&str> = at.trim_end_matches(':').rsplitn(3, ':').collect();
+                if let [_, line_no, _] = place[..] {
+                    let _ = write!(said, "line {line_no}: ");
+                    continue;
+                }
+            }
+            said.push_str(line);
+            said.push('\n');
         }
     }
     Ok(TestRun {
@@ -342,7 +363,11 @@ fn check_copy(
     let exe = match build(&work.dir, &bin, true)? {
         Ok(exe) => exe,
         Err(errors) => {
-            let _ = writeln!(report, "{} does not compile:\n{errors}", work.file(l).display());
+            let _ = writeln!(
+                report,
+                "{} does not compile:\n{errors}",
+                work.file(l).display()
+            );
             return Ok(false);
         }
     };
@@ -353,15 +378,28 @@ fn check_copy(
     }
     let _ = writeln!(report, "tests: {} of {total} pass", t.passed);
     for (name, said) in &t.failures {
-        let _ = writeln!(report, "  {name} failed:\n{}", indent(said.trim_end(), "    "));
+        let _ = writeln!(
+            report,
+            "  {name} failed:\n{}",
+            indent(said.trim_end(), "    ")
+        );
     }
     if t.failed > 0 || total == 0 {
         return Ok(false);
     }
+    let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
     match l.kind {
         Kind::Unit => Ok(true),
-        Kind::Driving => drive(work, l, out_dir, progress, report),
-        Kind::Node => node(work, l, report),
+        Kind::Driving => {
+            let score = drive(&work.dir, &l.bin(), l, &plots, report)?;
+            if let Some(total) = score {
+                if progress.best_abs_accel.is_none_or(|b| total < b) {
+                    progress.best_abs_accel = Some(total);
+                }
+            }
+            Ok(score.is_some())
+        }
+        Kind::Node => node(&work.dir, &l.bin(), report),
     }
 }
 
@@ -372,18 +410,20 @@ fn indent(s: &str, by: &str) -> String {
         .join("\n")
 }
 
+/// Drive binary `bin`'s scenarios and plot them into `plots`; its total
+/// ∫|a|dt if it passed.
 fn drive(
-    work: &Work,
+    dir: &Path,
+    bin: &str,
     l: &Lesson,
-    out_dir: Option<&Path>,
-    progress: &mut Progress,
+    plots: &Path,
     report: &mut String,
-) -> Result<bool> {
-    let exe = match build(&work.dir, &l.bin(), false)? {
+) -> Result<Option<f64>> {
+    let exe = match build(dir, bin, false)? {
         Ok(exe) => exe,
         Err(errors) => {
             let _ = writeln!(report, "does not build:\n{errors}");
-            return Ok(false);
+            return Ok(None);
         }
     };
     let out = Command::new(&exe)
@@ -397,15 +437,14 @@ fn drive(
             "the scenarios did not run:\n{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        return Ok(false);
+        return Ok(None);
     }
     let score: LessonScore = serde_json::from_slice(&out.stdout)
         .with_context(|| format!("{}: the score it printed", exe.display()))?;
     let _ = writeln!(report, "{}", score_table(&score));
-    let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
     for (i, s) in score.scenarios.iter().enumerate() {
         let files = crate::plot::lesson_scenario(
-            &plots,
+            plots,
             &format!("scenario-{}", i + 1),
             &format!("lesson {}: {}", l.number, s.scenario.name),
             s,
@@ -423,13 +462,9 @@ fn drive(
     for f in &score.findings {
         let _ = writeln!(report, "  {f}");
     }
-    if score.passed {
-        let total: f64 = score.scenarios.iter().map(|s| s.runs[0].abs_accel).sum();
-        if progress.best_abs_accel.is_none_or(|b| total < b) {
-            progress.best_abs_accel = Some(total);
-        }
-    }
-    Ok(score.passed)
+    Ok(score
+        .passed
+        .then(|| score.scenarios.iter().map(|s| s.runs[0].abs_accel).sum()))
 }
 
 /// The scores as a table: one row per scenario and driver.
@@ -460,8 +495,8 @@ pub fn score_table(score: &LessonScore) -> String {
 
 /// The ROS lesson: an RSU on an embedded master, the student's node
 /// against it; its countdown lines must arrive and count down.
-fn node(work: &Work, l: &Lesson, report: &mut String) -> Result<bool> {
-    let exe = match build(&work.dir, &l.bin(), false)? {
+fn node(dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
+    let exe = match build(dir, bin, false)? {
         Ok(exe) => exe,
         Err(errors) => {
             let _ = writeln!(report, "does not build:\n{errors}");
@@ -477,12 +512,20 @@ fn node(work: &Work, l: &Lesson, report: &mut String) -> Result<bool> {
     let env = |c: &mut Command| {
         c.env("ROS_MASTER_URI", &uri)
             .env("ROS_IP", "127.0.0.1")
-            .env("ROS_HOME", work.dir.join("ros-home"))
+            .env("ROS_HOME", dir.join("ros-home"))
             .env("RUST_LOG", "warn")
             .stdin(Stdio::null());
     };
     let mut rsu_cmd = Command::new(&station);
-    rsu_cmd.args(["node", "rsu", "--embedded-master", "--green-s", "6", "--red-s", "6"]);
+    rsu_cmd.args([
+        "node",
+        "rsu",
+        "--embedded-master",
+        "--green-s",
+        "6",
+        "--red-s",
+        "6",
+    ]);
     env(&mut rsu_cmd);
     let rsu = Killed(
         rsu_cmd
@@ -515,13 +558,15 @@ fn node(work: &Work, l: &Lesson, report: &mut String) -> Result<bool> {
                 .flatten()
         })
         .collect();
-    let _ = writeln!(report, "your node printed {} lines; the last ones:", lines.len());
+    let _ = writeln!(
+        report,
+        "your node printed {} lines; the last ones:",
+        lines.len()
+    );
     for line in lines.iter().rev().take(3).rev() {
         let _ = writeln!(report, "  {line}");
     }
-    let counts_down = good
-        .windows(2)
-        .any(|w| w[0].0 == w[1].0 && w[1].1 < w[0].1);
+    let counts_down = good.windows(2).any(|w| w[0].0 == w[1].0 && w[1].1 < w[0].1);
     if good.len() >= NODE_LINES && counts_down {
         let _ = writeln!(report, "the countdown arrives and counts down");
         return Ok(true);
@@ -713,7 +758,8 @@ pub fn report(work: &Work, json: bool) -> Result<String> {
     if json {
         return serde_json::to_string_pretty(&rows).context("encoding the report");
     }
-    let mut s = String::from("lesson,title,passed,attempts,best_tests,best_abs_accel,first_pass_s\n");
+    let mut s =
+        String::from("lesson,title,passed,attempts,best_tests,best_abs_accel,first_pass_s\n");
     for r in rows {
         let _ = writeln!(
             s,
@@ -723,8 +769,10 @@ pub fn report(work: &Work, json: bool) -> Result<String> {
             r.passed,
             r.attempts,
             r.best_tests.unwrap_or_default(),
-            r.best_abs_accel.map_or_else(String::new, |a| format!("{a:.3}")),
-            r.first_pass_s.map_or_else(String::new, |t| format!("{t:.0}"))
+            r.best_abs_accel
+                .map_or_else(String::new, |a| format!("{a:.3}")),
+            r.first_pass_s
+                .map_or_else(String::new, |t| format!("{t:.0}"))
         );
     }
     Ok(s)
@@ -785,6 +833,35 @@ pub fn watch(work: &Work, n: Option<u8>, out: &mut dyn std::io::Write) -> Result
     }
 }
 
+/// Whether harness `bin` passes (`want_pass`) or fails as it should: the
+/// verdict, and whether it held.
+fn verdict(dir: &Path, bin: &str, want_pass: bool) -> Result<(String, bool)> {
+    Ok(match build(dir, bin, true)? {
+        Err(e) => (
+            format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
+            false,
+        ),
+        Ok(exe) => {
+            let t = run_tests(&exe)?;
+            let passes = t.failed == 0 && t.passed > 0;
+            let said = match (want_pass, passes) {
+                (true, true) => "passes",
+                (false, false) => "fails as shipped",
+                (true, false) => "FAILS",
+                (false, true) => "PASSES AS SHIPPED",
+            };
+            (
+                format!(
+                    "{bin} {said} ({} of {} tests pass)",
+                    t.passed,
+                    t.passed + t.failed
+                ),
+                passes == want_pass,
+            )
+        }
+    })
+}
+
 /// The maintainer's checker: every shipped exercise compiles and fails
 /// its tests; every solution passes its tests and clippy. Returns the
 /// report and whether all held.
@@ -792,46 +869,59 @@ pub fn check(dir: &Path) -> Result<(String, bool)> {
     let root = lessons::checkout().join("lessons");
     let mut bins = Vec::new();
     for l in &LESSONS {
-        bins.push((format!("e{:02}", l.number), root.join("exercises").join(l.file)));
-        bins.push((format!("s{:02}", l.number), root.join("solutions").join(l.file)));
+        bins.push((
+            format!("e{:02}", l.number),
+            root.join("exercises").join(l.file),
+        ));
+        bins.push((
+            format!("s{:02}", l.number),
+            root.join("solutions").join(l.file),
+        ));
     }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     write_package(dir, "lesson-check", &bins)?;
-    // One build of every harness, then each run alone.
-    let status = cargo(dir)
+    // One build of every harness (the shipped exercises warn of their
+    // unused arguments: shown only if something fails), then each alone.
+    let built = cargo(dir)
         .args(["test", "--no-run", "--bins", "--quiet"])
-        .status()
+        .output()
         .context("running cargo")?;
     let mut s = String::new();
-    let mut ok = status.success();
+    let mut ok = built.status.success();
     if !ok {
-        let _ = writeln!(s, "the exercises or solutions do not all compile (see above)");
+        let _ = writeln!(
+            s,
+            "the exercises or solutions do not all compile:\n{}",
+            String::from_utf8_lossy(&built.stderr)
+        );
     }
     for l in &LESSONS {
         let mut line = format!("{:>2} {:<50}", l.number, l.title);
-        for (bin, want_pass) in [(format!("e{:02}", l.number), false), (format!("s{:02}", l.number), true)] {
-            let verdict = match build(dir, &bin, true)? {
-                Err(e) => {
-                    ok = false;
-                    format!("{bin} does not compile: {}", e.lines().next().unwrap_or(""))
-                }
-                Ok(exe) => {
-                    let t = run_tests(&exe)?;
-                    let passes = t.failed == 0 && t.passed > 0;
-                    if passes == want_pass {
-                        format!("{bin} {}", if want_pass { "passes" } else { "fails as shipped" })
-                    } else {
-                        ok = false;
-                        format!(
-                            "{bin} {} ({} of {} tests pass)",
-                            if want_pass { "FAILS" } else { "PASSES AS SHIPPED" },
-                            t.passed,
-                            t.passed + t.failed
-                        )
-                    }
-                }
-            };
+        for (bin, want_pass) in [
+            (format!("e{:02}", l.number), false),
+            (format!("s{:02}", l.number), true),
+        ] {
+            let (verdict, held) = verdict(dir, &bin, want_pass)?;
+            ok &= held;
             let _ = write!(line, "  {verdict}");
+        }
+        // A solution must pass what `station lesson run` asks beyond tests.
+        let bin = format!("s{:02}", l.number);
+        let mut said = String::new();
+        let beyond = match l.kind {
+            Kind::Unit => None,
+            Kind::Driving => {
+                Some(drive(dir, &bin, l, &dir.join("out").join(&bin), &mut said)?.is_some())
+            }
+            Kind::Node => Some(node(dir, &bin, &mut said)?),
+        };
+        match beyond {
+            Some(true) => line.push_str(" and its run"),
+            Some(false) => {
+                ok = false;
+                let _ = write!(line, "; its run FAILS:\n{}", indent(&said, "    "));
+            }
+            None => {}
         }
         let _ = writeln!(s, "{line}");
     }
@@ -848,7 +938,11 @@ pub fn check(dir: &Path) -> Result<(String, bool)> {
     let _ = writeln!(
         s,
         "clippy on the solutions: {}",
-        if clean { "clean" } else { "WARNINGS (see above)" }
+        if clean {
+            "clean"
+        } else {
+            "WARNINGS (see above)"
+        }
     );
     Ok((s, ok && clean))
 }

@@ -81,7 +81,7 @@ enum Command {
     /// tracked offline (rustlings-style).
     Lesson {
         /// The folder of your copies and progress (default: lessons/work
-        /// of the checkout, or $STATION_LESSONS_DIR).
+        /// of the checkout, or `STATION_LESSONS_DIR`).
         #[arg(long, global = true)]
         dir: Option<PathBuf>,
         #[command(subcommand)]
@@ -294,27 +294,22 @@ fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
 fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
     use station::lesson_cmd as l;
     let dir = dir.unwrap_or_else(l::default_dir);
-    if let LessonCmd::Check = command {
-        let (report, ok) = l::check(&dir.join("check"))?;
-        print!("{report}");
-        return Ok(ok);
-    }
-    let work = l::Work::open(&dir)?;
+    let work = || l::Work::open(&dir);
     let (text, ok) = match command {
-        LessonCmd::List => (l::list(&work)?, true),
+        LessonCmd::Check => l::check(&dir.join("check"))?,
+        LessonCmd::List => (l::list(&work()?)?, true),
         LessonCmd::Run { n, out } => {
-            let o = l::run(&work, n, out.as_deref())?;
+            let o = l::run(&work()?, n, out.as_deref())?;
             (o.report, o.passed)
         }
         LessonCmd::Watch { n } => {
-            l::watch(&work, n, &mut std::io::stdout())?;
+            l::watch(&work()?, n, &mut std::io::stdout())?;
             (String::new(), true)
         }
-        LessonCmd::Hint { n } => (l::hint(&work, n)?, true),
-        LessonCmd::Reset { n } => (l::reset(&work, n)?, true),
-        LessonCmd::Solution { n } => (l::solution(&work, n)?, true),
-        LessonCmd::Report { json } => (l::report(&work, json)?, true),
-        LessonCmd::Check => unreachable!("handled above"),
+        LessonCmd::Hint { n } => (l::hint(&work()?, n)?, true),
+        LessonCmd::Reset { n } => (l::reset(&work()?, n)?, true),
+        LessonCmd::Solution { n } => (l::solution(&work()?, n)?, true),
+        LessonCmd::Report { json } => (l::report(&work()?, json)?, true),
     };
     print!("{text}");
     Ok(ok)

@@ -248,9 +248,17 @@ pub fn lesson_scenario(
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
-    draw_lesson(&BitMapBackend::new(&png, (900, 700)).into_drawing_area(), title, s)
-        .with_context(|| format!("writing {}", png.display()))?;
-    draw_lesson(&SVGBackend::new(&svg, (900, 700)).into_drawing_area(), title, s)
-        .with_context(|| format!("writing {}", svg.display()))?;
+    draw_lesson(
+        &BitMapBackend::new(&png, (900, 700)).into_drawing_area(),
+        title,
+        s,
+    )
+    .with_context(|| format!("writing {}", png.display()))?;
+    draw_lesson(
+        &SVGBackend::new(&svg, (900, 700)).into_drawing_area(),
+        title,
+        s,
+    )
+    .with_context(|| format!("writing {}", svg.display()))?;
     Ok(vec![png, svg])
 }

@@ -4,7 +4,7 @@ use crate::station;
 
 #[test]
 fn every_command_has_help_with_an_example_and_no_future_features() {
-    let commands: [&[&str]; 13] = [
+    let commands: [&[&str]; 21] = [
         &[],
         &["console"],
         &["run"],
@@ -18,6 +18,14 @@ fn every_command_has_help_with_an_example_and_no_future_features() {
         &["node", "rsu"],
         &["node", "sim"],
         &["node", "vehicle"],
+        &["lesson", "list"],
+        &["lesson", "run"],
+        &["lesson", "watch"],
+        &["lesson", "hint"],
+        &["lesson", "reset"],
+        &["lesson", "solution"],
+        &["lesson", "check"],
+        &["lesson", "report"],
     ];
     for cmd in commands {
         let mut args = cmd.to_vec();

@@ -5,6 +5,7 @@ mod console;
 mod course;
 mod experiment;
 mod help;
+mod lesson;
 mod record;
 mod remote;
 mod run;

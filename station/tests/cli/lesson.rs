@@ -1,0 +1,188 @@
+//! `station lesson`: a student's copy with the solution put in passes, a
+//! typical mistake fails with a message that points at it, `watch` reruns
+//! on save, and the instructor's report lists exactly what passed.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::{scratch, station};
+
+/// The lesson tests build the same cargo package: one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+fn lesson(n: u8) -> &'static lessons::Lesson {
+    lessons::catalogue::lesson_by_number(n).expect("a lesson")
+}
+
+/// Put lesson `n`'s solution, with `from` replaced by `to`, in `dir`.
+fn put(dir: &Path, n: u8, from: &str, to: &str) {
+    let l = lesson(n);
+    assert!(
+        l.solution.contains(from),
+        "lesson {n}: {from:?} not in the solution"
+    );
+    std::fs::write(dir.join(l.file), l.solution.replacen(from, to, 1)).expect("writing the copy");
+}
+
+fn run(dir: &Path, n: u8) -> (bool, String) {
+    let d = dir.display().to_string();
+    let (ok, out, err) = station(&["lesson", "run", &n.to_string(), "--dir", &d]);
+    (ok, format!("{out}{err}"))
+}
+
+#[test]
+fn solutions_pass_and_typical_mistakes_fail_pointing_at_the_mistake() {
+    let _serial = serial();
+    let dir = scratch("lesson-mistakes");
+    let mistakes: [(u8, &str, &str, &str); 4] = [
+        (
+            1,
+            "let (phi1, phi2) = (a.lat_deg.to_radians(), b.lat_deg.to_radians());",
+            "let (phi1, phi2) = (a.lat_deg, b.lat_deg);",
+            "sin and cos take radians",
+        ),
+        (
+            3,
+            "let rest_of_segment = (1.0 - share) * length(seg);",
+            "let rest_of_segment = length(seg);",
+            "the nearest waypoint may be behind the car",
+        ),
+        (
+            8,
+            "(dx_m / (dt + TOLERANCE_S))",
+            "(dx_m / dt)",
+            "Δt includes the code's 1.5 s tolerance",
+        ),
+        (
+            10,
+            "(Some(light), Some(age)) if (0.0..=timeout_s).contains(&age) => Some(light),",
+            "(Some(light), _) => Some(light),",
+            "not to be trusted",
+        ),
+    ];
+    for (n, from, to, says) in mistakes {
+        put(&dir, n, from, from);
+        let (ok, out) = run(&dir, n);
+        assert!(ok, "lesson {n} with its solution:\n{out}");
+        assert!(out.contains("passed."), "{out}");
+        put(&dir, n, from, to);
+        let (ok, out) = run(&dir, n);
+        assert!(!ok, "lesson {n} with a mistake passed:\n{out}");
+        assert!(out.contains(says), "lesson {n}: {says:?} not in\n{out}");
+    }
+    // A driving lesson's run plots every scenario, PNG and SVG.
+    let plots = dir.join("out").join("l08");
+    for ext in ["png", "svg"] {
+        assert!(
+            plots.join(format!("scenario-1.{ext}")).is_file(),
+            "{}",
+            plots.display()
+        );
+    }
+}
+
+#[test]
+fn the_report_lists_exactly_the_lessons_passed() {
+    let _serial = serial();
+    let dir = scratch("lesson-report");
+    let d = dir.display().to_string();
+    for n in [2, 5] {
+        put(&dir, n, "", "");
+        assert!(run(&dir, n).0, "lesson {n}");
+    }
+    // A failing attempt at another lesson counts as an attempt, not a pass.
+    assert!(!run(&dir, 6).0);
+    let (ok, json, err) = station(&["lesson", "report", "--json", "--dir", &d]);
+    assert!(ok, "{err}");
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&json).expect("a JSON report");
+    assert_eq!(rows.len(), lessons::LESSONS.len());
+    let passed: Vec<u64> = rows
+        .iter()
+        .filter(|r| r["passed"] == true)
+        .filter_map(|r| r["lesson"].as_u64())
+        .collect();
+    assert_eq!(passed, [2, 5]);
+    assert_eq!(rows[5]["attempts"], 1);
+    assert!(rows[1]["first_pass_s"].as_f64().is_some_and(|t| t >= 0.0));
+    let (ok, csv, _) = station(&["lesson", "report", "--dir", &d]);
+    assert!(ok);
+    assert!(csv.starts_with("lesson,title,passed,attempts"), "{csv}");
+    assert_eq!(
+        csv.lines().filter(|l| l.contains(",true,")).count(),
+        2,
+        "{csv}"
+    );
+    // The solution is shown once a lesson has passed, not before.
+    let (ok, sol, _) = station(&["lesson", "solution", "2", "--dir", &d]);
+    assert!(ok && sol.contains("pub fn to_local"));
+    let (ok, _, err) = station(&["lesson", "solution", "3", "--dir", &d]);
+    assert!(!ok && err.contains("has not passed yet"), "{err}");
+    // Hints come one at a time, and reset brings the exercise back.
+    let (_, h1, _) = station(&["lesson", "hint", "3", "--dir", &d]);
+    assert!(h1.contains("hint 1:") && !h1.contains("hint 2:"), "{h1}");
+    let (_, h2, _) = station(&["lesson", "hint", "3", "--dir", &d]);
+    assert!(h2.contains("hint 2:"), "{h2}");
+    let (ok, _, _) = station(&["lesson", "reset", "2", "--dir", &d]);
+    assert!(ok);
+    let copy = std::fs::read_to_string(dir.join(lesson(2).file)).expect("the copy");
+    assert_eq!(copy, lesson(2).exercise);
+}
+
+#[test]
+fn watch_runs_again_when_the_file_is_saved() {
+    let _serial = serial();
+    let dir = scratch("lesson-watch");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(["lesson", "watch", "5", "--dir"])
+        .arg(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("station runs");
+    let (tx, rx) = std::sync::mpsc::channel();
+    let out = child.stdout.take().expect("stdout");
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let wait_for = |what: &str, limit: Duration| {
+        let start = Instant::now();
+        let mut seen = Vec::new();
+        while start.elapsed() < limit {
+            if let Ok(line) = rx.recv_timeout(Duration::from_millis(200)) {
+                let hit = line.contains(what);
+                seen.push(line);
+                if hit {
+                    return;
+                }
+            }
+        }
+        panic!(
+            "{what:?} did not appear within {limit:?}:\n{}",
+            seen.join("\n")
+        );
+    };
+    wait_for("not yet", Duration::from_secs(180));
+    put(&dir, 5, "", "");
+    wait_for("passed.", Duration::from_secs(120));
+    let mut stdin = child.stdin.take().expect("stdin");
+    writeln!(stdin, "q").expect("typing q");
+    let start = Instant::now();
+    while child.try_wait().expect("waiting").is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "q did not end watch"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
