@@ -41,7 +41,10 @@ impl Advisor for MyAdvisor {
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(|| lessons::drive::score_advisor(&MyAdvisor::default()));
+    lessons::drive::main(
+        || lessons::drive::score_advisor(&MyAdvisor::default()),
+        || lessons::drive::advised(MyAdvisor::default()),
+    );
 }
 
 #[cfg(test)]

@@ -25,7 +25,10 @@ pub fn trusted_light(predicted: Option<Signal>, age_s: Option<f64>, timeout_s: f
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(|| lessons::drive::score_fallback(trusted_light));
+    lessons::drive::main(
+        || lessons::drive::score_fallback(trusted_light),
+        || lessons::drive::fallback_lesson(trusted_light),
+    );
 }
 
 #[cfg(test)]

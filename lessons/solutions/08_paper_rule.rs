@@ -40,7 +40,10 @@ pub fn paper_speed(dx_m: f64, v_mps: f64, target_mps: f64, light: &Signal) -> f6
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(|| lessons::drive::score_paper(paper_speed));
+    lessons::drive::main(
+        || lessons::drive::score_paper(paper_speed),
+        || lessons::drive::paper_lesson(paper_speed),
+    );
 }
 
 #[cfg(test)]

@@ -515,19 +515,30 @@ pub fn score_fallback(
     }
 }
 
-/// An exercise's `main`: with the argument `score`, print the score as JSON
-/// (for `station lesson run`); otherwise say how to run it.
-pub fn main(score: impl FnOnce() -> LessonScore) {
-    if std::env::args().nth(1).as_deref() == Some("score") {
-        match serde_json::to_string(&score()) {
+/// An exercise's `main`. `score`: print the score as JSON (for `station
+/// lesson run`). `node ARGS`: be a car's ROS node (the `vehicle` node's
+/// arguments) driven by this lesson's driver, for a launch file's
+/// `driver: lesson-N`. Anything else: say how to run it.
+pub fn main(score: impl FnOnce() -> LessonScore, driver: impl FnOnce() -> Driver) {
+    let mut args = std::env::args();
+    let program = args.next().unwrap_or_default();
+    match args.next().as_deref() {
+        Some("score") => match serde_json::to_string(&score()) {
             Ok(json) => println!("{json}"),
             Err(e) => {
                 eprintln!("encoding the score: {e}");
                 std::process::exit(2);
             }
+        },
+        Some("node") => {
+            use clap::Parser;
+            let node_args = vehicle::node::car::Args::parse_from(
+                std::iter::once(format!("{program} node")).chain(args),
+            );
+            let code = ros_glue::node::main(|| vehicle::node::car::run_with(&node_args, driver()));
+            std::process::exit(i32::from(code != std::process::ExitCode::SUCCESS));
         }
-    } else {
-        println!("run this exercise with `station lesson run`");
+        _ => println!("run this exercise with `station lesson run`"),
     }
 }
 

@@ -66,12 +66,64 @@ pub struct Sim {
     pub laps: f64,
 }
 
+/// A car's driver: one of the project's, or a student's driving lesson
+/// (`lesson-9`: the advisor in the student's copy of lesson 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "String")]
+pub enum DriverChoice {
+    Kind(DriverKind),
+    Lesson(u8),
+}
+
+/// A driver name that is neither.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown driver {0:?}: expected one of human, non-adaptive, paper, glide, or lesson-N of a driving lesson ({1})")]
+pub struct UnknownDriver(String, String);
+
+fn driving_lessons() -> String {
+    lessons::LESSONS
+        .iter()
+        .filter(|l| l.kind == lessons::Kind::Driving)
+        .map(|l| format!("lesson-{}", l.number))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl TryFrom<String> for DriverChoice {
+    type Error = UnknownDriver;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        if let Some(n) = s.strip_prefix("lesson-") {
+            return n
+                .parse::<u8>()
+                .ok()
+                .filter(|n| {
+                    lessons::catalogue::lesson_by_number(*n)
+                        .is_some_and(|l| l.kind == lessons::Kind::Driving)
+                })
+                .map(Self::Lesson)
+                .ok_or_else(|| UnknownDriver(s.clone(), driving_lessons()));
+        }
+        s.parse()
+            .map(Self::Kind)
+            .map_err(|_| UnknownDriver(s.clone(), driving_lessons()))
+    }
+}
+
+impl std::fmt::Display for DriverChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Kind(k) => k.fmt(f),
+            Self::Lesson(n) => write!(f, "lesson-{n}"),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleEntry {
     pub name: String,
     pub lane: String,
-    pub driver: DriverKind,
+    pub driver: DriverChoice,
     /// Run this car's node on another machine over ssh (`user@host`), as
     /// roslaunch's machine entries do; key-based only.
     #[serde(default)]
@@ -132,6 +184,44 @@ fn ros_name_ok(s: &str) -> bool {
     let mut c = s.chars();
     c.next().is_some_and(|f| f.is_ascii_alphabetic())
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
+/// A lesson's driver runs from the student's built copy, on this machine,
+/// and drives a real car (a launch with no simulator) only once the lesson
+/// has passed its simulator scenarios.
+fn check_lesson_driver(at: &str, n: u8, remote: bool, simulated: bool) -> Result<()> {
+    if remote {
+        bail!("{at}.driver: lesson-{n} runs from your copy on this machine: leave out `host`");
+    }
+    let exe = crate::lesson_cmd::lesson_exe(n);
+    if !exe.is_file() {
+        bail!(
+            "{at}.driver: lesson-{n}: {} is not built yet: `station lesson run {n}` builds it",
+            exe.display()
+        );
+    }
+    if !simulated {
+        let dir = crate::lesson_cmd::default_dir();
+        let work = crate::lesson_cmd::Work { dir: dir.clone() };
+        let progress = work.state()?.lessons.get(&n).cloned().unwrap_or_default();
+        if !progress.passed {
+            bail!(
+                "{at}.driver: lesson-{n} has not passed its simulator scenarios ({}): it drives a real car once `station lesson run {n}` passes",
+                dir.display()
+            );
+        }
+        let file = lessons::catalogue::lesson_by_number(n).map(|l| work.file(l));
+        let now = file
+            .as_ref()
+            .and_then(|f| std::fs::read_to_string(f).ok())
+            .map(|t| crate::lesson_cmd::text_hash(&t));
+        if now.is_none() || now != progress.passed_hash {
+            bail!(
+                "{at}.driver: lesson-{n}: your copy changed since it passed: run `station lesson run {n}` again before it drives a real car"
+            );
+        }
+    }
+    Ok(())
 }
 
 impl Launch {
@@ -212,6 +302,9 @@ impl Launch {
                     course.name,
                     lanes.join(", ")
                 );
+            }
+            if let DriverChoice::Lesson(n) = v.driver {
+                check_lesson_driver(&at, n, v.host.is_some(), file.sim.is_some())?;
             }
             if let Some(h) = &v.host {
                 // ssh would read a leading '-' as an option.
@@ -353,15 +446,23 @@ impl Launch {
                 v.name.clone(),
                 "--lane".into(),
                 v.lane.clone(),
-                "--driver".into(),
-                v.driver.to_string(),
                 "--course".into(),
                 self.course_arg.clone(),
             ];
+            if let DriverChoice::Kind(k) = v.driver {
+                args.extend(["--driver".into(), k.to_string()]);
+            }
             if sim_time {
                 args.push("--sim-time".into());
             }
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
+            if let DriverChoice::Lesson(n) = v.driver {
+                // The student's binary is the car's node.
+                s.program = crate::lesson_cmd::lesson_exe(n);
+                s.args = std::iter::once("node".to_owned())
+                    .chain(args.clone())
+                    .collect();
+            }
             if let Some(host) = &v.host {
                 s.remote = Some(crate::supervisor::Remote {
                     destination: host.clone(),

@@ -45,6 +45,12 @@ pub fn default_dir() -> PathBuf {
     )
 }
 
+/// The student's built binary of lesson `n` (what `run` last built).
+#[must_use]
+pub fn lesson_exe(n: u8) -> PathBuf {
+    target_dir().join("debug").join(format!("l{n:02}"))
+}
+
 /// The target folder the lesson builds share.
 fn target_dir() -> PathBuf {
     std::env::var_os("STATION_LESSONS_TARGET").map_or_else(
@@ -72,6 +78,19 @@ pub struct Progress {
     pub first_attempt_unix: Option<f64>,
     pub first_pass_unix: Option<f64>,
     pub hints_shown: usize,
+    /// A hash of the copy as it last passed: a launch file's lesson driver
+    /// runs only code that passed as it is.
+    pub passed_hash: Option<u64>,
+}
+
+/// A hash of a file's text (`DefaultHasher`: stable on one toolchain,
+/// which is all a progress file needs).
+#[must_use]
+pub fn text_hash(text: &str) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut h);
+    h.finish()
 }
 
 /// Every lesson's progress, by number.
@@ -332,11 +351,16 @@ pub fn run(work: &Work, n: u8, out_dir: Option<&Path>) -> Result<Outcome> {
     progress.attempts += 1;
     progress.first_attempt_unix.get_or_insert_with(now_unix);
     let mut report = format!("lesson {n}: {}\n", l.title);
+    let text = std::fs::read_to_string(work.file(l))
+        .with_context(|| format!("reading {}", work.file(l).display()))?;
     let outcome = check_copy(work, l, out_dir, progress, &mut report);
     let passed = matches!(outcome, Ok(true));
-    if passed && !progress.passed {
-        progress.passed = true;
-        progress.first_pass_unix = Some(now_unix());
+    if passed {
+        progress.passed_hash = Some(text_hash(&text));
+        if !progress.passed {
+            progress.passed = true;
+            progress.first_pass_unix = Some(now_unix());
+        }
     }
     work.save(&state)?;
     outcome?;

@@ -186,3 +186,94 @@ fn watch_runs_again_when_the_file_is_saved() {
         std::thread::sleep(Duration::from_millis(100));
     }
 }
+
+fn station_in(lessons_dir: &Path, args: &[&str], uri: &str) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(args)
+        .env("STATION_LESSONS_DIR", lessons_dir)
+        .env("ROS_MASTER_URI", uri)
+        .env("ROS_IP", "127.0.0.1")
+        .env("ROS_HOME", lessons_dir.join("ros-home"))
+        .stdin(Stdio::null())
+        .output()
+        .expect("station runs");
+    (
+        out.status.success(),
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        ),
+    )
+}
+
+/// The student's advisor of lesson 9 drives a car of a launch file: in the
+/// simulated lot beside a glide car, and on a real car only once it passed.
+#[test]
+fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
+    let _serial = serial();
+    let dir = scratch("lesson-driver");
+    let uri = format!("http://127.0.0.1:{}/", system_tests::free_port());
+    let base = lessons_launch();
+    let real = dir.join("real.yaml");
+    std::fs::write(
+        &real,
+        base.replace("sim: { speed_factor: 10, laps: 2 }\n", "")
+            .replace("  - { name: car2, lane: southbound, driver: glide }\n", ""),
+    )
+    .expect("writing a launch file");
+    let real_arg = real.display().to_string();
+    let run_real = || station_in(&dir, &["run", &real_arg, "--duration-s", "3"], &uri);
+    let (ok, out) = run_real();
+    // Not passed (and, on a fresh machine, not even built): refused.
+    assert!(!ok && out.contains("vehicles[0].driver: lesson-9"), "{out}");
+    assert!(
+        out.contains("is not built yet") || out.contains("has not passed its simulator scenarios"),
+        "{out}"
+    );
+    // Solve it.
+    let d = dir.display().to_string();
+    put(&dir, 9, "", "");
+    let (ok, _, _) = station(&["lesson", "run", "9", "--dir", &d]);
+    assert!(ok, "the solution passes");
+    // A copy changed since it passed does not drive a real car...
+    let file = dir.join(lesson(9).file);
+    std::fs::write(&file, format!("{}\n// a change\n", lesson(9).solution)).expect("editing");
+    let (ok, out) = run_real();
+    assert!(!ok && out.contains("changed since it passed"), "{out}");
+    // ...the copy that passed does.
+    std::fs::write(&file, lesson(9).solution).expect("restoring");
+    let (ok, out) = run_real();
+    assert!(ok, "{out}");
+    // The simulated lot: the student's car beside a glide car.
+    let sim = dir.join("sim.yaml");
+    std::fs::write(&sim, &base).expect("writing a launch file");
+    let (ok, out) = station_in(&dir, &["run", &sim.display().to_string()], &uri);
+    assert!(ok, "{out}");
+    let rows: Vec<&str> = out
+        .lines()
+        .filter(|l| {
+            (l.starts_with("car1 ") || l.starts_with("car2 ")) && l.split_whitespace().count() == 7
+        })
+        .collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    for r in rows {
+        let cols: Vec<&str> = r.split_whitespace().collect();
+        assert_eq!(
+            (cols[2], cols[5]),
+            ("true", "0"),
+            "finished, no red crossing: {out}"
+        );
+    }
+    assert!(crate::left_behind(&uri).is_empty());
+}
+
+/// The simulated crosswalk with car1 driven by lesson 9.
+fn lessons_launch() -> String {
+    let base = station::launch::BUILTIN[0].1;
+    assert!(base.contains("{ name: car1, lane: northbound, driver: glide }"));
+    base.replace(
+        "{ name: car1, lane: northbound, driver: glide }",
+        "{ name: car1, lane: northbound, driver: lesson-9 }",
+    )
+}

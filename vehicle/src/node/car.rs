@@ -41,8 +41,16 @@ pub struct Args {
     pub sim_time: bool,
 }
 
-/// Run the node until ROS shuts down.
+/// Run the node until ROS shuts down, with the driver `--driver` names.
 pub fn run(a: &Args) -> Result<()> {
+    run_with(a, Driver::new(a.driver, a.seed))
+}
+
+/// Run the node with `driver` (a lesson's, say) instead of `--driver`'s.
+pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
+    let name = driver
+        .kind()
+        .map_or_else(|| "custom".to_owned(), |k| k.to_string());
     if !(a.rate_hz.is_finite() && a.rate_hz > 0.0 && a.rate_hz <= 1000.0) {
         return Err(anyhow!(
             "--rate-hz {}: expected a rate in (0, 1000] Hz",
@@ -59,7 +67,7 @@ pub fn run(a: &Args) -> Result<()> {
     ros_glue::master::default_to_loopback();
     ros_glue::node::init(&a.name, a.sim_time)?;
     let onboard = Arc::new(Mutex::new(Onboard::new(
-        Driver::new(a.driver, a.seed),
+        driver,
         crate::params::Limits::default(),
         course.speed_limit_mps,
     )));
@@ -86,7 +94,7 @@ pub fn run(a: &Args) -> Result<()> {
     let status_topic = format!("/{}/status", a.name);
     let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
     let status_pub = publish::<intersection_msgs::VehicleStatus>(&status_topic, 2)?;
-    tracing::info!(name = %a.name, lane = %a.lane, driver = %a.driver, "vehicle running");
+    tracing::info!(name = %a.name, lane = %a.lane, driver = %name, "vehicle running");
     let rate = rosrust::rate(a.rate_hz);
     let dt = 1.0 / a.rate_hz;
     let mut last_advisory = None;
@@ -101,7 +109,7 @@ pub fn run(a: &Args) -> Result<()> {
                 header: crate::ros::header(now),
                 vehicle: a.name.clone(),
                 lane: a.lane.clone(),
-                driver: a.driver.to_string(),
+                driver: name.clone(),
                 speed_mps: c.speed_mps,
                 target_mps: c.command.target_mps,
                 distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
