@@ -215,6 +215,15 @@ impl Requests {
                         Ok(())
                     })
             }
+            R::LoadLessons => lesson_rows().map(|rows| {
+                let _ = self
+                    .tx
+                    .send(Action::Lessons(console::LessonAction::Loaded(rows)));
+            }),
+            R::RunLesson(n) => {
+                run_lesson(&self.tx, n);
+                Ok(())
+            }
             R::Resume { path, config } => crate::journal::recover(Path::new(&path), config)
                 .and_then(|r| {
                     self.journal = Some(crate::journal::Journal::reopen(Path::new(&path))?);
@@ -230,4 +239,61 @@ impl Requests {
             let _ = self.tx.send(Action::Notice(format!("{e:#}")));
         }
     }
+}
+
+/// The lessons with the student's progress (the default lessons folder).
+fn lesson_rows() -> Result<Vec<console::LessonRow>> {
+    let work = crate::lesson_cmd::Work::open(&crate::lesson_cmd::default_dir())?;
+    let state = work.state()?;
+    Ok(lessons::LESSONS
+        .iter()
+        .map(|l| {
+            let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
+            console::LessonRow {
+                number: l.number,
+                title: l.title.to_owned(),
+                minutes: l.minutes,
+                state: if p.passed {
+                    "passed"
+                } else if p.attempts > 0 {
+                    "working"
+                } else {
+                    "new"
+                }
+                .to_owned(),
+                driving: l.kind == lessons::Kind::Driving,
+            }
+        })
+        .collect())
+}
+
+/// `station lesson run N` as a child (its output is not the terminal's);
+/// its verdict comes back as an action.
+fn run_lesson(tx: &mpsc::Sender<Action>, n: u8) {
+    let tx = tx.clone();
+    std::thread::spawn(move || {
+        let out = std::env::current_exe().and_then(|exe| {
+            std::process::Command::new(exe)
+                .args(["lesson", "run", &n.to_string()])
+                .stdin(std::process::Stdio::null())
+                .output()
+        });
+        let (passed, summary) = match out {
+            Ok(o) => {
+                let text = String::from_utf8_lossy(&o.stdout);
+                let tests = text
+                    .lines()
+                    .find(|l| l.starts_with("tests:"))
+                    .unwrap_or("did not compile")
+                    .to_owned();
+                (o.status.success(), tests)
+            }
+            Err(e) => (false, format!("could not run it: {e}")),
+        };
+        let _ = tx.send(Action::Lessons(console::LessonAction::Done {
+            number: n,
+            passed,
+            summary,
+        }));
+    });
 }

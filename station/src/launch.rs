@@ -186,6 +186,42 @@ fn ros_name_ok(s: &str) -> bool {
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
 }
 
+/// Every vehicle entry: a ROS name used once, a lane of the course, an
+/// ssh destination that is one, a lesson driver that may drive.
+fn check_vehicles(file: &LaunchFile, course: &waypoints::Course, source: &str) -> Result<()> {
+    for (i, v) in file.vehicles.iter().enumerate() {
+        let at = format!("{source}: vehicles[{i}]");
+        if !ros_name_ok(&v.name) {
+            bail!(
+                "{at}.name: {:?} is not a ROS name (a letter, then letters, digits or _)",
+                v.name
+            );
+        }
+        if file.vehicles[..i].iter().any(|o| o.name == v.name) {
+            bail!("{at}.name: {:?} is used twice", v.name);
+        }
+        if course.lane(&v.lane).is_none() {
+            let lanes: Vec<&str> = course.lanes.iter().map(|l| l.name.as_str()).collect();
+            bail!(
+                "{at}.lane: {:?} is not a lane of course {:?} (it has {})",
+                v.lane,
+                course.name,
+                lanes.join(", ")
+            );
+        }
+        if let DriverChoice::Lesson(n) = v.driver {
+            check_lesson_driver(&at, n, v.host.is_some(), file.sim.is_some())?;
+        }
+        if let Some(h) = &v.host {
+            // ssh would read a leading '-' as an option.
+            if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
+                bail!("{at}.host: {h:?} is not an ssh destination (user@host)");
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A lesson's driver runs from the student's built copy, on this machine,
 /// and drives a real car (a launch with no simulator) only once the lesson
 /// has passed its simulator scenarios.
@@ -283,36 +319,7 @@ impl Launch {
             file.light.red_s,
         );
         SignalPlan::new(plan.clone()).map_err(|e| anyhow!("{source}: light.{e}"))?;
-        for (i, v) in file.vehicles.iter().enumerate() {
-            let at = format!("{source}: vehicles[{i}]");
-            if !ros_name_ok(&v.name) {
-                bail!(
-                    "{at}.name: {:?} is not a ROS name (a letter, then letters, digits or _)",
-                    v.name
-                );
-            }
-            if file.vehicles[..i].iter().any(|o| o.name == v.name) {
-                bail!("{at}.name: {:?} is used twice", v.name);
-            }
-            if course.lane(&v.lane).is_none() {
-                let lanes: Vec<&str> = course.lanes.iter().map(|l| l.name.as_str()).collect();
-                bail!(
-                    "{at}.lane: {:?} is not a lane of course {:?} (it has {})",
-                    v.lane,
-                    course.name,
-                    lanes.join(", ")
-                );
-            }
-            if let DriverChoice::Lesson(n) = v.driver {
-                check_lesson_driver(&at, n, v.host.is_some(), file.sim.is_some())?;
-            }
-            if let Some(h) = &v.host {
-                // ssh would read a leading '-' as an option.
-                if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
-                    bail!("{at}.host: {h:?} is not an ssh destination (user@host)");
-                }
-            }
-        }
+        check_vehicles(&file, &course, source)?;
         for (i, o) in file.ssh_options.iter().enumerate() {
             if o.is_empty() || o.contains(['\n', '\r', '\0']) {
                 bail!("{source}: ssh_options[{i}]: {o:?} is not an ssh argument");
@@ -368,6 +375,33 @@ impl Launch {
             .is_some_and(|s| (s.speed_factor - 1.0).abs() > 1e-9)
     }
 
+    /// The simulator's arguments.
+    fn sim_args(&self, sim: &Sim, summary: Option<&Path>) -> Vec<String> {
+        let cars: Vec<String> = self
+            .file
+            .vehicles
+            .iter()
+            .map(|v| format!("{}:{}", v.name, v.lane))
+            .collect();
+        let mut args = vec![
+            "--course".into(),
+            self.course_arg.clone(),
+            "--cars".into(),
+            cars.join(","),
+            "--speed-factor".into(),
+            sim.speed_factor.to_string(),
+            "--laps".into(),
+            sim.laps.to_string(),
+        ];
+        if let Some(s) = summary {
+            args.extend(["--summary".into(), s.display().to_string()]);
+        }
+        if self.file.master == MasterMode::Embedded {
+            args.push("--embedded-master".into());
+        }
+        args
+    }
+
     /// The processes, in start order (the one that may host the master
     /// first). `summary`: where the simulator writes its end-of-run summary.
     #[must_use]
@@ -394,29 +428,8 @@ impl Launch {
         let sim_time = self.sim_time();
         let mut out = Vec::new();
         if let Some(sim) = &f.sim {
-            let cars: Vec<String> = f
-                .vehicles
-                .iter()
-                .map(|v| format!("{}:{}", v.name, v.lane))
-                .collect();
-            let mut args = vec![
-                "--course".into(),
-                self.course_arg.clone(),
-                "--cars".into(),
-                cars.join(","),
-                "--speed-factor".into(),
-                sim.speed_factor.to_string(),
-                "--laps".into(),
-                sim.laps.to_string(),
-            ];
-            if let Some(s) = summary {
-                args.extend(["--summary".into(), s.display().to_string()]);
-            }
-            if embed {
-                args.push("--embedded-master".into());
-            }
             // The sim's run ends the session: it is not restarted when done.
-            let mut s = spec("sim", Node::Sim, args);
+            let mut s = spec("sim", Node::Sim, self.sim_args(sim, summary));
             s.restart.on_failure = false;
             out.push(s);
         }

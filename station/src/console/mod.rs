@@ -126,6 +126,50 @@ pub enum Action {
     },
     /// Something the console's I/O wants shown.
     Notice(String),
+    /// On the lessons screen.
+    Lessons(LessonAction),
+}
+
+/// What the lessons screen does.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LessonAction {
+    /// Open or close it.
+    Toggle,
+    Up,
+    Down,
+    /// Run the selected lesson (a driving lesson: its scenarios).
+    Run,
+    /// The lessons and the student's progress, read from disk.
+    Loaded(Vec<LessonRow>),
+    /// A lesson's run ended.
+    Done {
+        number: u8,
+        passed: bool,
+        summary: String,
+    },
+}
+
+/// A lesson as the console lists it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LessonRow {
+    pub number: u8,
+    pub title: String,
+    pub minutes: u32,
+    /// new, working or passed.
+    pub state: String,
+    /// Checked in the simulator.
+    pub driving: bool,
+}
+
+/// The lessons screen.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct LessonsView {
+    pub rows: Vec<LessonRow>,
+    pub selected: usize,
+    /// The lesson being run.
+    pub running: Option<u8>,
+    /// The last run's outcome.
+    pub last: Option<String>,
 }
 
 /// A recording in progress.
@@ -166,6 +210,10 @@ pub enum Request {
         path: String,
         config: RecorderConfig,
     },
+    /// Read the lessons and the progress.
+    LoadLessons,
+    /// Run lesson N (`station lesson run N`).
+    RunLesson(u8),
 }
 
 /// The console's whole state.
@@ -191,6 +239,8 @@ pub struct App {
     pub recording: Option<Recording>,
     /// The lane name being typed, before a recording starts.
     pub prompt: Option<LanePrompt>,
+    /// The lessons screen, when open.
+    pub lessons: Option<LessonsView>,
     /// A journal found at start-up, waiting to be resumed.
     pub journal_found: Option<String>,
     /// How recordings take waypoints (spacing etc.).
@@ -236,6 +286,7 @@ impl App {
             selected: 0,
             recording: None,
             prompt: None,
+            lessons: None,
             journal_found: None,
             recorder_config: RecorderConfig::default(),
         }
@@ -343,6 +394,59 @@ impl App {
             }
             Action::Resumed { car, recorder } => self.resumed(car, *recorder),
             Action::Notice(m) => self.message = Some(m),
+            Action::Lessons(l) => return self.lesson_screen(l),
+        }
+        None
+    }
+
+    /// An action of the lessons screen.
+    fn lesson_screen(&mut self, action: LessonAction) -> Option<Request> {
+        match action {
+            LessonAction::Toggle => {
+                if self.lessons.take().is_none() {
+                    self.lessons = Some(LessonsView::default());
+                    return Some(Request::LoadLessons);
+                }
+            }
+            LessonAction::Up => {
+                if let Some(v) = &mut self.lessons {
+                    v.selected = v.selected.saturating_sub(1);
+                }
+            }
+            LessonAction::Down => {
+                if let Some(v) = &mut self.lessons {
+                    v.selected = (v.selected + 1).min(v.rows.len().saturating_sub(1));
+                }
+            }
+            LessonAction::Run => {
+                let v = self.lessons.as_mut()?;
+                if v.running.is_some() {
+                    return None;
+                }
+                let n = v.rows.get(v.selected)?.number;
+                v.running = Some(n);
+                return Some(Request::RunLesson(n));
+            }
+            LessonAction::Loaded(rows) => {
+                if let Some(v) = &mut self.lessons {
+                    v.selected = v.selected.min(rows.len().saturating_sub(1));
+                    v.rows = rows;
+                }
+            }
+            LessonAction::Done {
+                number,
+                passed,
+                summary,
+            } => {
+                if let Some(v) = &mut self.lessons {
+                    v.running = None;
+                    v.last = Some(format!(
+                        "lesson {number} {}: {summary}",
+                        if passed { "passed" } else { "not yet" }
+                    ));
+                    return Some(Request::LoadLessons);
+                }
+            }
         }
         None
     }
@@ -357,6 +461,15 @@ impl App {
                 KeyCode::Backspace => Action::PromptBackspace,
                 KeyCode::Enter => Action::PromptConfirm,
                 KeyCode::Esc => Action::PromptCancel,
+                _ => return None,
+            }
+        } else if self.lessons.is_some() {
+            match code {
+                KeyCode::Up | KeyCode::Char('k') => Action::Lessons(LessonAction::Up),
+                KeyCode::Down | KeyCode::Char('j') => Action::Lessons(LessonAction::Down),
+                KeyCode::Enter => Action::Lessons(LessonAction::Run),
+                KeyCode::Esc | KeyCode::Char('L') => Action::Lessons(LessonAction::Toggle),
+                KeyCode::Char('q') => Action::Quit,
                 _ => return None,
             }
         } else {
@@ -533,7 +646,7 @@ impl App {
 }
 
 /// The key bindings (shown in the footer and the help).
-pub const KEYS: [(&str, &str); 8] = [
+pub const KEYS: [(&str, &str); 9] = [
     ("q", "quit"),
     ("?", "help"),
     ("tab", "field"),
@@ -542,6 +655,7 @@ pub const KEYS: [(&str, &str); 8] = [
     ("enter", "send"),
     ("c/r", "car/rec/pause"),
     ("b/e/s", "mark/save"),
+    ("L", "lessons"),
 ];
 
 /// A key (as crossterm reports it) as an action.
@@ -562,6 +676,7 @@ pub fn key_action(code: ratatui::crossterm::event::KeyCode) -> Option<Action> {
         KeyCode::Char('b') => Action::Mark(Mark::Begin),
         KeyCode::Char('e') => Action::Mark(Mark::End),
         KeyCode::Char('s') => Action::SaveRecording,
+        KeyCode::Char('L') => Action::Lessons(LessonAction::Toggle),
         KeyCode::Enter => Action::Submit,
         _ => return None,
     })

@@ -390,3 +390,47 @@ fn the_lane_name_can_be_typed_and_escape_cancels() {
     assert_eq!(b.update(Action::Key(KeyCode::Esc)), None);
     assert!(b.prompt.is_none() && b.recording.is_none() && !b.quit);
 }
+
+#[test]
+fn the_lessons_screen_lists_progress_and_runs_the_selected_lesson() {
+    let mut a = with_telemetry();
+    assert_eq!(
+        a.update(Action::Key(KeyCode::Char('L'))),
+        Some(Request::LoadLessons)
+    );
+    let rows = lessons::LESSONS
+        .iter()
+        .map(|l| LessonRow {
+            number: l.number,
+            title: l.title.to_owned(),
+            minutes: l.minutes,
+            state: if l.number < 3 { "passed" } else { "new" }.to_owned(),
+            driving: l.kind == lessons::Kind::Driving,
+        })
+        .collect();
+    a.update(Action::Lessons(LessonAction::Loaded(rows)));
+    // While it is open, keys move and run; recording keys do nothing.
+    assert_eq!(a.update(Action::Key(KeyCode::Char('r'))), None);
+    assert!(a.prompt.is_none());
+    for _ in 0..7 {
+        a.update(Action::Key(KeyCode::Down));
+    }
+    assert_eq!(
+        a.update(Action::Key(KeyCode::Enter)),
+        Some(Request::RunLesson(8))
+    );
+    // One run at a time.
+    assert_eq!(a.update(Action::Key(KeyCode::Enter)), None);
+    insta::assert_snapshot!("lessons_80x24", screen(&a, 80, 24));
+    assert_eq!(
+        a.update(Action::Lessons(LessonAction::Done {
+            number: 8,
+            passed: true,
+            summary: "tests: 4 of 4 pass".into()
+        })),
+        Some(Request::LoadLessons)
+    );
+    assert!(screen(&a, 80, 24).contains("lesson 8 passed: tests: 4 of 4 pass"));
+    a.update(Action::Key(KeyCode::Esc));
+    assert!(a.lessons.is_none());
+}

@@ -81,6 +81,65 @@ impl App {
         if self.show_help {
             Self::draw_help(frame, area);
         }
+        if let Some(v) = &self.lessons {
+            Self::draw_lessons(frame, area, v);
+        }
+    }
+
+    fn draw_lessons(frame: &mut Frame<'_>, area: Rect, v: &super::LessonsView) {
+        let w = area.width.min(72);
+        let h = u16::try_from(v.rows.len() + 6)
+            .unwrap_or(18)
+            .min(area.height);
+        let popup = Rect::new(
+            area.x + (area.width - w) / 2,
+            area.y + (area.height - h) / 2,
+            w,
+            h,
+        );
+        let mut lines: Vec<Line<'_>> = v
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let style = match r.state.as_str() {
+                    "passed" => Style::new().fg(Color::Green),
+                    "working" => Style::new().fg(Color::Yellow),
+                    _ => Style::new(),
+                };
+                let style = if i == v.selected {
+                    style.add_modifier(Modifier::REVERSED)
+                } else {
+                    style
+                };
+                Line::from(Span::styled(
+                    format!(
+                        "{:>2} {:<44} {:>3} min {:<7}{}",
+                        r.number,
+                        r.title.chars().take(44).collect::<String>(),
+                        r.minutes,
+                        r.state,
+                        if r.driving { " sim" } else { "" }
+                    ),
+                    style,
+                ))
+            })
+            .collect();
+        lines.push(Line::from(""));
+        lines.push(Line::from(match (v.running, &v.last) {
+            (Some(n), _) => format!("running lesson {n} ..."),
+            (None, Some(last)) => last.clone(),
+            (None, None) => {
+                "↑/↓ pick, enter runs it (a sim lesson: its scenarios), L closes".to_owned()
+            }
+        }));
+        frame.render_widget(Clear, popup);
+        frame.render_widget(
+            Paragraph::new(lines)
+                .wrap(ratatui::widgets::Wrap { trim: false })
+                .block(Block::bordered().title(" lessons ")),
+            popup,
+        );
     }
 
     fn draw_map(&self, frame: &mut Frame<'_>, area: Rect) {
