@@ -142,6 +142,7 @@ fn watch_runs_again_when_the_file_is_saved() {
     let dir = scratch("lesson-watch");
     let mut child = Command::new(env!("CARGO_BIN_EXE_station"))
         .args(["lesson", "watch", "5", "--dir"])
+        .env("CARGO_NET_OFFLINE", "true")
         .arg(&dir)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -191,6 +192,7 @@ fn station_in(lessons_dir: &Path, args: &[&str], uri: &str) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_station"))
         .args(args)
         .env("STATION_LESSONS_DIR", lessons_dir)
+        .env("CARGO_NET_OFFLINE", "true")
         .env("ROS_MASTER_URI", uri)
         .env("ROS_IP", "127.0.0.1")
         .env("ROS_HOME", lessons_dir.join("ros-home"))

@@ -20,6 +20,9 @@ pub fn station(args: &[&str]) -> (bool, String, String) {
         stderr,
     } = Command::new(env!("CARGO_BIN_EXE_station"))
         .args(args)
+        // A lesson's build needs no network: the project's lock, crates
+        // already in cargo's cache.
+        .env("CARGO_NET_OFFLINE", "true")
         .output()
         .expect("station runs");
     (
