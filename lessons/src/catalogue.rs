@@ -340,6 +340,19 @@ mod tests {
                 l.chapter
             );
         }
+        let guide = std::fs::read_to_string(book.join("instructor.md")).unwrap();
+        for l in &LESSONS {
+            let row = guide
+                .lines()
+                .find(|r| r.starts_with(&format!("| {} | ", l.number)))
+                .unwrap_or_else(|| panic!("the instructor's schedule has no lesson {}", l.number));
+            assert!(
+                row.ends_with(&format!("| {} |", l.minutes)),
+                "the instructor's schedule says {row:?} for lesson {} ({} minutes)",
+                l.number,
+                l.minutes
+            );
+        }
         let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
         assert_eq!(total, 490, "the book says eight hours and ten minutes");
     }

@@ -353,6 +353,7 @@ fn pause_takes_no_points_and_resume_goes_on() {
     assert_eq!(drive(&mut a, 20.0, 100, 10.0), 0);
     assert_eq!(a.recording.as_ref().unwrap().recorder.points().len(), first);
     assert!(screen(&a, 80, 24).contains("PAUSED car1"));
+    insta::assert_snapshot!("paused_80x24", screen(&a, 80, 24));
     a.update(Action::Key(KeyCode::Char('r')));
     assert!(!a.recording.as_ref().unwrap().paused);
     let more = drive(&mut a, 40.0, 100, 20.0);
@@ -377,6 +378,7 @@ fn the_lane_name_can_be_typed_and_escape_cancels() {
     assert!(!a.quit);
     assert_eq!(a.edit.typing, None);
     assert!(screen(&a, 120, 40).contains("lane name for car1: lot-q2_"));
+    insta::assert_snapshot!("prompt_80x24", screen(&a, 80, 24));
     assert_eq!(
         a.update(Action::Key(KeyCode::Enter)),
         Some(Request::StartJournal {

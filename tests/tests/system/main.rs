@@ -1,5 +1,6 @@
 //! System tests, one module per topic.
 
+mod book;
 mod paper_courses;
 mod real_drives;
 mod ros;
