@@ -97,30 +97,46 @@ where
     Ok(())
 }
 
-/// Write `<stem>.png` and `<stem>.svg` into `dir`; returns the paths.
+/// Write `<stem>.png` and `<stem>.svg` into `dir` with the two drawings;
+/// returns the paths.
+fn png_and_svg(
+    dir: &Path,
+    stem: &str,
+    png: impl FnOnce(&Path) -> Result<()>,
+    svg: impl FnOnce(&Path) -> Result<()>,
+) -> Result<Vec<PathBuf>> {
+    font();
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let (png_path, svg_path) = (
+        dir.join(format!("{stem}.png")),
+        dir.join(format!("{stem}.svg")),
+    );
+    png(&png_path).with_context(|| format!("writing {}", png_path.display()))?;
+    svg(&svg_path).with_context(|| format!("writing {}", svg_path.display()))?;
+    Ok(vec![png_path, svg_path])
+}
+
+/// Velocity and acceleration of `runs`, as `<stem>.png` and `<stem>.svg`
+/// in `dir`; returns the paths.
 pub fn velocity_and_acceleration(
     dir: &Path,
     stem: &str,
     title: &str,
     runs: &[&Run],
 ) -> Result<Vec<PathBuf>> {
-    font();
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let png = dir.join(format!("{stem}.png"));
-    let svg = dir.join(format!("{stem}.svg"));
-    draw(
-        &BitMapBackend::new(&png, (900, 600)).into_drawing_area(),
-        title,
-        runs,
+    const SIZE: (u32, u32) = (900, 600);
+    png_and_svg(
+        dir,
+        stem,
+        |p| {
+            draw(
+                &BitMapBackend::new(p, SIZE).into_drawing_area(),
+                title,
+                runs,
+            )
+        },
+        |p| draw(&SVGBackend::new(p, SIZE).into_drawing_area(), title, runs),
     )
-    .with_context(|| format!("writing {}", png.display()))?;
-    draw(
-        &SVGBackend::new(&svg, (900, 600)).into_drawing_area(),
-        title,
-        runs,
-    )
-    .with_context(|| format!("writing {}", svg.display()))?;
-    Ok(vec![png, svg])
 }
 
 fn driver_colour(name: &str) -> RGBColor {
@@ -244,21 +260,11 @@ pub fn lesson_scenario(
     title: &str,
     s: &lessons::drive::ScenarioScore,
 ) -> Result<Vec<PathBuf>> {
-    font();
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let png = dir.join(format!("{stem}.png"));
-    let svg = dir.join(format!("{stem}.svg"));
-    draw_lesson(
-        &BitMapBackend::new(&png, (900, 700)).into_drawing_area(),
-        title,
-        s,
+    const SIZE: (u32, u32) = (900, 700);
+    png_and_svg(
+        dir,
+        stem,
+        |p| draw_lesson(&BitMapBackend::new(p, SIZE).into_drawing_area(), title, s),
+        |p| draw_lesson(&SVGBackend::new(p, SIZE).into_drawing_area(), title, s),
     )
-    .with_context(|| format!("writing {}", png.display()))?;
-    draw_lesson(
-        &SVGBackend::new(&svg, (900, 700)).into_drawing_area(),
-        title,
-        s,
-    )
-    .with_context(|| format!("writing {}", svg.display()))?;
-    Ok(vec![png, svg])
 }
