@@ -193,12 +193,11 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
         std::fs::write(&manifest, toml)
             .with_context(|| format!("writing {}", manifest.display()))?;
     }
-    // The project's own lock: the same versions, nothing to resolve.
+    // The project's own lock, every time (cargo trims it to what the
+    // package uses): the same versions as the project, nothing to fetch.
     let lock = dir.join("Cargo.lock");
-    if !lock.exists() {
-        std::fs::copy(root.join("Cargo.lock"), &lock)
-            .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
-    }
+    std::fs::copy(root.join("Cargo.lock"), &lock)
+        .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
     Ok(())
 }
 
