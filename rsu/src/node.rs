@@ -237,12 +237,22 @@ pub fn run(a: &Args) -> Result<()> {
     let mut last_paper = Duration::ZERO;
     let mut last_param_check = Duration::ZERO;
     while rosrust::is_ok() {
-        let mut s = lock(&state)?;
-        let now = s.now();
+        let (now, spat, to_boundary) = {
+            let mut s = lock(&state)?;
+            let now = s.now();
+            let spat = s.light.snapshot(now);
+            // Wake at the next 10 Hz tick, or at the phase boundary if that
+            // comes first: a change goes out the moment it happens.
+            let to_boundary = s
+                .light
+                .controller()
+                .phase_end()
+                .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
+            (now, spat, to_boundary)
+        };
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
-        let spat = s.light.snapshot(now);
         if spat_pub
             .send(spat_msg(&spat, "intersection", epoch))
             .is_err()
@@ -272,6 +282,9 @@ pub fn run(a: &Args) -> Result<()> {
         }
         if now.saturating_sub(last_param_check) >= PARAM_CHECK {
             last_param_check = now;
+            // Read, decide and put back under the lock: a service edit in
+            // between would otherwise be undone by parameters read before it.
+            let mut s = lock(&state)?;
             match s.light.reconcile(&read_params(), now) {
                 Reconciled::Unchanged => {}
                 Reconciled::Accepted(acc) => log_accepted(&acc, "parameters"),
@@ -281,14 +294,6 @@ pub fn run(a: &Args) -> Result<()> {
                 }
             }
         }
-        // Wake at the next 10 Hz tick, or at the phase boundary if that
-        // comes first: a change goes out the moment it happens.
-        let to_boundary = s
-            .light
-            .controller()
-            .phase_end()
-            .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
-        drop(s);
         let wait = SPAT_PERIOD.min(to_boundary).max(MIN_SLEEP);
         rosrust::sleep(rosrust::Duration::from_nanos(
             i64::try_from(wait.as_nanos()).unwrap_or(i64::MAX),
