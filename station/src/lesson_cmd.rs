@@ -284,13 +284,95 @@ pub struct TestRun {
     pub failures: Vec<(String, String)>,
 }
 
-fn run_tests(exe: &Path) -> Result<TestRun> {
-    let out = Command::new(exe)
-        .args(["--test-threads", "1"])
-        .env("RUST_BACKTRACE", "0")
+/// How long a lesson's tests, or its scenarios, may run: far more than
+/// any solution takes (well under a second), so only a loop that never
+/// ends meets it.
+pub const RUN_LIMIT: Duration = Duration::from_secs(60);
+
+/// Run `cmd` to its end, or kill it after `limit`; `None` if it was killed.
+fn output_within(cmd: &mut Command, limit: Duration) -> Result<Option<std::process::Output>> {
+    use std::os::unix::process::CommandExt;
+    // Its own process group: a kill reaches whatever it started, and so
+    // nothing keeps its pipes open after it.
+    let mut child = cmd
         .stdin(Stdio::null())
-        .output()
-        .with_context(|| format!("running {}", exe.display()))?;
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .process_group(0)
+        .spawn()?;
+    let pipe = |r: Option<Box<dyn std::io::Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            if let Some(mut r) = r {
+                let _ = r.read_to_end(&mut buf);
+            }
+            buf
+        })
+    };
+    let out = pipe(
+        child
+            .stdout
+            .take()
+            .map(|o| Box::new(o) as Box<dyn std::io::Read + Send>),
+    );
+    let err = pipe(
+        child
+            .stderr
+            .take()
+            .map(|e| Box::new(e) as Box<dyn std::io::Read + Send>),
+    );
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait()? {
+            break Some(status);
+        }
+        if start.elapsed() > limit {
+            if let Ok(pid) = i32::try_from(child.id()) {
+                if pid > 1 {
+                    let _ = nix::sys::signal::killpg(
+                        nix::unistd::Pid::from_raw(pid),
+                        nix::sys::signal::Signal::SIGKILL,
+                    );
+                }
+            }
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let (stdout, stderr) = (
+        out.join().unwrap_or_default(),
+        err.join().unwrap_or_default(),
+    );
+    Ok(status.map(|status| std::process::Output {
+        status,
+        stdout,
+        stderr,
+    }))
+}
+
+fn run_tests(exe: &Path) -> Result<TestRun> {
+    let out = output_within(
+        Command::new(exe)
+            .args(["--test-threads", "1"])
+            .env("RUST_BACKTRACE", "0"),
+        RUN_LIMIT,
+    )
+    .with_context(|| format!("running {}", exe.display()))?;
+    let Some(out) = out else {
+        return Ok(TestRun {
+            passed: 0,
+            failed: 1,
+            failures: vec![(
+                "the tests".to_owned(),
+                format!(
+                    "did not finish within {} s: is there a loop that never ends?",
+                    RUN_LIMIT.as_secs()
+                ),
+            )],
+        });
+    };
     let text = String::from_utf8_lossy(&out.stdout);
     let count = |word: &str| {
         text.lines()
@@ -449,11 +531,16 @@ fn drive(
             return Ok(None);
         }
     };
-    let out = Command::new(&exe)
-        .arg("score")
-        .stdin(Stdio::null())
-        .output()
+    let out = output_within(Command::new(&exe).arg("score"), RUN_LIMIT)
         .with_context(|| format!("running {}", exe.display()))?;
+    let Some(out) = out else {
+        let _ = writeln!(
+            report,
+            "the scenarios did not finish within {} s: does your driver loop for ever?",
+            RUN_LIMIT.as_secs()
+        );
+        return Ok(None);
+    };
     if !out.status.success() {
         let _ = writeln!(
             report,
@@ -968,4 +1055,51 @@ pub fn check(dir: &Path) -> Result<(String, bool)> {
         }
     );
     Ok((s, ok && clean))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_that_never_ends_is_killed_at_its_limit() {
+        let out = output_within(
+            Command::new("/bin/sh").args(["-c", "echo started; sleep 30"]),
+            Duration::from_millis(300),
+        )
+        .unwrap();
+        assert!(out.is_none(), "killed");
+        let out = output_within(
+            Command::new("/bin/sh").args(["-c", "echo done; exit 3"]),
+            Duration::from_secs(30),
+        )
+        .unwrap()
+        .expect("finished");
+        assert_eq!(out.status.code(), Some(3));
+        assert_eq!(out.stdout, b"done\n");
+    }
+
+    #[test]
+    fn a_failing_tests_output_is_read_into_names_and_messages() {
+        let dir = std::env::temp_dir().join(format!("lesson-parse-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fake = dir.join("fake-tests");
+        std::fs::write(
+            &fake,
+            "#!/bin/sh\ncat <<'X'\nrunning 2 tests\ntest tests::a ... ok\ntest tests::b ... FAILED\n\nfailures:\n\n---- tests::b stdout ----\n\nthread 'tests::b' (7) panicked at 05_crosswalk.rs:40:9:\n25/25 at 3 s: expected 22\nnote: run with `RUST_BACKTRACE=1`\n\n\nfailures:\n    tests::b\n\ntest result: FAILED. 1 passed; 1 failed\nX\nexit 101\n",
+        )
+        .unwrap();
+        std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755))
+            .unwrap();
+        let t = run_tests(&fake).unwrap();
+        assert_eq!((t.passed, t.failed), (1, 1));
+        assert_eq!(
+            t.failures,
+            [(
+                "tests::b".to_owned(),
+                "line 40: 25/25 at 3 s: expected 22\n".to_owned()
+            )]
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
