@@ -11,10 +11,11 @@ use std::fmt;
 
 use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 use serde::{Deserialize, Serialize};
+use vehicle::driver::NonAdaptive;
 use vehicle::dynamics::speed_keeping;
 use vehicle::paper::PaperRule;
 use vehicle::params::Limits;
-use vehicle::perception::{stop_line_guard, Advisory, Command, Perception};
+use vehicle::perception::{hold_and_guard, Advisory, Command, Perception};
 use vehicle::signal::Signal;
 use vehicle::{Custom, Driver, DriverKind, DriverLogic, SimConfig, VehicleSpec, World};
 
@@ -311,25 +312,18 @@ impl<A: Advisor> DriverLogic for Advised<A> {
         } else {
             0.0
         };
-        let mut a = speed_keeping(p.v_mps, target, lim);
-        let mut advisory = if target < TARGET_MPS - 0.05 {
+        let advisory = if target < TARGET_MPS - 0.05 {
             Advisory::Glide
         } else {
             Advisory::Cruise
         };
         match p.signal {
-            Some(sig) => {
-                if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, true, lim) {
-                    a = a.min(brake);
-                    advisory = Advisory::Stop;
-                }
-            }
-            None => advisory = Advisory::Lost,
-        }
-        Command {
-            a_mps2: a,
-            target_mps: target,
-            advisory,
+            Some(sig) => hold_and_guard(p, &sig, target, advisory, true, lim),
+            None => Command {
+                a_mps2: speed_keeping(p.v_mps, target, lim),
+                target_mps: target,
+                advisory: Advisory::Lost,
+            },
         }
     }
 
@@ -345,9 +339,9 @@ pub fn advised<A: Advisor>(a: A) -> Driver {
 }
 
 // ANCHOR: fallback_driver
-/// A car that holds the paper's 5 mph and stops at a red it would reach,
-/// planning with the light a student's function says it can trust. No
-/// light to trust means red: it cannot know the light is green.
+/// The non-adaptive car (it holds the paper's 5 mph and stops at a red it
+/// would reach), planning with the light a student's function says it can
+/// trust. No light to trust means red: it cannot know the light is green.
 #[derive(Clone)]
 pub struct FallbackLesson {
     trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
@@ -365,28 +359,15 @@ pub const TIMEOUT_S: f64 = 0.3;
 
 impl DriverLogic for FallbackLesson {
     fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
-        let trusted = (self.trusted)(p.predicted, p.heard_age_s, TIMEOUT_S);
-        let sig = trusted.unwrap_or(Signal {
-            state: LightState::Red,
-            time_left_s: None,
-            next_duration_s: None,
-            cycle_s: None,
-        });
-        let mut a = speed_keeping(p.v_mps, TARGET_MPS, lim);
-        let mut advisory = if trusted.is_some() {
-            Advisory::Cruise
-        } else {
-            Advisory::Lost
+        // The non-adaptive car, seeing only the light the student trusts.
+        let seen = Perception {
+            signal: (self.trusted)(p.predicted, p.heard_age_s, TIMEOUT_S),
+            ..*p
         };
-        if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, false, lim) {
-            a = a.min(brake);
-            advisory = Advisory::Stop;
-        }
-        Command {
-            a_mps2: a,
+        NonAdaptive {
             target_mps: TARGET_MPS,
-            advisory,
         }
+        .command(&seen, lim)
     }
 
     fn clone_box(&self) -> Box<dyn DriverLogic> {

@@ -253,14 +253,7 @@ fn lesson_rows() -> Result<Vec<console::LessonRow>> {
                 number: l.number,
                 title: l.title.to_owned(),
                 minutes: l.minutes,
-                state: if p.passed {
-                    "passed"
-                } else if p.attempts > 0 {
-                    "working"
-                } else {
-                    "new"
-                }
-                .to_owned(),
+                state: p.state_name().to_owned(),
                 driving: l.kind == lessons::Kind::Driving,
             }
         })

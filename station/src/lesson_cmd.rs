@@ -83,6 +83,20 @@ pub struct Progress {
     pub passed_hash: Option<u64>,
 }
 
+impl Progress {
+    /// How the lists show it: new, working or passed.
+    #[must_use]
+    pub fn state_name(&self) -> &'static str {
+        if self.passed {
+            "passed"
+        } else if self.attempts > 0 {
+            "working"
+        } else {
+            "new"
+        }
+    }
+}
+
 /// A hash of a file's text (`DefaultHasher`: stable on one toolchain,
 /// which is all a progress file needs).
 #[must_use]
@@ -751,13 +765,7 @@ pub fn list(work: &Work) -> Result<String> {
     );
     for l in &LESSONS {
         let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
-        let st = if p.passed {
-            "passed"
-        } else if p.attempts > 0 {
-            "working"
-        } else {
-            "new"
-        };
+        let st = p.state_name();
         let _ = writeln!(
             s,
             "{:>2}  {:<50} {:>4}  {:<8} {:>8} {:>9}",

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vehicle::experiment::Run;
@@ -30,6 +31,18 @@ fn colour(d: DriverKind) -> RGBColor {
         DriverKind::Paper => RGBColor(40, 90, 200),
         DriverKind::Glide => RGBColor(30, 150, 60),
     }
+}
+
+/// The series' names and colours in a box.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 12))
+        .draw()
 }
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, runs: &[&Run]) -> Result<()>
@@ -85,13 +98,7 @@ where
                     PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart).map_err(e)?;
     }
     root.present().map_err(e)?;
     Ok(())
@@ -242,13 +249,7 @@ where
             .draw_series(LineSeries::new(segment, c.stroke_width(width)))
             .map_err(e)?;
     }
-    speed
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(e)?;
+    legend(&mut speed).map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }

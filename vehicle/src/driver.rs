@@ -10,12 +10,11 @@ use std::str::FromStr;
 
 use rsu::LightState;
 
-use crate::dynamics::speed_keeping;
 use crate::glide::Glide;
 use crate::human::Human;
 use crate::paper::PaperRule;
 use crate::params::Limits;
-use crate::perception::{stop_line_guard, Advisory, Command, Perception};
+use crate::perception::{hold_and_guard, Advisory, Command, Perception};
 use crate::signal::Signal;
 
 /// The paper's target speed: 5 mph.
@@ -79,8 +78,6 @@ pub struct NonAdaptive {
 impl NonAdaptive {
     #[must_use]
     pub fn command(&self, p: &Perception, lim: &Limits) -> Command {
-        let mut a = speed_keeping(p.v_mps, self.target_mps, lim);
-        let mut advisory = Advisory::Cruise;
         // A lost light is treated as red: it cannot know it is green.
         let sig = p.signal.unwrap_or(Signal {
             state: LightState::Red,
@@ -88,18 +85,11 @@ impl NonAdaptive {
             next_duration_s: None,
             cycle_s: None,
         });
-        if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, false, lim) {
-            a = a.min(brake);
-            advisory = Advisory::Stop;
-        }
+        let mut c = hold_and_guard(p, &sig, self.target_mps, Advisory::Cruise, false, lim);
         if p.signal.is_none() {
-            advisory = Advisory::Lost;
+            c.advisory = Advisory::Lost;
         }
-        Command {
-            a_mps2: a,
-            target_mps: self.target_mps,
-            advisory,
-        }
+        c
     }
 }
 

@@ -16,7 +16,7 @@ use rsu::LightState;
 
 use crate::dynamics::speed_keeping;
 use crate::params::Limits;
-use crate::perception::{stop_line_guard, Advisory, Command, Perception};
+use crate::perception::{hold_and_guard, Advisory, Command, Perception};
 use crate::signal::Signal;
 
 /// Added to Δt by the paper's code, seconds.
@@ -97,22 +97,13 @@ impl PaperRule {
             self.last_state = Some(sig.state);
             self.set_mps = evaluate(self, p, &sig);
         }
-        let mut a = speed_keeping(p.v_mps, self.set_mps, lim);
-        let mut advisory = if self.set_mps < self.target_mps {
+        let advisory = if self.set_mps < self.target_mps {
             Advisory::Glide
         } else {
             Advisory::Cruise
         };
         // The paper's car is the non-adaptive stack with the rule on top: it
         // still stops at a red it would reach.
-        if let Some(brake) = stop_line_guard(p, &sig, lim.comfort_brake_mps2, true, lim) {
-            a = a.min(brake);
-            advisory = Advisory::Stop;
-        }
-        Command {
-            a_mps2: a,
-            target_mps: self.set_mps,
-            advisory,
-        }
+        hold_and_guard(p, &sig, self.set_mps, advisory, true, lim)
     }
 }

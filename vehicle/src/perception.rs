@@ -8,7 +8,7 @@ use std::fmt;
 
 use rsu::LightState;
 
-use crate::dynamics::{braking_needed, stopping, STOP_MARGIN_M};
+use crate::dynamics::{braking_needed, speed_keeping, stopping, STOP_MARGIN_M};
 use crate::params::Limits;
 use crate::signal::Signal;
 
@@ -77,6 +77,33 @@ pub struct Command {
     pub a_mps2: f64,
     pub target_mps: f64,
     pub advisory: Advisory,
+}
+
+/// Hold `target_mps`, and brake for a red the car would meet at the line
+/// (the stop-line rule, [`stop_line_guard`]): how every automated driver
+/// ends its step. `advisory` is what it says when it need not brake.
+#[must_use]
+pub fn hold_and_guard(
+    p: &Perception,
+    sig: &Signal,
+    target_mps: f64,
+    advisory: Advisory,
+    wait_for_green: bool,
+    lim: &Limits,
+) -> Command {
+    let a = speed_keeping(p.v_mps, target_mps, lim);
+    match stop_line_guard(p, sig, lim.comfort_brake_mps2, wait_for_green, lim) {
+        Some(brake) => Command {
+            a_mps2: a.min(brake),
+            target_mps,
+            advisory: Advisory::Stop,
+        },
+        None => Command {
+            a_mps2: a,
+            target_mps,
+            advisory,
+        },
+    }
 }
 
 /// Time until the light is green for `sig` (0 when green now).
