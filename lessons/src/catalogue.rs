@@ -315,7 +315,7 @@ mod tests {
     #[test]
     fn the_books_schedule_and_chapters_follow_the_catalogue() {
         let book = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../book/src");
-        let index = std::fs::read_to_string(book.join("lessons/README.md")).unwrap();
+        let index = std::fs::read_to_string(book.join("lessons/index.md")).unwrap();
         for l in &LESSONS {
             let file = l.chapter.trim_start_matches("lessons/");
             let row = index

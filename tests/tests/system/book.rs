@@ -171,6 +171,11 @@ fn every_internal_link_and_anchor_resolves_and_every_chapter_is_listed() {
                 continue;
             }
             let (file, anchor) = target.split_once('#').unwrap_or((&target, ""));
+            assert!(
+                !file.ends_with("README.md"),
+                "{}:{line}: mdBook renders a README.md as index.html, so a link to {target} breaks: name the chapter index.md",
+                ch.display()
+            );
             let path = if file.is_empty() {
                 ch.clone()
             } else {
