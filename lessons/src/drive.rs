@@ -381,6 +381,25 @@ pub fn fallback_lesson(trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<S
     Driver::Custom(Custom(Box::new(FallbackLesson { trusted })))
 }
 
+/// The findings every driving lesson shares about the student's run of a
+/// scenario: red-light crossings and unfinished laps, each with the
+/// lesson's own explanation appended (`": …"`, or nothing).
+fn crossed_or_unfinished(s: &ScenarioScore, red: &str, unfinished: &str, out: &mut Vec<String>) {
+    let y = &s.runs[0];
+    if y.red_light_crossings > 0 {
+        out.push(format!(
+            "{}: your car entered the crossing on red {} time(s){red}",
+            s.scenario.name, y.red_light_crossings
+        ));
+    }
+    if y.time_lost_s.is_none() {
+        out.push(format!(
+            "{}: your car did not finish its laps{unfinished}",
+            s.scenario.name
+        ));
+    }
+}
+
 /// How close to the published rule lesson 8 must drive: ∫|a|dt and
 /// average speed within this share of the paper rule's.
 pub const SAME_AS_PAPER: f64 = 0.02;
@@ -392,12 +411,7 @@ pub fn score_paper(speed: fn(f64, f64, f64, &Signal) -> f64) -> LessonScore {
     let mut findings = Vec::new();
     for s in &scenarios {
         let (yours, paper) = (&s.runs[0], &s.runs[1]);
-        if yours.red_light_crossings > 0 {
-            findings.push(format!(
-                "{}: your car entered the crossing on red {} time(s)",
-                s.scenario.name, yours.red_light_crossings
-            ));
-        }
+        crossed_or_unfinished(s, "", "", &mut findings);
         for (what, y, p) in [
             ("∫|a|dt", yours.abs_accel, paper.abs_accel),
             (
@@ -433,22 +447,11 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
         let y = &s.runs[0];
         yours += y.abs_accel;
         paper += s.runs[1].abs_accel;
-        if y.red_light_crossings > 0 {
-            findings.push(format!(
-                "{}: your car entered the crossing on red {} time(s)",
-                s.scenario.name, y.red_light_crossings
-            ));
-        }
+        crossed_or_unfinished(s, "", "", &mut findings);
         if y.stops > 0 {
             findings.push(format!(
                 "{}: your car stopped {} time(s) (the stop-line rule braked for a red your speed would meet)",
                 s.scenario.name, y.stops
-            ));
-        }
-        if y.time_lost_s.is_none() {
-            findings.push(format!(
-                "{}: your car did not finish its laps",
-                s.scenario.name
             ));
         }
     }
@@ -474,19 +477,12 @@ pub fn score_fallback(
     let scenarios = compare(&outage_scenarios(), &|| fallback_lesson(trusted));
     let mut findings = Vec::new();
     for s in &scenarios {
-        let y = &s.runs[0];
-        if y.red_light_crossings > 0 {
-            findings.push(format!(
-                "{}: your car entered the crossing on red {} time(s): during an outage the last message's green is a guess, not a green",
-                s.scenario.name, y.red_light_crossings
-            ));
-        }
-        if y.time_lost_s.is_none() {
-            findings.push(format!(
-                "{}: your car did not finish its laps: once the SPaT is back it must drive on",
-                s.scenario.name
-            ));
-        }
+        crossed_or_unfinished(
+            s,
+            ": during an outage the last message's green is a guess, not a green",
+            ": once the SPaT is back it must drive on",
+            &mut findings,
+        );
     }
     LessonScore {
         lesson: 10,
