@@ -118,9 +118,7 @@ fn read_param(name: &str) -> ParamValue {
     let Some(p) = rosrust::param(name) else {
         return ParamValue::Missing;
     };
-    if !p.exists().unwrap_or(false) {
-        return ParamValue::Missing;
-    }
+    // A parameter that is not set answers with an error.
     match p.get_raw() {
         Ok(Value::Int(i)) => ParamValue::Number(f64::from(i)),
         Ok(Value::Double(x)) => ParamValue::Number(x),

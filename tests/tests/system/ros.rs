@@ -284,6 +284,29 @@ fn real_ros_tools_decode_the_rsu_topics() {
         spat.contains("mode: \"crosswalk\"") && spat.contains("name: \"northbound\""),
         "{spat}"
     );
+    // A wrongly typed or deleted parameter is refused and put back.
+    let rosparam = |args: &[&str]| {
+        let out = ros_env(&mut Command::new("rosparam"), port)
+            .args(args)
+            .output()
+            .expect("rosparam runs");
+        String::from_utf8_lossy(&out.stdout).trim().to_owned()
+    };
+    for change in [
+        &["set", "/rsu/green_s", "abc"][..],
+        &["delete", "/rsu/red_s"][..],
+    ] {
+        rosparam(change);
+        let restored = (0..40).any(|_| {
+            std::thread::sleep(Duration::from_millis(100));
+            rosparam(&["get", "/rsu/green_s"]) == "30.0"
+                && rosparam(&["get", "/rsu/red_s"]) == "30.0"
+        });
+        assert!(
+            restored,
+            "after rosparam {change:?} the RSU puts its plan back"
+        );
+    }
 }
 
 /// ROS time stands still at 1 s (a simulator holding its clock while the
