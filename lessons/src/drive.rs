@@ -13,7 +13,7 @@ use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 use serde::{Deserialize, Serialize};
 use vehicle::driver::NonAdaptive;
 use vehicle::dynamics::speed_keeping;
-use vehicle::paper::PaperRule;
+use vehicle::paper::{PaperRule, SpeedRule};
 use vehicle::params::Limits;
 use vehicle::perception::{hold_and_guard, Advisory, Command, Perception};
 use vehicle::signal::Signal;
@@ -250,7 +250,7 @@ pub fn compare(scenarios: &[Scenario], student: MakeDriver<'_>) -> Vec<ScenarioS
 #[derive(Clone)]
 pub struct PaperLesson {
     rule: PaperRule,
-    speed: fn(f64, f64, f64, &Signal) -> f64,
+    speed: SpeedRule,
 }
 // ANCHOR_END: paper_driver
 
@@ -262,19 +262,7 @@ impl fmt::Debug for PaperLesson {
 
 impl DriverLogic for PaperLesson {
     fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
-        let speed = self.speed;
-        self.rule.command_with(p, lim, |rule, p, sig| match p.stop {
-            None => rule.target_mps,
-            Some(stop) => {
-                // A car standing at the line asks at its target speed.
-                let v = if p.v_mps < 0.1 {
-                    rule.target_mps
-                } else {
-                    p.v_mps
-                };
-                speed(stop.distance_m, v, rule.target_mps, sig)
-            }
-        })
+        self.rule.command_with(p, lim, self.speed)
     }
 
     fn clone_box(&self) -> Box<dyn DriverLogic> {
@@ -284,7 +272,7 @@ impl DriverLogic for PaperLesson {
 
 /// The driver of lesson 8 from the student's speed function.
 #[must_use]
-pub fn paper_lesson(speed: fn(f64, f64, f64, &Signal) -> f64) -> Driver {
+pub fn paper_lesson(speed: SpeedRule) -> Driver {
     Driver::Custom(Custom(Box::new(PaperLesson {
         rule: PaperRule::new(TARGET_MPS),
         speed,
@@ -406,7 +394,7 @@ pub const SAME_AS_PAPER: f64 = 0.02;
 
 /// Score lesson 8: the student's rule must drive as the published one.
 #[must_use]
-pub fn score_paper(speed: fn(f64, f64, f64, &Signal) -> f64) -> LessonScore {
+pub fn score_paper(speed: SpeedRule) -> LessonScore {
     let scenarios = compare(&advisor_scenarios(), &|| paper_lesson(speed));
     let mut findings = Vec::new();
     for s in &scenarios {
@@ -523,29 +511,9 @@ pub fn main(score: impl FnOnce() -> LessonScore, driver: impl FnOnce() -> Driver
 mod tests {
     use super::*;
 
-    fn published(dx: f64, v: f64, target: f64, sig: &Signal) -> f64 {
-        let rule = PaperRule::new(target);
-        let p = Perception {
-            t_s: 0.0,
-            v_mps: v,
-            stop: Some(vehicle::perception::StopAhead {
-                distance_m: dx,
-                zone_m: 8.3,
-            }),
-            signal: Some(*sig),
-            predicted: Some(*sig),
-            heard_age_s: Some(0.0),
-            updated: true,
-            lap_m: None,
-            lamp: *sig,
-            speed_limit_mps: 3.0,
-        };
-        rule.evaluate(&p, sig)
-    }
-
     #[test]
     fn the_published_rule_through_the_lesson_harness_is_the_paper_driver() {
-        let score = score_paper(published);
+        let score = score_paper(PaperRule::speed);
         assert!(score.passed, "{:?}", score.findings);
         for s in &score.scenarios {
             assert_eq!(

@@ -24,6 +24,10 @@ pub const TOLERANCE_S: f64 = 1.5;
 /// The paper's crossing zone, metres.
 pub const ZONE_M: f64 = 8.3;
 
+/// A speed rule as [`PaperRule::speed`]: (Δx m, v m/s, target m/s, light)
+/// to the speed to drive.
+pub type SpeedRule = fn(f64, f64, f64, &Signal) -> f64;
+
 /// The paper's rule with its state: the last light state it acted on, and
 /// the speed it set then.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,46 +48,50 @@ impl PaperRule {
     }
 
     // ANCHOR: evaluate
-    /// The speed the rule sets at a state change.
+    /// The rule itself: the speed to drive `dx_m` before the stop point at
+    /// `v_mps`, with the target `target_mps`, when the light has just
+    /// become `sig`.
     #[must_use]
-    pub fn evaluate(&self, p: &Perception, sig: &Signal) -> f64 {
-        let Some(stop) = p.stop else {
-            return self.target_mps;
-        };
-        let dx = stop.distance_m;
-        let v = if p.v_mps < 0.1 {
-            self.target_mps
-        } else {
-            p.v_mps
-        };
-        let avg = |dt: f64| (dx / (dt + TOLERANCE_S)).min(self.target_mps);
+    pub fn speed(dx_m: f64, v_mps: f64, target_mps: f64, sig: &Signal) -> f64 {
+        let avg = |dt: f64| (dx_m / (dt + TOLERANCE_S)).min(target_mps);
         match (sig.state, sig.time_left_s) {
             (LightState::Green, Some(left)) => {
-                if (dx + ZONE_M) / v <= left {
-                    self.target_mps
+                if (dx_m + ZONE_M) / v_mps <= left {
+                    target_mps
                 } else {
                     avg(left + sig.next_duration_s.unwrap_or(0.0))
                 }
             }
             (_, Some(left)) => avg(left),
-            (_, None) => self.target_mps,
+            (_, None) => target_mps,
         }
     }
     // ANCHOR_END: evaluate
 
+    /// The speed the rule sets at a state change, with `rule` for
+    /// [`speed`](Self::speed): no stop ahead, the target; a car standing at
+    /// the line asks at its target speed.
+    #[must_use]
+    fn evaluate(&self, p: &Perception, sig: &Signal, rule: SpeedRule) -> f64 {
+        let Some(stop) = p.stop else {
+            return self.target_mps;
+        };
+        let v = if p.v_mps < 0.1 {
+            self.target_mps
+        } else {
+            p.v_mps
+        };
+        rule(stop.distance_m, v, self.target_mps, sig)
+    }
+
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
-        self.command_with(p, lim, Self::evaluate)
+        self.command_with(p, lim, Self::speed)
     }
 
     /// [`command`](Self::command) with another rule for the speed set at a
     /// state change (a student's, in the lessons): everything around it,
     /// when it is asked and the stop-line rule, stays the paper's.
-    pub fn command_with(
-        &mut self,
-        p: &Perception,
-        lim: &Limits,
-        evaluate: impl Fn(&Self, &Perception, &Signal) -> f64,
-    ) -> Command {
+    pub fn command_with(&mut self, p: &Perception, lim: &Limits, rule: SpeedRule) -> Command {
         let Some(sig) = p.signal else {
             self.last_state = None;
             self.set_mps = self.target_mps;
@@ -95,7 +103,7 @@ impl PaperRule {
         };
         if self.last_state != Some(sig.state) {
             self.last_state = Some(sig.state);
-            self.set_mps = evaluate(self, p, &sig);
+            self.set_mps = self.evaluate(p, &sig, rule);
         }
         let advisory = if self.set_mps < self.target_mps {
             Advisory::Glide
