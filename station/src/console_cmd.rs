@@ -244,18 +244,15 @@ impl Requests {
 /// The lessons with the student's progress (the default lessons folder).
 fn lesson_rows() -> Result<Vec<console::LessonRow>> {
     let work = crate::lesson_cmd::Work::open(&crate::lesson_cmd::default_dir())?;
-    let state = work.state()?;
-    Ok(lessons::LESSONS
-        .iter()
-        .map(|l| {
-            let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
-            console::LessonRow {
-                number: l.number,
-                title: l.title.to_owned(),
-                minutes: l.minutes,
-                state: p.state_name().to_owned(),
-                driving: l.kind == lessons::Kind::Driving,
-            }
+    Ok(work
+        .progress()?
+        .into_iter()
+        .map(|(l, p)| console::LessonRow {
+            number: l.number,
+            title: l.title.to_owned(),
+            minutes: l.minutes,
+            state: p.state_name().to_owned(),
+            driving: l.kind == lessons::Kind::Driving,
         })
         .collect())
 }

@@ -172,6 +172,15 @@ impl Work {
             .with_context(|| format!("writing {}", path.display()))
     }
 
+    /// Every lesson with its progress (none yet: the default), in order.
+    pub fn progress(&self) -> Result<Vec<(&'static Lesson, Progress)>> {
+        let mut state = self.state()?;
+        Ok(LESSONS
+            .iter()
+            .map(|l| (l, state.lessons.remove(&l.number).unwrap_or_default()))
+            .collect())
+    }
+
     /// The student's copy of lesson `l`.
     #[must_use]
     pub fn file(&self, l: &Lesson) -> PathBuf {
@@ -759,13 +768,12 @@ fn read_lines(child: &mut std::process::Child, first: Duration, then: Duration) 
 
 /// `station lesson list`.
 pub fn list(work: &Work) -> Result<String> {
-    let state = work.state()?;
+    let rows = work.progress()?;
     let mut s = format!(
         "{:>2}  {:<50} {:>4}  {:<8} {:>8} {:>9}\n",
         "#", "lesson", "min", "state", "tests", "∫|a|dt"
     );
-    for l in &LESSONS {
-        let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
+    for (l, p) in &rows {
         let st = p.state_name();
         let _ = writeln!(
             s,
@@ -784,7 +792,7 @@ pub fn list(work: &Work) -> Result<String> {
     let _ = writeln!(
         s,
         "{} of {} passed; {total} minutes in all. Your copies: {}",
-        state.lessons.values().filter(|p| p.passed).count(),
+        rows.iter().filter(|(_, p)| p.passed).count(),
         LESSONS.len(),
         work.dir.display()
     );
@@ -850,23 +858,20 @@ pub struct ReportRow {
 
 /// The report's rows, every lesson.
 pub fn report_rows(work: &Work) -> Result<Vec<ReportRow>> {
-    let state = work.state()?;
-    Ok(LESSONS
-        .iter()
-        .map(|l| {
-            let p = state.lessons.get(&l.number).cloned().unwrap_or_default();
-            ReportRow {
-                lesson: l.number,
-                title: l.title.to_owned(),
-                passed: p.passed,
-                attempts: p.attempts,
-                best_tests: p.best_tests.map(|(a, b)| format!("{a}/{b}")),
-                best_abs_accel: p.best_abs_accel,
-                first_pass_s: p
-                    .first_pass_unix
-                    .zip(p.first_attempt_unix)
-                    .map(|(pass, first)| pass - first),
-            }
+    Ok(work
+        .progress()?
+        .into_iter()
+        .map(|(l, p)| ReportRow {
+            lesson: l.number,
+            title: l.title.to_owned(),
+            passed: p.passed,
+            attempts: p.attempts,
+            best_tests: p.best_tests.map(|(a, b)| format!("{a}/{b}")),
+            best_abs_accel: p.best_abs_accel,
+            first_pass_s: p
+                .first_pass_unix
+                .zip(p.first_attempt_unix)
+                .map(|(pass, first)| pass - first),
         })
         .collect())
 }
