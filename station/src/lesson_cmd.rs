@@ -233,53 +233,91 @@ fn cargo(dir: &Path) -> Command {
     c
 }
 
-/// Build `bin`'s test harness (or the binary itself); the executable, or
-/// the compiler's errors.
-fn build(dir: &Path, bin: &str, tests: bool) -> Result<std::result::Result<PathBuf, String>> {
+/// What one cargo build of some binaries gave: each binary's executable,
+/// or the compiler's errors about it.
+#[derive(Debug, Default)]
+struct Built {
+    exes: BTreeMap<String, PathBuf>,
+    errors: BTreeMap<String, String>,
+}
+
+impl Built {
+    /// `bin`'s executable, or what stopped it.
+    fn take(&mut self, bin: &str) -> std::result::Result<PathBuf, String> {
+        match (self.exes.remove(bin), self.errors.remove(bin)) {
+            (Some(exe), None) => Ok(exe),
+            (_, Some(errors)) => Err(errors),
+            (None, None) => Err(format!("cargo did not build {bin}")),
+        }
+    }
+}
+
+/// Build the test harnesses (or the binaries) of `bins`, every binary of
+/// the package if none is named, in one cargo run that goes on past a
+/// binary that does not compile.
+fn build_bins(dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
     let mut c = cargo(dir);
+    // Past a binary that does not compile: `test` says it its own way.
     if tests {
-        c.args(["test", "--no-run"]);
+        c.args(["test", "--no-run", "--no-fail-fast"]);
     } else {
-        c.arg("build");
+        c.args(["build", "--keep-going"]);
+    }
+    if bins.is_empty() {
+        c.arg("--bins");
+    }
+    for bin in bins {
+        c.args(["--bin", bin]);
     }
     let out = c
-        .args([
-            "--bin",
-            bin,
-            "--message-format=json-diagnostic-rendered-ansi",
-        ])
+        .arg("--message-format=json-diagnostic-rendered-ansi")
         .env("CARGO_TERM_COLOR", "never")
         .output()
         .context("running cargo (is the Rust toolchain installed?)")?;
-    let mut exe = None;
-    let mut errors = String::new();
+    let mut built = Built::default();
     for line in String::from_utf8_lossy(&out.stdout).lines() {
         let Ok(msg) = serde_json::from_str::<serde_json::Value>(line) else {
             continue;
         };
+        let Some(target) = msg["target"]["name"].as_str() else {
+            continue;
+        };
         match msg["reason"].as_str() {
-            Some("compiler-artifact") if msg["target"]["name"] == bin => {
+            Some("compiler-artifact") => {
                 if let Some(e) = msg["executable"].as_str() {
-                    exe = Some(PathBuf::from(e));
+                    built.exes.insert(target.to_owned(), PathBuf::from(e));
                 }
             }
             Some("compiler-message") if msg["message"]["level"] == "error" => {
                 if let Some(r) = msg["message"]["rendered"].as_str() {
-                    errors.push_str(&strip_ansi(r));
+                    built
+                        .errors
+                        .entry(target.to_owned())
+                        .or_default()
+                        .push_str(&strip_ansi(r));
                 }
             }
             _ => {}
         }
     }
-    if out.status.success() {
-        exe.map(Ok)
-            .ok_or_else(|| anyhow!("cargo built {bin} but named no executable"))
-    } else {
-        if errors.is_empty() {
-            errors = String::from_utf8_lossy(&out.stderr).into_owned();
+    // A failure no compiler message explains (a bad manifest, a missing
+    // crate) is every binary's.
+    if !out.status.success() && built.errors.is_empty() {
+        let why = String::from_utf8_lossy(&out.stderr).into_owned();
+        for bin in bins {
+            built.errors.insert((*bin).to_owned(), why.clone());
         }
-        Ok(Err(errors))
+        if bins.is_empty() {
+            bail!("cargo failed: {why}");
+        }
     }
+    Ok(built)
+}
+
+/// Build `bin`'s test harness (or the binary itself); the executable, or
+/// the compiler's errors.
+fn build(dir: &Path, bin: &str, tests: bool) -> Result<std::result::Result<PathBuf, String>> {
+    Ok(build_bins(dir, &[bin], tests)?.take(bin))
 }
 
 fn strip_ansi(s: &str) -> String {
@@ -997,8 +1035,8 @@ const SAVE_SETTLE: Duration = Duration::from_millis(100);
 
 /// Whether harness `bin` passes (`want_pass`) or fails as it should: the
 /// verdict, and whether it held.
-fn verdict(dir: &Path, bin: &str, want_pass: bool) -> Result<(String, bool)> {
-    Ok(match build(dir, bin, true)? {
+fn verdict(built: &mut Built, bin: &str, want_pass: bool) -> Result<(String, bool)> {
+    Ok(match built.take(bin) {
         Err(e) => (
             format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
             false,
@@ -1042,28 +1080,17 @@ pub fn check(dir: &Path) -> Result<(String, bool)> {
     }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     write_package(dir, "lesson-check", &bins)?;
-    // One build of every harness (the shipped exercises warn of their
-    // unused arguments: shown only if something fails), then each alone.
-    let built = cargo(dir)
-        .args(["test", "--no-run", "--bins", "--quiet"])
-        .output()
-        .context("running cargo")?;
+    // One build of every harness; then each is judged alone.
+    let mut built = build_bins(dir, &[], true)?;
     let mut s = String::new();
-    let mut ok = built.status.success();
-    if !ok {
-        let _ = writeln!(
-            s,
-            "the exercises or solutions do not all compile:\n{}",
-            String::from_utf8_lossy(&built.stderr)
-        );
-    }
+    let mut ok = true;
     for l in &LESSONS {
         let mut line = format!("{:>2} {:<50}", l.number, l.title);
         for (bin, want_pass) in [
             (format!("e{:02}", l.number), false),
             (format!("s{:02}", l.number), true),
         ] {
-            let (verdict, held) = verdict(dir, &bin, want_pass)?;
+            let (verdict, held) = verdict(&mut built, &bin, want_pass)?;
             ok &= held;
             let _ = write!(line, "  {verdict}");
         }
