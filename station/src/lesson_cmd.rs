@@ -198,7 +198,8 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
          [workspace]\n\n[dependencies]\n\
          waypoints = {{ path = \"{}\" }}\nrsu = {{ path = \"{}\" }}\nvehicle = {{ path = \"{}\" }}\n\
          lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\n\
-         [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n",
+         [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n\n\
+         [profile.dev]\ndebug = \"line-tables-only\"\n\n[profile.dev.package.\"*\"]\ndebug = false\n",
         path("waypoints"),
         path("rsu"),
         path("vehicle"),
