@@ -15,6 +15,7 @@
 pub mod controller;
 pub mod light;
 pub mod plan;
+pub mod rosserial;
 pub mod spat;
 
 pub use controller::Controller;
@@ -24,6 +25,8 @@ pub use plan::{
 };
 pub use spat::{GroupTiming, PaperLight, Spat};
 
+#[cfg(feature = "ros")]
+pub mod light_link;
 #[cfg(feature = "ros")]
 pub mod node;
 #[cfg(feature = "ros")]

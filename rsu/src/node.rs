@@ -12,7 +12,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
 use anyhow::{anyhow, Context, Result};
-use ros_glue::msg::intersection_msgs::{SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg};
+use ros_glue::msg::intersection_msgs::{
+    LightLink as LightLinkMsg, SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg,
+};
 use ros_glue::msg::std_msgs;
 use ros_glue::node::{publish_latched, set_param};
 use ros_glue::xml_rpc::Value;
@@ -20,7 +22,9 @@ use ros_glue::xml_rpc::Value;
 use crate::light::{
     Edit, Light, ParamValue, Params, Reconciled, GREEN_PARAM, MODE_PARAM, RED_PARAM,
 };
+use crate::light_link::{LightLink, RosNow, Transport};
 use crate::ros::{paper_msgs, spat_msg};
+use crate::rosserial::LinkState;
 use crate::{Mode, PlanConfig, SignalPlan};
 
 /// The roadside unit: a fixed-time traffic light on ROS1.
@@ -62,6 +66,88 @@ pub struct Args {
     /// Stop after this many seconds of ROS time (0: run until killed).
     #[arg(long, default_value_t = 0.0)]
     pub run_for_s: f64,
+    /// Serve a physical light board over rosserial TCP: listen here and the
+    /// board connects, as to rosserial_python's tcp mode (port 11411).
+    #[arg(long, value_name = "ADDR:PORT")]
+    pub rosserial_tcp: Option<std::net::SocketAddr>,
+    /// Serve a light board over USB serial (or a pty): `DEV[:BAUD]`, 57600
+    /// baud unless given.
+    #[arg(long, value_name = "DEV[:BAUD]")]
+    pub rosserial_serial: Option<String>,
+}
+
+/// The light boards the node serves, and their status topic.
+struct Boards {
+    links: Vec<LightLink>,
+    publisher: Option<rosrust::Publisher<LightLinkMsg>>,
+    last: Vec<Option<(LinkState, Vec<String>)>>,
+    last_sent: Option<Duration>,
+}
+
+/// The board links' status goes out this often, and at every change.
+const LINK_STATUS_EVERY: Duration = Duration::from_secs(1);
+
+impl Boards {
+    /// The links the arguments ask for (checked before any ROS traffic).
+    fn transports(a: &Args) -> Result<Vec<Transport>> {
+        let mut t: Vec<Transport> = a.rosserial_tcp.map(Transport::Tcp).into_iter().collect();
+        if let Some(spec) = &a.rosserial_serial {
+            t.push(Transport::serial(spec)?);
+        }
+        Ok(t)
+    }
+
+    fn start(transports: Vec<Transport>, groups: &[String]) -> Result<Self> {
+        let ros_now: RosNow = Arc::new(|| Duration::from_nanos(u64::try_from(rosrust::now().nanos()).unwrap_or(0)));
+        let links = transports
+            .into_iter()
+            .map(|t| LightLink::start(t, groups, Arc::clone(&ros_now)))
+            .collect::<Result<Vec<_>>>()?;
+        let publisher = if links.is_empty() {
+            None
+        } else {
+            Some(publish_latched::<LightLinkMsg>("~light_link", 10)?)
+        };
+        Ok(Self { last: vec![None; links.len()], links, publisher, last_sent: None })
+    }
+
+    fn set_lights(&self, spat: &crate::Spat) {
+        for l in &self.links {
+            l.set_lights(spat.groups.iter().map(|g| (g.name.as_str(), g.state.is_green())));
+        }
+    }
+
+    fn report(&mut self, now: Duration) {
+        let Some(publisher) = &self.publisher else { return };
+        let due = self.last_sent.is_none_or(|t| now.saturating_sub(t) >= LINK_STATUS_EVERY);
+        for (link, last) in self.links.iter().zip(&mut self.last) {
+            let st = link.status();
+            let key = Some((st.state, st.serving.clone()));
+            if !due && *last == key {
+                continue;
+            }
+            if last.as_ref().map(|k| k.0) != Some(st.state) {
+                tracing::info!(transport = %link.transport(), state = st.state.name(), "light board link");
+            }
+            *last = key;
+            let msg = LightLinkMsg {
+                header: std_msgs::Header { stamp: rosrust::now(), ..Default::default() },
+                transport: link.transport().to_string(),
+                state: st.state.name().to_owned(),
+                last_frame_age_s: st.last_frame_age.map_or(-1.0, |d| d.as_secs_f64()),
+                fallback: st.fallback(),
+                serving: st.serving,
+                rejected: u32::try_from(st.rejected).unwrap_or(u32::MAX),
+                last_log: st.last_log.unwrap_or_default(),
+            };
+            if publisher.send(msg).is_err() {
+                tracing::warn!("could not publish ~light_link");
+            }
+        }
+        if due {
+            self.last_sent = Some(now);
+        }
+    }
 }
 
 /// Re-publish the paper's topics this often even without a change, so a
@@ -196,6 +282,7 @@ pub fn run(a: &Args) -> Result<()> {
     if let Some(t) = a.epoch_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
         return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
     }
+    let transports = Boards::transports(a)?;
     ros_glue::master::default_to_loopback();
     // Kept for the node's life: the master's thread runs until the process ends.
     let master = ros_glue::master::ensure(a.embedded_master)?;
@@ -224,6 +311,7 @@ pub fn run(a: &Args) -> Result<()> {
     // Latched: a simulator that holds /clock until it hears the light gets
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
+    let mut boards = Boards::start(transports, &groups)?;
     write_params(&cfg);
     let service_state = Arc::clone(&state);
     let _service = ros_glue::node::service::<SetPlan, _>("~set_plan", move |req| {
@@ -258,6 +346,11 @@ pub fn run(a: &Args) -> Result<()> {
             tracing::warn!("could not publish /spat");
         }
         let changed = last_seq != Some(spat.seq);
+        if changed {
+            // The board first: its heads change with the phase.
+            boards.set_lights(&spat);
+        }
+        boards.report(now);
         if changed || now.saturating_sub(last_paper) >= REPUBLISH {
             if changed {
                 let states: Vec<String> = spat

@@ -21,6 +21,7 @@ pub mod course_cmd;
 pub mod experiment_cmd;
 pub mod journal;
 pub mod launch;
+pub mod light_cmd;
 pub mod lesson_cmd;
 pub mod plot;
 pub mod record_cmd;

@@ -77,6 +77,9 @@ enum Command {
     /// console and `station run` start their nodes this way).
     #[command(subcommand)]
     Node(NodeCmd),
+    /// The physical light: a board emulator for classes without hardware.
+    #[command(subcommand)]
+    Light(LightCmd),
     /// The lessons: exercises on the project's own code, run, scored and
     /// tracked offline (rustlings-style).
     Lesson {
@@ -156,6 +159,38 @@ enum NodeCmd {
         after_help = "Example: station node vehicle --name car1 --lane northbound --driver glide"
     )]
     Vehicle(vehicle::node::car::Args),
+}
+
+#[derive(Debug, Subcommand)]
+enum LightCmd {
+    /// Play the light board: speak rosserial to the RSU as the paper's
+    /// Wemos D1 does and draw its heads; with no link they flash yellow.
+    #[command(
+        after_help = "Examples:\n  station light emulate --tcp 127.0.0.1:11411       then: station node rsu --embedded-master --rosserial-tcp 127.0.0.1:11411\n  station light emulate --pty                       prints the pty for: station node rsu --rosserial-serial PATH"
+    )]
+    Emulate {
+        /// Connect to the RSU's rosserial TCP port.
+        #[arg(long, value_name = "ADDR:PORT", group = "via")]
+        tcp: Option<std::net::SocketAddr>,
+        /// Open this serial device: `DEV[:BAUD]`.
+        #[arg(long, value_name = "DEV[:BAUD]", group = "via")]
+        serial: Option<String>,
+        /// Make a pty pair and print the path the RSU opens.
+        #[arg(long, group = "via")]
+        pty: bool,
+        /// The heads (signal groups), comma separated (default: the course's).
+        #[arg(long, value_delimiter = ',')]
+        groups: Vec<String>,
+        /// Course whose signal groups give the heads.
+        #[arg(long, default_value = "builtin:campus-lot")]
+        course: String,
+        /// One line per change (seconds, then each head) instead of drawing.
+        #[arg(long)]
+        plain: bool,
+        /// Stop after this many seconds.
+        #[arg(long)]
+        for_s: Option<f64>,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -315,6 +350,36 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
     Ok(ok)
 }
 
+fn light_emulate(
+    tcp: Option<std::net::SocketAddr>,
+    serial: Option<&str>,
+    pty: bool,
+    groups: Vec<String>,
+    course: &str,
+    plain: bool,
+    for_s: Option<f64>,
+) -> anyhow::Result<bool> {
+    use station::light_cmd::{emulate, Emulate, Via};
+    let via = match (tcp, serial, pty) {
+        (Some(a), _, _) => Via::Tcp(a),
+        (None, Some(spec), _) => match rsu::light_link::Transport::serial(spec)? {
+            rsu::light_link::Transport::Serial { path, baud } => Via::Serial { path, baud },
+            rsu::light_link::Transport::Tcp(a) => Via::Tcp(a),
+        },
+        (None, None, true) => Via::Pty,
+        (None, None, false) => {
+            anyhow::bail!("say how to reach the RSU: --tcp ADDR:PORT, --serial DEV[:BAUD] or --pty")
+        }
+    };
+    let groups = if groups.is_empty() {
+        waypoints::yaml::load_course_or_builtin(course)?.1.signal_groups()
+    } else {
+        groups
+    };
+    emulate(&Emulate { via, groups, plain, for_s })?;
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Console {
@@ -394,6 +459,9 @@ fn main() -> ExitCode {
             true
         }),
         Command::Lesson { dir, command } => lesson(dir, command),
+        Command::Light(LightCmd::Emulate { tcp, serial, pty, groups, course, plain, for_s }) => {
+            light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s)
+        }
         Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
             print!("{s}");
             true

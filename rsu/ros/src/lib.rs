@@ -34,6 +34,7 @@ pub mod msg {
         intersection_msgs / SignalGroup,
         intersection_msgs / Spat,
         intersection_msgs / VehicleStatus,
+        intersection_msgs / LightLink,
         intersection_msgs / SetPlan
     );
 }
