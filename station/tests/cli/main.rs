@@ -6,6 +6,7 @@ mod course;
 mod experiment;
 mod help;
 mod lesson;
+mod light;
 mod record;
 mod remote;
 mod run;
