@@ -1,6 +1,6 @@
 //! The rsu node's link to a physical light board: the I/O shell around
 //! [`rosserial::Host`](crate::rosserial::Host). Over TCP it listens as
-//! rosserial_python's tcp mode does (the board connects to port 11411; a
+//! `rosserial_python`'s tcp mode does (the board connects to port 11411; a
 //! board that reconnects replaces its old connection); over USB serial it
 //! opens the port and reopens it after a replug. The node sets the lights
 //! at every phase change and the bytes go out at once, from its thread.
@@ -45,9 +45,14 @@ impl Transport {
             _ => (spec, DEFAULT_BAUD),
         };
         if path.is_empty() {
-            return Err(anyhow!("--rosserial-serial {spec:?}: no device path (e.g. /dev/ttyUSB0:57600)"));
+            return Err(anyhow!(
+                "--rosserial-serial {spec:?}: no device path (e.g. /dev/ttyUSB0:57600)"
+            ));
         }
-        Ok(Self::Serial { path: path.to_owned(), baud })
+        Ok(Self::Serial {
+            path: path.to_owned(),
+            baud,
+        })
     }
 }
 
@@ -107,7 +112,10 @@ fn log_events(events: Vec<Event>, transport: &Transport) {
             Event::Serving { group } => {
                 tracing::info!(%transport, "light board subscribed to /light/{group}/state: served");
             }
-            Event::Publishes { topic, message_type } => {
+            Event::Publishes {
+                topic,
+                message_type,
+            } => {
                 tracing::info!(%transport, "light board publishes {topic} ({message_type})");
             }
             Event::Refused { topic, why } => {
@@ -118,7 +126,9 @@ fn log_events(events: Vec<Event>, transport: &Transport) {
             Event::Malformed { topic, why } => {
                 tracing::warn!(%transport, topic, "rosserial frame rejected: {why}");
             }
-            Event::Lost => tracing::warn!(%transport, "light board lost (no frame); asking for its topics again"),
+            Event::Lost => {
+                tracing::warn!(%transport, "light board lost (no frame); asking for its topics again")
+            }
         }
     }
 }
@@ -127,7 +137,7 @@ impl LightLink {
     /// Start serving the states of `groups` to a board over `transport`.
     /// A TCP address that cannot be bound is an error now; a serial port
     /// that is not there yet is waited for.
-    pub fn start(transport: Transport, groups: &[String], ros_now: RosNow) -> Result<Self> {
+    pub fn start(transport: &Transport, groups: &[String], ros_now: RosNow) -> Result<Self> {
         let shared = Arc::new(Mutex::new(Shared {
             host: Host::new(groups),
             writer: None,
@@ -192,7 +202,14 @@ fn serve(
         let got = match reader.read(&mut buf) {
             Ok(0) => None,
             Ok(n) => Some(n),
-            Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted) => Some(0),
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
+                ) =>
+            {
+                Some(0)
+            }
             Err(_) => None,
         };
         let mut s = lock(shared);
@@ -214,16 +231,26 @@ fn serve(
     }
 }
 
-fn accept_loop(listener: &TcpListener, shared: &Arc<Mutex<Shared>>, clock: Instant, transport: &Transport, ros_now: &RosNow) {
+fn accept_loop(
+    listener: &TcpListener,
+    shared: &Arc<Mutex<Shared>>,
+    clock: Instant,
+    transport: &Transport,
+    ros_now: &RosNow,
+) {
     for stream in listener.incoming() {
         let Ok(stream) = stream else { continue };
-        let peer = stream.peer_addr().map_or_else(|_| "?".into(), |a| a.to_string());
+        let peer = stream
+            .peer_addr()
+            .map_or_else(|_| "?".into(), |a| a.to_string());
         let setup = || -> std::io::Result<(TcpStream, TcpStream)> {
             stream.set_nodelay(true)?;
             stream.set_read_timeout(Some(READ_TIMEOUT))?;
             Ok((stream.try_clone()?, stream))
         };
-        let Ok((writer, reader)) = setup() else { continue };
+        let Ok((writer, reader)) = setup() else {
+            continue;
+        };
         let generation = {
             let mut s = lock(shared);
             s.generation += 1;
@@ -243,7 +270,14 @@ fn accept_loop(listener: &TcpListener, shared: &Arc<Mutex<Shared>>, clock: Insta
     }
 }
 
-fn serial_loop(path: &str, baud: u32, shared: &Mutex<Shared>, clock: Instant, transport: &Transport, ros_now: &RosNow) {
+fn serial_loop(
+    path: &str,
+    baud: u32,
+    shared: &Mutex<Shared>,
+    clock: Instant,
+    transport: &Transport,
+    ros_now: &RosNow,
+) {
     let mut reported = false;
     loop {
         let port = serialport::new(path, baud).timeout(READ_TIMEOUT).open();
@@ -281,13 +315,21 @@ mod tests {
     fn a_serial_spec_names_its_device_and_speed() {
         assert_eq!(
             Transport::serial("/dev/ttyUSB0:115200").unwrap(),
-            Transport::Serial { path: "/dev/ttyUSB0".into(), baud: 115_200 }
+            Transport::Serial {
+                path: "/dev/ttyUSB0".into(),
+                baud: 115_200
+            }
         );
         assert_eq!(
             Transport::serial("/dev/ttyACM0").unwrap(),
-            Transport::Serial { path: "/dev/ttyACM0".into(), baud: DEFAULT_BAUD }
+            Transport::Serial {
+                path: "/dev/ttyACM0".into(),
+                baud: DEFAULT_BAUD
+            }
         );
-        let e = Transport::serial("/dev/ttyUSB0:fast").unwrap_err().to_string();
+        let e = Transport::serial("/dev/ttyUSB0:fast")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("\"fast\"") && e.contains("baud"), "{e}");
     }
 }

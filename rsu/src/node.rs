@@ -67,7 +67,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0)]
     pub run_for_s: f64,
     /// Serve a physical light board over rosserial TCP: listen here and the
-    /// board connects, as to rosserial_python's tcp mode (port 11411).
+    /// board connects, as to `rosserial_python`'s tcp mode (port 11411).
     #[arg(long, value_name = "ADDR:PORT")]
     pub rosserial_tcp: Option<std::net::SocketAddr>,
     /// Serve a light board over USB serial (or a pty): `DEV[:BAUD]`, 57600
@@ -98,28 +98,42 @@ impl Boards {
     }
 
     fn start(transports: Vec<Transport>, groups: &[String]) -> Result<Self> {
-        let ros_now: RosNow = Arc::new(|| Duration::from_nanos(u64::try_from(rosrust::now().nanos()).unwrap_or(0)));
+        let ros_now: RosNow =
+            Arc::new(|| Duration::from_nanos(u64::try_from(rosrust::now().nanos()).unwrap_or(0)));
         let links = transports
             .into_iter()
-            .map(|t| LightLink::start(t, groups, Arc::clone(&ros_now)))
+            .map(|t| LightLink::start(&t, groups, Arc::clone(&ros_now)))
             .collect::<Result<Vec<_>>>()?;
         let publisher = if links.is_empty() {
             None
         } else {
             Some(publish_latched::<LightLinkMsg>("~light_link", 10)?)
         };
-        Ok(Self { last: vec![None; links.len()], links, publisher, last_sent: None })
+        Ok(Self {
+            last: vec![None; links.len()],
+            links,
+            publisher,
+            last_sent: None,
+        })
     }
 
     fn set_lights(&self, spat: &crate::Spat) {
         for l in &self.links {
-            l.set_lights(spat.groups.iter().map(|g| (g.name.as_str(), g.state.is_green())));
+            l.set_lights(
+                spat.groups
+                    .iter()
+                    .map(|g| (g.name.as_str(), g.state.is_green())),
+            );
         }
     }
 
     fn report(&mut self, now: Duration) {
-        let Some(publisher) = &self.publisher else { return };
-        let due = self.last_sent.is_none_or(|t| now.saturating_sub(t) >= LINK_STATUS_EVERY);
+        let Some(publisher) = &self.publisher else {
+            return;
+        };
+        let due = self
+            .last_sent
+            .is_none_or(|t| now.saturating_sub(t) >= LINK_STATUS_EVERY);
         for (link, last) in self.links.iter().zip(&mut self.last) {
             let st = link.status();
             let key = Some((st.state, st.serving.clone()));
@@ -131,7 +145,10 @@ impl Boards {
             }
             *last = key;
             let msg = LightLinkMsg {
-                header: std_msgs::Header { stamp: rosrust::now(), ..Default::default() },
+                header: std_msgs::Header {
+                    stamp: rosrust::now(),
+                    ..Default::default()
+                },
                 transport: link.transport().to_string(),
                 state: st.state.name().to_owned(),
                 last_frame_age_s: st.last_frame_age.map_or(-1.0, |d| d.as_secs_f64()),

@@ -33,7 +33,9 @@ fn compile(source: &str) -> PathBuf {
 
 #[test]
 fn the_firmware_header_passes_its_own_checks() {
-    let out = Command::new(compile("host_test.cpp")).output().expect("runs");
+    let out = Command::new(compile("host_test.cpp"))
+        .output()
+        .expect("runs");
     assert!(
         out.status.success(),
         "{}{}",
@@ -50,7 +52,9 @@ fn no_network_secret_is_committed() {
     assert!(ignore.lines().any(|l| l.trim() == "config.h"));
     let example = std::fs::read_to_string(dir.join("config.example.h")).expect("template");
     // Placeholders only: no dotted-quad address, no real-looking password.
-    assert!(!example.split(|c: char| !(c.is_ascii_digit() || c == '.')).any(|w| w.split('.').count() == 4 && w.split('.').all(|p| !p.is_empty())));
+    assert!(!example
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .any(|w| w.split('.').count() == 4 && w.split('.').all(|p| !p.is_empty())));
     assert!(example.contains("NETWORK-PASSWORD"));
 }
 
@@ -67,7 +71,11 @@ fn hex(bytes: &[u8]) -> String {
     if bytes.is_empty() {
         return "-".into();
     }
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    bytes.iter().fold(String::new(), |mut s, b| {
+        use std::fmt::Write as _;
+        let _ = write!(s, "{b:02x}");
+        s
+    })
 }
 
 fn unhex(s: &str) -> Vec<u8> {
@@ -93,7 +101,9 @@ fn the_firmware_and_the_rust_board_behave_alike_byte_for_byte() {
     let mut board = Board::new(&groups, Duration::ZERO);
     host.connected(Duration::ZERO);
     let mut seen = std::collections::BTreeSet::new();
-    let noise: Vec<u8> = (0..4000u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+    let noise: Vec<u8> = (0..4000u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
     for ms in (0u32..12_000).step_by(10) {
         let now = Duration::from_millis(u64::from(ms));
         // The light: crosswalk 2 s green, 1 s red.

@@ -51,37 +51,71 @@ fn classify(r: std::io::Result<usize>) -> Got {
     match r {
         Ok(0) => Got::Closed,
         Ok(n) => Got::Bytes(n),
-        Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted) => Got::Idle,
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
+            ) =>
+        {
+            Got::Idle
+        }
         Err(_) => Got::Closed,
     }
 }
 
 /// The emulator's end of the link.
 enum Port {
-    Tcp { addr: SocketAddr, stream: Option<TcpStream>, next_try: Instant },
+    Tcp {
+        addr: SocketAddr,
+        stream: Option<TcpStream>,
+        next_try: Instant,
+    },
     /// A pty master or serial device; kept open across the far end's closes.
-    Tty { port: Box<dyn SerialPort>, reopen: Option<(String, u32)> },
+    Tty {
+        port: Box<dyn SerialPort>,
+        reopen: Option<(String, u32)>,
+    },
 }
 
 impl Port {
     fn open(via: &Via) -> Result<(Self, Option<String>)> {
         Ok(match via {
-            Via::Tcp(addr) => (Self::Tcp { addr: *addr, stream: None, next_try: Instant::now() }, None),
+            Via::Tcp(addr) => (
+                Self::Tcp {
+                    addr: *addr,
+                    stream: None,
+                    next_try: Instant::now(),
+                },
+                None,
+            ),
             Via::Serial { path, baud } => {
                 let port = serialport::new(path, *baud)
                     .timeout(TURN)
                     .open()
                     .with_context(|| format!("--serial {path}: cannot open it"))?;
-                (Self::Tty { port, reopen: Some((path.clone(), *baud)) }, None)
+                (
+                    Self::Tty {
+                        port,
+                        reopen: Some((path.clone(), *baud)),
+                    },
+                    None,
+                )
             }
             Via::Pty => {
-                let (mut master, slave) = serialport::TTYPort::pair().context("making a pty pair")?;
+                let (mut master, slave) =
+                    serialport::TTYPort::pair().context("making a pty pair")?;
                 master.set_timeout(TURN)?;
                 let name = slave.name().context("the pty has no name")?;
                 // Closed here: the RSU opens it. Until then reads fail, and
                 // the board shows no link (flashing), as a cable not plugged.
                 drop(slave);
-                (Self::Tty { port: Box::new(master), reopen: None }, Some(name))
+                (
+                    Self::Tty {
+                        port: Box::new(master),
+                        reopen: None,
+                    },
+                    Some(name),
+                )
             }
         })
     }
@@ -89,7 +123,11 @@ impl Port {
     /// Read what came; `Closed` when the far end is gone (for now).
     fn read(&mut self, buf: &mut [u8]) -> Got {
         match self {
-            Self::Tcp { addr, stream, next_try } => {
+            Self::Tcp {
+                addr,
+                stream,
+                next_try,
+            } => {
                 if stream.is_none() {
                     if Instant::now() < *next_try {
                         std::thread::sleep(TURN);
@@ -106,7 +144,9 @@ impl Port {
                         Err(_) => return Got::Closed,
                     }
                 }
-                let got = stream.as_mut().map_or(Got::Closed, |s| classify(s.read(buf)));
+                let got = stream
+                    .as_mut()
+                    .map_or(Got::Closed, |s| classify(s.read(buf)));
                 if matches!(got, Got::Closed) {
                     *stream = None;
                 }
@@ -133,7 +173,9 @@ impl Port {
         }
         // A write to a closed link is lost, as on the board.
         let _ = match self {
-            Self::Tcp { stream: Some(s), .. } => s.write_all(bytes),
+            Self::Tcp {
+                stream: Some(s), ..
+            } => s.write_all(bytes),
             Self::Tcp { stream: None, .. } => Ok(()),
             Self::Tty { port, .. } => port.write_all(bytes),
         };
@@ -183,12 +225,11 @@ pub fn emulate(e: &Emulate) -> Result<()> {
                     board.receive(&buf[..n], now);
                     linked = true;
                 }
-                Got::Idle => {}
                 Got::Closed if linked => {
                     board.disconnected(now);
                     linked = false;
                 }
-                Got::Closed => {}
+                Got::Idle | Got::Closed => {}
             }
             board.tick(now);
             port.write(&board.take_output());
@@ -220,8 +261,11 @@ fn quit_key() -> Result<bool> {
     use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
     while event::poll(Duration::ZERO)? {
         if let Event::Key(k) = event::read()? {
-            let ctrl_c = k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
-            if k.kind == KeyEventKind::Press && (matches!(k.code, KeyCode::Char('q') | KeyCode::Esc) || ctrl_c) {
+            let ctrl_c =
+                k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
+            if k.kind == KeyEventKind::Press
+                && (matches!(k.code, KeyCode::Char('q') | KeyCode::Esc) || ctrl_c)
+            {
                 return Ok(true);
             }
         }
@@ -229,30 +273,56 @@ fn quit_key() -> Result<bool> {
     Ok(false)
 }
 
-fn draw(f: &mut ratatui::Frame<'_>, board: &Board, lamps: &[LightState], now: Duration, via: &Via, pty: Option<&str>) {
+fn draw(
+    f: &mut ratatui::Frame<'_>,
+    board: &Board,
+    lamps: &[LightState],
+    now: Duration,
+    via: &Via,
+    pty: Option<&str>,
+) {
     use ratatui::layout::{Constraint, Layout};
     use ratatui::style::{Color, Style};
     use ratatui::text::{Line, Span};
     use ratatui::widgets::{Block, Paragraph};
 
-    let [heads, footer] = Layout::vertical([Constraint::Min(5), Constraint::Length(2)]).areas(f.area());
+    let [heads, footer] =
+        Layout::vertical([Constraint::Min(5), Constraint::Length(2)]).areas(f.area());
     let cols = Layout::horizontal(vec![Constraint::Length(16); lamps.len()]).split(heads);
     for ((g, lamp), area) in board.groups().iter().zip(lamps).zip(cols.iter()) {
         let lit = |which: LightState, c: Color| {
-            let (dot, style) = if *lamp == which { ("●", Style::new().fg(c)) } else { ("○", Style::new().fg(Color::DarkGray)) };
+            let (dot, style) = if *lamp == which {
+                ("●", Style::new().fg(c))
+            } else {
+                ("○", Style::new().fg(Color::DarkGray))
+            };
             Line::from(Span::styled(format!("      {dot}"), style))
         };
-        let text = vec![lit(LightState::Red, Color::Red), lit(LightState::Yellow, Color::Yellow), lit(LightState::Green, Color::Green)];
-        f.render_widget(Paragraph::new(text).block(Block::bordered().title(g.as_str())), *area);
+        let text = vec![
+            lit(LightState::Red, Color::Red),
+            lit(LightState::Yellow, Color::Yellow),
+            lit(LightState::Green, Color::Green),
+        ];
+        f.render_widget(
+            Paragraph::new(text).block(Block::bordered().title(g.as_str())),
+            *area,
+        );
     }
     let link = match via {
         Via::Tcp(a) => format!("tcp {a}"),
         Via::Serial { path, baud } => format!("serial {path}:{baud}"),
         Via::Pty => format!("pty {}", pty.unwrap_or("?")),
     };
-    let state = if board.fallback(now) { "no link: flashing yellow" } else { "linked" };
+    let state = if board.fallback(now) {
+        "no link: flashing yellow"
+    } else {
+        "linked"
+    };
     let text = vec![
-        Line::from(format!("{link}  {state}  rejected frames {}", board.rejected())),
+        Line::from(format!(
+            "{link}  {state}  rejected frames {}",
+            board.rejected()
+        )),
         Line::from("q quit"),
     ];
     f.render_widget(Paragraph::new(text), footer);

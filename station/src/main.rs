@@ -227,6 +227,47 @@ enum RecordCmd {
         #[arg(long, default_value_t = 3.0)]
         spacing_m: f64,
     },
+    /// Record from a USB GPS receiver (NMEA 0183 GGA/RMC on a serial port),
+    /// no ROS needed: type b and e (then Enter) to mark the crossing zone's
+    /// begin and end, q to stop and save. Fixes without a fix, with a poor
+    /// HDOP or from a bad sentence are shown and not recorded.
+    #[command(
+        after_help = "Example: station record serial --port /dev/ttyUSB0 --baud 9600 --lane north --out north.yaml --closed"
+    )]
+    Serial {
+        /// The receiver's serial device.
+        #[arg(long)]
+        port: String,
+        #[arg(long, default_value_t = 9600)]
+        baud: u32,
+        #[arg(long)]
+        lane: String,
+        /// The course file to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The journal (default: the course file's path with `.journal`;
+        /// must not exist yet).
+        #[arg(long)]
+        journal: Option<PathBuf>,
+        /// Mark the zone's begin at this many seconds after the first fix.
+        #[arg(long)]
+        begin_at_s: Option<f64>,
+        /// Mark its end likewise.
+        #[arg(long)]
+        end_at_s: Option<f64>,
+        /// The lane is a loop.
+        #[arg(long)]
+        closed: bool,
+        /// Travel between waypoints, m.
+        #[arg(long, default_value_t = 3.0)]
+        spacing_m: f64,
+        /// Fixes with a higher HDOP are not recorded.
+        #[arg(long, default_value_t = waypoints::nmea::GateConfig::default().max_hdop)]
+        max_hdop: f64,
+        /// Stop after this many seconds of fixes.
+        #[arg(long)]
+        for_s: Option<f64>,
+    },
     /// Recover a journal left by a crash and save the course it holds.
     #[command(
         after_help = "Example: station record resume --journal north.journal --out north.yaml --closed"
@@ -372,12 +413,87 @@ fn light_emulate(
         }
     };
     let groups = if groups.is_empty() {
-        waypoints::yaml::load_course_or_builtin(course)?.1.signal_groups()
+        waypoints::yaml::load_course_or_builtin(course)?
+            .1
+            .signal_groups()
     } else {
         groups
     };
-    emulate(&Emulate { via, groups, plain, for_s })?;
+    emulate(&Emulate {
+        via,
+        groups,
+        plain,
+        for_s,
+    })?;
     Ok(true)
+}
+
+fn record(cmd: RecordCmd) -> anyhow::Result<bool> {
+    let print = |s: String| {
+        print!("{s}");
+        true
+    };
+    match cmd {
+        RecordCmd::Replay {
+            lane,
+            fixes,
+            journal,
+            out,
+            rate_hz,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+        } => station::record_cmd::replay(&station::record_cmd::Replay {
+            lane: &lane,
+            fixes: &fixes,
+            journal: &journal,
+            out: &out,
+            rate_hz,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+        })
+        .map(print),
+        RecordCmd::Serial {
+            port,
+            baud,
+            lane,
+            out,
+            journal,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+            max_hdop,
+            for_s,
+        } => {
+            let journal = journal.unwrap_or_else(|| out.with_extension("journal"));
+            station::record_cmd::serial(&station::record_cmd::SerialRecording {
+                lane: &lane,
+                port: &port,
+                baud,
+                journal: &journal,
+                out: &out,
+                begin_at_s,
+                end_at_s,
+                closed,
+                spacing_m,
+                gate: waypoints::nmea::GateConfig {
+                    max_hdop,
+                    ..waypoints::nmea::GateConfig::default()
+                },
+                for_s,
+            })
+            .map(print)
+        }
+        RecordCmd::Resume {
+            journal,
+            out,
+            closed,
+        } => station::record_cmd::resume(&journal, &out, closed).map(print),
+    }
 }
 
 fn main() -> ExitCode {
@@ -425,43 +541,17 @@ fn main() -> ExitCode {
                 true
             })
         }
-        Command::Record(RecordCmd::Replay {
-            lane,
-            fixes,
-            journal,
-            out,
-            rate_hz,
-            begin_at_s,
-            end_at_s,
-            closed,
-            spacing_m,
-        }) => station::record_cmd::replay(&station::record_cmd::Replay {
-            lane: &lane,
-            fixes: &fixes,
-            journal: &journal,
-            out: &out,
-            rate_hz,
-            begin_at_s,
-            end_at_s,
-            closed,
-            spacing_m,
-        })
-        .map(|s| {
-            print!("{s}");
-            true
-        }),
-        Command::Record(RecordCmd::Resume {
-            journal,
-            out,
-            closed,
-        }) => station::record_cmd::resume(&journal, &out, closed).map(|s| {
-            print!("{s}");
-            true
-        }),
+        Command::Record(cmd) => record(cmd),
         Command::Lesson { dir, command } => lesson(dir, command),
-        Command::Light(LightCmd::Emulate { tcp, serial, pty, groups, course, plain, for_s }) => {
-            light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s)
-        }
+        Command::Light(LightCmd::Emulate {
+            tcp,
+            serial,
+            pty,
+            groups,
+            course,
+            plain,
+            for_s,
+        }) => light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s),
         Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
             print!("{s}");
             true

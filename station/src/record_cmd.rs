@@ -1,7 +1,9 @@
 //! `station record`: record a lane from GPS fixes with a journal, headless
 //! (the console's recorder does the same from a car's live GPS topic).
 //! `replay` feeds fixes from a CSV (`t_s,lat,lon`) at a chosen rate, as a
-//! drive would; `resume` recovers a journal after a crash and saves it.
+//! drive would; `serial` reads a USB GPS receiver's NMEA sentences (no
+//! fix, a poor HDOP and bad sentences are shown and not recorded);
+//! `resume` recovers a journal after a crash and saves it.
 
 use std::io::Write;
 use std::path::Path;
@@ -86,19 +88,101 @@ fn save(rec: &Recorder, out: &Path, closed: bool) -> Result<String> {
     ))
 }
 
+/// A journaled recording as the headless recorders run it: fixes in,
+/// each accepted waypoint journaled before it is printed, the zone's marks
+/// at given times or when asked.
+struct Session {
+    rec: Recorder,
+    journal: Journal,
+    path: std::path::PathBuf,
+    begin_at_s: Option<f64>,
+    end_at_s: Option<f64>,
+    begun: bool,
+    ended: bool,
+}
+
+impl Session {
+    fn new(
+        lane: &str,
+        journal: &Path,
+        spacing_m: f64,
+        begin_at_s: Option<f64>,
+        end_at_s: Option<f64>,
+    ) -> Result<Self> {
+        let config = RecorderConfig {
+            spacing_m,
+            ..RecorderConfig::default()
+        };
+        Ok(Self {
+            rec: Recorder::new(lane, config),
+            journal: Journal::create(journal, lane)?,
+            path: journal.to_owned(),
+            begin_at_s,
+            end_at_s,
+            begun: false,
+            ended: false,
+        })
+    }
+
+    fn fix(&mut self, t: f64, fix: LatLon, out: &mut impl Write) -> Result<Outcome> {
+        let outcome = self.rec.push(t, fix);
+        if let Outcome::Added(i) = outcome {
+            self.journal.point(fix)?;
+            // Printed after the journal has it on disk.
+            let _ = writeln!(out, "waypoint {i}");
+            let _ = out.flush();
+        }
+        for which in [Mark::Begin, Mark::End] {
+            let (at, done) = match which {
+                Mark::Begin => (self.begin_at_s, self.begun),
+                Mark::End => (self.end_at_s, self.ended),
+            };
+            if !done && at.is_some_and(|a| t >= a) && self.rec.position().is_some() {
+                self.mark(which, out)?;
+            }
+        }
+        Ok(outcome)
+    }
+
+    /// Mark the zone's begin or end at the car's position.
+    fn mark(&mut self, which: Mark, out: &mut impl Write) -> Result<()> {
+        let Some(p) = self.rec.position() else {
+            let _ = writeln!(out, "no position yet: nothing marked");
+            return Ok(());
+        };
+        self.rec.mark(which, p);
+        self.journal.mark(which, p)?;
+        match which {
+            Mark::Begin => self.begun = true,
+            Mark::End => self.ended = true,
+        }
+        let _ = writeln!(
+            out,
+            "marked the zone's {} at {:.6}, {:.6}",
+            if which == Mark::Begin { "begin" } else { "end" },
+            p.lat_deg,
+            p.lon_deg
+        );
+        let _ = out.flush();
+        Ok(())
+    }
+
+    /// Save the course and remove the journal.
+    fn finish(self, out: &Path, closed: bool) -> Result<String> {
+        let text = save(&self.rec, out, closed)?;
+        std::fs::remove_file(&self.path)
+            .with_context(|| format!("{}: removing the finished journal", self.path.display()))?;
+        Ok(text)
+    }
+}
+
 /// Replay fixes into a journaled recording; save the course at the end
 /// and remove the journal.
 pub fn replay(r: &Replay<'_>) -> Result<String> {
     let fixes = read_fixes(r.fixes)?;
-    let config = RecorderConfig {
-        spacing_m: r.spacing_m,
-        ..RecorderConfig::default()
-    };
-    let mut rec = Recorder::new(r.lane, config);
-    let mut journal = Journal::create(r.journal, r.lane)?;
+    let mut session = Session::new(r.lane, r.journal, r.spacing_m, r.begin_at_s, r.end_at_s)?;
     let start = Instant::now();
     let mut stdout = std::io::stdout().lock();
-    let (mut begun, mut ended) = (false, false);
     for (k, &(t, fix)) in fixes.iter().enumerate() {
         if r.rate_hz > 0.0 {
             let due = start + Duration::from_secs_f64(k as f64 / r.rate_hz);
@@ -106,29 +190,189 @@ pub fn replay(r: &Replay<'_>) -> Result<String> {
                 std::thread::sleep(wait);
             }
         }
-        if let Outcome::Added(i) = rec.push(t, fix) {
-            journal.point(fix)?;
-            // Printed after the journal has it on disk.
-            let _ = writeln!(stdout, "waypoint {i}");
-            let _ = stdout.flush();
+        session.fix(t, fix, &mut stdout)?;
+    }
+    session.finish(r.out, r.closed)
+}
+
+/// Options of a recording from a USB GPS receiver.
+#[derive(Debug, Clone)]
+pub struct SerialRecording<'a> {
+    pub lane: &'a str,
+    pub port: &'a str,
+    pub baud: u32,
+    pub journal: &'a Path,
+    pub out: &'a Path,
+    pub begin_at_s: Option<f64>,
+    pub end_at_s: Option<f64>,
+    pub closed: bool,
+    pub spacing_m: f64,
+    pub gate: waypoints::nmea::GateConfig,
+    /// Stop after this many seconds of fixes.
+    pub for_s: Option<f64>,
+}
+
+/// What the GPS gate let through and held back, for the closing summary.
+#[derive(Debug, Default)]
+struct Tally {
+    fixes: usize,
+    no_fix: usize,
+    poor_hdop: usize,
+    few_satellites: usize,
+    bad: usize,
+}
+
+/// The receiver's condition, printed when it changes.
+fn condition(v: &waypoints::nmea::Verdict, cfg: &waypoints::nmea::GateConfig) -> Option<String> {
+    use waypoints::nmea::Verdict;
+    match v {
+        Verdict::Fix {
+            satellites, hdop, ..
+        } => Some(format!(
+            "gps: fix ({} satellites, HDOP {}): recording",
+            satellites.map_or_else(|| "?".into(), |n| n.to_string()),
+            hdop.map_or_else(|| "?".into(), |h| format!("{h:.1}"))
+        )),
+        Verdict::NoFix => Some("gps: no fix: not recording".into()),
+        Verdict::PoorHdop(h) => Some(format!(
+            "gps: HDOP {h:.1} is over {:.1}: not recording",
+            cfg.max_hdop
+        )),
+        Verdict::FewSatellites(n) => Some(format!(
+            "gps: {n} satellites, under {}: not recording",
+            cfg.min_satellites
+        )),
+        Verdict::Bad(_) | Verdict::Ignored => None,
+    }
+}
+
+/// Record a lane from NMEA sentences on a serial port until the port
+/// closes, `q` is typed (`b`/`e` mark the zone), or `for_s` passes.
+pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
+    use waypoints::nmea::{Gate, Verdict};
+    let port = serialport::new(r.port, r.baud)
+        .timeout(Duration::from_millis(100))
+        .open()
+        .with_context(|| format!("--port {}: cannot open the GPS receiver", r.port))?;
+    let mut session = Session::new(r.lane, r.journal, r.spacing_m, r.begin_at_s, r.end_at_s)?;
+    let keys = keys_from_stdin();
+    let mut gate = Gate::new(r.gate);
+    let mut tally = Tally::default();
+    let mut shown: Option<String> = None;
+    let mut stdout = std::io::stdout().lock();
+    let _ = writeln!(
+        stdout,
+        "recording lane {:?} from {} at {} baud: b marks the zone's begin, e its end, q stops",
+        r.lane, r.port, r.baud
+    );
+    let mut lines = Lines::new(port);
+    let mut last_t = 0.0;
+    loop {
+        let line = match lines.next_line() {
+            Got::Closed => break,
+            Got::Idle => None,
+            Got::Line(l) => Some(l),
+        };
+        match keys.try_recv() {
+            Ok('b') => session.mark(Mark::Begin, &mut stdout)?,
+            Ok('e') => session.mark(Mark::End, &mut stdout)?,
+            Ok('q') => break,
+            _ => {}
         }
-        for (at, done, which) in [
-            (r.begin_at_s, &mut begun, Mark::Begin),
-            (r.end_at_s, &mut ended, Mark::End),
-        ] {
-            if !*done && at.is_some_and(|a| t >= a) {
-                if let Some(p) = rec.position() {
-                    rec.mark(which, p);
-                    journal.mark(which, p)?;
-                    *done = true;
+        let Some(line) = line else { continue };
+        let verdict = gate.line(&line);
+        let now = condition(&verdict, &r.gate);
+        if now.is_some() && now != shown {
+            let _ = writeln!(stdout, "{}", now.as_deref().unwrap_or_default());
+            shown = now;
+        }
+        match verdict {
+            Verdict::Fix { t_s, fix, .. } => {
+                tally.fixes += 1;
+                last_t = t_s;
+                session.fix(t_s, fix, &mut stdout)?;
+            }
+            Verdict::NoFix => tally.no_fix += 1,
+            Verdict::PoorHdop(_) => tally.poor_hdop += 1,
+            Verdict::FewSatellites(_) => tally.few_satellites += 1,
+            Verdict::Bad(e) => {
+                tally.bad += 1;
+                let _ = writeln!(stdout, "gps: skipped: {e}");
+            }
+            Verdict::Ignored => {}
+        }
+        if r.for_s.is_some_and(|s| last_t >= s) {
+            break;
+        }
+    }
+    let mut text = format!(
+        "{} fixes used; skipped {} without a fix, {} with a poor HDOP, {} with few satellites, {} bad sentences\n",
+        tally.fixes, tally.no_fix, tally.poor_hdop, tally.few_satellites, tally.bad
+    );
+    text.push_str(&session.finish(r.out, r.closed)?);
+    Ok(text)
+}
+
+/// Keys typed on stdin (one per line), read on a thread.
+fn keys_from_stdin() -> std::sync::mpsc::Receiver<char> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::stdin().lines().map_while(Result::ok) {
+            if let Some(c) = line.trim().chars().next() {
+                if tx.send(c).is_err() {
+                    return;
                 }
             }
         }
+    });
+    rx
+}
+
+/// What a read of the port gave.
+enum Got {
+    Line(String),
+    /// Nothing for a while: the caller looks at its keys.
+    Idle,
+    /// The port closed (the receiver unplugged).
+    Closed,
+}
+
+/// Lines from a serial port.
+struct Lines {
+    port: Box<dyn serialport::SerialPort>,
+    buf: Vec<u8>,
+}
+
+impl Lines {
+    fn new(port: Box<dyn serialport::SerialPort>) -> Self {
+        Self {
+            port,
+            buf: Vec::new(),
+        }
     }
-    let text = save(&rec, r.out, r.closed)?;
-    std::fs::remove_file(r.journal)
-        .with_context(|| format!("{}: removing the finished journal", r.journal.display()))?;
-    Ok(text)
+
+    fn next_line(&mut self) -> Got {
+        use std::io::Read;
+        loop {
+            if let Some(at) = self.buf.iter().position(|&b| b == b'\n') {
+                let line: Vec<u8> = self.buf.drain(..=at).collect();
+                return Got::Line(String::from_utf8_lossy(&line).into_owned());
+            }
+            // A receiver that never sends a newline is not NMEA: keep the
+            // buffer to one long sentence.
+            if self.buf.len() > 4096 {
+                self.buf.clear();
+            }
+            let mut chunk = [0u8; 512];
+            match self.port.read(&mut chunk) {
+                Ok(0) => return Got::Closed,
+                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => return Got::Idle,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(_) => return Got::Closed,
+            }
+        }
+    }
 }
 
 /// Recover a journal (after a crash) and save what it holds.

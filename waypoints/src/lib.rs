@@ -8,12 +8,14 @@
 //!   paper's two-key waypoint files); the only file I/O in this crate.
 //! - [`builtin`]: a course of our own modelled on the paper's test lot.
 //! - [`record`]: recording a lane from GPS fixes while a student drives.
+//! - [`nmea`]: NMEA 0183 sentences from a USB GPS, and which fixes to record.
 //!
 //! Everything but [`yaml`] is pure logic: no clock, no files.
 
 pub mod builtin;
 pub mod course;
 pub mod geodesy;
+pub mod nmea;
 pub mod record;
 pub mod route;
 pub mod validate;

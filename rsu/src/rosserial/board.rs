@@ -21,10 +21,10 @@ use crate::plan::LightState;
 pub const LINK_TIMEOUT: Duration = Duration::from_millis(600);
 /// One flash of yellow: on for the first half, off for the second (60 a
 /// minute, the MUTCD's flashing rate).
-pub const FLASH_PERIOD: Duration = Duration::from_millis(1000);
+pub const FLASH_PERIOD: Duration = Duration::from_secs(1);
 /// The board asks the host for the time this often: its sign of life.
 pub const TIME_EVERY: Duration = Duration::from_secs(1);
-/// The buffer size a board declares per topic (ros_lib's ESP8266 default).
+/// The buffer size a board declares per topic (`ros_lib`'s ESP8266 default).
 pub const BUFFER_SIZE: i32 = 512;
 
 /// The board: one head per signal group.
@@ -69,7 +69,8 @@ impl Board {
     }
 
     fn linked(&self, now: Duration) -> bool {
-        self.last_rx.is_some_and(|t| now.saturating_sub(t) < LINK_TIMEOUT)
+        self.last_rx
+            .is_some_and(|t| now.saturating_sub(t) < LINK_TIMEOUT)
     }
 
     fn lose(&mut self, at: Duration) {
@@ -94,7 +95,7 @@ impl Board {
             self.lose(at);
         }
         self.decoder.push(bytes);
-        while let Some(frame) = self.decoder.next() {
+        while let Some(frame) = self.decoder.next_frame() {
             let Ok(f) = frame else {
                 self.rejected += 1;
                 continue;

@@ -17,7 +17,7 @@ pub const SYNC: u8 = 0xff;
 pub const VERSION: u8 = 0xfe;
 /// Bytes of a frame around its payload.
 pub const OVERHEAD: usize = 8;
-/// The largest payload accepted: the ESP8266's ros_lib buffers are 512
+/// The largest payload accepted: the ESP8266's `ros_lib` buffers are 512
 /// bytes, so nothing longer can come from (or be taken by) the board.
 pub const MAX_PAYLOAD: usize = 512;
 
@@ -54,9 +54,19 @@ pub fn encode_into(out: &mut Vec<u8>, topic: u16, payload: &[u8]) -> Result<(), 
     }
     let [len_lo, len_hi] = (payload.len() as u16).to_le_bytes();
     let [t_lo, t_hi] = topic.to_le_bytes();
-    out.extend_from_slice(&[SYNC, VERSION, len_lo, len_hi, checksum([len_lo, len_hi]), t_lo, t_hi]);
+    out.extend_from_slice(&[
+        SYNC,
+        VERSION,
+        len_lo,
+        len_hi,
+        checksum([len_lo, len_hi]),
+        t_lo,
+        t_hi,
+    ]);
     out.extend_from_slice(payload);
-    out.push(checksum([t_lo, t_hi].into_iter().chain(payload.iter().copied())));
+    out.push(checksum(
+        [t_lo, t_hi].into_iter().chain(payload.iter().copied()),
+    ));
     Ok(())
 }
 
@@ -68,7 +78,7 @@ pub fn encode(topic: u16, payload: &[u8]) -> Result<Vec<u8>, Reject> {
 }
 
 /// A streaming frame decoder: [`push`](Self::push) bytes, then take
-/// [`next`](Self::next) until it gives `None` (more bytes needed).
+/// [`next_frame`](Self::next_frame) until it gives `None` (more bytes needed).
 #[derive(Debug, Default)]
 pub struct Decoder {
     buf: Vec<u8>,
@@ -106,7 +116,7 @@ impl Decoder {
 
     /// The next frame, a rejection of some bytes, or `None` when more
     /// bytes are needed. Never panics, whatever was pushed.
-    pub fn next(&mut self) -> Option<Result<Frame, Reject>> {
+    pub fn next_frame(&mut self) -> Option<Result<Frame, Reject>> {
         loop {
             let rest = &self.buf[self.start..];
             // Skip to the next sync byte followed by something.
@@ -116,9 +126,7 @@ impl Decoder {
             };
             self.start += at;
             let rest = &self.buf[self.start..];
-            let Some(&version) = rest.get(1) else {
-                return None;
-            };
+            let &version = rest.get(1)?;
             if version != VERSION {
                 // A lone 0xff in other bytes is not a frame (a second 0xff
                 // may start one: the search finds it next).
@@ -133,11 +141,18 @@ impl Decoder {
             let len = usize::from(u16::from_le_bytes([len_lo, len_hi]));
             if rest[4] != want {
                 self.start += 1;
-                return Some(Err(Reject::LengthChecksum { len, got: rest[4], want }));
+                return Some(Err(Reject::LengthChecksum {
+                    len,
+                    got: rest[4],
+                    want,
+                }));
             }
             if len > MAX_PAYLOAD {
                 self.start += 1;
-                return Some(Err(Reject::Oversized { len, max: MAX_PAYLOAD }));
+                return Some(Err(Reject::Oversized {
+                    len,
+                    max: MAX_PAYLOAD,
+                }));
             }
             if rest.len() < len + OVERHEAD {
                 return None;
@@ -145,7 +160,11 @@ impl Decoder {
             let topic = u16::from_le_bytes([rest[5], rest[6]]);
             let payload = &rest[7..7 + len];
             let got = rest[7 + len];
-            let want = checksum([rest[5], rest[6]].into_iter().chain(payload.iter().copied()));
+            let want = checksum(
+                [rest[5], rest[6]]
+                    .into_iter()
+                    .chain(payload.iter().copied()),
+            );
             if got != want {
                 self.start += 1;
                 return Some(Err(Reject::DataChecksum { topic, got, want }));
@@ -166,7 +185,7 @@ mod tests {
 
     fn decode_all(d: &mut Decoder) -> (Vec<Frame>, Vec<Reject>) {
         let (mut ok, mut bad) = (Vec::new(), Vec::new());
-        while let Some(r) = d.next() {
+        while let Some(r) = d.next_frame() {
             match r {
                 Ok(f) => ok.push(f),
                 Err(e) => bad.push(e),
@@ -194,7 +213,14 @@ mod tests {
             let (more, bad2) = decode_all(&mut d);
             ok.extend(more);
             assert!(bad.is_empty() && bad2.is_empty(), "cut {cut}");
-            assert_eq!(ok, [Frame { topic: 125, payload: vec![1] }], "cut {cut}");
+            assert_eq!(
+                ok,
+                [Frame {
+                    topic: 125,
+                    payload: vec![1]
+                }],
+                "cut {cut}"
+            );
         }
     }
 
@@ -210,7 +236,9 @@ mod tests {
         d.push(&bytes);
         let (ok, bad) = decode_all(&mut d);
         assert_eq!(ok.iter().map(|f| f.topic).collect::<Vec<_>>(), [100, 102]);
-        assert!(bad.iter().any(|r| matches!(r, Reject::DataChecksum { topic: 101, .. })));
+        assert!(bad
+            .iter()
+            .any(|r| matches!(r, Reject::DataChecksum { topic: 101, .. })));
     }
 
     #[test]
@@ -219,9 +247,18 @@ mod tests {
         let mut d = Decoder::new();
         d.push(&[0xff, 0xfe, lo, hi, checksum([lo, hi]), 0, 0]);
         assert_eq!(
-            d.next(),
-            Some(Err(Reject::Oversized { len: 600, max: MAX_PAYLOAD }))
+            d.next_frame(),
+            Some(Err(Reject::Oversized {
+                len: 600,
+                max: MAX_PAYLOAD
+            }))
         );
-        assert_eq!(encode(7, &[0; 600]), Err(Reject::Oversized { len: 600, max: MAX_PAYLOAD }));
+        assert_eq!(
+            encode(7, &[0; 600]),
+            Err(Reject::Oversized {
+                len: 600,
+                max: MAX_PAYLOAD
+            })
+        );
     }
 }

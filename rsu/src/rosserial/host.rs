@@ -17,7 +17,7 @@ pub const REQUEST_EVERY: Duration = Duration::from_secs(1);
 /// sign of a live link (it falls back within its link timeout without one).
 pub const REFRESH_EVERY: Duration = Duration::from_millis(200);
 /// With no frame from the board for this long, it is lost: the host asks
-/// for its topics again. Stock ros_lib asks for the time every 2.5 s, ours
+/// for its topics again. Stock `ros_lib` asks for the time every 2.5 s, ours
 /// every second.
 pub const DEVICE_TIMEOUT: Duration = Duration::from_secs(6);
 
@@ -196,7 +196,7 @@ impl Host {
             return events;
         }
         self.decoder.push(bytes);
-        while let Some(frame) = self.decoder.next() {
+        while let Some(frame) = self.decoder.next_frame() {
             let f = match frame {
                 Ok(f) => f,
                 Err(r) => {
@@ -228,7 +228,10 @@ impl Host {
             };
             if let Err(why) = result {
                 self.rejected += 1;
-                events.push(Event::Malformed { topic: f.topic, why });
+                events.push(Event::Malformed {
+                    topic: f.topic,
+                    why,
+                });
             }
         }
         events
@@ -236,7 +239,11 @@ impl Host {
 
     fn topic_info(&mut self, subscriber: bool, info: TopicInfo, events: &mut Vec<Event>) {
         if !subscriber {
-            if self.publishes.insert(info.topic_id, info.topic_name.clone()).is_none() {
+            if self
+                .publishes
+                .insert(info.topic_id, info.topic_name.clone())
+                .is_none()
+            {
                 events.push(Event::Publishes {
                     topic: info.topic_name,
                     message_type: info.message_type,
@@ -249,18 +256,32 @@ impl Host {
         let why = match &group {
             None => Some(format!(
                 "the RSU serves only {}",
-                self.groups.iter().map(|g| state_topic(g)).collect::<Vec<_>>().join(", ")
+                self.groups
+                    .iter()
+                    .map(|g| state_topic(g))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )),
-            Some(_) if info.message_type != "std_msgs/Bool" || info.md5sum != md5::BOOL => Some(
-                format!("it is std_msgs/Bool (md5 {}), not {} (md5 {})", md5::BOOL, info.message_type, info.md5sum),
-            ),
-            Some(_) if info.topic_id < id::FIRST_USER => {
-                Some(format!("topic id {} is reserved (ids from {} are the board's)", info.topic_id, id::FIRST_USER))
+            Some(_) if info.message_type != "std_msgs/Bool" || info.md5sum != md5::BOOL => {
+                Some(format!(
+                    "it is std_msgs/Bool (md5 {}), not {} (md5 {})",
+                    md5::BOOL,
+                    info.message_type,
+                    info.md5sum
+                ))
             }
+            Some(_) if info.topic_id < id::FIRST_USER => Some(format!(
+                "topic id {} is reserved (ids from {} are the board's)",
+                info.topic_id,
+                id::FIRST_USER
+            )),
             Some(_) => None,
         };
         if let Some(why) = why {
-            events.push(Event::Refused { topic: info.topic_name, why });
+            events.push(Event::Refused {
+                topic: info.topic_name,
+                why,
+            });
             return;
         }
         let Some(group) = group else { return };
@@ -288,12 +309,18 @@ impl Host {
         match self.state {
             LinkState::Waiting => {}
             LinkState::Negotiating => {
-                if self.last_request.is_none_or(|t| now.saturating_sub(t) >= REQUEST_EVERY) {
+                if self
+                    .last_request
+                    .is_none_or(|t| now.saturating_sub(t) >= REQUEST_EVERY)
+                {
                     self.request_topics(now);
                 }
             }
             LinkState::Connected => {
-                if self.last_rx.is_none_or(|t| now.saturating_sub(t) >= DEVICE_TIMEOUT) {
+                if self
+                    .last_rx
+                    .is_none_or(|t| now.saturating_sub(t) >= DEVICE_TIMEOUT)
+                {
                     self.lost(now, &mut events);
                 } else if now.saturating_sub(self.last_refresh) >= REFRESH_EVERY {
                     self.last_refresh = now;

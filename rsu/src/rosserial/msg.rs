@@ -221,9 +221,15 @@ mod tests {
 
     #[test]
     fn log_and_time_round_trip() {
-        let l = Log { level: 2, msg: "wifi: reconnecting".into() };
+        let l = Log {
+            level: 2,
+            msg: "wifi: reconnecting".into(),
+        };
         assert_eq!(Log::decode(&l.encode()), Ok(l));
-        assert_eq!(decode_time(&encode_time(1_700_000_000, 5)), Ok((1_700_000_000, 5)));
+        assert_eq!(
+            decode_time(&encode_time(1_700_000_000, 5)),
+            Ok((1_700_000_000, 5))
+        );
         assert_eq!(decode_bool(&encode_bool(true)), Ok(true));
         assert!(decode_bool(&[]).is_err());
     }

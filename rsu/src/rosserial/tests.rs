@@ -67,14 +67,19 @@ impl Pair {
 #[test]
 fn the_board_negotiates_and_its_heads_follow_the_light() {
     let mut p = Pair::new();
-    p.host.set_lights([("northbound", true), ("eastbound", false)]);
+    p.host
+        .set_lights([("northbound", true), ("eastbound", false)]);
     p.run_for(Duration::from_millis(100));
     assert_eq!(p.host.status(p.now).state, LinkState::Connected);
     assert_eq!(p.host.status(p.now).serving, ["northbound", "eastbound"]);
     assert_eq!(p.lamps(), [LightState::Green, LightState::Red]);
-    assert!(p.events.iter().any(|e| matches!(e, Event::Log(l) if l.msg.contains("2 heads"))));
+    assert!(p
+        .events
+        .iter()
+        .any(|e| matches!(e, Event::Log(l) if l.msg.contains("2 heads"))));
     // A change reaches the heads on the next exchange, not at the refresh.
-    p.host.set_lights([("northbound", false), ("eastbound", true)]);
+    p.host
+        .set_lights([("northbound", false), ("eastbound", true)]);
     p.step();
     assert_eq!(p.lamps(), [LightState::Red, LightState::Green]);
     // Quiet light, live link: the refresh keeps the board linked.
@@ -86,12 +91,14 @@ fn the_board_negotiates_and_its_heads_follow_the_light() {
 #[test]
 fn a_cut_link_flashes_yellow_within_a_second_and_a_reconnect_shows_the_current_state() {
     let mut p = Pair::new();
-    p.host.set_lights([("northbound", true), ("eastbound", false)]);
+    p.host
+        .set_lights([("northbound", true), ("eastbound", false)]);
     p.run_for(Duration::from_millis(500));
     p.cut = true;
     let cut_at = p.now;
     // While cut, the light moves on.
-    p.host.set_lights([("northbound", false), ("eastbound", true)]);
+    p.host
+        .set_lights([("northbound", false), ("eastbound", true)]);
     let mut first_yellow = None;
     let mut seen = Vec::new();
     while p.now < cut_at + Duration::from_secs(3) {
@@ -111,7 +118,10 @@ fn a_cut_link_flashes_yellow_within_a_second_and_a_reconnect_shows_the_current_s
     // Flashing, not steady: yellow and dark both seen, in about equal parts.
     let on = seen.iter().filter(|s| **s == LightState::Yellow).count();
     let off = seen.iter().filter(|s| **s == LightState::Dark).count();
-    assert!(on > 0 && off > 0 && on.abs_diff(off) <= seen.len() / 5, "{on} on, {off} off");
+    assert!(
+        on > 0 && off > 0 && on.abs_diff(off) <= seen.len() / 5,
+        "{on} on, {off} off"
+    );
     // The host noticed too (no frame for its timeout) and asks again.
     p.run_for(DEVICE_TIMEOUT);
     assert!(p.events.contains(&Event::Lost));
@@ -141,12 +151,23 @@ fn after_negotiation_the_state_goes_out_before_anything_else() {
     let mut bytes = encode(id::SUBSCRIBER, &info.encode()).unwrap();
     bytes.extend(encode(id::TIME, &[]).unwrap());
     let ev = host.receive(&bytes, Duration::ZERO, Duration::from_secs(42));
-    assert_eq!(ev, [Event::Serving { group: "eastbound".into() }]);
+    assert_eq!(
+        ev,
+        [Event::Serving {
+            group: "eastbound".into()
+        }]
+    );
     let mut d = Decoder::new();
     d.push(&host.take_output());
-    let first = d.next().unwrap().unwrap();
-    assert_eq!(first, Frame { topic: 105, payload: vec![0] });
-    let second = d.next().unwrap().unwrap();
+    let first = d.next_frame().unwrap().unwrap();
+    assert_eq!(
+        first,
+        Frame {
+            topic: 105,
+            payload: vec![0]
+        }
+    );
+    let second = d.next_frame().unwrap().unwrap();
     assert_eq!(second.topic, id::TIME);
     assert_eq!(msg::decode_time(&second.payload), Ok((42, 0)));
 }
@@ -180,8 +201,14 @@ fn a_subscription_the_rsu_cannot_serve_is_refused_with_the_reason() {
             other => format!("{other:?}"),
         })
         .collect();
-    assert!(whys[0].contains("std_msgs/Bool") && whys[0].contains("std_msgs/String"), "{whys:?}");
-    assert!(whys[1].contains("southbound") && whys[1].contains("/light/northbound/state"), "{whys:?}");
+    assert!(
+        whys[0].contains("std_msgs/Bool") && whys[0].contains("std_msgs/String"),
+        "{whys:?}"
+    );
+    assert!(
+        whys[1].contains("southbound") && whys[1].contains("/light/northbound/state"),
+        "{whys:?}"
+    );
     assert!(whys[2].contains("TopicInfo"), "{whys:?}");
     assert_eq!(host.status(Duration::ZERO).state, LinkState::Negotiating);
     assert_eq!(host.status(Duration::ZERO).rejected, 1);
@@ -205,24 +232,30 @@ fn a_megabyte_of_random_bytes_then_valid_frames_decode() {
     let noise = random_bytes(1 << 20, 0x9e37_79b9_7f4a_7c15);
     for chunk in noise.chunks(997) {
         d.push(chunk);
-        while d.next().is_some() {}
+        while d.next_frame().is_some() {}
     }
     // A header in the noise's tail may be waiting for its length: the
     // frames after it are found once it fails its checksum.
     let frames: Vec<Frame> = (0..20u16)
-        .map(|i| Frame { topic: 100 + i, payload: vec![u8::from(i % 2 == 0); 1] })
+        .map(|i| Frame {
+            topic: 100 + i,
+            payload: vec![u8::from(i % 2 == 0); 1],
+        })
         .collect();
     for f in &frames {
         d.push(&encode(f.topic, &f.payload).unwrap());
     }
     d.push(&[0; super::frame::MAX_PAYLOAD + 8]);
     let mut got = Vec::new();
-    while let Some(r) = d.next() {
+    while let Some(r) = d.next_frame() {
         if let Ok(f) = r {
             got.push(f);
         }
     }
-    let tail: Vec<&Frame> = got.iter().filter(|f| f.topic >= 100 && f.topic < 120).collect();
+    let tail: Vec<&Frame> = got
+        .iter()
+        .filter(|f| f.topic >= 100 && f.topic < 120)
+        .collect();
     assert_eq!(tail, frames.iter().collect::<Vec<_>>());
     assert!(d.pending() <= super::frame::MAX_PAYLOAD + 8);
 }
@@ -248,7 +281,7 @@ proptest! {
             let (a, b) = rest.split_at((*n).min(rest.len()));
             d.push(a);
             rest = b;
-            while let Some(r) = d.next() {
+            while let Some(r) = d.next_frame() {
                 if let Ok(f) = r { got.push(f); }
             }
         }

@@ -67,13 +67,22 @@ impl Emulator {
                     .skip(1)
                     .filter_map(|h| h.split_once('=').map(|(_, l)| l.to_owned()))
                     .collect();
-                let _ = tx.send(Seen { at: Instant::now(), lamps });
+                let _ = tx.send(Seen {
+                    at: Instant::now(),
+                    lamps,
+                });
             }
         });
         let pty = via.contains(&"--pty").then(|| {
-            pty_rx.recv_timeout(Duration::from_secs(10)).expect("the emulator prints its pty")
+            pty_rx
+                .recv_timeout(Duration::from_secs(10))
+                .expect("the emulator prints its pty")
         });
-        Self { _child: child, lines, pty }
+        Self {
+            _child: child,
+            lines,
+            pty,
+        }
     }
 
     /// Lines until `until` holds (returned with it) or `within` passes.
@@ -95,7 +104,12 @@ fn rsu(uri: &str, mode: Mode, link: &[&str]) -> Child {
     Child::spawn(
         Command::new(env!("CARGO_BIN_EXE_station"))
             .args(["node", "rsu", "--embedded-master", "--mode", mode.name()])
-            .args(["--green-s", &GREEN_S.to_string(), "--red-s", &RED_S.to_string()])
+            .args([
+                "--green-s",
+                &GREEN_S.to_string(),
+                "--red-s",
+                &RED_S.to_string(),
+            ])
             .args(link)
             .env("ROS_MASTER_URI", uri)
             .env("ROS_IP", "127.0.0.1")
@@ -114,7 +128,14 @@ fn expected_phases(mode: Mode) -> Vec<(Vec<String>, f64)> {
             let lamps = p
                 .states
                 .iter()
-                .map(|s| if *s == LightState::Green { "green" } else { "red" }.to_owned())
+                .map(|s| {
+                    if *s == LightState::Green {
+                        "green"
+                    } else {
+                        "red"
+                    }
+                    .to_owned()
+                })
                 .collect();
             (lamps, p.duration.expect("timed").as_secs_f64())
         })
@@ -130,9 +151,14 @@ fn follows_the_controller(emu: &Emulator, mode: Mode) {
     let first = first.expect("the heads show the light");
     let (rest, _) = emu.until(Duration::from_secs_f64(2.0 * cycle + 1.0), |_| false);
     let changes: Vec<Seen> = std::iter::once(first).chain(rest).collect();
-    assert!(changes.iter().all(Seen::steady), "no flashing on a live link: {changes:?}");
+    assert!(
+        changes.iter().all(Seen::steady),
+        "no flashing on a live link: {changes:?}"
+    );
     if mode == Mode::FourWay {
-        assert!(changes.iter().all(|s| s.lamps.iter().filter(|l| *l == "green").count() <= 1));
+        assert!(changes
+            .iter()
+            .all(|s| s.lamps.iter().filter(|l| *l == "green").count() <= 1));
     }
     let start = phases
         .iter()
@@ -143,7 +169,10 @@ fn follows_the_controller(emu: &Emulator, mode: Mode) {
         let (lamps, d) = &phases[(start + k) % phases.len()];
         assert_eq!(&pair[0].lamps, lamps, "phase {k} of {changes:?}");
         let took = (pair[1].at - pair[0].at).as_secs_f64();
-        assert!((took - d).abs() < 0.15, "phase {k} lasted {took:.3} s, plan {d} s");
+        assert!(
+            (took - d).abs() < 0.15,
+            "phase {k} lasted {took:.3} s, plan {d} s"
+        );
     }
     assert!(changes.len() > 2 * phases.len(), "two cycles: {changes:?}");
 }
@@ -153,21 +182,36 @@ fn falls_back_and_recovers(emu: &Emulator, uri: &str, mode: Mode, link: &[&str],
     drop(rsu_node);
     let (_, yellow) = emu.until(Duration::from_secs(3), |s| s.all("yellow"));
     let yellow = yellow.expect("the heads fall back to yellow");
-    assert!(yellow.at - cut <= Duration::from_secs(1), "yellow after {:?}", yellow.at - cut);
+    assert!(
+        yellow.at - cut <= Duration::from_secs(1),
+        "yellow after {:?}",
+        yellow.at - cut
+    );
     // Flashing, not steady.
     let (_, dark) = emu.until(Duration::from_secs(2), |s| s.all("dark"));
     let dark = dark.expect("the yellow flashes");
     let (_, again) = emu.until(Duration::from_secs(2), |s| s.all("yellow"));
     let again = again.expect("and flashes on");
     let half = (again.at - dark.at).as_secs_f64();
-    assert!((0.35..0.65).contains(&half), "half a flash took {half:.3} s");
+    assert!(
+        (0.35..0.65).contains(&half),
+        "half a flash took {half:.3} s"
+    );
     // The RSU back: its first phase, within 2 s.
     let back = Instant::now();
     let _rsu = rsu(uri, mode, link);
     let (_, shown) = emu.until(Duration::from_secs(5), Seen::steady);
     let shown = shown.expect("the heads show the light again");
-    assert!(shown.at - back <= Duration::from_secs(2), "restored after {:?}", shown.at - back);
-    assert_eq!(shown.lamps, expected_phases(mode)[0].0, "the new light's first phase");
+    assert!(
+        shown.at - back <= Duration::from_secs(2),
+        "restored after {:?}",
+        shown.at - back
+    );
+    assert_eq!(
+        shown.lamps,
+        expected_phases(mode)[0].0,
+        "the new light's first phase"
+    );
 }
 
 fn over_a_pty(mode: Mode) {

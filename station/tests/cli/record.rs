@@ -171,3 +171,152 @@ fn a_recording_killed_with_9_is_recovered_from_its_journal() {
     );
     assert_eq!(got[..], full[..got.len()]);
 }
+
+/// One lap of a paper's real drive (human, 25/25; its car 1 drove the
+/// outer, eastbound lane: distances up to its ~100 m), placed on the
+/// paper's own recorded lane by its distance to the stop: (unix time,
+/// position).
+fn real_lap() -> Vec<(f64, waypoints::LatLon)> {
+    let path = system_tests::paper_drive("human_25green_25red");
+    let text = std::fs::read_to_string(&path).expect("the paper's drive");
+    let drive = vehicle::drives::parse_csv(&text, &path.display().to_string(), 1).expect("parses");
+    let (_, course) = waypoints::yaml::load_course(&system_tests::paper_waypoints("eastbound"))
+        .expect("the paper's lane");
+    let route = waypoints::Route::new(&course).expect("a route");
+    let lane = &route.lanes()[0];
+    let stop_s = lane.stops()[0].stop_m;
+    // From just past the stop line to the next time the car is there.
+    let d = &drive.distance_m;
+    let wraps: Vec<usize> = (1..d.len()).filter(|&i| d[i] - d[i - 1] > 40.0).collect();
+    let (a, b) = (wraps[0], wraps[1]);
+    (a..b)
+        .map(|i| {
+            let s = lane.line.wrap_s(stop_s - d[i]);
+            let (p, _) = lane.line.pose_at(s);
+            (drive.t_s[i], route.frame().to_geo(p))
+        })
+        .collect()
+}
+
+fn nmea_angle(deg: f64, digits: usize, pos: char, neg: char) -> String {
+    let a = deg.abs();
+    let whole = a.trunc();
+    let minutes = (a - whole) * 60.0;
+    format!(
+        "{:0digits$}{:08.5},{}",
+        whole as u32,
+        minutes,
+        if deg >= 0.0 { pos } else { neg }
+    )
+}
+
+fn gga(unix_s: f64, p: waypoints::LatLon, quality: u8) -> String {
+    let tod = unix_s.rem_euclid(86_400.0);
+    let (h, m, s) = (
+        (tod / 3600.0) as u32,
+        ((tod % 3600.0) / 60.0) as u32,
+        tod % 60.0,
+    );
+    waypoints::nmea::sentence(&format!(
+        "GPGGA,{h:02}{m:02}{s:05.2},{},{},{quality},{},0.9,190.0,M,-34.0,M,,",
+        nmea_angle(p.lat_deg, 2, 'N', 'S'),
+        nmea_angle(p.lon_deg, 3, 'E', 'W'),
+        if quality > 0 { 9 } else { 0 },
+    ))
+}
+
+#[test]
+fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts() {
+    use serialport::SerialPort as _;
+    use std::io::Write;
+    let dir = scratch("usb-gps");
+    let lap = real_lap();
+    let (opened, slave) = serialport::TTYPort::pair().expect("a pty pair");
+    // posix_openpt's descriptor is inherited by children: keep a close-on-
+    // exec clone, so the recorder sees the end when this test closes it.
+    let mut master = opened.try_clone_native().expect("clone");
+    drop(opened);
+    let port = slave.name().expect("pty name");
+    let out = dir.join("east.yaml");
+    let child = system_tests::Child::spawn(
+        Command::new(env!("CARGO_BIN_EXE_station"))
+            .args([
+                "record",
+                "serial",
+                "--port",
+                &port,
+                "--baud",
+                "9600",
+                "--lane",
+                "eastbound",
+            ])
+            .args([
+                "--out",
+                out.to_str().unwrap(),
+                "--closed",
+                "--begin-at-s",
+                "0",
+                "--end-at-s",
+                "1.5",
+            ])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped()),
+    );
+    drop(slave);
+    std::thread::sleep(Duration::from_millis(300));
+    // Far from the lot: recorded, it would wreck the lane.
+    let far = waypoints::LatLon::new(lap[0].1.lat_deg + 0.01, lap[0].1.lon_deg);
+    let no_fix = (lap.len() / 2)..(lap.len() / 2 + 30);
+    for (k, (t, p)) in lap.iter().enumerate() {
+        let mut lines = String::new();
+        if no_fix.contains(&k) {
+            lines.push_str(&gga(*t, far, 0));
+        } else {
+            lines.push_str(&gga(*t, *p, 1));
+        }
+        lines.push_str("\r\n");
+        if k % 40 == 7 {
+            // A corrupted sentence: one digit changed after the checksum was made.
+            let bad = gga(*t, far, 1).replacen("GPGGA,", "GPGGA,1", 1);
+            lines.push_str(&bad);
+            lines.push_str("\r\n");
+        }
+        master.write_all(lines.as_bytes()).expect("write");
+    }
+    master.flush().expect("flush");
+    std::thread::sleep(Duration::from_millis(500));
+    // The receiver unplugged: the recorder saves.
+    drop(master);
+    let output = child
+        .wait_timeout(Duration::from_secs(20))
+        .expect("the recorder ends");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    );
+    assert!(output.status.success(), "{stdout}{stderr}");
+    assert!(stdout.contains("gps: no fix: not recording"), "{stdout}");
+    assert!(
+        stdout.contains("gps: skipped:") && stdout.contains("checksum"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("marked the zone's begin") && stdout.contains("marked the zone's end"),
+        "{stdout}"
+    );
+    let skipped = stdout
+        .lines()
+        .filter(|l| l.starts_with("gps: skipped:"))
+        .count();
+    assert_eq!(skipped, lap.len().div_ceil(40), "{stdout}");
+    // The lane: ~3 m apart, the far fixes nowhere in it, and course check accepts it.
+    let (_, course) = waypoints::yaml::load_course(&out).expect("saved");
+    let pts = &course.lanes[0].points_deg;
+    let gaps = waypoints::validate::gaps_m(pts, true);
+    let med = waypoints::validate::median(&gaps).expect("gaps");
+    assert!((3.0..3.6).contains(&med), "median spacing {med}");
+    assert!(pts.iter().all(|p| waypoints::haversine_m(*p, far) > 500.0));
+    let (ok, check, err) = station(&["course", "check", out.to_str().unwrap()]);
+    assert!(ok, "{check}{err}");
+}
