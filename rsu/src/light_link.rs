@@ -127,7 +127,7 @@ fn log_events(events: Vec<Event>, transport: &Transport) {
                 tracing::warn!(%transport, topic, "rosserial frame rejected: {why}");
             }
             Event::Lost => {
-                tracing::warn!(%transport, "light board lost (no frame); asking for its topics again")
+                tracing::warn!(%transport, "light board lost (no frame); asking for its topics again");
             }
         }
     }

@@ -105,13 +105,13 @@ fn a_cut_link_flashes_yellow_within_a_second_and_a_reconnect_shows_the_current_s
         p.step();
         let l = p.lamps();
         if first_yellow.is_none() && l.iter().all(|s| *s == LightState::Yellow) {
-            first_yellow = Some(p.now - cut_at);
+            first_yellow = Some(p.now.saturating_sub(cut_at));
         }
         if first_yellow.is_some() {
             seen.push(l[0]);
         }
         // Never a colour the light no longer shows.
-        assert!(l[0] != LightState::Green || p.now - cut_at < LINK_TIMEOUT);
+        assert!(l[0] != LightState::Green || p.now.saturating_sub(cut_at) < LINK_TIMEOUT);
     }
     let first = first_yellow.expect("the heads fell back");
     assert!(first <= Duration::from_secs(1), "yellow after {first:?}");
@@ -131,7 +131,10 @@ fn a_cut_link_flashes_yellow_within_a_second_and_a_reconnect_shows_the_current_s
     let back = p.now;
     while p.lamps() != [LightState::Red, LightState::Green] {
         p.step();
-        assert!(p.now - back <= Duration::from_secs(2), "not restored");
+        assert!(
+            p.now.saturating_sub(back) <= Duration::from_secs(2),
+            "not restored"
+        );
     }
 }
 
