@@ -35,18 +35,23 @@ impl std::fmt::Display for Transport {
 impl Transport {
     /// `DEV[:BAUD]`, as `--rosserial-serial` takes it.
     pub fn serial(spec: &str) -> Result<Self> {
+        Self::serial_at(spec, DEFAULT_BAUD, "--rosserial-serial")
+    }
+
+    /// `DEV[:BAUD]` with another default speed; errors name `flag`.
+    pub fn serial_at(spec: &str, default_baud: u32, flag: &str) -> Result<Self> {
         let (path, baud) = match spec.rsplit_once(':') {
             Some((p, b)) if !p.is_empty() => {
                 let baud = b.parse::<u32>().ok().filter(|b| *b > 0).ok_or_else(|| {
-                    anyhow!("--rosserial-serial {spec:?}: the baud rate {b:?} is not a positive whole number")
+                    anyhow!("{flag} {spec:?}: the baud rate {b:?} is not a positive whole number")
                 })?;
                 (p, baud)
             }
-            _ => (spec, DEFAULT_BAUD),
+            _ => (spec, default_baud),
         };
         if path.is_empty() {
             return Err(anyhow!(
-                "--rosserial-serial {spec:?}: no device path (e.g. /dev/ttyUSB0:57600)"
+                "{flag} {spec:?}: no device path (e.g. /dev/ttyUSB0:{default_baud})"
             ));
         }
         Ok(Self::Serial {

@@ -4,6 +4,9 @@
 name: real-lot
 master: embedded
 course: builtin:campus-lot
+# The paper's light board connects to this laptop's rosserial port: add
+#   board: { tcp: "0.0.0.0:11411" }      (or { serial: "/dev/ttyUSB0:57600" })
+# to the light below (the book's "Running in the lot" tells how).
 light: { mode: crosswalk, green_s: 25, red_s: 25 }
 vehicles: []
 restart: { on_failure: true, max_restarts: 10 }

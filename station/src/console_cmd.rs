@@ -27,6 +27,7 @@ pub fn console(
     programs: &Programs,
     journal_dir: &Path,
     spacing_m: f64,
+    gps_serial: Option<&str>,
 ) -> Result<()> {
     if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
         return Err(anyhow!(
@@ -34,6 +35,9 @@ pub fn console(
         ));
     }
     let launch = Launch::load(scenario)?;
+    let gps = gps_serial
+        .map(|spec| rsu::light_link::Transport::serial_at(spec, 9600, "--gps-serial"))
+        .transpose()?;
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);
     app.recorder_config.spacing_m = spacing_m;
@@ -60,6 +64,9 @@ pub fn console(
     }
     let link = console::link::connect(&tx, &cars);
 
+    if let Some(rsu::light_link::Transport::Serial { path, baud }) = &gps {
+        crate::gps::feed_console(path, *baud, *launch.route.frame(), &tx)?;
+    }
     spawn_input(&tx);
     if let Some(found) = find_journal(journal_dir) {
         let _ = tx.send(Action::JournalFound(found.display().to_string()));

@@ -55,6 +55,43 @@ pub struct Light {
     pub mode: Mode,
     pub green_s: f64,
     pub red_s: f64,
+    /// A physical light board the RSU serves over rosserial (the paper's
+    /// Wemos D1): `{ tcp: "0.0.0.0:11411" }` or `{ serial: "/dev/ttyUSB0:57600" }`.
+    #[serde(default)]
+    pub board: Option<BoardLink>,
+}
+
+/// How the RSU reaches a light board: one of the two.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoardLink {
+    /// Listen here; the board connects (`rsu --rosserial-tcp`).
+    #[serde(default)]
+    pub tcp: Option<String>,
+    /// A USB serial device, `DEV[:BAUD]` (`rsu --rosserial-serial`).
+    #[serde(default)]
+    pub serial: Option<String>,
+}
+
+impl BoardLink {
+    /// The rsu node's arguments for this link, checked.
+    pub fn args(&self) -> Result<Vec<String>> {
+        let mut args = Vec::new();
+        if let Some(a) = &self.tcp {
+            a.parse::<std::net::SocketAddr>()
+                .map_err(|e| anyhow!("light.board.tcp: {a:?} is not ADDR:PORT ({e})"))?;
+            args.extend(["--rosserial-tcp".into(), a.clone()]);
+        }
+        if let Some(spec) = &self.serial {
+            rsu::light_link::Transport::serial(spec)
+                .map_err(|e| anyhow!("light.board.serial: {e:#}"))?;
+            args.extend(["--rosserial-serial".into(), spec.clone()]);
+        }
+        if args.is_empty() {
+            bail!("light.board: give tcp: \"ADDR:PORT\" or serial: \"DEV[:BAUD]\"");
+        }
+        Ok(args)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -319,6 +356,9 @@ impl Launch {
             file.light.red_s,
         );
         SignalPlan::new(plan.clone()).map_err(|e| anyhow!("{source}: light.{e}"))?;
+        if let Some(b) = &file.light.board {
+            b.args().map_err(|e| anyhow!("{source}: {e:#}"))?;
+        }
         check_vehicles(&file, &course, source)?;
         for (i, o) in file.ssh_options.iter().enumerate() {
             if o.is_empty() || o.contains(['\n', '\r', '\0']) {
@@ -451,6 +491,10 @@ impl Launch {
         }
         if sim_time {
             rsu.push("--sim-time".into());
+        }
+        // Checked at load.
+        if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
+            rsu.extend(args);
         }
         out.push(spec("rsu", Node::Rsu, rsu));
         for v in &f.vehicles {

@@ -19,6 +19,7 @@ pub mod console;
 pub mod console_cmd;
 pub mod course_cmd;
 pub mod experiment_cmd;
+pub mod gps;
 pub mod journal;
 pub mod launch;
 pub mod lesson_cmd;

@@ -49,6 +49,10 @@ enum Command {
         /// Travel between recorded waypoints, m.
         #[arg(long, default_value_t = 3.0)]
         spacing_m: f64,
+        /// A USB GPS receiver to record from, `DEV[:BAUD]` (9600 unless
+        /// given): it appears among the cars as usb-gps.
+        #[arg(long, value_name = "DEV[:BAUD]")]
+        gps_serial: Option<String>,
     },
     /// Run a scenario headless: start its processes, supervise them, and
     /// print the processes' final states and each car's figures when the
@@ -503,6 +507,7 @@ fn main() -> ExitCode {
         session: SessionArgs { bin_dir: None },
         journal_dir: PathBuf::from("."),
         spacing_m: waypoints::record::RecorderConfig::default().spacing_m,
+        gps_serial: None,
     });
     let result = match command {
         Command::Node(node) => {
@@ -525,9 +530,16 @@ fn main() -> ExitCode {
             session,
             journal_dir,
             spacing_m,
+            gps_serial,
         } => {
             let programs = station::launch::Programs::new(session.bin_dir);
-            station::console_cmd::console(&scenario, &programs, &journal_dir, spacing_m)
+            station::console_cmd::console(
+                &scenario,
+                &programs,
+                &journal_dir,
+                spacing_m,
+                gps_serial.as_deref(),
+            )
                 .map(|()| true)
         }
         Command::Run {

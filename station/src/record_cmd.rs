@@ -222,30 +222,6 @@ struct Tally {
     bad: usize,
 }
 
-/// The receiver's condition, printed when it changes.
-fn condition(v: &waypoints::nmea::Verdict, cfg: &waypoints::nmea::GateConfig) -> Option<String> {
-    use waypoints::nmea::Verdict;
-    match v {
-        Verdict::Fix {
-            satellites, hdop, ..
-        } => Some(format!(
-            "gps: fix ({} satellites, HDOP {}): recording",
-            satellites.map_or_else(|| "?".into(), |n| n.to_string()),
-            hdop.map_or_else(|| "?".into(), |h| format!("{h:.1}"))
-        )),
-        Verdict::NoFix => Some("gps: no fix: not recording".into()),
-        Verdict::PoorHdop(h) => Some(format!(
-            "gps: HDOP {h:.1} is over {:.1}: not recording",
-            cfg.max_hdop
-        )),
-        Verdict::FewSatellites(n) => Some(format!(
-            "gps: {n} satellites, under {}: not recording",
-            cfg.min_satellites
-        )),
-        Verdict::Bad(_) | Verdict::Ignored => None,
-    }
-}
-
 /// Record a lane from NMEA sentences on a serial port until the port
 /// closes, `q` is typed (`b`/`e` mark the zone), or `for_s` passes.
 pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
@@ -265,13 +241,13 @@ pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
         "recording lane {:?} from {} at {} baud: b marks the zone's begin, e its end, q stops",
         r.lane, r.port, r.baud
     );
-    let mut lines = Lines::new(port);
+    let mut lines = crate::gps::Lines::new(port);
     let mut last_t = 0.0;
     loop {
         let line = match lines.next_line() {
-            Got::Closed => break,
-            Got::Idle => None,
-            Got::Line(l) => Some(l),
+            crate::gps::Got::Closed => break,
+            crate::gps::Got::Idle => None,
+            crate::gps::Got::Line(l) => Some(l),
         };
         match keys.try_recv() {
             Ok('b') => session.mark(Mark::Begin, &mut stdout)?,
@@ -281,7 +257,7 @@ pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
         }
         let Some(line) = line else { continue };
         let verdict = gate.line(&line);
-        let now = condition(&verdict, &r.gate);
+        let now = crate::gps::condition(&verdict, &r.gate);
         if now.is_some() && now != shown {
             let _ = writeln!(stdout, "{}", now.as_deref().unwrap_or_default());
             shown = now;
@@ -326,53 +302,6 @@ fn keys_from_stdin() -> std::sync::mpsc::Receiver<char> {
         }
     });
     rx
-}
-
-/// What a read of the port gave.
-enum Got {
-    Line(String),
-    /// Nothing for a while: the caller looks at its keys.
-    Idle,
-    /// The port closed (the receiver unplugged).
-    Closed,
-}
-
-/// Lines from a serial port.
-struct Lines {
-    port: Box<dyn serialport::SerialPort>,
-    buf: Vec<u8>,
-}
-
-impl Lines {
-    fn new(port: Box<dyn serialport::SerialPort>) -> Self {
-        Self {
-            port,
-            buf: Vec::new(),
-        }
-    }
-
-    fn next_line(&mut self) -> Got {
-        use std::io::Read;
-        loop {
-            if let Some(at) = self.buf.iter().position(|&b| b == b'\n') {
-                let line: Vec<u8> = self.buf.drain(..=at).collect();
-                return Got::Line(String::from_utf8_lossy(&line).into_owned());
-            }
-            // A receiver that never sends a newline is not NMEA: keep the
-            // buffer to one long sentence.
-            if self.buf.len() > 4096 {
-                self.buf.clear();
-            }
-            let mut chunk = [0u8; 512];
-            match self.port.read(&mut chunk) {
-                Ok(0) => return Got::Closed,
-                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
-                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => return Got::Idle,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(_) => return Got::Closed,
-            }
-        }
-    }
 }
 
 /// Recover a journal (after a crash) and save what it holds.

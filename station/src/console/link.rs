@@ -8,12 +8,12 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use anyhow::{anyhow, Result};
-use ros_glue::msg::intersection_msgs::{SetPlan, SetPlanReq, Spat, VehicleStatus};
+use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
 use ros_glue::node::subscribe;
 
-use super::{Action, Approach, Car};
+use super::{Action, Approach, Board, Car};
 
 /// The RSU's plan service.
 const SET_PLAN: &str = "/rsu/set_plan";
@@ -48,6 +48,16 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             })
             .collect();
         let _ = t.send(Action::Lights(lights));
+    })?);
+    let t = tx.clone();
+    subs.push(subscribe("/rsu/light_link", 2, move |l: LightLink| {
+        let _ = t.send(Action::Board(Board {
+            transport: l.transport,
+            state: l.state,
+            last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
+            fallback: l.fallback,
+            last_log: l.last_log,
+        }));
     })?);
     let positions: Arc<Mutex<HashMap<String, (f64, f64)>>> = Arc::default();
     let start = std::time::Instant::now();

@@ -33,6 +33,21 @@ pub struct Car {
     pub history: VecDeque<(f64, f64)>,
 }
 
+/// The RSU's link to a physical light board, as it reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Board {
+    pub transport: String,
+    /// waiting, negotiating or connected.
+    pub state: String,
+    pub last_frame_age_s: Option<f64>,
+    /// The board has no live link: its heads flash yellow.
+    pub fallback: bool,
+    pub last_log: String,
+}
+
+/// The name the console gives a USB GPS receiver among the cars.
+pub const USB_GPS: &str = "usb-gps";
+
 /// One approach's light.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Approach {
@@ -88,6 +103,8 @@ pub enum Action {
         car: String,
         car_state: Box<Car>,
     },
+    /// The RSU's light board link.
+    Board(Board),
     Lights(Vec<Approach>),
     Processes(Vec<Process>),
     /// The RSU answered a plan change.
@@ -225,6 +242,8 @@ pub struct App {
     pub lanes: Vec<(String, Vec<(f64, f64)>)>,
     pub cars: BTreeMap<String, Car>,
     pub lights: Vec<Approach>,
+    /// The light board's link, once the RSU reports one.
+    pub board: Option<Board>,
     pub processes: Vec<Process>,
     pub edit: LightEdit,
     /// The last answer or refusal, shown under the light panel.
@@ -270,6 +289,7 @@ impl App {
                 .collect(),
             cars: BTreeMap::new(),
             lights: Vec::new(),
+            board: None,
             processes: Vec::new(),
             edit: LightEdit {
                 field: Field::Green,
@@ -329,6 +349,7 @@ impl App {
             Action::Tick(t) => self.now_s = t,
             Action::Status { car, car_state } => self.status(car, *car_state),
             Action::Lights(l) => self.lights = l,
+            Action::Board(b) => self.board = Some(b),
             Action::Processes(p) => self.processes = p,
             Action::PlanAnswer { ok, message } => {
                 self.message = Some(if ok {

@@ -436,3 +436,53 @@ fn the_lessons_screen_lists_progress_and_runs_the_selected_lesson() {
     a.update(Action::Key(KeyCode::Esc));
     assert!(a.lessons.is_none());
 }
+
+#[test]
+fn the_light_panel_shows_the_boards_link_and_its_fallback() {
+    let mut a = with_telemetry();
+    a.update(Action::Board(Board {
+        transport: "tcp 0.0.0.0:11411".into(),
+        state: "connected".into(),
+        last_frame_age_s: Some(0.2),
+        fallback: false,
+        last_log: String::new(),
+    }));
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("board connected, frame 0.2 s ago"), "{s}");
+    assert!(screen(&a, 80, 24).contains("board connected, frame 0.2 s"));
+    a.update(Action::Board(Board {
+        transport: "tcp 0.0.0.0:11411".into(),
+        state: "waiting".into(),
+        last_frame_age_s: None,
+        fallback: true,
+        last_log: String::new(),
+    }));
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("board waiting: flashing yellow"), "{s}");
+}
+
+#[test]
+fn a_usb_gps_is_a_car_to_record_from() {
+    let mut a = app();
+    let fix = waypoints::builtin::campus_lot().lanes[0].points_deg[0];
+    a.update(Action::Status {
+        car: USB_GPS.into(),
+        car_state: Box::new(Car {
+            lane: String::new(),
+            driver: "usb gps".into(),
+            speed_mps: 1.2,
+            target_mps: 0.0,
+            to_stop_m: None,
+            advisory: "fix (9 satellites, HDOP 0.9): recording".into(),
+            spat_age_s: None,
+            position: Some((0.0, 0.0)),
+            history: VecDeque::new(),
+        }),
+    });
+    a.update(Action::ToggleRecording);
+    a.update(Action::PromptConfirm);
+    let r = a.recording.as_ref().expect("recording");
+    assert_eq!((r.car.as_str(), r.recorder.lane.as_str()), (USB_GPS, USB_GPS));
+    let req = a.update(Action::Gps { car: USB_GPS.into(), t_s: 0.0, fix });
+    assert!(matches!(req, Some(Request::JournalPoint(_))));
+}

@@ -221,6 +221,19 @@ impl App {
         if lines.is_empty() {
             lines.push(Line::from("waiting for the SPaT…"));
         }
+        if let Some(b) = &self.board {
+            // Short enough for the 80-column panel; the transport is in the
+            // RSU's log and its ~light_link topic.
+            let age = b
+                .last_frame_age_s
+                .map_or_else(String::new, |a| format!(", frame {a:.1} s ago"));
+            let (text, colour) = if b.fallback {
+                (format!("board {}: flashing yellow", b.state), Color::Yellow)
+            } else {
+                (format!("board {}{age}", b.state), Color::Green)
+            };
+            lines.push(Line::from(Span::styled(text, Style::new().fg(colour))));
+        }
         let field = |f: Field, label: &str, value: String| {
             let selected = self.edit.field == f;
             let shown = if selected {

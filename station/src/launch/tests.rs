@@ -33,6 +33,17 @@ fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
 }
 
 #[test]
+fn a_light_board_in_the_launch_file_reaches_the_rsu() {
+    let mut l = builtin("real-lot");
+    l.file.light.board = Some(BoardLink { tcp: Some("127.0.0.1:11411".into()), serial: None });
+    let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
+    assert!(rsu.args.windows(2).any(|w| w == ["--rosserial-tcp", "127.0.0.1:11411"]));
+    l.file.light.board = Some(BoardLink { tcp: None, serial: Some("/dev/ttyUSB0".into()) });
+    let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
+    assert!(rsu.args.windows(2).any(|w| w == ["--rosserial-serial", "/dev/ttyUSB0"]));
+}
+
+#[test]
 fn nodes_run_as_station_subcommands_unless_a_bin_dir_is_given() {
     let l = builtin("sim-crosswalk");
     let own = l.processes(
@@ -124,6 +135,21 @@ fn broken_launch_files_fail_at_load_with_file_field_and_value() {
             "{ name: car2,",
             "{ name: car1,",
             "vehicles[1].name: \"car1\" is used twice",
+        ),
+        (
+            "red_s: 25 }",
+            "red_s: 25, board: { tcp: \"localhost\" } }",
+            "light.board.tcp: \"localhost\" is not ADDR:PORT",
+        ),
+        (
+            "red_s: 25 }",
+            "red_s: 25, board: { serial: \"/dev/ttyUSB0:fast\" } }",
+            "light.board.serial: --rosserial-serial \"/dev/ttyUSB0:fast\": the baud rate \"fast\"",
+        ),
+        (
+            "red_s: 25 }",
+            "red_s: 25, board: { radio: x } }",
+            "unknown field `radio`",
         ),
         (
             "{ name: car2,",

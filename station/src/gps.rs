@@ -1,0 +1,152 @@
+//! A USB GPS receiver on a serial port: its lines, and what its state
+//! means for a recording. Shared by `station record serial` and the
+//! console's recorder.
+
+/// The receiver's condition, printed when it changes.
+pub fn condition(v: &waypoints::nmea::Verdict, cfg: &waypoints::nmea::GateConfig) -> Option<String> {
+    use waypoints::nmea::Verdict;
+    match v {
+        Verdict::Fix {
+            satellites, hdop, ..
+        } => Some(format!(
+            "gps: fix ({} satellites, HDOP {}): recording",
+            satellites.map_or_else(|| "?".into(), |n| n.to_string()),
+            hdop.map_or_else(|| "?".into(), |h| format!("{h:.1}"))
+        )),
+        Verdict::NoFix => Some("gps: no fix: not recording".into()),
+        Verdict::PoorHdop(h) => Some(format!(
+            "gps: HDOP {h:.1} is over {:.1}: not recording",
+            cfg.max_hdop
+        )),
+        Verdict::FewSatellites(n) => Some(format!(
+            "gps: {n} satellites, under {}: not recording",
+            cfg.min_satellites
+        )),
+        Verdict::Bad(_) | Verdict::Ignored => None,
+    }
+}
+
+/// What a read of the port gave.
+#[derive(Debug)]
+pub enum Got {
+    Line(String),
+    /// Nothing for a while: the caller looks at its keys.
+    Idle,
+    /// The port closed (the receiver unplugged).
+    Closed,
+}
+
+/// Lines from a serial port.
+#[derive(Debug)]
+pub struct Lines {
+    port: Box<dyn serialport::SerialPort>,
+    buf: Vec<u8>,
+}
+
+impl Lines {
+    #[must_use]
+    pub fn new(port: Box<dyn serialport::SerialPort>) -> Self {
+        Self {
+            port,
+            buf: Vec::new(),
+        }
+    }
+
+    pub fn next_line(&mut self) -> Got {
+        use std::io::Read;
+        loop {
+            if let Some(at) = self.buf.iter().position(|&b| b == b'\n') {
+                let line: Vec<u8> = self.buf.drain(..=at).collect();
+                return Got::Line(String::from_utf8_lossy(&line).into_owned());
+            }
+            // A receiver that never sends a newline is not NMEA: keep the
+            // buffer to one long sentence.
+            if self.buf.len() > 4096 {
+                self.buf.clear();
+            }
+            let mut chunk = [0u8; 512];
+            match self.port.read(&mut chunk) {
+                Ok(0) => return Got::Closed,
+                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => return Got::Idle,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(_) => return Got::Closed,
+            }
+        }
+    }
+}
+
+
+/// Feed the console from a USB GPS receiver on `path`: it appears among the
+/// cars as [`USB_GPS`](crate::console::USB_GPS) (its speed from RMC, its
+/// state as its advisory), and its accepted fixes go to the recorder like
+/// a car's GPS topic. Runs on its own thread until the port closes.
+pub fn feed_console(
+    path: &str,
+    baud: u32,
+    frame: waypoints::LocalFrame,
+    tx: &std::sync::mpsc::Sender<crate::console::Action>,
+) -> anyhow::Result<()> {
+    use crate::console::{Action, Car, USB_GPS};
+    use anyhow::Context;
+    use waypoints::nmea::{Gate, GateConfig, Verdict};
+    let port = serialport::new(path, baud)
+        .timeout(std::time::Duration::from_millis(100))
+        .open()
+        .with_context(|| format!("--gps-serial {path}: cannot open the GPS receiver"))?;
+    let tx = tx.clone();
+    std::thread::spawn(move || {
+        let mut lines = Lines::new(port);
+        let mut gate = Gate::new(GateConfig::default());
+        let mut position = None;
+        let mut state = "gps: waiting for a fix".to_owned();
+        loop {
+            let line = match lines.next_line() {
+                Got::Closed => break,
+                Got::Idle => continue,
+                Got::Line(l) => l,
+            };
+            let v = gate.line(&line);
+            if let Some(c) = condition(&v, &gate.config) {
+                state = c;
+            }
+            if let Verdict::Fix { t_s, fix, .. } = v {
+                let p = frame.to_local(fix);
+                position = Some((p.east_m, p.north_m));
+                let _ = tx.send(Action::Gps { car: USB_GPS.into(), t_s, fix });
+            }
+            if matches!(v, Verdict::Ignored | Verdict::Bad(_)) {
+                continue;
+            }
+            let car = Car {
+                lane: String::new(),
+                driver: "usb gps".into(),
+                speed_mps: gate.speed_mps.unwrap_or(0.0),
+                target_mps: 0.0,
+                to_stop_m: None,
+                advisory: state.trim_start_matches("gps: ").to_owned(),
+                spat_age_s: None,
+                position,
+                history: std::collections::VecDeque::new(),
+            };
+            if tx.send(Action::Status { car: USB_GPS.into(), car_state: Box::new(car) }).is_err() {
+                break;
+            }
+        }
+        let _ = tx.send(Action::Status {
+            car: USB_GPS.into(),
+            car_state: Box::new(Car {
+                lane: String::new(),
+                driver: "usb gps".into(),
+                speed_mps: 0.0,
+                target_mps: 0.0,
+                to_stop_m: None,
+                advisory: "receiver unplugged".into(),
+                spat_age_s: None,
+                position,
+                history: std::collections::VecDeque::new(),
+            }),
+        });
+    });
+    Ok(())
+}
