@@ -153,7 +153,7 @@ impl Boards {
                 state: st.state.name().to_owned(),
                 last_frame_age_s: st.last_frame_age.map_or(-1.0, |d| d.as_secs_f64()),
                 fallback: st.fallback(),
-                serving: st.serving,
+                serving: st.serving.join(","),
                 rejected: u32::try_from(st.rejected).unwrap_or(u32::MAX),
                 last_log: st.last_log.unwrap_or_default(),
             };

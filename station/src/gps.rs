@@ -3,7 +3,10 @@
 //! console's recorder.
 
 /// The receiver's condition, printed when it changes.
-pub fn condition(v: &waypoints::nmea::Verdict, cfg: &waypoints::nmea::GateConfig) -> Option<String> {
+pub fn condition(
+    v: &waypoints::nmea::Verdict,
+    cfg: &waypoints::nmea::GateConfig,
+) -> Option<String> {
     use waypoints::nmea::Verdict;
     match v {
         Verdict::Fix {
@@ -76,7 +79,6 @@ impl Lines {
     }
 }
 
-
 /// Feed the console from a USB GPS receiver on `path`: it appears among the
 /// cars as [`USB_GPS`](crate::console::USB_GPS) (its speed from RMC, its
 /// state as its advisory), and its accepted fixes go to the recorder like
@@ -113,7 +115,11 @@ pub fn feed_console(
             if let Verdict::Fix { t_s, fix, .. } = v {
                 let p = frame.to_local(fix);
                 position = Some((p.east_m, p.north_m));
-                let _ = tx.send(Action::Gps { car: USB_GPS.into(), t_s, fix });
+                let _ = tx.send(Action::Gps {
+                    car: USB_GPS.into(),
+                    t_s,
+                    fix,
+                });
             }
             if matches!(v, Verdict::Ignored | Verdict::Bad(_)) {
                 continue;
@@ -129,7 +135,13 @@ pub fn feed_console(
                 position,
                 history: std::collections::VecDeque::new(),
             };
-            if tx.send(Action::Status { car: USB_GPS.into(), car_state: Box::new(car) }).is_err() {
+            if tx
+                .send(Action::Status {
+                    car: USB_GPS.into(),
+                    car_state: Box::new(car),
+                })
+                .is_err()
+            {
                 break;
             }
         }

@@ -540,7 +540,7 @@ fn main() -> ExitCode {
                 spacing_m,
                 gps_serial.as_deref(),
             )
-                .map(|()| true)
+            .map(|()| true)
         }
         Command::Run {
             scenario,

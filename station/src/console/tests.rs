@@ -482,7 +482,14 @@ fn a_usb_gps_is_a_car_to_record_from() {
     a.update(Action::ToggleRecording);
     a.update(Action::PromptConfirm);
     let r = a.recording.as_ref().expect("recording");
-    assert_eq!((r.car.as_str(), r.recorder.lane.as_str()), (USB_GPS, USB_GPS));
-    let req = a.update(Action::Gps { car: USB_GPS.into(), t_s: 0.0, fix });
+    assert_eq!(
+        (r.car.as_str(), r.recorder.lane.as_str()),
+        (USB_GPS, USB_GPS)
+    );
+    let req = a.update(Action::Gps {
+        car: USB_GPS.into(),
+        t_s: 0.0,
+        fix,
+    });
     assert!(matches!(req, Some(Request::JournalPoint(_))));
 }

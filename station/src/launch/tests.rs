@@ -35,12 +35,24 @@ fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
 #[test]
 fn a_light_board_in_the_launch_file_reaches_the_rsu() {
     let mut l = builtin("real-lot");
-    l.file.light.board = Some(BoardLink { tcp: Some("127.0.0.1:11411".into()), serial: None });
+    l.file.light.board = Some(BoardLink {
+        tcp: Some("127.0.0.1:11411".into()),
+        serial: None,
+    });
     let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
-    assert!(rsu.args.windows(2).any(|w| w == ["--rosserial-tcp", "127.0.0.1:11411"]));
-    l.file.light.board = Some(BoardLink { tcp: None, serial: Some("/dev/ttyUSB0".into()) });
+    assert!(rsu
+        .args
+        .windows(2)
+        .any(|w| w == ["--rosserial-tcp", "127.0.0.1:11411"]));
+    l.file.light.board = Some(BoardLink {
+        tcp: None,
+        serial: Some("/dev/ttyUSB0".into()),
+    });
     let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
-    assert!(rsu.args.windows(2).any(|w| w == ["--rosserial-serial", "/dev/ttyUSB0"]));
+    assert!(rsu
+        .args
+        .windows(2)
+        .any(|w| w == ["--rosserial-serial", "/dev/ttyUSB0"]));
 }
 
 #[test]

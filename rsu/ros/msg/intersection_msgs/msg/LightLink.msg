@@ -7,8 +7,9 @@ string transport
 string state
 # Seconds since the last valid frame from the board; -1 if none on this link.
 float64 last_frame_age_s
-# The signal groups whose /light/<group>/state the board is served.
-string[] serving
+# The signal groups whose /light/<group>/state the board is served,
+# comma separated.
+string serving
 # Frames rejected since the node started (bad checksum, oversized, malformed).
 uint32 rejected
 # The board's last log line ("" if none).
