@@ -25,7 +25,7 @@ pub fn condition(
             "gps: {n} satellites, under {}: not recording",
             cfg.min_satellites
         )),
-        Verdict::Bad(_) | Verdict::Ignored => None,
+        Verdict::Bad(_) | Verdict::OutOfOrder { .. } | Verdict::Ignored => None,
     }
 }
 
@@ -121,7 +121,7 @@ pub fn feed_console(
                     fix,
                 });
             }
-            if matches!(v, Verdict::Ignored | Verdict::Bad(_)) {
+            if matches!(v, Verdict::Ignored | Verdict::Bad(_) | Verdict::OutOfOrder { .. }) {
                 continue;
             }
             let car = Car {

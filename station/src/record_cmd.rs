@@ -275,6 +275,10 @@ pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
                 tally.bad += 1;
                 let _ = writeln!(stdout, "gps: skipped: {e}");
             }
+            Verdict::OutOfOrder { t_s, last_s } => {
+                tally.bad += 1;
+                let _ = writeln!(stdout, "gps: skipped: a fix at {t_s:.2} s is not after the last one ({last_s:.2} s)");
+            }
             Verdict::Ignored => {}
         }
         if r.for_s.is_some_and(|s| last_t >= s) {

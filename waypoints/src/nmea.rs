@@ -254,6 +254,9 @@ pub enum Verdict {
     FewSatellites(u32),
     /// Not a valid sentence (shown, skipped).
     Bad(NmeaError),
+    /// A fix no later than the one before (a repeat, or out of order):
+    /// skipped, so the recorder's times only increase.
+    OutOfOrder { t_s: f64, last_s: f64 },
     /// A valid sentence that carries no fix for us (RMC beside GGA, GSV, ...).
     Ignored,
 }
@@ -268,6 +271,7 @@ pub struct Gate {
     days: u32,
     last_tod: Option<f64>,
     seen_gga: bool,
+    last_fix_s: Option<f64>,
     /// The latest RMC speed, m/s.
     pub speed_mps: Option<f64>,
 }
@@ -290,7 +294,19 @@ impl Gate {
         t - *self.first_s.get_or_insert(t)
     }
 
+    /// What `line` means for a recording.
     pub fn line(&mut self, line: &str) -> Verdict {
+        let v = self.judge(line);
+        if let Verdict::Fix { t_s, .. } = v {
+            if let Some(last_s) = self.last_fix_s.filter(|l| t_s <= *l) {
+                return Verdict::OutOfOrder { t_s, last_s };
+            }
+            self.last_fix_s = Some(t_s);
+        }
+        v
+    }
+
+    fn judge(&mut self, line: &str) -> Verdict {
         match parse(line) {
             Err(e) => Verdict::Bad(e),
             Ok(Sentence::Gga(g)) => {
@@ -408,6 +424,9 @@ mod tests {
             matches!(g.line(&gga("000001.0", 1, 9, 1.0)), Verdict::Fix { t_s, .. } if (t_s - 2.0).abs() < 1e-9)
         );
         assert!(matches!(g.line("$GPGGA,garbage*00"), Verdict::Bad(_)));
+        // A repeat or an older time is skipped: times only increase.
+        assert!(matches!(g.line(&gga("000000.8", 1, 9, 1.0)), Verdict::OutOfOrder { .. }));
+        assert!(matches!(g.line(&gga("000001.0", 1, 9, 1.0)), Verdict::OutOfOrder { .. }));
         assert_eq!(g.line(&sentence("GPGSV,3,1,11")), Verdict::Ignored);
     }
 }
