@@ -121,7 +121,10 @@ pub fn feed_console(
                     fix,
                 });
             }
-            if matches!(v, Verdict::Ignored | Verdict::Bad(_) | Verdict::OutOfOrder { .. }) {
+            if matches!(
+                v,
+                Verdict::Ignored | Verdict::Bad(_) | Verdict::OutOfOrder { .. }
+            ) {
                 continue;
             }
             let car = Car {

@@ -277,7 +277,10 @@ pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
             }
             Verdict::OutOfOrder { t_s, last_s } => {
                 tally.bad += 1;
-                let _ = writeln!(stdout, "gps: skipped: a fix at {t_s:.2} s is not after the last one ({last_s:.2} s)");
+                let _ = writeln!(
+                    stdout,
+                    "gps: skipped: a fix at {t_s:.2} s is not after the last one ({last_s:.2} s)"
+                );
             }
             Verdict::Ignored => {}
         }

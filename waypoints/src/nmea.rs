@@ -256,7 +256,10 @@ pub enum Verdict {
     Bad(NmeaError),
     /// A fix no later than the one before (a repeat, or out of order):
     /// skipped, so the recorder's times only increase.
-    OutOfOrder { t_s: f64, last_s: f64 },
+    OutOfOrder {
+        t_s: f64,
+        last_s: f64,
+    },
     /// A valid sentence that carries no fix for us (RMC beside GGA, GSV, ...).
     Ignored,
 }
@@ -425,8 +428,14 @@ mod tests {
         );
         assert!(matches!(g.line("$GPGGA,garbage*00"), Verdict::Bad(_)));
         // A repeat or an older time is skipped: times only increase.
-        assert!(matches!(g.line(&gga("000000.8", 1, 9, 1.0)), Verdict::OutOfOrder { .. }));
-        assert!(matches!(g.line(&gga("000001.0", 1, 9, 1.0)), Verdict::OutOfOrder { .. }));
+        assert!(matches!(
+            g.line(&gga("000000.8", 1, 9, 1.0)),
+            Verdict::OutOfOrder { .. }
+        ));
+        assert!(matches!(
+            g.line(&gga("000001.0", 1, 9, 1.0)),
+            Verdict::OutOfOrder { .. }
+        ));
         assert_eq!(g.line(&sentence("GPGSV,3,1,11")), Verdict::Ignored);
     }
 }

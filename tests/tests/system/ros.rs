@@ -309,6 +309,55 @@ fn real_ros_tools_decode_the_rsu_topics() {
     }
 }
 
+#[test]
+fn rostopic_reads_the_light_boards_link_from_the_rsu() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let py = python_msgs(&scratch(port));
+    let board = format!("127.0.0.1:{}", free_port());
+    let _rsu = Child::spawn(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args([
+                "--green-s",
+                "30",
+                "--red-s",
+                "30",
+                "--rosserial-tcp",
+                &board,
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let _emulator = Child::spawn(
+        Command::new(bin("station"))
+            .args([
+                "light", "emulate", "--plain", "--for-s", "60", "--tcp", &board,
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    // The status goes out every second: wait for the board to be served.
+    let connected = (0..15).find_map(|_| {
+        let out = ros_env(&mut Command::new("timeout"), port)
+            .args(["10", "rostopic", "echo", "-n", "1", "/rsu/light_link"])
+            .env("PYTHONPATH", &py)
+            .output()
+            .expect("rostopic runs");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        text.contains("state: \"connected\"").then_some(text)
+    });
+    let text = connected.expect("the RSU reports a connected board on /rsu/light_link");
+    assert!(
+        text.contains("serving: \"northbound,southbound\""),
+        "{text}"
+    );
+    assert!(text.contains("fallback: False"), "{text}");
+    assert!(text.contains("light board: 2 heads, link up"), "{text}");
+}
+
 /// ROS time stands still at 1 s (a simulator holding its clock while the
 /// nodes connect): the rsu sends its SPaT and sleeps in ROS time. A node
 /// that subscribes seconds later must still hear the light at once: no node
