@@ -3,6 +3,7 @@
 //! console's recorder.
 
 /// The receiver's condition, printed when it changes.
+#[must_use]
 pub fn condition(
     v: &waypoints::nmea::Verdict,
     cfg: &waypoints::nmea::GateConfig,

@@ -32,6 +32,20 @@ const CAR_COLOURS: [Color; 6] = [
     Color::LightRed,
 ];
 
+/// The light board's link, short enough for the 80-column panel (the
+/// transport is in the RSU's log and its `~light_link` topic).
+fn board_line(b: &super::Board) -> Line<'static> {
+    let age = b
+        .last_frame_age_s
+        .map_or_else(String::new, |a| format!(", frame {a:.1} s ago"));
+    let (text, colour) = if b.fallback {
+        (format!("board {}: flashing yellow", b.state), Color::Yellow)
+    } else {
+        (format!("board {}{age}", b.state), Color::Green)
+    };
+    Line::from(Span::styled(text, Style::new().fg(colour)))
+}
+
 impl App {
     /// Draw the whole screen (and the help over it when asked).
     pub fn draw(&self, frame: &mut Frame<'_>) {
@@ -222,17 +236,7 @@ impl App {
             lines.push(Line::from("waiting for the SPaT…"));
         }
         if let Some(b) = &self.board {
-            // Short enough for the 80-column panel; the transport is in the
-            // RSU's log and its ~light_link topic.
-            let age = b
-                .last_frame_age_s
-                .map_or_else(String::new, |a| format!(", frame {a:.1} s ago"));
-            let (text, colour) = if b.fallback {
-                (format!("board {}: flashing yellow", b.state), Color::Yellow)
-            } else {
-                (format!("board {}{age}", b.state), Color::Green)
-            };
-            lines.push(Line::from(Span::styled(text, Style::new().fg(colour))));
+            lines.push(board_line(b));
         }
         let field = |f: Field, label: &str, value: String| {
             let selected = self.edit.field == f;
