@@ -28,10 +28,10 @@ fn traffic() -> Vec<u8> {
     let mut out = Vec::with_capacity(MB + 1024);
     let mut k = 0u32;
     while out.len() < MB {
-        if k % 100 == 0 {
-            out.extend(encode(1, &info).unwrap());
+        if k.is_multiple_of(100) {
+            out.extend(encode(1, &info).expect("small"));
         }
-        out.extend(encode(100 + (k % 2) as u16, &[u8::from(k % 3 == 0)]).unwrap());
+        out.extend(encode(100 + (k % 2) as u16, &[u8::from(k.is_multiple_of(3))]).expect("small"));
         k += 1;
     }
     out
