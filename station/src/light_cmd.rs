@@ -327,3 +327,65 @@ fn draw(
     ];
     f.render_widget(Paragraph::new(text), footer);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ratatui::backend::TestBackend;
+    use ratatui::style::Color;
+    use ratatui::Terminal;
+    use rsu::rosserial::Host;
+
+    /// The heads' lamps as drawn: each head's lit lamp colour, per column.
+    fn drawn(board: &Board, now: Duration) -> (String, Vec<Color>) {
+        let mut t = Terminal::new(TestBackend::new(40, 8)).expect("test terminal");
+        let lamps = board.lamps(now);
+        t.draw(|f| draw(f, board, &lamps, now, &Via::Pty, Some("/dev/pts/7")))
+            .expect("draws");
+        let buf = t.backend().buffer().clone();
+        let text: String = (0..8)
+            .map(|y| {
+                (0..40)
+                    .map(|x| buf[(x, y)].symbol().to_owned())
+                    .collect::<String>()
+                    + "\n"
+            })
+            .collect();
+        let lit = (0..8)
+            .flat_map(|y| (0..40).map(move |x| (x, y)))
+            .filter(|&(x, y)| buf[(x, y)].symbol() == "●")
+            .map(|(x, y)| buf[(x, y)].fg)
+            .collect();
+        (text, lit)
+    }
+
+    #[test]
+    fn the_heads_are_drawn_in_their_colours_and_flash_without_a_link() {
+        let groups = vec!["northbound".to_owned(), "eastbound".to_owned()];
+        let mut board = Board::new(&groups, Duration::ZERO);
+        let (text, lit) = drawn(&board, Duration::ZERO);
+        assert_eq!(lit, [Color::Yellow, Color::Yellow], "{text}");
+        assert!(
+            text.contains("no link: flashing yellow") && text.contains("pty /dev/pts/7"),
+            "{text}"
+        );
+        let (_, lit) = drawn(&board, Duration::from_millis(700));
+        assert!(lit.is_empty(), "the flash is off half the time");
+        let mut host = Host::new(&groups);
+        host.set_lights([("northbound", true), ("eastbound", false)]);
+        host.connected(Duration::ZERO);
+        let now = Duration::from_millis(800);
+        board.receive(&host.take_output(), now);
+        let reply = board.take_output();
+        let _ = host.receive(&reply, now, now);
+        board.receive(&host.take_output(), now);
+        let (text, lit) = drawn(&board, now);
+        assert!(text.contains("linked"), "{text}");
+        // Red is drawn above green: eastbound's red comes first row-wise.
+        assert_eq!(lit.len(), 2, "{text}");
+        assert!(
+            lit.contains(&Color::Green) && lit.contains(&Color::Red),
+            "{text}"
+        );
+    }
+}

@@ -169,7 +169,12 @@ impl Session {
 
     /// Save the course and remove the journal.
     fn finish(self, out: &Path, closed: bool) -> Result<String> {
-        let text = save(&self.rec, out, closed)?;
+        let text = save(&self.rec, out, closed).with_context(|| {
+            format!(
+                "nothing is lost: the journal {} keeps every waypoint (station record resume)",
+                self.path.display()
+            )
+        })?;
         std::fs::remove_file(&self.path)
             .with_context(|| format!("{}: removing the finished journal", self.path.display()))?;
         Ok(text)

@@ -20,6 +20,9 @@ pub const REFRESH_EVERY: Duration = Duration::from_millis(200);
 /// for its topics again. Stock `ros_lib` asks for the time every 2.5 s, ours
 /// every second.
 pub const DEVICE_TIMEOUT: Duration = Duration::from_secs(6);
+/// The board's own published topics are remembered up to this many (a
+/// board has a handful; a misbehaving one cannot grow the host's memory).
+pub const MAX_BOARD_TOPICS: usize = 64;
 
 /// What the host knows of the link.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

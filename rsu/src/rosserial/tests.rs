@@ -295,3 +295,29 @@ proptest! {
         prop_assert!(forged || got == want, "got {:?}", got);
     }
 }
+
+#[test]
+fn a_board_declaring_thousands_of_topics_cannot_grow_the_host() {
+    let mut host = Host::new(&groups());
+    host.connected(Duration::ZERO);
+    let mut refused = 0;
+    for i in 0..1000u16 {
+        let info = TopicInfo {
+            topic_id: 100 + i,
+            topic_name: format!("/board/topic_{i}"),
+            message_type: "std_msgs/Bool".into(),
+            md5sum: msg::md5::BOOL.into(),
+            buffer_size: 512,
+        };
+        let ev = host.receive(
+            &encode(id::PUBLISHER, &info.encode()).unwrap(),
+            Duration::ZERO,
+            Duration::ZERO,
+        );
+        refused += ev
+            .iter()
+            .filter(|e| matches!(e, Event::Refused { .. }))
+            .count();
+    }
+    assert_eq!(refused, 1000 - super::host::MAX_BOARD_TOPICS);
+}

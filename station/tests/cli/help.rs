@@ -4,7 +4,7 @@ use crate::station;
 
 #[test]
 fn every_command_has_help_with_an_example_and_no_future_features() {
-    let commands: [&[&str]; 21] = [
+    let commands: [&[&str]; 23] = [
         &[],
         &["console"],
         &["run"],
@@ -15,6 +15,8 @@ fn every_command_has_help_with_an_example_and_no_future_features() {
         &["course", "builtin"],
         &["record", "replay"],
         &["record", "resume"],
+        &["record", "serial"],
+        &["light", "emulate"],
         &["node", "rsu"],
         &["node", "sim"],
         &["node", "vehicle"],
