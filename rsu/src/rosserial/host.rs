@@ -242,6 +242,15 @@ impl Host {
 
     fn topic_info(&mut self, subscriber: bool, info: TopicInfo, events: &mut Vec<Event>) {
         if !subscriber {
+            if self.publishes.len() >= MAX_BOARD_TOPICS
+                && !self.publishes.contains_key(&info.topic_id)
+            {
+                events.push(Event::Refused {
+                    topic: info.topic_name,
+                    why: format!("the board already declared {MAX_BOARD_TOPICS} topics"),
+                });
+                return;
+            }
             if self
                 .publishes
                 .insert(info.topic_id, info.topic_name.clone())
