@@ -35,9 +35,21 @@ pub fn console(
         ));
     }
     let launch = Launch::load(scenario)?;
-    let gps = gps_serial
+    if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+        return Err(anyhow!(
+            "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
+        ));
+    }
+    // Opened before any process starts: a wrong port stops nothing midway.
+    let gps = match gps_serial
         .map(|spec| rsu::light_link::Transport::serial_at(spec, 9600, "--gps-serial"))
-        .transpose()?;
+        .transpose()?
+    {
+        Some(rsu::light_link::Transport::Serial { path, baud }) => {
+            Some(crate::gps::open(&path, baud, "--gps-serial")?)
+        }
+        _ => None,
+    };
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);
     app.recorder_config.spacing_m = spacing_m;
@@ -64,8 +76,8 @@ pub fn console(
     }
     let link = console::link::connect(&tx, &cars);
 
-    if let Some(rsu::light_link::Transport::Serial { path, baud }) = &gps {
-        crate::gps::feed_console(path, *baud, *launch.route.frame(), &tx)?;
+    if let Some(port) = gps {
+        crate::gps::feed_console(port, *launch.route.frame(), &tx);
     }
     spawn_input(&tx);
     if let Some(found) = find_journal(journal_dir) {
@@ -75,7 +87,15 @@ pub fn console(
         app.message = Some(format!("no ROS link: {e:#}"));
     }
 
-    let mut terminal = ratatui::init();
+    let mut terminal = match ratatui::try_init() {
+        Ok(t) => t,
+        Err(e) => {
+            // Stop what was started, then say why.
+            let _ = stop_tx.send(());
+            let _ = rt.block_on(supervisor);
+            return Err(anyhow!("cannot take over the terminal: {e}"));
+        }
+    };
     let mut requests = Requests {
         tx: tx.clone(),
         dir: journal_dir.to_owned(),

@@ -85,18 +85,12 @@ impl Lines {
 /// state as its advisory), and its accepted fixes go to the recorder like
 /// a car's GPS topic. Runs on its own thread until the port closes.
 pub fn feed_console(
-    path: &str,
-    baud: u32,
+    port: Box<dyn serialport::SerialPort>,
     frame: waypoints::LocalFrame,
     tx: &std::sync::mpsc::Sender<crate::console::Action>,
-) -> anyhow::Result<()> {
+) {
     use crate::console::{Action, Car, USB_GPS};
-    use anyhow::Context;
     use waypoints::nmea::{Gate, GateConfig, Verdict};
-    let port = serialport::new(path, baud)
-        .timeout(std::time::Duration::from_millis(100))
-        .open()
-        .with_context(|| format!("--gps-serial {path}: cannot open the GPS receiver"))?;
     let tx = tx.clone();
     std::thread::spawn(move || {
         let mut lines = Lines::new(port);
@@ -164,5 +158,13 @@ pub fn feed_console(
             }),
         });
     });
-    Ok(())
+}
+
+/// Open a GPS receiver's port (`flag` names the option in the error).
+pub fn open(path: &str, baud: u32, flag: &str) -> anyhow::Result<Box<dyn serialport::SerialPort>> {
+    use anyhow::Context;
+    serialport::new(path, baud)
+        .timeout(std::time::Duration::from_millis(100))
+        .open()
+        .with_context(|| format!("{flag} {path}: cannot open the GPS receiver"))
 }

@@ -212,7 +212,15 @@ pub fn emulate(e: &Emulate) -> Result<()> {
         writeln!(out, "pty {name}")?;
         out.flush()?;
     }
-    let mut tui = if e.plain { None } else { Some(ratatui::init()) };
+    let plain = e.plain || !std::io::IsTerminal::is_terminal(&std::io::stdout());
+    if plain && !e.plain {
+        eprintln!("stdout is not a terminal: printing one line per change (as --plain)");
+    }
+    let mut tui = if plain {
+        None
+    } else {
+        Some(ratatui::try_init().context("cannot take over the terminal (try --plain)")?)
+    };
     let result = (|| -> Result<()> {
         let mut buf = [0u8; 1024];
         let mut shown: Option<Vec<LightState>> = None;

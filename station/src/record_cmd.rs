@@ -231,10 +231,7 @@ struct Tally {
 /// closes, `q` is typed (`b`/`e` mark the zone), or `for_s` passes.
 pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
     use waypoints::nmea::{Gate, Verdict};
-    let port = serialport::new(r.port, r.baud)
-        .timeout(Duration::from_millis(100))
-        .open()
-        .with_context(|| format!("--port {}: cannot open the GPS receiver", r.port))?;
+    let port = crate::gps::open(r.port, r.baud, "--port")?;
     let mut session = Session::new(r.lane, r.journal, r.spacing_m, r.begin_at_s, r.end_at_s)?;
     let keys = keys_from_stdin();
     let mut gate = Gate::new(r.gate);

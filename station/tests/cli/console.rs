@@ -243,3 +243,14 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
     quit_and_wait(&session);
     assert!(left_behind(&uri).is_empty());
 }
+
+#[test]
+fn the_console_without_a_terminal_says_so_and_starts_nothing() {
+    let (ok, _, err) = crate::station(&["console"]);
+    assert!(!ok);
+    assert!(
+        err.contains("the console needs a terminal") && err.contains("station run"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
