@@ -18,10 +18,15 @@ fn firmware() -> PathBuf {
 
 /// Compile one test program of the firmware; the path of the executable.
 fn compile(source: &str) -> PathBuf {
+    compile_with(source, &[])
+}
+
+fn compile_with(source: &str, include: &[&Path]) -> PathBuf {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(source.trim_end_matches(".cpp"));
     let status = Command::new("g++")
         .args(["-std=c++11", "-Wall", "-Wextra", "-Werror", "-O1"])
         .args(["-fsanitize=address,undefined", "-fno-sanitize-recover=all"])
+        .args(include.iter().map(|d| format!("-I{}", d.display())))
         .arg("-o")
         .arg(&out)
         .arg(firmware().join("test").join(source))
@@ -36,6 +41,23 @@ fn the_firmware_header_passes_its_own_checks() {
     let out = Command::new(compile("host_test.cpp"))
         .output()
         .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn the_sketch_drives_active_low_relays_and_reconnects() {
+    // The template as config.h, outside the tree (config.h is never there).
+    let cfg = Path::new(env!("CARGO_TARGET_TMPDIR")).join("sketch-config");
+    std::fs::create_dir_all(&cfg).expect("scratch");
+    std::fs::copy(firmware().join("config.example.h"), cfg.join("config.h")).expect("template");
+    let stub = firmware().join("test/stub");
+    let exe = compile_with("sketch_test.cpp", &[&stub, &cfg, &firmware()]);
+    let out = Command::new(exe).output().expect("runs");
     assert!(
         out.status.success(),
         "{}{}",

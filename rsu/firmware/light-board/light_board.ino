@@ -22,6 +22,7 @@ const uint32_t RECONNECT_MS = 1000;
 static Board<HEADS> board(GROUPS, 0);
 static WiFiClient client;
 static uint32_t last_attempt = 0;
+static bool attempted = false;
 static bool was_connected = false;
 
 static void show(size_t head, Lamp lamp) {
@@ -44,7 +45,8 @@ void loop() {
   if (!client.connected()) {
     if (was_connected) board.disconnected(now);
     was_connected = false;
-    if (WiFi.status() == WL_CONNECTED && now - last_attempt >= RECONNECT_MS) {
+    if (WiFi.status() == WL_CONNECTED && (!attempted || now - last_attempt >= RECONNECT_MS)) {
+      attempted = true;
       last_attempt = now;
       if (client.connect(RSU_HOST, RSU_PORT)) {
         client.setNoDelay(true);
