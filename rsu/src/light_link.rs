@@ -193,6 +193,18 @@ impl LightLink {
     }
 }
 
+/// A new connection takes the link: the host starts over on it (its topic
+/// request goes out now), and an older connection's reader stops. Returns
+/// the connection's generation.
+fn attach(shared: &Mutex<Shared>, writer: Writer, clock: Instant) -> u64 {
+    let mut s = lock(shared);
+    s.generation += 1;
+    s.writer = Some(writer);
+    s.host.connected(clock.elapsed());
+    flush(&mut s);
+    s.generation
+}
+
 /// Read one connection until it closes or a newer one replaces it.
 fn serve(
     mut reader: impl Read,
@@ -256,14 +268,7 @@ fn accept_loop(
         let Ok((writer, reader)) = setup() else {
             continue;
         };
-        let generation = {
-            let mut s = lock(shared);
-            s.generation += 1;
-            s.writer = Some(Box::new(writer));
-            s.host.connected(clock.elapsed());
-            flush(&mut s);
-            s.generation
-        };
+        let generation = attach(shared, Box::new(writer), clock);
         tracing::info!(%transport, %peer, "light board connected");
         let (shared, t, ros_now) = (Arc::clone(shared), transport.clone(), Arc::clone(ros_now));
         let spawned = std::thread::Builder::new()
@@ -298,14 +303,7 @@ fn serial_loop(
             }
         };
         reported = false;
-        let generation = {
-            let mut s = lock(shared);
-            s.generation += 1;
-            s.writer = Some(Box::new(writer));
-            s.host.connected(clock.elapsed());
-            flush(&mut s);
-            s.generation
-        };
+        let generation = attach(shared, Box::new(writer), clock);
         tracing::info!(%transport, "light board port open");
         serve(reader, generation, shared, clock, transport, ros_now);
         std::thread::sleep(REOPEN_EVERY);

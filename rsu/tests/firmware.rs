@@ -36,17 +36,20 @@ fn compile_with(source: &str, include: &[&Path]) -> PathBuf {
     out
 }
 
-#[test]
-fn the_firmware_header_passes_its_own_checks() {
-    let out = Command::new(compile("host_test.cpp"))
-        .output()
-        .expect("runs");
+/// Run a host test program; it must pass, or its output is the failure.
+fn passes(exe: &Path) {
+    let out = Command::new(exe).output().expect("the test program runs");
     assert!(
         out.status.success(),
         "{}{}",
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+#[test]
+fn the_firmware_header_passes_its_own_checks() {
+    passes(&compile("host_test.cpp"));
 }
 
 #[test]
@@ -57,13 +60,7 @@ fn the_sketch_drives_active_low_relays_and_reconnects() {
     std::fs::copy(firmware().join("config.example.h"), cfg.join("config.h")).expect("template");
     let stub = firmware().join("test/stub");
     let exe = compile_with("sketch_test.cpp", &[&stub, &cfg, &firmware()]);
-    let out = Command::new(exe).output().expect("runs");
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    passes(&exe);
 }
 
 #[test]

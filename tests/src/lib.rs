@@ -228,3 +228,14 @@ impl Drop for TwoHosts {
         }
     }
 }
+
+/// A bench command's numeric option (`--name VALUE`), or its default.
+#[must_use]
+pub fn bench_arg(name: &str, default: f64) -> f64 {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}

@@ -15,15 +15,6 @@ use std::time::{Duration, Instant};
 use rsu::rosserial::Host;
 use serialport::SerialPort;
 
-fn arg(name: &str, default: usize) -> usize {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
 /// The heads' line the emulator printed, and when it was read.
 fn lines(out: impl Read + Send + 'static) -> Receiver<(Instant, String)> {
     let (tx, rx) = channel();
@@ -55,7 +46,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let changes = arg("--changes", 300);
+    let changes = system_tests::bench_arg("--changes", 300.0) as usize;
     let station = std::env::current_exe()?.with_file_name("station");
     let (opened, slave) = serialport::TTYPort::pair()?;
     let path = slave.name().ok_or("the pty has no name")?;

@@ -17,15 +17,6 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use ros_glue::msg::intersection_msgs::Spat;
 use rosrust::Message;
 
-fn arg(name: &str, default: f64) -> f64 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
 fn xmlrpc(uri: &str, method: &str, params: &str) -> std::io::Result<String> {
     let url = uri.trim_start_matches("http://");
     let (hostport, path) = url
@@ -105,8 +96,8 @@ fn cpu_ticks(pid: u32) -> f64 {
 
 #[allow(clippy::too_many_lines)]
 fn main() {
-    let n = arg("--connections", 1000.0) as usize;
-    let seconds = arg("--seconds", 20.0);
+    let n = system_tests::bench_arg("--connections", 1000.0) as usize;
+    let seconds = system_tests::bench_arg("--seconds", 20.0);
     let rospy = std::env::args().any(|a| a == "--rospy");
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())

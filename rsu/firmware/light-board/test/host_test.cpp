@@ -4,17 +4,10 @@
 #include <stdlib.h>
 
 #include "../light_board.h"
+#include "check.h"
 
 using namespace lightboard;
 
-static int failures = 0;
-#define CHECK(cond)                                                   \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                     \
-    }                                                                 \
-  } while (0)
 
 static const char* const GROUPS[] = {"northbound", "eastbound"};
 
@@ -169,10 +162,5 @@ int main() {
   test_negotiation();
   test_fallback_timing();
   test_resync();
-  if (failures) {
-    fprintf(stderr, "%d checks failed\n", failures);
-    return 1;
-  }
-  printf("light_board.h: all checks passed\n");
-  return 0;
+  return report("light_board.h");
 }

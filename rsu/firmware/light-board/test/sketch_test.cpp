@@ -19,15 +19,8 @@ size_t tx_len = 0;
 WiFiClass WiFi;
 
 #include "../light_board.ino"
+#include "check.h"
 
-static int failures = 0;
-#define CHECK(cond)                                                              \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);   \
-      ++failures;                                                                \
-    }                                                                            \
-  } while (0)
 
 static void host_sends(uint16_t topic, const uint8_t* p, size_t n) {
   size_t len = stub::rx_len;
@@ -75,10 +68,5 @@ int main() {
   host_sends(FIRST_USER + 1, &green, 1);
   run_ms(20);
   CHECK(lit(0, 0) && lit(1, 2));
-  if (failures) {
-    fprintf(stderr, "%d checks failed\n", failures);
-    return 1;
-  }
-  printf("light_board.ino: all checks passed\n");
-  return 0;
+  return report("light_board.ino");
 }
