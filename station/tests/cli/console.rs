@@ -254,3 +254,52 @@ fn the_console_without_a_terminal_says_so_and_starts_nothing() {
     );
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn the_light_emulator_draws_its_heads_in_a_real_terminal() {
+    let session = format!("emu-{}", std::process::id());
+    let dir = crate::scratch("emu-tmux");
+    let board = format!("127.0.0.1:{}", system_tests::free_port());
+    let uri = format!("http://127.0.0.1:{}", system_tests::free_port());
+    if start_station(
+        &session,
+        &uri,
+        &dir,
+        (80, 24),
+        &format!("light emulate --tcp {board}"),
+    )
+    .is_none()
+    {
+        return;
+    }
+    let screen = wait_for(
+        &session,
+        "the heads without a link",
+        Duration::from_secs(10),
+        |s| s.contains("no link: flashing yellow"),
+    );
+    assert!(
+        screen.contains("northbound") && screen.contains("southbound"),
+        "{screen}"
+    );
+    let _rsu = system_tests::Child::spawn(
+        Command::new(env!("CARGO_BIN_EXE_station"))
+            .args([
+                "node",
+                "rsu",
+                "--embedded-master",
+                "--rosserial-tcp",
+                &board,
+            ])
+            .env("ROS_MASTER_URI", &uri)
+            .env("ROS_IP", "127.0.0.1")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null()),
+    );
+    let screen = wait_for(&session, "the heads linked", Duration::from_secs(10), |s| {
+        s.contains(&format!("tcp {board}  linked"))
+    });
+    // Both heads green at the start of the crosswalk cycle: two lit lamps.
+    assert_eq!(screen.matches('●').count(), 2, "{screen}");
+    quit_and_wait(&session);
+}
