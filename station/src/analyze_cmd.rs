@@ -16,10 +16,14 @@ pub fn analyze(files: &[PathBuf]) -> Result<String> {
         bail!("analyze needs at least one drive CSV");
     }
     let mut rows: Vec<(String, Option<vehicle::drives::DriveName>, CleanDrive)> = Vec::new();
+    let mut notes = Vec::new();
     for f in files {
         let text =
             std::fs::read_to_string(f).with_context(|| format!("{}: cannot read", f.display()))?;
         let raw = parse_csv(&text, &f.display().to_string(), 1)?;
+        if let Some(note) = raw.dropped_note() {
+            notes.push(format!("{}: {note}", f.display()));
+        }
         let stem = f
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -65,6 +69,9 @@ pub fn analyze(files: &[PathBuf]) -> Result<String> {
             f.energy_wh,
             red.map_or_else(|| "-".into(), |r| format!("{r:.1}"))
         );
+    }
+    for n in &notes {
+        let _ = writeln!(s, "{n}");
     }
     let _ = writeln!(
         s,

@@ -53,9 +53,8 @@ fn read_fixes(path: &Path) -> Result<Vec<(f64, LatLon)>> {
         let [t, lat, lon] = f[..] else {
             return Err(bad());
         };
-        if !t.is_finite() {
-            return Err(bad());
-        }
+        // NaN and infinities are read, then skipped and counted by the
+        // recording, which says so.
         out.push((t, LatLon::new(lat, lon)));
     }
     Ok(out)
@@ -99,6 +98,32 @@ struct Session {
     end_at_s: Option<f64>,
     begun: bool,
     ended: bool,
+    skipped: Skipped,
+    last_t: Option<f64>,
+}
+
+/// Fixes a recording left out, and why (said at the end, never silent).
+#[derive(Debug, Default)]
+struct Skipped {
+    not_a_number: usize,
+    not_after: usize,
+    jumps: usize,
+}
+
+impl Skipped {
+    fn note(&self) -> Option<String> {
+        let mut why = Vec::new();
+        for (n, what) in [
+            (self.not_a_number, "not a time and coordinate"),
+            (self.not_after, "not after the fix before"),
+            (self.jumps, "a jump no car can make"),
+        ] {
+            if n > 0 {
+                why.push(format!("{n} {what}"));
+            }
+        }
+        (!why.is_empty()).then(|| format!("skipped fixes: {}\n", why.join(", ")))
+    }
 }
 
 impl Session {
@@ -121,11 +146,26 @@ impl Session {
             end_at_s,
             begun: false,
             ended: false,
+            skipped: Skipped::default(),
+            last_t: None,
         })
     }
 
     fn fix(&mut self, t: f64, fix: LatLon, out: &mut impl Write) -> Result<Outcome> {
+        if !t.is_finite() {
+            self.skipped.not_a_number += 1;
+            return Ok(Outcome::Invalid(format!("time {t}")));
+        }
+        if self.last_t.is_some_and(|l| t <= l) {
+            self.skipped.not_after += 1;
+            return Ok(Outcome::TooClose);
+        }
         let outcome = self.rec.push(t, fix);
+        match &outcome {
+            Outcome::Invalid(_) => self.skipped.not_a_number += 1,
+            Outcome::Jump { .. } => self.skipped.jumps += 1,
+            _ => self.last_t = Some(t),
+        }
         if let Outcome::Added(i) = outcome {
             self.journal.point(fix)?;
             // Printed after the journal has it on disk.
@@ -169,7 +209,8 @@ impl Session {
 
     /// Save the course and remove the journal.
     fn finish(self, out: &Path, closed: bool) -> Result<String> {
-        let text = save(&self.rec, out, closed).with_context(|| {
+        let mut text = self.skipped.note().unwrap_or_default();
+        text += &save(&self.rec, out, closed).with_context(|| {
             format!(
                 "nothing is lost: the journal {} keeps every waypoint (station record resume)",
                 self.path.display()

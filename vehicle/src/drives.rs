@@ -50,6 +50,64 @@ pub struct RawDrive {
     pub t_s: Vec<f64>,
     pub v_mps: Vec<f64>,
     pub distance_m: Vec<f64>,
+    /// Rows left out because their time was not after the row before
+    /// (shuffled, repeated or out-of-order rows).
+    pub dropped_not_after: usize,
+    /// Rows left out because their time leapt more than [`MAX_TIME_GAP_S`]
+    /// ahead and the next row did not follow it (a corrupted time).
+    pub dropped_jumps: usize,
+}
+
+/// A row more than this after the one before is a jump, unless the rows
+/// after it carry on from it (a logger paused): the paper's logs are at
+/// 10 Hz with gaps of at most 0.103 s.
+pub const MAX_TIME_GAP_S: f64 = 5.0;
+
+impl RawDrive {
+    /// What was left out of the file and why, for the user; `None` when
+    /// every timed row was kept.
+    #[must_use]
+    pub fn dropped_note(&self) -> Option<String> {
+        let mut why = Vec::new();
+        if self.dropped_not_after > 0 {
+            why.push(format!(
+                "{} whose time is not after the row before",
+                self.dropped_not_after
+            ));
+        }
+        if self.dropped_jumps > 0 {
+            why.push(format!(
+                "{} whose time leaps more than {MAX_TIME_GAP_S} s ahead of its neighbours",
+                self.dropped_jumps
+            ));
+        }
+        (!why.is_empty()).then(|| format!("dropped rows: {}", why.join("; ")))
+    }
+}
+
+/// Keep the rows whose times increase: a row not after the last kept one
+/// is dropped, and so is a lone leap of more than [`MAX_TIME_GAP_S`] that
+/// the next row does not carry on from.
+fn increasing(rows: &[(f64, f64, f64)], out: &mut RawDrive) {
+    let mut last: Option<f64> = None;
+    for (i, &(t, v, d)) in rows.iter().enumerate() {
+        if last.is_some_and(|l| t <= l) {
+            out.dropped_not_after += 1;
+            continue;
+        }
+        let leap = last.is_some_and(|l| t - l > MAX_TIME_GAP_S);
+        let carried_on = rows
+            .get(i + 1)
+            .is_some_and(|&(next, _, _)| next > t && next - t <= MAX_TIME_GAP_S);
+        if leap && !carried_on {
+            out.dropped_jumps += 1;
+            continue;
+        }
+        out.t_s.push(t);
+        out.v_mps.push(v);
+        out.distance_m.push(d);
+        last = Some(t);
+    }
 }
 
 /// Parse a drive CSV for car `actor` (1 in the paper's files).
@@ -69,7 +127,7 @@ pub fn parse_csv(text: &str, path: &str, actor: u32) -> Result<RawDrive, DriveEr
     let dname = format!("/actor{actor}/distance_data");
     let vel = col(&vname).ok_or_else(|| err(1, format!("no `{vname}` column")))?;
     let dist = col(&dname).ok_or_else(|| err(1, format!("no `{dname}` column")))?;
-    let mut out = RawDrive::default();
+    let mut rows = Vec::new();
     for rec in rdr.records() {
         let rec =
             rec.map_err(|e| err(e.position().map_or(0, csv::Position::line), e.to_string()))?;
@@ -95,10 +153,10 @@ pub fn parse_csv(text: &str, path: &str, actor: u32) -> Result<RawDrive, DriveEr
         let (Some(v), Some(d)) = (field(vel, &vname)?, field(dist, &dname)?) else {
             continue;
         };
-        out.t_s.push(t);
-        out.v_mps.push(v);
-        out.distance_m.push(d);
+        rows.push((t, v, d));
     }
+    let mut out = RawDrive::default();
+    increasing(&rows, &mut out);
     if out.t_s.len() < 2 {
         return Err(err(
             0,
@@ -384,6 +442,29 @@ mod tests {
         let c = clean(&raw);
         assert_eq!(c.dropped, 2, "the 9.5e7 spike and the 6 m/s jump");
         assert_eq!(c.v_mps, vec![1.0, 1.1, 1.2, 1.3, 1.2]);
+    }
+
+    #[test]
+    fn shuffled_rows_and_a_leap_in_time_are_dropped_and_counted() {
+        // Row 100.3 moved before 100.2, and 100.4 written as 1e7 s.
+        let text = CSV
+            .replace(
+                "100.2,0,49.9,0,1.1\n100.3,0,49.8,0,6.0",
+                "100.3,0,49.8,0,6.0\n100.2,0,49.9,0,1.1",
+            )
+            .replace("100.4,0,49.7", "10000100.4,0,49.7");
+        let raw = parse_csv(&text, "t.csv", 1).unwrap();
+        assert_eq!((raw.dropped_not_after, raw.dropped_jumps), (1, 1));
+        assert!(raw.t_s.windows(2).all(|w| w[1] > w[0]), "{:?}", raw.t_s);
+        let note = raw.dropped_note().unwrap();
+        assert!(
+            note.contains("1 whose time is not after") && note.contains("1 whose time leaps"),
+            "{note}"
+        );
+        // A logger that paused: the rows after the gap carry on, all kept.
+        let paused = CSV.replace("100.5,0,49.6,0,1.3\n100.6", "160.5,0,49.6,0,1.3\n160.6");
+        let raw = parse_csv(&paused, "t.csv", 1).unwrap();
+        assert_eq!((raw.t_s.len(), raw.dropped_note()), (7, None));
     }
 
     #[test]

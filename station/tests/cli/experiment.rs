@@ -157,3 +157,35 @@ fn analyze_names_nan_and_the_missing_file() {
     assert!(!ok);
     assert!(err.contains("/nonexistent/drive.csv: cannot read"), "{err}");
 }
+
+#[test]
+fn analyze_drops_shuffled_rows_and_a_time_leap_and_says_so() {
+    let real = paper_drive("human_25green_25red");
+    let text = std::fs::read_to_string(&real).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    // Rows 200 and 201 swapped; row 400's time leaps 1e7 s.
+    lines.swap(200, 201);
+    let mut cols: Vec<String> = lines[400].split(',').map(str::to_owned).collect();
+    let t: f64 = cols[0].parse().unwrap();
+    cols[0] = format!("{}", t + 1e7);
+    lines[400] = cols.join(",");
+    let dir = scratch("shuffled");
+    let path = dir.join("human_25green_25red.csv");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let (ok, out, err) = station(&["analyze", path.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("dropped rows: 1 whose time is not after the row before; 1 whose time leaps"),
+        "{out}"
+    );
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("human_25green_25red"))
+        .unwrap();
+    let cols: Vec<&str> = row.split_whitespace().collect();
+    // The same figures as the real file's: start, average speed, energy.
+    assert_eq!(cols[7], "2.15", "{row}");
+    let start: f64 = cols[3].parse().unwrap();
+    let wh: f64 = cols[9].parse().unwrap();
+    assert!(start >= 0.0 && wh < 100.0, "{row}");
+}

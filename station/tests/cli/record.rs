@@ -320,3 +320,42 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
     let (ok, check, err) = station(&["course", "check", out.to_str().unwrap()]);
     assert!(ok, "{check}{err}");
 }
+
+#[test]
+fn replay_says_which_fixes_it_skipped_and_why() {
+    let dir = scratch("replay-bad");
+    let fixes = fixes_csv(&dir);
+    let text = std::fs::read_to_string(&fixes).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    // A NaN latitude, two rows swapped, and one fix 1 km away.
+    let field = |l: &str, i: usize| l.split(',').nth(i).unwrap().to_owned();
+    lines[100] = format!("{},NaN,{}", field(&lines[100], 0), field(&lines[100], 2));
+    lines.swap(200, 201);
+    let lat: f64 = field(&lines[300], 1).parse().unwrap();
+    lines[300] = format!(
+        "{},{},{}",
+        field(&lines[300], 0),
+        lat + 0.01,
+        field(&lines[300], 2)
+    );
+    std::fs::write(&fixes, lines.join("\n") + "\n").unwrap();
+    let (journal, out) = (dir.join("j"), dir.join("north.yaml"));
+    let (ok, stdout, err) = station(&[
+        "record",
+        "replay",
+        "--lane",
+        "northbound",
+        "--fixes",
+        fixes.to_str().unwrap(),
+        "--journal",
+        journal.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--closed",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.contains("skipped fixes: 1 not a time and coordinate, 1 not after the fix before, 1 a jump no car can make"),
+        "{stdout}"
+    );
+}
