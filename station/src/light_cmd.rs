@@ -155,10 +155,17 @@ impl Port {
             Self::Tty { port, reopen } => {
                 let got = classify(port.read(buf));
                 if matches!(got, Got::Closed) {
-                    std::thread::sleep(TURN);
-                    if let Some((path, baud)) = reopen {
-                        if let Ok(p) = serialport::new(path.as_str(), *baud).timeout(TURN).open() {
-                            *port = p;
+                    // A pty's far end reopens on its own: look again soon.
+                    // A device that went away is reopened (a replug).
+                    match reopen {
+                        None => std::thread::sleep(TURN),
+                        Some((path, baud)) => {
+                            std::thread::sleep(RETRY);
+                            if let Ok(p) =
+                                serialport::new(path.as_str(), *baud).timeout(TURN).open()
+                            {
+                                *port = p;
+                            }
                         }
                     }
                 }
