@@ -97,6 +97,7 @@ pub fn feed_console(
         let mut gate = Gate::new(GateConfig::default());
         let mut position = None;
         let mut state = "gps: waiting for a fix".to_owned();
+        let mut bad = 0usize;
         loop {
             let line = match lines.next_line() {
                 Got::Closed => break,
@@ -116,11 +117,10 @@ pub fn feed_console(
                     fix,
                 });
             }
-            if matches!(
-                v,
-                Verdict::Ignored | Verdict::Bad(_) | Verdict::OutOfOrder { .. }
-            ) {
-                continue;
+            match v {
+                Verdict::Ignored => continue,
+                Verdict::Bad(_) | Verdict::OutOfOrder { .. } => bad += 1,
+                _ => {}
             }
             let car = Car {
                 lane: String::new(),
@@ -128,7 +128,14 @@ pub fn feed_console(
                 speed_mps: gate.speed_mps.unwrap_or(0.0),
                 target_mps: 0.0,
                 to_stop_m: None,
-                advisory: state.trim_start_matches("gps: ").to_owned(),
+                advisory: if bad > 0 {
+                    format!(
+                        "{} · {bad} bad sentences skipped",
+                        state.trim_start_matches("gps: ")
+                    )
+                } else {
+                    state.trim_start_matches("gps: ").to_owned()
+                },
                 spat_age_s: None,
                 position,
                 history: std::collections::VecDeque::new(),

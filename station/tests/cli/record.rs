@@ -316,6 +316,10 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
     let gaps = waypoints::validate::gaps_m(pts, true);
     let med = waypoints::validate::median(&gaps).expect("gaps");
     assert!((3.0..3.6).contains(&med), "median spacing {med}");
+    eprintln!(
+        "usb gps: {} waypoints, median spacing {med:.2} m",
+        pts.len()
+    );
     assert!(pts.iter().all(|p| waypoints::haversine_m(*p, far) > 500.0));
     let (ok, check, err) = station(&["course", "check", out.to_str().unwrap()]);
     assert!(ok, "{check}{err}");
