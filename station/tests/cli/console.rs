@@ -303,3 +303,76 @@ fn the_light_emulator_draws_its_heads_in_a_real_terminal() {
     assert_eq!(screen.matches('●').count(), 2, "{screen}");
     quit_and_wait(&session);
 }
+
+#[test]
+fn a_usb_gps_appears_among_the_cars_with_its_fix() {
+    use serialport::SerialPort as _;
+    use std::io::Write as _;
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (opened, slave) = serialport::TTYPort::pair().expect("a pty pair");
+    let path = slave.name().expect("pty name");
+    let mut gps = opened.try_clone_native().expect("clone");
+    drop((opened, slave));
+    let port = system_tests::free_port();
+    let uri = format!("http://127.0.0.1:{port}/");
+    let session = format!("gps{port}");
+    let scenario =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml");
+    let args = format!("console {} --gps-serial {path}", scenario.display());
+    if start_station(
+        &session,
+        &uri,
+        &crate::scratch("console-gps"),
+        (120, 40),
+        &args,
+    )
+    .is_none()
+    {
+        return;
+    }
+    // A receiver at the lot's first waypoint, walking north, 5 Hz.
+    let p0 = waypoints::builtin::campus_lot().lanes[0].points_deg[0];
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let stop = std::sync::Arc::clone(&done);
+    let writer = std::thread::spawn(move || {
+        for k in 0..300 {
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                break;
+            }
+            let lat = p0.lat_deg + f64::from(k) * 2e-6;
+            let (deg, min) = (lat.trunc(), (lat - lat.trunc()) * 60.0);
+            let lon = -p0.lon_deg;
+            let (ldeg, lmin) = (lon.trunc(), (lon - lon.trunc()) * 60.0);
+            let body = format!(
+                "GPGGA,1200{:02}.{:01}0,{:02}{:08.5},N,{:03}{:08.5},W,1,9,0.9,190.0,M,,M,,",
+                k / 5,
+                (k % 5) * 2,
+                deg as u32,
+                min,
+                ldeg as u32,
+                lmin
+            );
+            let line = waypoints::nmea::sentence(&body) + "\r\n";
+            // Until the console opens the port, a write fails (EIO), as a
+            // receiver talks to no one: keep sending, keep the port open.
+            let _ = gps.write_all(line.as_bytes());
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        gps
+    });
+    let screen = wait_for(
+        &session,
+        "the GPS among the cars",
+        Duration::from_secs(30),
+        |s| {
+            s.lines()
+                .any(|l| l.contains("usb-gps") && l.contains("usb gps") && l.contains("fix ("))
+        },
+    );
+    assert!(!screen.contains("no fix"), "{screen}");
+    quit_and_wait(&session);
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    let _ = writer.join();
+}
