@@ -35,29 +35,58 @@ impl std::fmt::Display for Transport {
 impl Transport {
     /// `DEV[:BAUD]`, as `--rosserial-serial` takes it.
     pub fn serial(spec: &str) -> Result<Self> {
-        Self::serial_at(spec, DEFAULT_BAUD, "--rosserial-serial")
+        let (path, baud) = serial_spec(spec, DEFAULT_BAUD, "--rosserial-serial")?;
+        Ok(Self::Serial { path, baud })
     }
+}
 
-    /// `DEV[:BAUD]` with another default speed; errors name `flag`.
-    pub fn serial_at(spec: &str, default_baud: u32, flag: &str) -> Result<Self> {
-        let (path, baud) = match spec.rsplit_once(':') {
-            Some((p, b)) if !p.is_empty() => {
-                let baud = b.parse::<u32>().ok().filter(|b| *b > 0).ok_or_else(|| {
-                    anyhow!("{flag} {spec:?}: the baud rate {b:?} is not a positive whole number")
-                })?;
-                (p, baud)
-            }
-            _ => (spec, default_baud),
-        };
-        if path.is_empty() {
-            return Err(anyhow!(
-                "{flag} {spec:?}: no device path (e.g. /dev/ttyUSB0:{default_baud})"
-            ));
+/// A serial device as `DEV[:BAUD]` (`default_baud` when no speed is
+/// given): its path and speed. Errors name `flag`.
+pub fn serial_spec(spec: &str, default_baud: u32, flag: &str) -> Result<(String, u32)> {
+    let (path, baud) = match spec.rsplit_once(':') {
+        Some((p, b)) if !p.is_empty() => {
+            let baud = b.parse::<u32>().ok().filter(|b| *b > 0).ok_or_else(|| {
+                anyhow!("{flag} {spec:?}: the baud rate {b:?} is not a positive whole number")
+            })?;
+            (p, baud)
         }
-        Ok(Self::Serial {
-            path: path.to_owned(),
-            baud,
-        })
+        _ => (spec, default_baud),
+    };
+    if path.is_empty() {
+        return Err(anyhow!(
+            "{flag} {spec:?}: no device path (e.g. /dev/ttyUSB0:{default_baud})"
+        ));
+    }
+    Ok((path.to_owned(), baud))
+}
+
+/// What one read of a link gave: bytes, nothing yet (a timeout), or the
+/// end of the link. Shared by every reader of a serial port or socket.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Got {
+    Bytes(usize),
+    Idle,
+    Closed,
+}
+
+impl Got {
+    /// Classify a read's result: a timeout or an interrupted call is `Idle`,
+    /// end of file and every other error `Closed`.
+    #[must_use]
+    pub fn of(r: std::io::Result<usize>) -> Self {
+        match r {
+            Ok(0) => Self::Closed,
+            Ok(n) => Self::Bytes(n),
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
+                ) =>
+            {
+                Self::Idle
+            }
+            Err(_) => Self::Closed,
+        }
     }
 }
 
@@ -216,18 +245,10 @@ fn serve(
 ) {
     let mut buf = [0u8; 1024];
     loop {
-        let got = match reader.read(&mut buf) {
-            Ok(0) => None,
-            Ok(n) => Some(n),
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
-                ) =>
-            {
-                Some(0)
-            }
-            Err(_) => None,
+        let got = match Got::of(reader.read(&mut buf)) {
+            Got::Bytes(n) => Some(n),
+            Got::Idle => Some(0),
+            Got::Closed => None,
         };
         let mut s = lock(shared);
         if s.generation != generation {

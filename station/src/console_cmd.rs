@@ -41,14 +41,12 @@ pub fn console(
         ));
     }
     // Opened before any process starts: a wrong port stops nothing midway.
-    let gps = match gps_serial
-        .map(|spec| rsu::light_link::Transport::serial_at(spec, 9600, "--gps-serial"))
-        .transpose()?
-    {
-        Some(rsu::light_link::Transport::Serial { path, baud }) => {
+    let gps = match gps_serial {
+        Some(spec) => {
+            let (path, baud) = rsu::light_link::serial_spec(spec, 9600, "--gps-serial")?;
             Some(crate::gps::open(&path, baud, "--gps-serial")?)
         }
-        _ => None,
+        None => None,
     };
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);

@@ -69,12 +69,10 @@ impl Lines {
                 self.buf.clear();
             }
             let mut chunk = [0u8; 512];
-            match self.port.read(&mut chunk) {
-                Ok(0) => return Got::Closed,
-                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
-                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => return Got::Idle,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(_) => return Got::Closed,
+            match rsu::light_link::Got::of(self.port.read(&mut chunk)) {
+                rsu::light_link::Got::Bytes(n) => self.buf.extend_from_slice(&chunk[..n]),
+                rsu::light_link::Got::Idle => return Got::Idle,
+                rsu::light_link::Got::Closed => return Got::Closed,
             }
         }
     }
@@ -89,7 +87,7 @@ pub fn feed_console(
     frame: waypoints::LocalFrame,
     tx: &std::sync::mpsc::Sender<crate::console::Action>,
 ) {
-    use crate::console::{Action, Car, USB_GPS};
+    use crate::console::{Action, USB_GPS};
     use waypoints::nmea::{Gate, GateConfig, Verdict};
     let tx = tx.clone();
     std::thread::spawn(move || {
@@ -122,24 +120,15 @@ pub fn feed_console(
                 Verdict::Bad(_) | Verdict::OutOfOrder { .. } => bad += 1,
                 _ => {}
             }
-            let car = Car {
-                lane: String::new(),
-                driver: "usb gps".into(),
-                speed_mps: gate.speed_mps.unwrap_or(0.0),
-                target_mps: 0.0,
-                to_stop_m: None,
-                advisory: if bad > 0 {
-                    format!(
-                        "{} · {bad} bad sentences skipped",
-                        state.trim_start_matches("gps: ")
-                    )
-                } else {
-                    state.trim_start_matches("gps: ").to_owned()
-                },
-                spat_age_s: None,
-                position,
-                history: std::collections::VecDeque::new(),
+            let advisory = if bad > 0 {
+                format!(
+                    "{} · {bad} bad sentences skipped",
+                    state.trim_start_matches("gps: ")
+                )
+            } else {
+                state.trim_start_matches("gps: ").to_owned()
             };
+            let car = receiver_car(advisory, gate.speed_mps.unwrap_or(0.0), position);
             if tx
                 .send(Action::Status {
                     car: USB_GPS.into(),
@@ -152,19 +141,28 @@ pub fn feed_console(
         }
         let _ = tx.send(Action::Status {
             car: USB_GPS.into(),
-            car_state: Box::new(Car {
-                lane: String::new(),
-                driver: "usb gps".into(),
-                speed_mps: 0.0,
-                target_mps: 0.0,
-                to_stop_m: None,
-                advisory: "receiver unplugged".into(),
-                spat_age_s: None,
-                position,
-                history: std::collections::VecDeque::new(),
-            }),
+            car_state: Box::new(receiver_car("receiver unplugged".into(), 0.0, position)),
         });
     });
+}
+
+/// The receiver as a row of the console's cars.
+fn receiver_car(
+    advisory: String,
+    speed_mps: f64,
+    position: Option<(f64, f64)>,
+) -> crate::console::Car {
+    crate::console::Car {
+        lane: String::new(),
+        driver: "usb gps".into(),
+        speed_mps,
+        target_mps: 0.0,
+        to_stop_m: None,
+        advisory,
+        spat_age_s: None,
+        position,
+        history: std::collections::VecDeque::new(),
+    }
 }
 
 /// Open a GPS receiver's port (`flag` names the option in the error).

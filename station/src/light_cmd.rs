@@ -5,11 +5,12 @@
 //! device or a pty pair of its own it waits for the RSU to open the other
 //! end. It draws the heads, or prints each change as a line (`--plain`).
 
-use std::io::{ErrorKind, Read, Write};
+use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
+use rsu::light_link::Got;
 use rsu::rosserial::Board;
 use rsu::LightState;
 use serialport::SerialPort;
@@ -40,28 +41,6 @@ pub struct Emulate {
 const TURN: Duration = Duration::from_millis(5);
 /// Wait between reconnection attempts.
 const RETRY: Duration = Duration::from_millis(300);
-
-enum Got {
-    Bytes(usize),
-    Idle,
-    Closed,
-}
-
-fn classify(r: std::io::Result<usize>) -> Got {
-    match r {
-        Ok(0) => Got::Closed,
-        Ok(n) => Got::Bytes(n),
-        Err(e)
-            if matches!(
-                e.kind(),
-                ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
-            ) =>
-        {
-            Got::Idle
-        }
-        Err(_) => Got::Closed,
-    }
-}
 
 /// The emulator's end of the link.
 enum Port {
@@ -146,14 +125,14 @@ impl Port {
                 }
                 let got = stream
                     .as_mut()
-                    .map_or(Got::Closed, |s| classify(s.read(buf)));
+                    .map_or(Got::Closed, |s| Got::of(s.read(buf)));
                 if matches!(got, Got::Closed) {
                     *stream = None;
                 }
                 got
             }
             Self::Tty { port, reopen } => {
-                let got = classify(port.read(buf));
+                let got = Got::of(port.read(buf));
                 if matches!(got, Got::Closed) {
                     // A pty's far end reopens on its own: look again soon.
                     // A device that went away is reopened (a replug).

@@ -407,10 +407,11 @@ fn light_emulate(
     use station::light_cmd::{emulate, Emulate, Via};
     let via = match (tcp, serial, pty) {
         (Some(a), _, _) => Via::Tcp(a),
-        (None, Some(spec), _) => match rsu::light_link::Transport::serial(spec)? {
-            rsu::light_link::Transport::Serial { path, baud } => Via::Serial { path, baud },
-            rsu::light_link::Transport::Tcp(a) => Via::Tcp(a),
-        },
+        (None, Some(spec), _) => {
+            let (path, baud) =
+                rsu::light_link::serial_spec(spec, rsu::rosserial::DEFAULT_BAUD, "--serial")?;
+            Via::Serial { path, baud }
+        }
         (None, None, true) => Via::Pty,
         (None, None, false) => {
             anyhow::bail!("say how to reach the RSU: --tcp ADDR:PORT, --serial DEV[:BAUD] or --pty")

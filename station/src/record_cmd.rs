@@ -151,14 +151,15 @@ impl Session {
         })
     }
 
-    fn fix(&mut self, t: f64, fix: LatLon, out: &mut impl Write) -> Result<Outcome> {
+    /// A fix: recorded if the recorder takes it, counted if it is skipped.
+    fn fix(&mut self, t: f64, fix: LatLon, out: &mut impl Write) -> Result<()> {
         if !t.is_finite() {
             self.skipped.not_a_number += 1;
-            return Ok(Outcome::Invalid(format!("time {t}")));
+            return Ok(());
         }
         if self.last_t.is_some_and(|l| t <= l) {
             self.skipped.not_after += 1;
-            return Ok(Outcome::TooClose);
+            return Ok(());
         }
         let outcome = self.rec.push(t, fix);
         match &outcome {
@@ -181,7 +182,7 @@ impl Session {
                 self.mark(which, out)?;
             }
         }
-        Ok(outcome)
+        Ok(())
     }
 
     /// Mark the zone's begin or end at the car's position.

@@ -89,11 +89,15 @@ impl Board {
     }
 
     /// Bytes from the host.
-    pub fn receive(&mut self, bytes: &[u8], now: Duration) {
-        if !self.linked(now) && self.last_rx.is_some() {
-            let at = self.last_rx.map_or(now, |t| t + LINK_TIMEOUT);
-            self.lose(at);
+    /// A link silent for [`LINK_TIMEOUT`] was lost when the timeout ran out.
+    fn expire(&mut self, now: Duration) {
+        if let Some(t) = self.last_rx.filter(|_| !self.linked(now)) {
+            self.lose(t + LINK_TIMEOUT);
         }
+    }
+
+    pub fn receive(&mut self, bytes: &[u8], now: Duration) {
+        self.expire(now);
         self.decoder.push(bytes);
         while let Some(frame) = self.decoder.next_frame() {
             let Ok(f) = frame else {
@@ -145,9 +149,7 @@ impl Board {
 
     /// Time passes: the time request (sign of life) and the link timeout.
     pub fn tick(&mut self, now: Duration) {
-        if let Some(t) = self.last_rx.filter(|_| !self.linked(now)) {
-            self.lose(t + LINK_TIMEOUT);
-        }
+        self.expire(now);
         if self.negotiated && now.saturating_sub(self.last_time_request) >= TIME_EVERY {
             self.send(id::TIME, &[]);
             self.last_time_request = now;
