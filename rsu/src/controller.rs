@@ -323,7 +323,7 @@ mod tests {
 
     #[test]
     fn manual_holds_and_edits_apply_at_once() {
-        let mut cfg = plan(Mode::Manual, 1.0, 1.0).config().clone();
+        let mut cfg = plan(Mode::Manual, 5.0, 5.0).config().clone();
         cfg.hold = Hold::Green("eastbound".into());
         let mut c = Controller::new(SignalPlan::new(cfg).unwrap(), Duration::ZERO);
         let spat = c.snapshot(s(5000.0));
@@ -436,6 +436,8 @@ mod tests {
                         let any_green = states.iter().any(|s| s.is_green());
                         let want = if any_green { cfg.green_s } else { cfg.red_s };
                         prop_assert_eq!(d, Duration::from_secs_f64(want));
+                        let floor = if any_green { crate::MIN_GREEN_S } else { crate::MIN_CLEARANCE_S };
+                        prop_assert!(d.as_secs_f64() >= floor, "{d:?} under the floor");
                     }
                 }
                 Ok(())
@@ -467,7 +469,12 @@ mod tests {
                         check(&c, &accepted)?;
                     }
                     Err(e) => {
-                        prop_assert!(conflict_all && next.mode == Mode::Crosswalk, "refused: {e}");
+                        // Refused only for a conflict or under a safety floor.
+                        prop_assert!(
+                            (conflict_all && next.mode == Mode::Crosswalk)
+                                || matches!(e, PlanError::Floor { .. }),
+                            "refused: {e}"
+                        );
                     }
                 }
             }

@@ -22,6 +22,7 @@ pub use controller::Controller;
 pub use light::{Edit, Light, ParamValue, Params, Reconciled, Refused};
 pub use plan::{
     Hold, LightState, Mode, Phase, PlanConfig, PlanError, SignalPlan, UnknownMode, MAX_PHASE_S,
+    MIN_CLEARANCE_S, MIN_GREEN_S,
 };
 pub use spat::{GroupTiming, PaperLight, Spat};
 

@@ -8,6 +8,21 @@ use serde::{Deserialize, Serialize};
 /// TimeMark) cannot say "ends in more than an hour", so neither do we.
 pub const MAX_PHASE_S: f64 = 3600.0;
 
+/// Shortest green a plan may configure, seconds. Signal timing practice
+/// (ITE Traffic Signal Timing Manual, FHWA 2008, §5.3.2; MUTCD 2009
+/// §4D.26) gives vehicles a minimum green of 4–7 s so that a driver who
+/// sees the green start can react and move off; we take the low end, for a
+/// parking lot at walking speeds. A green as short as 1e-9 s would be a
+/// green no car can use, and one a car told "green" could not react to.
+pub const MIN_GREEN_S: f64 = 4.0;
+
+/// Shortest red (the all-red clearance in four-way mode), seconds. The
+/// same practice gives a red clearance interval of 1–2 s between
+/// conflicting greens (MUTCD 2009 §4D.26: "should not exceed 6 s"), so a
+/// car that entered on the last of a green leaves the zone before the
+/// crossing approach goes; four-way mode can never run without it.
+pub const MIN_CLEARANCE_S: f64 = 1.0;
+
 /// What one signal group shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -127,6 +142,14 @@ pub struct PlanConfig {
 pub enum PlanError {
     #[error("{field}: {value} s is not a duration in (0, {MAX_PHASE_S}] s")]
     Duration { field: &'static str, value: f64 },
+    /// A duration under a safety floor ([`MIN_GREEN_S`], [`MIN_CLEARANCE_S`]).
+    #[error("{field}: {value} s is under the {floor} of {min} s")]
+    Floor {
+        field: &'static str,
+        value: f64,
+        floor: &'static str,
+        min: f64,
+    },
     #[error("groups: a plan needs at least one signal group")]
     NoGroups,
     #[error("groups: {0:?} is empty or appears twice")]
@@ -159,11 +182,25 @@ pub struct Phase {
     pub duration: Option<Duration>,
 }
 
-fn duration(field: &'static str, value: f64) -> Result<Duration, PlanError> {
-    if value.is_finite() && value > 0.0 && value <= MAX_PHASE_S {
-        Ok(Duration::from_secs_f64(value))
-    } else {
+/// A phase duration: finite, in (0, [`MAX_PHASE_S`]], and at least its
+/// safety floor (`floor` names it in the refusal).
+fn duration(
+    field: &'static str,
+    value: f64,
+    floor: &'static str,
+    min: f64,
+) -> Result<Duration, PlanError> {
+    if !(value.is_finite() && value > 0.0 && value <= MAX_PHASE_S) {
         Err(PlanError::Duration { field, value })
+    } else if value < min {
+        Err(PlanError::Floor {
+            field,
+            value,
+            floor,
+            min,
+        })
+    } else {
+        Ok(Duration::from_secs_f64(value))
     }
 }
 
@@ -202,8 +239,17 @@ impl SignalPlan {
     }
 
     pub fn new(config: PlanConfig) -> Result<Self, PlanError> {
-        let green = duration("green_s", config.green_s)?;
-        let red = duration("red_s", config.red_s)?;
+        let green = duration("green_s", config.green_s, "minimum green", MIN_GREEN_S)?;
+        let red = duration(
+            "red_s",
+            config.red_s,
+            if config.mode == Mode::FourWay {
+                "minimum all-red clearance"
+            } else {
+                "minimum red"
+            },
+            MIN_CLEARANCE_S,
+        )?;
         if config.groups.is_empty() {
             return Err(PlanError::NoGroups);
         }
@@ -357,6 +403,43 @@ mod tests {
     }
 
     #[test]
+    fn safety_floors_are_named_in_the_refusal() {
+        let err = SignalPlan::fixed(&["a"], Mode::Crosswalk, 1e-9, 10.0).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "green_s: 0.000000001 s is under the minimum green of 4 s"
+        );
+        let err = SignalPlan::fixed(&["a", "b"], Mode::FourWay, 10.0, 1e-9).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "red_s: 0.000000001 s is under the minimum all-red clearance of 1 s"
+        );
+        let err = SignalPlan::fixed(&["a"], Mode::Crosswalk, 10.0, 0.5).unwrap_err();
+        assert!(err.to_string().contains("minimum red of 1 s"), "{err}");
+        SignalPlan::fixed(&["a", "b"], Mode::FourWay, MIN_GREEN_S, MIN_CLEARANCE_S).unwrap();
+    }
+
+    proptest::proptest! {
+        /// Whatever durations an edit asks for, an accepted four-way plan
+        /// puts an all-red of at least the floor between any two greens.
+        #[test]
+        fn four_way_never_drops_the_clearance(green in 0.0f64..30.0, red in 0.0f64..5.0, n in 2usize..5) {
+            let names: Vec<String> = (0..n).map(|i| format!("g{i}")).collect();
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            if let Ok(plan) = SignalPlan::fixed(&names, Mode::FourWay, green, red) {
+                let phases = plan.phases();
+                for (i, p) in phases.iter().enumerate() {
+                    if p.states.contains(&LightState::Green) {
+                        let next = &phases[(i + 1) % phases.len()];
+                        proptest::prop_assert!(next.states.iter().all(|s| *s == LightState::Red));
+                        proptest::prop_assert!(next.duration.unwrap().as_secs_f64() >= MIN_CLEARANCE_S);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn crosswalk_with_conflicting_groups_is_refused() {
         let err = SignalPlan::new(PlanConfig {
             groups: vec!["n".into(), "e".into()],
@@ -402,7 +485,7 @@ mod tests {
 
     #[test]
     fn unknown_hold_group_is_named() {
-        let mut c = SignalPlan::fixed(&["n"], Mode::Manual, 1.0, 1.0)
+        let mut c = SignalPlan::fixed(&["n"], Mode::Manual, 5.0, 5.0)
             .unwrap()
             .config()
             .clone();

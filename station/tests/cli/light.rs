@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 use system_tests::{free_port, Child};
 
-const GREEN_S: f64 = 2.0;
+const GREEN_S: f64 = 4.0;
 const RED_S: f64 = 1.0;
 
 /// The built-in lot's heads.

@@ -1,8 +1,9 @@
 //! `spat_fanout`: a bench command. One `rsu` node (release build) on
 //! loopback with N subscriber connections to `/spat` (real TCPROS
 //! connections, opened the way any ROS subscriber opens them: master
-//! lookup, `requestTopic`, connection header, framed messages), a 1 s/1 s
-//! light so phases change every second. It measures, per connection, the
+//! lookup, `requestTopic`, connection header, framed messages), the
+//! shortest light the safety floors allow (4 s green, 1 s red) so phases
+//! change as often as they can. It measures, per connection, the
 //! latency from each phase change (the new phase's SPaT stamp, which the
 //! RSU sends at the boundary) to its receipt, and the RSU's CPU from
 //! `/proc`. With `--rospy` a rospy subscriber measures beside ours.
@@ -111,7 +112,7 @@ fn main() {
         .expect("dir")
         .to_path_buf();
     let mut rsu = Command::new(dir.join("rsu"))
-        .args(["--green-s", "1", "--red-s", "1"])
+        .args(["--green-s", "4", "--red-s", "1"])
         .env("ROS_MASTER_URI", &master_uri)
         .env("ROS_IP", "127.0.0.1")
         .env("RUST_LOG", "warn")
