@@ -51,7 +51,7 @@ fn main() {
 mod tests {
     use super::*;
     use vehicle::perception::StopAhead;
-    use vehicle::signal::Signal;
+    use vehicle::signal::{LightMode, Signal};
 
     fn seen(dx: f64, state: LightState, left: f64, next: f64) -> Perception {
         let sig = Signal {
@@ -65,6 +65,7 @@ mod tests {
             v_mps: 2.0,
             stop: Some(StopAhead { distance_m: dx, zone_m: 8.3 }),
             signal: Some(sig),
+            light_mode: LightMode::Fresh,
             predicted: Some(sig),
             heard_age_s: Some(0.05),
             updated: false,

@@ -12,10 +12,9 @@ use std::fmt;
 use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 use serde::{Deserialize, Serialize};
 use vehicle::driver::NonAdaptive;
-use vehicle::dynamics::speed_keeping;
 use vehicle::paper::{PaperRule, SpeedRule};
 use vehicle::params::Limits;
-use vehicle::perception::{hold_and_guard, Advisory, Command, Perception};
+use vehicle::perception::{hold_and_guard, lost_light, Advisory, Command, Perception};
 use vehicle::signal::Signal;
 use vehicle::{Custom, Driver, DriverKind, DriverLogic, SimConfig, VehicleSpec, World};
 
@@ -307,11 +306,7 @@ impl<A: Advisor> DriverLogic for Advised<A> {
         };
         match p.signal {
             Some(sig) => hold_and_guard(p, &sig, target, advisory, true, lim),
-            None => Command {
-                a_mps2: speed_keeping(p.v_mps, target, lim),
-                target_mps: target,
-                advisory: Advisory::Lost,
-            },
+            None => lost_light(p, target, lim),
         }
     }
 

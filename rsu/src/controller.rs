@@ -193,6 +193,7 @@ impl Controller {
             mode: self.plan.mode(),
             cycle: self.cycle(),
             groups,
+            plan_pending: self.pending.is_some(),
         }
     }
 

@@ -12,6 +12,7 @@
 //! - `ros` and `node` (feature `ros`): SPaT and the paper's topics as ROS
 //!   messages, and the `rsu` node, a thin shell around [`light`].
 
+pub mod auth;
 pub mod controller;
 pub mod light;
 pub mod plan;

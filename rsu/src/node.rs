@@ -23,7 +23,7 @@ use crate::light::{
     Edit, Light, ParamValue, Params, Reconciled, GREEN_PARAM, MODE_PARAM, RED_PARAM,
 };
 use crate::light_link::{LightLink, RosNow, Transport};
-use crate::ros::{paper_msgs, spat_msg};
+use crate::ros::{paper_msgs, sign, spat_msg};
 use crate::rosserial::LinkState;
 use crate::{Mode, PlanConfig, SignalPlan};
 
@@ -74,6 +74,48 @@ pub struct Args {
     /// baud unless given.
     #[arg(long, value_name = "DEV[:BAUD]")]
     pub rosserial_serial: Option<String>,
+    /// Sign every SPaT with this ed25519 secret key (`spat.key` from
+    /// `rsu keygen DIR`; it must be readable by its owner only). Cars given
+    /// the public key accept nothing else.
+    #[arg(long, value_name = "FILE")]
+    pub spat_key: Option<PathBuf>,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// What the `rsu` binary does besides running the node.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Make a SPaT signing key pair in DIR: `spat.key` (secret, mode 0600,
+    /// for `--spat-key`) and `spat.pub` (for each car's `--spat-pubkey`).
+    /// Refuses to replace an existing key.
+    #[command(after_help = "Example: rsu keygen ~/.config/intersection/keys")]
+    Keygen { dir: PathBuf },
+}
+
+/// `rsu keygen DIR`: make the pair and say where it is (never the key).
+fn keygen(dir: &std::path::Path) -> Result<()> {
+    let g = crate::auth::keyfile::generate_into(dir)?;
+    println!(
+        "key id {}\n  secret {} (mode 0600: give it to the RSU's --spat-key)\n  public {} (copy it to each car's --spat-pubkey)",
+        g.key_id,
+        g.secret.display(),
+        g.public.display()
+    );
+    Ok(())
+}
+
+/// The signer `--spat-key` asks for, its sequence starting at the wall
+/// clock's microseconds so a restarted RSU continues above its last.
+fn signer(a: &Args) -> Result<Option<crate::auth::Signer>> {
+    let Some(path) = &a.spat_key else {
+        return Ok(None);
+    };
+    let key = crate::auth::keyfile::load_secret(path).context("--spat-key")?;
+    let first = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| u64::try_from(d.as_micros()).unwrap_or(u64::MAX));
+    Ok(Some(crate::auth::Signer::new(key, first)))
 }
 
 /// The light boards the node serves, and their status topic.
@@ -294,6 +336,10 @@ fn answer(state: &Mutex<Node>, req: &SetPlanReq) -> Result<SetPlanRes, String> {
 
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
+    if let Some(Command::Keygen { dir }) = &a.command {
+        return keygen(dir);
+    }
+    let mut signer = signer(a)?;
     let cfg = plan_config(a)?;
     let plan = SignalPlan::new(cfg.clone()).context("the signal plan")?;
     if let Some(t) = a.epoch_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
@@ -335,7 +381,9 @@ pub fn run(a: &Args) -> Result<()> {
         answer(&service_state, &req)
     })?;
 
-    tracing::info!(groups = ?groups, mode = %cfg.mode, green_s = cfg.green_s, red_s = cfg.red_s, "RSU running");
+    tracing::info!(groups = ?groups, mode = %cfg.mode, green_s = cfg.green_s, red_s = cfg.red_s,
+        spat = signer.as_ref().map_or("unsigned", |_| "signed"),
+        key_id = signer.as_ref().map_or("", |s| s.key_id()), "RSU running");
     let mut last_seq = None;
     let mut last_paper = Duration::ZERO;
     let mut last_param_check = Duration::ZERO;
@@ -356,10 +404,11 @@ pub fn run(a: &Args) -> Result<()> {
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
-        if spat_pub
-            .send(spat_msg(&spat, "intersection", epoch))
-            .is_err()
-        {
+        let mut msg = spat_msg(&spat, "intersection", epoch);
+        if let Some(s) = &mut signer {
+            sign(&mut msg, s);
+        }
+        if spat_pub.send(msg).is_err() {
             tracing::warn!("could not publish /spat");
         }
         let changed = last_seq != Some(spat.seq);

@@ -51,7 +51,19 @@ pub fn spat_msg(spat: &Spat, intersection: &str, epoch: rosrust::Time) -> SpatMs
                     .map_or_else(rosrust::Time::new, |d| ros_time(epoch, d)),
             })
             .collect(),
+        plan_pending: spat.plan_pending,
+        key_id: String::new(),
+        auth_seq: 0,
+        signature: Vec::new(),
     }
+}
+
+/// Sign `msg` (key id, the next sequence number, and the signature over
+/// its bytes with the stamp it carries): [`crate::auth`].
+pub fn sign(msg: &mut SpatMsg, signer: &mut crate::auth::Signer) {
+    signer.key_id().clone_into(&mut msg.key_id);
+    msg.auth_seq = signer.next_seq();
+    msg.signature = signer.sign(&ros_glue::spat_unsigned_bytes(msg)).to_vec();
 }
 
 /// The paper's three values of one group: `state`, `time_to_next_state`

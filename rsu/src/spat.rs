@@ -57,6 +57,10 @@ pub struct Spat {
     /// Cycle length of the plan in force; `None` in manual mode.
     pub cycle: Option<Duration>,
     pub groups: Vec<GroupTiming>,
+    /// An accepted edit waits for the next phase boundary (the timing
+    /// after it, in `groups`, is already the new plan's): a car that loses
+    /// the light with this set cannot keep predicting it.
+    pub plan_pending: bool,
 }
 
 impl Spat {

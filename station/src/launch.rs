@@ -432,6 +432,11 @@ impl Launch {
             sim.speed_factor.to_string(),
             "--laps".into(),
             sim.laps.to_string(),
+            // The world's own light, which judges crossings: the RSU's plan.
+            "--mode".into(),
+            self.file.light.mode.to_string(),
+            format!("--green-s={}", self.file.light.green_s),
+            format!("--red-s={}", self.file.light.red_s),
         ];
         if let Some(s) = summary {
             args.extend(["--summary".into(), s.display().to_string()]);
@@ -478,10 +483,9 @@ impl Launch {
             self.course_arg.clone(),
             "--mode".into(),
             f.light.mode.to_string(),
-            "--green-s".into(),
-            f.light.green_s.to_string(),
-            "--red-s".into(),
-            f.light.red_s.to_string(),
+            // `=`: a value is never read as a flag.
+            format!("--green-s={}", f.light.green_s),
+            format!("--red-s={}", f.light.red_s),
         ];
         if f.sim.is_some() {
             // The sim holds /clock at 1 s until every node is up.

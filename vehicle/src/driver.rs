@@ -8,14 +8,11 @@
 use std::fmt;
 use std::str::FromStr;
 
-use rsu::LightState;
-
 use crate::glide::Glide;
 use crate::human::Human;
 use crate::paper::PaperRule;
 use crate::params::Limits;
-use crate::perception::{hold_and_guard, Advisory, Command, Perception};
-use crate::signal::Signal;
+use crate::perception::{hold_and_guard, lost_light, Advisory, Command, Perception};
 
 /// The paper's target speed: 5 mph.
 pub const PAPER_TARGET_MPS: f64 = 2.24;
@@ -79,17 +76,10 @@ impl NonAdaptive {
     #[must_use]
     pub fn command(&self, p: &Perception, lim: &Limits) -> Command {
         // A lost light is treated as red: it cannot know it is green.
-        let sig = p.signal.unwrap_or(Signal {
-            state: LightState::Red,
-            time_left_s: None,
-            next_duration_s: None,
-            cycle_s: None,
-        });
-        let mut c = hold_and_guard(p, &sig, self.target_mps, Advisory::Cruise, false, lim);
-        if p.signal.is_none() {
-            c.advisory = Advisory::Lost;
+        match p.signal {
+            Some(sig) => hold_and_guard(p, &sig, self.target_mps, Advisory::Cruise, false, lim),
+            None => lost_light(p, self.target_mps, lim),
         }
-        c
     }
 }
 

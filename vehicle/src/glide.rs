@@ -8,16 +8,17 @@
 //!
 //! On a loop the next stop after the crossing is a lap away, so the same
 //! search picks a cruise speed whose lap time lands inside a later green.
-//! When the light is lost it keeps planning on the last message's
-//! prediction (fixed time stays predictable), and the stop-line rule stops
-//! it at a predicted red.
+//! When the light goes quiet it keeps the plan it made from the last fresh
+//! message while the prediction holds ([`LightMode::Predicted`]), with the
+//! stop-line rule treating a predicted red as red; lost for longer, it
+//! stops at the line until the light is heard again.
 
 use rsu::LightState;
 
 use crate::dynamics::speed_keeping;
 use crate::params::Limits;
-use crate::perception::{stop_line_guard, Advisory, Command, Perception};
-use crate::signal::{Window, MAX_WINDOWS};
+use crate::perception::{lost_light, stop_line_guard, Advisory, Command, Perception};
+use crate::signal::{LightMode, Window, MAX_WINDOWS};
 
 /// Glide's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -263,16 +264,18 @@ impl Glide {
             .max_mps
             .unwrap_or(p.speed_limit_mps)
             .min(lim.max_speed_mps);
-        let (sig, lost) = match (p.signal, p.predicted) {
-            (Some(s), _) => (Some(s), false),
-            (None, Some(s)) => (Some(s), true),
-            (None, None) => (None, true),
+        let Some(sig) = p.signal else {
+            // Lost beyond prediction, or never heard: stop at the line, as
+            // for a red, until the light is heard again.
+            self.plan = None;
+            return lost_light(p, vmax, lim);
         };
-        let Some(sig) = sig else {
-            // Never heard the light: stop at the line, as for a red.
-            return Self::fallback(p, lim, vmax);
-        };
-        if p.updated || self.plan.is_none() || lost || p.t_s - self.planned_at_s >= REPLAN_PERIOD_S
+        // Plan on fresh news only: a prediction keeps the plan made from
+        // the last fresh message, and the stop-line rule (which treats a
+        // predicted red as red) keeps the car able to stop.
+        let fresh = p.light_mode == LightMode::Fresh;
+        if self.plan.is_none()
+            || (fresh && (p.updated || p.t_s - self.planned_at_s >= REPLAN_PERIOD_S))
         {
             self.plan = Some(self.plan(p, &sig, lim));
             self.planned_at_s = p.t_s;
@@ -305,31 +308,10 @@ impl Glide {
             a = a.min(brake);
             advisory = Advisory::Stop;
         }
-        if lost {
-            advisory = Advisory::Lost;
-        }
         Command {
             a_mps2: a,
             target_mps: target,
             advisory,
-        }
-    }
-
-    fn fallback(p: &Perception, lim: &Limits, vmax: f64) -> Command {
-        let red = crate::signal::Signal {
-            state: LightState::Red,
-            time_left_s: None,
-            next_duration_s: None,
-            cycle_s: None,
-        };
-        let mut a = speed_keeping(p.v_mps, vmax, lim);
-        if let Some(brake) = stop_line_guard(p, &red, lim.comfort_brake_mps2, false, lim) {
-            a = a.min(brake);
-        }
-        Command {
-            a_mps2: a,
-            target_mps: vmax,
-            advisory: Advisory::Lost,
         }
     }
 }

@@ -2,21 +2,24 @@
 //! last SPaT with its age, run the driver, and turn its acceleration and
 //! pure pursuit into a velocity command (`Twist`) for the car.
 
-use rsu::LightState;
 use waypoints::{Enu, LaneRoute, Tracker};
 
 use crate::driver::Driver;
 use crate::dynamics::{pure_pursuit, Pose};
 use crate::params::Limits;
 use crate::perception::{Command, Perception, StopAhead};
-use crate::signal::{LightInput, Signal};
+use crate::signal::{LightInput, LightMode, Signal, HELD_RED};
 
-/// The last SPaT a car received: each group's light, and when.
+/// The last SPaT a car received: each group's light, and when it was
+/// sent (its stamp on the car's clock: a light is aged from when it was
+/// true, not from when it arrived, so latency is not read as time left).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeardSpat {
     pub groups: Vec<(String, Signal)>,
-    pub received_at_s: f64,
+    pub stamp_s: f64,
     pub phase_count: u64,
+    /// The RSU had an edit waiting for the next phase boundary.
+    pub plan_pending: bool,
 }
 
 /// One control step's output.
@@ -31,6 +34,8 @@ pub struct Control {
     pub to_stop_m: Option<f64>,
     /// Age of the last SPaT, s.
     pub spat_age_s: Option<f64>,
+    /// How the light was read.
+    pub light_mode: LightMode,
 }
 
 /// A car's onboard state.
@@ -83,13 +88,21 @@ impl Onboard {
         self.speed_mps = speed_mps;
     }
 
-    /// A SPaT arrived at `t_s` (the car's clock).
-    pub fn on_spat(&mut self, spat: HeardSpat) {
-        self.spat_changed |= self
+    /// A SPaT arrived. One not stamped after the last one kept (a
+    /// duplicate, or one overtaken on the way) is dropped: `false`.
+    pub fn on_spat(&mut self, spat: HeardSpat) -> bool {
+        if self
             .spat
             .as_ref()
-            .is_none_or(|s| s.phase_count != spat.phase_count);
+            .is_some_and(|s| spat.stamp_s <= s.stamp_s)
+        {
+            return false;
+        }
+        self.spat_changed |= self.spat.as_ref().is_none_or(|s| {
+            s.phase_count != spat.phase_count || s.plan_pending != spat.plan_pending
+        });
         self.spat = Some(spat);
+        true
     }
 
     /// Progress along the lap, m (once localised).
@@ -110,22 +123,16 @@ impl Onboard {
                 .find(|(n, _)| n == g)
                 .map(|(_, s)| LightInput {
                     signal: *s,
-                    received_at_s: h.received_at_s,
+                    received_at_s: h.stamp_s,
+                    plan_pending: h.plan_pending,
                 }),
             _ => None,
         };
-        let read = input.map(|i| i.read(t_s, self.spat_timeout_s));
+        let view = input.map(|i| i.view(t_s, self.spat_timeout_s));
         // A car has no lamp of its own to look at: it sees what it heard
         // (a human in the real lot would look at the lamp).
-        let lamp = read.map_or(
-            Signal {
-                state: LightState::Red,
-                time_left_s: None,
-                next_duration_s: None,
-                cycle_s: None,
-            },
-            |r| r.1,
-        );
+        let lamp = view.map_or(HELD_RED, |v| v.predicted);
+        let light_mode = view.map_or(LightMode::Unheard, |v| v.mode);
         let perception = Perception {
             t_s,
             v_mps: self.speed_mps,
@@ -133,9 +140,10 @@ impl Onboard {
                 distance_m: d,
                 zone_m: lane.stops()[i].zone_m,
             }),
-            signal: read.and_then(|r| r.0),
-            predicted: read.map(|r| r.1),
-            heard_age_s: self.spat.as_ref().map(|h| t_s - h.received_at_s),
+            signal: view.and_then(|v| v.signal),
+            light_mode,
+            predicted: view.map(|v| v.predicted),
+            heard_age_s: self.spat.as_ref().map(|h| t_s - h.stamp_s),
             updated: std::mem::take(&mut self.spat_changed),
             lap_m: lane.line.closed().then(|| lane.length_m()),
             lamp,
@@ -166,7 +174,8 @@ impl Onboard {
             yaw_rate: speed * kappa,
             command,
             to_stop_m: next.map(|(_, d)| d),
-            spat_age_s: self.spat.as_ref().map(|s| t_s - s.received_at_s),
+            spat_age_s: self.spat.as_ref().map(|s| t_s - s.stamp_s),
+            light_mode,
         })
     }
 }

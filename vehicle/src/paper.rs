@@ -14,10 +14,9 @@
 
 use rsu::LightState;
 
-use crate::dynamics::speed_keeping;
 use crate::params::Limits;
-use crate::perception::{hold_and_guard, Advisory, Command, Perception};
-use crate::signal::Signal;
+use crate::perception::{hold_and_guard, lost_light, Advisory, Command, Perception};
+use crate::signal::{LightMode, Signal};
 
 /// Added to Δt by the paper's code, seconds.
 pub const TOLERANCE_S: f64 = 1.5;
@@ -93,15 +92,15 @@ impl PaperRule {
     /// when it is asked and the stop-line rule, stays the paper's.
     pub fn command_with(&mut self, p: &Perception, lim: &Limits, rule: SpeedRule) -> Command {
         let Some(sig) = p.signal else {
+            // The paper's code keeps its speed when it loses the RSU; ours
+            // stops at the line as for a red until the light is heard.
             self.last_state = None;
             self.set_mps = self.target_mps;
-            return Command {
-                a_mps2: speed_keeping(p.v_mps, self.target_mps, lim),
-                target_mps: self.target_mps,
-                advisory: Advisory::Lost,
-            };
+            return lost_light(p, self.target_mps, lim);
         };
-        if self.last_state != Some(sig.state) {
+        // A predicted light is not a state change the rule should answer:
+        // it keeps its speed, and the stop-line rule keeps it safe.
+        if p.light_mode == LightMode::Fresh && self.last_state != Some(sig.state) {
             self.last_state = Some(sig.state);
             self.set_mps = self.evaluate(p, &sig, rule);
         }

@@ -10,7 +10,7 @@ use rsu::LightState;
 
 use crate::dynamics::{braking_needed, speed_keeping, stopping, STOP_MARGIN_M};
 use crate::params::Limits;
-use crate::signal::Signal;
+use crate::signal::{LightMode, Signal, HELD_RED};
 
 /// The next stop point ahead on the car's lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,9 +27,13 @@ pub struct Perception {
     pub t_s: f64,
     pub v_mps: f64,
     pub stop: Option<StopAhead>,
-    /// The radio light for the next stop's group, aged to now; `None` when
-    /// the last message is older than the timeout (lost) or never came.
+    /// The radio light for the next stop's group to act on: fresh, aged to
+    /// now; or, in [`LightMode::Predicted`], the last message's prediction
+    /// kept to what it promised ([`Signal::conservative`]); `None` when the
+    /// car must fall back (treat it as red) or never heard it.
     pub signal: Option<Signal>,
+    /// How `signal` was read: fresh, predicted, fallback or unheard.
+    pub light_mode: LightMode,
     /// The last message's prediction, however old; `None` if none came.
     pub predicted: Option<Signal>,
     /// How old the last light message is, s; `None` if none came.
@@ -106,6 +110,15 @@ pub fn hold_and_guard(
     }
 }
 
+/// No light to trust: hold `target_mps` and stop at the line as for a
+/// red (the fallback every automated driver shares).
+#[must_use]
+pub fn lost_light(p: &Perception, target_mps: f64, lim: &Limits) -> Command {
+    let mut c = hold_and_guard(p, &HELD_RED, target_mps, Advisory::Lost, false, lim);
+    c.advisory = Advisory::Lost;
+    c
+}
+
 /// Time until the light is green for `sig` (0 when green now).
 fn time_to_green(sig: &Signal) -> Option<f64> {
     match sig.state {
@@ -129,7 +142,9 @@ const MOVING: f64 = 0.5;
 /// anyway rolls on (adaptive drivers); without it, any red stops it
 /// (non-adaptive). `None`: no need to brake. Past the point of no return
 /// (more than the hardest braking), it goes on: a violation the metrics
-/// count.
+/// count. On a predicted light ([`LightMode::Predicted`]) a red is always
+/// a red: the car may aim for the next green but keeps the power to stop
+/// until a fresh message confirms it.
 #[must_use]
 pub fn stop_line_guard(
     p: &Perception,
@@ -139,6 +154,7 @@ pub fn stop_line_guard(
     lim: &Limits,
 ) -> Option<f64> {
     let stop = p.stop?;
+    let wait_for_green = wait_for_green && p.light_mode != LightMode::Predicted;
     let d = stop.distance_m;
     let v = p.v_mps;
     if d > 60.0 {

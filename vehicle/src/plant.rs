@@ -78,15 +78,18 @@ pub struct FleetCar {
 }
 
 /// The simulator node's world: car bodies on a route that follow the
-/// commands their drivers send, judged by the same [`Progress`] rule as
-/// [`crate::sim::World`]. Time is a parameter: the node steps it at its
-/// own pace and feeds it the lamps it hears.
+/// commands their drivers send, and the lamps of its own light (the same
+/// plan as the RSU's, from the same start), judged by the same
+/// [`Progress`] rule as [`crate::sim::World`]. Ground truth is the light
+/// in the world, never a topic: a forged SPaT can fool a car but not the
+/// judge. Time is a parameter: the node steps it at its own pace.
 #[derive(Debug, Clone)]
 pub struct Fleet {
     route: Route,
     cars: Vec<FleetCar>,
     limits: Limits,
-    /// Simulated time since the start, s.
+    light: rsu::Light,
+    /// Simulated time since the start, s (the light's time too).
     t_s: f64,
 }
 
@@ -107,6 +110,7 @@ impl Fleet {
         starts: &[CarStart],
         laps: f64,
         limits: Limits,
+        plan: rsu::SignalPlan,
     ) -> Result<Self, SimError> {
         if !(laps.is_finite() && laps >= 0.0) {
             return Err(SimError::Bad {
@@ -151,12 +155,42 @@ impl Fleet {
                 trace_v: Vec::new(),
             });
         }
+        for c in &cars {
+            if let Some(g) = c.groups.iter().find(|g| !plan.groups().contains(g)) {
+                return Err(SimError::UnknownGroup {
+                    vehicle: c.name.clone(),
+                    group: g.clone(),
+                });
+            }
+        }
         Ok(Self {
             route,
             cars,
             limits,
+            light: rsu::Light::new(plan, std::time::Duration::ZERO),
             t_s: 0.0,
         })
+    }
+
+    fn light_time(&self) -> std::time::Duration {
+        std::time::Duration::from_secs_f64(self.t_s.max(0.0))
+    }
+
+    /// What each signal group's lamp shows now.
+    pub fn lamps(&mut self) -> Vec<(String, LightState)> {
+        let now = self.light_time();
+        self.light
+            .snapshot(now)
+            .groups
+            .into_iter()
+            .map(|g| (g.name, g.state))
+            .collect()
+    }
+
+    /// An edit of the world's light (as the RSU's, at the next boundary).
+    pub fn edit_light(&mut self, edit: rsu::Edit) -> Result<rsu::light::Accepted, rsu::Refused> {
+        let now = self.light_time();
+        self.light.edit(edit, now)
     }
 
     #[must_use]
@@ -189,11 +223,12 @@ impl Fleet {
         !self.cars.is_empty() && self.cars.iter().all(|c| c.progress.finished())
     }
 
-    /// Advance every car by `dt_s` under its held command; `lamps` is what
-    /// each signal group shows during the step. A car that has finished
-    /// is held at rest. Returns what each car did (same order as
-    /// [`cars`](Self::cars)).
-    pub fn step(&mut self, dt_s: f64, lamps: &[(String, LightState)]) -> Vec<Judged> {
+    /// Advance every car by `dt_s` under its held command, judged by the
+    /// lamps at the step's start. A car that has finished is held at rest.
+    /// Returns what each car did (same order as [`cars`](Self::cars)).
+    pub fn step(&mut self, dt_s: f64) -> Vec<Judged> {
+        let lamps = self.lamps();
+        let lamps = &lamps;
         let t_end = self.t_s + dt_s;
         let lim = self.limits;
         let out = self
@@ -285,14 +320,28 @@ pub struct RunSummary {
 mod tests {
     use super::*;
 
-    fn fleet(laps: f64) -> Fleet {
+    /// A light that holds: all red, or `green` green.
+    fn held(green: Option<&str>) -> rsu::SignalPlan {
+        let course = waypoints::builtin::campus_lot();
+        let mut cfg = rsu::PlanConfig::fixed(course.signal_groups(), rsu::Mode::Manual, 25.0, 25.0);
+        if let Some(g) = green {
+            cfg.hold = rsu::Hold::Green(g.into());
+        }
+        rsu::SignalPlan::new(cfg).unwrap()
+    }
+
+    fn fleet_with(laps: f64, plan: rsu::SignalPlan) -> Fleet {
         let route = Route::new(&waypoints::builtin::campus_lot()).unwrap();
         let starts = [CarStart {
             name: "car1".into(),
             lane: "northbound".into(),
             start_m: None,
         }];
-        Fleet::new(route, &starts, laps, Limits::default()).unwrap()
+        Fleet::new(route, &starts, laps, Limits::default(), plan).unwrap()
+    }
+
+    fn fleet(laps: f64) -> Fleet {
+        fleet_with(laps, held(None))
     }
 
     /// Command car 0 to `speed` along its lane (pure pursuit steers).
@@ -314,13 +363,11 @@ mod tests {
     #[test]
     fn a_car_driven_into_a_red_zone_is_counted_once_and_finishes_its_lap() {
         let mut f = fleet(1.0);
-        let group = f.route().lanes()[0].stops()[0].signal_group.clone();
-        let red = [(group.clone(), LightState::Red)];
         let mut entered = 0;
         // Full speed ahead through the red light, then one lap.
         for _ in 0..2000 {
             drive(&mut f, 3.0);
-            let j = f.step(0.05, &red);
+            let j = f.step(0.05);
             entered += u32::from(j[0].entered_on_red);
             if f.done() {
                 break;
@@ -342,19 +389,19 @@ mod tests {
         // A finished car is held at rest.
         for _ in 0..100 {
             drive(&mut f, 3.0);
-            f.step(0.05, &red);
+            f.step(0.05);
         }
         assert!(f.cars()[0].plant.lon.v_mps < 0.01);
     }
 
     #[test]
     fn on_green_nothing_is_counted() {
-        let mut f = fleet(1.0);
-        let group = f.route().lanes()[0].stops()[0].signal_group.clone();
-        let green = [(group, LightState::Green)];
+        let route = Route::new(&waypoints::builtin::campus_lot()).unwrap();
+        let group = route.lanes()[0].stops()[0].signal_group.clone();
+        let mut f = fleet_with(1.0, held(Some(&group)));
         for _ in 0..200 {
             drive(&mut f, 3.0);
-            assert!(!f.step(0.05, &green)[0].entered_on_red);
+            assert!(!f.step(0.05)[0].entered_on_red);
         }
     }
 
@@ -374,7 +421,14 @@ mod tests {
             lane: lane.into(),
             start_m: None,
         };
-        let err = Fleet::new(route.clone(), &[car("west")], 1.0, Limits::default()).unwrap_err();
+        let err = Fleet::new(
+            route.clone(),
+            &[car("west")],
+            1.0,
+            Limits::default(),
+            held(None),
+        )
+        .unwrap_err();
         assert_eq!(
             err.to_string(),
             "vehicle \"car1\": lane \"west\" is not in the course"
@@ -384,10 +438,18 @@ mod tests {
             &[car("northbound"), car("southbound")],
             1.0,
             Limits::default(),
+            held(None),
         )
         .unwrap_err();
         assert!(err.to_string().contains("only once"), "{err}");
-        let err = Fleet::new(route, &[car("northbound")], f64::NAN, Limits::default()).unwrap_err();
+        let err = Fleet::new(
+            route,
+            &[car("northbound")],
+            f64::NAN,
+            Limits::default(),
+            held(None),
+        )
+        .unwrap_err();
         assert!(err.to_string().starts_with("laps: NaN"), "{err}");
     }
 }

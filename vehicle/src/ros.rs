@@ -24,7 +24,25 @@ fn known(x: f64) -> Option<f64> {
     (x >= 0.0 && x.is_finite()).then_some(x)
 }
 
-/// A SPaT message as a car keeps it, received at `t_s`.
+/// When a SPaT was sent, on the receiver's clock: its stamp, unless the
+/// stamp is missing or out of all reason (more than [`rsu::auth::MAX_AGE_S`]
+/// before `arrived_s` or [`rsu::auth::MAX_AHEAD_S`] after it), when the
+/// arrival is the better guess. (A signed SPaT's stamp is checked before
+/// this; an unsigned one's is the sender's word.)
+#[must_use]
+pub fn sent_at(msg: &intersection_msgs::Spat, arrived_s: f64) -> f64 {
+    let stamp = msg.header.stamp.seconds();
+    let plausible = stamp > 0.0
+        && stamp - arrived_s <= rsu::auth::MAX_AHEAD_S
+        && arrived_s - stamp <= rsu::auth::MAX_AGE_S;
+    if plausible {
+        stamp.min(arrived_s)
+    } else {
+        arrived_s
+    }
+}
+
+/// A SPaT message as a car keeps it, arrived at `t_s`.
 #[must_use]
 pub fn heard(msg: &intersection_msgs::Spat, t_s: f64) -> HeardSpat {
     HeardSpat {
@@ -43,8 +61,9 @@ pub fn heard(msg: &intersection_msgs::Spat, t_s: f64) -> HeardSpat {
                 )
             })
             .collect(),
-        received_at_s: t_s,
+        stamp_s: sent_at(msg, t_s),
         phase_count: msg.phase_count,
+        plan_pending: msg.plan_pending,
     }
 }
 

@@ -128,38 +128,170 @@ impl Signal {
                 };
                 1
             }
+            // The one green announced, with nothing known after it (a
+            // prediction kept within what the last message said).
+            (LightState::Red, Some(left), Some(green), None) => {
+                out[0] = Window {
+                    open_s: left,
+                    close_s: left + green,
+                };
+                1
+            }
             _ => 0,
         }
     }
 }
 
-/// The last light message a car received, and when (car's clock, seconds).
+/// A red that holds: what a car assumes of a light it cannot trust.
+pub const HELD_RED: Signal = Signal {
+    state: LightState::Red,
+    time_left_s: None,
+    next_duration_s: None,
+    cycle_s: None,
+};
+
+/// How a car reads its light at a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LightMode {
+    /// No light message yet.
+    Unheard,
+    /// The last message is no older than the timeout.
+    Fresh,
+    /// Older, but within [`PREDICT_FOR_S`] and with no plan change
+    /// pending: the last message aged forward, kept within what it
+    /// announced and with a margin that grows with its age
+    /// ([`Signal::conservative`]); the car keeps the power to stop at the
+    /// line.
+    Predicted,
+    /// Lost for longer than [`PREDICT_FOR_S`], or lost with an edit
+    /// pending in the last message: stop at the line until a fresh message.
+    Fallback,
+}
+
+impl LightMode {
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Unheard => "none",
+            Self::Fresh => "fresh",
+            Self::Predicted => "predicted",
+            Self::Fallback => "fallback",
+        }
+    }
+}
+
+impl std::fmt::Display for LightMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How long a lost light is still predicted from its last message, s.
+/// A fixed-time plan repeats, and an edit takes effect only at a phase
+/// boundary and shows in every message after it is made: the longer the
+/// silence, the likelier an edit the car has not heard of. After this the
+/// car stops at the line.
+pub const PREDICT_FOR_S: f64 = 3.0;
+
+/// Margin of a prediction, s: taken off each end of a predicted green
+/// (clock offset between machines, the stamp's rounding) ...
+pub const MARGIN_BASE_S: f64 = 0.25;
+/// ... plus this much per second of the message's age.
+pub const MARGIN_PER_S: f64 = 0.1;
+
+/// The margin for a message `age_s` old, s.
+#[must_use]
+pub fn margin_s(age_s: f64) -> f64 {
+    MARGIN_BASE_S + MARGIN_PER_S * age_s.max(0.0)
+}
+
+impl Signal {
+    /// What may be relied on in a prediction, with `margin_s` taken off
+    /// each end of a green. `firm_green`: the green now is the one the
+    /// message itself was in (its end is fixed: edits wait for the phase
+    /// boundary), so the car may cross in it. Any other green is a guess
+    /// about a phase the message only announced, which an edit made since
+    /// could have changed: shown as a red that ends when that green would
+    /// begin, so a planner can aim for it but the stop-line rule keeps the
+    /// car able to stop. Nothing after the next green is known.
+    #[must_use]
+    pub fn conservative(&self, margin_s: f64, firm_green: bool) -> Self {
+        let m = margin_s.max(0.0);
+        match (self.state, self.time_left_s, self.next_duration_s) {
+            (LightState::Green, None, _) => *self,
+            (LightState::Green, Some(left), next) if firm_green && left > m => Self {
+                state: LightState::Green,
+                time_left_s: Some(left - m),
+                next_duration_s: next.map(|n| n + 2.0 * m),
+                cycle_s: None,
+            },
+            (LightState::Green, Some(left), _) if !firm_green && left > 2.0 * m => Self {
+                state: LightState::Red,
+                time_left_s: Some(m),
+                next_duration_s: Some(left - 2.0 * m),
+                cycle_s: None,
+            },
+            (LightState::Red, Some(left), Some(green)) if green > 2.0 * m => Self {
+                state: LightState::Red,
+                time_left_s: Some(left + m),
+                next_duration_s: Some(green - 2.0 * m),
+                cycle_s: None,
+            },
+            (LightState::Yellow | LightState::Dark, _, _) => *self,
+            _ => HELD_RED,
+        }
+    }
+}
+
+/// A car's light at one step, as [`LightInput::view`] reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightView {
+    pub mode: LightMode,
+    /// The light to act on: fresh, or the conservative prediction; `None`
+    /// in fallback (treat as red).
+    pub signal: Option<Signal>,
+    /// The last message aged forward, however old.
+    pub predicted: Signal,
+    /// The message's age, s.
+    pub age_s: f64,
+}
+
+/// The last light message a car received, and when it was sent (its
+/// stamp on the car's clock, seconds).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LightInput {
     pub signal: Signal,
     pub received_at_s: f64,
+    /// The message said an edit waits for the next boundary.
+    pub plan_pending: bool,
 }
 
 impl LightInput {
-    /// The light now, if the message is no older than `timeout_s`.
+    /// The light now: fresh within `timeout_s`, then predicted within
+    /// [`PREDICT_FOR_S`] (unless an edit was pending), then fallback.
     #[must_use]
-    pub fn fresh(&self, now_s: f64, timeout_s: f64) -> Option<Signal> {
-        let age = now_s - self.received_at_s;
-        (age <= timeout_s).then(|| self.signal.aged(age))
-    }
-
-    /// Both at once: (fresh, predicted), ageing the message once.
-    #[must_use]
-    pub fn read(&self, now_s: f64, timeout_s: f64) -> (Option<Signal>, Signal) {
+    pub fn view(&self, now_s: f64, timeout_s: f64) -> LightView {
         let age = now_s - self.received_at_s;
         let predicted = self.signal.aged(age);
-        ((age <= timeout_s).then_some(predicted), predicted)
-    }
-
-    /// The light now as predicted from the message, however old.
-    #[must_use]
-    pub fn predicted(&self, now_s: f64) -> Signal {
-        self.signal.aged(now_s - self.received_at_s)
+        let (mode, signal) = if age <= timeout_s {
+            (LightMode::Fresh, Some(predicted))
+        } else if age <= PREDICT_FOR_S && !self.plan_pending {
+            // Still the green the message was in: its end is fixed.
+            let firm = self.signal.state == LightState::Green
+                && self.signal.time_left_s.is_none_or(|l| age < l);
+            (
+                LightMode::Predicted,
+                Some(predicted.conservative(margin_s(age), firm)),
+            )
+        } else {
+            (LightMode::Fallback, None)
+        };
+        LightView {
+            mode,
+            signal,
+            predicted,
+            age_s: age,
+        }
     }
 }
 
@@ -218,13 +350,77 @@ mod tests {
     }
 
     #[test]
-    fn stale_input_is_lost_but_still_predicts() {
+    fn a_light_is_fresh_then_predicted_with_a_margin_then_fallback() {
         let input = LightInput {
             signal: green(5.0, 40.0, 50.0),
             received_at_s: 10.0,
+            plan_pending: false,
         };
-        assert!(input.fresh(10.2, 0.3).is_some());
-        assert!(input.fresh(10.4, 0.3).is_none());
-        assert_eq!(input.predicted(16.0).state, LightState::Red);
+        let v = input.view(10.2, 0.3);
+        assert_eq!(v.mode, LightMode::Fresh);
+        assert!((v.signal.unwrap().time_left_s.unwrap() - 4.8).abs() < 1e-9);
+        // 1 s old: the same green, its end brought forward by the margin,
+        // nothing promised after it.
+        let v = input.view(11.0, 0.3);
+        assert_eq!(v.mode, LightMode::Predicted);
+        let s = v.signal.unwrap();
+        assert_eq!(s.state, LightState::Green);
+        assert!((s.time_left_s.unwrap() - (4.0 - margin_s(1.0))).abs() < 1e-9);
+        assert_eq!(s.cycle_s, None);
+        // A message from the end of a green: the red it announced, then a
+        // green it only predicts, which is not firm.
+        let long = LightInput {
+            signal: green(0.5, 1.0, 20.0),
+            received_at_s: 0.0,
+            plan_pending: false,
+        };
+        let v = long.view(1.0, 0.3);
+        assert_eq!(v.predicted.state, LightState::Red);
+        let s = v.signal.unwrap();
+        assert_eq!(s.state, LightState::Red);
+        assert!((s.time_left_s.unwrap() - (0.5 + margin_s(1.0))).abs() < 1e-9);
+        let v = long.view(2.0, 0.3);
+        assert_eq!(v.predicted.state, LightState::Green);
+        assert_eq!(
+            v.signal.unwrap().state,
+            LightState::Red,
+            "a predicted green is not a green"
+        );
+        // Past the bound, or lost with an edit pending: fallback.
+        assert_eq!(
+            input.view(10.0 + PREDICT_FOR_S + 0.1, 0.3).mode,
+            LightMode::Fallback
+        );
+        assert_eq!(input.view(10.0 + PREDICT_FOR_S + 0.1, 0.3).signal, None);
+        let pending = LightInput {
+            plan_pending: true,
+            ..input
+        };
+        assert_eq!(pending.view(10.5, 0.3).mode, LightMode::Fallback);
+        assert_eq!(pending.view(10.1, 0.3).mode, LightMode::Fresh);
+        assert_eq!(input.view(16.0, 0.3).predicted.state, LightState::Red);
+    }
+
+    #[test]
+    fn a_conservative_red_announces_one_window() {
+        let red = Signal {
+            state: LightState::Red,
+            time_left_s: Some(3.0),
+            next_duration_s: Some(10.0),
+            cycle_s: Some(20.0),
+        };
+        let c = red.conservative(0.5, false);
+        let mut w = [Window {
+            open_s: 0.0,
+            close_s: 0.0,
+        }; MAX_WINDOWS];
+        assert_eq!(c.green_windows(&mut w), 1);
+        assert_eq!(
+            w[0],
+            Window {
+                open_s: 3.5,
+                close_s: 12.5
+            }
+        );
     }
 }

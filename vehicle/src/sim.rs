@@ -15,7 +15,7 @@ use crate::driver::{Driver, DriverKind};
 use crate::dynamics::{pure_pursuit, Longitudinal, Pose};
 use crate::params::Limits;
 use crate::perception::{Command, Perception, StopAhead};
-use crate::signal::{LightInput, Signal};
+use crate::signal::{LightInput, LightMode, LightView, Signal};
 
 /// Simulated GPS.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +41,38 @@ impl Default for GpsConfig {
     }
 }
 
+/// Faults on the radio between the RSU and the cars (the kernel here has
+/// no netem; the simulator injects them itself). Every draw comes from the
+/// world's seed, so a faulty run is as repeatable as a clean one.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LinkFaults {
+    /// Chance that a broadcast is lost.
+    pub loss: f64,
+    /// Delay of every message, s ...
+    pub latency_s: f64,
+    /// ... plus a uniform extra delay in `[0, jitter_s)`.
+    pub jitter_s: f64,
+    /// Chance that a message arrives a second time, up to a period later.
+    pub duplicate: f64,
+    /// Chance that a message is held back one to three broadcast periods,
+    /// so newer ones overtake it.
+    pub reorder: f64,
+    /// RSU restarts as (at, down for), s: no broadcast while it is down;
+    /// the light keeps its cycle (a fixed-time controller runs from its
+    /// epoch) and the RSU's phase count starts again.
+    pub rsu_restarts_s: Vec<(f64, f64)>,
+}
+
+impl LinkFaults {
+    fn any(&self) -> bool {
+        self.loss > 0.0
+            || self.latency_s > 0.0
+            || self.jitter_s > 0.0
+            || self.duplicate > 0.0
+            || self.reorder > 0.0
+    }
+}
+
 /// How the world runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
@@ -55,6 +87,8 @@ pub struct SimConfig {
     pub light_offset_s: f64,
     /// Radio outages (start, end) in seconds: no SPaT reaches any car.
     pub link_outages_s: Vec<(f64, f64)>,
+    /// Loss, latency, duplicates, reordering and RSU restarts.
+    pub faults: LinkFaults,
     pub gps: GpsConfig,
     /// Keep every vehicle's trajectory (and GPS fixes).
     pub record: bool,
@@ -72,6 +106,7 @@ impl Default for SimConfig {
             spat_timeout: crate::DEFAULT_SPAT_TIMEOUT,
             light_offset_s: 0.0,
             link_outages_s: Vec::new(),
+            faults: LinkFaults::default(),
             gps: GpsConfig::default(),
             record: true,
             t_max_s: 600.0,
@@ -325,11 +360,25 @@ impl Vehicle {
     }
 }
 
+/// A SPaT on the air: sent at `sent_s` (its stamp), arriving at
+/// `arrive_s`.
+#[derive(Debug, Clone, PartialEq)]
+struct Message {
+    sent_s: f64,
+    arrive_s: f64,
+    signals: Vec<Signal>,
+    /// Phase count, plan revision and RSU restarts at sending.
+    key: (u64, u64, u64),
+    plan_pending: bool,
+}
+
 /// What the cars last heard from the RSU.
 #[derive(Debug, Clone, PartialEq)]
 struct Heard {
+    /// The message's stamp.
     t_s: f64,
     signals: Vec<Signal>,
+    plan_pending: bool,
 }
 
 /// The world: a course, a light and vehicles.
@@ -343,11 +392,14 @@ pub struct World {
     /// The lamps (true light) at this step, per group.
     lamps: Vec<Signal>,
     heard: Option<Heard>,
-    heard_now: bool,
     /// The heard message changed content (phase or plan), not just time.
     heard_changed: bool,
-    /// Sequence number and plan revision of the last heard message.
-    heard_key: Option<(u64, u64)>,
+    /// Key of the last heard message.
+    heard_key: Option<(u64, u64, u64)>,
+    /// Messages on their way, earliest arrival first.
+    in_flight: std::collections::VecDeque<Message>,
+    /// Draws for the link's faults, apart from the GPS's.
+    fault_rng: Xoshiro256PlusPlus,
     /// Plan edits so far.
     revision: u64,
     /// The controller's last answer, when, and its sequence number.
@@ -434,6 +486,7 @@ impl World {
         } else {
             (1_000_000_000 / u64::from(cfg.gps.rate_hz) / dt_ns).max(1)
         };
+        let fault_seed = cfg.seed ^ 0x5EED_FA17;
         let mut world = Self {
             rng: Xoshiro256PlusPlus::seed_from_u64(cfg.seed),
             speed_limit_mps: course.speed_limit_mps,
@@ -444,9 +497,10 @@ impl World {
             step: 0,
             lamps: Vec::new(),
             heard: None,
-            heard_now: false,
             heard_changed: false,
             heard_key: None,
+            in_flight: std::collections::VecDeque::new(),
+            fault_rng: Xoshiro256PlusPlus::seed_from_u64(fault_seed),
             revision: 0,
             snap_lamps: Vec::new(),
             snap_t_s: 0.0,
@@ -524,29 +578,95 @@ impl World {
         self.lamps.clear();
         self.lamps
             .extend(self.snap_lamps.iter().map(|l| l.aged(age)));
+        let faults = &self.cfg.faults;
         let link_up = !self
             .cfg
             .link_outages_s
             .iter()
             .any(|&(a, b)| (a..b).contains(&t));
-        self.heard_now = broadcast && link_up;
+        let restarts = faults
+            .rsu_restarts_s
+            .iter()
+            .filter(|&&(at, _)| at <= t)
+            .count() as u64;
+        let rsu_up = !faults
+            .rsu_restarts_s
+            .iter()
+            .any(|&(at, down)| (at..at + down).contains(&t));
+        if broadcast && link_up && rsu_up {
+            let pending = self.controller.pending().is_some();
+            let msg = Message {
+                sent_s: t,
+                arrive_s: t,
+                signals: self.lamps.clone(),
+                key: (self.snap_seq, self.revision, restarts),
+                plan_pending: pending,
+            };
+            self.transmit(msg);
+        }
         self.heard_changed = false;
-        if self.heard_now {
-            let key = (self.snap_seq, self.revision);
-            self.heard_changed = self.heard_key != Some(key);
-            self.heard_key = Some(key);
-            match &mut self.heard {
-                Some(h) => {
-                    h.t_s = t;
-                    h.signals.clone_from(&self.lamps);
-                }
-                None => {
-                    self.heard = Some(Heard {
-                        t_s: t,
-                        signals: self.lamps.clone(),
-                    });
-                }
+        while self
+            .in_flight
+            .front()
+            .is_some_and(|m| m.arrive_s <= t + 1e-9)
+        {
+            let Some(m) = self.in_flight.pop_front() else {
+                break;
+            };
+            // What a car's node does with every SPaT: one not sent after
+            // the last it kept (a duplicate, an overtaken one) is dropped.
+            // (An edit re-sends at the same instant with new content.)
+            let stale = self.heard.as_ref().is_some_and(|h| {
+                m.sent_s < h.t_s || (m.sent_s == h.t_s && self.heard_key == Some(m.key))
+            });
+            if stale {
+                continue;
             }
+            self.heard_changed |= self.heard_key != Some(m.key);
+            self.heard_key = Some(m.key);
+            self.heard = Some(Heard {
+                t_s: m.sent_s,
+                signals: m.signals,
+                plan_pending: m.plan_pending,
+            });
+        }
+    }
+
+    /// Put a broadcast on the air, through the link's faults.
+    fn transmit(&mut self, mut msg: Message) {
+        let f = &self.cfg.faults;
+        if !f.any() {
+            self.in_flight.push_back(msg);
+            return;
+        }
+        let rng = &mut self.fault_rng;
+        let period = self.cfg.spat_period.as_secs_f64();
+        let (lost, jitter, held, dup, dup_delay): (f64, f64, f64, f64, f64) = (
+            rng.random(),
+            rng.random(),
+            rng.random(),
+            rng.random(),
+            rng.random(),
+        );
+        if lost < f.loss {
+            return;
+        }
+        msg.arrive_s = msg.sent_s + f.latency_s + jitter * f.jitter_s;
+        if held < f.reorder {
+            msg.arrive_s += period * (1.0 + (held / f.reorder * 3.0).floor());
+        }
+        let copy = (dup < f.duplicate).then(|| {
+            let mut c = msg.clone();
+            c.arrive_s += dup_delay * period;
+            c
+        });
+        for m in std::iter::once(msg).chain(copy) {
+            let at = self
+                .in_flight
+                .iter()
+                .position(|x| x.arrive_s > m.arrive_s)
+                .unwrap_or(self.in_flight.len());
+            self.in_flight.insert(at, m);
         }
     }
 
@@ -565,9 +685,8 @@ impl World {
         }
     }
 
-    /// What the radio says now, per group (fresh, predicted): read once
-    /// for every car.
-    fn radio(&self, t: f64, timeout: f64) -> Vec<(Option<Signal>, Signal)> {
+    /// What the radio says now, per group: read once for every car.
+    fn radio(&self, t: f64, timeout: f64) -> Vec<LightView> {
         self.heard.as_ref().map_or_else(Vec::new, |h| {
             h.signals
                 .iter()
@@ -575,8 +694,9 @@ impl World {
                     LightInput {
                         signal,
                         received_at_s: h.t_s,
+                        plan_pending: h.plan_pending,
                     }
-                    .read(t, timeout)
+                    .view(t, timeout)
                 })
                 .collect()
         })
@@ -618,8 +738,9 @@ impl World {
                     distance_m: d,
                     zone_m: lane.stops()[i].zone_m,
                 }),
-                signal: read.and_then(|r| r.0),
-                predicted: read.map(|r| r.1),
+                signal: read.and_then(|r| r.signal),
+                light_mode: read.map_or(LightMode::Unheard, |r| r.mode),
+                predicted: read.map(|r| r.predicted),
                 heard_age_s,
                 updated: self.heard_changed,
                 lap_m: lane.line.closed().then(|| lane.length_m()),

@@ -13,6 +13,22 @@
 pub mod master;
 pub mod node;
 
+/// The bytes a SPaT's signature covers: the message as it travels, with
+/// its `signature` field empty (so its key id, sequence number and stamp
+/// are covered with the rest). The RSU signs them, a car verifies them
+/// (`rsu::auth`); both re-encode the message the same way, ROS's
+/// serialization being canonical.
+#[must_use]
+pub fn spat_unsigned_bytes(msg: &msg::intersection_msgs::Spat) -> Vec<u8> {
+    use rosrust::RosMsg as _;
+    let unsigned = msg::intersection_msgs::Spat {
+        signature: Vec::new(),
+        ..msg.clone()
+    };
+    // Writing into a Vec cannot fail.
+    unsigned.encode_vec().unwrap_or_default()
+}
+
 /// The XML-RPC values parameters arrive as (rosrust's own version).
 pub use xml_rpc;
 

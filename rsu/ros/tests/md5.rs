@@ -83,12 +83,12 @@ fn md5sums_match_ros() {
         (
             "intersection_msgs/Spat",
             md5::<msg::intersection_msgs::Spat>(),
-            "77c52e7f9b960463f9a81fd7192deb6d",
+            "4788646a1e8e1b35f24ff8e591115a17",
         ),
         (
             "intersection_msgs/VehicleStatus",
             md5::<msg::intersection_msgs::VehicleStatus>(),
-            "8f9a0d568500e39621f294d8a706a4d6",
+            "8a5eda566e4247d5c4f46eb90ce39988",
         ),
         (
             "intersection_msgs/SetPlan",

@@ -17,6 +17,9 @@ use super::{Action, Approach, Board, Car};
 
 /// The RSU's plan service.
 const SET_PLAN: &str = "/rsu/set_plan";
+/// The simulator's light (the world's lamps, which judge crossings) is
+/// edited with the RSU's when a simulator runs.
+const SIM_SET_PLAN: &str = "/sim/set_plan";
 /// How long to wait for the RSU's service to appear.
 const SERVICE_WAIT: Duration = Duration::from_secs(5);
 
@@ -123,21 +126,33 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
 pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) {
     let tx = tx.clone();
     std::thread::spawn(move || {
-        let answer = (|| -> Result<(bool, String)> {
-            rosrust::wait_for_service(SET_PLAN, Some(SERVICE_WAIT))
-                .map_err(|e| anyhow!("waiting for service {SET_PLAN}: {e}"))?;
-            let client = rosrust::client::<SetPlan>(SET_PLAN)
-                .map_err(|e| anyhow!("connecting to service {SET_PLAN}: {e}"))?;
+        let req = SetPlanReq {
+            mode: mode.name().to_owned(),
+            green_s,
+            red_s,
+        };
+        let call = |name: &str, wait: Duration| -> Result<(bool, String)> {
+            rosrust::wait_for_service(name, Some(wait))
+                .map_err(|e| anyhow!("waiting for service {name}: {e}"))?;
+            let client = rosrust::client::<SetPlan>(name)
+                .map_err(|e| anyhow!("connecting to service {name}: {e}"))?;
             let res = client
-                .req(&SetPlanReq {
-                    mode: mode.name().to_owned(),
-                    green_s,
-                    red_s,
-                })
-                .map_err(|e| anyhow!("calling service {SET_PLAN}: {e}"))?
-                .map_err(|e| anyhow!("service {SET_PLAN} failed: {e}"))?;
+                .req(&req)
+                .map_err(|e| anyhow!("calling service {name}: {e}"))?
+                .map_err(|e| anyhow!("service {name} failed: {e}"))?;
             Ok((res.ok, res.message))
-        })();
+        };
+        let answer = call(SET_PLAN, SERVICE_WAIT).map(|(ok, message)| {
+            if !ok {
+                return (ok, message);
+            }
+            match call(SIM_SET_PLAN, Duration::from_millis(300)) {
+                // No simulator (a real lot): the RSU's answer is the answer.
+                Err(_) => (ok, message),
+                Ok((true, _)) => (ok, message),
+                Ok((false, why)) => (false, format!("{message}; the simulator refused: {why}")),
+            }
+        });
         let (ok, message) = answer.unwrap_or_else(|e| (false, format!("{e:#}")));
         let _ = tx.send(Action::PlanAnswer { ok, message });
     });

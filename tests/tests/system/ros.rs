@@ -64,7 +64,10 @@ fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) 
                 "10",
                 "--cars",
                 "car1:northbound,car2:southbound",
+                "--mode",
+                mode,
             ])
+            .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()])
             .stdout(Stdio::piped())
             .stderr(Stdio::null());
         if embedded {

@@ -39,6 +39,64 @@ pub struct Args {
     /// matter whether the simulator starts first).
     #[arg(long)]
     pub sim_time: bool,
+    /// The RSU's public key (`spat.pub` from `rsu keygen`): accept only SPaT
+    /// signed with it, newer than the last and stamped within a window of
+    /// this node's clock. Without it every SPaT is taken at its word and
+    /// the status says "unauthenticated".
+    #[arg(long, value_name = "FILE")]
+    pub spat_pubkey: Option<std::path::PathBuf>,
+}
+
+/// The SPaT this car accepts: all of it, or only what verifies.
+#[derive(Debug)]
+enum Gate {
+    Open,
+    Verified(rsu::auth::Verifier),
+}
+
+impl Gate {
+    fn new(a: &Args) -> Result<Self> {
+        match &a.spat_pubkey {
+            None => Ok(Self::Open),
+            Some(p) => {
+                let key = rsu::auth::keyfile::load_public(p)
+                    .map_err(|e| anyhow!("--spat-pubkey: {e}"))?;
+                Ok(Self::Verified(rsu::auth::Verifier::new(key)))
+            }
+        }
+    }
+
+    /// Whether to act on `msg`, arrived at `now_s`. A refusal is logged
+    /// the 1st, 2nd, 4th, 8th... time of its kind.
+    fn admit(&mut self, msg: &intersection_msgs::Spat, now_s: f64) -> bool {
+        let Self::Verified(v) = self else {
+            return true;
+        };
+        let claim = rsu::auth::Claim {
+            key_id: &msg.key_id,
+            seq: msg.auth_seq,
+            stamp_s: msg.header.stamp.seconds(),
+            signature: &msg.signature,
+        };
+        match v.check(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s) {
+            Ok(()) => true,
+            Err(why) => {
+                let n = v.counts().refused(why);
+                if n.is_power_of_two() {
+                    tracing::warn!(%why, times = n, seq = msg.auth_seq, "SPaT refused");
+                }
+                false
+            }
+        }
+    }
+
+    /// For the status: "unauthenticated", or the counts; and how many refused.
+    fn status(&self) -> (String, u64) {
+        match self {
+            Self::Open => ("unauthenticated".to_owned(), 0),
+            Self::Verified(v) => (v.counts().to_string(), v.counts().refused_total()),
+        }
+    }
 }
 
 /// Run the node until ROS shuts down, with the driver `--driver` names.
@@ -57,6 +115,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             a.rate_hz
         ));
     }
+    let gate = Arc::new(Mutex::new(Gate::new(a)?));
     let (course, route) = ros_glue::node::course(&a.course)?;
     let lane_index = route
         .lanes()
@@ -84,10 +143,14 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         },
     )?;
     let ob = Arc::clone(&onboard);
+    let g = Arc::clone(&gate);
     let _spat = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
         let t = rosrust::now().seconds();
-        if let Ok(mut ob) = ob.lock() {
-            ob.on_spat(crate::ros::heard(&s, t));
+        let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
+        if admitted {
+            if let Ok(mut ob) = ob.lock() {
+                ob.on_spat(crate::ros::heard(&s, t));
+            }
         }
     })?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
@@ -105,6 +168,10 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             .map_err(|_| anyhow!("the onboard lock is poisoned"))?
             .control(&route.lanes()[lane_index], now.seconds(), dt);
         if let Some(c) = control {
+            let (spat_auth, spat_refused) = gate
+                .lock()
+                .map_err(|_| anyhow!("the SPaT gate's lock is poisoned"))?
+                .status();
             let status = intersection_msgs::VehicleStatus {
                 header: crate::ros::header(now),
                 vehicle: a.name.clone(),
@@ -115,6 +182,9 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
                 distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
                 advisory: c.command.advisory.to_string(),
                 spat_age_s: c.spat_age_s.unwrap_or(-1.0),
+                light_mode: c.light_mode.to_string(),
+                spat_auth,
+                spat_refused,
             };
             if cmd_pub
                 .send(crate::ros::twist(c.speed_mps, c.yaw_rate))
@@ -123,15 +193,16 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             {
                 tracing::warn!("could not publish {cmd_topic} or {status_topic}");
             }
-            if last_advisory != Some(c.command.advisory) {
+            if last_advisory != Some((c.command.advisory, c.light_mode)) {
                 tracing::info!(
                     advisory = %c.command.advisory,
+                    light = %c.light_mode,
                     speed_mps = c.speed_mps,
                     ros_time_s = now.seconds(),
                     spat_age_s = c.spat_age_s.unwrap_or(-1.0),
                     "advisory"
                 );
-                last_advisory = Some(c.command.advisory);
+                last_advisory = Some((c.command.advisory, c.light_mode));
             }
         }
         rate.sleep();

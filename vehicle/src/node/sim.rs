@@ -51,6 +51,17 @@ pub struct Args {
     /// Host a ROS master in this process when none answers.
     #[arg(long)]
     pub embedded_master: bool,
+    /// The light in the world, which judges red-light crossings: the same
+    /// plan as the RSU's (which starts with the cars: `rsu --epoch-s 1`).
+    /// crosswalk, four-way or manual.
+    #[arg(long, default_value = "crosswalk")]
+    pub mode: rsu::Mode,
+    /// Green, seconds.
+    #[arg(long, default_value_t = 25.0)]
+    pub green_s: f64,
+    /// Red (in four-way mode: the all-red clearance), seconds.
+    #[arg(long, default_value_t = 25.0)]
+    pub red_s: f64,
 }
 
 /// Simulated time at the start: /clock at zero reads as "no time yet".
@@ -92,8 +103,14 @@ struct Wire {
     gps_pub: rosrust::Publisher<sensor_msgs::NavSatFix>,
 }
 
-/// The lamps as the last SPaT says, per signal group.
+/// The lamps as the last SPaT says, per signal group (to see the RSU is
+/// up, and to notice a SPaT that disagrees with the world's light; never
+/// to judge).
 type Lamps = Arc<Mutex<Vec<(String, LightState)>>>;
+
+/// A SPaT that disagrees with the world's light this long (simulated s)
+/// is reported: forged, or an edit made at the RSU alone.
+const DISAGREE_REPORT_S: f64 = 1.0;
 
 fn listen_to_the_light() -> Result<(rosrust::Subscriber, Lamps)> {
     let lamps: Lamps = Arc::default();
@@ -108,6 +125,63 @@ fn listen_to_the_light() -> Result<(rosrust::Subscriber, Lamps)> {
         }
     })?;
     Ok((sub, lamps))
+}
+
+/// Edits of the world's light asked through `~set_plan` (the console asks
+/// the simulator as it asks the RSU), applied by the stepping loop.
+struct Edits {
+    queue: Arc<Mutex<Vec<(rsu::Edit, std::sync::mpsc::Sender<Result<String, String>>)>>>,
+    _service: rosrust::Service,
+}
+
+impl Edits {
+    fn apply(&self, fleet: &mut Fleet) {
+        let Ok(mut q) = self.queue.lock() else { return };
+        for (edit, reply) in q.drain(..) {
+            let answer = fleet
+                .edit_light(edit)
+                .map(|a| a.message())
+                .map_err(|e| e.to_string());
+            match &answer {
+                Ok(m) => tracing::info!(%m, "the world's light accepted an edit"),
+                Err(e) => tracing::warn!(%e, "the world's light refused an edit"),
+            }
+            let _ = reply.send(answer);
+        }
+    }
+}
+
+fn edit_service() -> Result<Edits> {
+    let queue: Arc<Mutex<Vec<_>>> = Arc::default();
+    let q = Arc::clone(&queue);
+    let service =
+        ros_glue::node::service::<intersection_msgs::SetPlan, _>("~set_plan", move |req| {
+            let edit = rsu::Edit::from_request(&req.mode, req.green_s, req.red_s)
+                .map_err(|e| e.to_string());
+            let (ok, message) = match edit {
+                Err(e) => (false, e),
+                Ok(edit) => {
+                    let (tx, rx) = std::sync::mpsc::channel();
+                    q.lock()
+                        .map_err(|_| "the simulator's edit queue is poisoned".to_owned())?
+                        .push((edit, tx));
+                    match rx.recv_timeout(Duration::from_secs(5)) {
+                        Ok(Ok(m)) => (true, m),
+                        Ok(Err(e)) => (false, e),
+                        Err(_) => (false, "the simulator did not step within 5 s".to_owned()),
+                    }
+                }
+            };
+            Ok(intersection_msgs::SetPlanRes {
+                ok,
+                message,
+                takes_effect_in_s: -1.0,
+            })
+        })?;
+    Ok(Edits {
+        queue,
+        _service: service,
+    })
 }
 
 /// Car `name`'s topics.
@@ -153,14 +227,27 @@ fn check(a: &Args) -> Result<()> {
 /// The fleet the arguments ask for, checked before any ROS traffic.
 fn fleet(a: &Args) -> Result<Fleet> {
     check(a)?;
-    let (_course, route) = ros_glue::node::course(&a.course)?;
+    let (course, route) = ros_glue::node::course(&a.course)?;
     let starts = a
         .cars
         .iter()
         .map(|s| car_start(s))
         .collect::<Result<Vec<_>>>()?;
-    Fleet::new(route, &starts, a.laps, crate::params::Limits::default())
-        .map_err(|e| anyhow!("--cars: {e}"))
+    let plan = rsu::SignalPlan::new(rsu::PlanConfig::fixed(
+        course.signal_groups(),
+        a.mode,
+        a.green_s,
+        a.red_s,
+    ))
+    .context("the light (--mode, --green-s, --red-s)")?;
+    Fleet::new(
+        route,
+        &starts,
+        a.laps,
+        crate::params::Limits::default(),
+        plan,
+    )
+    .map_err(|e| anyhow!("--cars: {e}"))
 }
 
 /// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
@@ -179,6 +266,7 @@ pub fn run(a: &Args) -> Result<()> {
         None
     };
     let (spat_sub, lamps) = listen_to_the_light()?;
+    let edits = edit_service()?;
     let wires = fleet
         .cars()
         .iter()
@@ -235,13 +323,26 @@ pub fn run(a: &Args) -> Result<()> {
     let sensor_every = ((1.0 / SENSOR_HZ) / dt_s).round().max(1.0) as u64;
     let wall_start = Instant::now();
     let mut k: u64 = 0;
+    let mut disagree_since: Option<f64> = None;
     while rosrust::is_ok() {
-        let lamp_now = lamps.lock().map(|l| l.clone()).unwrap_or_default();
+        edits.apply(&mut fleet);
+        let said = lamps.lock().map(|l| l.clone()).unwrap_or_default();
+        let shown = fleet.lamps();
+        if said.iter().all(|x| shown.contains(x)) {
+            disagree_since = None;
+        } else {
+            let since = *disagree_since.get_or_insert(fleet.t_s());
+            if fleet.t_s() - since >= DISAGREE_REPORT_S {
+                tracing::warn!(spat = ?said, light = ?shown,
+                    "for {DISAGREE_REPORT_S} s /spat has disagreed with the light in the world (a forged SPaT, or an edit the simulator was not told of); crossings are judged by the light");
+                disagree_since = Some(f64::INFINITY);
+            }
+        }
         for (i, w) in wires.iter().enumerate() {
             let (v, yaw) = w.command.lock().map_or((0.0, 0.0), |x| *x);
             fleet.command(i, v, yaw);
         }
-        let judged = fleet.step(dt_s, &lamp_now);
+        let judged = fleet.step(dt_s);
         let t_s = fleet.t_s();
         for (c, j) in fleet.cars().iter().zip(judged) {
             if j.entered_on_red {

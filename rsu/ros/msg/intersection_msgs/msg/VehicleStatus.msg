@@ -11,3 +11,10 @@ float64 distance_to_stop_m
 string advisory
 # Age of the last SPaT, seconds; -1 if none yet.
 float64 spat_age_s
+# How the car reads the light: fresh, predicted (the last SPaT aged, with a
+# margin), fallback (stopping at the line) or none (never heard).
+string light_mode
+# "unauthenticated" without a public key; else the verified and refused
+# counts, e.g. "verified 120, refused 5 (forged 2, replayed 3)".
+string spat_auth
+uint64 spat_refused
