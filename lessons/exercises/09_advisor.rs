@@ -64,6 +64,8 @@ mod tests {
             t_s: 0.0,
             v_mps: 2.0,
             stop: Some(StopAhead { distance_m: dx, zone_m: 8.3 }),
+            clearing: false,
+            position_sd_m: 0.0,
             signal: Some(sig),
             light_mode: LightMode::Fresh,
             predicted: Some(sig),

@@ -281,11 +281,12 @@ impl Verifier {
             return Err(Rejection::UnknownKey);
         }
         let sig = <[u8; 64]>::try_from(claim.signature).map_err(|_| Rejection::Malformed)?;
-        // NaN stamps fail both comparisons the safe way.
-        if !(claim.stamp_s - now_s <= MAX_AHEAD_S) {
+        let ahead = claim.stamp_s - now_s;
+        // A stamp that is not a number is no time at all: refused.
+        if ahead.is_nan() || ahead > MAX_AHEAD_S {
             return Err(Rejection::Future);
         }
-        if !(now_s - claim.stamp_s <= MAX_AGE_S) {
+        if -ahead > MAX_AGE_S {
             return Err(Rejection::Stale);
         }
         self.key

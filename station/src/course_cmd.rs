@@ -81,7 +81,11 @@ pub fn check(files: &[PathBuf]) -> Result<bool> {
     for f in files {
         let source = f.display().to_string();
         match load(f).and_then(|(format, course)| summary(&source, format, &course)) {
-            Ok(text) => print!("{text}"),
+            Ok(text) => {
+                use std::io::Write as _;
+                // A reader that went away (`| head`) is not an error.
+                let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            }
             Err(e) => {
                 eprintln!("{e:#}");
                 all_ok = false;

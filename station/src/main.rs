@@ -77,6 +77,20 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// The fault sweep: randomized runs of the lot under SPaT loss,
+    /// latency, outages, duplicates and reordering, GPS spikes and RSU
+    /// restarts, each beside a clean twin; prints red-light crossings,
+    /// collisions, and what the faults cost in stops and ∫|a|dt, then glide
+    /// under 30 % loss against the human. Exits non-zero on any crossing or
+    /// collision.
+    #[command(after_help = "Example: station faults --runs 200")]
+    Faults {
+        /// Runs per fault kind.
+        #[arg(long, default_value_t = 200)]
+        runs: u32,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Run one ROS node, as the `rsu`, `sim` and `vehicle` binaries do (the
     /// console and `station run` start their nodes this way).
     #[command(subcommand)]
@@ -367,7 +381,7 @@ fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
         dt: std::time::Duration::from_millis(a.dt_ms),
         progress: true,
     };
-    print!("{}", station::experiment_cmd::execute(&opts)?);
+    emit(&station::experiment_cmd::execute(&opts)?);
     Ok(true)
 }
 
@@ -391,7 +405,7 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
         LessonCmd::Solution { n } => (l::solution(&work()?, n)?, true),
         LessonCmd::Report { json } => (l::report(&work()?, json)?, true),
     };
-    print!("{text}");
+    emit(&text);
     Ok(ok)
 }
 
@@ -435,7 +449,7 @@ fn light_emulate(
 
 fn record(cmd: RecordCmd) -> anyhow::Result<bool> {
     let print = |s: String| {
-        print!("{s}");
+        emit(&s);
         true
     };
     match cmd {
@@ -501,6 +515,38 @@ fn record(cmd: RecordCmd) -> anyhow::Result<bool> {
     }
 }
 
+/// Write to stdout; a reader that went away (`| head`) is not an error.
+fn emit(text: &str) {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    let _ = o.write_all(text.as_bytes()).and_then(|()| o.flush());
+}
+
+/// `station faults`: the sweep's table and the loss target's; false
+/// (exit 1) on any red-light crossing or collision.
+fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
+    use vehicle::faults;
+    let course = waypoints::builtin::campus_lot();
+    let started = std::time::Instant::now();
+    let rows = faults::sweep(&course, runs, seed)?;
+    emit(&faults::table(&rows));
+    let loss = faults::loss_target(&course, 0.3, 10)?;
+    emit(&format!(
+        "\n{}({} runs and their clean twins in {:.1} s)\n",
+        faults::loss_table(0.3, &loss),
+        runs as usize * rows.len(),
+        started.elapsed().as_secs_f64()
+    ));
+    let unsafe_runs: u32 = rows
+        .iter()
+        .map(|r| r.red_light_crossings + r.collisions + r.clean_crossings)
+        .sum();
+    if unsafe_runs > 0 {
+        eprintln!("station faults: {unsafe_runs} red-light crossings or collisions");
+    }
+    Ok(unsafe_runs == 0)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Console {
@@ -521,7 +567,7 @@ fn main() -> ExitCode {
         Command::Course(CourseCmd::Check { files }) => course_cmd::check(&files),
         Command::Course(CourseCmd::Import { name, out, files }) => {
             course_cmd::import(&name, &files, &out).map(|s| {
-                print!("{s}");
+                emit(&s);
                 true
             })
         }
@@ -550,7 +596,7 @@ fn main() -> ExitCode {
         } => {
             let programs = station::launch::Programs::new(session.bin_dir);
             station::run_cmd::run(&scenario, &programs, duration_s, true).map(|s| {
-                print!("{s}");
+                emit(&s);
                 true
             })
         }
@@ -565,12 +611,13 @@ fn main() -> ExitCode {
             plain,
             for_s,
         }) => light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s),
+        Command::Faults { runs, seed } => faults(runs, seed),
         Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
-            print!("{s}");
+            emit(&s);
             true
         }),
         Command::Course(CourseCmd::Builtin) => {
-            print!("{}", waypoints::builtin::CAMPUS_LOT_YAML);
+            emit(waypoints::builtin::CAMPUS_LOT_YAML);
             Ok(true)
         }
     };

@@ -108,6 +108,7 @@ struct Skipped {
     not_a_number: usize,
     not_after: usize,
     jumps: usize,
+    outliers: usize,
 }
 
 impl Skipped {
@@ -117,6 +118,7 @@ impl Skipped {
             (self.not_a_number, "not a time and coordinate"),
             (self.not_after, "not after the fix before"),
             (self.jumps, "a jump no car can make"),
+            (self.outliers, "an outlier the GPS filter refused"),
         ] {
             if n > 0 {
                 why.push(format!("{n} {what}"));
@@ -165,6 +167,7 @@ impl Session {
         match &outcome {
             Outcome::Invalid(_) => self.skipped.not_a_number += 1,
             Outcome::Jump { .. } => self.skipped.jumps += 1,
+            Outcome::Outlier { .. } => self.skipped.outliers += 1,
             _ => self.last_t = Some(t),
         }
         if let Outcome::Added(i) = outcome {

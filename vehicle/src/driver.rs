@@ -8,11 +8,12 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::dynamics::speed_keeping;
 use crate::glide::Glide;
 use crate::human::Human;
 use crate::paper::PaperRule;
 use crate::params::Limits;
-use crate::perception::{hold_and_guard, lost_light, Advisory, Command, Perception};
+use crate::perception::{hold_and_guard, lost_light, Advisory, Command, Perception, CLEARING_MPS};
 
 /// The paper's target speed: 5 mph.
 pub const PAPER_TARGET_MPS: f64 = 2.24;
@@ -158,15 +159,21 @@ impl Driver {
         }
     }
 
-    /// The command for this step.
+    /// The command for this step. Whatever the driver, a car inside a
+    /// crossing zone does not slow below [`CLEARING_MPS`] until it is out.
     pub fn command(&mut self, p: &Perception, dt_s: f64, lim: &Limits) -> Command {
-        match self {
+        let mut c = match self {
             Self::Human(h) => h.command(p, dt_s, lim),
             Self::NonAdaptive(n) => n.command(p, lim),
             Self::Paper(r) => r.command(p, lim),
             Self::Glide(g) => g.command(p, lim),
             Self::Custom(c) => c.0.command(p, dt_s, lim),
+        };
+        let clear = CLEARING_MPS.min(p.speed_limit_mps);
+        if p.clearing && p.v_mps < clear {
+            c.a_mps2 = c.a_mps2.max(speed_keeping(p.v_mps, clear, lim));
         }
+        c
     }
 }
 

@@ -270,13 +270,16 @@ impl Glide {
             self.plan = None;
             return lost_light(p, vmax, lim);
         };
-        // Plan on fresh news only: a prediction keeps the plan made from
-        // the last fresh message, and the stop-line rule (which treats a
-        // predicted red as red) keeps the car able to stop.
-        let fresh = p.light_mode == LightMode::Fresh;
-        if self.plan.is_none()
-            || (fresh && (p.updated || p.t_s - self.planned_at_s >= REPLAN_PERIOD_S))
-        {
+        // A prediction keeps the plan made from the last fresh message
+        // (the stop-line rule, which treats a predicted red as red, keeps
+        // the car able to stop); it re-plans on news of a phase change, or
+        // to get going again from a stop. Fresh news: as often as it likes.
+        let due = p.t_s - self.planned_at_s >= REPLAN_PERIOD_S;
+        let replan = match p.light_mode {
+            LightMode::Fresh => p.updated || due,
+            _ => p.updated || (due && self.plan == Some(Plan::StopAtLine)),
+        };
+        if self.plan.is_none() || replan {
             self.plan = Some(self.plan(p, &sig, lim));
             self.planned_at_s = p.t_s;
         }

@@ -30,6 +30,7 @@ pub mod drives;
 pub mod dynamics;
 pub mod energy;
 pub mod experiment;
+pub mod faults;
 pub mod glide;
 pub mod human;
 pub mod metrics;

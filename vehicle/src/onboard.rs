@@ -140,6 +140,8 @@ impl Onboard {
                 distance_m: d,
                 zone_m: lane.stops()[i].zone_m,
             }),
+            clearing: crate::perception::clearing(lane, tracker.progress_m(), self.limits.length_m),
+            position_sd_m: 0.0,
             signal: view.and_then(|v| v.signal),
             light_mode,
             predicted: view.map(|v| v.predicted),

@@ -98,9 +98,12 @@ impl PaperRule {
             self.set_mps = self.target_mps;
             return lost_light(p, self.target_mps, lim);
         };
-        // A predicted light is not a state change the rule should answer:
-        // it keeps its speed, and the stop-line rule keeps it safe.
-        if p.light_mode == LightMode::Fresh && self.last_state != Some(sig.state) {
+        // A prediction's own change of state (its margin, its red for a
+        // green it cannot promise) is not one the rule should answer: it
+        // answers a change it hears of (fresh, or news of a phase change
+        // however late), and the stop-line rule keeps it safe meanwhile.
+        let heard = p.light_mode == LightMode::Fresh || p.updated;
+        if heard && self.last_state != Some(sig.state) {
             self.last_state = Some(sig.state);
             self.set_mps = self.evaluate(p, &sig, rule);
         }

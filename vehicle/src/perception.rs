@@ -27,6 +27,13 @@ pub struct Perception {
     pub t_s: f64,
     pub v_mps: f64,
     pub stop: Option<StopAhead>,
+    /// The car is inside a crossing zone (its front past a stop point, its
+    /// rear not yet out): it must clear it, whatever it plans next.
+    pub clearing: bool,
+    /// How uncertain the car's own position along its lane is (1σ), m; 0
+    /// when it knows (odometry on a known track). The stop-line rule stops
+    /// before the nearest place the line could be.
+    pub position_sd_m: f64,
     /// The radio light for the next stop's group to act on: fresh, aged to
     /// now; or, in [`LightMode::Predicted`], the last message's prediction
     /// kept to what it promised ([`Signal::conservative`]); `None` when the
@@ -110,6 +117,17 @@ pub fn hold_and_guard(
     }
 }
 
+/// Slowest a car drives inside a crossing zone, m/s: it clears the zone
+/// (a crawl there, which the paper's rule can plan, would still be in it
+/// when the conflicting approach gets its green after the clearance).
+pub const CLEARING_MPS: f64 = 1.5;
+
+/// Whether a car whose front is `at_m` along `lane` is in a crossing zone.
+#[must_use]
+pub fn clearing(lane: &waypoints::LaneRoute, at_m: f64, length_m: f64) -> bool {
+    lane.zone_at(at_m).is_some() || lane.zone_at(at_m - length_m).is_some()
+}
+
 /// No light to trust: hold `target_mps` and stop at the line as for a
 /// red (the fallback every automated driver shares).
 #[must_use]
@@ -136,6 +154,12 @@ const BRAKE_ONSET: f64 = 0.9;
 /// Below this speed a car's arrival is judged from rest, m/s.
 const MOVING: f64 = 0.5;
 
+/// A standing car pulls away into a green only with this much of it to
+/// spare beyond its estimated arrival, s: the estimate (constant comfort
+/// acceleration) ignores the jerk limit and the speed loop's lag, and a
+/// standing car loses nothing by waiting for the next green.
+const START_SPARE_S: f64 = 1.0;
+
 /// The stop-line rule every automated driver shares: if the car would reach
 /// the stop point while the light is not green, brake to stop at it. With
 /// `wait_for_green`, a car that would arrive after the light turns green
@@ -160,9 +184,19 @@ pub fn stop_line_guard(
     if d > 60.0 {
         return None;
     }
-    if d - STOP_MARGIN_M <= 0.1 && v < 0.5 {
-        // At the line: stay unless it is green.
-        return (sig.state != LightState::Green).then_some(-lim.max_brake_mps2);
+    // Where the line could be: nearest and farthest, two sigma out.
+    let u = 2.0 * p.position_sd_m.max(0.0);
+    let (near, far) = ((d - u).max(0.0), d + u);
+    if near - STOP_MARGIN_M <= 0.1 && v < 0.5 {
+        // At the line: stay unless it is green, with time to spare for
+        // the pull-away across it.
+        let across_s = (2.0 * d.max(STOP_MARGIN_M) / lim.comfort_accel_mps2).sqrt();
+        let go = match (sig.state, sig.time_left_s) {
+            (LightState::Green, None) => true,
+            (LightState::Green, Some(left)) => across_s + START_SPARE_S < left,
+            _ => false,
+        };
+        return (!go).then_some(-lim.max_brake_mps2);
     }
     // A moving car keeps its speed; a standing one pulls away gently.
     let arrive_s = if v < MOVING {
@@ -173,7 +207,8 @@ pub fn stop_line_guard(
     let red_at_arrival = match (sig.state, sig.time_left_s) {
         (LightState::Green, None) => false,
         (LightState::Green, Some(left)) => {
-            if arrive_s < left {
+            let spare = if v < MOVING { START_SPARE_S } else { 0.0 };
+            if arrive_s + spare < left {
                 false
             } else {
                 // Arrives after this green: the next red follows.
@@ -186,11 +221,13 @@ pub fn stop_line_guard(
     if !red_at_arrival {
         return None;
     }
-    let need = braking_needed(v, d);
-    if need > lim.max_brake_mps2 {
+    // Committed only if it could not stop before the line itself (not its
+    // stopping point, half a metre short) even were the line as far as it
+    // could be; otherwise it stops before the nearest place.
+    if v * v / (2.0 * far.max(1e-3)) > lim.max_brake_mps2 {
         None
-    } else if need >= BRAKE_ONSET * brake_mps2 || d < 3.0 {
-        Some(stopping(v, d, lim))
+    } else if braking_needed(v, near) >= BRAKE_ONSET * brake_mps2 || near < 3.0 {
+        Some(stopping(v, near, lim).max(-lim.max_brake_mps2))
     } else {
         None
     }

@@ -150,6 +150,14 @@ pub const HELD_RED: Signal = Signal {
     cycle_s: None,
 };
 
+/// A green that holds.
+pub const HELD_GREEN: Signal = Signal {
+    state: LightState::Green,
+    time_left_s: None,
+    next_duration_s: None,
+    cycle_s: None,
+};
+
 /// How a car reads its light at a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LightMode {
@@ -218,7 +226,7 @@ impl Signal {
     pub fn conservative(&self, margin_s: f64, firm_green: bool) -> Self {
         let m = margin_s.max(0.0);
         match (self.state, self.time_left_s, self.next_duration_s) {
-            (LightState::Green, None, _) => *self,
+            (LightState::Green, None, _) | (LightState::Yellow | LightState::Dark, _, _) => *self,
             (LightState::Green, Some(left), next) if firm_green && left > m => Self {
                 state: LightState::Green,
                 time_left_s: Some(left - m),
@@ -237,7 +245,6 @@ impl Signal {
                 next_duration_s: Some(green - 2.0 * m),
                 cycle_s: None,
             },
-            (LightState::Yellow | LightState::Dark, _, _) => *self,
             _ => HELD_RED,
         }
     }

@@ -15,7 +15,7 @@ use crate::driver::{Driver, DriverKind};
 use crate::dynamics::{pure_pursuit, Longitudinal, Pose};
 use crate::params::Limits;
 use crate::perception::{Command, Perception, StopAhead};
-use crate::signal::{LightInput, LightMode, LightView, Signal};
+use crate::signal::{LightInput, LightMode, LightView, Signal, HELD_GREEN};
 
 /// Simulated GPS.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +28,10 @@ pub struct GpsConfig {
     pub outlier_prob: f64,
     /// Size of an outlier's jump, m.
     pub outlier_m: f64,
+    /// The cars localise from these fixes (through the Kalman filter of
+    /// [`waypoints::kalman`]) instead of knowing where they are; the judge
+    /// still uses the true motion.
+    pub localise: bool,
 }
 
 impl Default for GpsConfig {
@@ -37,6 +41,7 @@ impl Default for GpsConfig {
             noise_sd_m: 0.0,
             outlier_prob: 0.0,
             outlier_m: 15.0,
+            localise: false,
         }
     }
 }
@@ -281,8 +286,93 @@ pub struct Vehicle {
     pub progress: Progress,
     pub driver: Driver,
     pub last: Option<Command>,
+    /// How it read its light at the last step.
+    pub light_mode: LightMode,
     pub trajectory: Vec<Sample>,
     pub gps: Vec<GpsFix>,
+    /// Where the car believes it is, when it localises from GPS.
+    pub estimate: Option<Estimate>,
+}
+
+/// A car's belief of where it is on its lane, from filtered GPS fixes.
+#[derive(Debug, Clone)]
+pub struct Estimate {
+    pub kalman: waypoints::kalman::Kalman,
+    /// Keeps the window of segments the estimate is looked for in.
+    pub tracker: Tracker,
+    /// Progress along the lap of the estimate itself, which may fall back
+    /// a little (the tracker's forward-only progress would keep the
+    /// largest of the noisy estimates: a bias past the line).
+    pub s_m: f64,
+    /// Fixes the filter refused.
+    pub rejected: u32,
+}
+
+impl Estimate {
+    /// A filter for fixes of `noise_sd_m`, its lane window where the car
+    /// starts.
+    fn new(tracker: Tracker, noise_sd_m: f64) -> Self {
+        Self {
+            kalman: waypoints::kalman::Kalman::new(waypoints::kalman::KalmanConfig {
+                fix_sd_m: noise_sd_m.max(0.2),
+                ..waypoints::kalman::KalmanConfig::default()
+            }),
+            tracker,
+            s_m: tracker.progress_m(),
+            rejected: 0,
+        }
+    }
+
+    /// A GPS fix `z` (the local plane) at `t_s`.
+    fn fix(&mut self, lane: &LaneRoute, t_s: f64, z: Enu) {
+        use waypoints::kalman::Gated;
+        let gated = self.kalman.update(t_s, z);
+        if let Gated::Rejected { .. } = gated {
+            self.rejected += 1;
+        }
+        let restarted = matches!(gated, Gated::Started | Gated::Reset);
+        if let Some(p) = self.kalman.position(t_s) {
+            self.follow(lane, p, restarted);
+        }
+    }
+
+    /// Take the filter's estimate `p`; `restarted`: the filter began
+    /// again, so the lane is searched whole, not near the old estimate.
+    fn follow(&mut self, lane: &LaneRoute, p: Enu, restarted: bool) {
+        if restarted {
+            self.tracker = Tracker::acquire(lane, p);
+        } else {
+            self.tracker.update(lane, p);
+        }
+        let line = &lane.line;
+        let pr = line.project_window(
+            p,
+            self.tracker.segment(),
+            waypoints::route::TRACK_BEHIND_SEGMENTS,
+            waypoints::route::TRACK_AHEAD_SEGMENTS,
+        );
+        self.s_m = line.wrap_s(pr.s_m);
+    }
+
+    /// The next stop ahead as the car believes it (stop index, distance m),
+    /// and the estimate's uncertainty (1σ, m): unbounded until the filter
+    /// has settled, so the car keeps to the line until it knows.
+    fn to_stop(&self, lane: &LaneRoute, t_s: f64) -> (Option<(usize, f64)>, f64) {
+        if !self.kalman.settled() {
+            // The best guess for planners; for the stop-line rule the line
+            // may be right here.
+            return (lane.next_stop_index(self.s_m), f64::INFINITY);
+        }
+        let sd = self.kalman.position_sd_m(t_s).unwrap_or(f64::INFINITY);
+        // A stop the estimate has just passed is still ahead while the car
+        // could be behind it (two sigma): at distance 0 rather than a lap on.
+        let back = 2.0 * sd;
+        let rear = lane.line.wrap_s(self.s_m - back);
+        let next = lane
+            .next_stop_index(rear)
+            .map(|(i, d)| (i, (d - back).max(0.0)));
+        (next, sd)
+    }
 }
 
 impl Vehicle {
@@ -324,8 +414,10 @@ impl Vehicle {
             tracker,
             driver: Driver::new(spec.driver, seed),
             last: None,
+            light_mode: LightMode::Unheard,
             trajectory: Vec::new(),
             gps: Vec::new(),
+            estimate: None,
         })
     }
 
@@ -670,6 +762,16 @@ impl World {
         }
     }
 
+    /// Whether vehicle `i` is inside a crossing zone now (true motion).
+    #[must_use]
+    pub fn in_zone(&self, i: usize) -> bool {
+        let Some(v) = self.vehicles.get(i) else {
+            return false;
+        };
+        let lane = &self.route.lanes()[v.lane];
+        crate::perception::clearing(lane, v.tracker.progress_m(), self.cfg.limits.length_m)
+    }
+
     /// Whether every vehicle with a lap count has finished.
     #[must_use]
     pub fn done(&self) -> bool {
@@ -713,23 +815,21 @@ impl World {
         let record = self.cfg.record;
         let heard_now = self.radio(t, timeout);
         let heard_age_s = self.heard.as_ref().map(|h| t - h.t_s);
-        let gps_due = record && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
+        let localise = self.cfg.gps.localise;
+        let gps_due =
+            (record || localise) && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
         for veh in &mut self.vehicles {
             if veh.progress.finished() {
                 continue;
             }
             let lane = &self.route.lanes()[veh.lane];
-            let next = veh.progress.to_stop();
+            let (next, position_sd_m) = match &veh.estimate {
+                Some(e) if localise => e.to_stop(lane, t),
+                _ => (veh.progress.to_stop(), 0.0),
+            };
             let group = next.map(|(i, _)| veh.groups[i]);
-            let lamp = group.map_or(
-                Signal {
-                    state: LightState::Green,
-                    time_left_s: None,
-                    next_duration_s: None,
-                    cycle_s: None,
-                },
-                |g| self.lamps[g],
-            );
+            // No stop ahead: nothing to stop for.
+            let lamp = group.map_or(HELD_GREEN, |g| self.lamps[g]);
             let read = group.and_then(|g| heard_now.get(g).copied());
             let perception = Perception {
                 t_s: t,
@@ -738,6 +838,8 @@ impl World {
                     distance_m: d,
                     zone_m: lane.stops()[i].zone_m,
                 }),
+                clearing: crate::perception::clearing(lane, veh.tracker.progress_m(), lim.length_m),
+                position_sd_m,
                 signal: read.and_then(|r| r.signal),
                 light_mode: read.map_or(LightMode::Unheard, |r| r.mode),
                 predicted: read.map(|r| r.predicted),
@@ -749,6 +851,7 @@ impl World {
             };
             let cmd = veh.driver.command(&perception, dt, &lim);
             veh.last = Some(cmd);
+            veh.light_mode = perception.light_mode;
             let before = veh.tracker.odometer_m(lane);
             veh.lon.step(cmd.a_mps2, dt, &lim);
             let v = veh.lon.v_mps;
@@ -790,7 +893,15 @@ impl World {
                     veh.pose.position(),
                     t + dt,
                 );
-                veh.gps.push(fix);
+                if localise {
+                    let e = veh
+                        .estimate
+                        .get_or_insert_with(|| Estimate::new(veh.tracker, self.cfg.gps.noise_sd_m));
+                    e.fix(lane, t + dt, frame.to_local(fix.position));
+                }
+                if record {
+                    veh.gps.push(fix);
+                }
             }
         }
         self.step += 1;

@@ -15,6 +15,7 @@
 pub mod builtin;
 pub mod course;
 pub mod geodesy;
+pub mod kalman;
 pub mod nmea;
 pub mod record;
 pub mod route;

@@ -4,7 +4,8 @@
 //! fixes and journals what it accepts.
 
 use crate::course::{Approach, Course, Intersection, Lane};
-use crate::geodesy::{haversine_m, LatLon};
+use crate::geodesy::{haversine_m, LatLon, LocalFrame};
+use crate::kalman::{Gated, Kalman, KalmanConfig};
 use crate::validate::{gaps_m, median, validate, Problem};
 
 /// How the recorder decides.
@@ -20,6 +21,11 @@ pub struct RecorderConfig {
     /// After this many jumps in a row the new place is believed (the
     /// receiver re-acquired), and recording goes on from there.
     pub jumps_to_reanchor: u32,
+    /// The statistical gate in front of the speed gate: a fix improbable
+    /// under a constant-velocity Kalman filter is refused ([`crate::kalman`]);
+    /// `None`: the speed gate alone. Waypoints are the fixes themselves,
+    /// never the filter's smoothed estimate (which would cut corners).
+    pub filter: Option<KalmanConfig>,
 }
 
 impl Default for RecorderConfig {
@@ -29,6 +35,7 @@ impl Default for RecorderConfig {
             max_speed_mps: 15.0,
             standing_mps: 0.3,
             jumps_to_reanchor: 5,
+            filter: Some(KalmanConfig::default()),
         }
     }
 }
@@ -44,6 +51,9 @@ pub enum Outcome {
     Standing,
     /// Implies an impossible speed: ignored.
     Jump { distance_m: f64 },
+    /// Improbable under the GPS filter (Mahalanobis distance² `d2` above
+    /// its gate), `distance_m` from where it expected the car: ignored.
+    Outlier { distance_m: f64, d2: f64 },
     /// Not a usable coordinate.
     Invalid(String),
 }
@@ -77,6 +87,8 @@ pub struct Recorder {
     /// Accepted fixes of the last [`STANDING_WINDOW_S`]: speed over a
     /// second, so GPS noise between two fixes does not look like travel.
     recent: std::collections::VecDeque<(f64, LatLon)>,
+    /// The filter and the plane it works in (anchored at the first fix).
+    kalman: Option<(LocalFrame, Kalman)>,
 }
 
 /// The window over which standing still is judged, s.
@@ -94,6 +106,7 @@ impl Recorder {
             last_fix: None,
             jumps: 0,
             recent: std::collections::VecDeque::new(),
+            kalman: None,
         }
     }
 
@@ -113,7 +126,29 @@ impl Recorder {
         if let Some(why) = fix.problem() {
             return Outcome::Invalid(why);
         }
-        if let Some((t0, last)) = self.last_fix {
+        let mut reset = false;
+        if let Some(cfg) = self.config.filter {
+            let (frame, kf) = self
+                .kalman
+                .get_or_insert_with(|| (LocalFrame::new(fix), Kalman::new(cfg)));
+            let z = frame.to_local(fix);
+            let expected = kf.position(t_s);
+            match kf.update(t_s, z) {
+                Gated::Rejected { d2 } => {
+                    let distance_m = expected.map_or(f64::NAN, |e| {
+                        (z.east_m - e.east_m).hypot(z.north_m - e.north_m)
+                    });
+                    return Outcome::Outlier { distance_m, d2 };
+                }
+                Gated::Reset => reset = true,
+                Gated::Started | Gated::Accepted { .. } | Gated::Invalid => {}
+            }
+        }
+        if reset {
+            // The filter believed the new place: so does the recorder.
+            self.jumps = self.config.jumps_to_reanchor;
+            self.recent.clear();
+        } else if let Some((t0, last)) = self.last_fix {
             let d = haversine_m(last, fix);
             let dt = (t_s - t0).max(1e-3);
             if d / dt > self.config.max_speed_mps {
@@ -158,6 +193,7 @@ impl Recorder {
     pub fn restore_point(&mut self, p: LatLon) {
         self.points.push(p);
         self.last_fix = None;
+        self.kalman = None;
     }
 
     /// Mark the crossing zone's begin or end at `at` (the car's position).
@@ -260,10 +296,22 @@ mod tests {
         assert_eq!(
             outcomes
                 .iter()
-                .filter(|o| matches!(o, Outcome::Jump { .. }))
+                .filter(|o| matches!(o, Outcome::Jump { .. } | Outcome::Outlier { .. }))
                 .count(),
             2
         );
+        // The filter saw them first; without it, the speed gate does.
+        let mut speed_only = Recorder::new(
+            "north",
+            RecorderConfig {
+                filter: None,
+                ..RecorderConfig::default()
+            },
+        );
+        let a = frame.to_geo(Enu::new(0.0, 0.0));
+        let far = frame.to_geo(Enu::new(40.0, 0.2));
+        assert_eq!(speed_only.push(0.0, a), Outcome::Added(0));
+        assert!(matches!(speed_only.push(0.1, far), Outcome::Jump { .. }));
         assert!(
             outcomes.iter().filter(|o| **o == Outcome::Standing).count() > 50,
             "the stop is seen as standing"
@@ -289,7 +337,7 @@ mod tests {
         for k in 1..5 {
             assert!(matches!(
                 r.push(f64::from(k) * 0.1, far),
-                Outcome::Jump { .. }
+                Outcome::Jump { .. } | Outcome::Outlier { .. }
             ));
         }
         assert_eq!(
@@ -298,6 +346,45 @@ mod tests {
             "re-anchored, not recorded"
         );
         assert_eq!(r.position(), Some(far));
+    }
+
+    /// A spike too small for the speed gate (10 m in 1 s at walking pace
+    /// reads as 10 m/s, under its 15 m/s) is refused by the filter.
+    #[test]
+    fn the_filter_refuses_a_spike_the_speed_gate_lets_through() {
+        let frame = LocalFrame::new(LatLon::new(42.472, -83.25));
+        let drive = |filter| {
+            let mut r = Recorder::new(
+                "l",
+                RecorderConfig {
+                    filter,
+                    ..RecorderConfig::default()
+                },
+            );
+            let mut out = Vec::new();
+            for k in 0..60 {
+                let t = f64::from(k);
+                let mut p = Enu::new(0.0, 1.5 * t);
+                if k == 30 {
+                    p.east_m += 10.0;
+                }
+                out.push(r.push(t, frame.to_geo(p)));
+            }
+            (out, r)
+        };
+        let (out, r) = drive(Some(KalmanConfig::default()));
+        assert!(
+            matches!(out[30], Outcome::Outlier { d2, .. } if d2 > 13.8),
+            "{:?}",
+            out[30]
+        );
+        assert!(r
+            .points()
+            .iter()
+            .all(|&p| frame.to_local(p).east_m.abs() < 0.5));
+        let (out, r) = drive(None);
+        assert!(!matches!(out[30], Outcome::Jump { .. }), "{:?}", out[30]);
+        assert!(r.points().iter().any(|&p| frame.to_local(p).east_m > 9.0));
     }
 
     #[test]

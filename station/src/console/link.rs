@@ -147,9 +147,8 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
                 return (ok, message);
             }
             match call(SIM_SET_PLAN, Duration::from_millis(300)) {
-                // No simulator (a real lot): the RSU's answer is the answer.
-                Err(_) => (ok, message),
-                Ok((true, _)) => (ok, message),
+                // No simulator (a real lot), or it agreed: the RSU's answer.
+                Err(_) | Ok((true, _)) => (ok, message),
                 Ok((false, why)) => (false, format!("{message}; the simulator refused: {why}")),
             }
         });

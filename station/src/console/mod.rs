@@ -398,6 +398,7 @@ impl App {
                     Outcome::TooClose
                     | Outcome::Standing
                     | Outcome::Jump { .. }
+                    | Outcome::Outlier { .. }
                     | Outcome::Invalid(_) => None,
                 };
             }

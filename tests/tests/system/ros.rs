@@ -487,20 +487,21 @@ fn a_car_stops_at_a_red_light_published_from_rospy() {
 
 /// The first `advisory=lost` the vehicle logs after `after_s` (Unix s):
 /// its ROS (wall) time and the SPaT age it saw.
-fn first_lost_after(log: &str, after_s: f64) -> Option<(f64, f64)> {
+fn first_after(log: &str, after_s: f64, what: &str) -> Option<(f64, f64)> {
     let field = |line: &str, key: &str| -> Option<f64> {
         let rest = &line[line.find(key)? + key.len()..];
         rest.split_whitespace().next()?.parse().ok()
     };
     log.lines()
-        .filter(|l| l.contains("advisory=lost"))
+        .filter(|l| l.contains(what))
         .filter_map(|l| Some((field(l, "ros_time_s=")?, field(l, "spat_age_s=")?)))
         .find(|(t, _)| *t > after_s)
 }
 
 /// The RSU (and master) on one host, a car with its simulator on another,
-/// joined by a veth pair; cut the link and the car reports the SPaT lost
-/// within 300 ms (plus one 50 ms control tick) and falls back.
+/// joined by a veth pair; cut the link and the car reads the light as
+/// predicted within 300 ms (plus one 50 ms control tick), and falls back to
+/// stopping at the line once the prediction's bound is reached.
 #[test]
 fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
     let _serial = serial();
@@ -575,9 +576,9 @@ fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
         .expect("clock")
         .as_secs_f64();
     hosts.cut();
-    std::thread::sleep(Duration::from_secs(2));
+    std::thread::sleep(Duration::from_secs(4));
     let text = std::fs::read_to_string(&log).expect("log");
-    let (lost_at, age) = first_lost_after(&text, cut_at)
+    let (lost_at, age) = first_after(&text, cut_at, "light=predicted")
         .unwrap_or_else(|| panic!("no loss reported after the cut:\n{text}"));
     let after = lost_at - cut_at;
     eprintln!("loss noticed {after:.3} s after the cut, at a SPaT age of {age:.3} s");
@@ -585,5 +586,12 @@ fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
     assert!(
         (0.3..=0.45).contains(&age),
         "declared lost at a SPaT age of {age:.3} s"
+    );
+    let (_, age) = first_after(&text, cut_at, "light=fallback")
+        .unwrap_or_else(|| panic!("no fallback after the cut:\n{text}"));
+    let bound = vehicle::signal::PREDICT_FOR_S;
+    assert!(
+        (bound..=bound + 0.15).contains(&age),
+        "fell back at a SPaT age of {age:.3} s"
     );
 }

@@ -4,6 +4,7 @@ use std::time::Duration;
 
 use rsu::{Mode, SignalPlan};
 use vehicle::experiment::{self, LightConfig, PAPER_CONFIGS};
+use vehicle::signal::LightMode;
 use vehicle::sim::{GpsConfig, VehicleSpec};
 use vehicle::{DriverKind, SimConfig, World};
 use waypoints::builtin::campus_lot;
@@ -154,18 +155,31 @@ fn a_lost_link_is_noticed_within_the_timeout() {
         laps: 0.0,
     };
     let mut world = World::new(&course, plan, &[spec], cfg).unwrap();
-    let mut lost_at = None;
-    while world.t_s() < 22.0 {
+    let (mut predicted_at, mut lost_at) = (None, None);
+    while world.t_s() < 24.0 {
         world.step();
-        if lost_at.is_none()
-            && world.vehicles[0].last.map(|c| c.advisory) == Some(vehicle::Advisory::Lost)
-        {
+        let v = &world.vehicles[0];
+        if predicted_at.is_none() && v.light_mode == LightMode::Predicted {
+            predicted_at = Some(world.t_s());
+        }
+        if lost_at.is_none() && v.last.map(|c| c.advisory) == Some(vehicle::Advisory::Lost) {
+            assert_eq!(v.light_mode, LightMode::Fallback);
             lost_at = Some(world.t_s());
         }
     }
-    let lost_at = lost_at.expect("the loss is noticed");
-    // Last message at 19.9 s; stale after 0.3 s.
-    assert!((20.2..=20.31).contains(&lost_at), "noticed at {lost_at}");
+    // Last message at 19.9 s: predicted once 0.3 s old, and stopping at
+    // the line (lost) once the prediction's bound has passed.
+    let predicted_at = predicted_at.expect("the loss is noticed");
+    assert!(
+        (20.2..=20.31).contains(&predicted_at),
+        "noticed at {predicted_at}"
+    );
+    let lost_at = lost_at.expect("the fallback comes");
+    let bound = 19.9 + vehicle::signal::PREDICT_FOR_S;
+    assert!(
+        (bound..=bound + 0.11).contains(&lost_at),
+        "fell back at {lost_at}"
+    );
     assert_eq!(world.config().spat_timeout, Duration::from_millis(300));
 }
 

@@ -51,7 +51,7 @@ pub struct Args {
 #[derive(Debug)]
 enum Gate {
     Open,
-    Verified(rsu::auth::Verifier),
+    Verified(Box<rsu::auth::Verifier>),
 }
 
 impl Gate {
@@ -61,7 +61,7 @@ impl Gate {
             Some(p) => {
                 let key = rsu::auth::keyfile::load_public(p)
                     .map_err(|e| anyhow!("--spat-pubkey: {e}"))?;
-                Ok(Self::Verified(rsu::auth::Verifier::new(key)))
+                Ok(Self::Verified(Box::new(rsu::auth::Verifier::new(key))))
             }
         }
     }
@@ -96,6 +96,19 @@ impl Gate {
             Self::Open => ("unauthenticated".to_owned(), 0),
             Self::Verified(v) => (v.counts().to_string(), v.counts().refused_total()),
         }
+    }
+}
+
+/// The status fields that come from one control step.
+fn status_of(c: &crate::onboard::Control) -> intersection_msgs::VehicleStatus {
+    intersection_msgs::VehicleStatus {
+        speed_mps: c.speed_mps,
+        target_mps: c.command.target_mps,
+        distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
+        advisory: c.command.advisory.to_string(),
+        spat_age_s: c.spat_age_s.unwrap_or(-1.0),
+        light_mode: c.light_mode.to_string(),
+        ..Default::default()
     }
 }
 
@@ -177,14 +190,9 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
                 vehicle: a.name.clone(),
                 lane: a.lane.clone(),
                 driver: name.clone(),
-                speed_mps: c.speed_mps,
-                target_mps: c.command.target_mps,
-                distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
-                advisory: c.command.advisory.to_string(),
-                spat_age_s: c.spat_age_s.unwrap_or(-1.0),
-                light_mode: c.light_mode.to_string(),
                 spat_auth,
                 spat_refused,
+                ..status_of(&c)
             };
             if cmd_pub
                 .send(crate::ros::twist(c.speed_mps, c.yaw_rate))

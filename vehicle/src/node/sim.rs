@@ -127,10 +127,35 @@ fn listen_to_the_light() -> Result<(rosrust::Subscriber, Lamps)> {
     Ok((sub, lamps))
 }
 
+/// Since when `/spat` has disagreed with the world's light; reported once
+/// per spell of [`DISAGREE_REPORT_S`].
+#[derive(Default)]
+struct Disagreement {
+    since: Option<f64>,
+}
+
+impl Disagreement {
+    fn check(&mut self, said: &[(String, LightState)], shown: &[(String, LightState)], t_s: f64) {
+        if said.iter().all(|x| shown.contains(x)) {
+            self.since = None;
+            return;
+        }
+        let since = *self.since.get_or_insert(t_s);
+        if t_s - since >= DISAGREE_REPORT_S {
+            tracing::warn!(spat = ?said, light = ?shown,
+                "for {DISAGREE_REPORT_S} s /spat has disagreed with the light in the world (a forged SPaT, or an edit the simulator was not told of); crossings are judged by the light");
+            self.since = Some(f64::INFINITY);
+        }
+    }
+}
+
 /// Edits of the world's light asked through `~set_plan` (the console asks
 /// the simulator as it asks the RSU), applied by the stepping loop.
+/// An edit waiting for the loop, and where its answer goes.
+type Pending = (rsu::Edit, std::sync::mpsc::Sender<Result<String, String>>);
+
 struct Edits {
-    queue: Arc<Mutex<Vec<(rsu::Edit, std::sync::mpsc::Sender<Result<String, String>>)>>>,
+    queue: Arc<Mutex<Vec<Pending>>>,
     _service: rosrust::Service,
 }
 
@@ -260,11 +285,9 @@ pub fn run(a: &Args) -> Result<()> {
     }
     let sim_time = (a.speed_factor - 1.0).abs() > 1e-9;
     ros_glue::node::init("sim", sim_time)?;
-    let clock_pub = if sim_time {
-        Some(publish::<rosgraph_msgs::Clock>("/clock", 1)?)
-    } else {
-        None
-    };
+    let clock_pub = sim_time
+        .then(|| publish::<rosgraph_msgs::Clock>("/clock", 1))
+        .transpose()?;
     let (spat_sub, lamps) = listen_to_the_light()?;
     let edits = edit_service()?;
     let wires = fleet
@@ -323,21 +346,12 @@ pub fn run(a: &Args) -> Result<()> {
     let sensor_every = ((1.0 / SENSOR_HZ) / dt_s).round().max(1.0) as u64;
     let wall_start = Instant::now();
     let mut k: u64 = 0;
-    let mut disagree_since: Option<f64> = None;
+    let mut watch = Disagreement::default();
     while rosrust::is_ok() {
         edits.apply(&mut fleet);
         let said = lamps.lock().map(|l| l.clone()).unwrap_or_default();
         let shown = fleet.lamps();
-        if said.iter().all(|x| shown.contains(x)) {
-            disagree_since = None;
-        } else {
-            let since = *disagree_since.get_or_insert(fleet.t_s());
-            if fleet.t_s() - since >= DISAGREE_REPORT_S {
-                tracing::warn!(spat = ?said, light = ?shown,
-                    "for {DISAGREE_REPORT_S} s /spat has disagreed with the light in the world (a forged SPaT, or an edit the simulator was not told of); crossings are judged by the light");
-                disagree_since = Some(f64::INFINITY);
-            }
-        }
+        watch.check(&said, &shown, fleet.t_s());
         for (i, w) in wires.iter().enumerate() {
             let (v, yaw) = w.command.lock().map_or((0.0, 0.0), |x| *x);
             fleet.command(i, v, yaw);

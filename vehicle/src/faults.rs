@@ -1,0 +1,394 @@
+//! The fault sweep: randomized runs of the paper's lot under each kind of
+//! fault the radio, the RSU and the GPS can suffer, each beside a clean
+//! twin (same seed, light and drivers), judged by the world's own light.
+//! What must hold: no red-light crossing and no collision, whatever the
+//! fault; what it costs: stops and ∫|a|dt against the clean twin.
+//! `station faults` prints [`sweep`]'s table; pure and seeded.
+
+use std::fmt;
+use std::fmt::Write as _;
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rsu::{Mode, SignalPlan};
+use waypoints::Course;
+
+use crate::driver::DriverKind;
+use crate::dynamics::STOP_MARGIN_M;
+use crate::experiment::{LightConfig, PAPER_CONFIGS};
+use crate::metrics::{figures, reduction_pct};
+use crate::sim::{GpsConfig, SimConfig, SimError, VehicleSpec, World};
+
+/// What goes wrong in a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FaultKind {
+    /// SPaT lost at random, 0–50 % of messages.
+    Loss,
+    /// Every message late by 0–0.7 s, plus up to 0.3 s of jitter.
+    Latency,
+    /// One to three radio outages of 1–20 s.
+    Outage,
+    /// Messages duplicated (0–50 %) and held back behind newer ones (0–30 %).
+    DuplicateReorder,
+    /// The car localises from GPS with 0–0.5 m noise and spikes (0–5 % of
+    /// fixes, 5 m to 10 km: the paper's data has 9.5e7 m/s samples).
+    GpsSpikes,
+    /// The RSU restarts one to three times, down 1–10 s each.
+    RsuRestart,
+}
+
+impl FaultKind {
+    pub const ALL: [Self; 6] = [
+        Self::Loss,
+        Self::Latency,
+        Self::Outage,
+        Self::DuplicateReorder,
+        Self::GpsSpikes,
+        Self::RsuRestart,
+    ];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Loss => "loss 0-50 %",
+            Self::Latency => "latency 0-1 s",
+            Self::Outage => "outages 1-20 s",
+            Self::DuplicateReorder => "duplicate/reorder",
+            Self::GpsSpikes => "GPS noise+spikes",
+            Self::RsuRestart => "RSU restarts",
+        }
+    }
+
+    /// This fault, drawn at random, into a clean config.
+    fn apply(self, rng: &mut Xoshiro256PlusPlus, cfg: &mut SimConfig, t_end_s: f64) {
+        let f = &mut cfg.faults;
+        match self {
+            Self::Loss => f.loss = rng.random::<f64>() * 0.5,
+            Self::Latency => {
+                f.latency_s = rng.random::<f64>() * 0.7;
+                f.jitter_s = rng.random::<f64>() * 0.3;
+            }
+            Self::Outage => {
+                for _ in 0..rng.random_range(1..=3) {
+                    let at = rng.random::<f64>() * t_end_s;
+                    cfg.link_outages_s
+                        .push((at, at + 1.0 + rng.random::<f64>() * 19.0));
+                }
+            }
+            Self::DuplicateReorder => {
+                f.duplicate = rng.random::<f64>() * 0.5;
+                f.reorder = rng.random::<f64>() * 0.3;
+            }
+            Self::GpsSpikes => {
+                cfg.gps = GpsConfig {
+                    rate_hz: 10,
+                    noise_sd_m: rng.random::<f64>() * 0.5,
+                    outlier_prob: rng.random::<f64>() * 0.05,
+                    // Log-uniform from 5 m to 10 km.
+                    outlier_m: 5.0 * 2000f64.powf(rng.random::<f64>()),
+                    localise: true,
+                };
+            }
+            Self::RsuRestart => {
+                for _ in 0..rng.random_range(1..=3) {
+                    let at = rng.random::<f64>() * t_end_s;
+                    f.rsu_restarts_s.push((at, 1.0 + rng.random::<f64>() * 9.0));
+                }
+            }
+        }
+    }
+}
+
+impl fmt::Display for FaultKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What one run did, summed over its cars.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunFigures {
+    pub cars: u32,
+    pub red_light_crossings: u32,
+    /// Steps at which two cars of conflicting approaches were in the
+    /// crossing zone together, or any two cars closer than a car length.
+    pub collisions: u32,
+    pub unfinished: u32,
+    pub stops: u32,
+    /// ∫|a|dt over each car's run, summed, m/s.
+    pub abs_accel: f64,
+}
+
+/// The automated drivers a sweep runs (the human drives by the lamp and
+/// hears no SPaT).
+pub const DRIVERS: [DriverKind; 3] = [
+    DriverKind::Glide,
+    DriverKind::Paper,
+    DriverKind::NonAdaptive,
+];
+
+/// A car on every lane of `course`, at rest just before its first stop,
+/// two laps, driven by `driver`; run to the end and judged.
+pub fn run_one(
+    course: &Course,
+    plan: SignalPlan,
+    driver: DriverKind,
+    cfg: SimConfig,
+) -> Result<RunFigures, SimError> {
+    let route = waypoints::Route::new(course)
+        .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
+    let specs: Vec<VehicleSpec> = route
+        .lanes()
+        .iter()
+        .filter_map(|lane| {
+            let stop = lane.stops().first()?;
+            Some(VehicleSpec {
+                name: format!("{driver}-{}", lane.name),
+                lane: lane.name.clone(),
+                driver,
+                start_m: stop.stop_m - 2.0 * STOP_MARGIN_M,
+                start_speed_mps: 0.0,
+                laps: crate::experiment::LAPS,
+            })
+        })
+        .collect();
+    let conflicting = plan.mode() == Mode::FourWay;
+    let mut world = World::new(course, plan, &specs, cfg)?;
+    let length_m = world.config().limits.length_m;
+    let mut collisions = 0;
+    while !world.done() && world.t_s() < world.config().t_max_s {
+        world.step();
+        let vs = &world.vehicles;
+        for i in 0..vs.len() {
+            for j in (i + 1)..vs.len() {
+                let (a, b) = (&vs[i], &vs[j]);
+                let close = (a.pose.x_m - b.pose.x_m).hypot(a.pose.y_m - b.pose.y_m) < length_m;
+                let both_in_zone = conflicting
+                    && a.spec.lane != b.spec.lane
+                    && world.in_zone(i)
+                    && world.in_zone(j);
+                if close || both_in_zone {
+                    collisions += 1;
+                }
+            }
+        }
+    }
+    let mut out = RunFigures {
+        collisions,
+        ..RunFigures::default()
+    };
+    for v in &world.vehicles {
+        let t: Vec<f64> = v.trajectory.iter().map(|s| s.t_s).collect();
+        let speed: Vec<f64> = v.trajectory.iter().map(|s| s.v_mps).collect();
+        let f = figures(&t, &speed).unwrap_or_default();
+        out.cars += 1;
+        out.red_light_crossings += v.red_light_violations();
+        out.unfinished += u32::from(v.finished_at_s().is_none());
+        out.stops += f.stops;
+        out.abs_accel += f.abs_accel_run;
+    }
+    Ok(out)
+}
+
+/// One kind's row of the sweep's table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub kind: FaultKind,
+    pub runs: u32,
+    pub red_light_crossings: u32,
+    pub collisions: u32,
+    pub unfinished: u32,
+    /// Stops per car, clean twin and faulty.
+    pub stops_clean: f64,
+    pub stops_fault: f64,
+    /// ∫|a|dt per car, m/s: clean twin and faulty.
+    pub abs_accel_clean: f64,
+    pub abs_accel_fault: f64,
+    /// The clean twins' crossings and collisions (must be 0 too).
+    pub clean_crossings: u32,
+}
+
+/// The four-way plan of the sweep: the shipped `sim-four-way` scenario's.
+/// Its 5 s all-red covers a car crossing the lot's 8.3 m zone at the
+/// paper's 2.24 m/s ((8.3 + 2.63) / 2.24 = 4.9 s, the ITE rule of W + L
+/// over v); a 3 s one does not, and conflicting cars then share the zone.
+pub const FOUR_WAY: LightConfig = LightConfig {
+    green_s: 25.0,
+    red_s: 5.0,
+};
+
+/// A random light: one of the paper's three crosswalk configs, or a
+/// four-way plan, at a random point of its cycle.
+fn random_light(rng: &mut Xoshiro256PlusPlus, course: &Course) -> (SignalPlan, f64) {
+    let groups = course.signal_groups();
+    let groups: Vec<&str> = groups.iter().map(String::as_str).collect();
+    let k = rng.random_range(0..=PAPER_CONFIGS.len());
+    let (mode, LightConfig { green_s, red_s }) = match PAPER_CONFIGS.get(k) {
+        Some(c) => (Mode::Crosswalk, *c),
+        None => (Mode::FourWay, FOUR_WAY),
+    };
+    let plan = SignalPlan::fixed(&groups, mode, green_s, red_s)
+        .unwrap_or_else(|_| unreachable!("the paper's plans are valid"));
+    let cycle = plan
+        .phases()
+        .iter()
+        .filter_map(|p| p.duration)
+        .sum::<std::time::Duration>();
+    let offset = rng.random::<f64>() * cycle.as_secs_f64();
+    (plan, offset)
+}
+
+/// `runs` randomized runs of each fault kind, seeded.
+pub fn sweep(course: &Course, runs: u32, seed: u64) -> Result<Vec<Row>, SimError> {
+    let mut rows = Vec::new();
+    for (ki, kind) in FaultKind::ALL.into_iter().enumerate() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ ((ki as u64 + 1) * 0x9E37_79B9));
+        let mut row = Row {
+            kind,
+            runs,
+            red_light_crossings: 0,
+            collisions: 0,
+            unfinished: 0,
+            stops_clean: 0.0,
+            stops_fault: 0.0,
+            abs_accel_clean: 0.0,
+            abs_accel_fault: 0.0,
+            clean_crossings: 0,
+        };
+        let mut cars = 0u32;
+        for _ in 0..runs {
+            let (plan, offset) = random_light(&mut rng, course);
+            let driver = DRIVERS[rng.random_range(0..DRIVERS.len())];
+            let clean = SimConfig {
+                seed: rng.random(),
+                light_offset_s: offset,
+                record: true,
+                t_max_s: 400.0,
+                ..SimConfig::default()
+            };
+            let mut faulty = clean.clone();
+            kind.apply(&mut rng, &mut faulty, 150.0);
+            let c = run_one(course, plan.clone(), driver, clean)?;
+            let f = run_one(course, plan, driver, faulty)?;
+            cars += f.cars;
+            row.red_light_crossings += f.red_light_crossings;
+            row.collisions += f.collisions;
+            row.unfinished += f.unfinished;
+            row.clean_crossings += c.red_light_crossings + c.collisions;
+            row.stops_clean += f64::from(c.stops);
+            row.stops_fault += f64::from(f.stops);
+            row.abs_accel_clean += c.abs_accel;
+            row.abs_accel_fault += f.abs_accel;
+        }
+        let n = f64::from(cars.max(1));
+        row.stops_clean /= n;
+        row.stops_fault /= n;
+        row.abs_accel_clean /= n;
+        row.abs_accel_fault /= n;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The sweep as a table.
+#[must_use]
+pub fn table(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "fault               runs  red crossings  collisions  unfinished  stops/car clean→fault  ∫|a|dt/car clean→fault (m/s)\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{:<18} {:>5}  {:>13}  {:>10}  {:>10}  {:>9.2} → {:<9.2}  {:>8.2} → {:<8.2} ({:+.0} %)",
+            r.kind.name(),
+            r.runs,
+            r.red_light_crossings,
+            r.collisions,
+            r.unfinished,
+            r.stops_clean,
+            r.stops_fault,
+            r.abs_accel_clean,
+            r.abs_accel_fault,
+            (r.abs_accel_fault / r.abs_accel_clean.max(1e-9) - 1.0) * 100.0,
+        );
+    }
+    s
+}
+
+/// Glide under a fixed SPaT loss against the human, per paper config.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LossTarget {
+    pub config: LightConfig,
+    /// ∫|a|dt reduction against the human, %, clean and under loss (the
+    /// mean over the seeds).
+    pub reduction_clean_pct: f64,
+    pub reduction_loss_pct: f64,
+    /// Stops per car, clean and under loss (mean over the seeds).
+    pub stops_clean: f64,
+    pub stops_loss: f64,
+}
+
+impl LossTarget {
+    /// The share of the clean reduction kept under loss.
+    #[must_use]
+    pub fn kept(&self) -> f64 {
+        self.reduction_loss_pct / self.reduction_clean_pct
+    }
+}
+
+/// The target's measurement: each paper config, glide and the human from
+/// the light's start (as the experiment), glide again under `loss` with
+/// `seeds` different loss draws.
+pub fn loss_target(course: &Course, loss: f64, seeds: u32) -> Result<Vec<LossTarget>, SimError> {
+    let mut out = Vec::new();
+    for config in PAPER_CONFIGS {
+        let plan = config.plan(course).map_err(|_| SimError::Bad {
+            field: "light",
+            value: config.to_string(),
+            why: "not a valid plan",
+        })?;
+        let base = SimConfig::default();
+        let human = run_one(course, plan.clone(), DriverKind::Human, base.clone())?;
+        let glide = run_one(course, plan.clone(), DriverKind::Glide, base.clone())?;
+        let (mut accel, mut stops) = (0.0, 0.0);
+        for s in 0..seeds {
+            let mut cfg = base.clone();
+            cfg.seed = 1000 + u64::from(s);
+            cfg.faults.loss = loss;
+            let g = run_one(course, plan.clone(), DriverKind::Glide, cfg)?;
+            accel += g.abs_accel;
+            stops += f64::from(g.stops) / f64::from(g.cars.max(1));
+        }
+        let n = f64::from(seeds.max(1));
+        out.push(LossTarget {
+            config,
+            reduction_clean_pct: reduction_pct(human.abs_accel, glide.abs_accel).unwrap_or(0.0),
+            reduction_loss_pct: reduction_pct(human.abs_accel, accel / n).unwrap_or(0.0),
+            stops_clean: f64::from(glide.stops) / f64::from(glide.cars.max(1)),
+            stops_loss: stops / n,
+        });
+    }
+    Ok(out)
+}
+
+/// The loss target as a table.
+#[must_use]
+pub fn loss_table(loss: f64, rows: &[LossTarget]) -> String {
+    let mut s = format!(
+        "glide under {:.0} % SPaT loss vs the human (∫|a|dt over the run)\nlight   reduction clean  under loss  kept   stops/car clean → loss\n",
+        loss * 100.0
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{:<7} {:>14.1} %  {:>8.1} %  {:>4.0} %  {:>9.2} → {:.2}",
+            r.config.to_string(),
+            r.reduction_clean_pct,
+            r.reduction_loss_pct,
+            r.kept() * 100.0,
+            r.stops_clean,
+            r.stops_loss
+        );
+    }
+    s
+}

@@ -1,0 +1,48 @@
+//! The fault sweep as a test: 200 randomized runs of every fault kind
+//! (SPaT loss 0–50 %, latency 0–1 s, outages, duplicates and reordering,
+//! GPS noise and spikes, RSU restarts) on the paper's lot, each with its
+//! clean twin: no red-light crossing, no collision, every car finishes.
+//! And the target: under 30 % SPaT loss, glide keeps at least 80 % of its
+//! ∫|a|dt reduction against the human, with no stop added.
+
+use vehicle::faults::{loss_table, loss_target, sweep, table};
+
+#[test]
+fn two_hundred_runs_of_every_fault_cross_no_red_and_collide_never() {
+    let course = waypoints::builtin::campus_lot();
+    let rows = sweep(&course, 200, 1).expect("sweep");
+    let shown = table(&rows);
+    eprintln!("{shown}");
+    for r in &rows {
+        assert_eq!(r.runs, 200);
+        assert_eq!(r.red_light_crossings, 0, "{}:\n{shown}", r.kind);
+        assert_eq!(r.collisions, 0, "{}:\n{shown}", r.kind);
+        assert_eq!(r.clean_crossings, 0, "{} (clean twins):\n{shown}", r.kind);
+        assert_eq!(r.unfinished, 0, "{}:\n{shown}", r.kind);
+        // A fault never makes driving smoother than its clean twin by
+        // much (a sweep that injected nothing would read 0 % everywhere).
+        assert!(
+            r.abs_accel_fault >= r.abs_accel_clean * 0.98,
+            "{}:\n{shown}",
+            r.kind
+        );
+    }
+    // The faults are felt: outages and latency cost stops and ∫|a|dt.
+    let outage = rows
+        .iter()
+        .find(|r| r.kind.name().starts_with("outages"))
+        .unwrap();
+    assert!(outage.stops_fault > outage.stops_clean, "{shown}");
+}
+
+#[test]
+fn under_thirty_percent_loss_glide_keeps_its_reduction_and_adds_no_stop() {
+    let course = waypoints::builtin::campus_lot();
+    let rows = loss_target(&course, 0.3, 10).expect("loss target");
+    let shown = loss_table(0.3, &rows);
+    eprintln!("{shown}");
+    for r in &rows {
+        assert!(r.kept() >= 0.8, "{}:\n{shown}", r.config);
+        assert!(r.stops_loss <= r.stops_clean, "{}:\n{shown}", r.config);
+    }
+}
