@@ -86,3 +86,43 @@ pub fn paper_msgs(
         },
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::auth::{Claim, Rejection, Signer, Verifier};
+    use crate::{Controller, Mode, SignalPlan};
+
+    #[test]
+    fn a_signed_spat_verifies_after_the_publisher_numbers_it_and_not_after_an_edit() {
+        let key = ed25519_dalek::SigningKey::from_bytes(&[7; 32]);
+        let mut signer = Signer::new(key.clone(), 1000);
+        let mut verifier = Verifier::new(key.verifying_key());
+        let plan =
+            SignalPlan::fixed(&["northbound", "southbound"], Mode::Crosswalk, 25.0, 25.0).unwrap();
+        let spat = Controller::new(plan, std::time::Duration::ZERO)
+            .snapshot(std::time::Duration::from_secs(3));
+        let epoch = rosrust::Time::from_nanos(1_000_000_000);
+        let mut msg = spat_msg(&spat, "intersection", epoch);
+        sign(&mut msg, &mut signer);
+        // rosrust (and rospy) write their own header.seq as they send.
+        msg.header.seq = 41;
+        let now = msg.header.stamp.seconds();
+        let check = |v: &mut Verifier, m: &SpatMsg| {
+            let claim = Claim {
+                key_id: &m.key_id,
+                seq: m.auth_seq,
+                stamp_s: m.header.stamp.seconds(),
+                signature: &m.signature,
+            };
+            v.check(&claim, &ros_glue::spat_unsigned_bytes(m), now)
+        };
+        assert_eq!(check(&mut verifier, &msg), Ok(()));
+        let mut green = msg.clone();
+        green.auth_seq += 1;
+        green.groups[0].state = SignalGroup::GREEN;
+        green.groups[0].time_left_s = 99.0;
+        assert_eq!(check(&mut verifier, &green), Err(Rejection::Forged));
+        assert_eq!(check(&mut verifier, &msg), Err(Rejection::Replayed));
+    }
+}

@@ -25,6 +25,7 @@ pub mod launch;
 pub mod lesson_cmd;
 pub mod light_cmd;
 pub mod plot;
+pub mod proxy;
 pub mod record_cmd;
 pub mod run_cmd;
 pub mod supervisor;

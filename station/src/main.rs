@@ -90,6 +90,8 @@ enum Command {
         runs: u32,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        #[command(subcommand)]
+        tool: Option<FaultTool>,
     },
     /// Run one ROS node, as the `rsu`, `sim` and `vehicle` binaries do (the
     /// console and `station run` start their nodes this way).
@@ -107,6 +109,37 @@ enum Command {
         dir: Option<PathBuf>,
         #[command(subcommand)]
         command: LessonCmd,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum FaultTool {
+    /// A TCP proxy for the nodes' connections that can delay, stall and
+    /// cut them (the kernel has no netem). Relays one port, or mirrors
+    /// every port a process listens on (a ROS node started with
+    /// `ROS_HOSTNAME` set to the proxy's address). Type `pass`, `delay MS`,
+    /// `stall` or `cut` and enter to switch.
+    #[command(
+        after_help = "Example: station faults proxy --listen 0.0.0.0:11411 --to 127.0.0.1:11412"
+    )]
+    Proxy {
+        /// Where to listen (with --to).
+        #[arg(long, requires = "to", conflicts_with = "mirror_pid")]
+        listen: Option<std::net::SocketAddr>,
+        /// Where to relay to (with --listen).
+        #[arg(long)]
+        to: Option<std::net::SocketAddr>,
+        /// Mirror every port this process listens on (with --listen-ip and
+        /// --to-ip).
+        #[arg(long, requires_all = ["listen_ip", "to_ip"])]
+        mirror_pid: Option<u32>,
+        #[arg(long)]
+        listen_ip: Option<std::net::IpAddr>,
+        #[arg(long)]
+        to_ip: Option<std::net::IpAddr>,
+        /// The mode to start in: pass, "delay MS", stall or cut.
+        #[arg(long, default_value = "pass")]
+        mode: station::proxy::Mode,
     },
 }
 
@@ -522,6 +555,49 @@ fn emit(text: &str) {
     let _ = o.write_all(text.as_bytes()).and_then(|()| o.flush());
 }
 
+/// `station faults proxy`: relay (or mirror) under the mode typed on stdin.
+fn proxy(
+    relay: Option<(std::net::SocketAddr, std::net::SocketAddr)>,
+    mirror: Option<(u32, (std::net::IpAddr, std::net::IpAddr))>,
+    mode: station::proxy::Mode,
+) -> anyhow::Result<bool> {
+    use tokio::io::AsyncBufReadExt as _;
+    let rt = tokio::runtime::Runtime::new()?;
+    rt.block_on(async move {
+        let (tx, rx) = tokio::sync::watch::channel(mode);
+        let serving = match (relay, mirror) {
+            (Some((listen, to)), None) => {
+                tokio::spawn(async move { station::proxy::serve(listen, to, rx).await })
+            }
+            (None, Some((pid, (listen_ip, to_ip)))) => {
+                tokio::spawn(async move { station::proxy::mirror(pid, listen_ip, to_ip, rx).await })
+            }
+            _ => anyhow::bail!(
+                "give --listen and --to, or --mirror-pid with --listen-ip and --to-ip"
+            ),
+        };
+        emit(&format!("mode: {mode}\n"));
+        let mut lines = tokio::io::BufReader::new(tokio::io::stdin()).lines();
+        tokio::select! {
+            done = serving => done??,
+            () = async {
+                while let Ok(Some(line)) = lines.next_line().await {
+                    match line.trim().parse::<station::proxy::Mode>() {
+                        Ok(m) => {
+                            let _ = tx.send(m);
+                            emit(&format!("mode: {m}\n"));
+                        }
+                        Err(e) => eprintln!("{e}"),
+                    }
+                }
+                // Stdin closed: keep relaying until killed.
+                std::future::pending::<()>().await;
+            } => {}
+        }
+        Ok(true)
+    })
+}
+
 /// `station faults`: the sweep's table and the loss target's; false
 /// (exit 1) on any red-light crossing or collision.
 fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
@@ -611,7 +687,23 @@ fn main() -> ExitCode {
             plain,
             for_s,
         }) => light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s),
-        Command::Faults { runs, seed } => faults(runs, seed),
+        Command::Faults {
+            tool:
+                Some(FaultTool::Proxy {
+                    listen,
+                    to,
+                    mirror_pid,
+                    listen_ip,
+                    to_ip,
+                    mode,
+                }),
+            ..
+        } => proxy(listen.zip(to), mirror_pid.zip(listen_ip.zip(to_ip)), mode),
+        Command::Faults {
+            runs,
+            seed,
+            tool: None,
+        } => faults(runs, seed),
         Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
             emit(&s);
             true

@@ -112,6 +112,22 @@ impl Child {
     }
 }
 
+impl Child {
+    /// Kill it and return what it wrote.
+    #[must_use]
+    pub fn kill_and_output(mut self) -> std::process::Output {
+        let _ = self.0.kill();
+        let child = std::mem::replace(&mut self.0, dummy());
+        child
+            .wait_with_output()
+            .unwrap_or_else(|_| std::process::Output {
+                status: std::process::ExitStatus::default(),
+                stdout: Vec::new(),
+                stderr: Vec::new(),
+            })
+    }
+}
+
 fn dummy() -> std::process::Child {
     std::process::Command::new("true")
         .spawn()
@@ -162,6 +178,7 @@ pub struct TwoHosts {
     pub a_ip: String,
     pub b_ip: String,
     pub a_link: String,
+    pub b_link: String,
 }
 
 impl TwoHosts {
@@ -198,6 +215,7 @@ impl TwoHosts {
             a_ip,
             b_ip,
             a_link: la,
+            b_link: lb,
         }
     }
 

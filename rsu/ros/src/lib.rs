@@ -15,16 +15,18 @@ pub mod node;
 
 /// The bytes a SPaT's signature covers: the message as it travels, with
 /// its `signature` field empty (so its key id, sequence number and stamp
-/// are covered with the rest). The RSU signs them, a car verifies them
-/// (`rsu::auth`); both re-encode the message the same way, ROS's
-/// serialization being canonical.
+/// are covered with the rest) and `header.seq` zero (every ROS publisher,
+/// rosrust's and rospy's, writes its own count there as it sends). The RSU
+/// signs them, a car verifies them (`rsu::auth`); both re-encode the
+/// message the same way, ROS's serialization being canonical.
 #[must_use]
 pub fn spat_unsigned_bytes(msg: &msg::intersection_msgs::Spat) -> Vec<u8> {
     use rosrust::RosMsg as _;
-    let unsigned = msg::intersection_msgs::Spat {
+    let mut unsigned = msg::intersection_msgs::Spat {
         signature: Vec::new(),
         ..msg.clone()
     };
+    unsigned.header.seq = 0;
     // Writing into a Vec cannot fail.
     unsigned.encode_vec().unwrap_or_default()
 }

@@ -74,6 +74,89 @@ pub fn subscribe<T: rosrust::Message>(
     rosrust::subscribe(topic, queue, callback).map_err(|e| anyhow!("subscribing {topic}: {e}"))
 }
 
+/// A subscription that starts again when its topic goes quiet. rosrust
+/// connects to each publisher once: a TCP connection that a Wi-Fi drop or
+/// a proxy cut closes is never reopened (the master's publisher list has
+/// not changed). Re-subscribing asks the master again and reconnects, so
+/// a node recovers by itself when the link returns.
+pub struct Watched {
+    topic: String,
+    subscribe: Box<dyn Fn() -> Result<rosrust::Subscriber> + Send>,
+    /// `None` only between dropping the old subscription and making the new.
+    sub: Option<rosrust::Subscriber>,
+    last: std::sync::Arc<std::sync::Mutex<std::time::Instant>>,
+    quiet_after: std::time::Duration,
+    tried: std::time::Instant,
+}
+
+impl std::fmt::Debug for Watched {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Watched")
+            .field("topic", &self.topic)
+            .field("quiet_after", &self.quiet_after)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Watched {
+    /// Whether it is quiet and was re-subscribed just now. Call it often.
+    pub fn check(&mut self) -> Result<bool> {
+        let last = self
+            .last
+            .lock()
+            .map_or_else(|_| std::time::Instant::now(), |l| *l);
+        if last.elapsed() < self.quiet_after || self.tried.elapsed() < self.quiet_after {
+            return Ok(false);
+        }
+        self.tried = std::time::Instant::now();
+        // The old one first: rosrust shares one subscription per topic, so
+        // a second subscriber would join the dead connection.
+        drop(self.sub.take());
+        self.sub = Some((self.subscribe)()?);
+        tracing::info!(topic = %self.topic, "quiet for {:?}: subscribed again", self.quiet_after);
+        Ok(true)
+    }
+
+    /// Publishers connected now.
+    #[must_use]
+    pub fn publisher_count(&self) -> usize {
+        self.sub
+            .as_ref()
+            .map_or(0, rosrust::Subscriber::publisher_count)
+    }
+}
+
+/// [`subscribe`], re-subscribed by [`Watched::check`] when no message has
+/// come for `quiet_after` (wall time).
+pub fn subscribe_watched<T: rosrust::Message>(
+    topic: &str,
+    queue: usize,
+    quiet_after: std::time::Duration,
+    callback: impl Fn(T) + Send + Sync + 'static,
+) -> Result<Watched> {
+    let last = std::sync::Arc::new(std::sync::Mutex::new(std::time::Instant::now()));
+    let callback = std::sync::Arc::new(callback);
+    let (t, l) = (topic.to_owned(), std::sync::Arc::clone(&last));
+    let subscribe = Box::new(move || {
+        let (l, cb) = (std::sync::Arc::clone(&l), std::sync::Arc::clone(&callback));
+        subscribe(&t, queue, move |m: T| {
+            if let Ok(mut at) = l.lock() {
+                *at = std::time::Instant::now();
+            }
+            cb(m);
+        })
+    });
+    let sub = Some(subscribe()?);
+    Ok(Watched {
+        topic: topic.to_owned(),
+        subscribe,
+        sub,
+        last,
+        quiet_after,
+        tried: std::time::Instant::now(),
+    })
+}
+
 /// A parameter's handle; an error names it.
 pub fn param(name: &str) -> Result<rosrust::Parameter> {
     rosrust::param(name).ok_or_else(|| anyhow!("parameter {name}: not a valid name"))

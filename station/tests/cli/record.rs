@@ -359,7 +359,9 @@ fn replay_says_which_fixes_it_skipped_and_why() {
     ]);
     assert!(ok, "{err}");
     assert!(
-        stdout.contains("skipped fixes: 1 not a time and coordinate, 1 not after the fix before, 1 a jump no car can make"),
+        // The 1 km fix is refused by the GPS filter before the speed gate
+        // sees it; no good fix of the real drive is refused.
+        stdout.contains("skipped fixes: 1 not a time and coordinate, 1 not after the fix before, 1 an outlier the GPS filter refused"),
         "{stdout}"
     );
 }

@@ -595,3 +595,275 @@ fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
         "fell back at a SPaT age of {age:.3} s"
     );
 }
+
+/// The attacker: forges all-green SPaT (unsigned, and with a made-up
+/// signature under the RSU's key id), and replays real SPaT, 1 s old (in
+/// the stamp window: a replay) and 10 s old (stale). Prints what car1 says
+/// of its SPaT each second.
+const ROGUE_PY: &str = r#"
+import collections, os, rospy
+from intersection_msgs.msg import Spat, SignalGroup, VehicleStatus
+rospy.init_node("rogue", anonymous=True)
+pub = rospy.Publisher("/spat", Spat, queue_size=10)
+heard = collections.deque(maxlen=400)
+def real(m):
+    if m._connection_header.get("callerid", "") != rospy.get_name():
+        heard.append((rospy.get_time(), m))
+rospy.Subscriber("/spat", Spat, real)
+def status(m):
+    print("AUTH %s|%d|%s" % (m.spat_auth, m.spat_refused, m.light_mode), flush=True)
+rospy.Subscriber("/car1/status", VehicleStatus, status)
+key_id = os.environ["KEY_ID"]
+rate = rospy.Rate(20)
+k = 0
+while not rospy.is_shutdown():
+    k += 1
+    s = Spat(intersection="intersection", phase_count=10**6 + k, mode="crosswalk", cycle_s=50.0)
+    s.header.stamp = rospy.Time.now()
+    for name in ["northbound", "southbound"]:
+        s.groups.append(SignalGroup(name=name, state=SignalGroup.GREEN, time_left_s=20.0,
+                                    next_state=SignalGroup.RED, next_duration_s=30.0))
+    if k % 2 == 0:
+        s.key_id = key_id
+        s.auth_seq = 2**63 + k
+        s.signature = os.urandom(64)
+    pub.publish(s)
+    now = rospy.get_time()
+    for age in (1.0, 10.0):
+        old = [m for (t, m) in heard if now - t >= age]
+        if old and k % 4 == 0:
+            pub.publish(old[-1])
+    rate.sleep()
+"#;
+
+/// A car given the RSU's public key, under a rogue publisher forging and
+/// replaying `/spat` on real ROS: no red-light crossing (judged by the
+/// simulator's own light), every kind of attack refused and counted in
+/// the car's status.
+#[test]
+fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let dir = scratch(port);
+    let py = python_msgs(&dir);
+    let keys = dir.join("keys");
+    let _ = std::fs::remove_dir_all(&keys);
+    let made = Command::new(bin("rsu"))
+        .args(["keygen"])
+        .arg(&keys)
+        .output()
+        .expect("rsu keygen");
+    assert!(made.status.success(), "{made:?}");
+    let said = String::from_utf8_lossy(&made.stdout);
+    let key_id = said
+        .split_whitespace()
+        .nth(2)
+        .expect("the key id is printed")
+        .to_owned();
+    let secret = std::fs::read_to_string(keys.join("spat.key")).expect("key");
+    assert!(!said.contains(secret.trim()), "keygen printed the secret");
+    let sim = Child::spawn(
+        ros_env(&mut Command::new(bin("sim")), port)
+            .args([
+                "--speed-factor",
+                "5",
+                "--cars",
+                "car1:northbound,car2:southbound",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    let _rsu = Child::spawn(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args(["--sim-time", "--epoch-s", "1", "--spat-key"])
+            .arg(keys.join("spat.key"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let cars: Vec<Child> = [("car1", "northbound"), ("car2", "southbound")]
+        .iter()
+        .map(|(name, lane)| {
+            Child::spawn(
+                ros_env(&mut Command::new(bin("vehicle")), port)
+                    .args([
+                        "--sim-time",
+                        "--name",
+                        name,
+                        "--lane",
+                        lane,
+                        "--spat-pubkey",
+                    ])
+                    .arg(keys.join("spat.pub"))
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::null()),
+            )
+        })
+        .collect();
+    let script = dir.join("rogue.py");
+    std::fs::write(&script, ROGUE_PY).expect("script");
+    let rogue = Child::spawn(
+        ros_env(&mut Command::new("/usr/bin/python3"), port)
+            .arg(&script)
+            .env("PYTHONPATH", &py)
+            .env("KEY_ID", &key_id)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    let out = sim
+        .wait_timeout(Duration::from_secs(120))
+        .expect("the sim ends");
+    let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("summary");
+    drop(cars);
+    let said = rogue.kill_and_output();
+    let said = String::from_utf8_lossy(&said.stdout);
+    let last = said
+        .lines()
+        .filter_map(|l| l.strip_prefix("AUTH "))
+        .last()
+        .unwrap_or_else(|| panic!("car1 said nothing of its SPaT:\n{said}"));
+    for car in &summary.cars {
+        assert!(car.finished, "{car:?}");
+        assert_eq!(car.red_light_violations, 0, "{car:?}\ncar1: {last}");
+    }
+    for kind in ["unsigned", "forged", "replayed", "stale"] {
+        assert!(last.contains(kind), "no {kind} refusal counted: {last}");
+    }
+    let refused: u64 = last
+        .split('|')
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .expect("spat_refused");
+    assert!(refused > 50, "{last}");
+}
+
+/// Whether `log` says `what` after its first `from` bytes.
+fn logged_after(log: &str, from: usize, what: &str) -> bool {
+    log.get(from..).is_some_and(|rest| rest.contains(what))
+}
+
+/// The RSU (and master) on one host, a car and its simulator on another.
+/// The RSU advertises a second address of the car's host (`ROS_HOSTNAME`),
+/// where `station faults proxy` mirrors its ports, so every connection to
+/// it (its XML-RPC, `/spat`, its service) runs through the proxy. At ×2:
+/// stalled 2 s, the car predicts the light; cut 5 s, it falls back to
+/// stopping at the line; passed again, it reads the light fresh. No
+/// red-light crossing (judged by the simulator's own light, which starts
+/// with the RSU's), and it finishes its lap.
+#[test]
+fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
+    use std::io::Write as _;
+    let _serial = serial();
+    if !system_tests::netns_tests_enabled() {
+        return;
+    }
+    let n = free_port() % 200 + 20;
+    let hosts = system_tests::TwoHosts::new(n);
+    let proxy_ip = format!("10.231.{n}.3");
+    let ok = Command::new("ip")
+        .args([
+            "-n",
+            &hosts.b,
+            "addr",
+            "add",
+            &format!("{proxy_ip}/24"),
+            "dev",
+            &hosts.b_link,
+        ])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(ok, "adding the proxy's address");
+    let master = format!("http://{}:11311/", hosts.a_ip);
+    let home = std::env::temp_dir().join(format!("ros-home-px{n}"));
+    let mut rsu = system_tests::TwoHosts::command(&hosts.a, &bin("rsu"));
+    let rsu = Child::spawn(
+        rsu.args(["--embedded-master", "--sim-time", "--epoch-s", "1"])
+            .env("ROS_MASTER_URI", &master)
+            .env("ROS_HOSTNAME", &proxy_ip)
+            .env_remove("ROS_IP")
+            .env("ROS_HOME", &home)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let mut proxy = system_tests::TwoHosts::command(&hosts.b, &bin("station"));
+    let mut proxy = Child::spawn(
+        proxy
+            .args(["faults", "proxy", "--mirror-pid", &rsu.0.id().to_string()])
+            .args(["--listen-ip", &proxy_ip, "--to-ip", &hosts.a_ip])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let mut control = proxy.0.stdin.take().expect("proxy stdin");
+    let mut say = |mode: &str| {
+        writeln!(control, "{mode}").expect("proxy control");
+        control.flush().expect("proxy control");
+    };
+    std::thread::sleep(Duration::from_millis(1500));
+    let env = |cmd: &mut Command| {
+        cmd.env("ROS_MASTER_URI", &master)
+            .env("ROS_IP", &hosts.b_ip)
+            .env("ROS_HOME", &home)
+            .stdin(Stdio::null());
+    };
+    let mut sim = system_tests::TwoHosts::command(&hosts.b, &bin("sim"));
+    env(&mut sim);
+    let sim = Child::spawn(
+        sim.args(["--cars", "car1:northbound", "--laps", "1", "--max-s", "200"])
+            .args(["--speed-factor", "2"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    let log = std::env::temp_dir().join(format!("vehicle-px{n}.log"));
+    let mut car = system_tests::TwoHosts::command(&hosts.b, &bin("vehicle"));
+    env(&mut car);
+    let _car = Child::spawn(
+        car.args(["--sim-time", "--name", "car1", "--lane", "northbound"])
+            .env("RUST_LOG", "info")
+            .stdout(Stdio::null())
+            .stderr(std::fs::File::create(&log).expect("log file")),
+    );
+    let read = || std::fs::read_to_string(&log).unwrap_or_default();
+    let now = || read().len();
+    // The light reaches the car through the proxy.
+    let flowing = (0..150).any(|_| {
+        std::thread::sleep(Duration::from_millis(100));
+        read().contains("light=fresh")
+    });
+    assert!(flowing, "no SPaT through the proxy:\n{}", read());
+    std::thread::sleep(Duration::from_secs(3));
+    let stalled_at = now();
+    say("stall");
+    std::thread::sleep(Duration::from_secs(2));
+    say("pass");
+    std::thread::sleep(Duration::from_secs(3));
+    let cut_at = now();
+    say("cut");
+    std::thread::sleep(Duration::from_secs(5));
+    let passed_at = now();
+    say("pass");
+    let out = sim
+        .wait_timeout(Duration::from_secs(150))
+        .expect("the sim ends");
+    let text = read();
+    assert!(
+        logged_after(&text, stalled_at, "light=predicted"),
+        "no prediction while stalled:\n{text}"
+    );
+    assert!(
+        logged_after(&text, cut_at, "light=fallback"),
+        "no fallback while cut:\n{text}"
+    );
+    assert!(
+        logged_after(&text, passed_at, "light=fresh"),
+        "no recovery after the cut:\n{text}"
+    );
+    let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("summary");
+    let car = &summary.cars[0];
+    assert_eq!(car.red_light_violations, 0, "{car:?}");
+    assert!(car.finished, "{car:?}");
+    drop(rsu);
+}

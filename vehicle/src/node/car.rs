@@ -47,6 +47,9 @@ pub struct Args {
     pub spat_pubkey: Option<std::path::PathBuf>,
 }
 
+/// Without a SPaT for this long (wall time), the subscription starts again.
+const SPAT_QUIET: std::time::Duration = std::time::Duration::from_secs(1);
+
 /// The SPaT this car accepts: all of it, or only what verifies.
 #[derive(Debug)]
 enum Gate {
@@ -157,15 +160,22 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     )?;
     let ob = Arc::clone(&onboard);
     let g = Arc::clone(&gate);
-    let _spat = subscribe("/spat", 2, move |s: intersection_msgs::Spat| {
-        let t = rosrust::now().seconds();
-        let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
-        if admitted {
-            if let Ok(mut ob) = ob.lock() {
-                ob.on_spat(crate::ros::heard(&s, t));
+    // Re-subscribed after a second without a SPaT: a link that dropped
+    // and came back is reconnected (rosrust would not).
+    let mut spat = ros_glue::node::subscribe_watched(
+        "/spat",
+        2,
+        SPAT_QUIET,
+        move |s: intersection_msgs::Spat| {
+            let t = rosrust::now().seconds();
+            let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
+            if admitted {
+                if let Ok(mut ob) = ob.lock() {
+                    ob.on_spat(crate::ros::heard(&s, t));
+                }
             }
-        }
-    })?;
+        },
+    )?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
     let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
@@ -175,6 +185,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     let dt = 1.0 / a.rate_hz;
     let mut last_advisory = None;
     while rosrust::is_ok() {
+        spat.check()?;
         let now = rosrust::now();
         let control = onboard
             .lock()
