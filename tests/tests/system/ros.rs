@@ -722,7 +722,7 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
     let last = said
         .lines()
         .filter_map(|l| l.strip_prefix("AUTH "))
-        .last()
+        .next_back()
         .unwrap_or_else(|| panic!("car1 said nothing of its SPaT:\n{said}"));
     for car in &summary.cars {
         assert!(car.finished, "{car:?}");
@@ -737,6 +737,39 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
         .and_then(|n| n.parse().ok())
         .expect("spat_refused");
     assert!(refused > 50, "{last}");
+}
+
+/// The RSU (hosting the master) on host `a`, advertising `proxy_ip`, and
+/// `station faults proxy` on host `b` mirroring its ports there; the
+/// proxy's stdin switches its mode.
+fn proxied_rsu(
+    hosts: &system_tests::TwoHosts,
+    proxy_ip: &str,
+    master: &str,
+    home: &std::path::Path,
+) -> (Child, Child, std::process::ChildStdin) {
+    let mut rsu = system_tests::TwoHosts::command(&hosts.a, &bin("rsu"));
+    let rsu = Child::spawn(
+        rsu.args(["--embedded-master", "--sim-time", "--epoch-s", "1"])
+            .env("ROS_MASTER_URI", master)
+            .env("ROS_HOSTNAME", proxy_ip)
+            .env_remove("ROS_IP")
+            .env("ROS_HOME", home)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let mut proxy = system_tests::TwoHosts::command(&hosts.b, &bin("station"));
+    let mut proxy = Child::spawn(
+        proxy
+            .args(["faults", "proxy", "--mirror-pid", &rsu.0.id().to_string()])
+            .args(["--listen-ip", proxy_ip, "--to-ip", &hosts.a_ip])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let control = proxy.0.stdin.take().expect("proxy stdin");
+    (rsu, proxy, control)
 }
 
 /// Whether `log` says `what` after its first `from` bytes.
@@ -777,27 +810,7 @@ fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
     assert!(ok, "adding the proxy's address");
     let master = format!("http://{}:11311/", hosts.a_ip);
     let home = std::env::temp_dir().join(format!("ros-home-px{n}"));
-    let mut rsu = system_tests::TwoHosts::command(&hosts.a, &bin("rsu"));
-    let rsu = Child::spawn(
-        rsu.args(["--embedded-master", "--sim-time", "--epoch-s", "1"])
-            .env("ROS_MASTER_URI", &master)
-            .env("ROS_HOSTNAME", &proxy_ip)
-            .env_remove("ROS_IP")
-            .env("ROS_HOME", &home)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
-    let mut proxy = system_tests::TwoHosts::command(&hosts.b, &bin("station"));
-    let mut proxy = Child::spawn(
-        proxy
-            .args(["faults", "proxy", "--mirror-pid", &rsu.0.id().to_string()])
-            .args(["--listen-ip", &proxy_ip, "--to-ip", &hosts.a_ip])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
-    let mut control = proxy.0.stdin.take().expect("proxy stdin");
+    let (rsu, _proxy, mut control) = proxied_rsu(&hosts, &proxy_ip, &master, &home);
     let mut say = |mode: &str| {
         writeln!(control, "{mode}").expect("proxy control");
         control.flush().expect("proxy control");

@@ -102,6 +102,25 @@ impl Gate {
     }
 }
 
+/// `/spat` through the gate into the onboard logic; re-subscribed after
+/// [`SPAT_QUIET`] without one, so a link that dropped and came back is
+/// reconnected (rosrust would not).
+fn listen_to_spat(
+    gate: &Arc<Mutex<Gate>>,
+    onboard: &Arc<Mutex<Onboard>>,
+) -> Result<ros_glue::node::Watched> {
+    let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
+    ros_glue::node::subscribe_watched("/spat", 2, SPAT_QUIET, move |s: intersection_msgs::Spat| {
+        let t = rosrust::now().seconds();
+        let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
+        if admitted {
+            if let Ok(mut ob) = ob.lock() {
+                ob.on_spat(crate::ros::heard(&s, t));
+            }
+        }
+    })
+}
+
 /// The status fields that come from one control step.
 fn status_of(c: &crate::onboard::Control) -> intersection_msgs::VehicleStatus {
     intersection_msgs::VehicleStatus {
@@ -158,24 +177,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             }
         },
     )?;
-    let ob = Arc::clone(&onboard);
-    let g = Arc::clone(&gate);
-    // Re-subscribed after a second without a SPaT: a link that dropped
-    // and came back is reconnected (rosrust would not).
-    let mut spat = ros_glue::node::subscribe_watched(
-        "/spat",
-        2,
-        SPAT_QUIET,
-        move |s: intersection_msgs::Spat| {
-            let t = rosrust::now().seconds();
-            let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
-            if admitted {
-                if let Ok(mut ob) = ob.lock() {
-                    ob.on_spat(crate::ros::heard(&s, t));
-                }
-            }
-        },
-    )?;
+    let mut spat = listen_to_spat(&gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
     let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
