@@ -456,5 +456,5 @@ pub fn run(a: &Args) -> Result<()> {
             i64::try_from(wait.as_nanos()).unwrap_or(i64::MAX),
         ));
     }
-    Ok(())
+    ros_glue::node::check_not_displaced()
 }

@@ -36,16 +36,74 @@ pub fn course(arg: &str) -> Result<(waypoints::Course, waypoints::Route)> {
 /// Join ROS as node `name`. With `sim_time`, first set `/use_sim_time` at
 /// the master, so the node follows `/clock` whichever node starts first
 /// (rosrust reads the parameter once, when the node starts).
+///
+/// A name another live node holds is refused: ROS1's master would shut
+/// that node down (a second `rsu` would silently stop the real light).
 pub fn init(name: &str, sim_time: bool) -> Result<()> {
+    let uri = crate::master::master_uri();
+    let master = rosrust::api::Master::new(&uri, &format!("/{name}"), "http://127.0.0.1:0/")
+        .map_err(|e| anyhow!("reaching the ROS master at {uri}: {e}"))?;
+    let full = full_name(name);
+    if let Ok(holder) = master.lookup_node(&full) {
+        if alive(&holder) {
+            return Err(anyhow!(
+                "another node is already running as {full} (at {holder}); starting this one would make the master shut it down: stop that one first, or name this one apart (--name)"
+            ));
+        }
+    }
     if sim_time {
-        let uri = crate::master::master_uri();
-        rosrust::api::Master::new(&uri, &format!("/{name}"), "http://127.0.0.1:0/")
-            .map_err(|e| anyhow!("reaching the ROS master at {uri}: {e}"))?
+        master
             .set_param("/use_sim_time", &true)
             .map_err(|e| anyhow!("setting /use_sim_time at {uri}: {e}"))?;
     }
     rosrust::try_init_with_options(name, false)
         .map_err(|e| anyhow!("starting the ROS node {name:?}: {e}"))
+}
+
+/// `name` as the master knows it (a leading slash).
+fn full_name(name: &str) -> String {
+    if name.starts_with('/') {
+        name.to_owned()
+    } else {
+        format!("/{name}")
+    }
+}
+
+/// Whether a node's XML-RPC URI answers a connection (within 300 ms).
+fn alive(node_uri: &str) -> bool {
+    use std::net::ToSocketAddrs as _;
+    let Ok(url) = url::Url::parse(node_uri) else {
+        return false;
+    };
+    let (Some(host), Some(port)) = (url.host_str(), url.port()) else {
+        return false;
+    };
+    (host, port)
+        .to_socket_addrs()
+        .ok()
+        .and_then(|mut a| a.next())
+        .is_some_and(|a| {
+            std::net::TcpStream::connect_timeout(&a, std::time::Duration::from_millis(300)).is_ok()
+        })
+}
+
+/// Why a node's loop ended. Our nodes take no signal through rosrust (a
+/// signal ends the process), so a loop that stops because rosrust stopped
+/// was stopped by the master: another node registered under this name.
+/// That is an error, named, so the station's process table shows it.
+pub fn check_not_displaced() -> Result<()> {
+    if rosrust::is_ok() {
+        return Ok(());
+    }
+    let name = rosrust::name();
+    let uri = crate::master::master_uri();
+    let holder = rosrust::api::Master::new(&uri, "/station_probe", "http://127.0.0.1:0/")
+        .ok()
+        .and_then(|m| m.lookup_node(&name).ok())
+        .unwrap_or_else(|| "an unknown address".to_owned());
+    Err(anyhow!(
+        "the ROS master shut this node down: another node registered as {name} (at {holder})"
+    ))
 }
 
 /// Advertise `topic`; an error names it.

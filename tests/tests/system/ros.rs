@@ -880,3 +880,51 @@ fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
     assert!(car.finished, "{car:?}");
     drop(rsu);
 }
+
+/// A second node named `/rsu` would make the master shut the real one
+/// down. A second `rsu` refuses to start, naming the one that runs; a
+/// foreign node (rospy) that takes the name anyway makes the real one exit
+/// with an error that says so, for the station's process table.
+#[test]
+fn a_second_node_named_rsu_is_refused_or_reported() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let mut first = Child::spawn(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped()),
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    let second = ros_env(&mut Command::new(bin("rsu")), port)
+        .output()
+        .expect("a second rsu");
+    let said = String::from_utf8_lossy(&second.stderr);
+    assert!(!second.status.success(), "{said}");
+    assert!(
+        said.contains("another node is already running as /rsu"),
+        "{said}"
+    );
+    assert!(
+        first.0.try_wait().expect("wait").is_none(),
+        "the first rsu was stopped"
+    );
+    let taker = Child::spawn(
+        ros_env(&mut Command::new("/usr/bin/python3"), port)
+            .args(["-c", "import rospy; rospy.init_node('rsu'); rospy.spin()"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null()),
+    );
+    let out = first
+        .wait_timeout(Duration::from_secs(20))
+        .expect("the real rsu is shut down");
+    drop(taker);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{said}");
+    assert!(
+        said.contains("the ROS master shut this node down: another node registered as /rsu"),
+        "{said}"
+    );
+}

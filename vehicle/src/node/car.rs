@@ -228,5 +228,5 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         }
         rate.sleep();
     }
-    Ok(())
+    ros_glue::node::check_not_displaced()
 }

@@ -381,6 +381,7 @@ pub fn run(a: &Args) -> Result<()> {
             std::thread::sleep(wait);
         }
     }
+    ros_glue::node::check_not_displaced()?;
     write_summary(&fleet.summary(), a.summary.as_deref())
 }
 
