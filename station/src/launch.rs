@@ -194,6 +194,20 @@ pub struct LaunchFile {
     /// Where the binaries are on remote hosts (an absolute path).
     #[serde(default)]
     pub remote_bin_dir: Option<PathBuf>,
+    /// Signed SPaT: the RSU signs with `spat_key`, the cars accept only
+    /// what verifies with `spat_pubkey` (from `rsu keygen DIR`; relative
+    /// paths are beside the launch file, and a car on another machine
+    /// reads the same path there).
+    #[serde(default)]
+    pub security: Option<Security>,
+}
+
+/// The SPaT key pair of a session.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Security {
+    pub spat_key: PathBuf,
+    pub spat_pubkey: PathBuf,
 }
 
 /// A checked launch file with its course, loaded once.
@@ -208,6 +222,32 @@ pub struct Launch {
     pub route: waypoints::Route,
     /// The light's plan over the course's signal groups, validated.
     pub plan: PlanConfig,
+    /// The SPaT key files (secret, public), resolved and checked.
+    pub keys: Option<(PathBuf, PathBuf)>,
+}
+
+/// The key pair: both readable, the secret private to its owner, and the
+/// public key the secret's own.
+fn check_keys(k: &Security, dir: Option<&Path>, source: &str) -> Result<(PathBuf, PathBuf)> {
+    let resolve = |p: &Path| match dir {
+        Some(d) if p.is_relative() => d.join(p),
+        _ => p.to_owned(),
+    };
+    let (secret, public) = (resolve(&k.spat_key), resolve(&k.spat_pubkey));
+    let key = rsu::auth::keyfile::load_secret(&secret)
+        .map_err(|e| anyhow!("{source}: security.spat_key: {e}"))?;
+    let public_key = rsu::auth::keyfile::load_public(&public)
+        .map_err(|e| anyhow!("{source}: security.spat_pubkey: {e}"))?;
+    if key.verifying_key() != public_key {
+        bail!(
+            "{source}: security.spat_pubkey: {} is not the public key of {} (key ids {} and {})",
+            public.display(),
+            secret.display(),
+            rsu::auth::key_id(&public_key),
+            rsu::auth::key_id(&key.verifying_key())
+        );
+    }
+    Ok((secret, public))
 }
 
 /// Most laps a simulated session may ask for (a lap of the lot is a
@@ -236,6 +276,13 @@ fn check_vehicles(file: &LaunchFile, course: &waypoints::Course, source: &str) -
         }
         if file.vehicles[..i].iter().any(|o| o.name == v.name) {
             bail!("{at}.name: {:?} is used twice", v.name);
+        }
+        if ["rsu", "sim"].contains(&v.name.as_str()) {
+            bail!(
+                "{at}.name: {:?} is the name of the session's {} node (two nodes of one name: the master would shut one down)",
+                v.name,
+                v.name
+            );
         }
         if course.lane(&v.lane).is_none() {
             let lanes: Vec<&str> = course.lanes.iter().map(|l| l.name.as_str()).collect();
@@ -360,6 +407,11 @@ impl Launch {
             b.args().map_err(|e| anyhow!("{source}: {e:#}"))?;
         }
         check_vehicles(&file, &course, source)?;
+        let keys = file
+            .security
+            .as_ref()
+            .map(|k| check_keys(k, dir.as_deref(), source))
+            .transpose()?;
         for (i, o) in file.ssh_options.iter().enumerate() {
             if o.is_empty() || o.contains(['\n', '\r', '\0']) {
                 bail!("{source}: ssh_options[{i}]: {o:?} is not an ssh argument");
@@ -403,6 +455,7 @@ impl Launch {
             course,
             route,
             plan,
+            keys,
         })
     }
 
@@ -500,6 +553,9 @@ impl Launch {
         if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
             rsu.extend(args);
         }
+        if let Some((secret, _)) = &self.keys {
+            rsu.extend(["--spat-key".into(), secret.display().to_string()]);
+        }
         out.push(spec("rsu", Node::Rsu, rsu));
         for v in &f.vehicles {
             let mut args = vec![
@@ -515,6 +571,9 @@ impl Launch {
             }
             if sim_time {
                 args.push("--sim-time".into());
+            }
+            if let Some((_, public)) = &self.keys {
+                args.extend(["--spat-pubkey".into(), public.display().to_string()]);
             }
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
             if let DriverChoice::Lesson(n) = v.driver {

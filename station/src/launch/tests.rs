@@ -143,6 +143,17 @@ fn broken_launch_files_fail_at_load_with_file_field_and_value() {
             "red_s: 1e9 }",
             "light.red_s: 1000000000 s is not a duration",
         ),
+        // The safety floors, named.
+        (
+            "green_s: 25,",
+            "green_s: 1e-9,",
+            "light.green_s: 0.000000001 s is under the minimum green of 4 s",
+        ),
+        (
+            "{ name: car2,",
+            "{ name: rsu,",
+            "vehicles[1].name: \"rsu\" is the name of the session's rsu node",
+        ),
         (
             "{ name: car2,",
             "{ name: car1,",
@@ -222,5 +233,48 @@ fn a_relative_course_is_read_beside_the_launch_file() {
     let l = Launch::load(&path.display().to_string()).unwrap();
     assert_eq!(l.course_arg, dir.join("lot.yaml").display().to_string());
     assert_eq!(l.course.name, "campus-lot");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_launch_file_signs_the_spat_with_a_checked_key_pair() {
+    let dir = std::env::temp_dir().join(format!("launch-keys-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let keys = rsu::auth::keyfile::generate_into(&dir.join("keys")).unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml");
+    let text = std::fs::read_to_string(scenario).unwrap()
+        + "security: { spat_key: keys/spat.key, spat_pubkey: keys/spat.pub }\n";
+    let file = dir.join("signed.yaml");
+    std::fs::write(&file, &text).unwrap();
+    let l = Launch::load(&file.display().to_string()).unwrap();
+    let specs = l.processes(&Programs::BinDir("/bin".into()), None);
+    let has = |i: usize, flag: &str, path: &Path| {
+        specs[i]
+            .args
+            .windows(2)
+            .any(|w| w[0] == flag && Path::new(&w[1]) == path)
+    };
+    assert!(has(1, "--spat-key", &keys.secret), "{:?}", specs[1].args);
+    assert!(has(2, "--spat-pubkey", &keys.public), "{:?}", specs[2].args);
+    // Another pair's public key is refused, naming both files.
+    let other = rsu::auth::keyfile::generate_into(&dir.join("other")).unwrap();
+    std::fs::write(&file, text.replace("keys/spat.pub", "other/spat.pub")).unwrap();
+    let err = Launch::load(&file.display().to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("security.spat_pubkey"), "{err}");
+    assert!(err.contains("is not the public key of"), "{err}");
+    assert!(err.contains(&other.key_id), "{err}");
+    // A secret others may read is refused.
+    use std::os::unix::fs::PermissionsExt as _;
+    std::fs::set_permissions(&keys.secret, std::fs::Permissions::from_mode(0o640)).unwrap();
+    std::fs::write(&file, &text).unwrap();
+    let err = Launch::load(&file.display().to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("security.spat_key") && err.contains("chmod 600"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
