@@ -346,12 +346,8 @@ pub fn run(a: &Args) -> Result<()> {
         return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
     }
     let transports = Boards::transports(a)?;
-    ros_glue::master::default_to_loopback();
     // Kept for the node's life: the master's thread runs until the process ends.
-    let master = ros_glue::master::ensure(a.embedded_master)?;
-    if master.is_some() {
-        tracing::info!(uri = %ros_glue::master::master_uri(), "hosting an embedded ROS master");
-    }
+    let _master = ros_glue::master::start(a.embedded_master)?;
     ros_glue::node::init(&a.name, a.sim_time)?;
     let epoch = a.epoch_s.map_or_else(rosrust::now, |t| {
         rosrust::Time::from_nanos((t * 1e9).round() as i64)

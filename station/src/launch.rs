@@ -410,7 +410,7 @@ impl Launch {
         let keys = file
             .security
             .as_ref()
-            .map(|k| check_keys(k, dir.as_deref(), source))
+            .map(|k| check_keys(k, dir, source))
             .transpose()?;
         for (i, o) in file.ssh_options.iter().enumerate() {
             if o.is_empty() || o.contains(['\n', '\r', '\0']) {

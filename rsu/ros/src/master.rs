@@ -100,6 +100,18 @@ pub fn spawn(addr: SocketAddr) -> Result<EmbeddedMaster> {
     ))
 }
 
+/// What a node does first: loopback unless told otherwise
+/// ([`default_to_loopback`]), then [`ensure`] a master, saying so when it
+/// hosts one. Keep the result for the node's life.
+pub fn start(embed: bool) -> Result<Option<EmbeddedMaster>> {
+    default_to_loopback();
+    let master = ensure(embed)?;
+    if master.is_some() {
+        tracing::info!(uri = %master_uri(), "hosting an embedded ROS master");
+    }
+    Ok(master)
+}
+
 /// Use the master at `ROS_MASTER_URI` if it answers; otherwise, if
 /// `embed` allows, host one there. `None`: an existing master is used.
 pub fn ensure(embed: bool) -> Result<Option<EmbeddedMaster>> {

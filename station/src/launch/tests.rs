@@ -143,17 +143,6 @@ fn broken_launch_files_fail_at_load_with_file_field_and_value() {
             "red_s: 1e9 }",
             "light.red_s: 1000000000 s is not a duration",
         ),
-        // The safety floors, named.
-        (
-            "green_s: 25,",
-            "green_s: 1e-9,",
-            "light.green_s: 0.000000001 s is under the minimum green of 4 s",
-        ),
-        (
-            "{ name: car2,",
-            "{ name: rsu,",
-            "vehicles[1].name: \"rsu\" is the name of the session's rsu node",
-        ),
         (
             "{ name: car2,",
             "{ name: car1,",
@@ -217,6 +206,27 @@ fn broken_launch_files_fail_at_load_with_file_field_and_value() {
     }
 }
 
+/// The light's safety floors and the session's node names, at load.
+#[test]
+fn floors_and_node_names_are_checked_at_load() {
+    let cases = [
+        (
+            "green_s: 25,",
+            "green_s: 1e-9,",
+            "light.green_s: 0.000000001 s is under the minimum green of 4 s",
+        ),
+        (
+            "{ name: car2,",
+            "{ name: rsu,",
+            "vehicles[1].name: \"rsu\" is the name of the session's rsu node",
+        ),
+    ];
+    for (from, to, want) in cases {
+        let err = broken(from, to);
+        assert!(err.contains(want), "{to:?}: want {want:?} in\n{err}");
+    }
+}
+
 #[test]
 fn a_relative_course_is_read_beside_the_launch_file() {
     let dir = std::env::temp_dir().join(format!("launch-rel-{}", std::process::id()));
@@ -266,8 +276,11 @@ fn a_launch_file_signs_the_spat_with_a_checked_key_pair() {
     assert!(err.contains("is not the public key of"), "{err}");
     assert!(err.contains(&other.key_id), "{err}");
     // A secret others may read is refused.
-    use std::os::unix::fs::PermissionsExt as _;
-    std::fs::set_permissions(&keys.secret, std::fs::Permissions::from_mode(0o640)).unwrap();
+    std::fs::set_permissions(
+        &keys.secret,
+        std::os::unix::fs::PermissionsExt::from_mode(0o640),
+    )
+    .unwrap();
     std::fs::write(&file, &text).unwrap();
     let err = Launch::load(&file.display().to_string())
         .unwrap_err()

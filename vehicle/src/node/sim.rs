@@ -278,11 +278,7 @@ fn fleet(a: &Args) -> Result<Fleet> {
 /// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
 pub fn run(a: &Args) -> Result<()> {
     let mut fleet = fleet(a)?;
-    ros_glue::master::default_to_loopback();
-    let master = ros_glue::master::ensure(a.embedded_master)?;
-    if master.is_some() {
-        tracing::info!(uri = %ros_glue::master::master_uri(), "hosting an embedded ROS master");
-    }
+    let _master = ros_glue::master::start(a.embedded_master)?;
     let sim_time = (a.speed_factor - 1.0).abs() > 1e-9;
     ros_glue::node::init("sim", sim_time)?;
     let clock_pub = sim_time
