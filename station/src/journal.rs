@@ -11,11 +11,11 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use waypoints::record::{Mark, Recorder, RecorderConfig};
 use waypoints::LatLon;
 
-const MAGIC: &str = "# intersection-station recording journal v1";
+use waypoints::record::{journal_line, JOURNAL_MAGIC as MAGIC};
 
 /// An open journal.
 #[derive(Debug)]
@@ -50,7 +50,7 @@ impl Journal {
     }
 
     fn line(&mut self, tag: char, p: LatLon) -> Result<()> {
-        writeln!(self.file, "{tag} {} {}", p.lat_deg, p.lon_deg)
+        writeln!(self.file, "{}", journal_line(tag, p))
             .and_then(|()| self.file.sync_data())
             .with_context(|| format!("{}: writing", self.path.display()))
     }
@@ -95,56 +95,9 @@ pub struct Recovered {
 pub fn recover(path: &Path, config: RecorderConfig) -> Result<Recovered> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read the journal", path.display()))?;
-    let complete = text.ends_with('\n');
-    let mut lines: Vec<&str> = text.lines().collect();
-    let torn = if complete {
-        None
-    } else {
-        lines.pop().map(str::to_owned)
-    };
-    if lines.first() != Some(&MAGIC) {
-        bail!(
-            "{}:1: not a recording journal (expected {MAGIC:?})",
-            path.display()
-        );
-    }
-    let lane = lines
-        .get(1)
-        .and_then(|l| l.strip_prefix("lane "))
-        .ok_or_else(|| anyhow!("{}:2: expected `lane <name>`", path.display()))?;
-    let mut rec = Recorder::new(lane, config);
-    for (i, line) in lines.iter().enumerate().skip(2) {
-        let bad = || {
-            anyhow!(
-                "{}:{}: {line:?} is not `P|B|E <lat> <lon>`",
-                path.display(),
-                i + 1
-            )
-        };
-        let mut f = line.split_whitespace();
-        let (tag, lat, lon) = (
-            f.next().ok_or_else(bad)?,
-            f.next().ok_or_else(bad)?,
-            f.next().ok_or_else(bad)?,
-        );
-        let p = LatLon::new(
-            lat.parse().map_err(|_| bad())?,
-            lon.parse().map_err(|_| bad())?,
-        );
-        if let Some(why) = p.problem() {
-            bail!("{}:{}: {why}", path.display(), i + 1);
-        }
-        match tag {
-            "P" => rec.restore_point(p),
-            "B" => rec.mark(Mark::Begin, p),
-            "E" => rec.mark(Mark::End, p),
-            _ => return Err(bad()),
-        }
-    }
-    Ok(Recovered {
-        recorder: rec,
-        torn,
-    })
+    let (recorder, torn) =
+        waypoints::record::parse_journal(&text, &path.display().to_string(), config)?;
+    Ok(Recovered { recorder, torn })
 }
 
 #[cfg(test)]

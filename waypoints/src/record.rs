@@ -265,10 +265,128 @@ impl Recorder {
     }
 }
 
+/// The first line of a recording journal (the station writes one as a
+/// student records, so a crash loses at most the line being written).
+pub const JOURNAL_MAGIC: &str = "# intersection-station recording journal v1";
+
+/// One journal line for a waypoint (`P`) or a mark (`B`, `E`).
+#[must_use]
+pub fn journal_line(tag: char, p: LatLon) -> String {
+    format!("{tag} {} {}", p.lat_deg, p.lon_deg)
+}
+
+/// Why a journal could not be read back; `line` counts from 1.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum JournalError {
+    #[error("{file}:1: not a recording journal (expected {JOURNAL_MAGIC:?})")]
+    NotAJournal { file: String },
+    #[error("{file}:2: expected `lane <name>`")]
+    NoLane { file: String },
+    #[error("{file}:{line}: {text:?} is not `P|B|E <lat> <lon>`")]
+    BadLine {
+        file: String,
+        line: usize,
+        text: String,
+    },
+    #[error("{file}:{line}: {why}")]
+    BadPoint {
+        file: String,
+        line: usize,
+        why: String,
+    },
+}
+
+/// A journal's text read back into a recorder, and its torn last line
+/// (the write a crash interrupted), if any. `source` names it in errors.
+pub fn parse_journal(
+    text: &str,
+    source: &str,
+    config: RecorderConfig,
+) -> Result<(Recorder, Option<String>), JournalError> {
+    let mut lines: Vec<&str> = text.lines().collect();
+    let torn = if text.ends_with('\n') {
+        None
+    } else {
+        lines.pop().map(str::to_owned)
+    };
+    let file = source.to_owned();
+    if lines.first() != Some(&JOURNAL_MAGIC) {
+        return Err(JournalError::NotAJournal { file });
+    }
+    let Some(lane) = lines.get(1).and_then(|l| l.strip_prefix("lane ")) else {
+        return Err(JournalError::NoLane { file });
+    };
+    let mut rec = Recorder::new(lane, config);
+    for (i, line) in lines.iter().enumerate().skip(2) {
+        let bad = || JournalError::BadLine {
+            file: file.clone(),
+            line: i + 1,
+            text: (*line).to_owned(),
+        };
+        let mut f = line.split_whitespace();
+        let (Some(tag), Some(lat), Some(lon), None) = (f.next(), f.next(), f.next(), f.next())
+        else {
+            return Err(bad());
+        };
+        let (Ok(lat), Ok(lon)) = (lat.parse(), lon.parse()) else {
+            return Err(bad());
+        };
+        let p = LatLon::new(lat, lon);
+        if let Some(why) = p.problem() {
+            return Err(JournalError::BadPoint {
+                file,
+                line: i + 1,
+                why,
+            });
+        }
+        match tag {
+            "P" => rec.restore_point(p),
+            "B" => rec.mark(Mark::Begin, p),
+            "E" => rec.mark(Mark::End, p),
+            _ => return Err(bad()),
+        }
+    }
+    Ok((rec, torn))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geodesy::{Enu, LocalFrame};
+
+    #[test]
+    fn a_journal_reads_back_and_junk_is_named_by_line() {
+        let p = LatLon::new(42.472, -83.25);
+        let text = format!(
+            "{JOURNAL_MAGIC}\nlane north\n{}\n{}\nP 42.4",
+            journal_line('P', p),
+            journal_line('B', p)
+        );
+        let (rec, torn) = parse_journal(&text, "j", RecorderConfig::default()).unwrap();
+        assert_eq!((rec.points(), rec.marks().0), (&[p][..], Some(p)));
+        assert_eq!(torn.as_deref(), Some("P 42.4"));
+        let err = parse_journal(
+            &format!("{JOURNAL_MAGIC}\nlane n\nP 1 2 3\n"),
+            "j",
+            RecorderConfig::default(),
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "j:3: \"P 1 2 3\" is not `P|B|E <lat> <lon>`"
+        );
+        let err = parse_journal(
+            &format!("{JOURNAL_MAGIC}\nlane n\nP 95 2\n"),
+            "j",
+            RecorderConfig::default(),
+        )
+        .unwrap_err();
+        assert!(err.to_string().starts_with("j:3: "), "{err}");
+        assert!(matches!(
+            parse_journal("lane n\n", "j", RecorderConfig::default()),
+            Err(JournalError::NotAJournal { .. })
+        ));
+    }
 
     /// A drive north at 2 m/s, 10 Hz, with ±5 cm noise (the paper's receiver
     /// wandered by millimetres while standing), a 40 m GPS jump
