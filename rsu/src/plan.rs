@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 /// TimeMark) cannot say "ends in more than an hour", so neither do we.
 pub const MAX_PHASE_S: f64 = 3600.0;
 
+// ANCHOR: floors
 /// Shortest green a plan may configure, seconds. Signal timing practice
 /// (ITE Traffic Signal Timing Manual, FHWA 2008, §5.3.2; MUTCD 2009
 /// §4D.26) gives vehicles a minimum green of 4–7 s so that a driver who
@@ -22,6 +23,7 @@ pub const MIN_GREEN_S: f64 = 4.0;
 /// car that entered on the last of a green leaves the zone before the
 /// crossing approach goes; four-way mode can never run without it.
 pub const MIN_CLEARANCE_S: f64 = 1.0;
+// ANCHOR_END: floors
 
 /// What one signal group shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

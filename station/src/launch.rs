@@ -370,8 +370,14 @@ impl Launch {
                 path.parent().map(Path::to_path_buf),
             )
         };
-        let file: LaunchFile = waypoints::yaml::from_str(&text, arg)?;
-        Self::check(file, arg, dir.as_deref())
+        Self::parse(&text, arg, dir.as_deref())
+    }
+
+    /// Check the text of a launch file; `source` names it in errors, `dir`
+    /// is where its relative paths start.
+    pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Self> {
+        let file: LaunchFile = waypoints::yaml::from_str(text, source)?;
+        Self::check(file, source, dir)
     }
 
     fn check(file: LaunchFile, source: &str, dir: Option<&Path>) -> Result<Self> {

@@ -274,6 +274,7 @@ pub struct LightInput {
 }
 
 impl LightInput {
+    // ANCHOR: view
     /// The light now: fresh within `timeout_s`, then predicted within
     /// [`PREDICT_FOR_S`] (unless an edit was pending), then fallback.
     #[must_use]
@@ -300,6 +301,7 @@ impl LightInput {
             age_s: age,
         }
     }
+    // ANCHOR_END: view
 }
 
 #[cfg(test)]

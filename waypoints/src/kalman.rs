@@ -35,9 +35,9 @@ pub struct KalmanConfig {
     pub rejects_to_reset: u32,
     /// Velocity uncertainty at the start, m/s.
     pub initial_speed_sd_mps: f64,
-    /// Fixes accepted in a row before a (re)start is trusted: the first
+    /// Fixes accepted since a (re)start before it is trusted: the first
     /// fix may itself be a spike, and then the good ones look like spikes
-    /// until the reset.
+    /// until the reset. (A spike refused later does not unsettle it.)
     pub fixes_to_settle: u32,
 }
 
@@ -91,8 +91,8 @@ impl Kalman {
         }
     }
 
-    /// Whether the estimate is trusted: enough fixes accepted in a row
-    /// since the filter (re)started.
+    /// Whether the estimate is trusted: enough fixes accepted since the
+    /// filter (re)started.
     #[must_use]
     pub fn settled(&self) -> bool {
         self.state.is_some() && self.accepted_in_row >= self.config.fixes_to_settle
@@ -157,7 +157,6 @@ impl Kalman {
         // NaN (a degenerate innovation) is refused too.
         if d2.is_nan() || d2 > self.config.gate_chi2 {
             self.rejects_in_row += 1;
-            self.accepted_in_row = 0;
             if self.rejects_in_row >= self.config.rejects_to_reset {
                 self.start(t_s, z);
                 return Gated::Reset;

@@ -291,3 +291,49 @@ fn a_launch_file_signs_the_spat_with_a_checked_key_pair() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A launch file mangled at random, from the shipped scenarios: cut short,
+/// bytes dropped, junk put in, a value swapped for another kind. The
+/// loader answers each with a launch or an error that names the file;
+/// never a panic. (The launch loader lives in this binary crate, whose
+/// dependencies are too heavy to build under cargo-fuzz's sanitizers in
+/// CI's time; this is its stable-toolchain fuzzer.)
+mod mangled {
+    use super::*;
+    use proptest::prelude::*;
+
+    const JUNK: [&str; 12] = [
+        "", "-1", "1e999", "NaN", "~", "[]", "{}", "\"\"", "\u{0}", "builtin:", "- x", ": :",
+    ];
+
+    fn mangle(text: &str, cut: usize, drop: (usize, usize), junk: (usize, usize)) -> String {
+        let mut b: Vec<char> = text.chars().collect();
+        let n = b.len().max(1);
+        let (at, len) = (drop.0 % n, drop.1 % 8);
+        b.drain(at.min(b.len())..(at + len).min(b.len()));
+        let at = junk.0 % b.len().max(1);
+        let mut s: String = b.iter().collect();
+        if s.is_char_boundary(at) {
+            s.insert_str(at, JUNK[junk.1 % JUNK.len()]);
+        }
+        let cut = cut % (s.len() + 1);
+        s.chars().take(cut.max(s.len() / 2)).collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4000))]
+        #[test]
+        fn a_mangled_launch_file_is_an_error_or_a_launch_never_a_panic(
+            which in 0usize..BUILTIN.len(),
+            cut in any::<usize>(),
+            drop in (any::<usize>(), any::<usize>()),
+            junk in (any::<usize>(), any::<usize>()),
+        ) {
+            let text = mangle(BUILTIN[which].1, cut, drop, junk);
+            if let Err(e) = Launch::parse(&text, "mangled.yaml", None) {
+                let msg = format!("{e:#}");
+                prop_assert!(msg.contains("mangled.yaml"), "{msg}");
+            }
+        }
+    }
+}
