@@ -136,13 +136,18 @@ pub fn subscribe<T: rosrust::Message>(
 /// connects to each publisher once: a TCP connection that a Wi-Fi drop or
 /// a proxy cut closes is never reopened (the master's publisher list has
 /// not changed). Re-subscribing asks the master again and reconnects, so
-/// a node recovers by itself when the link returns.
+/// a node recovers by itself when the link returns. The master may be
+/// behind the same dead link, and a call to it can hang for minutes: the
+/// re-subscription runs on its own thread, never on the caller's (a car's
+/// control loop must not wait on it).
 pub struct Watched {
     topic: String,
-    subscribe: Box<dyn Fn() -> Result<rosrust::Subscriber> + Send>,
-    /// `None` only between dropping the old subscription and making the new.
-    sub: Option<rosrust::Subscriber>,
-    last: std::sync::Arc<std::sync::Mutex<std::time::Instant>>,
+    subscribe: std::sync::Arc<dyn Fn() -> Result<rosrust::Subscriber> + Send + Sync>,
+    sub: std::sync::Arc<std::sync::Mutex<Option<rosrust::Subscriber>>>,
+    /// When the last message came; `None` before the first (a topic with
+    /// no publisher yet is not quiet: the master tells when one appears).
+    last: std::sync::Arc<std::sync::Mutex<Option<std::time::Instant>>>,
+    busy: std::sync::Arc<std::sync::atomic::AtomicBool>,
     quiet_after: std::time::Duration,
     tried: std::time::Instant,
 }
@@ -157,59 +162,83 @@ impl std::fmt::Debug for Watched {
 }
 
 impl Watched {
-    /// Whether it is quiet and was re-subscribed just now. Call it often.
-    pub fn check(&mut self) -> Result<bool> {
-        let last = self
-            .last
-            .lock()
-            .map_or_else(|_| std::time::Instant::now(), |l| *l);
-        if last.elapsed() < self.quiet_after || self.tried.elapsed() < self.quiet_after {
-            return Ok(false);
+    /// If the topic has been quiet for `quiet_after` (and no attempt is
+    /// under way or was made within it), start subscribing again in the
+    /// background; whether it did. Returns at once; call it often.
+    pub fn check(&mut self) -> bool {
+        use std::sync::atomic::Ordering;
+        let Some(last) = self.last.lock().ok().and_then(|l| *l) else {
+            return false;
+        };
+        if last.elapsed() < self.quiet_after
+            || self.tried.elapsed() < self.quiet_after
+            || self.busy.swap(true, Ordering::AcqRel)
+        {
+            return false;
         }
         self.tried = std::time::Instant::now();
-        // The old one first: rosrust shares one subscription per topic, so
-        // a second subscriber would join the dead connection.
-        drop(self.sub.take());
-        self.sub = Some((self.subscribe)()?);
-        tracing::info!(topic = %self.topic, "quiet for {:?}: subscribed again", self.quiet_after);
-        Ok(true)
+        let (sub, subscribe, busy) = (
+            std::sync::Arc::clone(&self.sub),
+            std::sync::Arc::clone(&self.subscribe),
+            std::sync::Arc::clone(&self.busy),
+        );
+        let (topic, quiet) = (self.topic.clone(), self.quiet_after);
+        std::thread::spawn(move || {
+            if let Ok(mut s) = sub.lock() {
+                // The old one first: rosrust shares one subscription per
+                // topic, so a second subscriber would join the dead one.
+                drop(s.take());
+                match subscribe() {
+                    Ok(new) => {
+                        *s = Some(new);
+                        tracing::info!(%topic, "quiet for {quiet:?}: subscribed again");
+                    }
+                    Err(e) => tracing::warn!("{e:#}"),
+                }
+            }
+            busy.store(false, Ordering::Release);
+        });
+        true
     }
 
-    /// Publishers connected now.
+    /// Publishers connected now (0 while it subscribes again).
     #[must_use]
     pub fn publisher_count(&self) -> usize {
         self.sub
-            .as_ref()
-            .map_or(0, rosrust::Subscriber::publisher_count)
+            .try_lock()
+            .ok()
+            .and_then(|s| s.as_ref().map(rosrust::Subscriber::publisher_count))
+            .unwrap_or(0)
     }
 }
 
-/// [`subscribe`], re-subscribed by [`Watched::check`] when no message has
-/// come for `quiet_after` (wall time).
+/// [`subscribe`], subscribed again by [`Watched::check`] once it has been
+/// quiet for `quiet_after` (wall time) after a first message.
 pub fn subscribe_watched<T: rosrust::Message>(
     topic: &str,
     queue: usize,
     quiet_after: std::time::Duration,
     callback: impl Fn(T) + Send + Sync + 'static,
 ) -> Result<Watched> {
-    let last = std::sync::Arc::new(std::sync::Mutex::new(std::time::Instant::now()));
+    let last = std::sync::Arc::new(std::sync::Mutex::new(None));
     let callback = std::sync::Arc::new(callback);
     let (t, l) = (topic.to_owned(), std::sync::Arc::clone(&last));
-    let subscribe = Box::new(move || {
+    let subscribe = std::sync::Arc::new(move || {
         let (l, cb) = (std::sync::Arc::clone(&l), std::sync::Arc::clone(&callback));
         subscribe(&t, queue, move |m: T| {
             if let Ok(mut at) = l.lock() {
-                *at = std::time::Instant::now();
+                *at = Some(std::time::Instant::now());
             }
             cb(m);
         })
     });
-    let sub = Some(subscribe()?);
+    let sub = std::sync::Arc::new(std::sync::Mutex::new(Some(subscribe()?)));
     Ok(Watched {
         topic: topic.to_owned(),
         subscribe,
         sub,
         last,
+        busy: std::sync::Arc::default(),
         quiet_after,
         tried: std::time::Instant::now(),
     })

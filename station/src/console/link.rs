@@ -11,7 +11,7 @@ use anyhow::{anyhow, Result};
 use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
-use ros_glue::node::subscribe;
+use ros_glue::node::subscribe_watched;
 
 use super::{Action, Approach, Board, Car};
 
@@ -23,15 +23,44 @@ const SIM_SET_PLAN: &str = "/sim/set_plan";
 /// How long to wait for the RSU's service to appear.
 const SERVICE_WAIT: Duration = Duration::from_secs(5);
 
-/// Subscriptions kept alive for the console's life.
+/// A topic quiet this long is subscribed again (rosrust does not reconnect
+/// a publisher whose connection a Wi-Fi drop closed).
+const QUIET: Duration = Duration::from_secs(3);
+
+/// Subscriptions kept alive for the console's life, and the thread that
+/// subscribes again to any that goes quiet.
 pub struct Link {
-    subs: Vec<rosrust::Subscriber>,
+    count: usize,
+    stop: Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl std::fmt::Debug for Link {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Link({} subscriptions)", self.subs.len())
+        write!(f, "Link({} subscriptions)", self.count)
     }
+}
+
+impl Drop for Link {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+/// Keep `subs` alive, checking them twice a second, until the link drops.
+fn watch(subs: Vec<ros_glue::node::Watched>) -> Link {
+    let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let count = subs.len();
+    let s = Arc::clone(&stop);
+    std::thread::spawn(move || {
+        let mut subs = subs;
+        while !s.load(std::sync::atomic::Ordering::Relaxed) {
+            for w in &mut subs {
+                w.check();
+            }
+            std::thread::sleep(Duration::from_millis(500));
+        }
+    });
+    Link { count, stop }
 }
 
 /// Join the ROS graph as node `station` and forward what it hears.
@@ -40,7 +69,7 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
     ros_glue::node::init("station", false)?;
     let mut subs = Vec::new();
     let t = tx.clone();
-    subs.push(subscribe("/spat", 2, move |s: Spat| {
+    subs.push(subscribe_watched("/spat", 2, QUIET, move |s: Spat| {
         let lights = s
             .groups
             .iter()
@@ -53,22 +82,28 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
         let _ = t.send(Action::Lights(lights));
     })?);
     let t = tx.clone();
-    subs.push(subscribe("/rsu/light_link", 2, move |l: LightLink| {
-        let _ = t.send(Action::Board(Board {
-            transport: l.transport,
-            state: l.state,
-            last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
-            fallback: l.fallback,
-            last_log: l.last_log,
-        }));
-    })?);
+    subs.push(subscribe_watched(
+        "/rsu/light_link",
+        2,
+        QUIET,
+        move |l: LightLink| {
+            let _ = t.send(Action::Board(Board {
+                transport: l.transport,
+                state: l.state,
+                last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
+                fallback: l.fallback,
+                last_log: l.last_log,
+            }));
+        },
+    )?);
     let positions: Arc<Mutex<HashMap<String, (f64, f64)>>> = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
-        subs.push(subscribe(
+        subs.push(subscribe_watched(
             &format!("/{name}/gps"),
             2,
+            QUIET,
             move |f: NavSatFix| {
                 let _ = t.send(Action::Gps {
                     car: n.clone(),
@@ -79,9 +114,10 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
         )?);
         let p = Arc::clone(&positions);
         let n = name.clone();
-        subs.push(subscribe(
+        subs.push(subscribe_watched(
             &format!("/{name}/odom"),
             2,
+            QUIET,
             move |o: Odometry| {
                 if let Ok(mut p) = p.lock() {
                     p.insert(n.clone(), (o.pose.pose.position.x, o.pose.pose.position.y));
@@ -95,9 +131,10 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             lane.clone(),
             driver.clone(),
         );
-        subs.push(subscribe(
+        subs.push(subscribe_watched(
             &format!("/{name}/status"),
             2,
+            QUIET,
             move |s: VehicleStatus| {
                 let position = p.lock().ok().and_then(|p| p.get(&n).copied());
                 let car = Car {
@@ -118,7 +155,7 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             },
         )?);
     }
-    Ok(Link { subs })
+    Ok(watch(subs))
 }
 
 /// Ask the RSU for a plan on a worker thread; the answer comes back as an

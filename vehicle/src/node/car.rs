@@ -187,7 +187,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     let dt = 1.0 / a.rate_hz;
     let mut last_advisory = None;
     while rosrust::is_ok() {
-        spat.check()?;
+        spat.check();
         let now = rosrust::now();
         let control = onboard
             .lock()
