@@ -20,6 +20,11 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
+/// Start `cmd` with its output thrown away (killed when dropped).
+fn quiet(cmd: &mut Command) -> Child {
+    Child::spawn(cmd.stdout(Stdio::null()).stderr(Stdio::null()))
+}
+
 fn ros_env(cmd: &mut Command, port: u16) -> &mut Command {
     cmd.env("ROS_MASTER_URI", format!("http://127.0.0.1:{port}/"))
         .env("ROS_IP", "127.0.0.1")
@@ -48,12 +53,10 @@ enum Order {
 fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) -> RunSummary {
     let (mode, green, red) = light;
     let rsu = || {
-        Child::spawn(
+        quiet(
             ros_env(&mut Command::new(bin("rsu")), port)
                 .args(["--epoch-s", "1", "--sim-time", "--mode", mode])
-                .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null()),
+                .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()]),
         )
     };
     let sim = || {
@@ -79,20 +82,15 @@ fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) 
         [("car1", "northbound"), ("car2", "southbound")]
             .iter()
             .map(|(name, lane)| {
-                Child::spawn(
-                    ros_env(&mut Command::new(bin("vehicle")), port)
-                        .args([
-                            "--name",
-                            name,
-                            "--lane",
-                            lane,
-                            "--driver",
-                            "glide",
-                            "--sim-time",
-                        ])
-                        .stdout(Stdio::null())
-                        .stderr(Stdio::null()),
-                )
+                quiet(ros_env(&mut Command::new(bin("vehicle")), port).args([
+                    "--name",
+                    name,
+                    "--lane",
+                    lane,
+                    "--driver",
+                    "glide",
+                    "--sim-time",
+                ]))
             })
             .collect()
     };
@@ -224,12 +222,7 @@ fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
 /// A real roscore on a free port, up and answering.
 fn roscore() -> (u16, Child) {
     let port = free_port();
-    let core = Child::spawn(
-        ros_env(&mut Command::new("roscore"), port)
-            .args(["-p", &port.to_string()])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let core = quiet(ros_env(&mut Command::new("roscore"), port).args(["-p", &port.to_string()]));
     for _ in 0..100 {
         if ros_env(&mut Command::new("rostopic"), port)
             .arg("list")
@@ -267,12 +260,12 @@ fn real_ros_tools_decode_the_rsu_topics() {
             .expect("rostopic runs");
         String::from_utf8_lossy(&out.stdout).into_owned()
     };
-    let _rsu = Child::spawn(
-        ros_env(&mut Command::new(bin("rsu")), port)
-            .args(["--green-s", "30", "--red-s", "30"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let _rsu = quiet(ros_env(&mut Command::new(bin("rsu")), port).args([
+        "--green-s",
+        "30",
+        "--red-s",
+        "30",
+    ]));
     let state = rostopic(&["echo", "-n", "1", "/light/northbound/state"]);
     assert!(state.contains("data: True"), "{state}");
     let next = rostopic(&[
@@ -321,27 +314,17 @@ fn rostopic_reads_the_light_boards_link_from_the_rsu() {
     let (port, _core) = roscore();
     let py = python_msgs(&scratch(port));
     let board = format!("127.0.0.1:{}", free_port());
-    let _rsu = Child::spawn(
-        ros_env(&mut Command::new(bin("rsu")), port)
-            .args([
-                "--green-s",
-                "30",
-                "--red-s",
-                "30",
-                "--rosserial-tcp",
-                &board,
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
-    let _emulator = Child::spawn(
-        Command::new(bin("station"))
-            .args([
-                "light", "emulate", "--plain", "--for-s", "60", "--tcp", &board,
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let _rsu = quiet(ros_env(&mut Command::new(bin("rsu")), port).args([
+        "--green-s",
+        "30",
+        "--red-s",
+        "30",
+        "--rosserial-tcp",
+        &board,
+    ]));
+    let _emulator = quiet(Command::new(bin("station")).args([
+        "light", "emulate", "--plain", "--for-s", "60", "--tcp", &board,
+    ]));
     // The status goes out every second: wait for the board to be served.
     let connected = (0..15).find_map(|_| {
         let out = ros_env(&mut Command::new("timeout"), port)
@@ -373,25 +356,16 @@ fn a_late_subscriber_hears_the_light_while_ros_time_stands_still() {
     }
     let (port, _core) = roscore();
     let py = python_msgs(&scratch(port));
-    let _clock = Child::spawn(
-        ros_env(&mut Command::new("rostopic"), port)
-            .args([
-                "pub",
-                "-r",
-                "10",
-                "/clock",
-                "rosgraph_msgs/Clock",
-                "clock: {secs: 1}",
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
-    let _rsu = Child::spawn(
-        ros_env(&mut Command::new(bin("rsu")), port)
-            .args(["--sim-time", "--epoch-s", "1"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let _clock = quiet(ros_env(&mut Command::new("rostopic"), port).args([
+        "pub",
+        "-r",
+        "10",
+        "/clock",
+        "rosgraph_msgs/Clock",
+        "clock: {secs: 1}",
+    ]));
+    let _rsu =
+        quiet(ros_env(&mut Command::new(bin("rsu")), port).args(["--sim-time", "--epoch-s", "1"]));
     // Long enough for the rsu to be up, publish, and fall asleep.
     std::thread::sleep(Duration::from_secs(4));
     let out = ros_env(&mut Command::new("timeout"), port)
@@ -436,12 +410,10 @@ fn a_car_stops_at_a_red_light_published_from_rospy() {
     let py = python_msgs(&dir);
     let script = dir.join("red.py");
     std::fs::write(&script, RED_LIGHT_PY).expect("script");
-    let _light = Child::spawn(
+    let _light = quiet(
         ros_env(&mut Command::new("/usr/bin/python3"), port)
             .arg(&script)
-            .env("PYTHONPATH", &py)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
+            .env("PYTHONPATH", &py),
     );
     let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).expect("course");
     let stop = route.lane("northbound").expect("lane").stops()[0].stop_m;
@@ -458,19 +430,14 @@ fn a_car_stops_at_a_red_light_published_from_rospy() {
             .stdout(Stdio::piped())
             .stderr(Stdio::null()),
     );
-    let _car = Child::spawn(
-        ros_env(&mut Command::new(bin("vehicle")), port)
-            .args([
-                "--name",
-                "car1",
-                "--lane",
-                "northbound",
-                "--driver",
-                "non-adaptive",
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let _car = quiet(ros_env(&mut Command::new(bin("vehicle")), port).args([
+        "--name",
+        "car1",
+        "--lane",
+        "northbound",
+        "--driver",
+        "non-adaptive",
+    ]));
     let out = sim
         .wait_timeout(Duration::from_secs(90))
         .expect("the sim ends");
@@ -523,26 +490,18 @@ fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
     let log = std::env::temp_dir().join(format!("vehicle-ns{n}.log"));
     let mut rsu = system_tests::TwoHosts::command(&hosts.a, &bin("rsu"));
     env(&mut rsu, &hosts.a_ip);
-    let _rsu = Child::spawn(
-        rsu.args(["--embedded-master"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
-    );
+    let _rsu = quiet(rsu.args(["--embedded-master"]));
     std::thread::sleep(Duration::from_millis(800));
     let mut sim = system_tests::TwoHosts::command(&hosts.b, &bin("sim"));
     env(&mut sim, &hosts.b_ip);
-    let _sim = Child::spawn(
-        sim.args([
-            "--cars",
-            "car1:northbound:10",
-            "--laps",
-            "0",
-            "--max-s",
-            "60",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null()),
-    );
+    let _sim = quiet(sim.args([
+        "--cars",
+        "car1:northbound:10",
+        "--laps",
+        "0",
+        "--max-s",
+        "60",
+    ]));
     let mut car = system_tests::TwoHosts::command(&hosts.b, &bin("vehicle"));
     env(&mut car, &hosts.b_ip);
     let file = std::fs::File::create(&log).expect("log file");
@@ -676,17 +635,15 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
             .stdout(Stdio::piped())
             .stderr(Stdio::null()),
     );
-    let _rsu = Child::spawn(
+    let _rsu = quiet(
         ros_env(&mut Command::new(bin("rsu")), port)
             .args(["--sim-time", "--epoch-s", "1", "--spat-key"])
-            .arg(keys.join("spat.key"))
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
+            .arg(keys.join("spat.key")),
     );
     let cars: Vec<Child> = [("car1", "northbound"), ("car2", "southbound")]
         .iter()
         .map(|(name, lane)| {
-            Child::spawn(
+            quiet(
                 ros_env(&mut Command::new(bin("vehicle")), port)
                     .args([
                         "--sim-time",
@@ -696,9 +653,7 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
                         lane,
                         "--spat-pubkey",
                     ])
-                    .arg(keys.join("spat.pub"))
-                    .stdout(Stdio::null())
-                    .stderr(Stdio::null()),
+                    .arg(keys.join("spat.pub")),
             )
         })
         .collect();
@@ -749,24 +704,20 @@ fn proxied_rsu(
     home: &std::path::Path,
 ) -> (Child, Child, std::process::ChildStdin) {
     let mut rsu = system_tests::TwoHosts::command(&hosts.a, &bin("rsu"));
-    let rsu = Child::spawn(
+    let rsu = quiet(
         rsu.args(["--embedded-master", "--sim-time", "--epoch-s", "1"])
             .env("ROS_MASTER_URI", master)
             .env("ROS_HOSTNAME", proxy_ip)
             .env_remove("ROS_IP")
             .env("ROS_HOME", home)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
+            .stdin(Stdio::null()),
     );
     let mut proxy = system_tests::TwoHosts::command(&hosts.b, &bin("station"));
-    let mut proxy = Child::spawn(
+    let mut proxy = quiet(
         proxy
             .args(["faults", "proxy", "--mirror-pid", &rsu.0.id().to_string()])
             .args(["--listen-ip", proxy_ip, "--to-ip", &hosts.a_ip])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
+            .stdin(Stdio::piped()),
     );
     let control = proxy.0.stdin.take().expect("proxy stdin");
     (rsu, proxy, control)
@@ -911,11 +862,9 @@ fn a_second_node_named_rsu_is_refused_or_reported() {
         first.0.try_wait().expect("wait").is_none(),
         "the first rsu was stopped"
     );
-    let taker = Child::spawn(
+    let taker = quiet(
         ros_env(&mut Command::new("/usr/bin/python3"), port)
-            .args(["-c", "import rospy; rospy.init_node('rsu'); rospy.spin()"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null()),
+            .args(["-c", "import rospy; rospy.init_node('rsu'); rospy.spin()"]),
     );
     let out = first
         .wait_timeout(Duration::from_secs(20))
