@@ -154,6 +154,12 @@ const BRAKE_ONSET: f64 = 0.9;
 /// Below this speed a car's arrival is judged from rest, m/s.
 const MOVING: f64 = 0.5;
 
+/// A moving car goes on into a green only if it reaches the line this long
+/// before the green ends, s; otherwise it stops while it still can. Without
+/// it a car whose arrival and the green's end fall in the same 50 ms step
+/// enters on red (a yellow's job, which this light does not have).
+const ARRIVE_SPARE_S: f64 = 0.5;
+
 /// A standing car pulls away into a green only with this much of it to
 /// spare beyond its estimated arrival, s: the estimate (constant comfort
 /// acceleration) ignores the jerk limit and the speed loop's lag, and a
@@ -207,7 +213,11 @@ pub fn stop_line_guard(
     let red_at_arrival = match (sig.state, sig.time_left_s) {
         (LightState::Green, None) => false,
         (LightState::Green, Some(left)) => {
-            let spare = if v < MOVING { START_SPARE_S } else { 0.0 };
+            let spare = if v < MOVING {
+                START_SPARE_S
+            } else {
+                ARRIVE_SPARE_S
+            };
             if arrive_s + spare < left {
                 false
             } else {
