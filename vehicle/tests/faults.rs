@@ -10,6 +10,16 @@ use vehicle::faults::{loss_table, loss_target, sweep, table};
 #[test]
 fn two_hundred_runs_of_every_fault_cross_no_red_and_collide_never() {
     let course = waypoints::builtin::campus_lot();
+    // Seed 24 found a crossing by one step (an arrival as the green ended).
+    let other = sweep(&course, 200, 24).expect("sweep");
+    for r in &other {
+        assert_eq!(
+            r.red_light_crossings + r.collisions + r.clean_crossings,
+            0,
+            "seed 24:\n{}",
+            table(&other)
+        );
+    }
     let rows = sweep(&course, 200, 1).expect("sweep");
     let shown = table(&rows);
     eprintln!("{shown}");
