@@ -104,6 +104,27 @@ pub enum ExperimentError {
 /// Laps per run, as in the paper.
 pub const LAPS: f64 = 2.0;
 
+/// The experiment's cars: one on every lane with a stop, at rest just
+/// before its first stop point, driven by `driver` for [`LAPS`] laps.
+#[must_use]
+pub fn one_per_lane(route: &waypoints::Route, driver: DriverKind) -> Vec<VehicleSpec> {
+    route
+        .lanes()
+        .iter()
+        .filter_map(|lane| {
+            let stop = lane.stops().first()?;
+            Some(VehicleSpec {
+                name: format!("{driver}-{}", lane.name),
+                lane: lane.name.clone(),
+                driver,
+                start_m: stop.stop_m - 2.0 * STOP_MARGIN_M,
+                start_speed_mps: 0.0,
+                laps: LAPS,
+            })
+        })
+        .collect()
+}
+
 /// One config with one driver kind: a car on every lane, each at rest just
 /// before its first stop point, two laps.
 pub fn run(
@@ -117,20 +138,7 @@ pub fn run(
         .map_err(|source| ExperimentError::Plan { config, source })?;
     let route = waypoints::Route::new(course)
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
-    let mut specs = Vec::new();
-    for lane in route.lanes() {
-        let Some(stop) = lane.stops().first() else {
-            continue;
-        };
-        specs.push(VehicleSpec {
-            name: format!("{}-{}", driver, lane.name),
-            lane: lane.name.clone(),
-            driver,
-            start_m: stop.stop_m - 2.0 * STOP_MARGIN_M,
-            start_speed_mps: 0.0,
-            laps: LAPS,
-        });
-    }
+    let specs = one_per_lane(&route, driver);
     if specs.is_empty() {
         return Err(ExperimentError::NoIntersection);
     }

@@ -14,10 +14,9 @@ use rsu::{Mode, SignalPlan};
 use waypoints::Course;
 
 use crate::driver::DriverKind;
-use crate::dynamics::STOP_MARGIN_M;
 use crate::experiment::{LightConfig, PAPER_CONFIGS};
 use crate::metrics::{figures, reduction_pct};
-use crate::sim::{GpsConfig, SimConfig, SimError, VehicleSpec, World};
+use crate::sim::{GpsConfig, SimConfig, SimError, World};
 
 /// What goes wrong in a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -127,8 +126,8 @@ pub const DRIVERS: [DriverKind; 3] = [
     DriverKind::NonAdaptive,
 ];
 
-/// A car on every lane of `course`, at rest just before its first stop,
-/// two laps, driven by `driver`; run to the end and judged.
+/// The experiment's cars ([`crate::experiment::one_per_lane`]) under
+/// `plan` and `cfg`, run to the end and judged.
 pub fn run_one(
     course: &Course,
     plan: SignalPlan,
@@ -137,21 +136,7 @@ pub fn run_one(
 ) -> Result<RunFigures, SimError> {
     let route = waypoints::Route::new(course)
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
-    let specs: Vec<VehicleSpec> = route
-        .lanes()
-        .iter()
-        .filter_map(|lane| {
-            let stop = lane.stops().first()?;
-            Some(VehicleSpec {
-                name: format!("{driver}-{}", lane.name),
-                lane: lane.name.clone(),
-                driver,
-                start_m: stop.stop_m - 2.0 * STOP_MARGIN_M,
-                start_speed_mps: 0.0,
-                laps: crate::experiment::LAPS,
-            })
-        })
-        .collect();
+    let specs = crate::experiment::one_per_lane(&route, driver);
     let conflicting = plan.mode() == Mode::FourWay;
     let mut world = World::new(course, plan, &specs, cfg)?;
     let length_m = world.config().limits.length_m;
