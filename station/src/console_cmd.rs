@@ -10,6 +10,7 @@ use anyhow::{anyhow, Context, Result};
 
 use crate::console::{self, Action, App, Process};
 use crate::launch::{Launch, Programs};
+use crate::session_bag::{BagTo, SessionBag};
 use crate::supervisor::{EventKind, Supervisor};
 
 /// How long the console waits for the session's master to answer before
@@ -28,6 +29,7 @@ pub fn console(
     journal_dir: &Path,
     spacing_m: f64,
     gps_serial: Option<&str>,
+    bag_to: &BagTo,
 ) -> Result<()> {
     if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
         return Err(anyhow!(
@@ -73,6 +75,11 @@ pub fn console(
         std::thread::sleep(MASTER_POLL);
     }
     let link = console::link::connect(&tx, &cars);
+    let bag = match (&link, bag_to.resolve(&launch.file.name)) {
+        (Ok(_), Some(path)) => Some(start_bag(&path, &launch)),
+        _ => None,
+    };
+    on_sigterm(&rt, &tx);
 
     if let Some(port) = gps {
         crate::gps::feed_console(port, *launch.route.frame(), &tx);
@@ -81,8 +88,13 @@ pub fn console(
     if let Some(found) = find_journal(journal_dir) {
         let _ = tx.send(Action::JournalFound(found.display().to_string()));
     }
-    if let Err(e) = &link {
-        app.message = Some(format!("no ROS link: {e:#}"));
+    match (&link, &bag) {
+        (Err(e), _) => app.message = Some(format!("no ROS link: {e:#}")),
+        (Ok(_), Some(Ok(b))) => {
+            app.message = Some(format!("recording the session to {}", b.path().display()));
+        }
+        (Ok(_), Some(Err(e))) => app.message = Some(format!("no bag: {e:#}")),
+        (Ok(_), None) => {}
     }
 
     let mut terminal = match ratatui::try_init() {
@@ -103,8 +115,46 @@ pub fn console(
     ratatui::restore();
     let _ = stop_tx.send(());
     let _ = rt.block_on(supervisor);
+    if let Some(Ok(b)) = bag {
+        match b.close() {
+            Ok(w) => println!(
+                "session kept in {} ({} messages)",
+                w.path.display(),
+                w.messages
+            ),
+            Err(e) => eprintln!("the session's bag: {e:#}"),
+        }
+    }
     drop(link);
     result.context("drawing the console")
+}
+
+/// Record the session (the node has joined ROS).
+pub(crate) fn start_bag(path: &Path, launch: &Launch) -> Result<SessionBag> {
+    let yaml = waypoints::yaml::course_to_string(&launch.course)
+        .with_context(|| format!("the course of {}", launch.source))?;
+    let cars: Vec<String> = launch
+        .file
+        .vehicles
+        .iter()
+        .map(|v| v.name.clone())
+        .collect();
+    SessionBag::start(path, &yaml, &launch.plan.groups, &cars)
+}
+
+/// SIGTERM quits as `q` does: the processes are stopped and the bag is
+/// closed.
+fn on_sigterm(rt: &tokio::runtime::Runtime, tx: &mpsc::Sender<Action>) {
+    let tx = tx.clone();
+    rt.spawn(async move {
+        if let Ok(mut term) =
+            tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+        {
+            if term.recv().await.is_some() {
+                let _ = tx.send(Action::Quit);
+            }
+        }
+    });
 }
 
 /// Start the processes under a supervisor on `rt`, forwarding the process

@@ -15,6 +15,7 @@
 //!   plots; [`analyze_cmd`]: the paper's real drives.
 
 pub mod analyze_cmd;
+pub mod bag;
 pub mod console;
 pub mod console_cmd;
 pub mod course_cmd;
@@ -28,4 +29,6 @@ pub mod plot;
 pub mod proxy;
 pub mod record_cmd;
 pub mod run_cmd;
+pub mod session;
+pub mod session_bag;
 pub mod supervisor;

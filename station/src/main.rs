@@ -70,12 +70,18 @@ enum Command {
     /// Record a lane from GPS fixes, journaled to disk as it goes.
     #[command(subcommand)]
     Record(RecordCmd),
-    /// Figures of the paper's real drive CSVs (same metrics as the
-    /// simulator's runs).
-    #[command(after_help = "Example: station analyze ../shared/reference/reu2024/drives/*.csv")]
+    /// Figures of the paper's real drive CSVs and of the station's session
+    /// bags (same metrics as the simulator's runs; a bag's red-light
+    /// crossings judged from its /spat), with a bag's plots.
+    #[command(
+        after_help = "Examples:\n  station analyze ../shared/reference/reu2024/drives/*.csv\n  station analyze sessions/sim-crosswalk-20261215-074301.bag --plots plots"
+    )]
     Analyze {
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Write each bag's speed plot and time-space diagram (PNG and SVG) here.
+        #[arg(long, value_name = "DIR")]
+        plots: Option<PathBuf>,
     },
     /// The fault sweep: randomized runs of the lot under SPaT loss,
     /// latency, outages, duplicates and reordering, GPS spikes and RSU
@@ -191,6 +197,24 @@ struct SessionArgs {
     /// folder (default: as `station node ...` of this executable).
     #[arg(long)]
     bin_dir: Option<PathBuf>,
+    /// Keep the session in this rosbag (default:
+    /// sessions/<scenario>-<UTC date-time>.bag).
+    #[arg(long, value_name = "FILE", conflicts_with = "no_bag")]
+    bag: Option<PathBuf>,
+    /// Record no rosbag of the session.
+    #[arg(long)]
+    no_bag: bool,
+}
+
+impl SessionArgs {
+    fn bag(&self) -> station::session_bag::BagTo {
+        use station::session_bag::BagTo;
+        match (&self.bag, self.no_bag) {
+            (_, true) => BagTo::Off,
+            (Some(f), false) => BagTo::File(f.clone()),
+            (None, false) => BagTo::Folder(PathBuf::from("sessions")),
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -627,7 +651,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::Console {
         scenario: station::launch::DEFAULT_SCENARIO.to_owned(),
-        session: SessionArgs { bin_dir: None },
+        session: SessionArgs {
+            bin_dir: None,
+            bag: None,
+            no_bag: false,
+        },
         journal_dir: PathBuf::from("."),
         spacing_m: waypoints::record::RecorderConfig::default().spacing_m,
         gps_serial: None,
@@ -655,6 +683,7 @@ fn main() -> ExitCode {
             spacing_m,
             gps_serial,
         } => {
+            let bag = session.bag();
             let programs = station::launch::Programs::new(session.bin_dir);
             station::console_cmd::console(
                 &scenario,
@@ -662,6 +691,7 @@ fn main() -> ExitCode {
                 &journal_dir,
                 spacing_m,
                 gps_serial.as_deref(),
+                &bag,
             )
             .map(|()| true)
         }
@@ -670,8 +700,9 @@ fn main() -> ExitCode {
             session,
             duration_s,
         } => {
+            let bag = session.bag();
             let programs = station::launch::Programs::new(session.bin_dir);
-            station::run_cmd::run(&scenario, &programs, duration_s, true).map(|s| {
+            station::run_cmd::run(&scenario, &programs, duration_s, true, &bag).map(|s| {
                 emit(&s);
                 true
             })
@@ -704,10 +735,12 @@ fn main() -> ExitCode {
             seed,
             tool: None,
         } => faults(runs, seed),
-        Command::Analyze { files } => station::analyze_cmd::analyze(&files).map(|s| {
-            emit(&s);
-            true
-        }),
+        Command::Analyze { files, plots } => {
+            station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {
+                emit(&s);
+                true
+            })
+        }
         Command::Course(CourseCmd::Builtin) => {
             emit(waypoints::builtin::CAMPUS_LOT_YAML);
             Ok(true)

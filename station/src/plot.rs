@@ -269,3 +269,149 @@ pub fn lesson_scenario(
         |p| draw_lesson(&SVGBackend::new(p, SIZE).into_drawing_area(), title, s),
     )
 }
+
+/// A colour per car of a session (the console's order).
+fn car_colour(i: usize) -> RGBColor {
+    const C: [RGBColor; 6] = [
+        RGBColor(0, 150, 170),
+        RGBColor(180, 40, 160),
+        RGBColor(200, 140, 0),
+        RGBColor(40, 70, 200),
+        RGBColor(60, 160, 60),
+        RGBColor(210, 70, 70),
+    ];
+    C[i % C.len()]
+}
+
+/// A session: every car's speed, then one time-space diagram per signal
+/// group (distance to the stop line against time for the cars approaching
+/// it, the group's red and green as a band on the line).
+fn draw_session<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    s: &crate::session::Session,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let samples = || s.cars.iter().flat_map(|c| c.samples.iter());
+    let t0 = samples().map(|p| p.t_s).fold(f64::INFINITY, f64::min);
+    let t1 = samples().map(|p| p.t_s).fold(f64::NEG_INFINITY, f64::max);
+    let (t0, t1) = if t0.is_finite() && t1 > t0 {
+        (t0, t1)
+    } else {
+        (0.0, 10.0)
+    };
+    let v_max = samples().map(|p| p.v_mps).fold(3.0, f64::max) * 1.1;
+    let d_max = samples()
+        .filter_map(|p| p.to_stop_m)
+        .fold(10.0, f64::max)
+        .min(150.0);
+    let panels = root.split_evenly((1 + s.groups.len(), 1));
+    let mut speed = ChartBuilder::on(&panels[0])
+        .caption(title, ("sans-serif", 18))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(t0..t1, 0.0..v_max)
+        .map_err(e)?;
+    speed
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("speed (m/s)")
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(e)?;
+    for (i, c) in s.cars.iter().enumerate() {
+        let col = car_colour(i);
+        speed
+            .draw_series(LineSeries::new(
+                c.samples.iter().map(|p| (p.t_s, p.v_mps)),
+                col.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label(c.name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+    }
+    legend(&mut speed).map_err(e)?;
+    for (g, name) in s.groups.iter().enumerate() {
+        let mut space = ChartBuilder::on(&panels[g + 1])
+            .caption(format!("{name}: time-space"), ("sans-serif", 14))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(t0..t1, -0.06 * d_max..d_max)
+            .map_err(e)?;
+        space
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("to the stop line (m)")
+            .label_style(("sans-serif", 12))
+            .draw()
+            .map_err(e)?;
+        let band = -0.05 * d_max;
+        for w in s.light.at.windows(2) {
+            let state = w[0].1.get(g).copied().unwrap_or(rsu::LightState::Dark);
+            let c = match state {
+                rsu::LightState::Green => RGBColor(30, 170, 60),
+                rsu::LightState::Red => RGBColor(210, 40, 40),
+                rsu::LightState::Yellow => RGBColor(230, 190, 0),
+                rsu::LightState::Dark => RGBColor(120, 120, 120),
+            };
+            let (a, b) = (w[0].0.max(t0), w[1].0.min(t1));
+            if b > a {
+                space
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(a, band), (b, 0.0)],
+                        c.filled(),
+                    )))
+                    .map_err(e)?;
+            }
+        }
+        for (i, c) in s.cars.iter().enumerate() {
+            let col = car_colour(i);
+            // One line per approach: broken where the car is not heading
+            // for this group's line, or the distance jumps (a lap).
+            let mut segment: Vec<(f64, f64)> = Vec::new();
+            for p in &c.samples {
+                let here = p.group == Some(g);
+                match p.to_stop_m.filter(|_| here) {
+                    Some(d) if segment.last().is_none_or(|&(_, last)| d <= last + 1.0) => {
+                        segment.push((p.t_s, d.min(d_max)));
+                    }
+                    other => {
+                        space
+                            .draw_series(LineSeries::new(segment.drain(..), col.stroke_width(2)))
+                            .map_err(e)?;
+                        if let Some(d) = other {
+                            segment.push((p.t_s, d.min(d_max)));
+                        }
+                    }
+                }
+            }
+            space
+                .draw_series(LineSeries::new(segment, col.stroke_width(2)))
+                .map_err(e)?;
+        }
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// A session's speed plot and time-space diagrams, `<stem>.png` and
+/// `<stem>.svg` in `dir`.
+pub fn session(dir: &Path, stem: &str, s: &crate::session::Session) -> Result<Vec<PathBuf>> {
+    let size = (
+        1000,
+        280 + 240 * u32::try_from(s.groups.len()).unwrap_or(4).min(8),
+    );
+    let title = format!("session {stem}: {}", s.course.name);
+    png_and_svg(
+        dir,
+        stem,
+        |p| draw_session(&BitMapBackend::new(p, size).into_drawing_area(), &title, s),
+        |p| draw_session(&SVGBackend::new(p, size).into_drawing_area(), &title, s),
+    )
+}

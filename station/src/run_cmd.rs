@@ -12,6 +12,7 @@ use anyhow::{anyhow, Context, Result};
 use vehicle::plant::RunSummary;
 
 use crate::launch::{Launch, Programs};
+use crate::session_bag::{BagTo, SessionBag};
 use crate::supervisor::{EventKind, State, Supervisor};
 
 /// How long a real-lot session runs without `--duration-s`, or a simulated
@@ -37,6 +38,7 @@ pub fn run(
     programs: &Programs,
     duration_s: Option<f64>,
     progress: bool,
+    bag_to: &BagTo,
 ) -> Result<String> {
     if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
         return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
@@ -47,7 +49,33 @@ pub fn run(
         .build()
         .context("starting the runtime")?;
     let summary = SummaryFile::new();
-    rt.block_on(session(&launch, programs, &summary, duration_s, progress))
+    let bag = bag_to.resolve(&launch.file.name);
+    rt.block_on(session(
+        &launch, programs, &summary, duration_s, progress, bag,
+    ))
+}
+
+/// Join ROS once the session's master answers and record the bag; `None`
+/// when there is no master to join (a warning says so).
+fn record(launch: &Launch, path: &std::path::Path) -> Option<SessionBag> {
+    let addr = ros_glue::master::socket_addr(&ros_glue::master::master_uri()).ok()?;
+    let started = std::time::Instant::now();
+    while !ros_glue::master::answers(&addr) {
+        if started.elapsed() > crate::console_cmd::MASTER_WAIT {
+            eprintln!("no bag: no ROS master answered at {addr}");
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let joined = ros_glue::node::init("station", false)
+        .and_then(|()| crate::console_cmd::start_bag(path, launch));
+    match joined {
+        Ok(b) => Some(b),
+        Err(e) => {
+            eprintln!("no bag: {e:#}");
+            None
+        }
+    }
 }
 
 /// Where the simulator writes its summary: a file of this session's own,
@@ -90,6 +118,7 @@ async fn session(
     summary_file: &SummaryFile,
     duration_s: Option<f64>,
     progress: bool,
+    bag: Option<std::path::PathBuf>,
 ) -> Result<String> {
     let specs = launch.processes(programs, Some(&summary_file.0));
     let order: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
@@ -105,6 +134,12 @@ async fn session(
         .map(|n| (n.clone(), Child::default()))
         .collect();
     sup.start_in_order(specs).await;
+    let recorder = bag.map(|path| {
+        let launch = launch.clone();
+        tokio::task::spawn_blocking(move || record(&launch, &path))
+    });
+    let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+        .context("listening for SIGTERM")?;
     let has_sim = launch.file.sim.is_some();
     let deadline = tokio::time::sleep(duration_s.map_or(DEFAULT_LIMIT, Duration::from_secs_f64));
     tokio::pin!(deadline);
@@ -138,7 +173,21 @@ async fn session(
             }
             () = &mut deadline, if !has_sim || duration_s.is_some() => break Ok(()),
             _ = tokio::signal::ctrl_c() => break Ok(()),
+            _ = term.recv() => break Ok(()),
         }
+    };
+    // Everything the run sent is in: the bag is finished before the nodes stop.
+    let kept = match recorder {
+        Some(r) => match r.await.ok().flatten().map(SessionBag::close) {
+            Some(Ok(w)) => Some(format!(
+                "session kept in {} ({} messages)",
+                w.path.display(),
+                w.messages
+            )),
+            Some(Err(e)) => Some(format!("the session's bag: {e:#}")),
+            None => None,
+        },
+        None => None,
     };
     bar.finish_and_clear();
     sup.shutdown().await;
@@ -167,22 +216,27 @@ async fn session(
     if let Some(summary) = summary_file.read()? {
         let _ = writeln!(
             out,
-            "\n{:<8} {:<12} {:>8} {:>8} {:>6} {:>6} {:>8}",
-            "car", "lane", "finished", "time s", "stops", "viol", "v m/s"
+            "\n{:<8} {:<12} {:>8} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8}",
+            "car", "lane", "finished", "time s", "stops", "viol", "v m/s", "|a| run", "|a| win"
         );
         for c in &summary.cars {
             let _ = writeln!(
                 out,
-                "{:<8} {:<12} {:>8} {:>8.1} {:>6} {:>6} {:>8.2}",
+                "{:<8} {:<12} {:>8} {:>8.1} {:>6} {:>6} {:>8.2} {:>8.3} {:>8.3}",
                 c.name,
                 c.lane,
                 c.finished,
                 c.finished_s.unwrap_or(f64::NAN),
                 c.stops,
                 c.red_light_violations,
-                c.avg_velocity_mps
+                c.avg_velocity_mps,
+                c.abs_accel_run,
+                c.abs_accel_window
             );
         }
+    }
+    if let Some(k) = kept {
+        let _ = writeln!(out, "\n{k}");
     }
     outcome.map(|()| out)
 }

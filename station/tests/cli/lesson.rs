@@ -225,7 +225,13 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     )
     .expect("writing a launch file");
     let real_arg = real.display().to_string();
-    let run_real = || station_in(&dir, &["run", &real_arg, "--duration-s", "3"], &uri);
+    let run_real = || {
+        station_in(
+            &dir,
+            &["run", &real_arg, "--duration-s", "3", "--no-bag"],
+            &uri,
+        )
+    };
     let (ok, out) = run_real();
     // Not passed (and, on a fresh machine, not even built): refused.
     assert!(!ok && out.contains("vehicles[0].driver: lesson-9"), "{out}");
@@ -250,7 +256,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     // The simulated lot: the student's car beside a glide car.
     let sim = dir.join("sim.yaml");
     std::fs::write(&sim, &base).expect("writing a launch file");
-    let (ok, out) = station_in(&dir, &["run", &sim.display().to_string()], &uri);
+    let (ok, out) = station_in(&dir, &["run", &sim.display().to_string(), "--no-bag"], &uri);
     assert!(ok, "{out}");
     let rows: Vec<&str> = out
         .lines()

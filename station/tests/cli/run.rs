@@ -5,7 +5,7 @@ use std::process::Command;
 
 use crate::left_behind;
 
-fn run_scenario(file: &str) -> String {
+fn run_scenario(file: &str, bag: Option<&std::path::Path>) -> String {
     let port = system_tests::free_port();
     let uri = format!("http://127.0.0.1:{port}/");
     let scenario = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -16,6 +16,10 @@ fn run_scenario(file: &str) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_station"))
         .arg("run")
         .arg(&scenario)
+        .args(bag.map_or_else(
+            || vec!["--no-bag".to_owned()],
+            |b| vec!["--bag".to_owned(), b.display().to_string()],
+        ))
         .env("ROS_MASTER_URI", &uri)
         .env("ROS_IP", "127.0.0.1")
         .env(
@@ -41,25 +45,70 @@ fn car_rows(stdout: &str) -> Vec<Vec<String>> {
         .filter(|l| l.starts_with("car1 ") || l.starts_with("car2 "))
         .map(|l| l.split_whitespace().map(str::to_owned).collect::<Vec<_>>())
         // The summary's rows, not the process table's.
-        .filter(|cols| cols.len() == 7)
+        .filter(|cols| cols.len() == 9)
         .collect()
 }
 
 #[test]
 fn the_simulated_crosswalk_runs_to_the_end_and_leaves_nothing_running() {
-    let stdout = run_scenario("sim-crosswalk.yaml");
+    let dir = crate::scratch("run-bag");
+    let bag = dir.join("session.bag");
+    let stdout = run_scenario("sim-crosswalk.yaml", Some(&bag));
     let rows = car_rows(&stdout);
     assert_eq!(rows.len(), 2, "{stdout}");
-    for r in rows {
-        // car, lane, finished, time, stops, violations, v
+    for r in &rows {
+        // car, lane, finished, time, stops, violations, v, |a| run, |a| window
         assert_eq!((r[2].as_str(), r[5].as_str()), ("true", "0"), "{stdout}");
     }
     assert!(stdout.contains("sim        exited 0"), "{stdout}");
+    assert!(stdout.contains("session kept in"), "{stdout}");
+    // The bag tells the same story as the simulator's own summary.
+    let out = Command::new(env!("CARGO_BIN_EXE_station"))
+        .arg("analyze")
+        .arg(&bag)
+        .arg("--plots")
+        .arg(dir.join("plots"))
+        .output()
+        .expect("station analyze runs");
+    let analyzed = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{analyzed}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for r in &rows {
+        let a = analyzed
+            .lines()
+            .find(|l| l.starts_with(&format!("{} ", r[0])))
+            .map(|l| l.split_whitespace().collect::<Vec<_>>())
+            .unwrap_or_else(|| panic!("{} not in\n{analyzed}", r[0]));
+        // car, lane, samples, start, window, run, v, stops, red
+        let (sim_run, bag_run): (f64, f64) = (r[7].parse().unwrap(), a[5].parse().unwrap());
+        assert!(
+            (bag_run - sim_run).abs() <= 0.02 * sim_run.max(0.05),
+            "{}: ∫|a|dt {bag_run} from the bag, {sim_run} by the simulator\n{stdout}\n{analyzed}",
+            r[0]
+        );
+        assert_eq!(
+            (a[7], a[8]),
+            (r[4].as_str(), r[5].as_str()),
+            "stops, red: {analyzed}"
+        );
+    }
+    for ext in ["png", "svg"] {
+        assert!(
+            dir.join(format!("plots/session.{ext}")).is_file(),
+            "{analyzed}"
+        );
+    }
+    // And the Rust rosbag crate reads it.
+    let b = rosbag::RosBag::new(&bag).expect("the rosbag crate opens it");
+    assert!(b.get_chunk_count() > 0 && b.get_conn_count() >= 7);
 }
 
 #[test]
 fn the_simulated_four_way_runs_to_the_end() {
-    let stdout = run_scenario("sim-four-way.yaml");
+    let stdout = run_scenario("sim-four-way.yaml", None);
     let rows = car_rows(&stdout);
     assert_eq!(rows.len(), 2, "{stdout}");
     for r in rows {

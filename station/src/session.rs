@@ -1,0 +1,253 @@
+//! A recorded session read back from its bag: per car the speed trace
+//! (odometry), its distance to the next stop along its lane and the
+//! light's state there, all in the messages' own stamps; then the same
+//! figures as the simulator's summary. Red-light crossings are judged from
+//! the light's own topic (`/spat`) by the simulator's rule
+//! ([`vehicle::sim::Progress::judge`]), on the positions the car reported.
+
+use anyhow::{anyhow, Context, Result};
+use ros_glue::msg::intersection_msgs::{Spat, VehicleStatus};
+use ros_glue::msg::nav_msgs::Odometry;
+use ros_glue::msg::std_msgs;
+use rsu::LightState;
+use vehicle::metrics::{figures, Figures};
+use vehicle::sim::Progress;
+use waypoints::{Enu, Route, Tracker};
+
+use crate::bag::{Bag, Message};
+use crate::session_bag::COURSE_TOPIC;
+
+/// One sample of a car.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub t_s: f64,
+    pub v_mps: f64,
+    /// To the next stop point along the lane, m.
+    pub to_stop_m: Option<f64>,
+    /// That stop's signal group index (into [`Session::groups`]).
+    pub group: Option<usize>,
+}
+
+/// A car of the session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarTrack {
+    pub name: String,
+    pub lane: String,
+    pub samples: Vec<Sample>,
+    /// Entries into a crossing zone while its group was not green (by `/spat`).
+    pub red_crossings: u32,
+    /// Odometry messages whose stamp did not move forward (dropped).
+    pub dropped: usize,
+}
+
+impl CarTrack {
+    /// The run's figures (as the simulator's summary computes them).
+    #[must_use]
+    pub fn figures(&self) -> Option<Figures> {
+        let t: Vec<f64> = self.samples.iter().map(|s| s.t_s).collect();
+        let v: Vec<f64> = self.samples.iter().map(|s| s.v_mps).collect();
+        figures(&t, &v)
+    }
+}
+
+/// The light as `/spat` told it: (stamp, state per group).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightTrace {
+    pub at: Vec<(f64, Vec<LightState>)>,
+}
+
+impl LightTrace {
+    /// Group `g`'s state at `t_s` (the last SPaT at or before it).
+    #[must_use]
+    pub fn state(&self, g: usize, t_s: f64) -> Option<LightState> {
+        let i = self.at.partition_point(|(t, _)| *t <= t_s);
+        self.at
+            .get(i.checked_sub(1)?)
+            .and_then(|(_, s)| s.get(g).copied())
+    }
+}
+
+/// A session: its course, its light and its cars.
+#[derive(Debug, Clone)]
+pub struct Session {
+    pub course: waypoints::Course,
+    pub groups: Vec<String>,
+    pub light: LightTrace,
+    pub cars: Vec<CarTrack>,
+    /// The bag ended inside a chunk (its writer was killed).
+    pub cut_short: bool,
+}
+
+/// A message's bytes as a bag holds them (no length prefix).
+fn decode<T: rosrust::RosMsg>(m: &Message, topic: &str) -> Result<T> {
+    T::decode(&m.data[..]).map_err(|e| anyhow!("a message on {topic} does not decode: {e}"))
+}
+
+fn stamp(t: &ros_glue::msg::std_msgs::Header) -> f64 {
+    f64::from(t.stamp.sec) + f64::from(t.stamp.nsec) * 1e-9
+}
+
+/// Check that `topic` was recorded with type `T` (its md5), so the bytes
+/// are read as what they are.
+fn check_type<T: rosrust::Message>(bag: &Bag, topic: &str) -> Result<bool> {
+    match bag.connection(topic) {
+        None => Ok(false),
+        Some(c) if c.md5sum == T::md5sum() || c.md5sum == "*" => Ok(true),
+        Some(c) => Err(anyhow!(
+            "{topic} is {} [{}] in the bag; this station reads {} [{}]",
+            c.msg_type,
+            c.md5sum,
+            T::msg_type(),
+            T::md5sum()
+        )),
+    }
+}
+
+impl Session {
+    /// Read a session's bag (`source` names it in errors).
+    pub fn from_bag(bag: &Bag, source: &str) -> Result<Self> {
+        check_type::<std_msgs::String>(bag, COURSE_TOPIC)?;
+        let course_msg = bag
+            .on(COURSE_TOPIC)
+            .next()
+            .ok_or_else(|| anyhow!("{source}: no {COURSE_TOPIC} (not a station session's bag)"))?;
+        let yaml: std_msgs::String = decode(course_msg, COURSE_TOPIC)?;
+        let (_, course) = waypoints::yaml::course_from_str(&yaml.data, source)
+            .with_context(|| format!("{source}: the course it carries"))?;
+        let route = Route::new(&course).map_err(|p| {
+            anyhow!(
+                "{source}: the course it carries: {}",
+                waypoints::validate::describe(&p)
+            )
+        })?;
+        let groups = course.signal_groups();
+        let light = Self::light(bag, &groups)?;
+        let mut cars = Vec::new();
+        let names: Vec<String> = bag
+            .connections
+            .iter()
+            .filter_map(|c| {
+                c.topic
+                    .strip_suffix("/odom")
+                    .map(|n| n.trim_start_matches('/').to_owned())
+            })
+            .collect();
+        for name in names {
+            if let Some(car) = Self::car(bag, &name, &route, &groups, &light)? {
+                cars.push(car);
+            }
+        }
+        Ok(Self {
+            course,
+            groups,
+            light,
+            cars,
+            cut_short: bag.cut_short,
+        })
+    }
+
+    fn light(bag: &Bag, groups: &[String]) -> Result<LightTrace> {
+        check_type::<Spat>(bag, "/spat")?;
+        let mut at = Vec::new();
+        for m in bag.on("/spat") {
+            let s: Spat = decode(m, "/spat")?;
+            let states = groups
+                .iter()
+                .map(|g| {
+                    s.groups
+                        .iter()
+                        .find(|x| &x.name == g)
+                        .map_or(LightState::Dark, |x| vehicle::ros::state_of(x.state))
+                })
+                .collect();
+            at.push((stamp(&s.header), states));
+        }
+        // By stamp (latched copies and re-subscriptions repeat some).
+        at.sort_by(|a, b| a.0.total_cmp(&b.0));
+        at.dedup_by(|a, b| a.0 == b.0);
+        Ok(LightTrace { at })
+    }
+
+    fn car(
+        bag: &Bag,
+        name: &str,
+        route: &Route,
+        groups: &[String],
+        light: &LightTrace,
+    ) -> Result<Option<CarTrack>> {
+        let (status_topic, odom_topic) = (format!("/{name}/status"), format!("/{name}/odom"));
+        check_type::<Odometry>(bag, &odom_topic)?;
+        let lane_name = if check_type::<VehicleStatus>(bag, &status_topic)? {
+            bag.on(&status_topic)
+                .next()
+                .map(|m| decode::<VehicleStatus>(m, &status_topic))
+                .transpose()?
+                .map(|s| s.lane)
+        } else {
+            None
+        };
+        let mut odom: Vec<(f64, Enu, f64)> = Vec::new();
+        for m in bag.on(&odom_topic) {
+            let o: Odometry = decode(m, &odom_topic)?;
+            let p = &o.pose.pose.position;
+            odom.push((stamp(&o.header), Enu::new(p.x, p.y), o.twist.twist.linear.x));
+        }
+        let Some(&(_, first, _)) = odom.first() else {
+            return Ok(None);
+        };
+        // The lane it reported, or the one it starts on.
+        let lane = lane_name
+            .as_deref()
+            .and_then(|n| route.lane(n))
+            .or_else(|| {
+                route.lanes().iter().min_by(|a, b| {
+                    a.line
+                        .project(first)
+                        .offset_m
+                        .total_cmp(&b.line.project(first).offset_m)
+                })
+            })
+            .ok_or_else(|| anyhow!("{name}: the course has no lane"))?;
+        let group_of: Vec<Option<usize>> = lane
+            .stops()
+            .iter()
+            .map(|s| groups.iter().position(|g| *g == s.signal_group))
+            .collect();
+        let mut tracker = Tracker::acquire(lane, first);
+        let mut progress = Progress::new(lane, &tracker, 0.0);
+        let mut samples = Vec::with_capacity(odom.len());
+        let mut dropped = 0;
+        let mut red_crossings = 0;
+        for (t, p, v) in odom {
+            if samples.last().is_some_and(|s: &Sample| t <= s.t_s) {
+                dropped += 1;
+                continue;
+            }
+            let before = tracker.odometer_m(lane);
+            tracker.update(lane, p);
+            let judged = progress.judge(lane, &tracker, before, t, |stop| {
+                group_of
+                    .get(stop)
+                    .copied()
+                    .flatten()
+                    .and_then(|g| light.state(g, t))
+                    == Some(LightState::Green)
+            });
+            red_crossings += u32::from(judged.entered_on_red);
+            let next = progress.to_stop();
+            samples.push(Sample {
+                t_s: t,
+                v_mps: v,
+                to_stop_m: next.map(|(_, d)| d),
+                group: next.and_then(|(i, _)| group_of.get(i).copied().flatten()),
+            });
+        }
+        Ok(Some(CarTrack {
+            name: name.to_owned(),
+            lane: lane.name.clone(),
+            samples,
+            red_crossings,
+            dropped,
+        }))
+    }
+}

@@ -1,0 +1,321 @@
+//! A session kept as a rosbag: every console and `station run` session
+//! records the light's topics, `/spat`, the light board's link and each
+//! car's status, odometry and GPS into a bag (format 2.0, [`crate::bag`]),
+//! with or without ROS installed. The bag opens with `/station/course`, the
+//! course as YAML, so `station analyze` needs nothing but the bag.
+//!
+//! The subscriptions take the messages as bytes (no decoding); a writer
+//! thread stamps nothing itself (the receipt time, ROS wall time as
+//! `rosbag record` without `use_sim_time`, comes with each message) and
+//! closes a chunk every second, so a kill loses at most the last second.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use ros_glue::msg::intersection_msgs::{LightLink, Spat, VehicleStatus};
+use ros_glue::msg::nav_msgs::Odometry;
+use ros_glue::msg::sensor_msgs::NavSatFix;
+use ros_glue::msg::std_msgs;
+use ros_glue::node::{subscribe_watched, Watched};
+use rosrust::RawMessage;
+
+use crate::bag::{Connection, Time, Writer};
+
+/// The course, as YAML, at the start of every session's bag.
+pub const COURSE_TOPIC: &str = "/station/course";
+/// A chunk is closed at least this often.
+const FLUSH_EVERY: Duration = Duration::from_secs(1);
+/// A topic quiet this long is subscribed again (as the console's link).
+const QUIET: Duration = Duration::from_secs(3);
+/// Messages queued per subscription before the oldest is dropped: a
+/// simulated lot at ×10 sends 200 odometry messages a second per car.
+const QUEUE: usize = 1000;
+
+/// Every topic a session records, with its type.
+#[must_use]
+pub fn topics(groups: &[String], cars: &[String]) -> Vec<Connection> {
+    let mut t = vec![
+        Connection::of::<std_msgs::String>(COURSE_TOPIC, true),
+        Connection::of::<Spat>("/spat", true),
+        Connection::of::<LightLink>("/rsu/light_link", false),
+    ];
+    for g in groups {
+        t.push(Connection::of::<std_msgs::Bool>(
+            &format!("/light/{g}/state"),
+            true,
+        ));
+        t.push(Connection::of::<std_msgs::Time>(
+            &format!("/light/{g}/time_to_next_state"),
+            true,
+        ));
+        t.push(Connection::of::<std_msgs::Int32>(
+            &format!("/light/{g}/duration_of_next_state"),
+            true,
+        ));
+    }
+    for c in cars {
+        t.push(Connection::of::<VehicleStatus>(
+            &format!("/{c}/status"),
+            false,
+        ));
+        t.push(Connection::of::<Odometry>(&format!("/{c}/odom"), false));
+        t.push(Connection::of::<NavSatFix>(&format!("/{c}/gps"), false));
+    }
+    t
+}
+
+/// What the writer thread is sent.
+enum Item {
+    Message(u32, Time, Vec<u8>),
+    /// Finish the file (the subscriptions may still hold senders).
+    Close,
+}
+
+/// What a closed bag held.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Written {
+    pub path: PathBuf,
+    pub messages: u64,
+}
+
+/// A bag being recorded; [`SessionBag::close`] finishes it (dropping it
+/// does too, without the answer).
+pub struct SessionBag {
+    path: PathBuf,
+    /// Keeps the subscriptions alive and re-subscribes quiet ones.
+    watcher: Option<std::thread::JoinHandle<Vec<Watched>>>,
+    watch_stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    tx: Option<mpsc::Sender<Item>>,
+    writer: Option<std::thread::JoinHandle<std::io::Result<u64>>>,
+}
+
+impl std::fmt::Debug for SessionBag {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SessionBag({})", self.path.display())
+    }
+}
+
+/// Where a session's bag goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum BagTo {
+    /// `--no-bag`.
+    Off,
+    /// [`default_path`] in this folder.
+    Folder(PathBuf),
+    File(PathBuf),
+}
+
+impl BagTo {
+    /// The file for a session of the launch named `name`, if any.
+    #[must_use]
+    pub fn resolve(&self, name: &str) -> Option<PathBuf> {
+        match self {
+            Self::Off => None,
+            Self::Folder(d) => Some(default_path(d, name)),
+            Self::File(f) => Some(f.clone()),
+        }
+    }
+}
+
+/// The default file of a session: `DIR/<scenario>-<UTC date and time>.bag`.
+#[must_use]
+pub fn default_path(dir: &Path, scenario: &str) -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let name: String = scenario
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    dir.join(format!("{name}-{}.bag", utc_stamp(secs)))
+}
+
+/// `YYYYmmdd-HHMMSS` of a UNIX time (UTC; the civil-from-days algorithm
+/// of H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
+#[must_use]
+pub fn utc_stamp(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+impl SessionBag {
+    /// Start recording into `path` (its folder is made): the node must
+    /// have joined ROS already.
+    pub fn start(
+        path: &Path,
+        course_yaml: &str,
+        groups: &[String],
+        cars: &[String],
+    ) -> Result<Self> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("making the bag's folder {}", dir.display()))?;
+        }
+        let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        let mut writer = Writer::new(BufWriter::new(file))
+            .with_context(|| format!("writing {}", path.display()))?;
+        let conns = topics(groups, cars);
+        let ids: Vec<u32> = conns.iter().map(|c| writer.connect(c.clone())).collect();
+        let course = std_msgs::String {
+            data: course_yaml.to_owned(),
+        };
+        let mut bytes = Vec::new();
+        rosrust::RosMsg::encode(&course, &mut bytes).context("encoding the course")?;
+        writer
+            .write(ids[0], now(), &bytes)
+            .with_context(|| format!("writing {}", path.display()))?;
+        let (tx, rx) = mpsc::channel::<Item>();
+        let writer = std::thread::Builder::new()
+            .name("bag".into())
+            .spawn(move || write_loop(writer, &rx))
+            .context("starting the bag's writer")?;
+        let mut subs = Vec::new();
+        for (c, &id) in conns.iter().zip(&ids).skip(1) {
+            let tx = tx.clone();
+            subs.push(subscribe_watched(
+                &c.topic,
+                QUEUE,
+                QUIET,
+                move |m: RawMessage| {
+                    let _ = tx.send(Item::Message(id, now(), m.0));
+                },
+            )?);
+        }
+        let watch_stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let stop = std::sync::Arc::clone(&watch_stop);
+        let watcher = std::thread::spawn(move || {
+            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                for w in &mut subs {
+                    w.check();
+                }
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            subs
+        });
+        Ok(Self {
+            path: path.to_owned(),
+            watcher: Some(watcher),
+            watch_stop,
+            tx: Some(tx),
+            writer: Some(writer),
+        })
+    }
+
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Stop recording and finish the file (its index written, synced).
+    pub fn close(mut self) -> Result<Written> {
+        self.finish()
+    }
+
+    fn finish(&mut self) -> Result<Written> {
+        self.watch_stop
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(w) = self.watcher.take() {
+            // The subscriptions end here.
+            drop(w.join());
+        }
+        if let Some(tx) = self.tx.take() {
+            let _ = tx.send(Item::Close);
+        }
+        let messages = match self.writer.take() {
+            Some(w) => w
+                .join()
+                .map_err(|_| anyhow::anyhow!("the bag's writer panicked"))?
+                .with_context(|| format!("writing {}", self.path.display()))?,
+            None => 0,
+        };
+        Ok(Written {
+            path: self.path.clone(),
+            messages,
+        })
+    }
+}
+
+impl Drop for SessionBag {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            let _ = self.finish();
+        }
+    }
+}
+
+/// ROS time now (the console's node runs on wall time).
+fn now() -> Time {
+    let t = rosrust::now();
+    Time {
+        sec: t.sec,
+        nsec: t.nsec,
+    }
+}
+
+fn write_loop(mut w: Writer<BufWriter<File>>, rx: &mpsc::Receiver<Item>) -> std::io::Result<u64> {
+    let mut flushed = Instant::now();
+    loop {
+        match rx.recv_timeout(FLUSH_EVERY) {
+            Ok(Item::Message(id, t, bytes)) => w.write(id, t, &bytes)?,
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
+            Ok(Item::Close) | Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+        if flushed.elapsed() >= FLUSH_EVERY {
+            w.flush_chunk()?;
+            flushed = Instant::now();
+        }
+    }
+    let n = w.messages();
+    let out = w.finish()?;
+    let file = out
+        .into_inner()
+        .map_err(std::io::IntoInnerError::into_error)?;
+    file.sync_all()?;
+    Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_are_utc_civil_dates() {
+        assert_eq!(utc_stamp(0), "19700101-000000");
+        // 2026-12-15 07:37:22 UTC.
+        assert_eq!(utc_stamp(1_797_320_242), "20261215-073722");
+        assert_eq!(utc_stamp(951_825_600), "20000229-120000");
+    }
+
+    #[test]
+    fn a_scenario_name_becomes_a_file_name() {
+        let p = default_path(Path::new("sessions"), "builtin:sim-crosswalk (lot)");
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        assert!(name.starts_with("builtin_sim-crosswalk__lot_-"), "{name}");
+        assert!(name.ends_with(".bag"));
+    }
+}
