@@ -85,6 +85,15 @@ fn start_station(
     Some(())
 }
 
+/// The one session bag a console left in `dir/sessions`.
+fn session_bag(dir: &std::path::Path) -> std::path::PathBuf {
+    let bags: Vec<_> = std::fs::read_dir(dir.join("sessions"))
+        .map(|d| d.filter_map(Result::ok).map(|e| e.path()).collect())
+        .unwrap_or_default();
+    assert_eq!(bags.len(), 1, "{bags:?}");
+    bags[0].clone()
+}
+
 fn speed_of(screen: &str, car: &str) -> Option<f64> {
     screen
         .lines()
@@ -118,9 +127,31 @@ fn station_with_no_arguments_opens_the_simulated_lot_from_anywhere() {
         children.iter().any(|c| c.contains("node rsu")),
         "{children:?}"
     );
-    quit_and_wait(&session);
+    // SIGTERM quits as q does: children stopped, the bag finished.
+    let pid = tmux(&["display-message", "-p", "-t", &session, "#{pane_pid}"])
+        .trim()
+        .to_owned();
+    Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    let start = std::time::Instant::now();
+    while Command::new("tmux")
+        .args(["has-session", "-t", &session])
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        assert!(start.elapsed() < Duration::from_secs(20), "SIGTERM did not end the console");
+        std::thread::sleep(Duration::from_millis(200));
+    }
     let left = left_behind(&uri);
     assert!(left.is_empty(), "left running: {left:?}");
+    let bag = session_bag(&dir);
+    let read = station::bag::read(&std::fs::read(&bag).unwrap()).expect("the bag");
+    assert!(!read.cut_short);
+    let crate_bag = rosbag::RosBag::new(&bag).expect("the rosbag crate opens it");
+    let indexed = crate_bag
+        .index_records()
+        .filter(|r| matches!(r, Ok(rosbag::IndexRecord::ChunkInfo(_))))
+        .count();
+    assert_eq!(indexed, read.chunks, "every chunk indexed");
 }
 
 #[test]
@@ -217,6 +248,22 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
     for (pid, _) in crate::left_behind_pids(&uri) {
         let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
     }
+    // The session's bag, cut short, reads up to its last complete chunk
+    // (by our reader and by the rosbag crate's chunk scan).
+    let bag = session_bag(&dir);
+    let read = station::bag::read(&std::fs::read(&bag).unwrap()).expect("a killed console's bag");
+    let s = station::session::Session::from_bag(&read, "killed").expect("a session");
+    assert!(
+        s.cars.iter().all(|c| c.samples.len() > 20),
+        "{} messages",
+        read.messages.len()
+    );
+    let crate_bag = rosbag::RosBag::new(&bag).expect("the rosbag crate opens it");
+    let chunks = crate_bag
+        .chunk_records()
+        .filter(|r| matches!(r, Ok(rosbag::ChunkRecord::Chunk(_))))
+        .count();
+    assert!(chunks >= 1 && chunks <= read.chunks, "{chunks} of {}", read.chunks);
     let journal = dir.join("northbound.journal");
     let recovered =
         station::journal::recover(&journal, waypoints::record::RecorderConfig::default()).unwrap();

@@ -877,3 +877,92 @@ fn a_second_node_named_rsu_is_refused_or_reported() {
         "{said}"
     );
 }
+
+/// rospy hears `/spat` from `rosbag play` and decodes it.
+const SPAT_LISTENER_PY: &str = r#"
+import sys, rospy
+from intersection_msgs.msg import Spat
+rospy.init_node("spat_listener")
+heard = []
+rospy.Subscriber("/spat", Spat, lambda m: heard.append(m))
+deadline = rospy.get_time() + 40
+while not rospy.is_shutdown() and len(heard) < 30 and rospy.get_time() < deadline:
+    rospy.sleep(0.1)
+names = sorted({g.name for m in heard for g in m.groups})
+print("heard %d %s %s" % (len(heard), ",".join(names), heard[-1].mode if heard else "-"))
+sys.stdout.flush()
+"#;
+
+/// A session recorded on a real roscore: `rosbag info` lists every topic
+/// with its type and count, and `rosbag play` replays `/spat` to rospy.
+#[test]
+fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let dir = scratch(port);
+    let py = python_msgs(&dir);
+    let bag = dir.join("session.bag");
+    let out = ros_env(&mut Command::new(bin("station")), port)
+        .args(["run", "builtin:sim-crosswalk", "--bag"])
+        .arg(&bag)
+        .output()
+        .expect("station run");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let ours = station::bag::read(&std::fs::read(&bag).expect("the bag")).expect("our reader");
+    let info = ros_env(&mut Command::new("rosbag"), port)
+        .arg("info")
+        .arg(&bag)
+        .output()
+        .expect("rosbag info");
+    let info = String::from_utf8_lossy(&info.stdout).into_owned();
+    for c in &ours.connections {
+        let n = ours.on(&c.topic).count();
+        let line = info
+            .lines()
+            .find(|l| l.split_whitespace().any(|w| w == c.topic))
+            .unwrap_or_else(|| panic!("{} not listed:\n{info}", c.topic));
+        let unit = if n == 1 { "msg" } else { "msgs" };
+        assert!(
+            line.contains(&format!(" {n} {unit}")) && line.trim_end().ends_with(&c.msg_type),
+            "{}: {n} {} expected in {line:?}",
+            c.topic,
+            c.msg_type
+        );
+    }
+    for topic in ["/spat", "/car1/status", "/car1/odom", "/car1/gps", "/light/northbound/state"] {
+        assert!(ours.on(topic).count() > 10, "{topic}: {info}");
+    }
+    let script = dir.join("listen.py");
+    std::fs::write(&script, SPAT_LISTENER_PY).expect("script");
+    let listener = Child::spawn(
+        ros_env(&mut Command::new("/usr/bin/python3"), port)
+            .arg(&script)
+            .env("PYTHONPATH", &py)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    let _play = quiet(
+        ros_env(&mut Command::new("rosbag"), port)
+            // The session ran on simulated time (the sim set /use_sim_time):
+            // the replay gives the clock too.
+            .args(["play", "--clock", "-d", "2", "-r", "10", "--topics", "/spat", "/clock", "--bags"])
+            .arg(&bag)
+            .env("PYTHONPATH", &py),
+    );
+    let heard = listener
+        .wait_timeout(Duration::from_secs(60))
+        .expect("the listener ends");
+    let heard = String::from_utf8_lossy(&heard.stdout).into_owned();
+    assert!(
+        heard.starts_with("heard 30 northbound,southbound crosswalk"),
+        "{heard}"
+    );
+}
