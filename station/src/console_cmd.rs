@@ -180,7 +180,7 @@ fn supervise(
                     Process {
                         name: n.clone(),
                         state: "starting".into(),
-                        last_line: String::new(),
+                        ..Process::default()
                     },
                 )
             })
@@ -193,8 +193,19 @@ fn supervise(
                     let Some(ev) = ev else { break };
                     if let Some(p) = table.get_mut(&ev.name) {
                         match ev.kind {
-                            EventKind::State(s) => p.state = s.to_string(),
-                            EventKind::Line(l) => p.last_line = l,
+                            EventKind::State(s) => {
+                                if matches!(s, crate::supervisor::State::Restarting { .. }) {
+                                    p.restarts += 1;
+                                }
+                                p.state = s.to_string();
+                            }
+                            EventKind::Line(l) => {
+                                let _ = sup_tx.send(Action::ProcessLine {
+                                    name: ev.name.clone(),
+                                    line: l.clone(),
+                                });
+                                p.last_line = l;
+                            }
                         }
                     }
                     let rows = order.iter().filter_map(|n| table.get(n).cloned()).collect();

@@ -161,7 +161,7 @@ fn receiver_car(
         advisory,
         spat_age_s: None,
         position,
-        history: std::collections::VecDeque::new(),
+        ..crate::console::Car::default()
     }
 }
 

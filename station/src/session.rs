@@ -67,6 +67,71 @@ impl LightTrace {
     }
 }
 
+/// A car followed along its lane from its reported positions: the next
+/// stop, its signal group, and entries into a crossing zone judged by the
+/// simulator's rule. The console and a bag's analysis follow cars alike.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Follower {
+    lane: usize,
+    tracker: Tracker,
+    progress: Progress,
+    /// Group index (into the plan's groups) of each of the lane's stops.
+    group_of: Vec<Option<usize>>,
+}
+
+/// What one position told.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    pub to_stop_m: Option<f64>,
+    pub group: Option<usize>,
+    pub entered_on_red: bool,
+}
+
+impl Follower {
+    /// A car first seen at `p` on lane `lane` (an index into the route's).
+    #[must_use]
+    pub fn new(route: &Route, lane: usize, groups: &[String], p: Enu) -> Self {
+        let l = &route.lanes()[lane.min(route.lanes().len().saturating_sub(1))];
+        let tracker = Tracker::acquire(l, p);
+        Self {
+            lane,
+            tracker,
+            progress: Progress::new(l, &tracker, 0.0),
+            group_of: l
+                .stops()
+                .iter()
+                .map(|s| groups.iter().position(|g| *g == s.signal_group))
+                .collect(),
+        }
+    }
+
+    /// The car is at `p` at `t_s`; `green(group)` tells whether that group
+    /// was green then.
+    pub fn step(&mut self, route: &Route, p: Enu, t_s: f64, green: impl Fn(usize) -> bool) -> Step {
+        let Some(lane) = route.lanes().get(self.lane) else {
+            return Step {
+                to_stop_m: None,
+                group: None,
+                entered_on_red: false,
+            };
+        };
+        let before = self.tracker.odometer_m(lane);
+        self.tracker.update(lane, p);
+        let group_of = &self.group_of;
+        let judged = self
+            .progress
+            .judge(lane, &self.tracker, before, t_s, |stop| {
+                group_of.get(stop).copied().flatten().is_some_and(&green)
+            });
+        let next = self.progress.to_stop();
+        Step {
+            to_stop_m: next.map(|(_, d)| d),
+            group: next.and_then(|(i, _)| self.group_of.get(i).copied().flatten()),
+            entered_on_red: judged.entered_on_red,
+        }
+    }
+}
+
 /// A session: its course, its light and its cars.
 #[derive(Debug, Clone)]
 pub struct Session {
@@ -208,13 +273,12 @@ impl Session {
                 })
             })
             .ok_or_else(|| anyhow!("{name}: the course has no lane"))?;
-        let group_of: Vec<Option<usize>> = lane
-            .stops()
+        let lane_index = route
+            .lanes()
             .iter()
-            .map(|s| groups.iter().position(|g| *g == s.signal_group))
-            .collect();
-        let mut tracker = Tracker::acquire(lane, first);
-        let mut progress = Progress::new(lane, &tracker, 0.0);
+            .position(|l| l.name == lane.name)
+            .unwrap_or(0);
+        let mut follow = Follower::new(route, lane_index, groups, first);
         let mut samples = Vec::with_capacity(odom.len());
         let mut dropped = 0;
         let mut red_crossings = 0;
@@ -223,23 +287,15 @@ impl Session {
                 dropped += 1;
                 continue;
             }
-            let before = tracker.odometer_m(lane);
-            tracker.update(lane, p);
-            let judged = progress.judge(lane, &tracker, before, t, |stop| {
-                group_of
-                    .get(stop)
-                    .copied()
-                    .flatten()
-                    .and_then(|g| light.state(g, t))
-                    == Some(LightState::Green)
+            let step = follow.step(route, p, t, |g| {
+                light.state(g, t) == Some(LightState::Green)
             });
-            red_crossings += u32::from(judged.entered_on_red);
-            let next = progress.to_stop();
+            red_crossings += u32::from(step.entered_on_red);
             samples.push(Sample {
                 t_s: t,
                 v_mps: v,
-                to_stop_m: next.map(|(_, d)| d),
-                group: next.and_then(|(i, _)| group_of.get(i).copied().flatten()),
+                to_stop_m: step.to_stop_m,
+                group: step.group,
             });
         }
         Ok(Some(CarTrack {

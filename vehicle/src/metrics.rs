@@ -105,6 +105,38 @@ pub fn figures(t: &[f64], v: &[f64]) -> Option<Figures> {
     Some(f)
 }
 
+/// The figures that can be kept as samples arrive (the console's live
+/// columns), by the same rules as [`figures`]: ∫|a|dt is the sum of |Δv|,
+/// a stop is coming to a stand after leaving. ∫|a|dt counts from the first
+/// sample ([`figures`] from the last stand before leaving: the same for a
+/// car that starts from rest).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Running {
+    last_v: Option<f64>,
+    moving: bool,
+    pub abs_accel: f64,
+    pub stops: u32,
+}
+
+impl Running {
+    /// Take the next speed sample (a non-finite one is skipped).
+    pub fn push(&mut self, v_mps: f64) {
+        if !v_mps.is_finite() {
+            return;
+        }
+        if let Some(last) = self.last_v {
+            self.abs_accel += (v_mps - last).abs();
+        }
+        self.last_v = Some(v_mps);
+        if v_mps > MOVING_SPEED_MPS {
+            self.moving = true;
+        } else if v_mps < STOP_SPEED_MPS && self.moving {
+            self.stops += 1;
+            self.moving = false;
+        }
+    }
+}
+
 /// Below this ∫|a|dt (m/s) a reference run has nothing to reduce: a
 /// percentage of it would be a ratio of rounding errors.
 pub const REDUCTION_FLOOR: f64 = 0.05;
@@ -118,6 +150,41 @@ pub fn reduction_pct(base: f64, ours: f64) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn running_figures_match_the_whole_trace_figures() {
+        // Stand, leave, cruise, stop, stand, leave again, stop.
+        let mut v = vec![0.0; 10];
+        for (to, step, hold) in [
+            (2.0, 0.2, 50),
+            (0.0, -0.25, 10),
+            (1.5, 0.1, 30),
+            (0.0, -0.3, 5),
+        ] {
+            while (to - v[v.len() - 1]) * f64::signum(step) > 1e-9 {
+                let next: f64 = v[v.len() - 1] + step;
+                v.push(if step > 0.0 {
+                    next.min(to)
+                } else {
+                    next.max(to)
+                });
+            }
+            v.extend(std::iter::repeat_n(to, hold));
+        }
+        let t: Vec<f64> = (0..v.len()).map(|i| i as f64 * 0.1).collect();
+        let mut r = super::Running::default();
+        for &x in &v {
+            r.push(x);
+        }
+        let f = super::figures(&t, &v).unwrap();
+        assert_eq!(r.stops, f.stops);
+        assert!(
+            (r.abs_accel - f.abs_accel_run).abs() < 1e-9,
+            "{} {}",
+            r.abs_accel,
+            f.abs_accel_run
+        );
+    }
+
     use super::*;
 
     /// 0 → 2 m/s, cruise, a stop to 0 and back, cruise.

@@ -73,12 +73,45 @@ pub enum Advisory {
 
 impl fmt::Display for Advisory {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
+        f.write_str(self.token())
+    }
+}
+
+impl Advisory {
+    pub const ALL: [Self; 4] = [Self::Cruise, Self::Glide, Self::Stop, Self::Lost];
+
+    /// The token on the wire (`VehicleStatus.advisory`), as [`fmt::Display`].
+    #[must_use]
+    pub fn token(self) -> &'static str {
+        match self {
             Self::Cruise => "cruise",
             Self::Glide => "glide",
             Self::Stop => "stop",
             Self::Lost => "lost",
-        })
+        }
+    }
+
+    /// What the driver tells its driver, in words (the console's cars
+    /// table): whatever the driver kind, the same four.
+    #[must_use]
+    pub fn words(self) -> &'static str {
+        match self {
+            Self::Cruise => "cruise",
+            Self::Glide => "slow to arrive on green",
+            Self::Stop => "stop at red",
+            Self::Lost => "no light",
+        }
+    }
+}
+
+impl std::str::FromStr for Advisory {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|a| a.token() == s)
+            .ok_or_else(|| format!("{s:?} is not an advisory (cruise, glide, stop, lost)"))
     }
 }
 

@@ -261,7 +261,13 @@ impl Progress {
                 out.entered_on_red = true;
             }
         }
-        self.to_stop = lane.next_stop_index(tracker.progress_m());
+        // A car that ends the step exactly on a stop point has reached it
+        // (judged above): the next stop is the one after.
+        let p = tracker.progress_m();
+        self.to_stop = match lane.next_stop_index(p) {
+            Some((_, d)) if d <= 0.0 => lane.next_stop_index(p + 1e-6),
+            next => next,
+        };
         if self.finished_at_s.is_none()
             && self.laps > 0.0
             && after - self.start_odometer_m >= self.laps * lane.length_m()

@@ -77,9 +77,19 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
                 name: g.name.clone(),
                 state: vehicle::ros::state_of(g.state),
                 time_left_s: (g.time_left_s >= 0.0).then_some(g.time_left_s),
+                next: (g.time_left_s >= 0.0).then(|| {
+                    (
+                        vehicle::ros::state_of(g.next_state),
+                        (g.next_duration_s >= 0.0).then_some(g.next_duration_s),
+                    )
+                }),
             })
             .collect();
         let _ = t.send(Action::Lights(lights));
+        let _ = t.send(Action::Plan {
+            cycle_s: (s.cycle_s > 0.0).then_some(s.cycle_s),
+            pending: s.plan_pending,
+        });
     })?);
     let t = tx.clone();
     subs.push(subscribe_watched(
@@ -96,7 +106,8 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             }));
         },
     )?);
-    let positions: Arc<Mutex<HashMap<String, (f64, f64)>>> = Arc::default();
+    // Position and heading (odometry), for the status that follows.
+    let positions: Arc<Mutex<HashMap<String, ((f64, f64), f64)>>> = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
@@ -119,8 +130,14 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             2,
             QUIET,
             move |o: Odometry| {
+                let q = &o.pose.pose.orientation;
+                let yaw =
+                    (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
                 if let Ok(mut p) = p.lock() {
-                    p.insert(n.clone(), (o.pose.pose.position.x, o.pose.pose.position.y));
+                    p.insert(
+                        n.clone(),
+                        ((o.pose.pose.position.x, o.pose.pose.position.y), yaw),
+                    );
                 }
             },
         )?);
@@ -145,8 +162,9 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
                     to_stop_m: (s.distance_to_stop_m >= 0.0).then_some(s.distance_to_stop_m),
                     advisory: s.advisory.clone(),
                     spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
-                    position,
-                    history: std::collections::VecDeque::new(),
+                    position: position.map(|(p, _)| p),
+                    heading_rad: position.map(|(_, h)| h),
+                    ..Car::default()
                 };
                 let _ = t.send(Action::Status {
                     car: n.clone(),

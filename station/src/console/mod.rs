@@ -17,7 +17,14 @@ use waypoints::{LatLon, LocalFrame};
 /// Seconds of speed history the chart shows.
 pub const HISTORY_S: f64 = 60.0;
 
-/// One car as the console knows it (from its status topic).
+/// Seconds of the light's past kept (the time-space diagram's 60 s, and a
+/// cycle before them to predict from).
+pub const LIGHT_HISTORY_S: f64 = 180.0;
+/// Seconds ahead the time-space diagram predicts.
+pub const AHEAD_S: f64 = 30.0;
+
+/// One car as the console knows it: its status topic, and what the
+/// console keeps of it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Car {
     pub lane: String,
@@ -25,13 +32,75 @@ pub struct Car {
     pub speed_mps: f64,
     pub target_mps: f64,
     pub to_stop_m: Option<f64>,
+    /// The driver's advisory token (`VehicleStatus.advisory`).
     pub advisory: String,
     pub spat_age_s: Option<f64>,
     /// Position in the course's plane (east, north), m.
     pub position: Option<(f64, f64)>,
-    /// (time s, speed m/s) for the last [`HISTORY_S`].
-    pub history: VecDeque<(f64, f64)>,
+    /// Heading, radians from east, counter-clockwise (from odometry).
+    pub heading_rad: Option<f64>,
+    /// The last [`HISTORY_S`] of samples.
+    pub history: VecDeque<Point>,
+    /// ∫|a|dt and stops so far.
+    pub figures: vehicle::metrics::Running,
+    /// Entries into a crossing zone while the light the console heard was
+    /// not green (the simulator's rule on the reported positions).
+    pub red_crossings: u32,
+    /// The signal group (index into [`App::groups`]) of its next stop.
+    pub group: Option<usize>,
+    /// Follows it along its lane (kept by the console between statuses).
+    pub follower: Option<crate::session::Follower>,
 }
+
+/// A car's sample as the console keeps it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub t_s: f64,
+    pub v_mps: f64,
+    pub target_mps: f64,
+    /// To the next stop and that stop's group (by the console's follower).
+    pub to_stop_m: Option<f64>,
+    pub group: Option<usize>,
+}
+
+impl Car {
+    /// The advisory in the driver's words (the token if unknown).
+    #[must_use]
+    pub fn advice(&self) -> &str {
+        match self.advisory.parse::<vehicle::perception::Advisory>() {
+            Ok(a) => a.words(),
+            Err(_) => &self.advisory,
+        }
+    }
+}
+
+/// The course, shared (the console follows cars along its lanes).
+#[derive(Debug, Clone)]
+pub struct Lot(pub std::sync::Arc<waypoints::Route>);
+
+impl PartialEq for Lot {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// What the console's main panel shows beside the light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MainView {
+    Map,
+    TimeSpace,
+}
+
+/// A process's log, open over the screen.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogView {
+    pub process: String,
+    /// Lines scrolled up from the end.
+    pub scroll: usize,
+}
+
+/// Lines of a process's output the console keeps.
+pub const LOG_LINES: usize = 500;
 
 /// The RSU's link to a physical light board, as it reports it.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,14 +123,28 @@ pub struct Approach {
     pub name: String,
     pub state: LightState,
     pub time_left_s: Option<f64>,
+    /// The next state and how long it lasts, when the SPaT says.
+    pub next: Option<(LightState, Option<f64>)>,
 }
 
 /// A supervised process's line in the console.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Process {
     pub name: String,
     pub state: String,
     pub last_line: String,
+    pub restarts: u32,
+}
+
+impl Process {
+    /// It ended or is being restarted: the console highlights it.
+    #[must_use]
+    pub fn trouble(&self) -> bool {
+        self.restarts > 0
+            || ["exited", "killed", "restarting", "gave up", "failed"]
+                .iter()
+                .any(|w| self.state.starts_with(w))
+    }
 }
 
 /// Which light field the operator edits.
@@ -106,7 +189,23 @@ pub enum Action {
     /// The RSU's light board link.
     Board(Board),
     Lights(Vec<Approach>),
+    /// The SPaT's cycle length and whether an edit waits for the next
+    /// phase boundary.
+    Plan {
+        cycle_s: Option<f64>,
+        pending: bool,
+    },
     Processes(Vec<Process>),
+    /// A line a process wrote.
+    ProcessLine {
+        name: String,
+        line: String,
+    },
+    /// The main panel: the lot's map or the time-space diagram.
+    ToggleView,
+    /// Move between the light and the process table (whose `enter` opens
+    /// the selected process's log).
+    FocusProcesses,
     /// The RSU answered a plan change.
     PlanAnswer {
         ok: bool,
@@ -238,6 +337,25 @@ pub enum Request {
 pub struct App {
     pub scenario: String,
     pub groups: Vec<String>,
+    /// The course's lanes, to follow cars along.
+    pub lot: Lot,
+    /// Per group, (since s, state) as the SPaT told, the last
+    /// [`LIGHT_HISTORY_S`].
+    pub bands: Vec<VecDeque<(f64, LightState)>>,
+    /// When the last SPaT arrived (console time), s.
+    pub lights_at_s: f64,
+    pub cycle_s: Option<f64>,
+    /// The RSU holds an accepted edit for the next phase boundary.
+    pub plan_pending: bool,
+    /// The edit the RSU accepted last, shown while it is pending.
+    pub sent: Option<(Mode, f64, f64)>,
+    pub view: MainView,
+    /// The process table has the keys (↑/↓ pick, enter opens the log).
+    pub process_focus: bool,
+    pub process_selected: usize,
+    pub log: Option<LogView>,
+    /// The last [`LOG_LINES`] of each process's output.
+    pub logs: BTreeMap<String, VecDeque<String>>,
     /// Lanes as polylines in the course's plane, for the map.
     pub lanes: Vec<(String, Vec<(f64, f64)>)>,
     pub cars: BTreeMap<String, Car>,
@@ -273,6 +391,17 @@ impl App {
         Self {
             scenario: scenario.to_owned(),
             groups: plan.groups.clone(),
+            lot: Lot(std::sync::Arc::new(route.clone())),
+            bands: vec![VecDeque::new(); plan.groups.len()],
+            lights_at_s: 0.0,
+            cycle_s: None,
+            plan_pending: false,
+            sent: None,
+            view: MainView::Map,
+            process_focus: false,
+            process_selected: 0,
+            log: None,
+            logs: BTreeMap::new(),
             lanes: route
                 .lanes()
                 .iter()
@@ -348,10 +477,37 @@ impl App {
             Action::Submit => return self.submit(),
             Action::Tick(t) => self.now_s = t,
             Action::Status { car, car_state } => self.status(car, *car_state),
-            Action::Lights(l) => self.lights = l,
+            Action::Lights(l) => self.lights(l),
+            Action::Plan { cycle_s, pending } => {
+                self.cycle_s = cycle_s;
+                if self.plan_pending && !pending {
+                    self.sent = None;
+                }
+                self.plan_pending = pending;
+            }
             Action::Board(b) => self.board = Some(b),
-            Action::Processes(p) => self.processes = p,
+            Action::Processes(p) => {
+                self.process_selected = self.process_selected.min(p.len().saturating_sub(1));
+                self.processes = p;
+            }
+            Action::ProcessLine { name, line } => {
+                let log = self.logs.entry(name).or_default();
+                log.push_back(line);
+                while log.len() > LOG_LINES {
+                    log.pop_front();
+                }
+            }
+            Action::ToggleView => {
+                self.view = match self.view {
+                    MainView::Map => MainView::TimeSpace,
+                    MainView::TimeSpace => MainView::Map,
+                };
+            }
+            Action::FocusProcesses => self.process_focus = !self.process_focus,
             Action::PlanAnswer { ok, message } => {
+                if ok {
+                    self.sent = Some((self.edit.mode, self.edit.green_s, self.edit.red_s));
+                }
                 self.message = Some(if ok {
                     message
                 } else {
@@ -485,6 +641,42 @@ impl App {
                 KeyCode::Esc => Action::PromptCancel,
                 _ => return None,
             }
+        } else if let Some(log) = &mut self.log {
+            let len = self.logs.get(&log.process).map_or(0, VecDeque::len);
+            match code {
+                KeyCode::Up | KeyCode::Char('k') => log.scroll = (log.scroll + 1).min(len),
+                KeyCode::Down | KeyCode::Char('j') => log.scroll = log.scroll.saturating_sub(1),
+                KeyCode::PageUp => log.scroll = (log.scroll + 10).min(len),
+                KeyCode::PageDown => log.scroll = log.scroll.saturating_sub(10),
+                KeyCode::Home => log.scroll = len,
+                KeyCode::End => log.scroll = 0,
+                KeyCode::Esc | KeyCode::Enter | KeyCode::Char('l') => self.log = None,
+                KeyCode::Char('q') => return self.update(Action::Quit),
+                _ => {}
+            }
+            return None;
+        } else if self.process_focus {
+            match code {
+                KeyCode::Up | KeyCode::Char('k') | KeyCode::Left => {
+                    self.process_selected = self.process_selected.saturating_sub(1);
+                }
+                KeyCode::Down | KeyCode::Char('j') | KeyCode::Right => {
+                    self.process_selected =
+                        (self.process_selected + 1).min(self.processes.len().saturating_sub(1));
+                }
+                KeyCode::Enter | KeyCode::Char('l') => {
+                    if let Some(p) = self.processes.get(self.process_selected) {
+                        self.log = Some(LogView {
+                            process: p.name.clone(),
+                            scroll: 0,
+                        });
+                    }
+                }
+                KeyCode::Esc | KeyCode::Char('p') => self.process_focus = false,
+                KeyCode::Char('q') => return self.update(Action::Quit),
+                _ => {}
+            }
+            return None;
         } else if self.lessons.is_some() {
             match code {
                 KeyCode::Up | KeyCode::Char('k') => Action::Lessons(LessonAction::Up),
@@ -510,20 +702,105 @@ impl App {
         {
             r.car.clone_from(&car);
         }
-        c.history = self
-            .cars
-            .remove(&car)
-            .map(|old| old.history)
-            .unwrap_or_default();
-        c.history.push_back((self.now_s, c.speed_mps));
+        if let Some(old) = self.cars.remove(&car) {
+            c.history = old.history;
+            c.figures = old.figures;
+            c.red_crossings = old.red_crossings;
+            c.follower = old.follower;
+            c.heading_rad = c.heading_rad.or(old.heading_rad);
+        }
+        c.figures.push(c.speed_mps);
+        if let Some((x, y)) = c.position {
+            let p = waypoints::Enu::new(x, y);
+            let route = &self.lot.0;
+            let follower = c.follower.get_or_insert_with(|| {
+                let lane = route
+                    .lanes()
+                    .iter()
+                    .position(|l| l.name == c.lane)
+                    .unwrap_or(0);
+                crate::session::Follower::new(route, lane, &self.groups, p)
+            });
+            let lights = &self.lights;
+            let groups = &self.groups;
+            let step = follower.step(route, p, self.now_s, |g| {
+                lights
+                    .iter()
+                    .any(|a| groups.get(g) == Some(&a.name) && a.state == LightState::Green)
+            });
+            c.red_crossings += u32::from(step.entered_on_red);
+            c.group = step.group;
+        }
+        c.history.push_back(Point {
+            t_s: self.now_s,
+            v_mps: c.speed_mps,
+            target_mps: c.target_mps,
+            to_stop_m: c.to_stop_m,
+            group: c.group,
+        });
         while c
             .history
             .front()
-            .is_some_and(|&(t, _)| t < self.now_s - HISTORY_S)
+            .is_some_and(|p| p.t_s < self.now_s - HISTORY_S)
         {
             c.history.pop_front();
         }
         self.cars.insert(car, c);
+    }
+
+    /// A SPaT's states: kept as bands for the diagrams.
+    fn lights(&mut self, l: Vec<Approach>) {
+        for (g, name) in self.groups.iter().enumerate() {
+            let Some(a) = l.iter().find(|a| &a.name == name) else {
+                continue;
+            };
+            let bands = &mut self.bands[g];
+            if bands.back().is_none_or(|&(_, s)| s != a.state) {
+                bands.push_back((self.now_s, a.state));
+            }
+            while bands.len() > 1 && bands[1].0 < self.now_s - LIGHT_HISTORY_S {
+                bands.pop_front();
+            }
+        }
+        self.lights_at_s = self.now_s;
+        self.lights = l;
+    }
+
+    /// Group `g`'s state at console time `t_s`: heard (the past), told by
+    /// the SPaT (now, the time left, the next state), or, beyond that, a
+    /// fixed-time cycle earlier.
+    #[must_use]
+    pub fn state_at(&self, g: usize, t_s: f64) -> Option<LightState> {
+        self.state_at_depth(g, t_s, 0)
+    }
+
+    fn state_at_depth(&self, g: usize, t_s: f64, depth: u8) -> Option<LightState> {
+        let bands = self.bands.get(g)?;
+        if t_s <= self.now_s {
+            let i = bands.partition_point(|&(at, _)| at <= t_s);
+            return bands.get(i.checked_sub(1)?).map(|&(_, s)| s);
+        }
+        let a = self
+            .lights
+            .iter()
+            .find(|a| Some(&a.name) == self.groups.get(g))?;
+        let left = a.time_left_s.map(|l| self.lights_at_s + l);
+        match left {
+            None => return Some(a.state),
+            Some(end) if t_s <= end => return Some(a.state),
+            Some(end) => {
+                if let Some((next, Some(d))) = a.next {
+                    if t_s <= end + d {
+                        return Some(next);
+                    }
+                }
+            }
+        }
+        let cycle = self.cycle_s.filter(|c| *c > 0.0)?;
+        if depth >= 4 {
+            return None;
+        }
+        self.state_at_depth(g, t_s - cycle, depth + 1)
     }
 
     /// `r`: pause or resume a recording, or ask for a new one's lane name
@@ -668,9 +945,11 @@ impl App {
 }
 
 /// The key bindings (shown in the footer and the help).
-pub const KEYS: [(&str, &str); 9] = [
+pub const KEYS: [(&str, &str); 11] = [
     ("q", "quit"),
     ("?", "help"),
+    ("t", "map/time-space"),
+    ("p", "processes, enter: log"),
     ("tab", "field"),
     ("+/-", "change"),
     ("0-9", "type s"),
@@ -699,6 +978,8 @@ pub fn key_action(code: ratatui::crossterm::event::KeyCode) -> Option<Action> {
         KeyCode::Char('e') => Action::Mark(Mark::End),
         KeyCode::Char('s') => Action::SaveRecording,
         KeyCode::Char('L') => Action::Lessons(LessonAction::Toggle),
+        KeyCode::Char('t') => Action::ToggleView,
+        KeyCode::Char('p') => Action::FocusProcesses,
         KeyCode::Enter => Action::Submit,
         _ => return None,
     })

@@ -29,53 +29,91 @@ fn screen(app: &App, w: u16, h: u16) -> String {
         .join("\n")
 }
 
+/// The crosswalk light at `t`: green for the first 25 s of each 50.
+fn crosswalk_at(t: f64) -> Vec<Approach> {
+    let phase = t.rem_euclid(50.0);
+    let (state, left, next) = if phase < 25.0 {
+        (LightState::Green, 25.0 - phase, LightState::Red)
+    } else {
+        (LightState::Red, 50.0 - phase, LightState::Green)
+    };
+    ["northbound", "southbound"]
+        .into_iter()
+        .map(|name| Approach {
+            name: name.into(),
+            state,
+            time_left_s: Some(left),
+            next: Some((next, Some(25.0))),
+        })
+        .collect()
+}
+
+/// A car's status at `s_m` along its lane.
+fn status_on(
+    a: &App,
+    name: &str,
+    lane: &str,
+    s_m: f64,
+    v: f64,
+    target: f64,
+    advisory: &str,
+) -> Action {
+    let l = a.lot.0.lane(lane).unwrap();
+    let (p, d) = l.line.pose_at(s_m);
+    Action::Status {
+        car: name.into(),
+        car_state: Box::new(Car {
+            lane: lane.into(),
+            driver: "glide".into(),
+            speed_mps: v,
+            target_mps: target,
+            to_stop_m: l.next_stop(s_m).map(|n| n.distance_m),
+            advisory: advisory.into(),
+            spat_age_s: Some(0.04),
+            position: Some((p.east_m, p.north_m)),
+            heading_rad: Some(d.north_m.atan2(d.east_m)),
+            ..Car::default()
+        }),
+    }
+}
+
+/// 40 s of a session: two cars pacing for the green, the light cycling.
 fn with_telemetry() -> App {
     let mut a = app();
-    for k in 0..40 {
+    let mut s = [2.0, 2.0];
+    for k in 0..80 {
         let t = f64::from(k) * 0.5;
         a.update(Action::Tick(t));
-        for (name, lane, v, pos) in [
-            ("car1", "northbound", 1.5, (1.75, -10.0 + t)),
-            ("car2", "southbound", 2.0, (-1.75, 10.0 - t)),
-        ] {
-            a.update(Action::Status {
-                car: name.into(),
-                car_state: Box::new(Car {
-                    lane: lane.into(),
-                    driver: "glide".into(),
-                    speed_mps: v * (t / 20.0).min(1.0),
-                    target_mps: v,
-                    to_stop_m: Some(30.0 - t),
-                    advisory: "glide".into(),
-                    spat_age_s: Some(0.04),
-                    position: Some(pos),
-                    history: VecDeque::new(),
-                }),
-            });
+        a.update(Action::Lights(crosswalk_at(t)));
+        a.update(Action::Plan {
+            cycle_s: Some(50.0),
+            pending: false,
+        });
+        for (i, (name, lane, v, target)) in [
+            ("car1", "northbound", 1.5 * (t / 4.0).min(1.0), 1.5),
+            ("car2", "southbound", 2.0 * (t / 4.0).min(1.0), 2.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            s[i] += v * 0.5;
+            let advisory = if i == 0 { "glide" } else { "cruise" };
+            let st = status_on(&a, name, lane, s[i], v, target, advisory);
+            a.update(st);
         }
     }
-    a.update(Action::Lights(vec![
-        Approach {
-            name: "northbound".into(),
-            state: LightState::Green,
-            time_left_s: Some(5.0),
-        },
-        Approach {
-            name: "southbound".into(),
-            state: LightState::Green,
-            time_left_s: Some(5.0),
-        },
-    ]));
     a.update(Action::Processes(vec![
         Process {
             name: "sim".into(),
             state: "running (pid N)".into(),
             last_line: "simulation running".into(),
+            ..Process::default()
         },
         Process {
             name: "rsu".into(),
             state: "running (pid N)".into(),
             last_line: "phase change".into(),
+            ..Process::default()
         },
     ]));
     a
@@ -164,7 +202,7 @@ fn speed_history_keeps_the_last_minute() {
         });
     }
     let h = &a.cars["c"].history;
-    assert!(h.front().unwrap().0 >= 199.0 - HISTORY_S);
+    assert!(h.front().unwrap().t_s >= 199.0 - HISTORY_S);
     assert_eq!(h.len(), 61);
 }
 
@@ -476,7 +514,7 @@ fn a_usb_gps_is_a_car_to_record_from() {
             advisory: "fix (9 satellites, HDOP 0.9): recording".into(),
             spat_age_s: None,
             position: Some((0.0, 0.0)),
-            history: VecDeque::new(),
+            ..Car::default()
         }),
     });
     a.update(Action::ToggleRecording);
@@ -492,4 +530,187 @@ fn a_usb_gps_is_a_car_to_record_from() {
         fix,
     });
     assert!(matches!(req, Some(Request::JournalPoint(_))));
+}
+
+#[test]
+fn the_time_space_diagram_and_a_process_log_at_80x24_and_120x40() {
+    let mut a = with_telemetry();
+    for k in 0..300 {
+        a.update(Action::ProcessLine {
+            name: "rsu".into(),
+            line: format!("rsu line {k}"),
+        });
+    }
+    a.update(Action::ToggleView);
+    insta::assert_snapshot!("time_space_80x24", screen(&a, 80, 24));
+    a.update(Action::FocusProcesses);
+    a.update(Action::Key(KeyCode::Down));
+    a.update(Action::Key(KeyCode::Enter));
+    assert_eq!(a.log.as_ref().map(|l| l.process.as_str()), Some("rsu"));
+    insta::assert_snapshot!("log_80x24", screen(&a, 80, 24));
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("rsu line 299") && !s.contains("rsu line 200"),
+        "{s}"
+    );
+    a.update(Action::Key(KeyCode::PageUp));
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("rsu line 289") && !s.contains("rsu line 299"),
+        "{s}"
+    );
+    insta::assert_snapshot!("log_120x40", s);
+    a.update(Action::Key(KeyCode::Esc));
+    assert!(a.log.is_none());
+    // Only 500 lines are kept.
+    for k in 0..600 {
+        a.update(Action::ProcessLine {
+            name: "sim".into(),
+            line: format!("{k}"),
+        });
+    }
+    assert_eq!(a.logs["sim"].len(), LOG_LINES);
+    assert_eq!(a.logs["sim"].front().map(String::as_str), Some("100"));
+}
+
+/// The cells of `screen` whose symbol is drawn in `colour` inside `area`.
+fn cells_in(
+    app: &App,
+    w: u16,
+    h: u16,
+    area: (u16, u16, u16, u16),
+    colour: ratatui::style::Color,
+) -> usize {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| app.draw(f)).unwrap();
+    let buf = t.backend().buffer().clone();
+    let (x0, y0, x1, y1) = area;
+    (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .filter(|&(x, y)| buf[(x, y)].fg == colour && buf[(x, y)].symbol().trim() != "")
+        .count()
+}
+
+#[test]
+fn the_stop_lines_are_drawn_in_their_groups_colour() {
+    use ratatui::style::Color;
+    let mut a = with_telemetry();
+    // The map is the top-left panel at 80×24: rows 1-10, columns 0-43.
+    let map = (1, 2, 43, 10);
+    a.update(Action::Lights(crosswalk_at(10.0)));
+    let (green, red) = (
+        cells_in(&a, 80, 24, map, Color::Green),
+        cells_in(&a, 80, 24, map, Color::Red),
+    );
+    assert!(green >= 4 && red == 0, "green {green}, red {red}");
+    a.update(Action::Lights(crosswalk_at(30.0)));
+    let (green, red) = (
+        cells_in(&a, 80, 24, map, Color::Green),
+        cells_in(&a, 80, 24, map, Color::Red),
+    );
+    assert!(red >= 4 && green == 0, "green {green}, red {red}");
+}
+
+#[test]
+fn the_light_panel_predicts_the_cycle_and_shows_a_pending_edit() {
+    let mut a = with_telemetry();
+    // At t = 39.5 (red, 10.5 s left, then 25 s green): told by the SPaT.
+    assert_eq!(a.state_at(0, 45.0), Some(LightState::Red));
+    assert_eq!(a.state_at(0, 55.0), Some(LightState::Green));
+    // Beyond the SPaT: a cycle earlier (heard at 25-40 s: red).
+    assert_eq!(a.state_at(0, 79.0), Some(LightState::Red));
+    // Heard: green until 25 s.
+    assert_eq!(a.state_at(0, 20.0), Some(LightState::Green));
+    assert_eq!(a.state_at(0, 30.0), Some(LightState::Red));
+    a.update(Action::Digit('3'));
+    a.update(Action::Digit('0'));
+    a.update(Action::Submit);
+    a.update(Action::PlanAnswer {
+        ok: true,
+        message: "accepted".into(),
+    });
+    a.update(Action::Plan {
+        cycle_s: Some(50.0),
+        pending: true,
+    });
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("pending crosswalk 30/25s in 10.5s"), "{s}");
+    a.update(Action::Plan {
+        cycle_s: Some(55.0),
+        pending: false,
+    });
+    assert!(!screen(&a, 120, 40).contains("pending"));
+}
+
+#[test]
+fn every_child_of_the_four_way_lot_shows_at_80x24_and_trouble_is_marked() {
+    let mut a = with_telemetry();
+    let names = ["sim", "rsu", "car1", "car2", "car3", "car4", "light"];
+    a.update(Action::Processes(
+        names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Process {
+                name: (*n).into(),
+                state: if i == 2 {
+                    "restarting (#1)".into()
+                } else {
+                    "running (pid 7)".into()
+                },
+                restarts: u32::from(i == 2),
+                ..Process::default()
+            })
+            .collect(),
+    ));
+    let s = screen(&a, 80, 24);
+    for n in names {
+        assert!(s.contains(&format!("{n} ")), "{n} missing:\n{s}");
+    }
+    assert!(s.contains("car1 restarting (#1) ↻1"), "{s}");
+    insta::assert_snapshot!("processes_80x24", s);
+}
+
+#[test]
+fn the_cars_table_gives_each_advisory_in_words_and_counts_a_red_crossing() {
+    let mut a = app();
+    let route = a.lot.0.clone();
+    let stop = route.lane("northbound").unwrap().stops()[0].stop_m;
+    // A car that drives through its red stop line.
+    for k in 0..40 {
+        let t = f64::from(k) * 0.5;
+        a.update(Action::Tick(t));
+        a.update(Action::Lights(crosswalk_at(30.0)));
+        let st = status_on(
+            &a,
+            "car1",
+            "northbound",
+            stop - 5.0 + f64::from(k) * 0.5,
+            1.0,
+            1.0,
+            "stop",
+        );
+        a.update(st);
+    }
+    let c = &a.cars["car1"];
+    assert_eq!(
+        c.red_crossings,
+        1,
+        "{:?}",
+        c.history
+            .iter()
+            .map(|p| (p.t_s, p.to_stop_m))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(c.advice(), "stop at red");
+    for (token, words) in [
+        ("cruise", "cruise"),
+        ("glide", "slow to arrive on green"),
+        ("lost", "no light"),
+    ] {
+        let car = Car {
+            advisory: token.into(),
+            ..Car::default()
+        };
+        assert_eq!(car.advice(), words);
+    }
 }

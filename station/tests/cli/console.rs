@@ -138,7 +138,10 @@ fn station_with_no_arguments_opens_the_simulated_lot_from_anywhere() {
         .status()
         .is_ok_and(|s| s.success())
     {
-        assert!(start.elapsed() < Duration::from_secs(20), "SIGTERM did not end the console");
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "SIGTERM did not end the console"
+        );
         std::thread::sleep(Duration::from_millis(200));
     }
     let left = left_behind(&uri);
@@ -263,7 +266,11 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
         .chunk_records()
         .filter(|r| matches!(r, Ok(rosbag::ChunkRecord::Chunk(_))))
         .count();
-    assert!(chunks >= 1 && chunks <= read.chunks, "{chunks} of {}", read.chunks);
+    assert!(
+        chunks >= 1 && chunks <= read.chunks,
+        "{chunks} of {}",
+        read.chunks
+    );
     let journal = dir.join("northbound.journal");
     let recovered =
         station::journal::recover(&journal, waypoints::record::RecorderConfig::default()).unwrap();

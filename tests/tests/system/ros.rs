@@ -937,7 +937,13 @@ fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
             c.msg_type
         );
     }
-    for topic in ["/spat", "/car1/status", "/car1/odom", "/car1/gps", "/light/northbound/state"] {
+    for topic in [
+        "/spat",
+        "/car1/status",
+        "/car1/odom",
+        "/car1/gps",
+        "/light/northbound/state",
+    ] {
         assert!(ours.on(topic).count() > 10, "{topic}: {info}");
     }
     let script = dir.join("listen.py");
@@ -953,7 +959,9 @@ fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
         ros_env(&mut Command::new("rosbag"), port)
             // The session ran on simulated time (the sim set /use_sim_time):
             // the replay gives the clock too.
-            .args(["play", "--clock", "-d", "2", "-r", "10", "--topics", "/spat", "/clock", "--bags"])
+            .args([
+                "play", "--clock", "-d", "2", "-r", "10", "--topics", "/spat", "/clock", "--bags",
+            ])
             .arg(&bag)
             .env("PYTHONPATH", &py),
     );
