@@ -4,8 +4,6 @@
 //!
 //! `cargo bench -p station --bench console`
 
-use std::collections::VecDeque;
-
 use divan::{black_box, Bencher};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
@@ -15,7 +13,8 @@ fn main() {
     divan::main();
 }
 
-/// An app with 100 cars and a full minute of 20 Hz history each.
+/// An app with 100 cars on the lot's two lanes, a full minute of 20 Hz
+/// history each, and the light cycling (10 Hz SPaT).
 fn busy_app() -> App {
     let course = waypoints::builtin::campus_lot();
     let route = waypoints::Route::new(&course).expect("course");
@@ -31,31 +30,53 @@ fn busy_app() -> App {
     for k in 0..1200 {
         let t = f64::from(k) * 0.05;
         app.update(Action::Tick(t));
+        if k % 2 == 0 {
+            app.update(lights(t));
+        }
         for c in 0..100 {
-            app.update(status(c, t));
+            app.update(status(&route, c, t));
         }
     }
-    app.update(Action::Lights(vec![Approach {
-        name: "northbound".into(),
-        state: rsu::LightState::Green,
-        time_left_s: Some(3.0),
-    }]));
     app
 }
 
-fn status(c: u32, t: f64) -> Action {
+fn lights(t: f64) -> Action {
+    let phase = t.rem_euclid(50.0);
+    let (state, left, next) = if phase < 25.0 {
+        (rsu::LightState::Green, 25.0 - phase, rsu::LightState::Red)
+    } else {
+        (rsu::LightState::Red, 50.0 - phase, rsu::LightState::Green)
+    };
+    Action::Lights(
+        ["northbound", "southbound"]
+            .into_iter()
+            .map(|name| Approach {
+                name: name.into(),
+                state,
+                time_left_s: Some(left),
+                next: Some((next, Some(25.0))),
+            })
+            .collect(),
+    )
+}
+
+fn status(route: &waypoints::Route, c: u32, t: f64) -> Action {
+    let lane = &route.lanes()[(c % 2) as usize];
+    let s = f64::from(c) * 1.7 + 1.5 * t;
+    let (p, d) = lane.line.pose_at(lane.line.wrap_s(s));
     Action::Status {
         car: format!("car{c:03}"),
         car_state: Box::new(Car {
-            lane: "northbound".into(),
+            lane: lane.name.clone(),
             driver: "glide".into(),
             speed_mps: 1.5 + 0.5 * (t + f64::from(c)).sin(),
             target_mps: 2.0,
-            to_stop_m: Some(20.0),
+            to_stop_m: lane.next_stop(lane.line.wrap_s(s)).map(|n| n.distance_m),
             advisory: "glide".into(),
             spat_age_s: Some(0.05),
-            position: Some((f64::from(c % 20), f64::from(c / 20))),
-            history: VecDeque::new(),
+            position: Some((p.east_m, p.north_m)),
+            heading_rad: Some(d.north_m.atan2(d.east_m)),
+            ..Car::default()
         }),
     }
 }
@@ -72,9 +93,10 @@ fn frame(bencher: Bencher, (w, h): (u16, u16)) {
 #[divan::bench(sample_count = 200)]
 fn status_update(bencher: Bencher) {
     let mut app = busy_app();
+    let route = app.lot.0.clone();
     let mut k = 0u32;
     bencher.bench_local(|| {
         k += 1;
-        black_box(app.update(status(k % 100, 60.0 + f64::from(k) * 0.0005)));
+        black_box(app.update(status(&route, k % 100, 60.0 + f64::from(k) * 0.0005)));
     });
 }

@@ -647,9 +647,9 @@ fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
     Ok(unsafe_runs == 0)
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let command = cli.command.unwrap_or(Command::Console {
+/// `station` alone: the console on the built-in simulated lot.
+fn default_command() -> Command {
+    Command::Console {
         scenario: station::launch::DEFAULT_SCENARIO.to_owned(),
         session: SessionArgs {
             bin_dir: None,
@@ -659,7 +659,12 @@ fn main() -> ExitCode {
         journal_dir: PathBuf::from("."),
         spacing_m: waypoints::record::RecorderConfig::default().spacing_m,
         gps_serial: None,
-    });
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let command = cli.command.unwrap_or_else(default_command);
     let result = match command {
         Command::Node(node) => {
             return match node {

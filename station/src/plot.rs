@@ -283,6 +283,33 @@ fn car_colour(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
+/// Group `g`'s light as a band from `y` to the line, over `[t0, t1]`.
+fn light_band<DB: DrawingBackend>(
+    space: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    s: &crate::session::Session,
+    g: usize,
+    (t0, t1): (f64, f64),
+    y: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for w in s.light.at.windows(2) {
+        let state = w[0].1.get(g).copied().unwrap_or(rsu::LightState::Dark);
+        let c = match state {
+            rsu::LightState::Green => RGBColor(30, 170, 60),
+            rsu::LightState::Red => RGBColor(210, 40, 40),
+            rsu::LightState::Yellow => RGBColor(230, 190, 0),
+            rsu::LightState::Dark => RGBColor(120, 120, 120),
+        };
+        let (a, b) = (w[0].0.max(t0), w[1].0.min(t1));
+        if b > a {
+            space.draw_series(std::iter::once(Rectangle::new(
+                [(a, y), (b, 0.0)],
+                c.filled(),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
 /// A session: every car's speed, then one time-space diagram per signal
 /// group (distance to the stop line against time for the cars approaching
 /// it, the group's red and green as a band on the line).
@@ -351,25 +378,7 @@ where
             .label_style(("sans-serif", 12))
             .draw()
             .map_err(e)?;
-        let band = -0.05 * d_max;
-        for w in s.light.at.windows(2) {
-            let state = w[0].1.get(g).copied().unwrap_or(rsu::LightState::Dark);
-            let c = match state {
-                rsu::LightState::Green => RGBColor(30, 170, 60),
-                rsu::LightState::Red => RGBColor(210, 40, 40),
-                rsu::LightState::Yellow => RGBColor(230, 190, 0),
-                rsu::LightState::Dark => RGBColor(120, 120, 120),
-            };
-            let (a, b) = (w[0].0.max(t0), w[1].0.min(t1));
-            if b > a {
-                space
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [(a, band), (b, 0.0)],
-                        c.filled(),
-                    )))
-                    .map_err(e)?;
-            }
-        }
+        light_band(&mut space, s, g, (t0, t1), -0.05 * d_max).map_err(e)?;
         for (i, c) in s.cars.iter().enumerate() {
             let col = car_colour(i);
             // One line per approach: broken where the car is not heading

@@ -144,7 +144,7 @@ pub fn default_path(dir: &Path, scenario: &str) -> PathBuf {
 /// of H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
 #[must_use]
 pub fn utc_stamp(secs: u64) -> String {
-    let days = (secs / 86_400) as i64;
+    let days = i64::try_from(secs / 86_400).unwrap_or(i64::MAX / 2);
     let rem = secs % 86_400;
     let z = days + 719_468;
     let era = z.div_euclid(146_097);
@@ -316,6 +316,6 @@ mod tests {
         let p = default_path(Path::new("sessions"), "builtin:sim-crosswalk (lot)");
         let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
         assert!(name.starts_with("builtin_sim-crosswalk__lot_-"), "{name}");
-        assert!(name.ends_with(".bag"));
+        assert_eq!(p.extension().and_then(|e| e.to_str()), Some("bag"));
     }
 }

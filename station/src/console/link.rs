@@ -63,13 +63,10 @@ fn watch(subs: Vec<ros_glue::node::Watched>) -> Link {
     Link { count, stop }
 }
 
-/// Join the ROS graph as node `station` and forward what it hears.
-pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result<Link> {
-    ros_glue::master::default_to_loopback();
-    ros_glue::node::init("station", false)?;
-    let mut subs = Vec::new();
+/// `/spat` as the lights and the plan's cycle.
+fn spat(tx: &Sender<Action>) -> Result<ros_glue::node::Watched> {
     let t = tx.clone();
-    subs.push(subscribe_watched("/spat", 2, QUIET, move |s: Spat| {
+    subscribe_watched("/spat", 2, QUIET, move |s: Spat| {
         let lights = s
             .groups
             .iter()
@@ -90,7 +87,18 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             cycle_s: (s.cycle_s > 0.0).then_some(s.cycle_s),
             pending: s.plan_pending,
         });
-    })?);
+    })
+}
+
+/// Each car's last position and heading (odometry), for its next status.
+type Poses = Arc<Mutex<HashMap<String, ((f64, f64), f64)>>>;
+
+/// Join the ROS graph as node `station` and forward what it hears.
+pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result<Link> {
+    ros_glue::master::default_to_loopback();
+    ros_glue::node::init("station", false)?;
+    let mut subs = Vec::new();
+    subs.push(spat(tx)?);
     let t = tx.clone();
     subs.push(subscribe_watched(
         "/rsu/light_link",
@@ -107,7 +115,7 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
         },
     )?);
     // Position and heading (odometry), for the status that follows.
-    let positions: Arc<Mutex<HashMap<String, ((f64, f64), f64)>>> = Arc::default();
+    let positions: Poses = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());

@@ -334,6 +334,8 @@ pub enum Request {
 
 /// The console's whole state.
 #[derive(Debug, Clone, PartialEq)]
+// Each flag is one screen's switch (help, quit, pending plan, process focus).
+#[allow(clippy::struct_excessive_bools)]
 pub struct App {
     pub scenario: String,
     pub groups: Vec<String>,
@@ -449,6 +451,8 @@ impl App {
 
     /// Apply an action; returns a request to send, if any. Every action is
     /// named here: a new one that nobody handles does not compile.
+    // One arm per action, by design: the list is the console's vocabulary.
+    #[allow(clippy::too_many_lines)]
     pub fn update(&mut self, action: Action) -> Option<Request> {
         match action {
             Action::Key(code) => return self.key(code),

@@ -69,6 +69,62 @@ fn arrow(heading: f64) -> &'static str {
     ARROWS[k % 8]
 }
 
+/// One car's approach to group `g`'s line in a time-space strip: its
+/// past (points `step_s` apart at least), then ahead at its target speed
+/// (grey); `label` names it at its last point.
+fn track(
+    ctx: &mut Context<'_>,
+    c: &super::Car,
+    g: usize,
+    d_max: f64,
+    step_s: f64,
+    colour: Color,
+    label: Option<&String>,
+) {
+    let mut last: Option<(f64, f64)> = None;
+    let mut drawn_t = f64::NEG_INFINITY;
+    for p in &c.history {
+        let Some(d) = p.to_stop_m.filter(|_| p.group == Some(g)) else {
+            last = None;
+            continue;
+        };
+        let d = d.min(d_max);
+        if p.t_s - drawn_t < step_s {
+            continue;
+        }
+        drawn_t = p.t_s;
+        // A jump up is the next lap's approach.
+        if let Some((lt, ld)) = last.filter(|&(_, ld)| d <= ld + 1.0) {
+            ctx.draw(&CanvasLine::new(lt, ld, p.t_s, d, colour));
+        }
+        last = Some((p.t_s, d));
+    }
+    let (Some((lt, ld)), Some(p)) = (last, c.history.back()) else {
+        return;
+    };
+    let v = p.target_mps.max(0.0);
+    if v > 0.05 && ld > 0.0 {
+        let dt = (ld / v).min(AHEAD_S);
+        ctx.draw(&CanvasLine::new(
+            lt,
+            ld,
+            lt + dt,
+            (ld - v * dt).max(0.0),
+            Color::DarkGray,
+        ));
+    }
+    if let Some(name) = label {
+        ctx.print(
+            lt,
+            ld,
+            Span::styled(
+                name.clone(),
+                Style::new().fg(Color::White).add_modifier(Modifier::BOLD),
+            ),
+        );
+    }
+}
+
 /// A round length (1, 2 or 5 × 10ⁿ m) at most `m`.
 fn nice_length(m: f64) -> f64 {
     if !(m.is_finite() && m > 0.0) {
@@ -402,52 +458,7 @@ impl App {
                         } else {
                             CAR_COLOURS[i % CAR_COLOURS.len()]
                         };
-                        let mut last: Option<(f64, f64)> = None;
-                        let mut drawn_t = f64::NEG_INFINITY;
-                        for p in &c.history {
-                            let d = match (p.group == Some(g), p.to_stop_m) {
-                                (true, Some(d)) => d.min(d_max),
-                                _ => {
-                                    last = None;
-                                    continue;
-                                }
-                            };
-                            if p.t_s - drawn_t < step_s {
-                                continue;
-                            }
-                            drawn_t = p.t_s;
-                            if let Some((lt, ld)) = last {
-                                // A jump up is the next lap's approach.
-                                if d <= ld + 1.0 {
-                                    ctx.draw(&CanvasLine::new(lt, ld, p.t_s, d, colour));
-                                }
-                            }
-                            last = Some((p.t_s, d));
-                        }
-                        // Ahead: at its target speed to the line.
-                        if let (Some((lt, ld)), Some(p)) = (last, c.history.back()) {
-                            let v = p.target_mps.max(0.0);
-                            if v > 0.05 && ld > 0.0 {
-                                let dt = (ld / v).min(AHEAD_S);
-                                ctx.draw(&CanvasLine::new(
-                                    lt,
-                                    ld,
-                                    lt + dt,
-                                    (ld - v * dt).max(0.0),
-                                    Color::DarkGray,
-                                ));
-                            }
-                            if chosen {
-                                ctx.print(
-                                    lt,
-                                    ld,
-                                    Span::styled(
-                                        name.clone(),
-                                        Style::new().fg(Color::White).add_modifier(Modifier::BOLD),
-                                    ),
-                                );
-                            }
-                        }
+                        track(ctx, c, g, d_max, step_s, colour, chosen.then_some(name));
                     }
                     ctx.layer();
                     ctx.print(
@@ -510,13 +521,15 @@ impl App {
         Line::from(spans)
     }
 
-    fn draw_light(&self, frame: &mut Frame<'_>, area: Rect) {
+    /// Each approach: its state, time left and next state, and its
+    /// timeline when the panel has room.
+    fn approach_lines(&self, area: Rect) -> Vec<Line<'static>> {
         let width = usize::from(area.width.saturating_sub(2));
         let rows = usize::from(area.height.saturating_sub(2));
         // A bar under each approach when there is room for them and the
         // lines below.
         let bars = rows >= 2 * self.groups.len() + 4;
-        let mut lines: Vec<Line<'_>> = Vec::new();
+        let mut lines: Vec<Line<'static>> = Vec::new();
         for (g, name) in self.groups.iter().enumerate() {
             let Some(a) = self.lights.iter().find(|a| &a.name == name) else {
                 continue;
@@ -541,6 +554,11 @@ impl App {
                 lines.push(self.timeline(g, width));
             }
         }
+        lines
+    }
+
+    fn draw_light(&self, frame: &mut Frame<'_>, area: Rect) {
+        let mut lines = self.approach_lines(area);
         if lines.is_empty() {
             lines.push(Line::from("waiting for the SPaT…"));
         }

@@ -80,8 +80,10 @@ fn the_simulated_crosswalk_runs_to_the_end_and_leaves_nothing_running() {
         let a = analyzed
             .lines()
             .find(|l| l.starts_with(&format!("{} ", r[0])))
-            .map(|l| l.split_whitespace().collect::<Vec<_>>())
-            .unwrap_or_else(|| panic!("{} not in\n{analyzed}", r[0]));
+            .map_or_else(
+                || panic!("{} not in\n{analyzed}", r[0]),
+                |l| l.split_whitespace().collect::<Vec<_>>(),
+            );
         // car, lane, samples, start, window, run, v, stops, red
         let (sim_run, bag_run): (f64, f64) = (r[7].parse().unwrap(), a[5].parse().unwrap());
         assert!(
