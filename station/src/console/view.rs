@@ -70,20 +70,21 @@ fn arrow(heading: f64) -> &'static str {
 }
 
 /// One car's approach to group `g`'s line in a time-space strip: its
-/// past (points `step_s` apart at least), then ahead at its target speed
+/// past (every `stride`th sample, `step_s` apart at least, and the last),
+/// then ahead at its target speed
 /// (grey); `label` names it at its last point.
 fn track(
     ctx: &mut Context<'_>,
     c: &super::Car,
     g: usize,
     d_max: f64,
-    step_s: f64,
+    (step_s, stride): (f64, usize),
     colour: Color,
     label: Option<&String>,
 ) {
     let mut last: Option<(f64, f64)> = None;
     let mut drawn_t = f64::NEG_INFINITY;
-    for p in &c.history {
+    for p in c.history.iter().step_by(stride).chain(c.history.back()) {
         let Some(d) = p.to_stop_m.filter(|_| p.group == Some(g)) else {
             last = None;
             continue;
@@ -424,10 +425,19 @@ impl App {
         ])
         .split(inner);
         let (t0, t1) = (self.now_s - HISTORY_S, self.now_s + AHEAD_S);
+        // Every car's samples, thinned to about two per braille column (a
+        // frame draws a hundred cars' minutes).
+        let stride =
+            |c: &super::Car| (c.history.len() / (2 * usize::from(inner.width.max(1)))).max(1);
         let d_max = self
             .cars
             .values()
-            .flat_map(|c| c.history.iter().filter_map(|p| p.to_stop_m))
+            .flat_map(|c| {
+                c.history
+                    .iter()
+                    .step_by(stride(c))
+                    .filter_map(|p| p.to_stop_m)
+            })
             .fold(20.0, f64::max)
             .min(150.0);
         // A braille cell is two dots wide: points closer than that overlap.
@@ -458,7 +468,15 @@ impl App {
                         } else {
                             CAR_COLOURS[i % CAR_COLOURS.len()]
                         };
-                        track(ctx, c, g, d_max, step_s, colour, chosen.then_some(name));
+                        track(
+                            ctx,
+                            c,
+                            g,
+                            d_max,
+                            (step_s, stride(c)),
+                            colour,
+                            chosen.then_some(name),
+                        );
                     }
                     ctx.layer();
                     ctx.print(
@@ -769,7 +787,13 @@ impl App {
         let v_max = self
             .cars
             .values()
-            .flat_map(|c| c.history.iter().map(|p| p.v_mps.max(p.target_mps)))
+            .flat_map(|c| {
+                let step = c.history.len().div_ceil(columns).max(1);
+                c.history
+                    .iter()
+                    .step_by(step)
+                    .map(|p| p.v_mps.max(p.target_mps))
+            })
             .fold(3.0, f64::max)
             .ceil();
         // The legend is the title: it never hides for want of room.

@@ -430,3 +430,55 @@ fn a_usb_gps_appears_among_the_cars_with_its_fix() {
     done.store(true, std::sync::atomic::Ordering::Relaxed);
     let _ = writer.join();
 }
+
+/// At 80×24 the four-way lot's every child shows in the process table, and
+/// `p`, `↓`, `enter` open the second one's log (the RSU's lines).
+#[test]
+fn at_80x24_every_child_shows_and_a_process_log_opens() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let port = system_tests::free_port();
+    let uri = format!("http://127.0.0.1:{port}/");
+    let session = format!("procs{port}");
+    let dir = crate::scratch("console-procs");
+    let scenario =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-four-way.yaml");
+    let args = format!("console {} --no-bag", scenario.display());
+    if start_station(&session, &uri, &dir, (80, 24), &args).is_none() {
+        return;
+    }
+    let screen = wait_for(
+        &session,
+        "every child running",
+        Duration::from_secs(40),
+        |s| {
+            let procs = &s[s.find("processes").unwrap_or(0)..];
+            ["sim running", "rsu running", "car1 running", "car2 running"]
+                .iter()
+                .all(|p| procs.contains(p))
+        },
+    );
+    // The paper's car's advice is in words, not its driver's name.
+    assert!(
+        ["cruise", "slow to arrive on green", "stop at red"]
+            .iter()
+            .any(|w| screen.contains(w)),
+        "{screen}"
+    );
+    assert!(!dir.join("sessions").exists(), "--no-bag records nothing");
+    tmux(&["send-keys", "-t", &session, "p"]);
+    tmux(&["send-keys", "-t", &session, "Down"]);
+    tmux(&["send-keys", "-t", &session, "Enter"]);
+    wait_for(&session, "the RSU's log", Duration::from_secs(10), |s| {
+        s.contains("log of rsu") && s.contains("INFO")
+    });
+    tmux(&["send-keys", "-t", &session, "Escape"]);
+    wait_for(&session, "the log closed", Duration::from_secs(10), |s| {
+        !s.contains("log of rsu")
+    });
+    tmux(&["send-keys", "-t", &session, "Escape"]);
+    quit_and_wait(&session);
+    let left = left_behind(&uri);
+    assert!(left.is_empty(), "left running: {left:?}");
+}
