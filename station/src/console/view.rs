@@ -194,9 +194,9 @@ impl App {
         // side; narrow: `t` switches the first panel.
         if area.width >= 110 {
             let [map, space, light] = Layout::horizontal([
-                Constraint::Percentage(34),
-                Constraint::Percentage(36),
-                Constraint::Percentage(30),
+                Constraint::Percentage(28),
+                Constraint::Percentage(32),
+                Constraint::Percentage(40),
             ])
             .areas(top);
             self.draw_map(frame, map);

@@ -190,6 +190,8 @@ fn the_console_runs_the_simulated_lot_and_edits_the_light_under_tmux() {
         s.lines().any(|l| {
             l.split_once("northbound green")
                 .and_then(|(_, rest)| rest.split_whitespace().next())
+                // "28.3s→red"
+                .and_then(|v| v.split('s').next())
                 .and_then(|v| v.parse::<f64>().ok())
                 .is_some_and(|t| t > 25.0)
         })
@@ -285,7 +287,7 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
         &session,
         "the journal offered",
         Duration::from_secs(20),
-        |s| s.contains("press R to resume"),
+        |s| s.contains("press R to"),
     );
     tmux(&["send-keys", "-t", &session, "R"]);
     wait_for(

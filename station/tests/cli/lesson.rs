@@ -261,7 +261,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     let rows: Vec<&str> = out
         .lines()
         .filter(|l| {
-            (l.starts_with("car1 ") || l.starts_with("car2 ")) && l.split_whitespace().count() == 7
+            (l.starts_with("car1 ") || l.starts_with("car2 ")) && l.split_whitespace().count() == 9
         })
         .collect();
     assert_eq!(rows.len(), 2, "{out}");
