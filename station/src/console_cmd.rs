@@ -74,11 +74,18 @@ pub fn console(
     while !ros_glue::master::answers(&addr) && started.elapsed() < MASTER_WAIT {
         std::thread::sleep(MASTER_POLL);
     }
-    let link = console::link::connect(&tx, &cars);
-    let bag = match (&link, bag_to.resolve(&launch.file.name)) {
-        (Ok(_), Some(path)) => Some(start_bag(&path, &launch)),
+    // One node for the link and the bag; the bag takes the link's topics
+    // from it.
+    let joined = console::link::join();
+    let bag = match (&joined, bag_to.resolve(&launch.file.name)) {
+        (Ok(()), Some(path)) => Some(start_bag(&path, &launch, &console::link::topics(&cars))),
         _ => None,
     };
+    let tap = bag
+        .as_ref()
+        .and_then(|b| b.as_ref().ok())
+        .map(SessionBag::tap);
+    let link = joined.and_then(|()| console::link::connect(&tx, &cars, tap.as_ref()));
     on_sigterm(&rt, &tx);
 
     if let Some(port) = gps {
@@ -129,8 +136,9 @@ pub fn console(
     result.context("drawing the console")
 }
 
-/// Record the session (the node has joined ROS).
-pub(crate) fn start_bag(path: &Path, launch: &Launch) -> Result<SessionBag> {
+/// Record the session (the node has joined ROS); the `tapped` topics come
+/// through the bag's tap.
+pub(crate) fn start_bag(path: &Path, launch: &Launch, tapped: &[String]) -> Result<SessionBag> {
     let yaml = waypoints::yaml::course_to_string(&launch.course)
         .with_context(|| format!("the course of {}", launch.source))?;
     let cars: Vec<String> = launch
@@ -139,7 +147,7 @@ pub(crate) fn start_bag(path: &Path, launch: &Launch) -> Result<SessionBag> {
         .iter()
         .map(|v| v.name.clone())
         .collect();
-    SessionBag::start(path, &yaml, &launch.plan.groups, &cars)
+    SessionBag::start(path, &yaml, &launch.plan.groups, &cars, tapped)
 }
 
 /// SIGTERM quits as `q` does: the processes are stopped and the bag is

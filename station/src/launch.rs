@@ -165,6 +165,14 @@ pub struct VehicleEntry {
     /// roslaunch's machine entries do; key-based only.
     #[serde(default)]
     pub host: Option<String>,
+    /// `false`: the car's node is started on the car itself (or by anyone
+    /// else); the session starts nothing for it, and the console shows it.
+    #[serde(default = "yes")]
+    pub start: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -295,6 +303,9 @@ fn check_vehicles(file: &LaunchFile, course: &waypoints::Course, source: &str) -
         }
         if let DriverChoice::Lesson(n) = v.driver {
             check_lesson_driver(&at, n, v.host.is_some(), file.sim.is_some())?;
+        }
+        if v.host.is_some() && !v.start {
+            bail!("{at}: host: and start: false disagree (who starts the car's node?)");
         }
         if let Some(h) = &v.host {
             // ssh would read a leading '-' as an option.
@@ -563,7 +574,7 @@ impl Launch {
             rsu.extend(["--spat-key".into(), secret.display().to_string()]);
         }
         out.push(spec("rsu", Node::Rsu, rsu));
-        for v in &f.vehicles {
+        for v in f.vehicles.iter().filter(|v| v.start) {
             let mut args = vec![
                 "--name".into(),
                 v.name.clone(),

@@ -68,7 +68,7 @@ fn record(launch: &Launch, path: &std::path::Path) -> Option<SessionBag> {
         std::thread::sleep(Duration::from_millis(100));
     }
     let joined = ros_glue::node::init("station", false)
-        .and_then(|()| crate::console_cmd::start_bag(path, launch));
+        .and_then(|()| crate::console_cmd::start_bag(path, launch, &[]));
     match joined {
         Ok(b) => Some(b),
         Err(e) => {

@@ -141,6 +141,8 @@ pub struct Session {
     pub cars: Vec<CarTrack>,
     /// The bag ended inside a chunk (its writer was killed).
     pub cut_short: bool,
+    /// The first stamp (odometry or SPaT), from which times are counted.
+    pub t0_s: f64,
 }
 
 /// A message's bytes as a bag holds them (no length prefix).
@@ -188,7 +190,7 @@ impl Session {
         let groups = course.signal_groups();
         let light = Self::light(bag, &groups)?;
         let mut cars = Vec::new();
-        let names: Vec<String> = bag
+        let mut names: Vec<String> = bag
             .connections
             .iter()
             .filter_map(|c| {
@@ -197,9 +199,26 @@ impl Session {
                     .map(|n| n.trim_start_matches('/').to_owned())
             })
             .collect();
+        names.sort();
         for name in names {
             if let Some(car) = Self::car(bag, &name, &route, &groups, &light)? {
                 cars.push(car);
+            }
+        }
+        // Times from the session's first stamp (a real lot's are Unix time).
+        let t0_s = cars
+            .iter()
+            .filter_map(|c| c.samples.first().map(|s| s.t_s))
+            .chain(light.at.first().map(|(t, _)| *t))
+            .fold(f64::INFINITY, f64::min);
+        let t0_s = if t0_s.is_finite() { t0_s } else { 0.0 };
+        let mut light = light;
+        for (t, _) in &mut light.at {
+            *t -= t0_s;
+        }
+        for c in &mut cars {
+            for s in &mut c.samples {
+                s.t_s -= t0_s;
             }
         }
         Ok(Self {
@@ -208,6 +227,7 @@ impl Session {
             light,
             cars,
             cut_short: bag.cut_short,
+            t0_s,
         })
     }
 

@@ -29,11 +29,13 @@ use crate::bag::{Connection, Time, Writer};
 pub const COURSE_TOPIC: &str = "/station/course";
 /// A chunk is closed at least this often.
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
+/// The writer takes what arrived, then rests this long.
+const BATCH: Duration = Duration::from_millis(50);
 /// A topic quiet this long is subscribed again (as the console's link).
 const QUIET: Duration = Duration::from_secs(3);
 /// Messages queued per subscription before the oldest is dropped: a
 /// simulated lot at ×10 sends 200 odometry messages a second per car.
-const QUEUE: usize = 1000;
+pub const QUEUE: usize = 1000;
 
 /// Every topic a session records, with its type.
 #[must_use]
@@ -82,10 +84,50 @@ pub struct Written {
     pub messages: u64,
 }
 
+/// Feeds the bag messages another subscriber already has (the console's
+/// link): one subscription per topic, not two.
+#[derive(Clone)]
+pub struct Tap {
+    tx: mpsc::Sender<Item>,
+    ids: std::sync::Arc<std::collections::HashMap<String, u32>>,
+}
+
+impl std::fmt::Debug for Tap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Tap({} topics)", self.ids.len())
+    }
+}
+
+impl Tap {
+    /// The recorder of `topic`'s messages, if the bag records it.
+    #[must_use]
+    pub fn on(&self, topic: &str) -> Option<TapOn> {
+        self.ids.get(topic).map(|&id| TapOn {
+            tx: self.tx.clone(),
+            id,
+        })
+    }
+}
+
+/// One topic's way into the bag.
+#[derive(Debug, Clone)]
+pub struct TapOn {
+    tx: mpsc::Sender<Item>,
+    id: u32,
+}
+
+impl TapOn {
+    /// Record a message as it arrived (its serialisation).
+    pub fn record(&self, bytes: Vec<u8>) {
+        let _ = self.tx.send(Item::Message(self.id, now(), bytes));
+    }
+}
+
 /// A bag being recorded; [`SessionBag::close`] finishes it (dropping it
 /// does too, without the answer).
 pub struct SessionBag {
     path: PathBuf,
+    tap: Tap,
     /// Keeps the subscriptions alive and re-subscribes quiet ones.
     watcher: Option<std::thread::JoinHandle<Vec<Watched>>>,
     watch_stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
@@ -165,12 +207,14 @@ pub fn utc_stamp(secs: u64) -> String {
 
 impl SessionBag {
     /// Start recording into `path` (its folder is made): the node must
-    /// have joined ROS already.
+    /// have joined ROS already. The topics in `tapped` are not subscribed:
+    /// their subscriber feeds them through [`SessionBag::tap`].
     pub fn start(
         path: &Path,
         course_yaml: &str,
         groups: &[String],
         cars: &[String],
+        tapped: &[String],
     ) -> Result<Self> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
@@ -194,8 +238,21 @@ impl SessionBag {
             .name("bag".into())
             .spawn(move || write_loop(writer, &rx))
             .context("starting the bag's writer")?;
+        let tap = Tap {
+            tx: tx.clone(),
+            ids: std::sync::Arc::new(
+                conns
+                    .iter()
+                    .zip(&ids)
+                    .map(|(c, &id)| (c.topic.clone(), id))
+                    .collect(),
+            ),
+        };
         let mut subs = Vec::new();
         for (c, &id) in conns.iter().zip(&ids).skip(1) {
+            if tapped.contains(&c.topic) {
+                continue;
+            }
             let tx = tx.clone();
             subs.push(subscribe_watched(
                 &c.topic,
@@ -219,6 +276,7 @@ impl SessionBag {
         });
         Ok(Self {
             path: path.to_owned(),
+            tap,
             watcher: Some(watcher),
             watch_stop,
             tx: Some(tx),
@@ -229,6 +287,12 @@ impl SessionBag {
     #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// The way in for the tapped topics.
+    #[must_use]
+    pub fn tap(&self) -> Tap {
+        self.tap.clone()
     }
 
     /// Stop recording and finish the file (its index written, synced).
@@ -279,16 +343,24 @@ fn now() -> Time {
 
 fn write_loop(mut w: Writer<BufWriter<File>>, rx: &mpsc::Receiver<Item>) -> std::io::Result<u64> {
     let mut flushed = Instant::now();
-    loop {
-        match rx.recv_timeout(FLUSH_EVERY) {
-            Ok(Item::Message(id, t, bytes)) => w.write(id, t, &bytes)?,
-            Err(mpsc::RecvTimeoutError::Timeout) => {}
-            Ok(Item::Close) | Err(mpsc::RecvTimeoutError::Disconnected) => break,
+    'run: loop {
+        // In batches: a wake-up per message would cost more than writing it.
+        let first = match rx.recv_timeout(FLUSH_EVERY) {
+            Ok(item) => Some(item),
+            Err(mpsc::RecvTimeoutError::Timeout) => None,
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        };
+        for item in first.into_iter().chain(rx.try_iter()) {
+            match item {
+                Item::Message(id, t, bytes) => w.write(id, t, &bytes)?,
+                Item::Close => break 'run,
+            }
         }
         if flushed.elapsed() >= FLUSH_EVERY {
             w.flush_chunk()?;
             flushed = Instant::now();
         }
+        std::thread::sleep(BATCH);
     }
     let n = w.messages();
     let out = w.finish()?;

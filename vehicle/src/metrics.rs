@@ -47,7 +47,9 @@ pub fn abs_accel(t: &[f64], v: &[f64], from: f64, to: f64) -> f64 {
         .zip(v.windows(2))
         .filter(|(tt, _)| tt[0] >= from && tt[1] <= to)
         .map(|(_, vv)| (vv[1] - vv[0]).abs())
-        .sum()
+        .sum::<f64>()
+        // An empty sum is -0.0, which prints as "-0.00".
+        + 0.0
 }
 
 /// Index of the first sample above the moving speed.

@@ -12,6 +12,9 @@ use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, Veh
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
 use ros_glue::node::subscribe_watched;
+use rosrust::RawMessage;
+
+use crate::session_bag::Tap;
 
 use super::{Action, Approach, Board, Car};
 
@@ -63,10 +66,53 @@ fn watch(subs: Vec<ros_glue::node::Watched>) -> Link {
     Link { count, stop }
 }
 
+/// Subscribe to `topic` as bytes: recorded through `tap` when the session
+/// is bagged (one subscription feeds both), then decoded as `T` for `cb`.
+fn listen<T: rosrust::Message>(
+    topic: &str,
+    tap: Option<&Tap>,
+    cb: impl Fn(T) + Send + Sync + 'static,
+) -> Result<ros_glue::node::Watched> {
+    let to_bag = tap.and_then(|t| t.on(topic));
+    // The bag wants every message; the screen only the latest.
+    let queue = if to_bag.is_some() {
+        crate::session_bag::QUEUE
+    } else {
+        2
+    };
+    subscribe_watched(topic, queue, QUIET, move |raw: RawMessage| {
+        let decoded = T::decode(&raw.0[..]);
+        if let Some(b) = &to_bag {
+            b.record(raw.0);
+        }
+        if let Ok(m) = decoded {
+            cb(m);
+        }
+    })
+}
+
+/// The topics the link listens to (a bagged session's bag takes them
+/// from the link).
+#[must_use]
+pub fn topics(cars: &[(String, String, String)]) -> Vec<String> {
+    let mut t = vec!["/spat".to_owned(), "/rsu/light_link".to_owned()];
+    for (name, _, _) in cars {
+        t.extend(["gps", "odom", "status"].map(|leaf| format!("/{name}/{leaf}")));
+    }
+    t
+}
+
+/// Join the ROS graph as node `station` (the link and the session's bag
+/// share it).
+pub fn join() -> Result<()> {
+    ros_glue::master::default_to_loopback();
+    ros_glue::node::init("station", false)
+}
+
 /// `/spat` as the lights and the plan's cycle.
-fn spat(tx: &Sender<Action>) -> Result<ros_glue::node::Watched> {
+fn spat(tx: &Sender<Action>, tap: Option<&Tap>) -> Result<ros_glue::node::Watched> {
     let t = tx.clone();
-    subscribe_watched("/spat", 2, QUIET, move |s: Spat| {
+    listen("/spat", tap, move |s: Spat| {
         let lights = s
             .groups
             .iter()
@@ -93,36 +139,33 @@ fn spat(tx: &Sender<Action>) -> Result<ros_glue::node::Watched> {
 /// Each car's last position and heading (odometry), for its next status.
 type Poses = Arc<Mutex<HashMap<String, ((f64, f64), f64)>>>;
 
-/// Join the ROS graph as node `station` and forward what it hears.
-pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result<Link> {
-    ros_glue::master::default_to_loopback();
-    ros_glue::node::init("station", false)?;
+/// Listen (the node has [`join`]ed) and forward what it hears; with a
+/// `tap`, every message goes to the session's bag as well.
+pub fn connect(
+    tx: &Sender<Action>,
+    cars: &[(String, String, String)],
+    tap: Option<&Tap>,
+) -> Result<Link> {
     let mut subs = Vec::new();
-    subs.push(spat(tx)?);
+    subs.push(spat(tx, tap)?);
     let t = tx.clone();
-    subs.push(subscribe_watched(
-        "/rsu/light_link",
-        2,
-        QUIET,
-        move |l: LightLink| {
-            let _ = t.send(Action::Board(Board {
-                transport: l.transport,
-                state: l.state,
-                last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
-                fallback: l.fallback,
-                last_log: l.last_log,
-            }));
-        },
-    )?);
+    subs.push(listen("/rsu/light_link", tap, move |l: LightLink| {
+        let _ = t.send(Action::Board(Board {
+            transport: l.transport,
+            state: l.state,
+            last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
+            fallback: l.fallback,
+            last_log: l.last_log,
+        }));
+    })?);
     // Position and heading (odometry), for the status that follows.
     let positions: Poses = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
-        subs.push(subscribe_watched(
+        subs.push(listen(
             &format!("/{name}/gps"),
-            2,
-            QUIET,
+            tap,
             move |f: NavSatFix| {
                 let _ = t.send(Action::Gps {
                     car: n.clone(),
@@ -133,10 +176,9 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
         )?);
         let p = Arc::clone(&positions);
         let n = name.clone();
-        subs.push(subscribe_watched(
+        subs.push(listen(
             &format!("/{name}/odom"),
-            2,
-            QUIET,
+            tap,
             move |o: Odometry| {
                 let q = &o.pose.pose.orientation;
                 let yaw =
@@ -156,10 +198,9 @@ pub fn connect(tx: &Sender<Action>, cars: &[(String, String, String)]) -> Result
             lane.clone(),
             driver.clone(),
         );
-        subs.push(subscribe_watched(
+        subs.push(listen(
             &format!("/{name}/status"),
-            2,
-            QUIET,
+            tap,
             move |s: VehicleStatus| {
                 let position = p.lock().ok().and_then(|p| p.get(&n).copied());
                 let car = Car {

@@ -12,6 +12,11 @@ use super::{Action, App, Request};
 
 /// Frames per second at most.
 pub const FRAME: Duration = Duration::from_millis(100);
+/// After a batch of actions the loop rests this long before taking the
+/// next: telemetry at thousands of messages a second is taken in batches
+/// (a wake-up per message costs more than the message), and a key waits
+/// at most this much more.
+pub const BATCH: Duration = Duration::from_millis(20);
 
 /// Run until the operator quits or the channel closes. `send` carries the
 /// app's requests out (to the RSU).
@@ -34,6 +39,11 @@ pub fn run_loop<B: Backend>(
                     if let Some(req) = app.update(action) {
                         send(req);
                     }
+                }
+                if !app.quit {
+                    std::thread::sleep(
+                        BATCH.min(next_frame.saturating_duration_since(Instant::now())),
+                    );
                 }
             }
             Err(RecvTimeoutError::Timeout) => {}

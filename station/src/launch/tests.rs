@@ -337,3 +337,32 @@ mod mangled {
         }
     }
 }
+
+#[test]
+fn a_car_that_starts_its_own_node_is_shown_but_not_started() {
+    let text = BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "real-lot")
+        .map(|(_, t)| *t)
+        .unwrap()
+        .replace(
+            "vehicles: []",
+            "vehicles:\n  - { name: car1, lane: northbound, driver: glide, start: false }",
+        );
+    let l = Launch::parse(&text, "lot.yaml", None).unwrap();
+    assert_eq!(l.file.vehicles.len(), 1);
+    let names: Vec<String> = l
+        .processes(&Programs::BinDir("/bin".into()), None)
+        .into_iter()
+        .map(|p| p.name)
+        .collect();
+    assert_eq!(names, ["rsu"]);
+    let both = text.replace("start: false", "start: false, host: student@car1");
+    let err = Launch::parse(&both, "lot.yaml", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("lot.yaml: vehicles[0]: host: and start: false disagree"),
+        "{err}"
+    );
+}
