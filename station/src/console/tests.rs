@@ -714,3 +714,27 @@ fn the_cars_table_gives_each_advisory_in_words_and_counts_a_red_crossing() {
         assert_eq!(car.advice(), words);
     }
 }
+
+#[test]
+fn a_long_process_list_scrolls_with_the_picked_one() {
+    let mut a = with_telemetry();
+    a.update(Action::Processes(
+        (0..40)
+            .map(|i| Process {
+                name: format!("c{i:02}"),
+                state: "running (pid 7)".into(),
+                ..Process::default()
+            })
+            .collect(),
+    ));
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("c00 ") && !s.contains("c39 "), "{s}");
+    assert!(s.contains(" rows 1-") && s.contains(" of 14 "), "{s}");
+    a.update(Action::FocusProcesses);
+    for _ in 0..39 {
+        a.update(Action::Key(KeyCode::Down));
+    }
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("c39 ") && !s.contains("c00 "), "{s}");
+    assert!(s.contains("-14 of 14 "), "{s}");
+}

@@ -847,7 +847,8 @@ impl App {
         let rows = if height >= 36 {
             n.min(10)
         } else {
-            n.div_ceil(Self::process_columns(width))
+            // Side by side; a long list scrolls (with the picked one).
+            n.div_ceil(Self::process_columns(width)).min(4)
         };
         u16::try_from(rows).unwrap_or(4)
     }
@@ -902,12 +903,29 @@ impl App {
             return;
         }
         let per_row = Self::process_columns(area.width);
+        let total = self.processes.len().div_ceil(per_row);
+        let visible = usize::from(area.height.saturating_sub(2)).max(1);
+        // The picked process's row stays in view.
+        let first = (self.process_selected / per_row + 1)
+            .saturating_sub(visible)
+            .min(total.saturating_sub(visible));
+        let block = if total > visible {
+            block.title_bottom(format!(
+                " rows {}-{} of {total} ",
+                first + 1,
+                (first + visible).min(total)
+            ))
+        } else {
+            block
+        };
         let lines: Vec<Line<'_>> = self
             .processes
             .iter()
             .enumerate()
             .collect::<Vec<_>>()
             .chunks(per_row)
+            .skip(first)
+            .take(visible)
             .map(|row| {
                 Line::from(
                     row.iter()
