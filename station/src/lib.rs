@@ -32,3 +32,4 @@ pub mod run_cmd;
 pub mod session;
 pub mod session_bag;
 pub mod supervisor;
+pub mod tcpros;

@@ -4,7 +4,8 @@
 //! with or without ROS installed. The bag opens with `/station/course`, the
 //! course as YAML, so `station analyze` needs nothing but the bag.
 //!
-//! The subscriptions take the messages as bytes (no decoding); a writer
+//! The subscriptions take the messages as bytes (no decoding, one listener
+//! thread: [`crate::tcpros`]); a writer
 //! thread stamps nothing itself (the receipt time, ROS wall time as
 //! `rosbag record` without `use_sim_time`, comes with each message) and
 //! closes a chunk every second, so a kill loses at most the last second.
@@ -20,8 +21,6 @@ use ros_glue::msg::intersection_msgs::{LightLink, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
 use ros_glue::msg::std_msgs;
-use ros_glue::node::{subscribe_watched, Watched};
-use rosrust::RawMessage;
 
 use crate::bag::{Connection, Time, Writer};
 
@@ -31,11 +30,6 @@ pub const COURSE_TOPIC: &str = "/station/course";
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
 /// The writer takes what arrived, then rests this long.
 const BATCH: Duration = Duration::from_millis(50);
-/// A topic quiet this long is subscribed again (as the console's link).
-const QUIET: Duration = Duration::from_secs(3);
-/// Messages queued per subscription before the oldest is dropped: a
-/// simulated lot at ×10 sends 200 odometry messages a second per car.
-pub const QUEUE: usize = 1000;
 
 /// Every topic a session records, with its type.
 #[must_use]
@@ -128,9 +122,8 @@ impl TapOn {
 pub struct SessionBag {
     path: PathBuf,
     tap: Tap,
-    /// Keeps the subscriptions alive and re-subscribes quiet ones.
-    watcher: Option<std::thread::JoinHandle<Vec<Watched>>>,
-    watch_stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// The bag's own subscriptions (the topics nobody taps).
+    listener: Option<crate::tcpros::Listener>,
     tx: Option<mpsc::Sender<Item>>,
     writer: Option<std::thread::JoinHandle<std::io::Result<u64>>>,
 }
@@ -248,37 +241,38 @@ impl SessionBag {
                     .collect(),
             ),
         };
-        let mut subs = Vec::new();
-        for (c, &id) in conns.iter().zip(&ids).skip(1) {
-            if tapped.contains(&c.topic) {
-                continue;
-            }
-            let tx = tx.clone();
-            subs.push(subscribe_watched(
-                &c.topic,
-                QUEUE,
-                QUIET,
-                move |m: RawMessage| {
-                    let _ = tx.send(Item::Message(id, now(), m.0));
-                },
-            )?);
-        }
-        let watch_stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-        let stop = std::sync::Arc::clone(&watch_stop);
-        let watcher = std::thread::spawn(move || {
-            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
-                for w in &mut subs {
-                    w.check();
+        // The rest, on one listener thread.
+        let mine: Vec<(crate::tcpros::Topic, u32)> = conns
+            .iter()
+            .zip(&ids)
+            .skip(1)
+            .filter(|(c, _)| !tapped.contains(&c.topic))
+            .map(|(c, &id)| {
+                (
+                    crate::tcpros::Topic {
+                        name: c.topic.clone(),
+                        msg_type: c.msg_type.clone(),
+                        md5sum: c.md5sum.clone(),
+                        definition: c.definition.clone(),
+                    },
+                    id,
+                )
+            })
+            .collect();
+        let (topics, ids): (Vec<_>, Vec<_>) = mine.into_iter().unzip();
+        let to_writer = tx.clone();
+        let listener = crate::tcpros::listen(
+            topics,
+            Box::new(move |i, bytes| {
+                if let Some(&id) = ids.get(i) {
+                    let _ = to_writer.send(Item::Message(id, now(), bytes.to_vec()));
                 }
-                std::thread::sleep(Duration::from_millis(200));
-            }
-            subs
-        });
+            }),
+        )?;
         Ok(Self {
             path: path.to_owned(),
             tap,
-            watcher: Some(watcher),
-            watch_stop,
+            listener: Some(listener),
             tx: Some(tx),
             writer: Some(writer),
         })
@@ -301,12 +295,8 @@ impl SessionBag {
     }
 
     fn finish(&mut self) -> Result<Written> {
-        self.watch_stop
-            .store(true, std::sync::atomic::Ordering::Relaxed);
-        if let Some(w) = self.watcher.take() {
-            // The subscriptions end here.
-            drop(w.join());
-        }
+        // The subscriptions end here.
+        drop(self.listener.take());
         if let Some(tx) = self.tx.take() {
             let _ = tx.send(Item::Close);
         }

@@ -11,8 +11,6 @@ use anyhow::{anyhow, Result};
 use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
-use ros_glue::node::subscribe_watched;
-use rosrust::RawMessage;
 
 use crate::session_bag::Tap;
 
@@ -26,69 +24,65 @@ const SIM_SET_PLAN: &str = "/sim/set_plan";
 /// How long to wait for the RSU's service to appear.
 const SERVICE_WAIT: Duration = Duration::from_secs(5);
 
-/// A topic quiet this long is subscribed again (rosrust does not reconnect
-/// a publisher whose connection a Wi-Fi drop closed).
-const QUIET: Duration = Duration::from_secs(3);
-
-/// Subscriptions kept alive for the console's life, and the thread that
-/// subscribes again to any that goes quiet.
+/// The console's subscriptions, one listener thread for them all
+/// ([`crate::tcpros`]); they end when the link drops.
 pub struct Link {
     count: usize,
-    stop: Arc<std::sync::atomic::AtomicBool>,
+    _listener: crate::tcpros::Listener,
 }
 
 impl std::fmt::Debug for Link {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Link({} subscriptions)", self.count)
+        write!(f, "Link({} topics)", self.count)
     }
 }
 
-impl Drop for Link {
-    fn drop(&mut self) {
-        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+/// A topic's callback: the message's bytes.
+type OnBytes = Box<dyn FnMut(&[u8]) + Send>;
+
+/// The link's topics as they are gathered: each with its callback.
+#[derive(Default)]
+struct Topics(Vec<(crate::tcpros::Topic, OnBytes)>);
+
+impl Topics {
+    /// Listen to `topic`: recorded through `tap` when the session is
+    /// bagged (one connection feeds both), then decoded as `T` for `cb`.
+    fn add<T: rosrust::Message>(
+        &mut self,
+        topic: &str,
+        tap: Option<&Tap>,
+        cb: impl Fn(T) + Send + 'static,
+    ) {
+        let to_bag = tap.and_then(|t| t.on(topic));
+        self.0.push((
+            crate::tcpros::Topic::of::<T>(topic),
+            Box::new(move |bytes: &[u8]| {
+                if let Some(b) = &to_bag {
+                    b.record(bytes.to_vec());
+                }
+                if let Ok(m) = T::decode(bytes) {
+                    cb(m);
+                }
+            }),
+        ));
     }
-}
 
-/// Keep `subs` alive, checking them twice a second, until the link drops.
-fn watch(subs: Vec<ros_glue::node::Watched>) -> Link {
-    let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let count = subs.len();
-    let s = Arc::clone(&stop);
-    std::thread::spawn(move || {
-        let mut subs = subs;
-        while !s.load(std::sync::atomic::Ordering::Relaxed) {
-            for w in &mut subs {
-                w.check();
-            }
-            std::thread::sleep(Duration::from_millis(500));
-        }
-    });
-    Link { count, stop }
-}
-
-/// Subscribe to `topic` as bytes: recorded through `tap` when the session
-/// is bagged (one subscription feeds both), then decoded as `T` for `cb`.
-fn listen<T: rosrust::Message>(
-    topic: &str,
-    tap: Option<&Tap>,
-    cb: impl Fn(T) + Send + Sync + 'static,
-) -> Result<ros_glue::node::Watched> {
-    let to_bag = tap.and_then(|t| t.on(topic));
-    // The bag wants every message; the screen only the latest.
-    let queue = if to_bag.is_some() {
-        crate::session_bag::QUEUE
-    } else {
-        2
-    };
-    subscribe_watched(topic, queue, QUIET, move |raw: RawMessage| {
-        let decoded = T::decode(&raw.0[..]);
-        if let Some(b) = &to_bag {
-            b.record(raw.0);
-        }
-        if let Ok(m) = decoded {
-            cb(m);
-        }
-    })
+    fn listen(self) -> Result<Link> {
+        let (topics, mut callbacks): (Vec<_>, Vec<_>) = self.0.into_iter().unzip();
+        let count = topics.len();
+        let listener = crate::tcpros::listen(
+            topics,
+            Box::new(move |i, bytes| {
+                if let Some(cb) = callbacks.get_mut(i) {
+                    cb(bytes);
+                }
+            }),
+        )?;
+        Ok(Link {
+            count,
+            _listener: listener,
+        })
+    }
 }
 
 /// The topics the link listens to (a bagged session's bag takes them
@@ -110,9 +104,9 @@ pub fn join() -> Result<()> {
 }
 
 /// `/spat` as the lights and the plan's cycle.
-fn spat(tx: &Sender<Action>, tap: Option<&Tap>) -> Result<ros_glue::node::Watched> {
+fn spat(topics: &mut Topics, tx: &Sender<Action>, tap: Option<&Tap>) {
     let t = tx.clone();
-    listen("/spat", tap, move |s: Spat| {
+    topics.add("/spat", tap, move |s: Spat| {
         let lights = s
             .groups
             .iter()
@@ -133,7 +127,7 @@ fn spat(tx: &Sender<Action>, tap: Option<&Tap>) -> Result<ros_glue::node::Watche
             cycle_s: (s.cycle_s > 0.0).then_some(s.cycle_s),
             pending: s.plan_pending,
         });
-    })
+    });
 }
 
 /// Each car's last position and heading (odometry), for its next status.
@@ -146,10 +140,10 @@ pub fn connect(
     cars: &[(String, String, String)],
     tap: Option<&Tap>,
 ) -> Result<Link> {
-    let mut subs = Vec::new();
-    subs.push(spat(tx, tap)?);
+    let mut topics = Topics::default();
+    spat(&mut topics, tx, tap);
     let t = tx.clone();
-    subs.push(listen("/rsu/light_link", tap, move |l: LightLink| {
+    topics.add("/rsu/light_link", tap, move |l: LightLink| {
         let _ = t.send(Action::Board(Board {
             transport: l.transport,
             state: l.state,
@@ -157,40 +151,31 @@ pub fn connect(
             fallback: l.fallback,
             last_log: l.last_log,
         }));
-    })?);
+    });
     // Position and heading (odometry), for the status that follows.
     let positions: Poses = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
-        subs.push(listen(
-            &format!("/{name}/gps"),
-            tap,
-            move |f: NavSatFix| {
-                let _ = t.send(Action::Gps {
-                    car: n.clone(),
-                    t_s: start.elapsed().as_secs_f64(),
-                    fix: waypoints::LatLon::new(f.latitude, f.longitude),
-                });
-            },
-        )?);
+        topics.add(&format!("/{name}/gps"), tap, move |f: NavSatFix| {
+            let _ = t.send(Action::Gps {
+                car: n.clone(),
+                t_s: start.elapsed().as_secs_f64(),
+                fix: waypoints::LatLon::new(f.latitude, f.longitude),
+            });
+        });
         let p = Arc::clone(&positions);
         let n = name.clone();
-        subs.push(listen(
-            &format!("/{name}/odom"),
-            tap,
-            move |o: Odometry| {
-                let q = &o.pose.pose.orientation;
-                let yaw =
-                    (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-                if let Ok(mut p) = p.lock() {
-                    p.insert(
-                        n.clone(),
-                        ((o.pose.pose.position.x, o.pose.pose.position.y), yaw),
-                    );
-                }
-            },
-        )?);
+        topics.add(&format!("/{name}/odom"), tap, move |o: Odometry| {
+            let q = &o.pose.pose.orientation;
+            let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+            if let Ok(mut p) = p.lock() {
+                p.insert(
+                    n.clone(),
+                    ((o.pose.pose.position.x, o.pose.pose.position.y), yaw),
+                );
+            }
+        });
         let (t, p, n, lane, driver) = (
             tx.clone(),
             Arc::clone(&positions),
@@ -198,31 +183,27 @@ pub fn connect(
             lane.clone(),
             driver.clone(),
         );
-        subs.push(listen(
-            &format!("/{name}/status"),
-            tap,
-            move |s: VehicleStatus| {
-                let position = p.lock().ok().and_then(|p| p.get(&n).copied());
-                let car = Car {
-                    lane: lane.clone(),
-                    driver: driver.clone(),
-                    speed_mps: s.speed_mps,
-                    target_mps: s.target_mps,
-                    to_stop_m: (s.distance_to_stop_m >= 0.0).then_some(s.distance_to_stop_m),
-                    advisory: s.advisory.clone(),
-                    spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
-                    position: position.map(|(p, _)| p),
-                    heading_rad: position.map(|(_, h)| h),
-                    ..Car::default()
-                };
-                let _ = t.send(Action::Status {
-                    car: n.clone(),
-                    car_state: Box::new(car),
-                });
-            },
-        )?);
+        topics.add(&format!("/{name}/status"), tap, move |s: VehicleStatus| {
+            let position = p.lock().ok().and_then(|p| p.get(&n).copied());
+            let car = Car {
+                lane: lane.clone(),
+                driver: driver.clone(),
+                speed_mps: s.speed_mps,
+                target_mps: s.target_mps,
+                to_stop_m: (s.distance_to_stop_m >= 0.0).then_some(s.distance_to_stop_m),
+                advisory: s.advisory.clone(),
+                spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
+                position: position.map(|(p, _)| p),
+                heading_rad: position.map(|(_, h)| h),
+                ..Car::default()
+            };
+            let _ = t.send(Action::Status {
+                car: n.clone(),
+                car_state: Box::new(car),
+            });
+        });
     }
-    Ok(watch(subs))
+    topics.listen()
 }
 
 /// Ask the RSU for a plan on a worker thread; the answer comes back as an

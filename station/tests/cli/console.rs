@@ -459,6 +459,7 @@ fn at_80x24_every_child_shows_and_a_process_log_opens() {
             ["sim running", "rsu running", "car1 running", "car2 running"]
                 .iter()
                 .all(|p| procs.contains(p))
+                && speed_of(s, "car1").is_some()
         },
     );
     // The paper's car's advice is in words, not its driver's name.
