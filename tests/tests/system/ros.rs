@@ -974,3 +974,84 @@ fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
         "{heard}"
     );
 }
+
+/// The processes whose environment points at master `port` and whose
+/// command line contains `what`.
+fn pids_of(port: u16, what: &str) -> Vec<u32> {
+    let uri = format!("ROS_MASTER_URI=http://127.0.0.1:{port}/");
+    std::fs::read_dir("/proc")
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| e.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|pid| {
+            let cmd = std::fs::read(format!("/proc/{pid}/cmdline")).unwrap_or_default();
+            let env = std::fs::read(format!("/proc/{pid}/environ")).unwrap_or_default();
+            String::from_utf8_lossy(&cmd)
+                .replace('\0', " ")
+                .contains(what)
+                && env.split(|&b| b == 0).any(|v| v == uri.as_bytes())
+        })
+        .collect()
+}
+
+/// The session's listener on a real roscore: the master lists the station
+/// as a subscriber, and when the RSU is killed and restarted the bag goes
+/// on receiving `/spat` from the new one.
+#[test]
+fn a_sessions_listener_is_a_subscriber_and_reconnects_to_a_restarted_rsu() {
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let dir = scratch(port);
+    let bag = dir.join("restart.bag");
+    let run = Child::spawn(
+        ros_env(&mut Command::new(bin("station")), port)
+            .args(["run", "builtin:real-lot", "--duration-s", "16", "--bag"])
+            .arg(&bag)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped()),
+    );
+    let listed = (0..40).any(|_| {
+        std::thread::sleep(Duration::from_millis(250));
+        let out = ros_env(&mut Command::new("rostopic"), port)
+            .args(["info", "/spat"])
+            .output()
+            .expect("rostopic info");
+        String::from_utf8_lossy(&out.stdout).contains("/station")
+    });
+    assert!(listed, "the station is a subscriber of /spat");
+    std::thread::sleep(Duration::from_secs(2));
+    let rsu = pids_of(port, "node rsu");
+    assert_eq!(rsu.len(), 1, "{rsu:?}");
+    let killed_at = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .expect("clock")
+        .as_secs_f64();
+    Command::new("kill")
+        .args(["-9", &rsu[0].to_string()])
+        .status()
+        .expect("kill");
+    let out = run
+        .wait_timeout(Duration::from_secs(60))
+        .expect("the session ends");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = station::bag::read(&std::fs::read(&bag).expect("the bag")).expect("reads");
+    let after: Vec<f64> = read
+        .on("/spat")
+        .map(|m| m.time.as_secs_f64())
+        .filter(|&t| t > killed_at + 3.0)
+        .collect();
+    assert!(
+        after.len() > 20,
+        "{} /spat messages after the restart",
+        after.len()
+    );
+}
