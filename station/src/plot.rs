@@ -154,6 +154,32 @@ fn driver_colour(name: &str) -> RGBColor {
     }
 }
 
+/// A car's approaches to a stop line as separate lines: a new one where
+/// the distance is unknown or jumps up (the next lap's approach).
+fn approaches(points: impl Iterator<Item = (f64, Option<f64>)>) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (t, d) in points {
+        match d {
+            Some(d) => {
+                let current = out
+                    .last_mut()
+                    .filter(|l| l.last().is_none_or(|&(_, last)| d <= last + 1.0));
+                match current {
+                    Some(l) => l.push((t, d)),
+                    None => out.push(vec![(t, d)]),
+                }
+            }
+            None => {
+                if out.last().is_some_and(|l| !l.is_empty()) {
+                    out.push(Vec::new());
+                }
+            }
+        }
+    }
+    out.retain(|l| !l.is_empty());
+    out
+}
+
 /// One driving-lesson scenario: speed against time, and the time-space
 /// diagram (distance to the stop line against time, the light as a bar
 /// on the line), each driver a colour.
@@ -228,26 +254,11 @@ where
             .map_err(e)?
             .label(r.driver.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
-        // One line per approach: break it where the distance jumps (a lap).
-        let mut segment: Vec<(f64, f64)> = Vec::new();
-        for p in &r.trajectory {
-            match p.to_stop_m {
-                Some(d) if segment.last().is_none_or(|&(_, last)| d <= last + 1.0) => {
-                    segment.push((p.t_s, d));
-                }
-                other => {
-                    space
-                        .draw_series(LineSeries::new(segment.drain(..), c.stroke_width(width)))
-                        .map_err(e)?;
-                    if let Some(d) = other {
-                        segment.push((p.t_s, d));
-                    }
-                }
-            }
+        for line in approaches(r.trajectory.iter().map(|p| (p.t_s, p.to_stop_m))) {
+            space
+                .draw_series(LineSeries::new(line, c.stroke_width(width)))
+                .map_err(e)?;
         }
-        space
-            .draw_series(LineSeries::new(segment, c.stroke_width(width)))
-            .map_err(e)?;
     }
     legend(&mut speed).map_err(e)?;
     root.present().map_err(e)?;
@@ -381,28 +392,19 @@ where
         light_band(&mut space, s, g, (t0, t1), -0.05 * d_max).map_err(e)?;
         for (i, c) in s.cars.iter().enumerate() {
             let col = car_colour(i);
-            // One line per approach: broken where the car is not heading
-            // for this group's line, or the distance jumps (a lap).
-            let mut segment: Vec<(f64, f64)> = Vec::new();
-            for p in &c.samples {
-                let here = p.group == Some(g);
-                match p.to_stop_m.filter(|_| here) {
-                    Some(d) if segment.last().is_none_or(|&(_, last)| d <= last + 1.0) => {
-                        segment.push((p.t_s, d.min(d_max)));
-                    }
-                    other => {
-                        space
-                            .draw_series(LineSeries::new(segment.drain(..), col.stroke_width(2)))
-                            .map_err(e)?;
-                        if let Some(d) = other {
-                            segment.push((p.t_s, d.min(d_max)));
-                        }
-                    }
-                }
+            // Only while it heads for this group's line.
+            let points = c
+                .samples
+                .iter()
+                .map(|p| (p.t_s, p.to_stop_m.filter(|_| p.group == Some(g))));
+            for line in approaches(points) {
+                space
+                    .draw_series(LineSeries::new(
+                        line.into_iter().map(|(t, d)| (t, d.min(d_max))),
+                        col.stroke_width(2),
+                    ))
+                    .map_err(e)?;
             }
-            space
-                .draw_series(LineSeries::new(segment, col.stroke_width(2)))
-                .map_err(e)?;
         }
     }
     root.present().map_err(e)?;
@@ -423,4 +425,30 @@ pub fn session(dir: &Path, stem: &str, s: &crate::session::Session) -> Result<Ve
         |p| draw_session(&BitMapBackend::new(p, size).into_drawing_area(), &title, s),
         |p| draw_session(&SVGBackend::new(p, size).into_drawing_area(), &title, s),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn approaches_break_where_the_distance_is_unknown_or_jumps_up() {
+        let pts = [
+            (0.0, Some(5.0)),
+            (1.0, Some(4.0)),
+            (2.0, None),
+            (3.0, Some(80.0)),
+            (4.0, Some(79.5)),
+            (5.0, Some(79.0)),
+            (6.0, Some(100.0)),
+        ];
+        let lines = super::approaches(pts.into_iter());
+        assert_eq!(
+            lines,
+            vec![
+                vec![(0.0, 5.0), (1.0, 4.0)],
+                vec![(3.0, 80.0), (4.0, 79.5), (5.0, 79.0)],
+                vec![(6.0, 100.0)],
+            ]
+        );
+        assert!(super::approaches(std::iter::once((0.0, None))).is_empty());
+    }
 }
