@@ -34,7 +34,8 @@ pub struct CarTrack {
     pub name: String,
     pub lane: String,
     pub samples: Vec<Sample>,
-    /// Entries into a crossing zone while its group was not green (by `/spat`).
+    /// Entries into a crossing zone while its group was not green (by
+    /// `/spat`; an entry before the first SPaT is not judged).
     pub red_crossings: u32,
     /// Odometry messages whose stamp did not move forward (dropped).
     pub dropped: usize,
@@ -307,8 +308,9 @@ impl Session {
                 dropped += 1;
                 continue;
             }
+            // Before the bag's first SPaT the light is unknown: not judged.
             let step = follow.step(route, p, t, |g| {
-                light.state(g, t) == Some(LightState::Green)
+                light.state(g, t).is_none_or(|s| s == LightState::Green)
             });
             red_crossings += u32::from(step.entered_on_red);
             samples.push(Sample {

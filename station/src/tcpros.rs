@@ -24,6 +24,10 @@ use tokio::io::{AsyncReadExt, AsyncWriteExt, BufReader};
 
 /// How often the publishers are looked up.
 pub const LOOK_EVERY: Duration = Duration::from_secs(1);
+/// ... and in the first seconds, while a session's nodes come up (a
+/// recording that connects late misses its cars' start).
+const LOOK_FIRST_EVERY: Duration = Duration::from_millis(200);
+const FIRST: Duration = Duration::from_secs(10);
 /// A connection quiet this long after a first message is made again.
 pub const QUIET: Duration = Duration::from_secs(3);
 /// A frame longer than this is a broken stream, not a message.
@@ -251,7 +255,12 @@ async fn look_loop(topics: &[Topic], handler: Handler, stop: &AtomicBool) {
     let mut next_look = Instant::now();
     while !stop.load(Ordering::Relaxed) {
         if Instant::now() >= next_look {
-            next_look = Instant::now() + LOOK_EVERY;
+            next_look = Instant::now()
+                + if start.elapsed() < FIRST {
+                    LOOK_FIRST_EVERY
+                } else {
+                    LOOK_EVERY
+                };
             let now_ms = start.elapsed().as_millis() as u64;
             live.retain(|_, l| {
                 let seen = l.last.load(Ordering::Relaxed);
@@ -289,7 +298,7 @@ async fn look_loop(topics: &[Topic], handler: Handler, stop: &AtomicBool) {
                 live.insert((i, node), Live { task, last });
             }
         }
-        tokio::time::sleep(Duration::from_millis(100)).await;
+        tokio::time::sleep(Duration::from_millis(50)).await;
     }
     for (_, l) in live {
         l.task.abort();

@@ -727,10 +727,12 @@ impl App {
             });
             let lights = &self.lights;
             let groups = &self.groups;
+            // A light not heard yet is not judged.
             let step = follower.step(route, p, self.now_s, |g| {
                 lights
                     .iter()
-                    .any(|a| groups.get(g) == Some(&a.name) && a.state == LightState::Green)
+                    .find(|a| groups.get(g) == Some(&a.name))
+                    .is_none_or(|a| a.state == LightState::Green)
             });
             c.red_crossings += u32::from(step.entered_on_red);
             c.group = step.group;
