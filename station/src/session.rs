@@ -147,8 +147,26 @@ pub struct Session {
 }
 
 /// A message's bytes as a bag holds them (no length prefix).
-fn decode<T: rosrust::RosMsg>(m: &Message, topic: &str) -> Result<T> {
-    T::decode(&m.data[..]).map_err(|e| anyhow!("a message on {topic} does not decode: {e}"))
+fn decode<T: rosrust::Message>(m: &Message, topic: &str) -> Result<T> {
+    thread_local! {
+        static DECODERS: std::cell::RefCell<std::collections::HashMap<String, crate::msg_check::Schema>> =
+            std::cell::RefCell::default();
+    }
+    // Checked against the type's own definition before rosrust decodes it
+    // (a crafted length would make it reserve gigabytes).
+    let checked = DECODERS.with(|d| -> Result<()> {
+        let mut d = d.borrow_mut();
+        let schema = match d.entry(T::msg_type()) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(crate::msg_check::Schema::parse(&T::msg_definition())?)
+            }
+        };
+        schema.check(&m.data)
+    });
+    checked
+        .and_then(|()| T::decode(&m.data[..]).map_err(anyhow::Error::from))
+        .map_err(|e| anyhow!("a message on {topic} does not decode: {e}"))
 }
 
 fn stamp(t: &ros_glue::msg::std_msgs::Header) -> f64 {
@@ -327,5 +345,55 @@ impl Session {
             red_crossings,
             dropped,
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Cursor;
+
+    use crate::bag::{read, Connection, Time, Writer};
+    use ros_glue::msg::intersection_msgs::{SignalGroup, Spat};
+    use ros_glue::msg::std_msgs;
+    use rosrust::RosMsg as _;
+
+    use super::*;
+
+    /// A bag with the lot's course and one `/spat` message's bytes.
+    fn bag_with_spat(spat: &[u8]) -> Bag {
+        let mut w = Writer::new(Cursor::new(Vec::new())).unwrap();
+        let course = w.connect(Connection::of::<std_msgs::String>(COURSE_TOPIC, true));
+        let s = w.connect(Connection::of::<Spat>("/spat", true));
+        let yaml = waypoints::yaml::course_to_string(&waypoints::builtin::campus_lot()).unwrap();
+        let mut b = Vec::new();
+        std_msgs::String { data: yaml }.encode(&mut b).unwrap();
+        w.write(course, Time::from_secs_f64(1.0), &b).unwrap();
+        w.write(s, Time::from_secs_f64(1.1), spat).unwrap();
+        read(&w.finish().unwrap().into_inner()).unwrap()
+    }
+
+    #[test]
+    fn a_crafted_message_in_a_bag_is_an_error_naming_its_topic() {
+        let mut good = Vec::new();
+        Spat {
+            groups: vec![SignalGroup::default()],
+            ..Spat::default()
+        }
+        .encode(&mut good)
+        .unwrap();
+        let ok = Session::from_bag(&bag_with_spat(&good), "good.bag").unwrap();
+        assert_eq!(ok.light.at.len(), 1);
+        // The groups' count (1) made 4 billion.
+        let at = good
+            .windows(4)
+            .position(|w| w == 1u32.to_le_bytes())
+            .unwrap();
+        let mut evil = good.clone();
+        evil[at..at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+        let err = Session::from_bag(&bag_with_spat(&evil), "evil.bag").unwrap_err();
+        assert!(
+            format!("{err:#}").contains("a message on /spat does not decode"),
+            "{err:#}"
+        );
     }
 }

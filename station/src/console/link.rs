@@ -54,13 +54,19 @@ impl Topics {
         cb: impl Fn(T) + Send + 'static,
     ) {
         let to_bag = tap.and_then(|t| t.on(topic));
+        // Our own type's definition: it parses (a test checks each).
+        let Ok(decoder) = crate::msg_check::Decoder::<T>::new() else {
+            return;
+        };
         self.0.push((
             crate::tcpros::Topic::of::<T>(topic),
             Box::new(move |bytes: &[u8]| {
                 if let Some(b) = &to_bag {
                     b.record(bytes.to_vec());
                 }
-                if let Ok(m) = T::decode(bytes) {
+                // Checked before decoding: a rogue publisher's lengths do
+                // not reach rosrust's decoder.
+                if let Ok(m) = decoder.decode(bytes) {
                     cb(m);
                 }
             }),

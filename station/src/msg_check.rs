@@ -1,0 +1,308 @@
+//! A message's bytes checked against its type before they are decoded.
+//! rosrust's decoder reserves room for an array or a string from the
+//! length on the wire before reading it, so four bytes of a crafted bag or
+//! of a rogue publisher (`0xffffffff` elements) abort the process. Every
+//! length here is walked against the bytes that are really there, using
+//! the type's own definition (ours, never the file's or the sender's).
+
+use std::marker::PhantomData;
+
+use anyhow::{anyhow, Result};
+
+/// A field's type.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Ty {
+    /// A primitive of this many bytes.
+    Fixed(usize),
+    Str,
+    /// A message: an index into [`Schema::msgs`].
+    Msg(usize),
+}
+
+/// How many of a field there are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Count {
+    One,
+    /// `T[]`: a count on the wire.
+    Var,
+    /// `T[n]`.
+    Fixed(usize),
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Field {
+    ty: Ty,
+    count: Count,
+}
+
+/// A message type's layout, from its full definition (`gendeps --cat`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Schema {
+    /// The main message first, then each `MSG:` section's.
+    msgs: Vec<Vec<Field>>,
+}
+
+fn fixed(ty: &str) -> Option<usize> {
+    Some(match ty {
+        "bool" | "int8" | "uint8" | "byte" | "char" => 1,
+        "int16" | "uint16" => 2,
+        "int32" | "uint32" | "float32" => 4,
+        "int64" | "uint64" | "float64" | "time" | "duration" => 8,
+        _ => return None,
+    })
+}
+
+/// Nesting deeper than this is a definition gone wrong.
+const MAX_DEPTH: usize = 32;
+
+impl Schema {
+    /// Parse a full definition (short names of nested types resolve to the
+    /// `MSG:` section of that name).
+    pub fn parse(definition: &str) -> Result<Self> {
+        // Sections: the main message, then "MSG: pkg/Type" ones.
+        let mut sections: Vec<(String, Vec<&str>)> = vec![(String::new(), Vec::new())];
+        for line in definition.lines() {
+            let line = line.trim();
+            if line.starts_with("====") {
+                continue;
+            }
+            if let Some(name) = line.strip_prefix("MSG:") {
+                sections.push((name.trim().to_owned(), Vec::new()));
+                continue;
+            }
+            let line = line.split('#').next().unwrap_or("").trim();
+            if !line.is_empty() {
+                if let Some(s) = sections.last_mut() {
+                    s.1.push(line);
+                }
+            }
+        }
+        let names: Vec<String> = sections.iter().map(|(n, _)| n.clone()).collect();
+        let resolve = |ty: &str| -> Result<usize> {
+            let ty = if ty == "Header" {
+                "std_msgs/Header"
+            } else {
+                ty
+            };
+            names
+                .iter()
+                .position(|n| {
+                    !n.is_empty()
+                        && (n == ty || (!ty.contains('/') && n.rsplit('/').next() == Some(ty)))
+                })
+                .ok_or_else(|| anyhow!("type {ty} is not defined"))
+        };
+        let mut msgs = Vec::with_capacity(sections.len());
+        for (_, lines) in &sections {
+            let mut fields = Vec::new();
+            for line in lines {
+                let mut words = line.split_whitespace();
+                let (Some(ty), Some(name)) = (words.next(), words.next()) else {
+                    return Err(anyhow!("field line {line:?}"));
+                };
+                // A constant (`uint8 RED=0`) is not on the wire.
+                if name.contains('=') || words.next().is_some_and(|w| w.starts_with('=')) {
+                    continue;
+                }
+                let (base, count) = match ty.split_once('[') {
+                    None => (ty, Count::One),
+                    Some((b, rest)) => {
+                        let n = rest.trim_end_matches(']');
+                        let count = if n.is_empty() {
+                            Count::Var
+                        } else {
+                            Count::Fixed(n.parse::<usize>().map_err(|_| anyhow!("array {ty}"))?)
+                        };
+                        (b, count)
+                    }
+                };
+                let ty = match (fixed(base), base) {
+                    (Some(n), _) => Ty::Fixed(n),
+                    (None, "string") => Ty::Str,
+                    (None, other) => Ty::Msg(resolve(other)?),
+                };
+                fields.push(Field { ty, count });
+            }
+            msgs.push(fields);
+        }
+        Ok(Self { msgs })
+    }
+
+    /// Whether `data` is exactly one message of this type.
+    pub fn check(&self, data: &[u8]) -> Result<()> {
+        let end = self.walk(0, data, 0, 0)?;
+        if end == data.len() {
+            Ok(())
+        } else {
+            Err(anyhow!("{} bytes left after the message", data.len() - end))
+        }
+    }
+
+    fn walk(&self, msg: usize, data: &[u8], mut at: usize, depth: usize) -> Result<usize> {
+        if depth > MAX_DEPTH {
+            return Err(anyhow!("nested deeper than {MAX_DEPTH}"));
+        }
+        let u32_at = |at: usize| -> Result<usize> {
+            data.get(at..at + 4)
+                .and_then(|b| b.try_into().ok())
+                .map(|b| u32::from_le_bytes(b) as usize)
+                .ok_or_else(|| anyhow!("ends at byte {at}, inside a length"))
+        };
+        let need = |at: usize, n: usize| -> Result<usize> {
+            at.checked_add(n)
+                .filter(|&e| e <= data.len())
+                .ok_or_else(|| {
+                    anyhow!(
+                        "says {n} bytes at byte {at}; {} are there",
+                        data.len().saturating_sub(at)
+                    )
+                })
+        };
+        for f in &self.msgs[msg] {
+            let count = match f.count {
+                Count::One => 1,
+                Count::Fixed(n) => n,
+                Count::Var => {
+                    let n = u32_at(at)?;
+                    at += 4;
+                    n
+                }
+            };
+            let left = data.len().saturating_sub(at);
+            match f.ty {
+                Ty::Fixed(size) => {
+                    let n = count
+                        .checked_mul(size)
+                        .ok_or_else(|| anyhow!("an array of {count} at byte {at}"))?;
+                    at = need(at, n)?;
+                }
+                Ty::Str => {
+                    // Each string takes its 4-byte length at least.
+                    if count > left / 4 {
+                        return Err(anyhow!("{count} strings in {left} bytes at byte {at}"));
+                    }
+                    for _ in 0..count {
+                        let len = u32_at(at)?;
+                        at = need(at + 4, len)?;
+                    }
+                }
+                Ty::Msg(m) => {
+                    // Each element takes a byte at least (the station reads
+                    // no empty message type).
+                    if count > left {
+                        return Err(anyhow!("{count} elements in {left} bytes at byte {at}"));
+                    }
+                    for _ in 0..count {
+                        at = self.walk(m, data, at, depth + 1)?;
+                    }
+                }
+            }
+        }
+        Ok(at)
+    }
+}
+
+/// Decodes `T` from bytes checked against its own definition first.
+#[derive(Debug, Clone)]
+pub struct Decoder<T> {
+    schema: Schema,
+    _t: PhantomData<fn() -> T>,
+}
+
+impl<T: rosrust::Message> Decoder<T> {
+    /// # Panics
+    /// Not on anything from outside: the definition is the type's own
+    /// (checked by this module's tests for every type the station reads).
+    pub fn new() -> Result<Self> {
+        Ok(Self {
+            schema: Schema::parse(&T::msg_definition())?,
+            _t: PhantomData,
+        })
+    }
+
+    /// A message as it travels (its fields, no length prefix).
+    pub fn decode(&self, bytes: &[u8]) -> Result<T> {
+        self.schema
+            .check(bytes)
+            .map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))?;
+        T::decode(bytes).map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use ros_glue::msg::intersection_msgs::{LightLink, SignalGroup, Spat, VehicleStatus};
+    use ros_glue::msg::nav_msgs::Odometry;
+    use ros_glue::msg::sensor_msgs::NavSatFix;
+    use ros_glue::msg::std_msgs;
+
+    use super::*;
+
+    fn bytes(m: &impl rosrust::RosMsg) -> Vec<u8> {
+        let mut b = Vec::new();
+        m.encode(&mut b).unwrap();
+        b
+    }
+
+    fn spat() -> Spat {
+        Spat {
+            intersection: "i".into(),
+            groups: vec![
+                SignalGroup {
+                    name: "northbound".into(),
+                    ..SignalGroup::default()
+                };
+                2
+            ],
+            signature: vec![7; 64],
+            ..Spat::default()
+        }
+    }
+
+    #[test]
+    fn every_type_the_station_reads_checks_its_own_messages() {
+        fn round<T: rosrust::Message + PartialEq + std::fmt::Debug>(m: &T) {
+            let d = Decoder::<T>::new().unwrap();
+            assert_eq!(&d.decode(&bytes(m)).unwrap(), m);
+        }
+        round(&spat());
+        round(&VehicleStatus {
+            vehicle: "car1".into(),
+            ..VehicleStatus::default()
+        });
+        round(&Odometry::default());
+        round(&NavSatFix::default());
+        round(&LightLink::default());
+        round(&std_msgs::String { data: "x".into() });
+        round(&std_msgs::Bool { data: true });
+        round(&std_msgs::Time::default());
+        round(&std_msgs::Int32 { data: 3 });
+    }
+
+    #[test]
+    fn a_crafted_length_is_an_error_not_an_abort() {
+        let d = Decoder::<Spat>::new().unwrap();
+        let good = bytes(&spat());
+        // The groups' count sits after the header, the strings, the
+        // phase count and the cycle: find it by its value (2).
+        let at = good
+            .windows(4)
+            .position(|w| w == 2u32.to_le_bytes())
+            .unwrap();
+        for evil in [u32::MAX, 1 << 28, 3] {
+            let mut b = good.clone();
+            b[at..at + 4].copy_from_slice(&evil.to_le_bytes());
+            assert!(d.decode(&b).is_err(), "{evil}");
+        }
+        let s = Decoder::<std_msgs::String>::new().unwrap();
+        assert!(s.decode(&u32::MAX.to_le_bytes()).is_err());
+        assert!(s.decode(&[1, 0, 0]).is_err());
+        // Trailing bytes are not a message either.
+        let mut long = bytes(&std_msgs::String { data: "x".into() });
+        long.push(0);
+        assert!(s.decode(&long).is_err());
+        for cut in 0..good.len() {
+            assert!(d.decode(&good[..cut]).is_err(), "cut at {cut}");
+        }
+    }
+}
