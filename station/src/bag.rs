@@ -267,16 +267,21 @@ impl<W: Write + Seek> Writer<W> {
         let Some((start, end)) = self.chunk_times.take() else {
             return Ok(());
         };
-        let mut bytes = Vec::with_capacity(self.chunk.len() + 256);
+        // The chunk record's header; its data (the chunk) is written as it
+        // is, not copied.
+        let mut head = Vec::with_capacity(128);
         record(
-            &mut bytes,
+            &mut head,
             &[
                 ("op", &[OP_CHUNK]),
                 ("compression", b"none"),
                 ("size", &(self.chunk.len() as u32).to_le_bytes()),
             ],
-            &self.chunk,
+            &[],
         );
+        head.truncate(head.len() - 4);
+        head.extend_from_slice(&(self.chunk.len() as u32).to_le_bytes());
+        let mut bytes = Vec::new();
         let mut counts = Vec::new();
         for (conn, entries) in &self.chunk_index {
             let mut data = Vec::with_capacity(entries.len() * 12);
@@ -297,6 +302,8 @@ impl<W: Write + Seek> Writer<W> {
             counts.push((*conn, entries.len() as u32));
         }
         self.out.seek(SeekFrom::Start(self.end_of_chunks))?;
+        self.out.write_all(&head)?;
+        self.out.write_all(&self.chunk)?;
         self.out.write_all(&bytes)?;
         self.chunks.push(ChunkInfo {
             pos: self.end_of_chunks,
@@ -304,7 +311,7 @@ impl<W: Write + Seek> Writer<W> {
             end,
             counts,
         });
-        self.end_of_chunks += bytes.len() as u64;
+        self.end_of_chunks += (head.len() + self.chunk.len() + bytes.len()) as u64;
         self.chunk.clear();
         self.chunk_index.clear();
         self.write_index()

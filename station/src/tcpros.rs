@@ -8,13 +8,15 @@
 //!
 //! The node is rosrust's (it has joined ROS): this registers it as a
 //! subscriber of each topic with the master (so `rostopic info` lists it),
-//! finds the publishers from the master's system state every second,
-//! asks each for a TCPROS connection (`requestTopic`), and connects with
-//! the topic's type and md5sum. A connection that ends, or stays quiet
+//! which answers with the topic's publishers; it asks each for a TCPROS
+//! connection (`requestTopic`) and connects with the topic's type and
+//! md5sum. A topic is looked at again every second while it has no
+//! connection (5 times a second in the first 10 s, while a session's
+//! nodes come up), every 10 s once it has. A connection that ends, or stays quiet
 //! for [`QUIET`] after a first message (a Wi-Fi drop leaves it open and
 //! silent), is dropped and made again at the next look.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -85,18 +87,20 @@ fn master() -> Result<ros_glue::xml_rpc::Url> {
         .map_err(|e| anyhow!("ROS_MASTER_URI {uri:?}: {e:?}"))
 }
 
-/// `registerSubscriber` for each topic (the graph shows the node).
-fn register(topics: &[Topic]) -> Result<()> {
-    let m = master()?;
+/// `registerSubscriber`: the node is listed as the topic's subscriber, and
+/// the master answers with the topic's publishers (their APIs).
+fn register(topic: &Topic) -> Result<Vec<String>> {
     let (me, api) = (rosrust::name(), rosrust::uri());
-    for t in topics {
-        let answer: Result<std::result::Result<(i32, String, Vec<String>), _>, _> =
-            ros_glue::xml_rpc::call(&m, "registerSubscriber", (&me, &t.name, &t.msg_type, &api));
-        answer
-            .map_err(|e| anyhow!("registering as a subscriber of {}: {e:?}", t.name))?
-            .map_err(|f| anyhow!("registering as a subscriber of {}: {f:?}", t.name))?;
-    }
-    Ok(())
+    let answer: Result<std::result::Result<(i32, String, Vec<String>), _>, _> =
+        ros_glue::xml_rpc::call(
+            &master()?,
+            "registerSubscriber",
+            (&me, &topic.name, &topic.msg_type, &api),
+        );
+    let (_, _, publishers) = answer
+        .map_err(|e| anyhow!("registering as a subscriber of {}: {e:?}", topic.name))?
+        .map_err(|f| anyhow!("registering as a subscriber of {}: {f:?}", topic.name))?;
+    Ok(publishers)
 }
 
 fn unregister(topics: &[Topic]) {
@@ -108,39 +112,16 @@ fn unregister(topics: &[Topic]) {
     }
 }
 
-/// The publishers (node names) of each of `topics`.
-fn publishers(topics: &[Topic]) -> Vec<Vec<String>> {
-    let Ok(state) = rosrust::state() else {
-        return vec![Vec::new(); topics.len()];
-    };
-    topics
-        .iter()
-        .map(|t| {
-            state
-                .publishers
-                .iter()
-                .find(|p| p.name == t.name)
-                .map(|p| p.connections.clone())
-                .unwrap_or_default()
-        })
-        .collect()
-}
-
-/// A node's API (`lookupNode`) and its TCPROS address for `topic`
-/// (`requestTopic`).
-fn tcpros_address(node: &str, topic: &str) -> Result<String> {
+/// A publisher's TCPROS address for `topic` (`requestTopic` to its API).
+fn tcpros_address(publisher: &str, topic: &str) -> Result<String> {
     let me = rosrust::name();
-    let (_, _, uri): (i32, String, String) =
-        ros_glue::xml_rpc::call(&master()?, "lookupNode", (&me, node))
-            .map_err(|e| anyhow!("lookupNode {node}: {e:?}"))?
-            .map_err(|f| anyhow!("lookupNode {node}: {f:?}"))?;
-    let api: ros_glue::xml_rpc::Url = uri
+    let api: ros_glue::xml_rpc::Url = publisher
         .parse()
-        .map_err(|e| anyhow!("{node}'s API {uri:?}: {e:?}"))?;
+        .map_err(|e| anyhow!("publisher API {publisher:?}: {e:?}"))?;
     let (_, _, (_proto, host, port)): (i32, String, (String, String, i32)) =
         ros_glue::xml_rpc::call(&api, "requestTopic", (&me, topic, [["TCPROS"]]))
-            .map_err(|e| anyhow!("requestTopic {topic} of {node}: {e:?}"))?
-            .map_err(|f| anyhow!("requestTopic {topic} of {node}: {f:?}"))?;
+            .map_err(|e| anyhow!("requestTopic {topic} of {publisher}: {e:?}"))?
+            .map_err(|f| anyhow!("requestTopic {topic} of {publisher}: {f:?}"))?;
     Ok(format!("{host}:{port}"))
 }
 
@@ -227,7 +208,10 @@ struct Live {
 /// Listen to `topics` (the node has joined ROS); `handler` gets every
 /// message.
 pub fn listen(topics: Vec<Topic>, handler: Handler) -> Result<Listener> {
-    register(&topics)?;
+    // The first registration now, so that a wrong master is an error here.
+    if let Some(t) = topics.first() {
+        register(t)?;
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let s = Arc::clone(&stop);
     let rt = tokio::runtime::Builder::new_current_thread()
@@ -247,55 +231,74 @@ pub fn listen(topics: Vec<Topic>, handler: Handler) -> Result<Listener> {
     })
 }
 
+/// How often a topic that has its publishers connected is looked at
+/// again (for a publisher that joined); one without waits [`LOOK_EVERY`].
+const LOOK_CONNECTED_EVERY: Duration = Duration::from_secs(10);
+
 async fn look_loop(topics: &[Topic], handler: Handler, stop: &AtomicBool) {
     let handler = Arc::new(Mutex::new(handler));
     let start = Instant::now();
+    // (topic, publisher API) -> its connection.
     let mut live: HashMap<(usize, String), Live> = HashMap::new();
-    // Publishers that refused or failed: tried again at the next look.
-    let mut next_look = Instant::now();
+    let mut due = vec![Instant::now(); topics.len()];
     while !stop.load(Ordering::Relaxed) {
-        if Instant::now() >= next_look {
-            next_look = Instant::now()
-                + if start.elapsed() < FIRST {
-                    LOOK_FIRST_EVERY
-                } else {
-                    LOOK_EVERY
+        let now_ms = start.elapsed().as_millis() as u64;
+        live.retain(|_, l| {
+            let seen = l.last.load(Ordering::Relaxed);
+            let quiet = seen > 0 && now_ms.saturating_sub(seen) > QUIET.as_millis() as u64;
+            if quiet {
+                l.task.abort();
+            }
+            !l.task.is_finished() && !quiet
+        });
+        let mut connected = vec![false; topics.len()];
+        for (t, _) in live.keys() {
+            connected[*t] = true;
+        }
+        let now = Instant::now();
+        for (i, topic) in topics.iter().enumerate() {
+            if now < due[i] {
+                continue;
+            }
+            let connected = connected[i];
+            due[i] = now
+                + match (connected, start.elapsed() < FIRST) {
+                    (true, _) => LOOK_CONNECTED_EVERY,
+                    (false, true) => LOOK_FIRST_EVERY,
+                    (false, false) => LOOK_EVERY,
                 };
-            let now_ms = start.elapsed().as_millis() as u64;
-            live.retain(|_, l| {
-                let seen = l.last.load(Ordering::Relaxed);
-                let quiet = seen > 0 && now_ms.saturating_sub(seen) > QUIET.as_millis() as u64;
-                if quiet {
-                    l.task.abort();
+            let t = topic.clone();
+            let Ok(Ok(publishers)) = tokio::task::spawn_blocking(move || register(&t)).await else {
+                continue;
+            };
+            for publisher in publishers {
+                if live.contains_key(&(i, publisher.clone())) {
+                    continue;
                 }
-                !l.task.is_finished() && !quiet
-            });
-            let ts = topics.to_vec();
-            let found = tokio::task::spawn_blocking(move || publishers(&ts))
-                .await
-                .unwrap_or_default();
-            let wanted: HashSet<(usize, String)> = found
-                .into_iter()
-                .enumerate()
-                .flat_map(|(i, nodes)| nodes.into_iter().map(move |n| (i, n)))
-                .filter(|k| !live.contains_key(k))
-                .collect();
-            for (i, node) in wanted {
-                let topic = topics[i].clone();
-                let (n, t) = (node.clone(), topic.name.clone());
+                let (p, t) = (publisher.clone(), topic.name.clone());
                 let Ok(Ok(addr)) =
-                    tokio::task::spawn_blocking(move || tcpros_address(&n, &t)).await
+                    tokio::task::spawn_blocking(move || tcpros_address(&p, &t)).await
                 else {
                     continue;
                 };
                 let last = Arc::new(AtomicU64::new(0));
-                let (h, l) = (Arc::clone(&handler), Arc::clone(&last));
-                // Its end (an error, the publisher gone) is seen at the
-                // next look, which connects again if it is still listed.
+                let (h, l, topic) = (Arc::clone(&handler), Arc::clone(&last), topic.clone());
+                // Its end (an error, the publisher gone) is seen here, and
+                // the topic is looked at again within a second.
                 let task = tokio::spawn(async move {
                     let _ = connection(addr, topic, i, h, l, start).await;
                 });
-                live.insert((i, node), Live { task, last });
+                live.insert((i, publisher), Live { task, last });
+            }
+        }
+        // A topic whose connection ended is looked at soon.
+        let mut connected = vec![false; topics.len()];
+        for (t, _) in live.keys() {
+            connected[*t] = true;
+        }
+        for (d, c) in due.iter_mut().zip(connected) {
+            if !c {
+                *d = (*d).min(Instant::now() + LOOK_EVERY);
             }
         }
         tokio::time::sleep(Duration::from_millis(50)).await;
