@@ -89,6 +89,9 @@ mod tests {
             lap_m: Some(75.7),
             lamp: sig,
             speed_limit_mps: 3.0,
+            leader: None,
+            route_left_m: None,
+            conflict_green_s: None,
         }
     }
 

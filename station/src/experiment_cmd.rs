@@ -13,7 +13,17 @@
 //! (distance over time from the start), `stops`, `idle_s`,
 //! `red_light_violations`, `min_gap_m` (centre distance to the nearest other
 //! car, m), `energy_wh` (EV battery, VT-CPEM form), `fuel_ml` (fuel proxy,
-//! Biggs–Akçelik form), `finished` (both laps done), `end_s`.
+//! Biggs–Akçelik form), `finished` (both laps done), `end_s` (the paper's end
+//! of run: back at the stop line after the last lap, before any wait);
+//! and the fair end of run (the crossing after the last lap cleared, so a
+//! car that arrives on red pays for it), the headline figures:
+//! `end_fair_s` (null if not reached), `avg_velocity_fair_mps`,
+//! `abs_accel_fair` (∫|a|dt over that span), `abs_accel_window_fair`,
+//! `reduction_vs_human_fair_pct`, `reduction_vs_human_window_fair_pct`,
+//! `speed_vs_human_fair_pct`; traffic: `cars_per_lane`, `car` (its name),
+//! `position` (0: first in its lane's platoon), `collisions`,
+//! `lane_max_queue`, `lane_discharge_headway_s`; `max_speed_mps` (the one
+//! speed cap of every driver) and `glide_weight`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -21,7 +31,10 @@ use std::time::Duration;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use vehicle::experiment::{self, paper, reductions, LightConfig, Run, PAPER_CONFIGS};
+use vehicle::experiment::{
+    self, paper, reductions, LaneQueue, LightConfig, Reductions, Run, Traffic, PAPER_CONFIGS,
+};
+use vehicle::metrics::median;
 use vehicle::{DriverKind, SimConfig};
 use waypoints::Course;
 
@@ -40,6 +53,12 @@ pub struct Options {
     pub plots: bool,
     pub dt: Duration,
     pub progress: bool,
+    /// Platoon sizes to run, cars per lane (each a whole matrix).
+    pub cars_per_lane: Vec<usize>,
+    /// One speed cap for every driver, m/s.
+    pub max_speed_mps: f64,
+    /// Glide's comfort/speed weight (0: speed first, 1: comfort first).
+    pub glide_weight: f64,
 }
 
 impl Default for Options {
@@ -55,6 +74,9 @@ impl Default for Options {
             plots: true,
             dt: Duration::from_millis(50),
             progress: true,
+            cars_per_lane: vec![1],
+            max_speed_mps: experiment::DEFAULT_MAX_SPEED_MPS,
+            glide_weight: vehicle::glide::DEFAULT_WEIGHT,
         }
     }
 }
@@ -81,15 +103,54 @@ pub struct Record {
     pub fuel_ml: f64,
     pub finished: bool,
     pub end_s: f64,
+    pub end_fair_s: Option<f64>,
+    pub avg_velocity_fair_mps: f64,
+    pub abs_accel_fair: f64,
+    pub abs_accel_window_fair: f64,
+    pub reduction_vs_human_fair_pct: Option<f64>,
+    pub reduction_vs_human_window_fair_pct: Option<f64>,
+    pub speed_vs_human_fair_pct: Option<f64>,
+    pub cars_per_lane: usize,
+    pub car: String,
+    pub position: usize,
+    pub collisions: u32,
+    pub lane_max_queue: Option<usize>,
+    pub lane_discharge_headway_s: Option<f64>,
+    pub max_speed_mps: Option<f64>,
+    pub glide_weight: Option<f64>,
+}
+
+/// Every run of an experiment and each lane's queue.
+#[derive(Debug, Clone, Default)]
+pub struct Results {
+    pub runs: Vec<Run>,
+    pub queues: Vec<LaneQueue>,
+    /// Glide's weight in these runs.
+    pub glide_weight: f64,
+}
+
+impl Results {
+    fn queue_of(&self, r: &Run) -> Option<&LaneQueue> {
+        self.queues.iter().find(|q| {
+            q.config == r.config
+                && q.driver == r.driver
+                && q.lane == r.lane
+                && q.cars_per_lane == r.cars_per_lane
+                && q.light_offset_s.to_bits() == r.light_offset_s.to_bits()
+        })
+    }
 }
 
 /// Records of all runs.
 #[must_use]
-pub fn records(runs: &[Run]) -> Vec<Record> {
+pub fn records(res: &Results) -> Vec<Record> {
+    let runs = &res.runs;
     runs.iter()
         .map(|r| {
             let red = reductions(r, runs);
             let f = &r.figures;
+            let fair = &r.figures_fair;
+            let q = res.queue_of(r);
             Record {
                 config: r.config.to_string(),
                 driver: r.driver.name().to_owned(),
@@ -110,15 +171,48 @@ pub fn records(runs: &[Run]) -> Vec<Record> {
                 fuel_ml: f.fuel_ml,
                 finished: r.finished,
                 end_s: f.end_s,
+                end_fair_s: r.end_fair_s,
+                avg_velocity_fair_mps: fair.avg_velocity_mps,
+                abs_accel_fair: fair.abs_accel_run,
+                abs_accel_window_fair: fair.abs_accel_window,
+                reduction_vs_human_fair_pct: red.and_then(|x| x.vs_human_fair_pct),
+                reduction_vs_human_window_fair_pct: red.and_then(|x| x.vs_human_window_fair_pct),
+                speed_vs_human_fair_pct: red.and_then(|x| x.speed_vs_human_fair_pct),
+                cars_per_lane: r.cars_per_lane,
+                car: r.name.clone(),
+                position: r.position,
+                collisions: r.collisions,
+                lane_max_queue: q.map(|q| q.max_queue),
+                lane_discharge_headway_s: q.and_then(|q| q.discharge_headway_s),
+                max_speed_mps: r.max_speed_mps,
+                glide_weight: (r.driver == DriverKind::Glide).then_some(res.glide_weight),
             }
         })
         .collect()
 }
 
-/// Run the matrix (and the sweep); returns every run.
-pub fn run_all(opts: &Options) -> Result<Vec<Run>> {
+/// The world's settings for one run of the matrix.
+fn sim_config(opts: &Options, offset: f64, glide_weight: f64) -> SimConfig {
+    SimConfig {
+        dt: opts.dt,
+        seed: opts.seed,
+        light_offset_s: offset,
+        max_speed_mps: Some(opts.max_speed_mps),
+        glide_weight: Some(glide_weight),
+        ..SimConfig::default()
+    }
+}
+
+/// Run the matrix (and the sweep) for every platoon size; returns every
+/// run and every lane's queue.
+pub fn run_all(opts: &Options) -> Result<Results> {
     let offsets_per_config = opts.sweep.max(1);
-    let total = opts.configs.len() * opts.drivers.len() * offsets_per_config;
+    let sizes = if opts.cars_per_lane.is_empty() {
+        vec![1]
+    } else {
+        opts.cars_per_lane.clone()
+    };
+    let total = opts.configs.len() * opts.drivers.len() * offsets_per_config * sizes.len();
     let bar = if opts.progress {
         indicatif::ProgressBar::new(total as u64)
     } else {
@@ -128,26 +222,34 @@ pub fn run_all(opts: &Options) -> Result<Vec<Run>> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let mut runs = Vec::new();
-    for &config in &opts.configs {
-        let cycle = config.green_s + config.red_s;
-        for k in 0..offsets_per_config {
-            let offset = cycle * k as f64 / offsets_per_config as f64;
-            for &driver in &opts.drivers {
-                bar.set_message(format!("{config} {driver} offset {offset:.1} s"));
-                let cfg = SimConfig {
-                    dt: opts.dt,
-                    seed: opts.seed,
-                    light_offset_s: offset,
-                    ..SimConfig::default()
-                };
-                runs.extend(experiment::run(&opts.course, config, driver, &cfg)?);
-                bar.inc(1);
+    let mut res = Results {
+        glide_weight: opts.glide_weight,
+        ..Results::default()
+    };
+    for &n in &sizes {
+        for &config in &opts.configs {
+            let cycle = config.green_s + config.red_s;
+            for k in 0..offsets_per_config {
+                let offset = cycle * k as f64 / offsets_per_config as f64;
+                for &driver in &opts.drivers {
+                    bar.set_message(format!("{config} {driver} ×{n} offset {offset:.1} s"));
+                    let cfg = sim_config(opts, offset, opts.glide_weight);
+                    let (runs, queues) = experiment::run_traffic(
+                        &opts.course,
+                        config,
+                        driver,
+                        &cfg,
+                        Traffic { cars_per_lane: n },
+                    )?;
+                    res.runs.extend(runs);
+                    res.queues.extend(queues);
+                    bar.inc(1);
+                }
             }
         }
     }
     bar.finish_and_clear();
-    Ok(runs)
+    Ok(res)
 }
 
 /// The runs that start as the light turns green (offset 0), as in the paper.
@@ -164,8 +266,13 @@ fn fmt_opt(x: Option<f64>) -> String {
 /// What the tables are drawn from: the runs starting at green, their
 /// lanes and configs in order.
 struct Tables<'a> {
+    res: &'a Results,
     all: &'a [Run],
+    /// The paper's tables: one car per lane (the smallest platoon run, its
+    /// first car), starting at green.
     main: Vec<&'a Run>,
+    /// Every car of every platoon size, starting at green.
+    start: Vec<&'a Run>,
     lanes: Vec<String>,
     configs: Vec<LightConfig>,
 }
@@ -178,8 +285,15 @@ const DRIVERS: [DriverKind; 4] = [
 ];
 
 impl<'a> Tables<'a> {
-    fn new(all: &'a [Run]) -> Self {
-        let main = main_runs(all);
+    fn new(res: &'a Results) -> Self {
+        let all = &res.runs;
+        let start = main_runs(all);
+        let smallest = start.iter().map(|r| r.cars_per_lane).min().unwrap_or(1);
+        let main: Vec<&Run> = start
+            .iter()
+            .filter(|r| r.cars_per_lane == smallest && r.position == 0)
+            .copied()
+            .collect();
         let mut lanes: Vec<String> = main.iter().map(|r| r.lane.clone()).collect();
         lanes.sort();
         lanes.dedup();
@@ -190,10 +304,158 @@ impl<'a> Tables<'a> {
             }
         }
         Self {
+            res,
             all,
             main,
+            start,
             lanes,
             configs,
+        }
+    }
+
+    /// The fair end of run: every car of every platoon, its figures to the
+    /// crossing after its last lap, against the human in the same place.
+    fn fair(&self, s: &mut String) {
+        let cap = self.start.first().and_then(|r| r.max_speed_mps);
+        let _ = writeln!(
+            s,
+            "\nTable 3. Fair end of run (after the last lap's crossing), every driver capped at {}",
+            cap.map_or_else(|| "its own speed".into(), |c| format!("{c:.2} m/s"))
+        );
+        let _ = writeln!(
+            s,
+            "{:<6} {:>3} {:<12} {:<14} {:>7} {:>6} {:>6} {:>7} {:>5} {:>6} {:>5} {:>5} {:>5}",
+            "light",
+            "n",
+            "driver",
+            "car",
+            "end",
+            "window",
+            "run",
+            "-hum.w",
+            "v",
+            "v/hum",
+            "stops",
+            "viol",
+            "coll"
+        );
+        for r in &self.start {
+            let red = reductions(r, self.all);
+            let f = &r.figures_fair;
+            let _ = writeln!(
+                s,
+                "{:<6} {:>3} {:<12} {:<14} {:>7} {:>6.2} {:>6.2} {:>7} {:>5.2} {:>6} {:>5} {:>5} {:>5}",
+                r.config.to_string(),
+                r.cars_per_lane,
+                r.driver.name(),
+                short_name(r),
+                r.end_fair_s.map_or_else(|| "-".into(), |e| format!("{e:.1}")),
+                f.abs_accel_window,
+                f.abs_accel_run,
+                fmt_opt(red.and_then(|x| x.vs_human_window_fair_pct)),
+                f.avg_velocity_mps,
+                fmt_opt(red.and_then(|x| x.speed_vs_human_fair_pct)),
+                f.stops,
+                r.red_light_violations,
+                r.collisions
+            );
+        }
+    }
+
+    /// Each lane's queue per platoon size, config and driver.
+    fn queues(&self, s: &mut String) {
+        let qs: Vec<&LaneQueue> = self
+            .res
+            .queues
+            .iter()
+            .filter(|q| q.cars_per_lane > 1 && q.light_offset_s.abs() < 1e-9)
+            .collect();
+        if qs.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            s,
+            "\nQueues at the light (cars standing before the line; discharge of queued cars, s)"
+        );
+        let _ = writeln!(
+            s,
+            "{:<6} {:>3} {:<12} {:<11} {:>9} {:>9} {:>14}",
+            "light", "n", "driver", "lane", "max queue", "headway", "first crossing"
+        );
+        for q in qs {
+            let _ = writeln!(
+                s,
+                "{:<6} {:>3} {:<12} {:<11} {:>9} {:>9} {:>14}",
+                q.config.to_string(),
+                q.cars_per_lane,
+                q.driver.name(),
+                q.lane,
+                q.max_queue,
+                fmt_opt(q.discharge_headway_s),
+                fmt_opt(q.first_crossing_s)
+            );
+        }
+    }
+
+    /// The targets for glide against the human over every run
+    /// (sweep included), one line per platoon size.
+    fn targets(&self, s: &mut String) {
+        let mut sizes: Vec<usize> = self.all.iter().map(|r| r.cars_per_lane).collect();
+        sizes.sort_unstable();
+        sizes.dedup();
+        let glide: Vec<&Run> = self
+            .all
+            .iter()
+            .filter(|r| r.driver == DriverKind::Glide)
+            .collect();
+        if glide.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            s,
+            "\nGlide against the human, every run (fair end; window = the paper's 35–65 s)"
+        );
+        let _ = writeln!(
+            s,
+            "{:>3} {:>5} {:>13} {:>13} {:>13} {:>13} {:>5} {:>5} {:>5}",
+            "n",
+            "runs",
+            "-hum.w median",
+            "-hum.w worst",
+            "v/hum median",
+            "v/hum worst",
+            "stops",
+            "viol",
+            "coll"
+        );
+        for n in sizes {
+            let these: Vec<&&Run> = glide.iter().filter(|r| r.cars_per_lane == n).collect();
+            let red: Vec<Reductions> = these
+                .iter()
+                .filter_map(|r| reductions(r, self.all))
+                .collect();
+            let mut win: Vec<f64> = red
+                .iter()
+                .filter_map(|x| x.vs_human_window_fair_pct)
+                .collect();
+            let mut speed: Vec<f64> = red
+                .iter()
+                .filter_map(|x| x.speed_vs_human_fair_pct)
+                .collect();
+            let worst = |xs: &[f64]| xs.iter().copied().reduce(f64::min);
+            let _ = writeln!(
+                s,
+                "{:>3} {:>5} {:>13} {:>13} {:>13} {:>13} {:>5} {:>5} {:>5}",
+                n,
+                these.len(),
+                fmt_opt(median(&mut win)),
+                fmt_opt(worst(&win)),
+                fmt_opt(median(&mut speed)),
+                fmt_opt(worst(&speed)),
+                these.iter().map(|r| r.figures_fair.stops).sum::<u32>(),
+                these.iter().map(|r| r.red_light_violations).sum::<u32>(),
+                these.iter().map(|r| r.collisions).sum::<u32>()
+            );
         }
     }
 
@@ -300,32 +562,38 @@ impl<'a> Tables<'a> {
         if self.all.len() <= self.main.len() {
             return;
         }
-        let _ = writeln!(s, "\nSweep over the light's phase at the start (all offsets): stops, violations, avg velocity");
+        let _ = writeln!(s, "\nSweep over the light's phase at the start (all offsets), fair end of run: stops, violations, avg velocity");
         let _ = writeln!(
             s,
-            "{:<6} {:<12} {:>5} {:>6} {:>6} {:>12} {:>16}",
-            "light", "driver", "runs", "stops", "viol", "v min–max", "-hum.w min–max"
+            "{:<6} {:>3} {:<12} {:>5} {:>6} {:>6} {:>12} {:>16}",
+            "light", "n", "driver", "runs", "stops", "viol", "v min–max", "-hum.w min–max"
         );
-        for c in &self.configs {
+        let mut sizes: Vec<usize> = self.all.iter().map(|r| r.cars_per_lane).collect();
+        sizes.sort_unstable();
+        sizes.dedup();
+        for (n, c) in sizes
+            .iter()
+            .flat_map(|&n| self.configs.iter().map(move |c| (n, c)))
+        {
             for d in DriverKind::ALL {
                 let these: Vec<&Run> = self
                     .all
                     .iter()
-                    .filter(|r| r.config == *c && r.driver == d)
+                    .filter(|r| r.config == *c && r.driver == d && r.cars_per_lane == n)
                     .collect();
                 if these.is_empty() {
                     continue;
                 }
-                let stops: u32 = these.iter().map(|r| r.figures.stops).sum();
+                let stops: u32 = these.iter().map(|r| r.figures_fair.stops).sum();
                 let viol: u32 = these.iter().map(|r| r.red_light_violations).sum();
                 let (vmin, vmax) = these
                     .iter()
-                    .map(|r| r.figures.avg_velocity_mps)
+                    .map(|r| r.figures_fair.avg_velocity_mps)
                     .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
                 let red: Vec<f64> = these
                     .iter()
                     .filter_map(|r| reductions(r, self.all))
-                    .filter_map(|x| x.vs_human_window_pct)
+                    .filter_map(|x| x.vs_human_window_fair_pct)
                     .collect();
                 let (rmin, rmax) = red
                     .iter()
@@ -334,8 +602,9 @@ impl<'a> Tables<'a> {
                     });
                 let _ = writeln!(
                     s,
-                    "{:<6} {:<12} {:>5} {:>6} {:>6} {:>12} {:>16}",
+                    "{:<6} {:>3} {:<12} {:>5} {:>6} {:>6} {:>12} {:>16}",
                     c.to_string(),
+                    n,
                     d.name(),
                     these.len(),
                     stops,
@@ -356,22 +625,40 @@ fn paper_index(c: &LightConfig) -> Option<usize> {
     PAPER_CONFIGS.iter().position(|p| p == c)
 }
 
-/// The report: the paper's two tables with ours beside, then our figures
-/// per run, then the sweep if there was one.
+/// The report: the paper's two tables with ours beside (its end of run),
+/// our figures per run, the fair end of run, the queues, the sweep if
+/// there was one, and glide against the human over every run.
 #[must_use]
-pub fn report(runs: &[Run]) -> String {
-    let t = Tables::new(runs);
+pub fn report(res: &Results) -> String {
+    let t = Tables::new(res);
     let mut s = String::new();
     t.table1(&mut s);
     t.table2(&mut s);
     t.per_run(&mut s);
+    t.fair(&mut s);
+    t.queues(&mut s);
     t.sweep(&mut s);
+    t.targets(&mut s);
     s
 }
 
+/// A car's name in the tables: its lane, and its place in a platoon.
+fn short_name(r: &Run) -> String {
+    if r.cars_per_lane > 1 {
+        format!("{}-{}", r.lane, r.position + 1)
+    } else {
+        r.lane.clone()
+    }
+}
+
 fn file_stem(r: &Run) -> String {
+    let platoon = if r.cars_per_lane > 1 {
+        format!("_x{}_{}", r.cars_per_lane, r.position + 1)
+    } else {
+        String::new()
+    };
     format!(
-        "{}g{}r_{}_{}",
+        "{}g{}r_{}_{}{platoon}",
         r.config.green_s,
         r.config.red_s,
         r.driver.name(),
@@ -408,13 +695,17 @@ pub fn write_csvs(dir: &Path, runs: &[Run]) -> Result<()> {
 
 /// Run everything the options ask for; returns the report.
 pub fn execute(opts: &Options) -> Result<String> {
-    let runs = run_all(opts)?;
-    let mut text = report(&runs);
+    let res = run_all(opts)?;
+    let runs = &res.runs;
+    let mut text = report(&res);
     if let Some(dir) = &opts.out {
-        write_csvs(dir, &runs)?;
+        write_csvs(dir, runs)?;
         let mut written = 0;
         if opts.plots {
-            let main = main_runs(&runs);
+            let main: Vec<&Run> = main_runs(runs)
+                .into_iter()
+                .filter(|r| r.position == 0)
+                .collect();
             let mut keys: Vec<(String, String)> = Vec::new();
             for r in &main {
                 let key = (r.config.to_string(), r.lane.clone());
@@ -441,12 +732,12 @@ pub fn execute(opts: &Options) -> Result<String> {
         let _ = writeln!(
             text,
             "\nwrote {} CSV trajectories and {written} plots to {}",
-            main_runs(&runs).len(),
+            main_runs(runs).len(),
             dir.display()
         );
     }
     if let Some(path) = &opts.json {
-        let json = serde_json::to_string_pretty(&records(&runs)).context("encoding JSON")?;
+        let json = serde_json::to_string_pretty(&records(&res)).context("encoding JSON")?;
         std::fs::write(path, json).with_context(|| format!("writing {}", path.display()))?;
         let _ = writeln!(text, "wrote {} runs to {}", runs.len(), path.display());
     }

@@ -390,6 +390,18 @@ struct ExperimentArgs {
     /// Simulation step, milliseconds.
     #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=1000))]
     dt_ms: u64,
+    /// Cars per lane, queued at the line as a platoon (with car
+    /// following); several, comma separated, run side by side.
+    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::value_parser!(u64).range(1..=100))]
+    cars_per_lane: Vec<u64>,
+    /// One speed cap for every driver, m/s (default: the human's fitted
+    /// cruise, 2.64).
+    #[arg(long, default_value_t = vehicle::experiment::DEFAULT_MAX_SPEED_MPS)]
+    max_speed_mps: f64,
+    /// Glide's comfort/speed weight, 0 (fastest speed that makes the
+    /// green) to 1 (least change of speed).
+    #[arg(long, default_value_t = vehicle::glide::DEFAULT_WEIGHT)]
+    glide_weight: f64,
 }
 
 #[derive(Debug, Subcommand)]
@@ -437,6 +449,13 @@ fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
         plots: !a.no_plots,
         dt: std::time::Duration::from_millis(a.dt_ms),
         progress: true,
+        cars_per_lane: a
+            .cars_per_lane
+            .iter()
+            .map(|&n| usize::try_from(n).unwrap_or(1))
+            .collect(),
+        max_speed_mps: a.max_speed_mps,
+        glide_weight: a.glide_weight,
     };
     emit(&station::experiment_cmd::execute(&opts)?);
     Ok(true)

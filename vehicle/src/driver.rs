@@ -147,6 +147,26 @@ impl Driver {
         }
     }
 
+    /// A driver of this kind whose speed never exceeds `cap_mps` (one cap
+    /// for every driver of a comparison): the human's desired speed and
+    /// its wobble clipped to it, the non-adaptive car's and the paper
+    /// rule's target, glide's maximum.
+    #[must_use]
+    pub fn capped(kind: DriverKind, seed: u64, cap_mps: f64) -> Self {
+        match Self::new(kind, seed) {
+            Self::Human(h) => Self::Human(h.capped(cap_mps)),
+            Self::NonAdaptive(_) => Self::NonAdaptive(NonAdaptive {
+                target_mps: cap_mps,
+            }),
+            Self::Paper(_) => Self::Paper(PaperRule::new(cap_mps)),
+            Self::Glide(mut g) => {
+                g.params.max_mps = Some(cap_mps);
+                Self::Glide(g)
+            }
+            other @ Self::Custom(_) => other,
+        }
+    }
+
     /// Its kind; `None` for a custom driver.
     #[must_use]
     pub fn kind(&self) -> Option<DriverKind> {
@@ -160,7 +180,8 @@ impl Driver {
     }
 
     /// The command for this step. Whatever the driver, a car inside a
-    /// crossing zone does not slow below [`CLEARING_MPS`] until it is out.
+    /// crossing zone does not slow down until it is out, and speeds up to
+    /// [`CLEARING_MPS`] if it is slower.
     pub fn command(&mut self, p: &Perception, dt_s: f64, lim: &Limits) -> Command {
         let mut c = match self {
             Self::Human(h) => h.command(p, dt_s, lim),
@@ -170,8 +191,15 @@ impl Driver {
             Self::Custom(c) => c.0.command(p, dt_s, lim),
         };
         let clear = CLEARING_MPS.min(p.speed_limit_mps);
-        if p.clearing && p.v_mps < clear {
-            c.a_mps2 = c.a_mps2.max(speed_keeping(p.v_mps, clear, lim));
+        if p.clearing {
+            // Out at the speed it came in (the stop-line rule let it in on
+            // that speed), and no slower than the clearing speed.
+            let floor = if p.v_mps < clear {
+                speed_keeping(p.v_mps, clear, lim)
+            } else {
+                0.0
+            };
+            c.a_mps2 = c.a_mps2.max(floor);
         }
         c
     }

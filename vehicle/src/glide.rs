@@ -34,7 +34,22 @@ pub struct GlideParams {
     /// How many of the next stops one speed should make on green (on a
     /// loop, laps apart); fewer if no speed makes them all.
     pub arrivals: usize,
+    /// Comfort against speed, 0 to 1: which of the speeds that make the
+    /// greens it picks. 0 takes the fastest; higher weights stay nearer the
+    /// speed it has (less ∫|a|dt, more travel time); 1 changes speed only
+    /// as much as the greens demand.
+    pub weight: f64,
 }
+
+/// Glide's default weight: speed first (the fastest speed that arrives on
+/// green, which also keeps its ∫|a|dt low: it never stops).
+pub const DEFAULT_WEIGHT: f64 = 0.0;
+
+/// A queue at the line discharges about one car per this long, s: the
+/// base saturation headway of the Highway Capacity Manual (HCM 2010,
+/// chapter 18: 1900 vehicles per hour of green per lane, 1.9 s), rounded
+/// up for the lot's slow cars.
+pub const DISCHARGE_HEADWAY_S: f64 = 2.0;
 
 impl Default for GlideParams {
     fn default() -> Self {
@@ -44,6 +59,7 @@ impl Default for GlideParams {
             open_margin_s: 1.0,
             close_margin_s: 0.5,
             arrivals: 2,
+            weight: DEFAULT_WEIGHT,
         }
     }
 }
@@ -134,6 +150,11 @@ pub const REPLAN_PERIOD_S: f64 = 1.0;
 /// speed loop settles within it.
 const KEEP_TOLERANCE_MPS: f64 = 0.02;
 
+/// A launch towards a green reaches the line at least this long after it
+/// opens, s: more than the stop-line rule's half second, so the rule,
+/// which judges the arrival at the present speed, never brakes a launch.
+pub const LAUNCH_MARGIN_S: f64 = 0.6;
+
 /// Closer to the stop point than this, a car is crossing now, m.
 const AT_LINE_M: f64 = 1.5;
 
@@ -151,17 +172,23 @@ impl Glide {
         windows: &[Window],
         vmax: f64,
         clear_m: f64,
+        queue_s: f64,
         lim: &Limits,
     ) -> Intervals {
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let fastest = arrival_s(dist, v0, vmax, up, down);
         let mut out = ([(0.0, 0.0); MAX_WINDOWS], 0);
         for w in windows {
-            // A green that is already open sets no earliest arrival.
+            // A green that is already open sets no earliest arrival; a
+            // queue ahead must leave first.
             let earliest = if w.open_s <= 0.0 {
-                0.0
+                if queue_s > 0.0 {
+                    queue_s
+                } else {
+                    0.0
+                }
             } else {
-                w.open_s + self.params.open_margin_s
+                w.open_s + self.params.open_margin_s + queue_s
             };
             // Highest speed that does not arrive before `earliest`.
             let hi = if dist < AT_LINE_M {
@@ -211,20 +238,34 @@ impl Glide {
             return Plan::Speed(vmax);
         };
         let (d, v0) = (stop.distance_m, p.v_mps);
+        let route_left = p.route_left_m.unwrap_or(f64::INFINITY);
+        if d > route_left {
+            // Its route ends before the next stop: nothing to time.
+            return Plan::Speed(vmax);
+        }
         let clear_m = stop.zone_m + lim.length_m;
+        // Feasibility with its own maximum (a leader pulling away from a
+        // queue speeds up too); the speed it drives no faster than a leader
+        // it follows.
+        let (cap, queue_s) = Self::behind(p, d, vmax, self.params.min_mps, lim);
         let mut windows = [Window {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_WINDOWS];
         let n = sig.green_windows(&mut windows);
         let windows = &windows[..n];
-        let first = self.intervals(d, v0, windows, vmax, clear_m, lim);
+        let first = self.intervals(d, v0, windows, vmax, clear_m, queue_s, lim);
         let mut set: Vec<(f64, f64)> = first.0[..first.1].to_vec();
         if let Some(lap) = p.lap_m {
-            for k in (1..self.params.arrivals.max(1)).rev() {
+            // Stops beyond the end of its route need no green.
+            let on_route = (1..self.params.arrivals.max(1))
+                .take_while(|&j| d + j as f64 * lap <= route_left)
+                .count();
+            for k in (1..=on_route).rev() {
                 let mut all = set.clone();
                 for j in 1..=k {
-                    let next = self.intervals(d + j as f64 * lap, v0, windows, vmax, clear_m, lim);
+                    let next =
+                        self.intervals(d + j as f64 * lap, v0, windows, vmax, clear_m, 0.0, lim);
                     all = all
                         .iter()
                         .flat_map(|&(a, b)| {
@@ -252,10 +293,102 @@ impl Glide {
                 return Plan::Speed(cur);
             }
         }
+        self.pick(&set, v0, vmax).map_or(Plan::StopAtLine, |v| {
+            Plan::Speed(v.min(cap.max(self.params.min_mps)))
+        })
+    }
+
+    /// The car ahead, for planning: the highest speed worth planning
+    /// behind it (no faster than a moving leader it is following) and how
+    /// long a queue standing between it and the line takes to leave, s.
+    fn behind(p: &Perception, d: f64, vmax: f64, min_mps: f64, lim: &Limits) -> (f64, f64) {
+        let Some(l) = p.leader else {
+            return (vmax, 0.0);
+        };
+        let slot = lim.length_m + crate::following::MIN_GAP_M;
+        if l.standing && l.gap_m < d {
+            // Cars between it and the line, the leader included.
+            let ahead = 1.0 + ((d - l.gap_m - lim.length_m).max(0.0) / slot).floor();
+            return (vmax, ahead * DISCHARGE_HEADWAY_S);
+        }
+        let following = crate::following::MIN_GAP_M
+            + crate::following::TIME_GAP_S * p.v_mps.max(l.v_mps)
+            + 2.0 * slot;
+        if !l.standing && l.gap_m < following {
+            return (vmax.min(l.v_mps.max(min_mps)), 0.0);
+        }
+        (vmax, 0.0)
+    }
+
+    /// Which speed of `set` (intervals `[lo, hi]`) to drive from `v0`: the
+    /// one that minimises `w·((v − v0)/vmax)² + (1 − w)·(1 − v/vmax)`, the
+    /// weight `w` trading a change of speed (∫|a|dt) against speed.
+    fn pick(&self, set: &[(f64, f64)], v0: f64, vmax: f64) -> Option<f64> {
+        let w = self.params.weight.clamp(0.0, 1.0);
+        let vmax = vmax.max(1e-6);
+        let cost = |v: f64| w * ((v - v0) / vmax).powi(2) + (1.0 - w) * (1.0 - v / vmax);
+        // The unconstrained best: v0 + (1 − w)·vmax / (2w).
+        let best = if w <= 0.0 {
+            f64::INFINITY
+        } else {
+            v0 + (1.0 - w) * vmax / (2.0 * w)
+        };
         set.iter()
-            .map(|iv| iv.1)
-            .reduce(f64::max)
-            .map_or(Plan::StopAtLine, Plan::Speed)
+            .map(|&(lo, hi)| best.clamp(lo, hi))
+            .min_by(|a, b| cost(*a).total_cmp(&cost(*b)))
+    }
+
+    /// Cross at speed: a car gliding slower than its maximum towards the
+    /// last crossing of its route, at a green that is yet to open (or open
+    /// now), speeds up to its maximum as
+    /// soon as doing so from here still reaches the line at least
+    /// [`LAUNCH_MARGIN_S`] after the green opens and clears the zone before
+    /// it closes: it arrives as the green starts, at speed, instead of
+    /// holding its slow glide through the zone. `Some(speed)` to drive.
+    fn launch(
+        &self,
+        p: &Perception,
+        sig: &crate::signal::Signal,
+        planned: f64,
+        vmax: f64,
+        lim: &Limits,
+    ) -> Option<f64> {
+        if p.light_mode != LightMode::Fresh || planned >= vmax - 1e-9 {
+            return None;
+        }
+        let stop = p.stop?;
+        let d = stop.distance_m;
+        // Only into the last crossing of its route: elsewhere the next
+        // lap's glide would take the speed back, at twice the ∫|a|dt.
+        let route_left = p.route_left_m?;
+        let last = p.lap_m.is_none_or(|lap| d + lap > route_left);
+        if d > route_left || !last || d < AT_LINE_M {
+            return None;
+        }
+        let (vmax, queue_s) = Self::behind(p, d, vmax, self.params.min_mps, lim);
+        if queue_s > 0.0 || vmax <= planned {
+            return None;
+        }
+        let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
+        let arrive = arrival_s(d, p.v_mps, vmax, up, down);
+        // The speed loop closes on its target slower than the comfort
+        // acceleration: for the zone's far end, half of it.
+        let leave = arrival_s(
+            d + stop.zone_m + lim.length_m,
+            p.v_mps,
+            vmax,
+            0.5 * up,
+            down,
+        );
+        let mut windows = [Window {
+            open_s: 0.0,
+            close_s: 0.0,
+        }; MAX_WINDOWS];
+        let n = sig.green_windows(&mut windows);
+        let w = windows[..n].iter().find(|w| w.close_s > arrive)?;
+        let open_ok = w.open_s <= 0.0 || arrive >= w.open_s + LAUNCH_MARGIN_S;
+        let close_ok = leave <= w.close_s - self.params.close_margin_s;
+        (open_ok && close_ok).then_some(vmax)
     }
 
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
@@ -283,7 +416,8 @@ impl Glide {
             self.plan = Some(self.plan(p, &sig, lim));
             self.planned_at_s = p.t_s;
         }
-        let (mut a, target, mut advisory) = if let Some(Plan::Speed(v)) = self.plan {
+        let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
+            let v = self.launch(p, &sig, planned, vmax, lim).unwrap_or(planned);
             let adv = if (v - vmax).abs() < 1e-9 {
                 Advisory::Cruise
             } else {
@@ -295,12 +429,15 @@ impl Glide {
             let room = p.stop.map_or(f64::INFINITY, |s| {
                 (s.distance_m - crate::dynamics::STOP_MARGIN_M).max(0.0)
             });
-            // Standing just short of the line, it waits rather than creep
-            // up to it (a creep and a stop would cost more than waiting).
-            let v = if p.v_mps < 0.5 && room < 3.0 {
+            // Standing, it waits where it is rather than creep up to the
+            // line (a creep and a stop would cost more than waiting): in a
+            // queue that this green will not clear, it leaves at the next.
+            let v = if p.v_mps < 0.5 {
                 0.0
             } else {
-                vmax.min((2.0 * lim.comfort_brake_mps2 * room).sqrt())
+                // Half its comfortable braking: the stop-line rule's stop
+                // at the end then never has to brake hard.
+                vmax.min((lim.comfort_brake_mps2 * room).sqrt())
             };
             (speed_keeping(p.v_mps, v, lim), v, Advisory::Stop)
         };

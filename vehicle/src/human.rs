@@ -64,6 +64,8 @@ pub struct Human {
     stop_at_warning: Option<bool>,
     /// (step, its decay factor, its noise factor), cached per step length.
     decay: (f64, f64, f64),
+    /// Its speed never exceeds this, m/s.
+    cap_mps: f64,
 }
 
 impl Human {
@@ -77,7 +79,15 @@ impl Human {
             green_since_s: 0.0,
             stop_at_warning: None,
             decay: (f64::NAN, 0.0, 0.0),
+            cap_mps: f64::INFINITY,
         }
+    }
+
+    /// The same driver, its speed (cruise and wobble) clipped to `cap_mps`.
+    #[must_use]
+    pub fn capped(mut self, cap_mps: f64) -> Self {
+        self.cap_mps = cap_mps;
+        self
     }
 
     /// One step of the wobble: an exact Ornstein–Uhlenbeck update, so the
@@ -96,7 +106,7 @@ impl Human {
 
     pub fn command(&mut self, p: &Perception, dt_s: f64, lim: &Limits) -> Command {
         let hp = self.params;
-        let target = (hp.cruise_mps + self.wobble(dt_s)).max(0.0);
+        let target = (hp.cruise_mps + self.wobble(dt_s)).clamp(0.0, self.cap_mps);
         let mut a = (SPEED_GAIN_PER_S * (target - p.v_mps)).clamp(-hp.brake_mps2, hp.accel_mps2);
         let lamp = p.lamp;
         if self.last_lamp != Some(lamp.state) {

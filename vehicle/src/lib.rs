@@ -10,6 +10,8 @@
 //! - [`driver`]: the drivers by kind ([`DriverKind`], one table of names)
 //!   and the non-adaptive car; [`human`] (fitted model), [`paper`] (the
 //!   published rule) and [`glide`] (our planner) are the others.
+//! - [`following`]: car following (the Intelligent Driver Model) and the
+//!   start-up delay of a queue.
 //! - [`onboard`]: one car's logic as the vehicle node runs it (localisation,
 //!   the SPaT with its age, the driver, pure pursuit).
 //! - [`sim`]: the deterministic multi-vehicle simulator ([`World`]) and
@@ -31,6 +33,7 @@ pub mod dynamics;
 pub mod energy;
 pub mod experiment;
 pub mod faults;
+pub mod following;
 pub mod glide;
 pub mod human;
 pub mod metrics;

@@ -52,6 +52,21 @@ pub fn abs_accel(t: &[f64], v: &[f64], from: f64, to: f64) -> f64 {
         + 0.0
 }
 
+/// The median of `xs` (`None` if empty); sorts `xs`.
+#[must_use]
+pub fn median(xs: &mut [f64]) -> Option<f64> {
+    if xs.is_empty() {
+        return None;
+    }
+    xs.sort_by(f64::total_cmp);
+    let m = xs.len() / 2;
+    Some(if xs.len() % 2 == 1 {
+        xs[m]
+    } else {
+        0.5 * (xs[m - 1] + xs[m])
+    })
+}
+
 /// Index of the first sample above the moving speed.
 fn departure(v: &[f64]) -> Option<usize> {
     v.iter().position(|&x| x > MOVING_SPEED_MPS)

@@ -129,6 +129,23 @@ impl Onboard {
             _ => None,
         };
         let view = input.map(|i| i.view(t_s, self.spat_timeout_s));
+        // One RSU, one intersection: the SPaT's other groups are the other
+        // approaches of the car's crossing.
+        let conflict_green_s = match (&self.spat, group) {
+            (Some(h), Some(g)) => crate::perception::conflict_green_s(
+                view.and_then(|v| v.signal).as_ref(),
+                h.groups.iter().filter(|(n, _)| n != g).map(|(_, s)| {
+                    LightInput {
+                        signal: *s,
+                        received_at_s: h.stamp_s,
+                        plan_pending: h.plan_pending,
+                    }
+                    .view(t_s, self.spat_timeout_s)
+                    .signal
+                }),
+            ),
+            _ => None,
+        };
         // A car has no lamp of its own to look at: it sees what it heard
         // (a human in the real lot would look at the lamp).
         let lamp = view.map_or(HELD_RED, |v| v.predicted);
@@ -150,6 +167,9 @@ impl Onboard {
             lap_m: lane.line.closed().then(|| lane.length_m()),
             lamp,
             speed_limit_mps: self.speed_limit_mps,
+            leader: None,
+            route_left_m: None,
+            conflict_green_s,
         };
         let command = self.driver.command(&perception, dt_s, &self.limits);
         // Integrate the acceleration into the commanded speed (commanding

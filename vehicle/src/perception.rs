@@ -56,6 +56,17 @@ pub struct Perception {
     pub lamp: Signal,
     /// The course's speed limit.
     pub speed_limit_mps: f64,
+    /// The car ahead on the lane, if the car can see one (the simulator's
+    /// cars do; a car's node has no view of other cars).
+    pub leader: Option<crate::following::Leader>,
+    /// How long until an approach of the same intersection that is red
+    /// while the car's is green turns green (from the SPaT's other groups:
+    /// four-way mode's crossing approach), s; `None`: none is. A car enters
+    /// the zone only if it can be out of it by then.
+    pub conflict_green_s: Option<f64>,
+    /// How far the car still has to go on its route (its laps and the
+    /// crossing after the last), m; `None`: no end (the car drives on).
+    pub route_left_m: Option<f64>,
 }
 
 /// What a driver advises itself at a step (shown by the console).
@@ -150,6 +161,27 @@ pub fn hold_and_guard(
     }
 }
 
+/// How long until a crossing approach turns green, from what the SPaT says
+/// of the car's own group (`mine`) and the other groups of its
+/// intersection (`others`): while `mine` is green, the soonest green of an
+/// approach that is red now (four-way mode's crossing approach; in
+/// crosswalk mode every group is green together and none counts), s.
+#[must_use]
+pub fn conflict_green_s(
+    mine: Option<&Signal>,
+    others: impl IntoIterator<Item = Option<Signal>>,
+) -> Option<f64> {
+    if mine?.state != LightState::Green {
+        return None;
+    }
+    others
+        .into_iter()
+        .flatten()
+        .filter(|o| o.state != LightState::Green)
+        .map(|o| o.time_left_s.unwrap_or(0.0))
+        .reduce(f64::min)
+}
+
 /// Slowest a car drives inside a crossing zone, m/s: it clears the zone
 /// (a crawl there, which the paper's rule can plan, would still be in it
 /// when the conflicting approach gets its green after the clearance).
@@ -200,7 +232,9 @@ const ARRIVE_SPARE_S: f64 = 0.5;
 const START_SPARE_S: f64 = 1.0;
 
 /// The stop-line rule every automated driver shares: if the car would reach
-/// the stop point while the light is not green, brake to stop at it. With
+/// the stop point while the light is not green, or could not be out of the
+/// crossing zone before the green ends (the conflicting approach's green
+/// follows the clearance), brake to stop at it. With
 /// `wait_for_green`, a car that would arrive after the light turns green
 /// anyway rolls on (adaptive drivers); without it, any red stops it
 /// (non-adaptive). `None`: no need to brake. Past the point of no return
@@ -226,13 +260,21 @@ pub fn stop_line_guard(
     // Where the line could be: nearest and farthest, two sigma out.
     let u = 2.0 * p.position_sd_m.max(0.0);
     let (near, far) = ((d - u).max(0.0), d + u);
+    // Into a green only with the time to be out of the zone before a
+    // conflicting approach's green starts (when the SPaT tells one).
+    let clear_m = stop.zone_m + lim.length_m;
+    let conflict_s = p.conflict_green_s.unwrap_or(f64::INFINITY);
     if near - STOP_MARGIN_M <= 0.1 && v < 0.5 {
         // At the line: stay unless it is green, with time to spare for
-        // the pull-away across it.
-        let across_s = (2.0 * d.max(STOP_MARGIN_M) / lim.comfort_accel_mps2).sqrt();
+        // the pull-away across the line (and out of the zone before a
+        // conflicting green).
+        let across_s = (2.0 * (d.max(STOP_MARGIN_M) + clear_m) / lim.comfort_accel_mps2).sqrt();
         let go = match (sig.state, sig.time_left_s) {
             (LightState::Green, None) => true,
-            (LightState::Green, Some(left)) => across_s + START_SPARE_S < left,
+            (LightState::Green, Some(left)) => {
+                let line_s = (2.0 * d.max(STOP_MARGIN_M) / lim.comfort_accel_mps2).sqrt();
+                line_s + START_SPARE_S < left && across_s + START_SPARE_S < conflict_s
+            }
             _ => false,
         };
         return (!go).then_some(-lim.max_brake_mps2);
@@ -243,6 +285,12 @@ pub fn stop_line_guard(
     } else {
         d / v
     };
+    // And then crosses the zone, no slower than the clearing speed.
+    let out_s = if v < MOVING {
+        (2.0 * (d + clear_m) / lim.comfort_accel_mps2).sqrt()
+    } else {
+        arrive_s + clear_m / v.max(CLEARING_MPS)
+    };
     let red_at_arrival = match (sig.state, sig.time_left_s) {
         (LightState::Green, None) => false,
         (LightState::Green, Some(left)) => {
@@ -251,7 +299,7 @@ pub fn stop_line_guard(
             } else {
                 ARRIVE_SPARE_S
             };
-            if arrive_s + spare < left {
+            if arrive_s + spare < left && out_s + spare < conflict_s {
                 false
             } else {
                 // Arrives after this green: the next red follows.

@@ -217,14 +217,15 @@ impl Fleet {
         }
     }
 
-    /// Whether every car has done its laps (never, with 0 laps).
+    /// Whether every car has ended its run: its laps done and the crossing
+    /// after them cleared (never, with 0 laps).
     #[must_use]
     pub fn done(&self) -> bool {
-        !self.cars.is_empty() && self.cars.iter().all(|c| c.progress.finished())
+        !self.cars.is_empty() && self.cars.iter().all(|c| c.progress.done())
     }
 
     /// Advance every car by `dt_s` under its held command, judged by the
-    /// lamps at the step's start. A car that has finished is held at rest.
+    /// lamps at the step's start. A car whose run has ended is held at rest.
     /// Returns what each car did (same order as [`cars`](Self::cars)).
     pub fn step(&mut self, dt_s: f64) -> Vec<Judged> {
         let lamps = self.lamps();
@@ -235,20 +236,25 @@ impl Fleet {
             .cars
             .iter_mut()
             .map(|c| {
-                if c.progress.finished() {
+                if c.progress.done() {
                     c.plant.command = (0.0, 0.0);
                 }
                 let lane = &self.route.lanes()[c.lane];
                 let before = c.plant.tracker.odometer_m(lane);
                 c.plant.step(lane, dt_s, &lim);
                 let groups = &c.groups;
-                let judged = c
-                    .progress
-                    .judge(lane, &c.plant.tracker, before, t_end, |stop| {
+                let judged = c.progress.judge(
+                    lane,
+                    &c.plant.tracker,
+                    before,
+                    t_end,
+                    lim.length_m,
+                    |stop| {
                         lamps
                             .iter()
                             .any(|(g, s)| *g == groups[stop] && *s == LightState::Green)
-                    });
+                    },
+                );
                 c.trace_t.push(t_end);
                 c.trace_v.push(c.plant.lon.v_mps);
                 judged
@@ -273,6 +279,7 @@ impl Fleet {
                         lane: lane.name.clone(),
                         finished: c.progress.finished(),
                         finished_s: c.progress.finished_at_s,
+                        end_fair_s: c.progress.cleared_at_s,
                         red_light_violations: c.progress.red_light_violations,
                         stops: f.stops,
                         distance_m: c.progress.distance_m(lane, &c.plant.tracker),
@@ -296,6 +303,9 @@ pub struct CarSummary {
     pub finished: bool,
     /// When it finished its laps, s since the start.
     pub finished_s: Option<f64>,
+    /// When its run ended: the crossing after the last lap cleared, s.
+    #[serde(default)]
+    pub end_fair_s: Option<f64>,
     pub red_light_violations: u32,
     pub stops: u32,
     pub distance_m: f64,
@@ -361,10 +371,11 @@ mod tests {
     }
 
     #[test]
-    fn a_car_driven_into_a_red_zone_is_counted_once_and_finishes_its_lap() {
+    fn a_car_driven_into_a_red_zone_is_counted_at_each_entry_and_ends_past_the_zone() {
         let mut f = fleet(1.0);
         let mut entered = 0;
-        // Full speed ahead through the red light, then one lap.
+        // Full speed ahead through the red light, one lap, and the crossing
+        // after it.
         for _ in 0..2000 {
             drive(&mut f, 3.0);
             let j = f.step(0.05);
@@ -373,17 +384,22 @@ mod tests {
                 break;
             }
         }
-        assert!(f.done(), "the lap ends");
+        assert!(f.done(), "the run ends");
         // Once per passage of the stop point: the start (1 m before it) and
-        // the lap's end (it finishes 1 m before it again).
-        assert_eq!(entered, 1);
+        // after the lap (it finishes 1 m before it again, and the run ends
+        // past the zone).
+        assert_eq!(entered, 2);
         let s = f.summary();
-        assert_eq!(s.cars[0].red_light_violations, 1);
+        assert_eq!(s.cars[0].red_light_violations, 2);
         assert!(s.cars[0].finished);
-        let lap = f.route().lanes()[0].length_m();
+        let (lap_end, end) = (s.cars[0].finished_s.unwrap(), s.cars[0].end_fair_s.unwrap());
+        assert!(end > lap_end, "{end} after {lap_end}");
+        let lane = &f.route().lanes()[0];
+        let stop = &lane.stops()[0];
+        let past = lane.length_m() + 1.0 + stop.zone_m + Limits::default().length_m;
         assert!(
-            (s.cars[0].distance_m - lap).abs() < 0.5,
-            "{}",
+            (s.cars[0].distance_m - past).abs() < 0.5,
+            "{} against {past}",
             s.cars[0].distance_m
         );
         // A finished car is held at rest.

@@ -12,7 +12,8 @@ use rsu::{Controller, LightState, SignalPlan};
 use waypoints::{Course, Enu, LaneRoute, LatLon, LocalFrame, Route, Tracker};
 
 use crate::driver::{Driver, DriverKind};
-use crate::dynamics::{pure_pursuit, Longitudinal, Pose};
+use crate::dynamics::{braking_needed, pure_pursuit, stopping, Longitudinal, Pose};
+use crate::following::{Idm, Leader, QUEUE_GAP_M};
 use crate::params::Limits;
 use crate::perception::{Command, Perception, StopAhead};
 use crate::signal::{LightInput, LightMode, LightView, Signal, HELD_GREEN};
@@ -100,6 +101,14 @@ pub struct SimConfig {
     /// Stop the run here at the latest, s.
     pub t_max_s: f64,
     pub limits: Limits,
+    /// One speed cap for every driver of a comparison, m/s: the human's
+    /// desired speed (its wobble clipped to it), the non-adaptive car's and
+    /// the paper rule's target, glide's maximum. `None`: each driver its
+    /// own (the paper's 5 mph, the human's fitted cruise, the course limit).
+    pub max_speed_mps: Option<f64>,
+    /// Glide's comfort/speed weight ([`crate::glide::GlideParams::weight`]);
+    /// `None`: its default.
+    pub glide_weight: Option<f64>,
 }
 
 impl Default for SimConfig {
@@ -116,9 +125,18 @@ impl Default for SimConfig {
             record: true,
             t_max_s: 600.0,
             limits: Limits::default(),
+            max_speed_mps: None,
+            glide_weight: None,
         }
     }
 }
+
+/// Slower than this a car is standing, m/s.
+const MOVING_MPS: f64 = 0.1;
+
+/// A car ahead slower than this, too close beyond a stop line, blocks the
+/// crossing zone for the car behind, m/s (one pulling away does not).
+const BOX_BLOCKED_MPS: f64 = 0.5;
 
 /// One vehicle to put in the world.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,6 +160,14 @@ pub enum SimError {
     UnknownLane { vehicle: String, lane: String },
     #[error("vehicle {vehicle:?}: signal group {group:?} of its lane is not in the signal plan")]
     UnknownGroup { vehicle: String, group: String },
+    #[error("vehicles {a:?} and {b:?} overlap at the start on lane {lane:?} ({gap_m:.2} m bumper to bumper; a car is {length_m} m long)")]
+    Overlap {
+        a: String,
+        b: String,
+        lane: String,
+        gap_m: f64,
+        length_m: f64,
+    },
     #[error("{field}: {value} is not a usable value ({why})")]
     Bad {
         field: &'static str,
@@ -197,11 +223,23 @@ pub struct Progress {
     to_stop: Option<(usize, f64)>,
     /// Laps to drive (0: never done).
     laps: f64,
-    /// When it finished its laps, s.
+    /// When it finished its laps, s (the paper's end of run: at the stop
+    /// line, before any wait there).
     pub finished_at_s: Option<f64>,
+    /// Odometer past which the run ends after the laps: out of the crossing
+    /// zone it was in, or of the one just ahead (see [`Progress::judge`]).
+    clear_odometer_m: Option<f64>,
+    /// When it had cleared that zone, s: the fair end of run (a car that
+    /// waits at a red after its last lap pays for the wait).
+    pub cleared_at_s: Option<f64>,
     /// Entries into a crossing zone while its lamp was not green.
     pub red_light_violations: u32,
 }
+
+/// After its last lap, a car whose next stop point is this close ahead
+/// still has that crossing to make before its run ends, m: the stop-line
+/// rule's horizon, which takes in every car of a platoon queued at it.
+pub const FAIR_END_REACH_M: f64 = 60.0;
 
 /// What one step did, as [`Progress::judge`] saw it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -221,6 +259,8 @@ impl Progress {
             to_stop: lane.next_stop_index(tracker.progress_m()),
             laps,
             finished_at_s: None,
+            clear_odometer_m: None,
+            cleared_at_s: None,
             red_light_violations: 0,
         }
     }
@@ -237,20 +277,33 @@ impl Progress {
         tracker.odometer_m(lane) - self.start_odometer_m
     }
 
+    /// It has driven its laps (it may still have a zone to clear).
     #[must_use]
     pub fn finished(&self) -> bool {
         self.finished_at_s.is_some()
     }
 
+    /// Its run is over: laps driven and the crossing after them cleared.
+    #[must_use]
+    pub fn done(&self) -> bool {
+        self.cleared_at_s.is_some()
+    }
+
     /// Judge a step that moved the car from odometer `before_m` to where
     /// `tracker` is now, ending at `t_end_s`; `green(stop)` tells whether
     /// the lamp of the lane's stop number `stop` was green during it.
+    ///
+    /// The laps end where they began (the experiment starts a metre before
+    /// a stop line); the run ends when the car, `length_m` long, has then
+    /// cleared the crossing zone it is in, or the one whose stop point is
+    /// within [`FAIR_END_REACH_M`] ahead (else at once).
     pub fn judge(
         &mut self,
         lane: &LaneRoute,
         tracker: &Tracker,
         before_m: f64,
         t_end_s: f64,
+        length_m: f64,
         green: impl Fn(usize) -> bool,
     ) -> Judged {
         let after = tracker.odometer_m(lane);
@@ -274,8 +327,56 @@ impl Progress {
         {
             self.finished_at_s = Some(t_end_s);
             out.finished = true;
+            self.clear_odometer_m = Self::zone_end(lane, p, length_m).map(|d| after + d);
+        }
+        if self.finished_at_s.is_some() && self.cleared_at_s.is_none() {
+            let cleared = self.clear_odometer_m.is_none_or(|end| after >= end);
+            if cleared {
+                self.cleared_at_s = Some(t_end_s);
+            }
         }
         out
+    }
+
+    /// The odometer at which the run of a car on `lane`, `length_m` long,
+    /// tracked by `tracker` at its start, ends: its laps and the crossing
+    /// after them (`None` without laps).
+    #[must_use]
+    pub fn end_odometer_m(
+        &self,
+        lane: &LaneRoute,
+        tracker: &Tracker,
+        length_m: f64,
+    ) -> Option<f64> {
+        if self.laps <= 0.0 {
+            return None;
+        }
+        let driven = self.laps * lane.length_m();
+        let at = lane.line.wrap_s(tracker.progress_m() + driven);
+        Some(self.start_odometer_m + driven + Self::zone_end(lane, at, length_m).unwrap_or(0.0))
+    }
+
+    /// How far a car whose front is at `p` must go to clear the zone it is
+    /// in or the one just ahead, m; `None` if neither.
+    fn zone_end(lane: &LaneRoute, p: f64, length_m: f64) -> Option<f64> {
+        let lap = lane.length_m();
+        let into = |at: f64, st: &waypoints::route::Stop| {
+            if lane.line.closed() {
+                (at - st.stop_m).rem_euclid(lap)
+            } else {
+                at - st.stop_m
+            }
+        };
+        // The rear in a zone: it leaves at the zone's end; the front in
+        // one: the rear follows it out, a car length later.
+        let inside = lane
+            .zone_at(p - length_m)
+            .map(|st| st.zone_m - into(p - length_m, st))
+            .or_else(|| lane.zone_at(p).map(|st| st.zone_m - into(p, st) + length_m));
+        inside.or_else(|| {
+            let (i, d) = lane.next_stop_index(p)?;
+            (d <= FAIR_END_REACH_M).then(|| d + lane.stops()[i].zone_m + length_m)
+        })
     }
 }
 
@@ -298,6 +399,17 @@ pub struct Vehicle {
     pub gps: Vec<GpsFix>,
     /// Where the car believes it is, when it localises from GPS.
     pub estimate: Option<Estimate>,
+    /// Its car following (IDM) with its driver's accelerations.
+    pub idm: Idm,
+    /// Since when it has been moving, s (`None`: standing).
+    moving_since_s: Option<f64>,
+    /// Where its run ends on its odometer (`None`: it drives on).
+    end_odometer_m: Option<f64>,
+    /// Collisions it was in: overlaps with the car ahead or behind, and
+    /// times it shared a crossing zone with a car of a conflicting approach.
+    pub collisions: u32,
+    /// It overlapped another car at the last step.
+    colliding: bool,
 }
 
 /// A car's belief of where it is on its lane, from filtered GPS fixes.
@@ -389,6 +501,7 @@ impl Vehicle {
         plan: &SignalPlan,
         spec: &VehicleSpec,
         seed: u64,
+        cfg: &SimConfig,
     ) -> Result<Self, SimError> {
         let lane = lane_of(route, &spec.name, &spec.lane)?;
         let lr = &route.lanes()[lane];
@@ -407,6 +520,17 @@ impl Vehicle {
             .collect::<Result<Vec<_>, _>>()?;
         let tracker = Tracker::at(lr, spec.start_m);
         let (p, dir) = lr.line.pose_at(tracker.progress_m());
+        let mut driver = match cfg.max_speed_mps {
+            Some(cap) => Driver::capped(spec.driver, seed, cap),
+            None => Driver::new(spec.driver, seed),
+        };
+        if let (Driver::Glide(g), Some(w)) = (&mut driver, cfg.glide_weight) {
+            g.params.weight = w;
+        }
+        let idm = match &driver {
+            Driver::Human(h) => Idm::human(&h.params),
+            _ => Idm::automated(&cfg.limits),
+        };
         Ok(Self {
             spec: spec.clone(),
             lane,
@@ -417,14 +541,48 @@ impl Vehicle {
                 a_mps2: 0.0,
             },
             progress: Progress::new(lr, &tracker, spec.laps),
+            end_odometer_m: Progress::new(lr, &tracker, spec.laps).end_odometer_m(
+                lr,
+                &tracker,
+                cfg.limits.length_m,
+            ),
             tracker,
-            driver: Driver::new(spec.driver, seed),
+            driver,
             last: None,
             light_mode: LightMode::Unheard,
             trajectory: Vec::new(),
             gps: Vec::new(),
             estimate: None,
+            idm,
+            moving_since_s: (spec.start_speed_mps > MOVING_MPS).then_some(0.0),
+            collisions: 0,
+            colliding: false,
         })
+    }
+
+    /// One step of motion under acceleration `a`: speed, steering by pure
+    /// pursuit, pose, its place on `lane`, and since when it has been
+    /// moving. Returns the odometer before.
+    fn drive(&mut self, lane: &LaneRoute, a: f64, t: f64, dt: f64, lim: &Limits) -> f64 {
+        let before = self.tracker.odometer_m(lane);
+        self.lon.step(a, dt, lim);
+        let v = self.lon.v_mps;
+        let kappa = pure_pursuit(
+            lane,
+            self.tracker.segment(),
+            self.tracker.progress_m(),
+            &self.pose,
+            v,
+            lim.max_curvature(),
+        );
+        self.pose.step(v, kappa, dt);
+        self.tracker.update(lane, self.pose.position());
+        if v < MOVING_MPS {
+            self.moving_since_s = None;
+        } else if self.moving_since_s.is_none() {
+            self.moving_since_s = Some(t + dt);
+        }
+        before
     }
 
     /// Distance driven since the start, m.
@@ -438,6 +596,12 @@ impl Vehicle {
     #[must_use]
     pub fn finished_at_s(&self) -> Option<f64> {
         self.progress.finished_at_s
+    }
+
+    /// When its run ended (laps driven, the crossing after them cleared), s.
+    #[must_use]
+    pub fn end_fair_s(&self) -> Option<f64> {
+        self.progress.cleared_at_s
     }
 
     /// Entries into a crossing zone while its lamp was not green.
@@ -508,6 +672,128 @@ pub struct World {
     speed_limit_mps: f64,
     spat_every: u64,
     gps_every: u64,
+    /// Per lane, its cars still running, in order along it (rebuilt each
+    /// step; kept for its allocation).
+    order: Vec<Vec<usize>>,
+    /// Per car, the car ahead at the step's start, and since when that one
+    /// has been moving.
+    leaders: Vec<Option<(Leader, Option<f64>)>>,
+    /// Per pair of signal groups (row-major), whether they conflict: never
+    /// green together, so their cars may never share an intersection.
+    conflicts: Vec<bool>,
+    /// Cars in a crossing zone (scratch): (intersection, group, car).
+    in_zones: Vec<(usize, usize, usize)>,
+    /// Per signal group, the other groups of its intersections.
+    neighbours: Vec<Vec<usize>>,
+}
+
+/// Per signal group of `plan`, the other groups whose stops share an
+/// intersection with one of its stops on `route`.
+fn neighbours(route: &Route, plan: &SignalPlan) -> Vec<Vec<usize>> {
+    let groups = plan.groups();
+    let index = |name: &str| groups.iter().position(|g| g == name);
+    let stops: Vec<(usize, usize)> = route
+        .lanes()
+        .iter()
+        .flat_map(|l| l.stops().iter())
+        .filter_map(|st| Some((st.intersection, index(&st.signal_group)?)))
+        .collect();
+    (0..groups.len())
+        .map(|g| {
+            let mut out: Vec<usize> = stops
+                .iter()
+                .filter(|&&(x, h)| h != g && stops.iter().any(|&(y, k)| k == g && y == x))
+                .map(|&(_, h)| h)
+                .collect();
+            out.sort_unstable();
+            out.dedup();
+            out
+        })
+        .collect()
+}
+
+/// Car following on top of the driver's acceleration `a`: the IDM's
+/// interaction with the car ahead, the start-up delay in a queue, and no
+/// entering a crossing zone that the car ahead leaves no room beyond.
+fn follow(
+    veh: &Vehicle,
+    leader: Option<(Leader, Option<f64>)>,
+    p: &Perception,
+    mut a: f64,
+    lim: &Limits,
+) -> f64 {
+    let Some((l, since)) = leader else {
+        return a;
+    };
+    let v = veh.lon.v_mps;
+    a = a.min(veh.idm.following(v, &l, lim.max_brake_mps2));
+    // In a queue, it pulls away a start-up delay after the car ahead did.
+    let queued = v < MOVING_MPS && l.gap_m < QUEUE_GAP_M + 1.0;
+    if queued && since.is_none_or(|t0| p.t_s < t0 + veh.idm.startup_s) {
+        a = a.min(0.0);
+    }
+    // Keep the box clear: no entering a crossing zone while the car ahead
+    // stands (or crawls) too close beyond the line to leave room past it.
+    if let Some(stop) = p.stop {
+        let room = l.gap_m - stop.distance_m;
+        let blocked = room < stop.zone_m + lim.length_m + veh.idm.min_gap_m
+            && l.v_mps < BOX_BLOCKED_MPS
+            && !p.clearing
+            && stop.distance_m > 0.0;
+        let can_stop = braking_needed(v, stop.distance_m) <= lim.max_brake_mps2;
+        if blocked && can_stop && stop.distance_m < 30.0 {
+            a = a.min(stopping(v, stop.distance_m, lim).max(-lim.max_brake_mps2));
+        }
+    }
+    a
+}
+
+/// Cars placed on top of one another are refused: car following cannot
+/// untangle them (a simulation of ghosts is not one of traffic).
+fn check_overlaps(route: &Route, vehicles: &[Vehicle], length_m: f64) -> Result<(), SimError> {
+    for (li, lane) in route.lanes().iter().enumerate() {
+        let mut on: Vec<&Vehicle> = vehicles.iter().filter(|v| v.lane == li).collect();
+        if on.len() < 2 {
+            continue;
+        }
+        on.sort_by(|a, b| a.tracker.progress_m().total_cmp(&b.tracker.progress_m()));
+        let n = on.len();
+        let closed = lane.line.closed();
+        for k in 0..n {
+            let (me, ahead) = match (k + 1 < n, closed) {
+                (true, _) => (on[k], on[k + 1]),
+                (false, true) => (on[k], on[0]),
+                (false, false) => continue,
+            };
+            let mut d = ahead.tracker.progress_m() - me.tracker.progress_m();
+            if closed {
+                d = d.rem_euclid(lane.length_m());
+            }
+            if d < length_m {
+                return Err(SimError::Overlap {
+                    a: me.spec.name.clone(),
+                    b: ahead.spec.name.clone(),
+                    lane: lane.name.clone(),
+                    gap_m: d - length_m,
+                    length_m,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Which signal groups of `plan` conflict (row-major, n × n): declared
+/// conflicts, and in four-way mode every pair of different groups.
+fn conflict_table(plan: &SignalPlan) -> Vec<bool> {
+    let n = plan.groups().len();
+    let four_way = plan.mode() == rsu::Mode::FourWay;
+    (0..n * n)
+        .map(|k| {
+            let (a, b) = (k / n, k % n);
+            a != b && (four_way || plan.conflict(a, b))
+        })
+        .collect()
 }
 
 fn ns(d: Duration) -> u64 {
@@ -563,6 +849,24 @@ impl World {
                 why: "must be a finite number of seconds, at least 0",
             });
         }
+        if let Some(w) = cfg.glide_weight {
+            if !(0.0..=1.0).contains(&w) {
+                return Err(SimError::Bad {
+                    field: "glide_weight",
+                    value: w.to_string(),
+                    why: "a weight between 0 (speed first) and 1 (comfort first)",
+                });
+            }
+        }
+        if let Some(cap) = cfg.max_speed_mps {
+            if !(cap.is_finite() && cap > 0.0) {
+                return Err(SimError::Bad {
+                    field: "max_speed_mps",
+                    value: cap.to_string(),
+                    why: "a speed cap must be a finite speed above 0 m/s",
+                });
+            }
+        }
         let vehicles = specs
             .iter()
             .enumerate()
@@ -572,9 +876,15 @@ impl World {
                     &plan,
                     spec,
                     cfg.seed ^ 0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64 + 1),
+                    &cfg,
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
+        check_overlaps(&route, &vehicles, cfg.limits.length_m)?;
+        let neighbours = neighbours(&route, &plan);
+        let conflicts = conflict_table(&plan);
+        let lanes = route.lanes().len();
+        let n = vehicles.len();
         let offset = Duration::from_secs_f64(cfg.light_offset_s);
         let mut controller = Controller::new(plan, Duration::ZERO);
         controller.advance(offset);
@@ -605,6 +915,11 @@ impl World {
             snap_seq: 0,
             spat_every,
             gps_every,
+            order: vec![Vec::new(); lanes],
+            leaders: vec![None; n],
+            conflicts,
+            in_zones: Vec::new(),
+            neighbours,
         };
         world.refresh_light(true);
         Ok(world)
@@ -648,7 +963,12 @@ impl World {
 
     /// Ask the light for a new plan (takes effect at the next boundary).
     pub fn edit_plan(&mut self, plan: SignalPlan) -> Result<Duration, rsu::PlanError> {
+        let table = conflict_table(&plan);
         let at = self.controller.edit(plan, self.light_time())?;
+        // Conflicts of both plans hold until the new one takes effect.
+        for (c, new) in self.conflicts.iter_mut().zip(table) {
+            *c |= new;
+        }
         self.revision += 1;
         self.refresh_light(true);
         Ok(at)
@@ -778,12 +1098,154 @@ impl World {
         crate::perception::clearing(lane, v.tracker.progress_m(), self.cfg.limits.length_m)
     }
 
-    /// Whether every vehicle with a lap count has finished.
+    /// Whether every vehicle with a lap count has ended its run.
     #[must_use]
     pub fn done(&self) -> bool {
         self.vehicles
             .iter()
-            .all(|v| v.spec.laps <= 0.0 || v.progress.finished())
+            .all(|v| v.spec.laps <= 0.0 || v.progress.done())
+    }
+
+    /// The car ahead of car `i` on its lane at the last step's start.
+    #[must_use]
+    pub fn leader_of(&self, i: usize) -> Option<Leader> {
+        self.leaders.get(i).copied().flatten().map(|(l, _)| l)
+    }
+
+    /// Collisions so far, counted once per car in each.
+    #[must_use]
+    pub fn collisions(&self) -> u32 {
+        self.vehicles.iter().map(|v| v.collisions).sum()
+    }
+
+    /// Per signal group, how long until a crossing approach turns green,
+    /// from what the radio says now ([`crate::perception::conflict_green_s`]).
+    fn conflicts_heard(&self, heard: &[LightView]) -> Vec<Option<f64>> {
+        (0..self.neighbours.len())
+            .map(|g| {
+                let mine = heard.get(g).and_then(|v| v.signal);
+                crate::perception::conflict_green_s(
+                    mine.as_ref(),
+                    self.neighbours[g]
+                        .iter()
+                        .map(|&h| heard.get(h).and_then(|v| v.signal)),
+                )
+            })
+            .collect()
+    }
+
+    /// Each lane's running cars in order along it, and each car's leader.
+    fn find_leaders(&mut self) {
+        for o in &mut self.order {
+            o.clear();
+        }
+        for (i, v) in self.vehicles.iter().enumerate() {
+            if !v.progress.done() {
+                self.order[v.lane].push(i);
+            }
+        }
+        let vs = &self.vehicles;
+        let length = self.cfg.limits.length_m;
+        self.leaders.iter_mut().for_each(|l| *l = None);
+        for (lane, order) in self.route.lanes().iter().zip(&mut self.order) {
+            // Nearly sorted from the last step: the sort is close to linear.
+            order.sort_by(|&a, &b| {
+                vs[a]
+                    .tracker
+                    .progress_m()
+                    .total_cmp(&vs[b].tracker.progress_m())
+                    .then(a.cmp(&b))
+            });
+            let closed = lane.line.closed();
+            let lap = lane.length_m();
+            let n = order.len();
+            for k in 0..n {
+                let me = order[k];
+                let ahead = if k + 1 < n {
+                    order[k + 1]
+                } else if closed && n > 1 {
+                    order[0]
+                } else {
+                    continue;
+                };
+                let (f, l) = (&vs[me], &vs[ahead]);
+                let mut d = l.tracker.progress_m() - f.tracker.progress_m();
+                if closed {
+                    d = d.rem_euclid(lap);
+                }
+                self.leaders[me] = Some((
+                    Leader {
+                        gap_m: d - length,
+                        v_mps: l.lon.v_mps,
+                        standing: l.lon.v_mps < MOVING_MPS,
+                    },
+                    l.moving_since_s,
+                ));
+            }
+        }
+    }
+
+    /// Count the collisions of the step just made: a car overlapping the
+    /// one ahead of it, and cars of conflicting approaches in the same
+    /// intersection's zone.
+    fn count_collisions(&mut self) {
+        let length = self.cfg.limits.length_m;
+        let mut hit = vec![false; self.vehicles.len()];
+        for (lane, order) in self.route.lanes().iter().zip(&self.order) {
+            let closed = lane.line.closed();
+            let lap = lane.length_m();
+            let n = order.len();
+            for k in 0..n {
+                let (me, ahead) = match (k + 1 < n, closed && n > 1) {
+                    (true, _) => (order[k], order[k + 1]),
+                    (false, true) => (order[k], order[0]),
+                    (false, false) => continue,
+                };
+                let (f, l) = (&self.vehicles[me], &self.vehicles[ahead]);
+                if l.progress.done() || f.progress.done() {
+                    continue;
+                }
+                let mut d = l.tracker.progress_m() - f.tracker.progress_m();
+                if closed {
+                    d = d.rem_euclid(lap);
+                }
+                if d < length {
+                    hit[me] = true;
+                    hit[ahead] = true;
+                }
+            }
+        }
+        self.in_zones.clear();
+        for (i, v) in self.vehicles.iter().enumerate() {
+            if v.progress.done() {
+                continue;
+            }
+            let lane = &self.route.lanes()[v.lane];
+            let p = v.tracker.progress_m();
+            if let Some(stop) = lane.zone_at(p).or_else(|| lane.zone_at(p - length)) {
+                let k = lane
+                    .stops()
+                    .iter()
+                    .position(|s| std::ptr::eq(s, stop))
+                    .unwrap_or(0);
+                self.in_zones.push((stop.intersection, v.groups[k], i));
+            }
+        }
+        let groups = self.controller.plan().groups().len();
+        for (a, &(xa, ga, ia)) in self.in_zones.iter().enumerate() {
+            for &(xb, gb, ib) in &self.in_zones[a + 1..] {
+                if xa == xb && self.conflicts.get(ga * groups + gb) == Some(&true) {
+                    hit[ia] = true;
+                    hit[ib] = true;
+                }
+            }
+        }
+        for (v, h) in self.vehicles.iter_mut().zip(hit) {
+            if h && !v.colliding {
+                v.collisions += 1;
+            }
+            v.colliding = h;
+        }
     }
 
     /// Run until every vehicle is done or the time limit.
@@ -816,16 +1278,17 @@ impl World {
         let t = self.t_s();
         let timeout = self.cfg.spat_timeout.as_secs_f64();
         let lim = self.cfg.limits;
-        let k_max = lim.max_curvature();
         let frame = *self.route.frame();
         let record = self.cfg.record;
         let heard_now = self.radio(t, timeout);
+        let conflict_now = self.conflicts_heard(&heard_now);
         let heard_age_s = self.heard.as_ref().map(|h| t - h.t_s);
         let localise = self.cfg.gps.localise;
         let gps_due =
             (record || localise) && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
-        for veh in &mut self.vehicles {
-            if veh.progress.finished() {
+        self.find_leaders();
+        for (veh, &leader) in self.vehicles.iter_mut().zip(&self.leaders) {
+            if veh.progress.done() {
                 continue;
             }
             let lane = &self.route.lanes()[veh.lane];
@@ -854,27 +1317,22 @@ impl World {
                 lap_m: lane.line.closed().then(|| lane.length_m()),
                 lamp,
                 speed_limit_mps: self.speed_limit_mps,
+                leader: leader.map(|(l, _)| l),
+                route_left_m: veh
+                    .end_odometer_m
+                    .map(|end| (end - veh.tracker.odometer_m(lane)).max(0.0)),
+                conflict_green_s: group.and_then(|g| conflict_now.get(g).copied().flatten()),
             };
-            let cmd = veh.driver.command(&perception, dt, &lim);
+            let mut cmd = veh.driver.command(&perception, dt, &lim);
+            cmd.a_mps2 = follow(veh, leader, &perception, cmd.a_mps2, &lim);
             veh.last = Some(cmd);
             veh.light_mode = perception.light_mode;
-            let before = veh.tracker.odometer_m(lane);
-            veh.lon.step(cmd.a_mps2, dt, &lim);
+            let before = veh.drive(lane, cmd.a_mps2, t, dt, &lim);
             let v = veh.lon.v_mps;
-            let kappa = pure_pursuit(
-                lane,
-                veh.tracker.segment(),
-                veh.tracker.progress_m(),
-                &veh.pose,
-                v,
-                k_max,
-            );
-            veh.pose.step(v, kappa, dt);
-            veh.tracker.update(lane, veh.pose.position());
             let lamps = &self.lamps;
             let groups = &veh.groups;
             veh.progress
-                .judge(lane, &veh.tracker, before, t + dt, |stop| {
+                .judge(lane, &veh.tracker, before, t + dt, lim.length_m, |stop| {
                     lamps[groups[stop]].state == LightState::Green
                 });
             let driven = veh.progress.distance_m(lane, &veh.tracker);
@@ -910,6 +1368,7 @@ impl World {
                 }
             }
         }
+        self.count_collisions();
         self.step += 1;
         self.refresh_light(false);
     }

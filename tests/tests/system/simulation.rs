@@ -3,35 +3,47 @@
 use std::time::Duration;
 
 use rsu::{Mode, SignalPlan};
-use vehicle::experiment::{self, LightConfig, PAPER_CONFIGS};
+use vehicle::experiment::{self, LightConfig, Traffic, PAPER_CONFIGS};
 use vehicle::signal::LightMode;
 use vehicle::sim::{GpsConfig, VehicleSpec};
 use vehicle::{DriverKind, SimConfig, World};
 use waypoints::builtin::campus_lot;
 
-fn matrix() -> Vec<experiment::Run> {
+fn matrix(cars_per_lane: usize) -> Vec<experiment::Run> {
     let course = campus_lot();
     let mut runs = Vec::new();
     for c in PAPER_CONFIGS {
         for d in DriverKind::ALL {
-            runs.extend(experiment::run(&course, c, d, &SimConfig::default()).expect("run"));
+            let traffic = Traffic { cars_per_lane };
+            let (r, _) = experiment::run_traffic(&course, c, d, &experiment::comparison(), traffic)
+                .expect("run");
+            runs.extend(r);
         }
     }
     runs
 }
 
-/// Glide's targets that the model can meet; see the README for the ones it
-/// cannot (a departure from rest costs its cruise speed).
+/// Glide against the human with one car per lane, every driver capped at
+/// the human's cruise, to the fair end of run: no stop, no red, no
+/// collision, at least 95 % less ∫|a|dt in the paper's window, and at
+/// least the human's average speed.
 #[test]
-fn glide_never_stops_or_runs_a_red_and_is_flat_where_the_paper_measures() {
-    let runs = matrix();
+fn glide_wins_on_comfort_and_speed_against_the_human() {
+    let runs = matrix(1);
     for r in runs.iter().filter(|r| r.driver == DriverKind::Glide) {
         let tag = format!("{} {}", r.config, r.lane);
-        assert!(r.finished, "{tag}: finished");
-        assert_eq!(r.figures.stops, 0, "{tag}: stops");
-        assert_eq!(r.red_light_violations, 0, "{tag}: violations");
+        assert!(r.finished && r.end_fair_s.is_some(), "{tag}: finished");
+        assert_eq!(r.figures_fair.stops, 0, "{tag}: stops");
+        assert_eq!((r.red_light_violations, r.collisions), (0, 0), "{tag}");
         let red = experiment::reductions(r, &runs).unwrap();
-        assert!(red.vs_human_window_pct.unwrap() >= 95.0, "{tag}: {red:?}");
+        assert!(
+            red.vs_human_window_fair_pct.unwrap() >= 95.0,
+            "{tag}: {red:?}"
+        );
+        assert!(
+            red.speed_vs_human_fair_pct.unwrap() >= 100.0,
+            "{tag}: {red:?}"
+        );
         if let Some(na) = red.vs_nonadaptive_cruise_pct {
             assert!(na >= 90.0, "{tag}: {red:?}");
         }
@@ -42,6 +54,27 @@ fn glide_never_stops_or_runs_a_red_and_is_flat_where_the_paper_measures() {
             "{} {} {}",
             r.driver, r.config, r.lane
         );
+    }
+}
+
+/// Four cars per lane, queued at the line: nobody collides or runs a red,
+/// and the platoon's glide cars never stop where the light lets a queue of
+/// four through (40/10 and 25/25; at 10/40 the ten-second green passes
+/// fewer cars than a loop brings, so queues cannot be avoided).
+#[test]
+fn platoons_never_collide_and_glide_platoons_flow_where_the_light_allows() {
+    let runs = matrix(4);
+    for r in &runs {
+        let tag = format!("{} {} {}", r.driver, r.config, r.name);
+        assert_eq!(r.collisions, 0, "{tag}: collisions");
+        assert!(r.end_fair_s.is_some(), "{tag}: ends");
+        assert!(r.min_gap_m >= 0.0, "{tag}: gap {}", r.min_gap_m);
+        if r.driver != DriverKind::Human {
+            assert_eq!(r.red_light_violations, 0, "{tag}: red");
+        }
+        if r.driver == DriverKind::Glide && r.config.green_s >= 25.0 {
+            assert_eq!(r.figures_fair.stops, 0, "{tag}: stops");
+        }
     }
 }
 
@@ -183,21 +216,40 @@ fn a_lost_link_is_noticed_within_the_timeout() {
     assert_eq!(world.config().spat_timeout, Duration::from_millis(300));
 }
 
-/// Wherever in the cycle the run starts, glide neither stops nor runs a red.
+/// Wherever in the cycle the run starts, glide neither stops nor runs a
+/// red, and its median saving in the paper's window stays at 95 % or more.
 #[test]
 fn glide_is_stop_free_over_the_light_phase_sweep() {
     let course = campus_lot();
+    let mut savings = Vec::new();
     for c in PAPER_CONFIGS {
         for k in 0..10 {
             let cfg = SimConfig {
                 light_offset_s: (c.green_s + c.red_s) * f64::from(k) / 10.0,
-                ..SimConfig::default()
+                ..experiment::comparison()
             };
-            for r in experiment::run(&course, c, DriverKind::Glide, &cfg).expect("run") {
+            let glide = experiment::run(&course, c, DriverKind::Glide, &cfg).expect("run");
+            let human = experiment::run(&course, c, DriverKind::Human, &cfg).expect("run");
+            for r in &glide {
                 let tag = format!("{} {} offset {}", c, r.lane, cfg.light_offset_s);
-                assert!(r.finished, "{tag}");
-                assert_eq!((r.figures.stops, r.red_light_violations), (0, 0), "{tag}");
+                assert!(r.end_fair_s.is_some(), "{tag}");
+                assert_eq!(
+                    (r.figures_fair.stops, r.red_light_violations),
+                    (0, 0),
+                    "{tag}"
+                );
+                let h = human.iter().find(|h| h.lane == r.lane).expect("human");
+                savings.extend(vehicle::metrics::reduction_pct(
+                    h.figures_fair.abs_accel_window,
+                    r.figures_fair.abs_accel_window,
+                ));
             }
         }
     }
+    let median = vehicle::metrics::median(&mut savings).expect("runs");
+    assert!(
+        median >= 95.0,
+        "median {median:.1} % over {} runs",
+        savings.len()
+    );
 }
