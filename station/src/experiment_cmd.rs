@@ -693,6 +693,85 @@ pub fn write_csvs(dir: &Path, runs: &[Run]) -> Result<()> {
     Ok(())
 }
 
+/// Glide's weights on the Pareto plot.
+pub const PARETO_WEIGHTS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+
+/// Mean travel time and ∫|a|dt (fair end of run) of `runs`.
+fn point(label: String, driver: DriverKind, runs: &[&Run]) -> Option<crate::plot::ParetoPoint> {
+    let done: Vec<(f64, f64)> = runs
+        .iter()
+        .filter_map(|r| {
+            r.end_fair_s
+                .map(|end| (end - r.figures_fair.start_s, r.figures_fair.abs_accel_run))
+        })
+        .collect();
+    if done.is_empty() {
+        return None;
+    }
+    let n = done.len() as f64;
+    Some(crate::plot::ParetoPoint {
+        label,
+        driver,
+        travel_s: done.iter().map(|d| d.0).sum::<f64>() / n,
+        abs_accel: done.iter().map(|d| d.1).sum::<f64>() / n,
+    })
+}
+
+/// Every driver of the runs starting at green (the smallest platoon), and
+/// glide again at each of [`PARETO_WEIGHTS`].
+pub fn pareto_points(opts: &Options, res: &Results) -> Result<Vec<crate::plot::ParetoPoint>> {
+    let start = main_runs(&res.runs);
+    let n = start.iter().map(|r| r.cars_per_lane).min().unwrap_or(1);
+    let mut points = Vec::new();
+    for d in [
+        DriverKind::Human,
+        DriverKind::NonAdaptive,
+        DriverKind::Paper,
+    ] {
+        let these: Vec<&Run> = start
+            .iter()
+            .filter(|r| r.driver == d && r.cars_per_lane == n)
+            .copied()
+            .collect();
+        points.extend(point(d.name().to_owned(), d, &these));
+    }
+    for w in PARETO_WEIGHTS {
+        let mut runs = Vec::new();
+        for &config in &opts.configs {
+            let cfg = sim_config(opts, 0.0, w);
+            let traffic = Traffic { cars_per_lane: n };
+            runs.extend(
+                experiment::run_traffic(&opts.course, config, DriverKind::Glide, &cfg, traffic)?.0,
+            );
+        }
+        let these: Vec<&Run> = runs.iter().collect();
+        points.extend(point(format!("glide w={w}"), DriverKind::Glide, &these));
+    }
+    Ok(points)
+}
+
+/// The Pareto plot's points as a table, the frontier marked.
+fn pareto_table(points: &[crate::plot::ParetoPoint]) -> String {
+    let front = crate::plot::pareto_front(points);
+    let mut s = String::from(
+        "\nComfort against speed, fair end of run, mean over configs and lanes (* on the Pareto frontier)\n",
+    );
+    let _ = writeln!(s, "{:<14} {:>10} {:>10}", "driver", "travel s", "∫|a|dt");
+    for p in points {
+        let star = if front.iter().any(|f| std::ptr::eq(*f, p)) {
+            "*"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            "{:<14} {:>10.1} {:>10.2} {star}",
+            p.label, p.travel_s, p.abs_accel
+        );
+    }
+    s
+}
+
 /// Run everything the options ask for; returns the report.
 pub fn execute(opts: &Options) -> Result<String> {
     let res = run_all(opts)?;
@@ -728,6 +807,17 @@ pub fn execute(opts: &Options) -> Result<String> {
                 )?
                 .len();
             }
+        }
+        if opts.plots {
+            let points = pareto_points(opts, &res)?;
+            text.push_str(&pareto_table(&points));
+            written += crate::plot::pareto(
+                dir,
+                "pareto",
+                "Comfort against speed (fair end of run, every config and lane)",
+                &points,
+            )?
+            .len();
         }
         let _ = writeln!(
             text,

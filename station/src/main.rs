@@ -27,9 +27,11 @@ enum Command {
     #[command(subcommand)]
     Course(CourseCmd),
     /// The paper's experiment in the simulator: light configs × drivers, one
-    /// car per lane, two laps; prints the paper's tables beside ours.
+    /// car per lane (or platoons, with car following), two laps, every
+    /// driver under one speed cap; prints the paper's tables beside ours,
+    /// the fair end of run, the queues, and a Pareto plot with --out.
     #[command(
-        after_help = "Example: station experiment --configs 25/25 --drivers human,glide --out results"
+        after_help = "Examples:\n  station experiment --configs 25/25 --drivers human,glide --out results\n  station experiment --cars-per-lane 1,4 --sweep 10"
     )]
     Experiment(ExperimentArgs),
     /// The operator's console: launch a scenario, supervise its processes
@@ -396,11 +398,11 @@ struct ExperimentArgs {
     cars_per_lane: Vec<u64>,
     /// One speed cap for every driver, m/s (default: the human's fitted
     /// cruise, 2.64).
-    #[arg(long, default_value_t = vehicle::experiment::DEFAULT_MAX_SPEED_MPS)]
+    #[arg(long, default_value_t = vehicle::experiment::DEFAULT_MAX_SPEED_MPS, value_parser = positive_speed)]
     max_speed_mps: f64,
     /// Glide's comfort/speed weight, 0 (fastest speed that makes the
     /// green) to 1 (least change of speed).
-    #[arg(long, default_value_t = vehicle::glide::DEFAULT_WEIGHT)]
+    #[arg(long, default_value_t = vehicle::glide::DEFAULT_WEIGHT, value_parser = unit_weight)]
     glide_weight: f64,
 }
 
@@ -431,6 +433,27 @@ enum CourseCmd {
     /// Print the built-in course file.
     #[command(after_help = "Example: station course builtin > campus-lot.yaml")]
     Builtin,
+}
+
+/// A speed cap: a finite number of m/s above 0 (and within a GEM e2's).
+fn positive_speed(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    let top = vehicle::params::GEM_E2.max_speed_mps;
+    if v.is_finite() && v > 0.0 && v <= top {
+        Ok(v)
+    } else {
+        Err(format!("{s} m/s is not a speed in (0, {top}] m/s"))
+    }
+}
+
+/// A weight in [0, 1].
+fn unit_weight(s: &str) -> Result<f64, String> {
+    let w: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if (0.0..=1.0).contains(&w) {
+        Ok(w)
+    } else {
+        Err(format!("{s} is not a weight in [0, 1]"))
+    }
 }
 
 fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {

@@ -452,3 +452,114 @@ mod tests {
         assert!(super::approaches(std::iter::once((0.0, None))).is_empty());
     }
 }
+
+/// One driver (or glide at one weight) on the travel-time/∫|a|dt plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParetoPoint {
+    pub label: String,
+    pub driver: DriverKind,
+    /// Mean time from the start to the fair end of run, s.
+    pub travel_s: f64,
+    /// Mean ∫|a|dt over that span, m/s.
+    pub abs_accel: f64,
+}
+
+/// The points no other beats on both axes, fastest first.
+#[must_use]
+pub fn pareto_front(points: &[ParetoPoint]) -> Vec<&ParetoPoint> {
+    let mut sorted: Vec<&ParetoPoint> = points.iter().collect();
+    sorted.sort_by(|a, b| {
+        a.travel_s
+            .total_cmp(&b.travel_s)
+            .then(a.abs_accel.total_cmp(&b.abs_accel))
+    });
+    let mut best = f64::INFINITY;
+    sorted
+        .into_iter()
+        .filter(|p| {
+            let keep = p.abs_accel < best;
+            best = best.min(p.abs_accel);
+            keep
+        })
+        .collect()
+}
+
+fn draw_pareto<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    points: &[ParetoPoint],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let (t0, t1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.travel_s), b.max(p.travel_s))
+        });
+    let a1 = points.iter().map(|p| p.abs_accel).fold(0.0, f64::max);
+    let pad = ((t1 - t0) * 0.1).max(1.0);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d((t0 - pad)..(t1 + pad), 0.0..(a1 * 1.15).max(1.0))
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("travel time to the fair end of run, s (mean)")
+        .y_desc("∫|a|dt, m/s (mean)")
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(e)?;
+    let front: Vec<(f64, f64)> = pareto_front(points)
+        .iter()
+        .map(|p| (p.travel_s, p.abs_accel))
+        .collect();
+    chart
+        .draw_series(LineSeries::new(front, BLACK.mix(0.5).stroke_width(1)))
+        .map_err(e)?
+        .label("Pareto frontier")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.5)));
+    for p in points {
+        let c = colour(p.driver);
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (p.travel_s, p.abs_accel),
+                5,
+                c.filled(),
+            )))
+            .map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                p.label.clone(),
+                (p.travel_s, p.abs_accel),
+                ("sans-serif", 12).into_font().color(&c),
+            )))
+            .map_err(e)?;
+    }
+    legend(&mut chart).map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// Travel time against ∫|a|dt of each driver (and glide at each weight),
+/// with the Pareto frontier, as `<stem>.png` and `<stem>.svg` in `dir`.
+pub fn pareto(dir: &Path, stem: &str, title: &str, points: &[ParetoPoint]) -> Result<Vec<PathBuf>> {
+    const SIZE: (u32, u32) = (800, 560);
+    png_and_svg(
+        dir,
+        stem,
+        |p| {
+            draw_pareto(
+                &BitMapBackend::new(p, SIZE).into_drawing_area(),
+                title,
+                points,
+            )
+        },
+        |p| draw_pareto(&SVGBackend::new(p, SIZE).into_drawing_area(), title, points),
+    )
+}

@@ -1,12 +1,14 @@
 //! Simulator throughput: vehicle-steps per second (dynamics, path following,
-//! route progress, the driver with its advisor, and the light lookup all
-//! included), and the wall time of the paper's whole matrix.
+//! route progress, car following, the driver with its advisor, and the
+//! light lookup all included) on the campus lot and on the SUMO-comparable
+//! arterials, and the wall time of the paper's whole matrix.
 //!
 //! `cargo bench -p vehicle --bench sim`
 
 use divan::counter::ItemsCount;
 use divan::{black_box, Bencher};
 use rsu::{Mode, SignalPlan};
+use vehicle::arterial::Arterials;
 use vehicle::experiment::{self, PAPER_CONFIGS};
 use vehicle::sim::VehicleSpec;
 use vehicle::{DriverKind, SimConfig, World};
@@ -19,6 +21,8 @@ fn main() {
 /// Steps per measured sample.
 const STEPS: usize = 20;
 
+/// `n` cars on the campus lot, spread evenly over both loops (at most 16:
+/// the lot's loops hold no more without touching).
 fn world(n: usize) -> World {
     let course = campus_lot();
     let lanes = [("northbound", 75.6), ("southbound", 101.9)];
@@ -49,9 +53,46 @@ fn world(n: usize) -> World {
     w
 }
 
-#[divan::bench(args = [2, 100, 10_000])]
+#[divan::bench(args = [2, 16])]
 fn vehicle_steps(bencher: Bencher, n: usize) {
     let mut w = world(n);
+    bencher.counter(ItemsCount::new(n * STEPS)).bench_local(|| {
+        for _ in 0..STEPS {
+            w.step();
+        }
+    });
+}
+
+/// The SUMO-comparable scenario ([`Arterials`]): ten 6 km loops with
+/// twelve lights each, 1,000 or 10,000 cars, car following, GPS off.
+fn arterial_world(cars_per_loop: usize) -> World {
+    let a = Arterials {
+        cars_per_loop,
+        ..Arterials::default()
+    };
+    let cfg = SimConfig {
+        dt: std::time::Duration::from_millis(100),
+        record: false,
+        t_max_s: f64::INFINITY,
+        max_speed_mps: Some(a.speed_limit_mps),
+        gps: vehicle::sim::GpsConfig {
+            rate_hz: 0,
+            ..vehicle::sim::GpsConfig::default()
+        },
+        ..SimConfig::default()
+    };
+    let mut w =
+        World::new(&a.course(), a.plan().expect("plan"), &a.vehicles(), cfg).expect("world");
+    for _ in 0..300 {
+        w.step();
+    }
+    w
+}
+
+#[divan::bench(args = [1, 100, 1000])]
+fn arterial_steps(bencher: Bencher, cars_per_loop: usize) {
+    let mut w = arterial_world(cars_per_loop);
+    let n = w.vehicles.len();
     bencher.counter(ItemsCount::new(n * STEPS)).bench_local(|| {
         for _ in 0..STEPS {
             w.step();

@@ -63,6 +63,22 @@ pub fn braking_needed(v: f64, d: f64) -> f64 {
     v * v / (2.0 * room)
 }
 
+/// `x.sin_cos()`, by its Taylor series where a step's turn is small (the
+/// series' error is then below 1e-15, under an ulp of a unit vector), the
+/// library call otherwise: the turn of one step is nearly always tiny, and
+/// the call was a tenth of a step's time.
+#[must_use]
+pub fn small_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() < 0.01 {
+        let x2 = x * x;
+        let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
+        let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+        (s, c)
+    } else {
+        x.sin_cos()
+    }
+}
+
 /// A pose in the course's local plane; the heading is kept as a unit
 /// vector so a step needs no trigonometry but one small rotation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,7 +120,7 @@ impl Pose {
         let half = 0.5 * dtheta;
         self.x_m += ds * (self.cos - self.sin * half);
         self.y_m += ds * (self.sin + self.cos * half);
-        let (s, c) = dtheta.sin_cos();
+        let (s, c) = small_sin_cos(dtheta);
         let (cos, sin) = (self.cos * c - self.sin * s, self.sin * c + self.cos * s);
         self.cos = cos;
         self.sin = sin;
@@ -147,6 +163,19 @@ pub fn pure_pursuit(
 mod tests {
     use super::*;
     use crate::params::GEM_E2;
+
+    #[test]
+    fn small_turns_match_the_library() {
+        for k in -1000..=1000 {
+            let x = f64::from(k) * 1.3e-5;
+            let (s, c) = small_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(
+                (s - s0).abs() <= 2e-16 && (c - c0).abs() <= 2e-16,
+                "{x}: {s} {c}"
+            );
+        }
+    }
 
     #[test]
     fn jerk_limit_shapes_the_acceleration() {

@@ -353,7 +353,9 @@ impl Glide {
         vmax: f64,
         lim: &Limits,
     ) -> Option<f64> {
-        if p.light_mode != LightMode::Fresh || planned >= vmax - 1e-9 {
+        // A launch buys time with a change of speed: speed-first weights
+        // only.
+        if p.light_mode != LightMode::Fresh || planned >= vmax - 1e-9 || self.params.weight > 0.5 {
             return None;
         }
         let stop = p.stop?;

@@ -18,7 +18,8 @@
 //!   [`sim::Progress`], the one rule for red-light crossings and laps.
 //! - [`plant`]: the simulator node's world: car bodies that follow velocity
 //!   commands ([`plant::Fleet`]) and the end-of-run [`plant::RunSummary`].
-//! - [`experiment`]: the paper's matrix of light configs × drivers.
+//! - [`experiment`]: the paper's matrix of light configs × drivers, with
+//!   platoons; [`arterial`]: the benchmark scenario written for SUMO too.
 //! - [`metrics`], [`energy`]: figures of a run; [`drives`]: the paper's
 //!   real drives (cleaning, figures, the fit of the human model).
 //! - `ros` and `node` (feature `ros`): messages, and the `vehicle` and
@@ -27,6 +28,7 @@
 
 use std::time::Duration;
 
+pub mod arterial;
 pub mod driver;
 pub mod drives;
 pub mod dynamics;

@@ -9,6 +9,7 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rsu::{Controller, LightState, SignalPlan};
+use waypoints::route::TRACK_AHEAD_SEGMENTS;
 use waypoints::{Course, Enu, LaneRoute, LatLon, LocalFrame, Route, Tracker};
 
 use crate::driver::{Driver, DriverKind};
@@ -398,7 +399,7 @@ pub struct Vehicle {
     pub trajectory: Vec<Sample>,
     pub gps: Vec<GpsFix>,
     /// Where the car believes it is, when it localises from GPS.
-    pub estimate: Option<Estimate>,
+    pub estimate: Option<Box<Estimate>>,
     /// Its car following (IDM) with its driver's accelerations.
     pub idm: Idm,
     /// Since when it has been moving, s (`None`: standing).
@@ -408,8 +409,95 @@ pub struct Vehicle {
     /// Collisions it was in: overlaps with the car ahead or behind, and
     /// times it shared a crossing zone with a car of a conflicting approach.
     pub collisions: u32,
-    /// It overlapped another car at the last step.
-    colliding: bool,
+    /// The stop whose crossing zone it is in (front or rear), as of the
+    /// last step.
+    zone: Option<usize>,
+}
+
+/// What car following and the collision count read of a car, kept apart
+/// from the car (a few cache lines for a thousand cars, where the cars
+/// themselves are far larger).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Kin {
+    /// Progress along the lap, m.
+    s_m: f64,
+    v_mps: f64,
+    moving_since_s: Option<f64>,
+    lane: usize,
+    /// Its run has ended (it has left the world).
+    done: bool,
+    /// In a crossing zone: (intersection, signal group).
+    zone: Option<(usize, usize)>,
+}
+
+impl Kin {
+    fn of(v: &Vehicle, route: &Route) -> Self {
+        Self {
+            s_m: v.tracker.progress_m(),
+            v_mps: v.lon.v_mps,
+            moving_since_s: v.moving_since_s,
+            lane: v.lane,
+            done: v.progress.done(),
+            zone: v
+                .zone
+                .map(|k| (route.lanes()[v.lane].stops()[k].intersection, v.groups[k])),
+        }
+    }
+}
+
+/// Call `f(me, ahead)` for each car of `order` (sorted along a lane) and
+/// the car ahead of it; on a loop the last one's is the first.
+fn for_each_pair(order: &[usize], closed: bool, mut f: impl FnMut(usize, usize)) {
+    let n = order.len();
+    for k in 0..n {
+        if k + 1 < n {
+            f(order[k], order[k + 1]);
+        } else if closed && n > 1 {
+            f(order[k], order[0]);
+        }
+    }
+}
+
+/// How far `to_m` is ahead of `from_m` along a lane (both within a lap
+/// of length `lap_m` on a loop), m.
+fn ahead_m(from_m: f64, to_m: f64, closed: bool, lap_m: f64) -> f64 {
+    let d = to_m - from_m;
+    if closed && d < 0.0 {
+        d + lap_m
+    } else {
+        d
+    }
+}
+
+/// As [`zone_of`], knowing the next stop ahead (`progress`, just judged):
+/// a car can only be in the zone of the stop behind that one (unless zones
+/// overlap the next stop, which [`zone_of`] then settles).
+fn zone_behind(lane: &LaneRoute, progress: &Progress, at_m: f64, length_m: f64) -> Option<usize> {
+    let stops = lane.stops();
+    let closed = lane.line.closed();
+    let behind = match progress.to_stop() {
+        Some((0, _)) if closed => stops.len().checked_sub(1)?,
+        Some((0, _)) => return None,
+        Some((i, _)) => i - 1,
+        None => stops.len().checked_sub(1)?,
+    };
+    let st = &stops[behind];
+    let into = ahead_m(st.stop_m, lane.line.wrap_s(at_m), closed, lane.length_m());
+    if into < st.zone_m + length_m {
+        // Front in the zone, or the rear still in it.
+        return Some(behind);
+    }
+    if into < lane.max_zone_m() + length_m {
+        return zone_of(lane, at_m, length_m);
+    }
+    None
+}
+
+/// The stop of `lane` whose zone holds the front (at `at_m`) or the rear of
+/// a car `length_m` long.
+fn zone_of(lane: &LaneRoute, at_m: f64, length_m: f64) -> Option<usize> {
+    lane.zone_index_at(at_m)
+        .or_else(|| lane.zone_index_at(at_m - length_m))
 }
 
 /// A car's belief of where it is on its lane, from filtered GPS fixes.
@@ -556,14 +644,21 @@ impl Vehicle {
             idm,
             moving_since_s: (spec.start_speed_mps > MOVING_MPS).then_some(0.0),
             collisions: 0,
-            colliding: false,
+            zone: zone_of(lr, tracker.progress_m(), cfg.limits.length_m),
         })
     }
 
     /// One step of motion under acceleration `a`: speed, steering by pure
     /// pursuit, pose, its place on `lane`, and since when it has been
     /// moving. Returns the odometer before.
-    fn drive(&mut self, lane: &LaneRoute, a: f64, t: f64, dt: f64, lim: &Limits) -> f64 {
+    fn drive(
+        &mut self,
+        lane: &LaneRoute,
+        a: f64,
+        (t, dt): (f64, f64),
+        lim: &Limits,
+        k_max: f64,
+    ) -> f64 {
         let before = self.tracker.odometer_m(lane);
         self.lon.step(a, dt, lim);
         let v = self.lon.v_mps;
@@ -573,10 +668,14 @@ impl Vehicle {
             self.tracker.progress_m(),
             &self.pose,
             v,
-            lim.max_curvature(),
+            k_max,
         );
         self.pose.step(v, kappa, dt);
-        self.tracker.update(lane, self.pose.position());
+        // It went v·dt at most: the segments it can have reached, and one
+        // more (the window keeps the nearest of them).
+        let ahead = 1 + (v * dt / lane.line.shortest_segment_m().max(0.1)).ceil() as usize;
+        self.tracker
+            .update_within(lane, self.pose.position(), ahead.min(TRACK_AHEAD_SEGMENTS));
         if v < MOVING_MPS {
             self.moving_since_s = None;
         } else if self.moving_since_s.is_none() {
@@ -683,6 +782,12 @@ pub struct World {
     conflicts: Vec<bool>,
     /// Cars in a crossing zone (scratch): (intersection, group, car).
     in_zones: Vec<(usize, usize, usize)>,
+    /// Per car, what car following and the collision count read.
+    kin: Vec<Kin>,
+    /// Per car, whether it overlaps another at this step (scratch).
+    hit: Vec<bool>,
+    /// Per car, whether it overlapped another at the last step.
+    colliding: Vec<bool>,
     /// Per signal group, the other groups of its intersections.
     neighbours: Vec<Vec<usize>>,
 }
@@ -919,8 +1024,16 @@ impl World {
             leaders: vec![None; n],
             conflicts,
             in_zones: Vec::new(),
+            kin: Vec::new(),
+            hit: Vec::new(),
+            colliding: vec![false; n],
             neighbours,
         };
+        world.kin = world
+            .vehicles
+            .iter()
+            .map(|v| Kin::of(v, &world.route))
+            .collect();
         world.refresh_light(true);
         Ok(world)
     }
@@ -1091,11 +1204,7 @@ impl World {
     /// Whether vehicle `i` is inside a crossing zone now (true motion).
     #[must_use]
     pub fn in_zone(&self, i: usize) -> bool {
-        let Some(v) = self.vehicles.get(i) else {
-            return false;
-        };
-        let lane = &self.route.lanes()[v.lane];
-        crate::perception::clearing(lane, v.tracker.progress_m(), self.cfg.limits.length_m)
+        self.vehicles.get(i).is_some_and(|v| v.zone.is_some())
     }
 
     /// Whether every vehicle with a lap count has ended its run.
@@ -1134,54 +1243,41 @@ impl World {
             .collect()
     }
 
-    /// Each lane's running cars in order along it, and each car's leader.
+    /// Each lane's running cars in order along it, and each car's leader
+    /// (from the compact [`Kin`] of every car, not the cars themselves).
     fn find_leaders(&mut self) {
         for o in &mut self.order {
             o.clear();
         }
-        for (i, v) in self.vehicles.iter().enumerate() {
-            if !v.progress.done() {
-                self.order[v.lane].push(i);
+        for (i, k) in self.kin.iter().enumerate() {
+            if !k.done {
+                self.order[k.lane].push(i);
             }
         }
-        let vs = &self.vehicles;
+        let kin = &self.kin;
         let length = self.cfg.limits.length_m;
         self.leaders.iter_mut().for_each(|l| *l = None);
         for (lane, order) in self.route.lanes().iter().zip(&mut self.order) {
-            // Nearly sorted from the last step: the sort is close to linear.
-            order.sort_by(|&a, &b| {
-                vs[a]
-                    .tracker
-                    .progress_m()
-                    .total_cmp(&vs[b].tracker.progress_m())
-                    .then(a.cmp(&b))
-            });
+            // Cars do not overtake: the order only changes when one passes
+            // the lap's start (and then it is nearly sorted).
+            let by_place =
+                |a: &usize, b: &usize| kin[*a].s_m.total_cmp(&kin[*b].s_m).then(a.cmp(b));
+            if !order.is_sorted_by(|a, b| by_place(a, b).is_le()) {
+                order.sort_by(by_place);
+            }
             let closed = lane.line.closed();
             let lap = lane.length_m();
-            let n = order.len();
-            for k in 0..n {
-                let me = order[k];
-                let ahead = if k + 1 < n {
-                    order[k + 1]
-                } else if closed && n > 1 {
-                    order[0]
-                } else {
-                    continue;
-                };
-                let (f, l) = (&vs[me], &vs[ahead]);
-                let mut d = l.tracker.progress_m() - f.tracker.progress_m();
-                if closed {
-                    d = d.rem_euclid(lap);
-                }
+            for_each_pair(order, closed, |me, ahead| {
+                let l = &kin[ahead];
                 self.leaders[me] = Some((
                     Leader {
-                        gap_m: d - length,
-                        v_mps: l.lon.v_mps,
-                        standing: l.lon.v_mps < MOVING_MPS,
+                        gap_m: ahead_m(kin[me].s_m, l.s_m, closed, lap) - length,
+                        v_mps: l.v_mps,
+                        standing: l.v_mps < MOVING_MPS,
                     },
                     l.moving_since_s,
                 ));
-            }
+            });
         }
     }
 
@@ -1190,47 +1286,28 @@ impl World {
     /// intersection's zone.
     fn count_collisions(&mut self) {
         let length = self.cfg.limits.length_m;
-        let mut hit = vec![false; self.vehicles.len()];
+        let kin = &self.kin;
+        let hit = &mut self.hit;
+        hit.clear();
+        hit.resize(kin.len(), false);
         for (lane, order) in self.route.lanes().iter().zip(&self.order) {
             let closed = lane.line.closed();
             let lap = lane.length_m();
-            let n = order.len();
-            for k in 0..n {
-                let (me, ahead) = match (k + 1 < n, closed && n > 1) {
-                    (true, _) => (order[k], order[k + 1]),
-                    (false, true) => (order[k], order[0]),
-                    (false, false) => continue,
-                };
-                let (f, l) = (&self.vehicles[me], &self.vehicles[ahead]);
-                if l.progress.done() || f.progress.done() {
-                    continue;
-                }
-                let mut d = l.tracker.progress_m() - f.tracker.progress_m();
-                if closed {
-                    d = d.rem_euclid(lap);
-                }
-                if d < length {
+            for_each_pair(order, closed, |me, ahead| {
+                let (f, l) = (&kin[me], &kin[ahead]);
+                if !(l.done || f.done) && ahead_m(f.s_m, l.s_m, closed, lap) < length {
                     hit[me] = true;
                     hit[ahead] = true;
                 }
-            }
+            });
         }
         self.in_zones.clear();
-        for (i, v) in self.vehicles.iter().enumerate() {
-            if v.progress.done() {
-                continue;
-            }
-            let lane = &self.route.lanes()[v.lane];
-            let p = v.tracker.progress_m();
-            if let Some(stop) = lane.zone_at(p).or_else(|| lane.zone_at(p - length)) {
-                let k = lane
-                    .stops()
-                    .iter()
-                    .position(|s| std::ptr::eq(s, stop))
-                    .unwrap_or(0);
-                self.in_zones.push((stop.intersection, v.groups[k], i));
-            }
-        }
+        self.in_zones.extend(
+            kin.iter()
+                .enumerate()
+                .filter(|(_, k)| !k.done)
+                .filter_map(|(i, k)| k.zone.map(|(x, g)| (x, g, i))),
+        );
         let groups = self.controller.plan().groups().len();
         for (a, &(xa, ga, ia)) in self.in_zones.iter().enumerate() {
             for &(xb, gb, ib) in &self.in_zones[a + 1..] {
@@ -1240,11 +1317,11 @@ impl World {
                 }
             }
         }
-        for (v, h) in self.vehicles.iter_mut().zip(hit) {
-            if h && !v.colliding {
-                v.collisions += 1;
+        for (i, (&h, was)) in hit.iter().zip(&mut self.colliding).enumerate() {
+            if h && !*was {
+                self.vehicles[i].collisions += 1;
             }
-            v.colliding = h;
+            *was = h;
         }
     }
 
@@ -1280,6 +1357,7 @@ impl World {
         let lim = self.cfg.limits;
         let frame = *self.route.frame();
         let record = self.cfg.record;
+        let k_max = lim.max_curvature();
         let heard_now = self.radio(t, timeout);
         let conflict_now = self.conflicts_heard(&heard_now);
         let heard_age_s = self.heard.as_ref().map(|h| t - h.t_s);
@@ -1287,7 +1365,7 @@ impl World {
         let gps_due =
             (record || localise) && self.gps_every > 0 && self.step.is_multiple_of(self.gps_every);
         self.find_leaders();
-        for (veh, &leader) in self.vehicles.iter_mut().zip(&self.leaders) {
+        for (i, (veh, &leader)) in self.vehicles.iter_mut().zip(&self.leaders).enumerate() {
             if veh.progress.done() {
                 continue;
             }
@@ -1307,7 +1385,7 @@ impl World {
                     distance_m: d,
                     zone_m: lane.stops()[i].zone_m,
                 }),
-                clearing: crate::perception::clearing(lane, veh.tracker.progress_m(), lim.length_m),
+                clearing: veh.zone.is_some(),
                 position_sd_m,
                 signal: read.and_then(|r| r.signal),
                 light_mode: read.map_or(LightMode::Unheard, |r| r.mode),
@@ -1327,7 +1405,7 @@ impl World {
             cmd.a_mps2 = follow(veh, leader, &perception, cmd.a_mps2, &lim);
             veh.last = Some(cmd);
             veh.light_mode = perception.light_mode;
-            let before = veh.drive(lane, cmd.a_mps2, t, dt, &lim);
+            let before = veh.drive(lane, cmd.a_mps2, (t, dt), &lim, k_max);
             let v = veh.lon.v_mps;
             let lamps = &self.lamps;
             let groups = &veh.groups;
@@ -1335,6 +1413,8 @@ impl World {
                 .judge(lane, &veh.tracker, before, t + dt, lim.length_m, |stop| {
                     lamps[groups[stop]].state == LightState::Green
                 });
+            veh.zone = zone_behind(lane, &veh.progress, veh.tracker.progress_m(), lim.length_m);
+            self.kin[i] = Kin::of(veh, &self.route);
             let driven = veh.progress.distance_m(lane, &veh.tracker);
             if record {
                 veh.trajectory.push(Sample {
@@ -1358,9 +1438,9 @@ impl World {
                     t + dt,
                 );
                 if localise {
-                    let e = veh
-                        .estimate
-                        .get_or_insert_with(|| Estimate::new(veh.tracker, self.cfg.gps.noise_sd_m));
+                    let e = veh.estimate.get_or_insert_with(|| {
+                        Box::new(Estimate::new(veh.tracker, self.cfg.gps.noise_sd_m))
+                    });
                     e.fix(lane, t + dt, frame.to_local(fix.position));
                 }
                 if record {

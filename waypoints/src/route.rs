@@ -41,6 +41,8 @@ pub struct Polyline {
     /// `cum_m[i]`: distance from point 0 to point i; one more entry than
     /// points on a closed lane (the way back to point 0).
     cum_m: Vec<f64>,
+    /// The shortest segment's length, m.
+    shortest_m: f64,
 }
 
 impl Polyline {
@@ -77,12 +79,24 @@ impl Polyline {
                 }
             })
             .collect();
+        let shortest_m = cum_m
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
         Some(Self {
             closed,
             points: local,
             segs,
             cum_m,
+            shortest_m,
         })
+    }
+
+    /// The shortest of its segments, m (a car that moved less than this
+    /// has passed at most one vertex).
+    #[must_use]
+    pub fn shortest_segment_m(&self) -> f64 {
+        self.shortest_m
     }
 
     #[must_use]
@@ -118,25 +132,10 @@ impl Polyline {
         self.cum_m[i + 1] - self.cum_m[i]
     }
 
-    #[inline]
-    /// Projection onto one segment, with the *squared* offset (the caller
-    /// takes the root of the winner only).
-    fn project_on(&self, segment: usize, p: Enu) -> Projection {
-        let g = &self.segs[segment];
-        let (px, py) = (p.east_m - g.a.east_m, p.north_m - g.a.north_m);
-        let t = ((px * g.d.east_m + py * g.d.north_m) * g.inv_len2).clamp(0.0, 1.0);
-        let (ex, ey) = (px - t * g.d.east_m, py - t * g.d.north_m);
-        Projection {
-            segment,
-            s_m: self.cum_m[segment] + t * (self.cum_m[segment + 1] - self.cum_m[segment]),
-            offset_m: ex * ex + ey * ey,
-        }
-    }
-
     /// The nearest point on the whole polyline (linear in its length).
     #[must_use]
     pub fn project(&self, p: Enu) -> Projection {
-        Self::nearest((0..self.segments()).map(|i| self.project_on(i, p)))
+        self.nearest_of(p, 0, self.segments())
     }
 
     /// The nearest point on segments `segment - behind ..= segment + ahead`
@@ -151,27 +150,41 @@ impl Polyline {
     ) -> Projection {
         let n = self.segments();
         let segment = segment.min(n - 1);
-        if self.closed {
-            let span = (behind + ahead + 1).min(n);
-            let first = (segment + n - behind % n) % n;
-            Self::nearest((0..span).map(|k| self.project_on((first + k) % n, p)))
+        let (first, span) = if self.closed {
+            ((segment + n - behind % n) % n, (behind + ahead + 1).min(n))
         } else {
             let first = segment.saturating_sub(behind);
-            let last = (segment + ahead).min(n - 1);
-            Self::nearest((first..=last).map(|i| self.project_on(i, p)))
-        }
+            (first, (segment + ahead).min(n - 1) - first + 1)
+        };
+        self.nearest_of(p, first, span)
     }
 
-    fn nearest(candidates: impl Iterator<Item = Projection>) -> Projection {
-        let mut best = candidates
-            .reduce(|best, c| if c.offset_m < best.offset_m { c } else { best })
-            .unwrap_or(Projection {
-                segment: 0,
-                s_m: 0.0,
-                offset_m: f64::INFINITY,
-            });
-        best.offset_m = best.offset_m.sqrt();
-        best
+    /// The nearest point on `span` segments from `first` (wrapping on a
+    /// loop); the first of equally near ones. One plain loop: the
+    /// simulator asks this of every car at every step.
+    fn nearest_of(&self, p: Enu, first: usize, span: usize) -> Projection {
+        let n = self.segs.len();
+        let (mut best, mut best_t, mut best_d2) = (first, 0.0, f64::INFINITY);
+        let mut i = first;
+        for _ in 0..span {
+            let g = &self.segs[i];
+            let (px, py) = (p.east_m - g.a.east_m, p.north_m - g.a.north_m);
+            let t = ((px * g.d.east_m + py * g.d.north_m) * g.inv_len2).clamp(0.0, 1.0);
+            let (ex, ey) = (px - t * g.d.east_m, py - t * g.d.north_m);
+            let d2 = ex * ex + ey * ey;
+            if d2 < best_d2 {
+                (best, best_t, best_d2) = (i, t, d2);
+            }
+            i += 1;
+            if i == n {
+                i = 0;
+            }
+        }
+        Projection {
+            segment: best,
+            s_m: self.cum_m[best] + best_t * (self.cum_m[best + 1] - self.cum_m[best]),
+            offset_m: best_d2.sqrt(),
+        }
     }
 
     /// Wrap a distance along the lane into `[0, length)` on a loop, or clamp
@@ -270,6 +283,9 @@ pub struct LaneRoute {
     pub name: String,
     pub line: Polyline,
     stops: Vec<Stop>,
+    /// The longest of its zones, m: a position farther than this past the
+    /// stop point behind it is in no zone.
+    max_zone_m: f64,
 }
 
 impl LaneRoute {
@@ -309,19 +325,51 @@ impl LaneRoute {
         }
     }
 
+    /// The longest of its crossing zones, m.
+    #[must_use]
+    pub fn max_zone_m(&self) -> f64 {
+        self.max_zone_m
+    }
+
     /// The crossing zone that holds `s_m`, if any.
     #[must_use]
     pub fn zone_at(&self, s_m: f64) -> Option<&Stop> {
+        self.zone_index_at(s_m).map(|i| &self.stops[i])
+    }
+
+    /// As [`zone_at`](Self::zone_at): the index into
+    /// [`stops`](Self::stops). The stop point at or behind `s_m` is found by
+    /// bisection; only where zones are long enough to overlap the next
+    /// stop are the others looked at.
+    #[must_use]
+    pub fn zone_index_at(&self, s_m: f64) -> Option<usize> {
         let s = self.line.wrap_s(s_m);
         let len = self.length_m();
-        self.stops.iter().find(|st| {
-            let into = if self.line.closed() {
-                (s - st.stop_m).rem_euclid(len)
+        let closed = self.line.closed();
+        // How far `s` is past stop `i` (on a loop, from the lap before).
+        let into = |i: usize| {
+            let d = s - self.stops[i].stop_m;
+            if closed && d < 0.0 {
+                d + len
             } else {
-                s - st.stop_m
-            };
-            (0.0..st.zone_m).contains(&into)
-        })
+                d
+            }
+        };
+        let i = self.stops.partition_point(|st| st.stop_m <= s);
+        let behind = match i.checked_sub(1) {
+            Some(b) => b,
+            None if closed && !self.stops.is_empty() => self.stops.len() - 1,
+            None => return None,
+        };
+        let d = into(behind);
+        if (0.0..self.stops[behind].zone_m).contains(&d) {
+            return Some(behind);
+        }
+        if d >= self.max_zone_m {
+            // Every other stop is farther behind than the longest zone.
+            return None;
+        }
+        (0..self.stops.len()).find(|&k| (0.0..self.stops[k].zone_m).contains(&into(k)))
     }
 }
 
@@ -353,6 +401,7 @@ impl Route {
                 name: lane.name.clone(),
                 line,
                 stops: Vec::new(),
+                max_zone_m: 0.0,
             });
         }
         for (k, inter) in course.intersections.iter().enumerate() {
@@ -372,6 +421,7 @@ impl Route {
         }
         for lane in &mut lanes {
             lane.stops.sort_by(|a, b| a.stop_m.total_cmp(&b.stop_m));
+            lane.max_zone_m = lane.stops.iter().map(|s| s.zone_m).fold(0.0, f64::max);
         }
         Ok(Self {
             frame,
@@ -463,8 +513,15 @@ impl Tracker {
     // ANCHOR: update
     /// Take a new position. Returns the progress along the lap.
     pub fn update(&mut self, lane: &LaneRoute, p: Enu) -> f64 {
+        self.update_within(lane, p, TRACK_AHEAD_SEGMENTS)
+    }
+
+    /// As [`update`](Self::update), looking `ahead` segments ahead (a
+    /// caller that knows how far the car went since, the simulator, looks
+    /// no farther than it could have gone).
+    pub fn update_within(&mut self, lane: &LaneRoute, p: Enu, ahead: usize) -> f64 {
         let line = &lane.line;
-        let pr = line.project_window(p, self.segment, TRACK_BEHIND_SEGMENTS, TRACK_AHEAD_SEGMENTS);
+        let pr = line.project_window(p, self.segment, TRACK_BEHIND_SEGMENTS, ahead);
         self.offset_m = pr.offset_m;
         let len = line.length_m();
         let mut delta = pr.s_m - self.s_m;
@@ -658,6 +715,30 @@ mod tests {
     }
 
     proptest! {
+        /// The bisection finds a zone wherever a scan of every stop does,
+        /// zones overlapping or not, across the loop's seam too.
+        #[test]
+        fn zone_lookup_agrees_with_a_scan(
+            stops in proptest::collection::vec(0.0f64..119.0, 0..6),
+            probes in proptest::collection::vec(-130.0f64..250.0, 40),
+        ) {
+            let route = Route::new(&square(&stops)).unwrap();
+            let lane = &route.lanes()[0];
+            let len = lane.length_m();
+            for s in probes {
+                let w = lane.line.wrap_s(s);
+                let scan = lane
+                    .stops()
+                    .iter()
+                    .any(|st| (0.0..st.zone_m).contains(&(w - st.stop_m).rem_euclid(len)));
+                let found = lane.zone_at(s);
+                prop_assert_eq!(found.is_some(), scan, "at {} (wrapped {})", s, w);
+                if let Some(st) = found {
+                    prop_assert!((0.0..st.zone_m).contains(&(w - st.stop_m).rem_euclid(len)));
+                }
+            }
+        }
+
         #[test]
         fn tracker_never_moves_back_and_keeps_up(
             noise in proptest::collection::vec((-1.5f64..1.5, -1.5f64..1.5), 400),

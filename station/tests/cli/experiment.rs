@@ -52,8 +52,10 @@ fn experiment_prints_both_tables_and_writes_csv_plots_and_json() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(count(&files, "csv"), 24, "{files:?}");
-    assert_eq!(count(&files, "png"), 6, "{files:?}");
-    assert_eq!(count(&files, "svg"), 6, "{files:?}");
+    // One per config and lane, and the Pareto plot.
+    assert_eq!(count(&files, "png"), 7, "{files:?}");
+    assert_eq!(count(&files, "svg"), 7, "{files:?}");
+    assert!(out.contains("Comfort against speed"), "{out}");
     let png = std::fs::read(dir.join("25g25r_northbound.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
@@ -82,17 +84,72 @@ fn sweep_adds_its_table() {
         "4",
     ]);
     assert!(ok, "{err}");
-    assert!(out.contains("Sweep over the light's phase"), "{out}");
-    let glide = out
+    let (_, sweep) = out
+        .split_once("Sweep over the light's phase")
+        .expect("sweep table");
+    let glide = sweep
         .lines()
-        .rev()
-        .find(|l| l.starts_with("25/25  glide"))
-        .unwrap();
+        .find(|l| l.split_whitespace().take(3).eq(["25/25", "1", "glide"]))
+        .unwrap_or_else(|| panic!("{sweep}"));
     let cols: Vec<&str> = glide.split_whitespace().collect();
     assert_eq!(
-        &cols[2..5],
+        &cols[3..6],
         ["8", "0", "0"],
         "8 runs (4 phases × 2 lanes), no stop, no violation: {glide}"
+    );
+}
+
+#[test]
+fn platoons_add_the_fair_end_queues_and_one_speed_cap_to_tables_and_json() {
+    let dir = scratch("platoon");
+    let json = dir.join("runs.json");
+    let (ok, out, err) = station(&[
+        "experiment",
+        "--configs",
+        "25/25",
+        "--drivers",
+        "human,glide",
+        "--cars-per-lane",
+        "1,3",
+        "--max-speed-mps",
+        "2.5",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("Table 3. Fair end of run"), "{out}");
+    assert!(out.contains("capped at 2.50 m/s"), "{out}");
+    assert!(out.contains("Queues at the light"), "{out}");
+    let rows: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    // (1 + 3) cars per lane, two lanes, two drivers.
+    assert_eq!(rows.len(), (1 + 3) * 2 * 2);
+    for r in &rows {
+        for key in [
+            "cars_per_lane",
+            "end_fair_s",
+            "avg_velocity_fair_mps",
+            "abs_accel_fair",
+            "collisions",
+            "max_speed_mps",
+            "speed_vs_human_fair_pct",
+            "lane_max_queue",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key}: {r}");
+        }
+        assert_eq!(r["collisions"], 0, "{r}");
+        assert_eq!(r["max_speed_mps"], 2.5, "{r}");
+        // The fair end comes at or after the paper's.
+        assert!(
+            r["end_fair_s"].as_f64().unwrap() >= r["end_s"].as_f64().unwrap() - 1e-9,
+            "{r}"
+        );
+    }
+    let platoon: Vec<_> = rows.iter().filter(|r| r["cars_per_lane"] == 3).collect();
+    assert_eq!(platoon.len(), 12);
+    assert!(
+        platoon.iter().any(|r| r["lane_max_queue"] == 3),
+        "{platoon:?}"
     );
 }
 
@@ -107,6 +164,20 @@ fn bad_experiment_input_is_named() {
     let (ok, _, err) = station(&["experiment", "--dt-ms", "0"]);
     assert!(!ok);
     assert!(err.contains("--dt-ms"), "{err}");
+    for (flag, value) in [
+        ("--cars-per-lane", "0"),
+        ("--max-speed-mps", "-1"),
+        ("--max-speed-mps", "nan"),
+        ("--glide-weight", "1.5"),
+    ] {
+        let arg = format!("{flag}={value}");
+        let (ok, _, err) = station(&["experiment", &arg]);
+        assert!(!ok, "{flag} {value}");
+        assert!(
+            err.contains(flag) && err.contains(value),
+            "{flag} {value}: {err}"
+        );
+    }
 }
 
 #[test]

@@ -1,0 +1,357 @@
+//! A benchmark scenario that SUMO can run too: a row of long one-lane
+//! loops ("arterials"), each with fixed-time lights at even spacing and
+//! cars spread evenly along it, all with car following. [`Arterials`]
+//! builds it as our course and vehicles and writes it as SUMO's plain XML
+//! network (nodes and edges for `netconvert`), its lights' programs and its
+//! routes, so the two simulators run the same traffic side by side (the
+//! `traffic_bench` command of the system tests). Pure: text out, no I/O.
+
+use std::fmt::Write as _;
+
+use rsu::{Mode, SignalPlan};
+use waypoints::{Approach, Course, Enu, Intersection, Lane, LatLon, LocalFrame};
+
+use crate::driver::DriverKind;
+use crate::following::{MIN_GAP_M, TIME_GAP_S};
+use crate::params::Limits;
+use crate::sim::VehicleSpec;
+
+/// The scenario's size and its light.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arterials {
+    pub loops: usize,
+    /// Length of each loop, m.
+    pub length_m: f64,
+    /// Lights per loop, evenly spaced.
+    pub lights_per_loop: usize,
+    pub cars_per_loop: usize,
+    pub green_s: f64,
+    pub red_s: f64,
+    /// The course's speed limit, m/s (50 km/h).
+    pub speed_limit_mps: f64,
+    pub driver: DriverKind,
+}
+
+impl Default for Arterials {
+    /// Ten 6 km loops, twelve lights each (25/25 s), 100 cars per loop:
+    /// 1,000 cars.
+    fn default() -> Self {
+        Self {
+            loops: 10,
+            length_m: 6000.0,
+            lights_per_loop: 12,
+            cars_per_loop: 100,
+            green_s: 25.0,
+            red_s: 25.0,
+            speed_limit_mps: 13.89,
+            driver: DriverKind::NonAdaptive,
+        }
+    }
+}
+
+/// Waypoint spacing of the loops, m (as recorded in the lot).
+const SPACING_M: f64 = 3.0;
+/// Length of each light's crossing zone along the loop, m.
+const ZONE_M: f64 = 10.0;
+/// Centre to centre distance of neighbouring loops, m.
+const ROW_M: f64 = 2500.0;
+/// Where the row is, on the campus lot's origin.
+const ORIGIN: LatLon = LatLon {
+    lat_deg: 42.0,
+    lon_deg: -83.0,
+};
+
+impl Arterials {
+    fn radius_m(&self) -> f64 {
+        self.length_m / std::f64::consts::TAU
+    }
+
+    /// Centre of loop `k` in the local plane.
+    fn centre(&self, k: usize) -> Enu {
+        let x = (k as f64 - (self.loops as f64 - 1.0) / 2.0) * ROW_M;
+        Enu::new(x, 0.0)
+    }
+
+    /// The point `s_m` along loop `k` (counter-clockwise from the east).
+    fn at(&self, k: usize, s_m: f64) -> Enu {
+        let r = self.radius_m();
+        let a = s_m / r;
+        let c = self.centre(k);
+        Enu::new(c.east_m + r * a.cos(), c.north_m + r * a.sin())
+    }
+
+    fn light_s(&self, j: usize) -> f64 {
+        self.length_m * j as f64 / self.lights_per_loop as f64
+    }
+
+    /// Our course: one closed lane per loop, its lights as intersections of
+    /// one approach each, all of loop `k` in signal group `g{k}`.
+    #[must_use]
+    pub fn course(&self) -> Course {
+        let frame = LocalFrame::new(ORIGIN);
+        let n = (self.length_m / SPACING_M).round().max(3.0) as usize;
+        let lanes = (0..self.loops)
+            .map(|k| Lane {
+                name: format!("loop{k}"),
+                closed: true,
+                points_deg: (0..n)
+                    .map(|i| frame.to_geo(self.at(k, self.length_m * i as f64 / n as f64)))
+                    .collect(),
+            })
+            .collect();
+        let intersections = (0..self.loops)
+            .flat_map(|k| (0..self.lights_per_loop).map(move |j| (k, j)))
+            .map(|(k, j)| {
+                // A little after the light's point, so the stop sits on a
+                // segment rather than a vertex.
+                let s = self.light_s(j) + 1.0;
+                Intersection {
+                    id: format!("x{k}_{j}"),
+                    approaches: vec![Approach {
+                        lane: format!("loop{k}"),
+                        stop_deg: frame.to_geo(self.at(k, s)),
+                        end_deg: frame.to_geo(self.at(k, s + ZONE_M)),
+                        signal_group: format!("g{k}"),
+                    }],
+                }
+            })
+            .collect();
+        Course {
+            name: "arterials".into(),
+            origin_deg: ORIGIN,
+            speed_limit_mps: self.speed_limit_mps,
+            lanes,
+            intersections,
+        }
+    }
+
+    /// The light: every loop's lights in one crosswalk plan (all change
+    /// together).
+    pub fn plan(&self) -> Result<SignalPlan, rsu::PlanError> {
+        let groups: Vec<String> = (0..self.loops).map(|k| format!("g{k}")).collect();
+        let groups: Vec<&str> = groups.iter().map(String::as_str).collect();
+        SignalPlan::fixed(&groups, Mode::Crosswalk, self.green_s, self.red_s)
+    }
+
+    /// Where the cars of a loop start, m along it: evenly spread, clear of
+    /// the lights' zones.
+    fn starts(&self) -> Vec<f64> {
+        let gap = self.length_m / self.cars_per_loop.max(1) as f64;
+        (0..self.cars_per_loop)
+            .map(|i| (i as f64 * gap + gap / 2.0) % self.length_m)
+            .collect()
+    }
+
+    /// The cars: `cars_per_loop` on each loop, at rest, driving on for
+    /// ever.
+    #[must_use]
+    pub fn vehicles(&self) -> Vec<VehicleSpec> {
+        (0..self.loops)
+            .flat_map(|k| {
+                self.starts()
+                    .into_iter()
+                    .enumerate()
+                    .map(move |(i, s)| VehicleSpec {
+                        name: format!("c{k}_{i}"),
+                        lane: format!("loop{k}"),
+                        driver: self.driver,
+                        start_m: s,
+                        start_speed_mps: 0.0,
+                        laps: 0.0,
+                    })
+            })
+            .collect()
+    }
+
+    /// SUMO's plain nodes (`netconvert --node-files`): a traffic-light
+    /// node at each light.
+    #[must_use]
+    pub fn sumo_nodes(&self) -> String {
+        let mut s = String::from("<nodes>\n");
+        for k in 0..self.loops {
+            for j in 0..self.lights_per_loop {
+                let p = self.at(k, self.light_s(j));
+                let _ = writeln!(
+                    s,
+                    r#"  <node id="n{k}_{j}" x="{:.3}" y="{:.3}" type="traffic_light" tl="t{k}_{j}"/>"#,
+                    p.east_m, p.north_m
+                );
+            }
+        }
+        s.push_str("</nodes>\n");
+        s
+    }
+
+    /// SUMO's plain edges: one lane from each light to the next, shaped
+    /// along the arc (so its length is the loop's).
+    #[must_use]
+    pub fn sumo_edges(&self) -> String {
+        let mut s = String::from("<edges>\n");
+        let per = self.length_m / self.lights_per_loop as f64;
+        let pieces = (per / 25.0).ceil().max(1.0) as usize;
+        for k in 0..self.loops {
+            for j in 0..self.lights_per_loop {
+                let next = (j + 1) % self.lights_per_loop;
+                let shape: Vec<String> = (0..=pieces)
+                    .map(|q| {
+                        let p = self.at(k, self.light_s(j) + per * q as f64 / pieces as f64);
+                        format!("{:.3},{:.3}", p.east_m, p.north_m)
+                    })
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    r#"  <edge id="e{k}_{j}" from="n{k}_{j}" to="n{k}_{next}" numLanes="1" speed="{:.2}" shape="{}"/>"#,
+                    self.speed_limit_mps,
+                    shape.join(" ")
+                );
+            }
+        }
+        s.push_str("</edges>\n");
+        s
+    }
+
+    /// SUMO's light programs: green then red, fixed time, no yellow (as
+    /// ours), every light in phase.
+    #[must_use]
+    pub fn sumo_lights(&self) -> String {
+        let mut s = String::from("<additional>\n");
+        for k in 0..self.loops {
+            for j in 0..self.lights_per_loop {
+                let _ = writeln!(
+                    s,
+                    r#"  <tlLogic id="t{k}_{j}" type="static" programID="bench" offset="0"><phase duration="{}" state="G"/><phase duration="{}" state="r"/></tlLogic>"#,
+                    self.green_s, self.red_s
+                );
+            }
+        }
+        s.push_str("</additional>\n");
+        s
+    }
+
+    /// SUMO's routes: the IDM with our car's accelerations, gaps and
+    /// length; each car from where ours starts, round its loop for `laps`.
+    #[must_use]
+    pub fn sumo_routes(&self, lim: &Limits, laps: usize) -> String {
+        let mut s = String::from("<routes>\n");
+        let _ = writeln!(
+            s,
+            r#"  <vType id="car" carFollowModel="IDM" accel="{}" decel="{}" emergencyDecel="{}" tau="{}" minGap="{}" length="{}" maxSpeed="{}" sigma="0" speedDev="0"/>"#,
+            lim.comfort_accel_mps2,
+            lim.comfort_brake_mps2,
+            lim.max_brake_mps2,
+            TIME_GAP_S,
+            MIN_GAP_M,
+            lim.length_m,
+            self.speed_limit_mps
+        );
+        let per = self.length_m / self.lights_per_loop as f64;
+        let n = self.lights_per_loop;
+        // SUMO wants vehicles in order of departure; all leave at 0.
+        for k in 0..self.loops {
+            for (i, start) in self.starts().into_iter().enumerate() {
+                let first = ((start / per).floor() as usize).min(n - 1);
+                let pos = start - first as f64 * per;
+                let edges: Vec<String> = (0..n * laps.max(1))
+                    .map(|q| format!("e{k}_{}", (first + q) % n))
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    r#"  <vehicle id="c{k}_{i}" type="car" depart="0" departPos="{pos:.2}" departSpeed="0"><route edges="{}"/></vehicle>"#,
+                    edges.join(" ")
+                );
+            }
+        }
+        s.push_str("</routes>\n");
+        s
+    }
+
+    /// SUMO's configuration for `duration_s` at `step_s`.
+    #[must_use]
+    pub fn sumo_config(&self, duration_s: f64, step_s: f64) -> String {
+        format!(
+            r#"<configuration>
+  <input>
+    <net-file value="arterials.net.xml"/>
+    <route-files value="arterials.rou.xml"/>
+    <additional-files value="arterials.tll.xml"/>
+  </input>
+  <time>
+    <begin value="0"/>
+    <end value="{duration_s}"/>
+    <step-length value="{step_s}"/>
+  </time>
+  <processing>
+    <time-to-teleport value="-1"/>
+  </processing>
+  <report>
+    <no-step-log value="true"/>
+    <no-warnings value="true"/>
+    <duration-log.statistics value="true"/>
+  </report>
+</configuration>
+"#
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_course_is_valid_and_measures_as_built() {
+        let a = Arterials {
+            loops: 2,
+            cars_per_loop: 10,
+            ..Arterials::default()
+        };
+        let c = a.course();
+        assert!(waypoints::validate::validate(&c).is_empty());
+        let route = waypoints::Route::new(&c).expect("route");
+        for lane in route.lanes() {
+            // The polygon of 3 m chords is a hair shorter than the arc.
+            assert!(
+                (lane.length_m() - 6000.0).abs() < 1.0,
+                "{}",
+                lane.length_m()
+            );
+            assert_eq!(lane.stops().len(), 12);
+            assert!((lane.stops()[0].zone_m - ZONE_M).abs() < 0.05);
+        }
+        assert_eq!(a.vehicles().len(), 20);
+        let plan = a.plan().expect("plan");
+        assert_eq!(plan.groups().len(), 2);
+    }
+
+    #[test]
+    fn the_sumo_files_name_every_light_edge_and_car() {
+        let a = Arterials {
+            loops: 2,
+            lights_per_loop: 3,
+            cars_per_loop: 4,
+            ..Arterials::default()
+        };
+        let nodes = a.sumo_nodes();
+        let edges = a.sumo_edges();
+        let lights = a.sumo_lights();
+        let routes = a.sumo_routes(&Limits::default(), 2);
+        assert_eq!(nodes.matches("<node ").count(), 6);
+        assert_eq!(edges.matches("<edge ").count(), 6);
+        assert!(edges.contains(r#"id="e1_2" from="n1_2" to="n1_0""#));
+        assert_eq!(lights.matches("<tlLogic ").count(), 6);
+        assert!(
+            lights.contains(r#"<phase duration="25" state="G"/><phase duration="25" state="r"/>"#)
+        );
+        assert_eq!(routes.matches("<vehicle ").count(), 8);
+        // Each route goes round its loop twice, from where the car starts.
+        let first = routes
+            .lines()
+            .find(|l| l.contains(r#"id="c0_0""#))
+            .expect("car");
+        assert!(
+            first.contains(r#"edges="e0_0 e0_1 e0_2 e0_0 e0_1 e0_2""#),
+            "{first}"
+        );
+        assert!(routes.contains(r#"carFollowModel="IDM""#));
+    }
+}
