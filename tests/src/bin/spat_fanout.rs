@@ -9,6 +9,8 @@
 //! `/proc`. With `--rospy` a rospy subscriber measures beside ours.
 //!
 //! `cargo build --release --workspace && target/release/spat_fanout --connections 1000 --seconds 20`
+//! (`--receiver-threads N` spreads the subscriptions over N receiving
+//! threads, each with its own event loop).
 
 use std::io::{Read, Write};
 use std::net::TcpStream;
@@ -100,6 +102,7 @@ fn main() {
     let n = system_tests::bench_arg("--connections", 1000.0) as usize;
     let seconds = system_tests::bench_arg("--seconds", 20.0);
     let rospy = std::env::args().any(|a| a == "--rospy");
+    let threads = (system_tests::bench_arg("--receiver-threads", 1.0) as usize).clamp(1, 64);
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
         .map_or(11999, |a| a.port());
@@ -154,30 +157,37 @@ fn main() {
     // All connections on one thread (an async runtime): the receivers do
     // not compete with the RSU for the two cores thread by thread, so the
     // figure is the RSU's fan-out and the kernel's, not our scheduler's.
-    let receiver = std::thread::spawn(move || -> Vec<f64> {
-        let Ok(rt) = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-        else {
-            return Vec::new();
-        };
-        rt.block_on(async move {
-            let mut tasks = Vec::new();
-            for k in 0..n {
-                let (host, tport, md5) = (host.clone(), tport.clone(), md5.clone());
-                tasks.push(tokio::spawn(async move {
-                    receive(k, &host, &tport, &md5, stop_at).await
-                }));
-            }
-            let mut all = Vec::new();
-            for t in tasks {
-                if let Ok(v) = t.await {
-                    all.extend(v);
-                }
-            }
-            all
+    // Each receiver thread its own event loop (and epoll), a share of the
+    // connections: one thread by default, `--receiver-threads` more.
+    let receivers: Vec<std::thread::JoinHandle<Latencies>> = (0..threads)
+        .map(|r| {
+            let (host, tport, md5) = (host.clone(), tport.clone(), md5.clone());
+            std::thread::spawn(move || -> Latencies {
+                let Ok(rt) = tokio::runtime::Builder::new_current_thread()
+                    .enable_all()
+                    .build()
+                else {
+                    return Vec::new();
+                };
+                rt.block_on(async move {
+                    let mut tasks: Vec<tokio::task::JoinHandle<Latencies>> = Vec::new();
+                    for k in (r..n).step_by(threads) {
+                        let (host, tport, md5) = (host.clone(), tport.clone(), md5.clone());
+                        tasks.push(tokio::spawn(async move {
+                            receive(k, &host, &tport, &md5, stop_at).await
+                        }));
+                    }
+                    let mut all = Vec::new();
+                    for t in tasks {
+                        if let Ok(v) = t.await {
+                            all.extend(v);
+                        }
+                    }
+                    all
+                })
+            })
         })
-    });
+        .collect();
     std::thread::sleep(Duration::from_secs(2));
     let (c0, t0) = (cpu_ticks(rsu.id()), Instant::now());
     let rospy_out = rospy.then(|| {
@@ -190,24 +200,35 @@ fn main() {
     });
     std::thread::sleep(Duration::from_secs_f64(seconds).saturating_sub(t0.elapsed()));
     let (c1, t1) = (cpu_ticks(rsu.id()), t0.elapsed().as_secs_f64());
-    let mut l = receiver.join().unwrap_or_default();
+    let both: Latencies = receivers
+        .into_iter()
+        .flat_map(|r| r.join().unwrap_or_default())
+        .collect();
     let _ = rsu.kill();
     let _ = rsu.wait();
     let clk = 100.0; // USER_HZ on Linux
     let cpu_pct = 100.0 * (c1 - c0) / clk / t1;
-    let count = l.len();
-    let (p50, p99, max) = (
-        percentile(&mut l, 0.5),
-        percentile(&mut l, 0.99),
-        percentile(&mut l, 1.0),
-    );
-    println!("subscriber    connections  phase changes received  p50 ms  p99 ms  max ms");
-    println!(
-        "rust TCPROS   {n:>11}  {count:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
-        p50 * 1e3,
-        p99 * 1e3,
-        max * 1e3
-    );
+    let count = both.len();
+    println!("subscriber              connections  phase changes received  p50 ms  p99 ms  max ms");
+    for (name, mut l) in [
+        (
+            "arrival (kernel stamp)",
+            both.iter().map(|x| x.0).collect::<Vec<f64>>(),
+        ),
+        ("read by this thread", both.iter().map(|x| x.1).collect()),
+    ] {
+        let (p50, p99, max) = (
+            percentile(&mut l, 0.5),
+            percentile(&mut l, 0.99),
+            percentile(&mut l, 1.0),
+        );
+        println!(
+            "{name:<22}  {n:>11}  {count:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
+            p50 * 1e3,
+            p99 * 1e3,
+            max * 1e3
+        );
+    }
     if let Some(Ok(out)) = rospy_out {
         let mut v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
             .lines()
@@ -220,7 +241,7 @@ fn main() {
             percentile(&mut v, 1.0),
         );
         println!(
-            "rospy (beside) {:>10}  {c:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
+            "rospy (beside, read)    {:>11}  {c:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
             1,
             a * 1e3,
             b * 1e3,
@@ -230,14 +251,45 @@ fn main() {
     println!("RSU CPU: {cpu_pct:.1} % of one core over {t1:.1} s");
 }
 
+/// Latencies of one subscription: (kernel receipt, this thread's read), s.
+type Latencies = Vec<(f64, f64)>;
+
+/// Ask the kernel to stamp each arrival on `s` (SO_TIMESTAMPNS).
+fn stamp_arrivals(s: &impl std::os::fd::AsFd) -> bool {
+    nix::sys::socket::setsockopt(s, nix::sys::socket::sockopt::ReceiveTimestampns, &true).is_ok()
+}
+
+/// One `recvmsg` on `fd` into `buf`: the bytes read and the kernel's
+/// arrival stamp of the data (s since the epoch), if it gave one.
+fn recv_stamped(fd: std::os::fd::RawFd, buf: &mut [u8]) -> std::io::Result<(usize, Option<f64>)> {
+    use nix::sys::socket::{recvmsg, ControlMessageOwned, MsgFlags, SockaddrStorage};
+    let mut iov = [std::io::IoSliceMut::new(buf)];
+    let mut space = nix::cmsg_space!(nix::sys::time::TimeSpec);
+    let msg = recvmsg::<SockaddrStorage>(fd, &mut iov, Some(&mut space), MsgFlags::MSG_DONTWAIT)
+        .map_err(std::io::Error::from)?;
+    let stamp = msg.cmsgs().ok().and_then(|mut c| {
+        c.find_map(|m| match m {
+            ControlMessageOwned::ScmTimestampns(ts) => {
+                Some(ts.tv_sec() as f64 + ts.tv_nsec() as f64 * 1e-9)
+            }
+            _ => None,
+        })
+    });
+    Ok((msg.bytes, stamp))
+}
+
 /// One TCPROS subscription: handshake, then the latency of every phase
-/// change it sees (receipt minus the message's stamp), until `stop_at`.
-async fn receive(k: usize, host: &str, port: &str, md5: &str, stop_at: Instant) -> Vec<f64> {
-    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+/// change it sees until `stop_at`: from the message's stamp to its arrival
+/// in this socket (the kernel's stamp), and to this thread reading it.
+async fn receive(k: usize, host: &str, port: &str, md5: &str, stop_at: Instant) -> Latencies {
+    use std::os::fd::AsRawFd;
+    use tokio::io::{AsyncWriteExt, Interest};
     let Ok(mut s) = tokio::net::TcpStream::connect(format!("{host}:{port}")).await else {
         return Vec::new();
     };
     let _ = s.set_nodelay(true);
+    let fd = s.as_raw_fd();
+    let kernel_stamps = stamp_arrivals(&s);
     let id = format!("/fanout_{k}");
     let h = header(&[
         ("callerid", &id),
@@ -252,24 +304,42 @@ async fn receive(k: usize, host: &str, port: &str, md5: &str, stop_at: Instant) 
     let mut first = true;
     let mut last_phase = None;
     let mut out = Vec::new();
+    let mut pending: Vec<u8> = Vec::new();
+    let mut chunk = vec![0u8; 64 * 1024];
     while Instant::now() < stop_at {
-        let mut len = [0u8; 4];
-        let read = tokio::time::timeout(Duration::from_millis(500), s.read_exact(&mut len)).await;
-        let Ok(Ok(_)) = read else { continue };
-        let mut buf = vec![0u8; u32::from_le_bytes(len) as usize];
-        if s.read_exact(&mut buf).await.is_err() {
-            break;
-        }
-        let t = now_s();
-        if first {
-            first = false; // the connection header
-            continue;
-        }
-        if let Some((stamp, phase)) = stamp_and_phase(&buf) {
-            if last_phase.is_some_and(|l| l != phase) {
-                out.push(t - stamp);
+        let ready = tokio::time::timeout(Duration::from_millis(500), s.readable()).await;
+        let Ok(Ok(())) = ready else { continue };
+        let got = s.try_io(Interest::READABLE, || recv_stamped(fd, &mut chunk));
+        let (n, arrived) = match got {
+            Ok((0, _)) => break,
+            Ok(x) => x,
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => continue,
+            Err(_) => break,
+        };
+        let read_at = now_s();
+        let arrived = if kernel_stamps {
+            arrived.unwrap_or(read_at)
+        } else {
+            read_at
+        };
+        pending.extend_from_slice(&chunk[..n]);
+        // Every whole frame now in hand.
+        while pending.len() >= 4 {
+            let len = u32::from_le_bytes([pending[0], pending[1], pending[2], pending[3]]) as usize;
+            if pending.len() < 4 + len {
+                break;
             }
-            last_phase = Some(phase);
+            let frame: Vec<u8> = pending.drain(..4 + len).skip(4).collect();
+            if first {
+                first = false; // the connection header
+                continue;
+            }
+            if let Some((stamp, phase)) = stamp_and_phase(&frame) {
+                if last_phase.is_some_and(|l| l != phase) {
+                    out.push((arrived - stamp, read_at - stamp));
+                }
+                last_phase = Some(phase);
+            }
         }
     }
     out
