@@ -254,7 +254,7 @@ fn main() {
 /// Latencies of one subscription: (kernel receipt, this thread's read), s.
 type Latencies = Vec<(f64, f64)>;
 
-/// Ask the kernel to stamp each arrival on `s` (SO_TIMESTAMPNS).
+/// Ask the kernel to stamp each arrival on `s` (`SO_TIMESTAMPNS`).
 fn stamp_arrivals(s: &impl std::os::fd::AsFd) -> bool {
     nix::sys::socket::setsockopt(s, nix::sys::socket::sockopt::ReceiveTimestampns, &true).is_ok()
 }
