@@ -675,7 +675,7 @@ impl Vehicle {
         // more (the window keeps the nearest of them).
         let ahead = 1 + (v * dt / lane.line.shortest_segment_m().max(0.1)).ceil() as usize;
         self.tracker
-            .update_within(lane, self.pose.position(), ahead.min(TRACK_AHEAD_SEGMENTS));
+            .update_within(lane, self.pose.position(), 0, ahead.min(TRACK_AHEAD_SEGMENTS));
         if v < MOVING_MPS {
             self.moving_since_s = None;
         } else if self.moving_since_s.is_none() {

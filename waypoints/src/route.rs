@@ -513,15 +513,16 @@ impl Tracker {
     // ANCHOR: update
     /// Take a new position. Returns the progress along the lap.
     pub fn update(&mut self, lane: &LaneRoute, p: Enu) -> f64 {
-        self.update_within(lane, p, TRACK_AHEAD_SEGMENTS)
+        self.update_within(lane, p, TRACK_BEHIND_SEGMENTS, TRACK_AHEAD_SEGMENTS)
     }
 
-    /// As [`update`](Self::update), looking `ahead` segments ahead (a
-    /// caller that knows how far the car went since, the simulator, looks
-    /// no farther than it could have gone).
-    pub fn update_within(&mut self, lane: &LaneRoute, p: Enu, ahead: usize) -> f64 {
+    /// As [`update`](Self::update), looking `behind` and `ahead` segments
+    /// around its own (a caller that knows the car's true motion, the
+    /// simulator, looks no farther than it could have gone, and not back:
+    /// the tracker never moves back anyway).
+    pub fn update_within(&mut self, lane: &LaneRoute, p: Enu, behind: usize, ahead: usize) -> f64 {
         let line = &lane.line;
-        let pr = line.project_window(p, self.segment, TRACK_BEHIND_SEGMENTS, ahead);
+        let pr = line.project_window(p, self.segment, behind, ahead);
         self.offset_m = pr.offset_m;
         let len = line.length_m();
         let mut delta = pr.s_m - self.s_m;
