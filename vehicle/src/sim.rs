@@ -674,8 +674,12 @@ impl Vehicle {
         // It went v·dt at most: the segments it can have reached, and one
         // more (the window keeps the nearest of them).
         let ahead = 1 + (v * dt / lane.line.shortest_segment_m().max(0.1)).ceil() as usize;
-        self.tracker
-            .update_within(lane, self.pose.position(), 0, ahead.min(TRACK_AHEAD_SEGMENTS));
+        self.tracker.update_within(
+            lane,
+            self.pose.position(),
+            0,
+            ahead.min(TRACK_AHEAD_SEGMENTS),
+        );
         if v < MOVING_MPS {
             self.moving_since_s = None;
         } else if self.moving_since_s.is_none() {
