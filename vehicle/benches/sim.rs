@@ -70,19 +70,9 @@ fn arterial_world(cars_per_loop: usize) -> World {
         cars_per_loop,
         ..Arterials::default()
     };
-    let cfg = SimConfig {
-        dt: std::time::Duration::from_millis(100),
-        record: false,
-        t_max_s: f64::INFINITY,
-        max_speed_mps: Some(a.speed_limit_mps),
-        gps: vehicle::sim::GpsConfig {
-            rate_hz: 0,
-            ..vehicle::sim::GpsConfig::default()
-        },
-        ..SimConfig::default()
-    };
-    let mut w =
-        World::new(&a.course(), a.plan().expect("plan"), &a.vehicles(), cfg).expect("world");
+    let mut w = a
+        .world(std::time::Duration::from_millis(100))
+        .expect("world");
     for _ in 0..300 {
         w.step();
     }

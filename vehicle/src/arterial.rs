@@ -14,7 +14,7 @@ use waypoints::{Approach, Course, Enu, Intersection, Lane, LatLon, LocalFrame};
 use crate::driver::DriverKind;
 use crate::following::{MIN_GAP_M, TIME_GAP_S};
 use crate::params::Limits;
-use crate::sim::VehicleSpec;
+use crate::sim::{GpsConfig, SimConfig, SimError, VehicleSpec, World};
 
 /// The scenario's size and its light.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,6 +161,24 @@ impl Arterials {
                     })
             })
             .collect()
+    }
+
+    /// The world for it: step `dt`, the course limit as every car's cap,
+    /// no GPS, no trajectories kept, no end.
+    pub fn world(&self, dt: std::time::Duration) -> Result<World, SimError> {
+        let cfg = SimConfig {
+            dt,
+            record: false,
+            t_max_s: f64::INFINITY,
+            max_speed_mps: Some(self.speed_limit_mps),
+            gps: GpsConfig {
+                rate_hz: 0,
+                ..GpsConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let plan = self.plan().map_err(|e| SimError::Course(e.to_string()))?;
+        World::new(&self.course(), plan, &self.vehicles(), cfg)
     }
 
     /// SUMO's plain nodes (`netconvert --node-files`): a traffic-light

@@ -387,7 +387,8 @@ pub struct Reductions {
     pub speed_vs_human_fair_pct: Option<f64>,
 }
 
-/// Reductions of `run` against the others of `all`.
+/// Reductions of `run` against the others of `all`: `None` without the
+/// human's run in the same place (the non-adaptive one may be missing).
 #[must_use]
 pub fn reductions(run: &Run, all: &[Run]) -> Option<Reductions> {
     let find = |k: DriverKind| {
@@ -401,17 +402,16 @@ pub fn reductions(run: &Run, all: &[Run]) -> Option<Reductions> {
         })
     };
     let human = find(DriverKind::Human)?;
-    let na = find(DriverKind::NonAdaptive)?;
+    let na = find(DriverKind::NonAdaptive);
     Some(Reductions {
         vs_human_window_pct: reduction_pct(
             human.figures.abs_accel_window,
             run.figures.abs_accel_window,
         ),
         vs_human_run_pct: reduction_pct(human.figures.abs_accel_run, run.figures.abs_accel_run),
-        vs_nonadaptive_cruise_pct: reduction_pct(
-            na.figures.abs_accel_cruise,
-            run.figures.abs_accel_cruise,
-        ),
+        vs_nonadaptive_cruise_pct: na.and_then(|na| {
+            reduction_pct(na.figures.abs_accel_cruise, run.figures.abs_accel_cruise)
+        }),
         vs_human_window_fair_pct: reduction_pct(
             human.figures_fair.abs_accel_window,
             run.figures_fair.abs_accel_window,

@@ -83,6 +83,7 @@ impl Idm {
         }
     }
 
+    // ANCHOR: idm
     /// The desired gap `s*` at speed `v` closing on the leader at `dv`
     /// (own speed minus the leader's), m.
     #[must_use]
@@ -117,6 +118,7 @@ impl Idm {
     pub fn following(&self, v: f64, leader: &Leader, max_brake_mps2: f64) -> f64 {
         (self.accel_mps2 * (1.0 - self.interaction(v, Some(leader)))).max(-max_brake_mps2)
     }
+    // ANCHOR_END: idm
 }
 
 #[cfg(test)]

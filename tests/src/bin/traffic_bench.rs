@@ -18,25 +18,11 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use vehicle::arterial::Arterials;
-use vehicle::{SimConfig, World};
 
 /// One run of ours: (vehicle updates, wall seconds, mean speed m/s,
 /// collisions, red-light entries).
 fn ours(a: &Arterials, seconds: f64, dt: Duration) -> (u64, f64, f64, u32, u32) {
-    let course = a.course();
-    let specs = a.vehicles();
-    let cfg = SimConfig {
-        dt,
-        record: false,
-        t_max_s: f64::INFINITY,
-        max_speed_mps: Some(a.speed_limit_mps),
-        gps: vehicle::sim::GpsConfig {
-            rate_hz: 0,
-            ..vehicle::sim::GpsConfig::default()
-        },
-        ..SimConfig::default()
-    };
-    let mut w = World::new(&course, a.plan().expect("plan"), &specs, cfg).expect("world");
+    let mut w = a.world(dt).expect("world");
     let steps = (seconds / dt.as_secs_f64()).round() as u64;
     let t0 = Instant::now();
     let cpu0 = thread_cpu_s();
