@@ -70,6 +70,9 @@ pub struct Glide {
     pub params: GlideParams,
     plan: Option<Plan>,
     planned_at_s: f64,
+    /// The last plan was slowed to the car ahead's speed: it is not kept
+    /// for its smoothness once the car ahead speeds up.
+    held_back: bool,
 }
 
 /// A plan: the speed to hold, or a stop at the line.
@@ -283,9 +286,11 @@ impl Glide {
             }
         }
         // Smoothness first: a cruise speed that still works is kept (every
-        // change of speed costs ∫|a|dt); otherwise the highest that works.
+        // change of speed costs ∫|a|dt), unless the car ahead set it;
+        // otherwise the highest that works.
         if let Some(Plan::Speed(cur)) = self.plan {
-            if p.v_mps >= self.params.min_mps
+            if !self.held_back
+                && p.v_mps >= self.params.min_mps
                 && set.iter().any(|&(lo, hi)| {
                     lo - KEEP_TOLERANCE_MPS <= cur && cur <= hi + KEEP_TOLERANCE_MPS
                 })
@@ -415,7 +420,20 @@ impl Glide {
             _ => p.updated || (due && self.plan == Some(Plan::StopAtLine)),
         };
         if self.plan.is_none() || replan {
-            self.plan = Some(self.plan(p, &sig, lim));
+            let plan = self.plan(p, &sig, lim);
+            self.held_back = match (plan, p.stop) {
+                (Plan::Speed(v), Some(stop)) => {
+                    let free = self
+                        .params
+                        .max_mps
+                        .unwrap_or(p.speed_limit_mps)
+                        .min(lim.max_speed_mps);
+                    let (cap, _) = Self::behind(p, stop.distance_m, free, self.params.min_mps, lim);
+                    v >= cap.max(self.params.min_mps) - 1e-9 && cap < free
+                }
+                _ => false,
+            };
+            self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
         let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
