@@ -156,6 +156,14 @@ pub enum ExperimentError {
     },
     #[error("the course has no intersection: nothing to start the cars at")]
     NoIntersection,
+    #[error("--cars-per-lane {cars}: a platoon of {cars} ({slot_m:.2} m a car) does not fit on lane {lane:?} ({length_m:.1} m); at most {max}")]
+    PlatoonTooLong {
+        cars: usize,
+        lane: String,
+        length_m: f64,
+        slot_m: f64,
+        max: usize,
+    },
 }
 
 /// The one speed cap of every driver in the experiment by default: the
@@ -242,6 +250,20 @@ pub fn run_traffic(
     let route = waypoints::Route::new(course)
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
     let n = traffic.cars_per_lane.max(1);
+    let slot_m = cfg.limits.length_m + PLATOON_GAP_M;
+    for lane in route.lanes().iter().filter(|l| !l.stops().is_empty()) {
+        // Room for the platoon, and the standstill gap behind its last car.
+        let max = (lane.length_m() / slot_m).floor() as usize;
+        if n > max {
+            return Err(ExperimentError::PlatoonTooLong {
+                cars: n,
+                lane: lane.name.clone(),
+                length_m: lane.length_m(),
+                slot_m,
+                max,
+            });
+        }
+    }
     let specs = platoons(&route, driver, n, cfg.limits.length_m);
     if specs.is_empty() {
         return Err(ExperimentError::NoIntersection);

@@ -164,6 +164,12 @@ fn bad_experiment_input_is_named() {
     let (ok, _, err) = station(&["experiment", "--dt-ms", "0"]);
     assert!(!ok);
     assert!(err.contains("--dt-ms"), "{err}");
+    let (ok, _, err) = station(&["experiment", "--cars-per-lane", "20"]);
+    assert!(!ok);
+    assert!(
+        err.contains("does not fit on lane \"northbound\"") && err.contains("at most 16"),
+        "{err}"
+    );
     for (flag, value) in [
         ("--cars-per-lane", "0"),
         ("--max-speed-mps", "-1"),
