@@ -70,9 +70,14 @@ pub fn braking_needed(v: f64, d: f64) -> f64 {
 #[must_use]
 pub fn small_sin_cos(x: f64) -> (f64, f64) {
     if x.abs() < 0.01 {
+        // Multiplications by the reciprocals (a division costs a dozen).
+        const SIXTH: f64 = 1.0 / 6.0;
+        const TWENTIETH: f64 = 1.0 / 20.0;
+        const TWELFTH: f64 = 1.0 / 12.0;
+        const THIRTIETH: f64 = 1.0 / 30.0;
         let x2 = x * x;
-        let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
-        let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+        let s = x * (1.0 - x2 * SIXTH * (1.0 - x2 * TWENTIETH));
+        let c = 1.0 - x2 * 0.5 * (1.0 - x2 * TWELFTH * (1.0 - x2 * THIRTIETH));
         (s, c)
     } else {
         x.sin_cos()

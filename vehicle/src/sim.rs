@@ -315,12 +315,20 @@ impl Progress {
                 out.entered_on_red = true;
             }
         }
-        // A car that ends the step exactly on a stop point has reached it
-        // (judged above): the next stop is the one after.
-        let p = tracker.progress_m();
-        self.to_stop = match lane.next_stop_index(p) {
-            Some((_, d)) if d <= 0.0 => lane.next_stop_index(p + 1e-6),
-            next => next,
+        // Short of the stop it was heading for, it still heads for it
+        // (nearly every step: no search). Otherwise the next one; a car
+        // that ends the step exactly on a stop point has reached it (judged
+        // above): the next stop is the one after.
+        let moved = after - before_m;
+        self.to_stop = match self.to_stop {
+            Some((i, d)) if d - moved > 1e-9 => Some((i, d - moved)),
+            _ => {
+                let p = tracker.progress_m();
+                match lane.next_stop_index(p) {
+                    Some((_, d)) if d <= 0.0 => lane.next_stop_index(p + 1e-6),
+                    next => next,
+                }
+            }
         };
         if self.finished_at_s.is_none()
             && self.laps > 0.0
@@ -328,7 +336,8 @@ impl Progress {
         {
             self.finished_at_s = Some(t_end_s);
             out.finished = true;
-            self.clear_odometer_m = Self::zone_end(lane, p, length_m).map(|d| after + d);
+            self.clear_odometer_m =
+                Self::zone_end(lane, tracker.progress_m(), length_m).map(|d| after + d);
         }
         if self.finished_at_s.is_some() && self.cleared_at_s.is_none() {
             let cleared = self.clear_odometer_m.is_none_or(|end| after >= end);
@@ -673,13 +682,16 @@ impl Vehicle {
         self.pose.step(v, kappa, dt);
         // It went v·dt at most: the segments it can have reached, and one
         // more (the window keeps the nearest of them).
-        let ahead = 1 + (v * dt / lane.line.shortest_segment_m().max(0.1)).ceil() as usize;
-        self.tracker.update_within(
-            lane,
-            self.pose.position(),
-            0,
-            ahead.min(TRACK_AHEAD_SEGMENTS),
-        );
+        let step = v * dt;
+        let ahead = if step <= 0.0 {
+            1
+        } else if step <= lane.line.shortest_segment_m() {
+            2
+        } else {
+            TRACK_AHEAD_SEGMENTS
+        };
+        self.tracker
+            .update_within(lane, self.pose.position(), 0, ahead);
         if v < MOVING_MPS {
             self.moving_since_s = None;
         } else if self.moving_since_s.is_none() {
@@ -1267,7 +1279,14 @@ impl World {
             let by_place =
                 |a: &usize, b: &usize| kin[*a].s_m.total_cmp(&kin[*b].s_m).then(a.cmp(b));
             if !order.is_sorted_by(|a, b| by_place(a, b).is_le()) {
-                order.sort_by(by_place);
+                // A car passed the lap's start: the same ring, turned.
+                let first = (0..order.len())
+                    .min_by(|&x, &y| by_place(&order[x], &order[y]))
+                    .unwrap_or(0);
+                order.rotate_left(first);
+                if !order.is_sorted_by(|a, b| by_place(a, b).is_le()) {
+                    order.sort_by(by_place);
+                }
             }
             let closed = lane.line.closed();
             let lap = lane.length_m();

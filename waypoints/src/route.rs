@@ -30,6 +30,8 @@ struct Seg {
     inv_len2: f64,
     /// Unit direction.
     unit: Enu,
+    /// 1 / its length along the lane (`cum_m`'s), 0 if none.
+    inv_len_m: f64,
 }
 
 /// A lane's geometry: points in the local plane and distances along them.
@@ -75,6 +77,14 @@ impl Polyline {
                         Enu::new(d.east_m / len, d.north_m / len)
                     } else {
                         Enu::new(1.0, 0.0)
+                    },
+                    inv_len_m: {
+                        let along = cum_m[i + 1] - cum_m[i];
+                        if along > 0.0 {
+                            1.0 / along
+                        } else {
+                            0.0
+                        }
                     },
                 }
             })
@@ -151,7 +161,14 @@ impl Polyline {
         let n = self.segments();
         let segment = segment.min(n - 1);
         let (first, span) = if self.closed {
-            ((segment + n - behind % n) % n, (behind + ahead + 1).min(n))
+            // `segment - behind` round the loop, without a division.
+            let back = behind.min(n - 1);
+            let first = if back <= segment {
+                segment - back
+            } else {
+                segment + n - back
+            };
+            (first, (behind + ahead + 1).min(n))
         } else {
             let first = segment.saturating_sub(behind);
             (first, (segment + ahead).min(n - 1) - first + 1)
@@ -243,12 +260,8 @@ impl Polyline {
     pub fn pose_on(&self, segment: usize, s_m: f64) -> (Enu, Enu) {
         let s = self.wrap_s(s_m);
         let g = &self.segs[segment];
-        let len = self.segment_length_m(segment);
-        let t = if len > 0.0 {
-            ((s - self.cum_m[segment]) / len).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        // 0 for a segment of no length: its start.
+        let t = ((s - self.cum_m[segment]) * g.inv_len_m).clamp(0.0, 1.0);
         (
             Enu::new(g.a.east_m + t * g.d.east_m, g.a.north_m + t * g.d.north_m),
             g.unit,
