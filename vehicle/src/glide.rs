@@ -185,11 +185,7 @@ impl Glide {
             // A green that is already open sets no earliest arrival; a
             // queue ahead must leave first.
             let earliest = if w.open_s <= 0.0 {
-                if queue_s > 0.0 {
-                    queue_s
-                } else {
-                    0.0
-                }
+                queue_s
             } else {
                 w.open_s + self.params.open_margin_s + queue_s
             };

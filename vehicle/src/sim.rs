@@ -617,6 +617,7 @@ impl Vehicle {
             .collect::<Result<Vec<_>, _>>()?;
         let tracker = Tracker::at(lr, spec.start_m);
         let (p, dir) = lr.line.pose_at(tracker.progress_m());
+        let progress = Progress::new(lr, &tracker, spec.laps);
         let mut driver = match cfg.max_speed_mps {
             Some(cap) => Driver::capped(spec.driver, seed, cap),
             None => Driver::new(spec.driver, seed),
@@ -637,12 +638,8 @@ impl Vehicle {
                 v_mps: spec.start_speed_mps.max(0.0),
                 a_mps2: 0.0,
             },
-            progress: Progress::new(lr, &tracker, spec.laps),
-            end_odometer_m: Progress::new(lr, &tracker, spec.laps).end_odometer_m(
-                lr,
-                &tracker,
-                cfg.limits.length_m,
-            ),
+            end_odometer_m: progress.end_odometer_m(lr, &tracker, cfg.limits.length_m),
+            progress,
             tracker,
             driver,
             last: None,
