@@ -1322,8 +1322,12 @@ impl World {
             });
         }
         self.in_zones.clear();
+        // Without conflicting groups (crosswalk mode) no zone is shared
+        // wrongly.
+        let any_conflict = self.conflicts.iter().any(|&c| c);
         self.in_zones.extend(
             kin.iter()
+                .take(if any_conflict { kin.len() } else { 0 })
                 .enumerate()
                 .filter(|(_, k)| !k.done)
                 .filter_map(|(i, k)| k.zone.map(|(x, g)| (x, g, i))),
