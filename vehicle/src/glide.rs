@@ -228,25 +228,32 @@ impl Glide {
     /// next stops are laps apart), settling for fewer if none does.
     #[must_use]
     pub fn plan(&self, p: &Perception, sig: &crate::signal::Signal, lim: &Limits) -> Plan {
+        self.decide(p, sig, lim).0
+    }
+
+    /// As [`plan`](Self::plan), and whether the car ahead held the speed
+    /// down (such a speed is not kept for its smoothness next time).
+    fn decide(&self, p: &Perception, sig: &crate::signal::Signal, lim: &Limits) -> (Plan, bool) {
         let vmax = self
             .params
             .max_mps
             .unwrap_or(p.speed_limit_mps)
             .min(lim.max_speed_mps);
         let Some(stop) = p.stop else {
-            return Plan::Speed(vmax);
+            return (Plan::Speed(vmax), false);
         };
         let (d, v0) = (stop.distance_m, p.v_mps);
         let route_left = p.route_left_m.unwrap_or(f64::INFINITY);
         if d > route_left {
             // Its route ends before the next stop: nothing to time.
-            return Plan::Speed(vmax);
+            return (Plan::Speed(vmax), false);
         }
         let clear_m = stop.zone_m + lim.length_m;
         // Feasibility with its own maximum (a leader pulling away from a
         // queue speeds up too); the speed it drives no faster than a leader
         // it follows.
         let (cap, queue_s) = Self::behind(p, d, vmax, self.params.min_mps, lim);
+        let floor_cap = cap.max(self.params.min_mps);
         let mut windows = [Window {
             open_s: 0.0,
             close_s: 0.0,
@@ -286,17 +293,22 @@ impl Glide {
         // otherwise the highest that works.
         if let Some(Plan::Speed(cur)) = self.plan {
             if !self.held_back
+                && cur <= floor_cap + KEEP_TOLERANCE_MPS
                 && p.v_mps >= self.params.min_mps
                 && set.iter().any(|&(lo, hi)| {
                     lo - KEEP_TOLERANCE_MPS <= cur && cur <= hi + KEEP_TOLERANCE_MPS
                 })
             {
-                return Plan::Speed(cur);
+                return (Plan::Speed(cur), false);
             }
         }
-        self.pick(&set, v0, vmax).map_or(Plan::StopAtLine, |v| {
-            Plan::Speed(v.min(cap.max(self.params.min_mps)))
-        })
+        match self.pick(&set, v0, vmax) {
+            Some(v) => (
+                Plan::Speed(v.min(floor_cap)),
+                cap < vmax && v >= floor_cap - 1e-9,
+            ),
+            None => (Plan::StopAtLine, false),
+        }
     }
 
     /// The car ahead, for planning: the highest speed worth planning
@@ -416,19 +428,8 @@ impl Glide {
             _ => p.updated || (due && self.plan == Some(Plan::StopAtLine)),
         };
         if self.plan.is_none() || replan {
-            let plan = self.plan(p, &sig, lim);
-            self.held_back = match (plan, p.stop) {
-                (Plan::Speed(v), Some(stop)) => {
-                    let free = self
-                        .params
-                        .max_mps
-                        .unwrap_or(p.speed_limit_mps)
-                        .min(lim.max_speed_mps);
-                    let (cap, _) = Self::behind(p, stop.distance_m, free, self.params.min_mps, lim);
-                    v >= cap.max(self.params.min_mps) - 1e-9 && cap < free
-                }
-                _ => false,
-            };
+            let (plan, held_back) = self.decide(p, &sig, lim);
+            self.held_back = held_back;
             self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
