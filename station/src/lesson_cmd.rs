@@ -470,6 +470,9 @@ fn run_tests(exe: &Path) -> Result<TestRun> {
                 }
             }
             said.push_str(line);
+            if line == "not yet implemented" {
+                said.push_str(" (a `todo!()` is still there: it is yours to write)");
+            }
             said.push('\n');
         }
     }
@@ -1178,6 +1181,21 @@ mod tests {
             [(
                 "tests::b".to_owned(),
                 "line 40: 25/25 at 3 s: expected 22\n".to_owned()
+            )]
+        );
+        // A `todo!()` the student has not reached yet says so.
+        std::fs::write(
+            &fake,
+            "#!/bin/sh\ncat <<'X'\ntest tests::c ... FAILED\n\nfailures:\n\n---- tests::c stdout ----\n\nthread 'tests::c' (7) panicked at 01_haversine.rs:20:5:\nnot yet implemented\n\nfailures:\n    tests::c\n\ntest result: FAILED. 0 passed; 1 failed\nX\nexit 101\n",
+        )
+        .unwrap();
+        let t = run_tests(&fake).unwrap();
+        assert_eq!(
+            t.failures,
+            [(
+                "tests::c".to_owned(),
+                "line 20: not yet implemented (a `todo!()` is still there: it is yours to write)\n"
+                    .to_owned()
             )]
         );
         std::fs::remove_dir_all(&dir).unwrap();
