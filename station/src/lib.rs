@@ -25,7 +25,6 @@ pub mod journal;
 pub mod launch;
 pub mod lesson_cmd;
 pub mod light_cmd;
-pub mod msg_check;
 pub mod plot;
 pub mod proxy;
 pub mod record_cmd;

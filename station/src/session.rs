@@ -146,26 +146,11 @@ pub struct Session {
     pub t0_s: f64,
 }
 
-/// A message's bytes as a bag holds them (no length prefix).
+/// A message's bytes as a bag holds them (no length prefix), checked
+/// against the type's own definition before rosrust decodes them (a
+/// crafted length would make it reserve gigabytes).
 fn decode<T: rosrust::Message>(m: &Message, topic: &str) -> Result<T> {
-    thread_local! {
-        static DECODERS: std::cell::RefCell<std::collections::HashMap<String, crate::msg_check::Schema>> =
-            std::cell::RefCell::default();
-    }
-    // Checked against the type's own definition before rosrust decodes it
-    // (a crafted length would make it reserve gigabytes).
-    let checked = DECODERS.with(|d| -> Result<()> {
-        let mut d = d.borrow_mut();
-        let schema = match d.entry(T::msg_type()) {
-            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(e) => {
-                e.insert(crate::msg_check::Schema::parse(&T::msg_definition())?)
-            }
-        };
-        schema.check(&m.data)
-    });
-    checked
-        .and_then(|()| T::decode(&m.data[..]).map_err(anyhow::Error::from))
+    ros_glue::msg_check::decode::<T>(&m.data)
         .map_err(|e| anyhow!("a message on {topic} does not decode: {e}"))
 }
 

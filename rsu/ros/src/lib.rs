@@ -9,8 +9,12 @@
 //!   ROS (with `/use_sim_time` set first when asked), advertising and
 //!   subscribing with errors that name the topic, service or parameter, and
 //!   loading its course.
+//! - [`msg_check`]: a message's lengths walked against its type's own
+//!   definition before rosrust decodes it, for every subscription and
+//!   service of the nodes and for the station's readers.
 
 pub mod master;
+pub mod msg_check;
 pub mod node;
 
 /// The bytes a SPaT's signature covers: the message as it travels, with

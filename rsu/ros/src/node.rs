@@ -129,7 +129,12 @@ pub fn subscribe<T: rosrust::Message>(
     queue: usize,
     callback: impl Fn(T) + Send + 'static,
 ) -> Result<rosrust::Subscriber> {
-    rosrust::subscribe(topic, queue, callback).map_err(|e| anyhow!("subscribing {topic}: {e}"))
+    // Lengths checked before rosrust decodes (a rogue publisher's four
+    // bytes must not make a node reserve gigabytes and abort).
+    rosrust::subscribe(topic, queue, move |m: crate::msg_check::Checked<T>| {
+        callback(m.0);
+    })
+    .map_err(|e| anyhow!("subscribing {topic}: {e}"))
 }
 
 /// A subscription that starts again when its topic goes quiet. rosrust
@@ -260,7 +265,13 @@ pub fn set_param<T: serde::Serialize>(name: &str, value: &T) -> Result<()> {
 pub fn service<T, F>(name: &str, handler: F) -> Result<rosrust::Service>
 where
     T: rosrust::ServicePair,
+    T::Request: rosrust::Message,
+    T::Response: rosrust::Message,
     F: Fn(T::Request) -> Result<T::Response, String> + Send + Sync + 'static,
 {
-    rosrust::service::<T, F>(name, handler).map_err(|e| anyhow!("advertising service {name}: {e}"))
+    // Requests checked before rosrust decodes them, as subscriptions are.
+    rosrust::service::<crate::msg_check::CheckedService<T>, _>(name, move |r| {
+        handler(r.0).map(crate::msg_check::Checked)
+    })
+    .map_err(|e| anyhow!("advertising service {name}: {e}"))
 }

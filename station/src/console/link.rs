@@ -11,6 +11,7 @@ use anyhow::{anyhow, Result};
 use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
+use ros_glue::msg_check::{Checked, CheckedService};
 
 use crate::session_bag::Tap;
 
@@ -55,7 +56,7 @@ impl Topics {
     ) {
         let to_bag = tap.and_then(|t| t.on(topic));
         // Our own type's definition: it parses (a test checks each).
-        let Ok(decoder) = crate::msg_check::Decoder::<T>::new() else {
+        let Ok(decoder) = ros_glue::msg_check::Decoder::<T>::new() else {
             return;
         };
         self.0.push((
@@ -225,10 +226,11 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
         let call = |name: &str, wait: Duration| -> Result<(bool, String)> {
             rosrust::wait_for_service(name, Some(wait))
                 .map_err(|e| anyhow!("waiting for service {name}: {e}"))?;
-            let client = rosrust::client::<SetPlan>(name)
+            // The answer's lengths are checked before it is decoded.
+            let client = rosrust::client::<CheckedService<SetPlan>>(name)
                 .map_err(|e| anyhow!("connecting to service {name}: {e}"))?;
-            let res = client
-                .req(&req)
+            let Checked(res) = client
+                .req(&Checked(req.clone()))
                 .map_err(|e| anyhow!("calling service {name}: {e}"))?
                 .map_err(|e| anyhow!("service {name} failed: {e}"))?;
             Ok((res.ok, res.message))

@@ -694,6 +694,131 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
     assert!(refused > 50, "{last}");
 }
 
+/// The attacker's other weapon: four bytes. A `/spat` whose signature
+/// says it is 4 GB long (rosrust reserves a byte array's room before
+/// reading it), and a `/rsu/set_plan` request over raw TCPROS whose mode
+/// string says the same. Then what car1 says of its light, two seconds
+/// later.
+const CRAFTED_PY: &str = r#"
+import io, os, socket, struct, time, genpy, rospy, rosgraph
+from intersection_msgs.msg import Spat, VehicleStatus
+rospy.init_node("crafter", anonymous=True)
+real = io.BytesIO()
+Spat(intersection="intersection", mode="crosswalk").serialize(real)
+# The empty signature is the last field: its count, 0, the last 4 bytes.
+evil = real.getvalue()[:-4] + struct.pack("<I", 0xFFFFFFFF) + b"abcd"
+class Crafted(genpy.Message):
+    _type = Spat._type
+    _md5sum = Spat._md5sum
+    _full_text = Spat._full_text
+    _has_header = False
+    __slots__ = []
+    _slot_types = []
+    def serialize(self, buff):
+        buff.write(evil)
+pub = rospy.Publisher("/spat", Crafted, queue_size=10)
+last = {}
+def status(m):
+    last["mode"] = m.light_mode
+    last["at"] = time.time()
+rospy.Subscriber("/car1/status", VehicleStatus, status)
+def call_crafted():
+    uri = rosgraph.Master(rospy.get_name()).lookupService("/rsu/set_plan")
+    host, port = uri[len("rosrpc://"):].rstrip("/").split(":")
+    fields = ["callerid=" + rospy.get_name(), "service=/rsu/set_plan",
+              "md5sum=" + os.environ["SET_PLAN_MD5"], "persistent=0"]
+    head = b"".join(struct.pack("<I", len(f)) + f.encode() for f in fields)
+    s = socket.create_connection((host, int(port)), timeout=5)
+    s.sendall(struct.pack("<I", len(head)) + head)
+    s.recv(4096)
+    body = struct.pack("<I", 0xFFFFFFFF) + b"four-way" + struct.pack("<dd", 25.0, 5.0)
+    s.sendall(struct.pack("<I", len(body)) + body)
+    try:
+        s.recv(4096)
+    except OSError:
+        pass
+    s.close()
+end = time.time() + 4
+while time.time() < end and not rospy.is_shutdown():
+    pub.publish(Crafted())
+    time.sleep(0.05)
+for _ in range(3):
+    call_crafted()
+print("ATTACKED", flush=True)
+time.sleep(2)
+age = time.time() - last.get("at", 0)
+print("AFTER %s %.2f" % (last.get("mode", "none"), age), flush=True)
+"#;
+
+/// Crafted lengths from a rogue publisher and a rogue service caller, with
+/// the nodes held to 3.5 GB of address space (as a small computer would
+/// hold them, where a 4 GB reservation fails and aborts): the car, the sim
+/// and the RSU keep running, the car keeps a fresh light.
+#[test]
+fn crafted_lengths_do_not_abort_the_nodes() {
+    use rosrust::Message as _;
+    let _serial = serial();
+    if !ros_tests_enabled() {
+        return;
+    }
+    let (port, _core) = roscore();
+    let dir = scratch(port);
+    let py = python_msgs(&dir);
+    let limited = |node: &str| {
+        let mut c = Command::new("prlimit");
+        c.arg("--as=3500000000").arg("--").arg(bin(node));
+        c
+    };
+    let mut sim = quiet(ros_env(&mut limited("sim"), port).args(["--cars", "car1:northbound"]));
+    let mut rsu = quiet(ros_env(&mut limited("rsu"), port).args(["--epoch-s", "1"]));
+    let mut car = quiet(ros_env(&mut limited("vehicle"), port).args([
+        "--name",
+        "car1",
+        "--lane",
+        "northbound",
+    ]));
+    std::thread::sleep(Duration::from_secs(3));
+    let script = dir.join("crafted.py");
+    std::fs::write(&script, CRAFTED_PY).expect("script");
+    let crafter = Child::spawn(
+        ros_env(&mut Command::new("/usr/bin/python3"), port)
+            .arg(&script)
+            .env("PYTHONPATH", &py)
+            .env(
+                "SET_PLAN_MD5",
+                ros_glue::msg::intersection_msgs::SetPlan::md5sum(),
+            )
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped()),
+    );
+    let out = crafter
+        .wait_timeout(Duration::from_secs(60))
+        .expect("the crafter ends");
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        said.contains("ATTACKED"),
+        "the attack did not run:\n{said}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for (name, node) in [("car", &mut car), ("sim", &mut sim), ("rsu", &mut rsu)] {
+        assert!(
+            matches!(node.0.try_wait(), Ok(None)),
+            "the {name} node died: {:?}\n{said}",
+            node.0.try_wait()
+        );
+    }
+    let after = said
+        .lines()
+        .find_map(|l| l.strip_prefix("AFTER "))
+        .expect("car1's light after the attack");
+    let (mode, age) = after.split_once(' ').expect("mode and age");
+    let age: f64 = age.parse().expect("age");
+    assert!(
+        mode == "fresh" && age < 1.0,
+        "car1 after the attack: {after}"
+    );
+}
+
 /// The RSU (hosting the master) on host `a`, advertising `proxy_ip`, and
 /// `station faults proxy` on host `b` mirroring its ports there; the
 /// proxy's stdin switches its mode.

@@ -1,9 +1,17 @@
 //! A message's bytes checked against its type before they are decoded.
 //! rosrust's decoder reserves room for an array or a string from the
 //! length on the wire before reading it, so four bytes of a crafted bag or
-//! of a rogue publisher (`0xffffffff` elements) abort the process. Every
-//! length here is walked against the bytes that are really there, using
-//! the type's own definition (ours, never the file's or the sender's).
+//! of a rogue publisher (`0xffffffff` elements: 4 GB for a `uint8[]` such
+//! as a SPaT's signature, 32 GB for a `float64[]`) abort a process whose
+//! machine cannot reserve that much (a car's small computer, an RSU on a
+//! Raspberry Pi). Every length
+//! here is walked against the bytes that are really there, using the
+//! type's own definition (ours, never the file's or the sender's).
+//!
+//! [`Checked`] puts the check in front of rosrust's own decoding: every
+//! subscription and service of the nodes goes through it
+//! ([`crate::node::subscribe`], [`crate::node::service`]); the station's
+//! console link and its bag reader use [`Decoder`] and [`decode`].
 
 use std::marker::PhantomData;
 
@@ -138,6 +146,73 @@ impl Schema {
         }
     }
 
+    /// One message of this type read from `r`: exactly its bytes, with
+    /// room taken only for bytes that have arrived (a length on the wire
+    /// reserves nothing). A stream that ends first is an error.
+    pub fn read(&self, r: &mut impl std::io::Read) -> std::io::Result<Vec<u8>> {
+        let mut out = Vec::new();
+        self.read_msg(0, r, &mut out, 0)?;
+        Ok(out)
+    }
+
+    fn read_msg(
+        &self,
+        msg: usize,
+        r: &mut impl std::io::Read,
+        out: &mut Vec<u8>,
+        depth: usize,
+    ) -> std::io::Result<()> {
+        use std::io::Read as _;
+        let bad = |what: String| std::io::Error::new(std::io::ErrorKind::InvalidData, what);
+        if depth > MAX_DEPTH {
+            return Err(bad(format!("nested deeper than {MAX_DEPTH}")));
+        }
+        let u32_of = |r: &mut dyn std::io::Read, out: &mut Vec<u8>| -> std::io::Result<usize> {
+            let mut b = [0; 4];
+            r.read_exact(&mut b)?;
+            out.extend_from_slice(&b);
+            Ok(u32::from_le_bytes(b) as usize)
+        };
+        let copy = |r: &mut dyn std::io::Read, n: usize, out: &mut Vec<u8>| {
+            let got = r.take(n as u64).read_to_end(out)?;
+            if got == n {
+                Ok(())
+            } else {
+                Err(std::io::Error::new(
+                    std::io::ErrorKind::UnexpectedEof,
+                    format!("said {n} bytes, {got} came"),
+                ))
+            }
+        };
+        for f in &self.msgs[msg] {
+            let count = match f.count {
+                Count::One => 1,
+                Count::Fixed(n) => n,
+                Count::Var => u32_of(r, out)?,
+            };
+            match f.ty {
+                Ty::Fixed(size) => {
+                    let n = count
+                        .checked_mul(size)
+                        .ok_or_else(|| bad(format!("an array of {count}")))?;
+                    copy(r, n, out)?;
+                }
+                Ty::Str => {
+                    for _ in 0..count {
+                        let len = u32_of(r, out)?;
+                        copy(r, len, out)?;
+                    }
+                }
+                Ty::Msg(m) => {
+                    for _ in 0..count {
+                        self.read_msg(m, r, out, depth + 1)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn walk(&self, msg: usize, data: &[u8], mut at: usize, depth: usize) -> Result<usize> {
         if depth > MAX_DEPTH {
             return Err(anyhow!("nested deeper than {MAX_DEPTH}"));
@@ -229,12 +304,122 @@ impl<T: rosrust::Message> Decoder<T> {
     }
 }
 
+/// `T`'s layout, parsed once per type and thread.
+fn schema_of<T: rosrust::Message>() -> Result<std::rc::Rc<Schema>> {
+    thread_local! {
+        static SCHEMAS: std::cell::RefCell<std::collections::HashMap<String, std::rc::Rc<Schema>>> =
+            std::cell::RefCell::default();
+    }
+    SCHEMAS.with(|d| {
+        let mut d = d.borrow_mut();
+        Ok(match d.entry(T::msg_type()) {
+            std::collections::hash_map::Entry::Occupied(e) => std::rc::Rc::clone(e.get()),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                std::rc::Rc::clone(e.insert(std::rc::Rc::new(Schema::parse(&T::msg_definition())?)))
+            }
+        })
+    })
+}
+
+/// `bytes` (one message as it travels, no length prefix) as a `T`, checked
+/// first against `T`'s definition.
+pub fn decode<T: rosrust::Message>(bytes: &[u8]) -> Result<T> {
+    schema_of::<T>()?
+        .check(bytes)
+        .map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))?;
+    T::decode(bytes).map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))
+}
+
+/// A `T` that rosrust hands over only once its bytes passed [`decode`]'s
+/// check: the same type, md5sum and definition on the wire (publishers,
+/// `rostopic info` and rospy see a `T`), and a message that fails the check
+/// is dropped by rosrust as any undecodable one is.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Checked<T>(pub T);
+
+impl<T: rosrust::Message> rosrust::Message for Checked<T> {
+    fn msg_definition() -> String {
+        T::msg_definition()
+    }
+
+    fn md5sum() -> String {
+        T::md5sum()
+    }
+
+    fn msg_type() -> String {
+        T::msg_type()
+    }
+}
+
+impl<T: rosrust::Message> rosrust::RosMsg for Checked<T> {
+    fn encode<W: std::io::Write>(&self, w: W) -> std::io::Result<()> {
+        self.0.encode(w)
+    }
+
+    /// rosrust hands a subscription the message's bytes, but a service
+    /// its connection's stream (the length already read and ignored): the
+    /// message is read field by field as its type says, exactly its bytes,
+    /// each length taken only as far as bytes arrive.
+    fn decode<R: std::io::Read>(mut r: R) -> std::io::Result<Self> {
+        let invalid = |e: anyhow::Error| {
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not a {}: {e}", T::msg_type()),
+            )
+        };
+        let bytes = schema_of::<T>().map_err(invalid)?.read(&mut r)?;
+        T::decode(&bytes[..]).map(Checked)
+    }
+}
+
+/// A service whose requests (for its server) and responses (for its
+/// clients) arrive [`Checked`]: the same name, type and md5sum as `S` on
+/// the wire.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CheckedService<S>(PhantomData<S>);
+
+impl<S: rosrust::ServicePair> rosrust::Message for CheckedService<S> {
+    fn msg_definition() -> String {
+        S::msg_definition()
+    }
+
+    fn md5sum() -> String {
+        S::md5sum()
+    }
+
+    fn msg_type() -> String {
+        S::msg_type()
+    }
+}
+
+impl<S: rosrust::ServicePair> rosrust::RosMsg for CheckedService<S> {
+    fn encode<W: std::io::Write>(&self, _w: W) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn decode<R: std::io::Read>(_r: R) -> std::io::Result<Self> {
+        Ok(Self(PhantomData))
+    }
+}
+
+impl<S> rosrust::ServicePair for CheckedService<S>
+where
+    S: rosrust::ServicePair,
+    S::Request: rosrust::Message,
+    S::Response: rosrust::Message,
+{
+    type Request = Checked<S::Request>;
+    type Response = Checked<S::Response>;
+}
+
 #[cfg(test)]
 mod tests {
-    use ros_glue::msg::intersection_msgs::{LightLink, SignalGroup, Spat, VehicleStatus};
-    use ros_glue::msg::nav_msgs::Odometry;
-    use ros_glue::msg::sensor_msgs::NavSatFix;
-    use ros_glue::msg::std_msgs;
+    use crate::msg::intersection_msgs::{
+        LightLink, SetPlan, SetPlanReq, SetPlanRes, SignalGroup, Spat, VehicleStatus,
+    };
+    use crate::msg::nav_msgs::Odometry;
+    use crate::msg::sensor_msgs::NavSatFix;
+    use crate::msg::std_msgs;
 
     use super::*;
 
@@ -277,6 +462,64 @@ mod tests {
         round(&std_msgs::Bool { data: true });
         round(&std_msgs::Time::default());
         round(&std_msgs::Int32 { data: 3 });
+        round(&SetPlanReq {
+            mode: "four-way".into(),
+            green_s: 25.0,
+            red_s: 5.0,
+        });
+        round(&SetPlanRes {
+            ok: true,
+            message: "at 12.5 s".into(),
+            takes_effect_in_s: 12.5,
+        });
+    }
+
+    #[test]
+    fn checked_is_its_type_on_the_wire_and_refuses_a_crafted_length() {
+        use rosrust::{Message as _, RosMsg as _};
+        assert_eq!(Checked::<Spat>::md5sum(), Spat::md5sum());
+        assert_eq!(Checked::<Spat>::msg_type(), Spat::msg_type());
+        assert_eq!(Checked::<Spat>::msg_definition(), Spat::msg_definition());
+        assert_eq!(CheckedService::<SetPlan>::md5sum(), SetPlan::md5sum());
+        assert_eq!(CheckedService::<SetPlan>::msg_type(), SetPlan::msg_type());
+        // As rosrust hands it over: the length prefix, then the fields.
+        let framed = |b: &[u8]| {
+            let mut f = (b.len() as u32).to_le_bytes().to_vec();
+            f.extend_from_slice(b);
+            f
+        };
+        let good = bytes(&spat());
+        assert_eq!(
+            Checked::<Spat>::decode_slice(&framed(&good)).unwrap().0,
+            spat()
+        );
+        // The signature is the last field: say 4 GB of it (rosrust would
+        // reserve them before reading).
+        let mut evil = good[..good.len() - 64 - 4].to_vec();
+        evil.extend_from_slice(&u32::MAX.to_le_bytes());
+        evil.extend_from_slice(&[7; 64]);
+        let e = Checked::<Spat>::decode_slice(&framed(&evil)).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::UnexpectedEof);
+        assert!(
+            e.to_string().contains("said 4294967295 bytes, 64 came"),
+            "{e}"
+        );
+        // A service's request comes on its connection's stream: exactly
+        // the request is read, not what follows it (nor to its end).
+        let req = SetPlanReq {
+            mode: "crosswalk".into(),
+            green_s: 25.0,
+            red_s: 25.0,
+        };
+        let mut stream = bytes(&req);
+        let len = stream.len();
+        stream.extend_from_slice(b"the next request");
+        let mut r = std::io::Cursor::new(&stream);
+        assert_eq!(Checked::<SetPlanReq>::decode(&mut r).unwrap().0, req);
+        assert_eq!(r.position() as usize, len);
+        let mut evil = bytes(&req);
+        evil[..4].copy_from_slice(&u32::MAX.to_le_bytes());
+        assert!(Checked::<SetPlanReq>::decode(&evil[..]).is_err());
     }
 
     #[test]
