@@ -148,11 +148,11 @@ pub const PLATOON_GAP_M: f64 = crate::following::MIN_GAP_M;
 pub enum ExperimentError {
     #[error(transparent)]
     Sim(#[from] SimError),
-    #[error("light config {config}: {source}")]
+    // The reason in the message, not as a `source` too (said twice).
+    #[error("light config {config}: {error}")]
     Plan {
         config: LightConfig,
-        #[source]
-        source: rsu::PlanError,
+        error: rsu::PlanError,
     },
     #[error("the course has no intersection: nothing to start the cars at")]
     NoIntersection,
@@ -246,7 +246,7 @@ pub fn run_traffic(
 ) -> Result<(Vec<Run>, Vec<LaneQueue>), ExperimentError> {
     let plan = config
         .plan(course)
-        .map_err(|source| ExperimentError::Plan { config, source })?;
+        .map_err(|error| ExperimentError::Plan { config, error })?;
     let route = waypoints::Route::new(course)
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
     let n = traffic.cars_per_lane.max(1);

@@ -15,12 +15,10 @@ use crate::validate::{validate, Problem};
 /// Why a YAML file could not be turned into a value.
 #[derive(Debug, thiserror::Error)]
 pub enum YamlError {
-    #[error("{path}: cannot read: {source}")]
-    Io {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
+    // The reason is in the message (not a `source` too, which would say
+    // it twice in an error chain).
+    #[error("{path}: cannot read: {error}")]
+    Io { path: String, error: std::io::Error },
     #[error("{path}:{line}:{column}: {message}")]
     Syntax {
         path: String,
@@ -89,9 +87,9 @@ pub fn to_string<T: Serialize>(value: &T) -> Result<String, YamlError> {
 
 /// Read a file as text, naming it on failure.
 pub fn read(path: &Path) -> Result<String, YamlError> {
-    std::fs::read_to_string(path).map_err(|source| YamlError::Io {
+    std::fs::read_to_string(path).map_err(|error| YamlError::Io {
         path: path.display().to_string(),
-        source,
+        error,
     })
 }
 
@@ -99,9 +97,9 @@ pub fn read(path: &Path) -> Result<String, YamlError> {
 /// then renamed over the target, so a crash leaves the old file or the new.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), YamlError> {
     use std::io::Write;
-    let io = |source| YamlError::Io {
+    let io = |error| YamlError::Io {
         path: path.display().to_string(),
-        source,
+        error,
     };
     let mut tmp = PathBuf::from(path);
     let mut name = path.file_name().unwrap_or_default().to_os_string();

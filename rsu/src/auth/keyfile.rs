@@ -18,10 +18,11 @@ pub const PUBLIC_FILE: &str = "spat.pub";
 /// What went wrong with a key file.
 #[derive(Debug, thiserror::Error)]
 pub enum KeyError {
-    #[error("{path}: {source}")]
+    // The reason in the message, not as a `source` too (said twice).
+    #[error("{path}: {error}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("{path}: expected {what} as 64 hex digits on one line")]
     Format { path: PathBuf, what: &'static str },
@@ -38,9 +39,9 @@ pub enum KeyError {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> KeyError + '_ {
-    move |source| KeyError::Io {
+    move |error| KeyError::Io {
         path: path.to_owned(),
-        source,
+        error,
     }
 }
 

@@ -55,4 +55,6 @@ fn a_bad_scenario_is_refused_before_anything_starts() {
     let (ok, _, err) = station(&["console", "/no/such/launch.yaml"]);
     assert!(!ok);
     assert!(err.contains("/no/such/launch.yaml: cannot read"), "{err}");
+    // The reason once, not once per link of the error chain.
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
 }
