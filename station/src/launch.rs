@@ -38,11 +38,12 @@ pub const BUILTIN: [(&str, &str); 3] = [
 pub const DEFAULT_SCENARIO: &str = "builtin:sim-crosswalk";
 
 /// Where the ROS master comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MasterMode {
     /// Hosted by the first process (the simulator, or else the RSU) when
-    /// none answers at `ROS_MASTER_URI`.
+    /// none answers at `ROS_MASTER_URI`; the default.
+    #[default]
     Embedded,
     /// An existing master at `ROS_MASTER_URI` (roscore).
     Existing,
@@ -182,11 +183,23 @@ pub struct RestartEntry {
     pub max_restarts: u32,
 }
 
+impl Default for RestartEntry {
+    /// A launch file that says nothing of restarts: a crashed node is
+    /// started again, three times in a row at most (the shipped scenarios').
+    fn default() -> Self {
+        Self {
+            on_failure: true,
+            max_restarts: 3,
+        }
+    }
+}
+
 /// A launch file, as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaunchFile {
     pub name: String,
+    #[serde(default)]
     pub master: MasterMode,
     /// A course file, or `builtin:campus-lot`.
     pub course: String,
@@ -195,6 +208,7 @@ pub struct LaunchFile {
     #[serde(default)]
     pub sim: Option<Sim>,
     pub vehicles: Vec<VehicleEntry>,
+    #[serde(default)]
     pub restart: RestartEntry,
     /// Options for every ssh connection (`-i KEY`, `-p PORT`, ...).
     #[serde(default)]

@@ -366,3 +366,19 @@ fn a_car_that_starts_its_own_node_is_shown_but_not_started() {
         "{err}"
     );
 }
+
+#[test]
+fn a_short_launch_file_takes_the_embedded_master_and_the_default_restarts() {
+    let text = "name: mine\ncourse: builtin:campus-lot\n\
+                light: { mode: crosswalk, green_s: 25, red_s: 25 }\n\
+                sim: { speed_factor: 10, laps: 2 }\n\
+                vehicles:\n  - { name: car1, lane: northbound, driver: glide }\n";
+    let l = Launch::parse(text, "mine.yaml", None).unwrap();
+    assert_eq!(l.file.master, MasterMode::Embedded);
+    assert_eq!(l.file.restart, RestartEntry::default());
+    assert_eq!(
+        l.file.restart,
+        builtin("sim-crosswalk").file.restart,
+        "the shipped scenarios' restarts"
+    );
+}
