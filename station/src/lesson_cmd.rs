@@ -888,6 +888,9 @@ pub fn solution(work: &Work, n: u8) -> Result<String> {
 /// One row of the instructor's report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReportRow {
+    /// Who the work folder is (`--student`, else the login name), so the
+    /// instructor's joined files still say whose row each is.
+    pub student: String,
     pub lesson: u8,
     pub title: String,
     pub passed: bool,
@@ -898,12 +901,22 @@ pub struct ReportRow {
     pub first_pass_s: Option<f64>,
 }
 
-/// The report's rows, every lesson.
-pub fn report_rows(work: &Work) -> Result<Vec<ReportRow>> {
+/// Who a report is of when `--student` does not say: the login name.
+#[must_use]
+pub fn default_student() -> String {
+    ["USER", "LOGNAME"]
+        .iter()
+        .find_map(|v| std::env::var(v).ok().filter(|s| !s.is_empty()))
+        .unwrap_or_else(|| "student".to_owned())
+}
+
+/// The report's rows, every lesson, of `student`.
+pub fn report_rows(work: &Work, student: &str) -> Result<Vec<ReportRow>> {
     Ok(work
         .progress()?
         .into_iter()
         .map(|(l, p)| ReportRow {
+            student: student.to_owned(),
             lesson: l.number,
             title: l.title.to_owned(),
             passed: p.passed,
@@ -918,18 +931,20 @@ pub fn report_rows(work: &Work) -> Result<Vec<ReportRow>> {
         .collect())
 }
 
-/// `station lesson report`: CSV or JSON.
-pub fn report(work: &Work, json: bool) -> Result<String> {
-    let rows = report_rows(work)?;
+/// `station lesson report`: CSV or JSON, every row naming `student`.
+pub fn report(work: &Work, json: bool, student: &str) -> Result<String> {
+    let rows = report_rows(work, student)?;
     if json {
         return serde_json::to_string_pretty(&rows).context("encoding the report");
     }
-    let mut s =
-        String::from("lesson,title,passed,attempts,best_tests,best_abs_accel,first_pass_s\n");
+    let mut s = String::from(
+        "student,lesson,title,passed,attempts,best_tests,best_abs_accel,first_pass_s\n",
+    );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},\"{}\",{},{},{},{},{}",
+            "\"{}\",{},\"{}\",{},{},{},{},{}",
+            r.student.replace('"', "\"\""),
             r.lesson,
             r.title.replace('"', "\"\""),
             r.passed,

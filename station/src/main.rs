@@ -186,10 +186,13 @@ enum LessonCmd {
     Check,
     /// The instructor's export: per lesson passed, attempts, best scores,
     /// time to the first pass (CSV, or JSON with --json).
-    #[command(after_help = "Example: station lesson report --json > alice.json")]
+    #[command(after_help = "Example: station lesson report --student alice --json > alice.json")]
     Report {
         #[arg(long)]
         json: bool,
+        /// The name on every row (default: the login name).
+        #[arg(long)]
+        student: Option<String>,
     },
 }
 
@@ -502,7 +505,10 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
         LessonCmd::Hint { n } => (l::hint(&work()?, n)?, true),
         LessonCmd::Reset { n } => (l::reset(&work()?, n)?, true),
         LessonCmd::Solution { n } => (l::solution(&work()?, n)?, true),
-        LessonCmd::Report { json } => (l::report(&work()?, json)?, true),
+        LessonCmd::Report { json, student } => (
+            l::report(&work()?, json, &student.unwrap_or_else(l::default_student))?,
+            true,
+        ),
     };
     emit(&text);
     Ok(ok)

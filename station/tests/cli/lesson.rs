@@ -100,7 +100,15 @@ fn the_report_lists_exactly_the_lessons_passed() {
     }
     // A failing attempt at another lesson counts as an attempt, not a pass.
     assert!(!run(&dir, 6).0);
-    let (ok, json, err) = station(&["lesson", "report", "--json", "--dir", &d]);
+    let (ok, json, err) = station(&[
+        "lesson",
+        "report",
+        "--json",
+        "--student",
+        "alice",
+        "--dir",
+        &d,
+    ]);
     assert!(ok, "{err}");
     let rows: Vec<serde_json::Value> = serde_json::from_str(&json).expect("a JSON report");
     assert_eq!(rows.len(), lessons::LESSONS.len());
@@ -111,10 +119,20 @@ fn the_report_lists_exactly_the_lessons_passed() {
         .collect();
     assert_eq!(passed, [2, 5]);
     assert_eq!(rows[5]["attempts"], 1);
+    assert!(rows.iter().all(|r| r["student"] == "alice"), "{json}");
     assert!(rows[1]["first_pass_s"].as_f64().is_some_and(|t| t >= 0.0));
-    let (ok, csv, _) = station(&["lesson", "report", "--dir", &d]);
+    let (ok, csv, _) = station(&["lesson", "report", "--student", "bob \"b\"", "--dir", &d]);
     assert!(ok);
-    assert!(csv.starts_with("lesson,title,passed,attempts"), "{csv}");
+    assert!(
+        csv.starts_with("student,lesson,title,passed,attempts"),
+        "{csv}"
+    );
+    assert!(
+        csv.lines()
+            .nth(1)
+            .is_some_and(|l| l.starts_with("\"bob \"\"b\"\"\",1,")),
+        "{csv}"
+    );
     assert_eq!(
         csv.lines().filter(|l| l.contains(",true,")).count(),
         2,
