@@ -471,7 +471,7 @@ fn run_tests(exe: &Path) -> Result<TestRun> {
             }
             said.push_str(line);
             if line == "not yet implemented" {
-                said.push_str(" (a `todo!()` is still there: it is yours to write)");
+                said.push_str(" (a TODO still stands here: this part is yours to write)");
             }
             said.push('\n');
         }
@@ -1198,7 +1198,7 @@ mod tests {
                 "line 40: 25/25 at 3 s: expected 22\n".to_owned()
             )]
         );
-        // A `todo!()` the student has not reached yet says so.
+        // A TODO the student has not filled in yet says so.
         std::fs::write(
             &fake,
             "#!/bin/sh\ncat <<'X'\ntest tests::c ... FAILED\n\nfailures:\n\n---- tests::c stdout ----\n\nthread 'tests::c' (7) panicked at 01_haversine.rs:20:5:\nnot yet implemented\n\nfailures:\n    tests::c\n\ntest result: FAILED. 0 passed; 1 failed\nX\nexit 101\n",
@@ -1209,7 +1209,7 @@ mod tests {
             t.failures,
             [(
                 "tests::c".to_owned(),
-                "line 20: not yet implemented (a `todo!()` is still there: it is yours to write)\n"
+                "line 20: not yet implemented (a TODO still stands here: this part is yours to write)\n"
                     .to_owned()
             )]
         );
