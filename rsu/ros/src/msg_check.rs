@@ -11,7 +11,7 @@
 //! [`Checked`] puts the check in front of rosrust's own decoding: every
 //! subscription and service of the nodes goes through it
 //! ([`crate::node::subscribe`], [`crate::node::service`]); the station's
-//! console link and its bag reader use [`Decoder`] and [`decode`].
+//! console link and its bag reader use [`decode`].
 
 use std::marker::PhantomData;
 
@@ -138,7 +138,9 @@ impl Schema {
 
     /// Whether `data` is exactly one message of this type.
     pub fn check(&self, data: &[u8]) -> Result<()> {
-        let end = self.walk(0, data, 0, 0)?;
+        let mut r = std::io::Cursor::new(data);
+        self.read(&mut r)?;
+        let end = r.position() as usize;
         if end == data.len() {
             Ok(())
         } else {
@@ -203,6 +205,9 @@ impl Schema {
                         copy(r, len, out)?;
                     }
                 }
+                // An element of a type with no fields takes no bytes: a
+                // count of them costs nothing to read (and no loop of 4e9).
+                Ty::Msg(m) if self.msgs[m].is_empty() => {}
                 Ty::Msg(m) => {
                     for _ in 0..count {
                         self.read_msg(m, r, out, depth + 1)?;
@@ -211,96 +216,6 @@ impl Schema {
             }
         }
         Ok(())
-    }
-
-    fn walk(&self, msg: usize, data: &[u8], mut at: usize, depth: usize) -> Result<usize> {
-        if depth > MAX_DEPTH {
-            return Err(anyhow!("nested deeper than {MAX_DEPTH}"));
-        }
-        let u32_at = |at: usize| -> Result<usize> {
-            data.get(at..at + 4)
-                .and_then(|b| b.try_into().ok())
-                .map(|b| u32::from_le_bytes(b) as usize)
-                .ok_or_else(|| anyhow!("ends at byte {at}, inside a length"))
-        };
-        let need = |at: usize, n: usize| -> Result<usize> {
-            at.checked_add(n)
-                .filter(|&e| e <= data.len())
-                .ok_or_else(|| {
-                    anyhow!(
-                        "says {n} bytes at byte {at}; {} are there",
-                        data.len().saturating_sub(at)
-                    )
-                })
-        };
-        for f in &self.msgs[msg] {
-            let count = match f.count {
-                Count::One => 1,
-                Count::Fixed(n) => n,
-                Count::Var => {
-                    let n = u32_at(at)?;
-                    at += 4;
-                    n
-                }
-            };
-            let left = data.len().saturating_sub(at);
-            match f.ty {
-                Ty::Fixed(size) => {
-                    let n = count
-                        .checked_mul(size)
-                        .ok_or_else(|| anyhow!("an array of {count} at byte {at}"))?;
-                    at = need(at, n)?;
-                }
-                Ty::Str => {
-                    // Each string takes its 4-byte length at least.
-                    if count > left / 4 {
-                        return Err(anyhow!("{count} strings in {left} bytes at byte {at}"));
-                    }
-                    for _ in 0..count {
-                        let len = u32_at(at)?;
-                        at = need(at + 4, len)?;
-                    }
-                }
-                Ty::Msg(m) => {
-                    // Each element takes a byte at least (the station reads
-                    // no empty message type).
-                    if count > left {
-                        return Err(anyhow!("{count} elements in {left} bytes at byte {at}"));
-                    }
-                    for _ in 0..count {
-                        at = self.walk(m, data, at, depth + 1)?;
-                    }
-                }
-            }
-        }
-        Ok(at)
-    }
-}
-
-/// Decodes `T` from bytes checked against its own definition first.
-#[derive(Debug, Clone)]
-pub struct Decoder<T> {
-    schema: Schema,
-    _t: PhantomData<fn() -> T>,
-}
-
-impl<T: rosrust::Message> Decoder<T> {
-    /// # Panics
-    /// Not on anything from outside: the definition is the type's own
-    /// (checked by this module's tests for every type the station reads).
-    pub fn new() -> Result<Self> {
-        Ok(Self {
-            schema: Schema::parse(&T::msg_definition())?,
-            _t: PhantomData,
-        })
-    }
-
-    /// A message as it travels (its fields, no length prefix).
-    pub fn decode(&self, bytes: &[u8]) -> Result<T> {
-        self.schema
-            .check(bytes)
-            .map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))?;
-        T::decode(bytes).map_err(|e| anyhow!("not a {}: {e}", T::msg_type()))
     }
 }
 
@@ -447,8 +362,7 @@ mod tests {
     #[test]
     fn every_type_the_station_reads_checks_its_own_messages() {
         fn round<T: rosrust::Message + PartialEq + std::fmt::Debug>(m: &T) {
-            let d = Decoder::<T>::new().unwrap();
-            assert_eq!(&d.decode(&bytes(m)).unwrap(), m);
+            assert_eq!(&decode::<T>(&bytes(m)).unwrap(), m);
         }
         round(&spat());
         round(&VehicleStatus {
@@ -524,7 +438,6 @@ mod tests {
 
     #[test]
     fn a_crafted_length_is_an_error_not_an_abort() {
-        let d = Decoder::<Spat>::new().unwrap();
         let good = bytes(&spat());
         // The groups' count sits after the header, the strings, the
         // phase count and the cycle: find it by its value (2).
@@ -535,17 +448,17 @@ mod tests {
         for evil in [u32::MAX, 1 << 28, 3] {
             let mut b = good.clone();
             b[at..at + 4].copy_from_slice(&evil.to_le_bytes());
-            assert!(d.decode(&b).is_err(), "{evil}");
+            assert!(decode::<Spat>(&b).is_err(), "{evil}");
         }
-        let s = Decoder::<std_msgs::String>::new().unwrap();
-        assert!(s.decode(&u32::MAX.to_le_bytes()).is_err());
-        assert!(s.decode(&[1, 0, 0]).is_err());
+        let s = decode::<std_msgs::String>;
+        assert!(s(&u32::MAX.to_le_bytes()).is_err());
+        assert!(s(&[1, 0, 0]).is_err());
         // Trailing bytes are not a message either.
         let mut long = bytes(&std_msgs::String { data: "x".into() });
         long.push(0);
-        assert!(s.decode(&long).is_err());
+        assert!(s(&long).is_err());
         for cut in 0..good.len() {
-            assert!(d.decode(&good[..cut]).is_err(), "cut at {cut}");
+            assert!(decode::<Spat>(&good[..cut]).is_err(), "cut at {cut}");
         }
     }
 }

@@ -55,10 +55,6 @@ impl Topics {
         cb: impl Fn(T) + Send + 'static,
     ) {
         let to_bag = tap.and_then(|t| t.on(topic));
-        // Our own type's definition: it parses (a test checks each).
-        let Ok(decoder) = ros_glue::msg_check::Decoder::<T>::new() else {
-            return;
-        };
         self.0.push((
             crate::tcpros::Topic::of::<T>(topic),
             Box::new(move |bytes: &[u8]| {
@@ -67,7 +63,7 @@ impl Topics {
                 }
                 // Checked before decoding: a rogue publisher's lengths do
                 // not reach rosrust's decoder.
-                if let Ok(m) = decoder.decode(bytes) {
+                if let Ok(m) = ros_glue::msg_check::decode::<T>(bytes) {
                     cb(m);
                 }
             }),
@@ -218,11 +214,11 @@ pub fn connect(
 pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) {
     let tx = tx.clone();
     std::thread::spawn(move || {
-        let req = SetPlanReq {
+        let req = Checked(SetPlanReq {
             mode: mode.name().to_owned(),
             green_s,
             red_s,
-        };
+        });
         let call = |name: &str, wait: Duration| -> Result<(bool, String)> {
             rosrust::wait_for_service(name, Some(wait))
                 .map_err(|e| anyhow!("waiting for service {name}: {e}"))?;
@@ -230,7 +226,7 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
             let client = rosrust::client::<CheckedService<SetPlan>>(name)
                 .map_err(|e| anyhow!("connecting to service {name}: {e}"))?;
             let Checked(res) = client
-                .req(&Checked(req.clone()))
+                .req(&req)
                 .map_err(|e| anyhow!("calling service {name}: {e}"))?
                 .map_err(|e| anyhow!("service {name} failed: {e}"))?;
             Ok((res.ok, res.message))

@@ -40,11 +40,6 @@ fn run(station: &Path, dir: &Path, n: u8) -> Result<f64, String> {
     Ok(took)
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let edits = (system_tests::bench_arg("--edits", 5.0) as usize).max(1);
     let station = std::env::current_exe()?.with_file_name("station");
@@ -79,10 +74,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Kind::Driving => "driving",
             Kind::Node => "node",
         };
-        println!(
-            "{n:<4} {kind:<8} {first:>12.2} {:>12.2} {max:>10.2}",
-            median(&mut times)
-        );
+        let median = vehicle::metrics::median(&mut times).unwrap_or(f64::NAN);
+        println!("{n:<4} {kind:<8} {first:>12.2} {median:>12.2} {max:>10.2}");
         let _ = std::fs::remove_dir_all(&dir);
     }
     Ok(())
