@@ -204,17 +204,7 @@ impl fmt::Display for Counts {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "verified {}", self.accepted)?;
         if self.refused_total() > 0 {
-            let parts: Vec<String> = Rejection::ALL
-                .iter()
-                .filter(|r| self.refused(**r) > 0)
-                .map(|r| format!("{} {}", r.word(), self.refused(*r)))
-                .collect();
-            write!(
-                f,
-                ", refused {} ({})",
-                self.refused_total(),
-                parts.join(", ")
-            )?;
+            write!(f, ", {}", self.refusals())?;
         }
         Ok(())
     }
@@ -263,13 +253,10 @@ impl Verifier {
         now_s: f64,
     ) -> Result<(), Rejection> {
         let verdict = self.verdict(claim, unsigned, now_s);
-        match verdict {
-            Ok(()) => {
-                self.counts.accepted += 1;
-                self.last = Some((claim.seq, now_s));
-            }
-            Err(why) => self.counts.refused[why as usize] += 1,
+        if verdict.is_ok() {
+            self.last = Some((claim.seq, now_s));
         }
+        self.counts.count(verdict);
         verdict
     }
 
@@ -281,14 +268,7 @@ impl Verifier {
             return Err(Rejection::UnknownKey);
         }
         let sig = <[u8; 64]>::try_from(claim.signature).map_err(|_| Rejection::Malformed)?;
-        let ahead = claim.stamp_s - now_s;
-        // A stamp that is not a number is no time at all: refused.
-        if ahead.is_nan() || ahead > MAX_AHEAD_S {
-            return Err(Rejection::Future);
-        }
-        if -ahead > MAX_AGE_S {
-            return Err(Rejection::Stale);
-        }
+        timely(claim.stamp_s, now_s)?;
         self.key
             .verify_strict(&signed_bytes(unsigned), &Signature::from_bytes(&sig))
             .map_err(|_| Rejection::Forged)?;
@@ -298,6 +278,48 @@ impl Verifier {
             }
         }
         Ok(())
+    }
+}
+
+/// Whether a message stamped `stamp_s` is news at `now_s` (the receiver's
+/// clock): not more than [`MAX_AGE_S`] old, nor more than [`MAX_AHEAD_S`]
+/// ahead. A stamp that is not a number is no time at all (future); a
+/// missing stamp (0) is stale. Signed or not, a SPaT that fails this says
+/// nothing about now: an RSU that published before it knew the time, a
+/// replay, a sender whose clock is wrong.
+pub fn timely(stamp_s: f64, now_s: f64) -> Result<(), Rejection> {
+    let ahead = stamp_s - now_s;
+    if ahead.is_nan() || ahead > MAX_AHEAD_S {
+        return Err(Rejection::Future);
+    }
+    if -ahead > MAX_AGE_S {
+        return Err(Rejection::Stale);
+    }
+    Ok(())
+}
+
+/// Counts a receiver keeps without a key: only [`timely`] is checked.
+impl Counts {
+    /// Count `verdict`.
+    pub fn count(&mut self, verdict: Result<(), Rejection>) {
+        match verdict {
+            Ok(()) => self.accepted += 1,
+            Err(why) => self.refused[why as usize] += 1,
+        }
+    }
+
+    /// `refused 3 (stale 3)`, or "" when nothing was refused.
+    #[must_use]
+    pub fn refusals(&self) -> String {
+        if self.refused_total() == 0 {
+            return String::new();
+        }
+        let parts: Vec<String> = Rejection::ALL
+            .iter()
+            .filter(|r| self.refused(**r) > 0)
+            .map(|r| format!("{} {}", r.word(), self.refused(*r)))
+            .collect();
+        format!("refused {} ({})", self.refused_total(), parts.join(", "))
     }
 }
 

@@ -6,7 +6,9 @@
 
 use std::time::Duration;
 
-use crate::plan::{Phase, PlanError, SignalPlan};
+use serde::{Deserialize, Serialize};
+
+use crate::plan::{Phase, PlanConfig, PlanError, SignalPlan};
 use crate::spat::{GroupTiming, Spat};
 
 /// An accepted edit, with the phases it will run and where it enters them.
@@ -34,6 +36,51 @@ pub struct Controller {
 
 fn cycle_of(phases: &[Phase]) -> Option<Duration> {
     phases.iter().map(|p| p.duration).sum()
+}
+
+/// Everything a [`Controller`] needs to go on where it was: the plan in
+/// force, the phase it is in and since when, the phases begun, and an
+/// accepted edit still waiting for its boundary. What a restarted RSU
+/// reads back, so its cycle and the operator's edit survive the restart.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    pub plan: PlanConfig,
+    pub phase_index: usize,
+    /// Start of that phase, ns on the controller's time line.
+    pub phase_start_ns: u64,
+    pub phase_count: u64,
+    #[serde(default)]
+    pub pending: Option<PendingCheckpoint>,
+}
+
+/// An accepted edit in a [`Checkpoint`]: its plan and the phase it enters at.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PendingCheckpoint {
+    pub plan: PlanConfig,
+    pub first_phase: usize,
+}
+
+/// Why a [`Checkpoint`] cannot be resumed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ResumeError {
+    #[error("{field}: {source}")]
+    Plan {
+        field: &'static str,
+        source: PlanError,
+    },
+    #[error("{field}: {value} is not a phase of the plan (it has {phases})")]
+    Phase {
+        field: &'static str,
+        value: usize,
+        phases: usize,
+    },
+    #[error("pending.plan.groups: {asked:?} are not the groups in force {have:?}")]
+    Groups {
+        have: Vec<String>,
+        asked: Vec<String>,
+    },
 }
 
 impl Controller {
@@ -160,6 +207,74 @@ impl Controller {
         }
     }
 
+    /// Where the controller is, to [`resume`](Self::resume) from.
+    #[must_use]
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            plan: self.plan.config().clone(),
+            phase_index: self.index,
+            phase_start_ns: u64::try_from(self.phase_start.as_nanos()).unwrap_or(u64::MAX),
+            phase_count: self.count,
+            pending: self.pending.as_ref().map(|p| PendingCheckpoint {
+                plan: p.plan.config().clone(),
+                first_phase: p.first,
+            }),
+        }
+    }
+
+    /// A controller exactly where `cp` left one: every plan validated again
+    /// (the safety floors too), every phase index within its plan.
+    pub fn resume(cp: Checkpoint) -> Result<Self, ResumeError> {
+        let plan = SignalPlan::new(cp.plan).map_err(|source| ResumeError::Plan {
+            field: "plan",
+            source,
+        })?;
+        let phases = plan.phases();
+        if cp.phase_index >= phases.len() {
+            return Err(ResumeError::Phase {
+                field: "phase_index",
+                value: cp.phase_index,
+                phases: phases.len(),
+            });
+        }
+        let pending = cp
+            .pending
+            .map(|p| {
+                let next = SignalPlan::new(p.plan).map_err(|source| ResumeError::Plan {
+                    field: "pending.plan",
+                    source,
+                })?;
+                if next.groups() != plan.groups() {
+                    return Err(ResumeError::Groups {
+                        have: plan.groups().to_vec(),
+                        asked: next.groups().to_vec(),
+                    });
+                }
+                let next_phases = next.phases();
+                if p.first_phase >= next_phases.len() {
+                    return Err(ResumeError::Phase {
+                        field: "pending.first_phase",
+                        value: p.first_phase,
+                        phases: next_phases.len(),
+                    });
+                }
+                Ok(Pending {
+                    plan: next,
+                    phases: next_phases,
+                    first: p.first_phase,
+                })
+            })
+            .transpose()?;
+        Ok(Self {
+            plan,
+            phases,
+            pending,
+            index: cp.phase_index,
+            phase_start: Duration::from_nanos(cp.phase_start_ns),
+            count: cp.phase_count,
+        })
+    }
+
     /// The phases after the current one, with a pending edit applied at the
     /// next boundary exactly as [`advance`](Self::advance) applies it.
     fn upcoming(&self) -> impl Iterator<Item = &Phase> + '_ {
@@ -274,6 +389,57 @@ mod tests {
             (R, Some(s(5.0)), Some(s(25.0)))
         );
         assert_eq!(spat.seq, 1);
+    }
+
+    /// A controller resumed from its checkpoint, at any moment and with an
+    /// edit pending or not, shows what the original shows from then on.
+    #[test]
+    fn a_resumed_controller_goes_on_exactly_where_it_was() {
+        for mode in [Mode::Crosswalk, Mode::FourWay] {
+            for (t_cp, edit) in [(3.0, None), (37.0, Some(s(31.0))), (90.5, Some(s(90.0)))] {
+                let mut a = Controller::new(plan(mode, 25.0, 5.0), s(1.0));
+                if let Some(at) = edit {
+                    a.edit(plan(mode, 12.0, 6.0), at).unwrap();
+                }
+                a.advance(s(t_cp));
+                let cp = a.checkpoint();
+                assert_eq!(cp.pending.is_some(), a.pending().is_some());
+                let text = serde_json::to_string(&cp).unwrap();
+                let mut b = Controller::resume(serde_json::from_str(&text).unwrap()).unwrap();
+                for k in 0..400 {
+                    let t = s(t_cp + f64::from(k) * 0.7);
+                    assert_eq!(
+                        a.snapshot(t),
+                        b.snapshot(t),
+                        "{mode:?}, checkpoint at {t_cp} s, edit {edit:?}: differs at {t:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_that_does_not_fit_its_plan_is_refused_by_field() {
+        let c = Controller::new(plan(Mode::FourWay, 25.0, 5.0), Duration::ZERO);
+        let mut cp = c.checkpoint();
+        cp.phase_index = 9;
+        assert_eq!(
+            Controller::resume(cp.clone()).unwrap_err().to_string(),
+            "phase_index: 9 is not a phase of the plan (it has 4)"
+        );
+        cp.phase_index = 0;
+        cp.plan.green_s = 0.5;
+        let e = Controller::resume(cp.clone()).unwrap_err().to_string();
+        assert!(e.starts_with("plan: green_s: 0.5 s is under"), "{e}");
+        cp.plan.green_s = 25.0;
+        let mut other = cp.plan.clone();
+        other.groups = vec!["a".into(), "b".into()];
+        cp.pending = Some(PendingCheckpoint {
+            plan: other,
+            first_phase: 0,
+        });
+        let e = Controller::resume(cp).unwrap_err().to_string();
+        assert!(e.starts_with("pending.plan.groups:"), "{e}");
     }
 
     #[test]

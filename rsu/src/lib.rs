@@ -33,3 +33,5 @@ pub mod light_link;
 pub mod node;
 #[cfg(feature = "ros")]
 pub mod ros;
+#[cfg(feature = "ros")]
+pub mod state_file;

@@ -6,7 +6,7 @@
 
 use std::time::Duration;
 
-use crate::controller::Controller;
+use crate::controller::{Checkpoint, Controller, ResumeError};
 use crate::plan::{Mode, PlanConfig, PlanError, SignalPlan, UnknownMode};
 use crate::spat::Spat;
 
@@ -58,6 +58,8 @@ pub enum Refused {
     Plan(#[from] PlanError),
     #[error("mode: {0}")]
     Mode(#[from] UnknownMode),
+    #[error("the parameters only show the plan on a real lot (anyone on the network can set them): edit it from the station (`~set_plan`)")]
+    ShowOnly,
     #[error("{param}: {value} is not {expected}")]
     Param {
         param: &'static str,
@@ -164,6 +166,19 @@ impl Light {
         }
     }
 
+    /// Go on from a checkpoint (a restarted RSU).
+    pub fn resume(cp: Checkpoint) -> Result<Self, ResumeError> {
+        Ok(Self {
+            controller: Controller::resume(cp)?,
+        })
+    }
+
+    /// Where the light is, for [`resume`](Self::resume).
+    #[must_use]
+    pub fn checkpoint(&self) -> Checkpoint {
+        self.controller.checkpoint()
+    }
+
     #[must_use]
     pub fn controller(&self) -> &Controller {
         &self.controller
@@ -210,10 +225,19 @@ impl Light {
     }
 
     /// Compare the parameters with the latest plan and act on a
-    /// difference: an edit, or a refusal that says what to restore.
-    pub fn reconcile(&mut self, params: &Params, now: Duration) -> Reconciled {
+    /// difference: an edit, or a refusal that says what to restore. With
+    /// `show_only` the parameters only show the plan: any change is put
+    /// back (the parameter server cannot say who made it, so on a real lot
+    /// only the `~set_plan` service, which can, edits the light).
+    pub fn reconcile(&mut self, params: &Params, now: Duration, show_only: bool) -> Reconciled {
         if *params == Params::of(self.latest()) {
             return Reconciled::Unchanged;
+        }
+        if show_only {
+            return Reconciled::Refused {
+                why: Refused::ShowOnly,
+                restore: self.latest().clone(),
+            };
         }
         let edit = (|| {
             Ok(Edit {
@@ -314,14 +338,14 @@ mod tests {
     fn parameters_that_show_the_plan_change_nothing() {
         let mut l = light();
         let p = Params::of(l.latest());
-        assert_eq!(l.reconcile(&p, S), Reconciled::Unchanged);
+        assert_eq!(l.reconcile(&p, S, false), Reconciled::Unchanged);
         // An integer parameter (`rosparam set /rsu/green_s 25`) is a number.
         let p = params(
             ParamValue::Number(25.0),
             ParamValue::Number(25.0),
             "crosswalk",
         );
-        assert_eq!(l.reconcile(&p, S), Reconciled::Unchanged);
+        assert_eq!(l.reconcile(&p, S, false), Reconciled::Unchanged);
     }
 
     #[test]
@@ -332,7 +356,7 @@ mod tests {
             ParamValue::Number(10.0),
             "four-way",
         );
-        let Reconciled::Accepted(a) = l.reconcile(&p, S) else {
+        let Reconciled::Accepted(a) = l.reconcile(&p, S, false) else {
             panic!("accepted")
         };
         assert_eq!(a.plan.mode, Mode::FourWay);
@@ -341,7 +365,7 @@ mod tests {
             Some((40.0, 10.0))
         );
         // The same parameters, read again, are the pending plan: no edit.
-        assert_eq!(l.reconcile(&p, 2 * S), Reconciled::Unchanged);
+        assert_eq!(l.reconcile(&p, 2 * S, false), Reconciled::Unchanged);
     }
 
     #[test]
@@ -352,7 +376,10 @@ mod tests {
             ParamValue::Number(25.0),
             "crosswalk",
         );
-        assert!(matches!(l.reconcile(&accepted, S), Reconciled::Accepted(_)));
+        assert!(matches!(
+            l.reconcile(&accepted, S, false),
+            Reconciled::Accepted(_)
+        ));
         let cases = [
             (
                 params(
@@ -387,7 +414,7 @@ mod tests {
             ),
         ];
         for (p, want) in cases {
-            let Reconciled::Refused { why, restore } = l.reconcile(&p, 2 * S) else {
+            let Reconciled::Refused { why, restore } = l.reconcile(&p, 2 * S, false) else {
                 panic!("refused: {p:?}")
             };
             assert_eq!(why.to_string(), want);
@@ -397,5 +424,44 @@ mod tests {
             assert_eq!(l.pending().map(|c| c.green_s), Some(30.0));
             assert_eq!(l.current().green_s, 25.0);
         }
+    }
+
+    #[test]
+    fn parameters_that_only_show_the_plan_put_any_change_back() {
+        let mut l = light();
+        let valid = params(
+            ParamValue::Number(12.0),
+            ParamValue::Number(25.0),
+            "crosswalk",
+        );
+        let Reconciled::Refused { why, restore } = l.reconcile(&valid, S, true) else {
+            panic!("a valid change is put back too")
+        };
+        assert_eq!(why, Refused::ShowOnly);
+        assert_eq!(restore.green_s, 25.0);
+        assert_eq!((l.current().green_s, l.pending()), (25.0, None));
+        assert_eq!(
+            l.reconcile(&Params::of(l.latest()), S, true),
+            Reconciled::Unchanged
+        );
+    }
+
+    #[test]
+    fn a_resumed_light_keeps_the_pending_edit_and_the_plan_in_force() {
+        let mut l = light();
+        l.edit(
+            Edit {
+                mode: Mode::Crosswalk,
+                green_s: 12.0,
+                red_s: 25.0,
+            },
+            10 * S,
+        )
+        .unwrap();
+        let mut r = Light::resume(l.checkpoint()).unwrap();
+        assert_eq!(r.current().green_s, 25.0);
+        assert_eq!(r.pending().map(|p| p.green_s), Some(12.0));
+        assert_eq!(r.snapshot(60 * S), l.snapshot(60 * S));
+        assert_eq!(r.current().green_s, 12.0);
     }
 }

@@ -6,6 +6,14 @@
 //! phase boundary). Edits arrive through the `~set_plan` service or the
 //! `~green_s`, `~red_s`, `~mode` parameters; [`Light`] decides, and a
 //! refusal puts the parameters back.
+//!
+//! Nothing is published before the node knows the time (under `/clock`,
+//! ROS time reads 0 until the first tick: a SPaT sent then would be the
+//! light at t = 0, not now). With `--state` a restarted node goes on with
+//! the cycle and the plan it was running ([`crate::state_file`]). Orders
+//! (`~set_plan`, `shutdown`) are taken only from `--operator` hosts and
+//! this machine ([`ros_glue::access`]); `~status` shows the plan and what
+//! was refused.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -13,7 +21,7 @@ use std::time::Duration;
 
 use anyhow::{anyhow, Context, Result};
 use ros_glue::msg::intersection_msgs::{
-    LightLink as LightLinkMsg, SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg,
+    LightLink as LightLinkMsg, RsuStatus, SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg,
 };
 use ros_glue::msg::std_msgs;
 use ros_glue::node::{publish_latched, set_param};
@@ -79,6 +87,20 @@ pub struct Args {
     /// the public key accept nothing else.
     #[arg(long, value_name = "FILE")]
     pub spat_key: Option<PathBuf>,
+    /// Keep the light's state in FILE (the plan in force, an edit waiting
+    /// for its boundary, where in the cycle): a restarted RSU goes on from
+    /// it instead of the arguments. The station gives each session one.
+    #[arg(long, value_name = "FILE")]
+    pub state: Option<PathBuf>,
+    /// A host (address or name) whose `~set_plan` and `shutdown` the RSU
+    /// takes, besides this machine's; repeat for more.
+    #[arg(long = "operator", value_name = "HOST")]
+    pub operators: Vec<String>,
+    /// The `~green_s`, `~red_s` and `~mode` parameters only show the plan:
+    /// a change to them is put back (the parameter server cannot say who
+    /// made it). The station sets it on a real lot.
+    #[arg(long)]
+    pub params_show_only: bool,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -244,6 +266,10 @@ struct Node {
     light: Light,
     /// ROS time of the light's t = 0.
     epoch: rosrust::Time,
+    /// Where the light's state is kept (`--state`).
+    state_file: Option<PathBuf>,
+    resumed: bool,
+    params_put_back: u32,
 }
 
 impl Node {
@@ -251,7 +277,71 @@ impl Node {
         let ns = rosrust::now().nanos() - self.epoch.nanos();
         Duration::from_nanos(u64::try_from(ns).unwrap_or(0))
     }
+
+    /// Keep the light's state (a failure is logged: the light runs on).
+    fn save(&self) {
+        if let Some(path) = &self.state_file {
+            if let Err(e) = crate::state_file::save(path, self.epoch.nanos(), &self.light) {
+                tracing::warn!("keeping the light's state: {e:#}");
+            }
+        }
+    }
+
+    fn status(&self) -> RsuStatus {
+        let (cur, pending) = (self.light.current(), self.light.pending());
+        let r = ros_glue::access::refusals();
+        RsuStatus {
+            header: std_msgs::Header {
+                stamp: rosrust::now(),
+                ..Default::default()
+            },
+            mode: cur.mode.name().to_owned(),
+            green_s: cur.green_s,
+            red_s: cur.red_s,
+            plan_pending: pending.is_some(),
+            pending_green_s: pending.map_or(-1.0, |p| p.green_s),
+            pending_red_s: pending.map_or(-1.0, |p| p.red_s),
+            resumed: self.resumed,
+            refused_shutdown: u32::try_from(r.shutdown()).unwrap_or(u32::MAX),
+            refused_set_plan: u32::try_from(r.service()).unwrap_or(u32::MAX),
+            params_put_back: self.params_put_back,
+            last_refusal: r.last(),
+        }
+    }
 }
+
+/// ROS time, once it is known: under `/clock` it reads 0 until the first
+/// tick. `None` if ROS shut down first.
+fn known_now() -> Option<rosrust::Time> {
+    let mut told = false;
+    while rosrust::is_ok() {
+        let now = rosrust::now();
+        if now.nanos() > 0 {
+            return Some(now);
+        }
+        if !told {
+            tracing::info!("waiting for /clock before the first SPaT");
+            told = true;
+        }
+        std::thread::sleep(CLOCK_POLL);
+    }
+    None
+}
+
+/// Wait until ROS time reaches `epoch` (a simulation holds its clock at
+/// the light's start while the nodes connect, so this is at once there).
+fn wait_for(epoch: rosrust::Time) -> bool {
+    while rosrust::is_ok() {
+        if rosrust::now() >= epoch {
+            return true;
+        }
+        std::thread::sleep(CLOCK_POLL);
+    }
+    false
+}
+
+/// How often the clock is looked at while the node waits for it.
+const CLOCK_POLL: Duration = Duration::from_millis(5);
 
 fn lock(s: &Mutex<Node>) -> Result<MutexGuard<'_, Node>> {
     s.lock()
@@ -305,6 +395,37 @@ fn log_accepted(a: &crate::light::Accepted, via: &str) {
     );
 }
 
+/// The status goes out this often, and at every change.
+const STATUS_EVERY: Duration = Duration::from_secs(1);
+
+/// Send `status` if it changed or [`STATUS_EVERY`] passed.
+fn publish_status(
+    publisher: &rosrust::Publisher<RsuStatus>,
+    last: &mut Option<(Duration, RsuStatus)>,
+    now: Duration,
+    status: RsuStatus,
+) {
+    let same = |a: &RsuStatus, b: &RsuStatus| {
+        RsuStatus {
+            header: std_msgs::Header::default(),
+            ..a.clone()
+        } == RsuStatus {
+            header: std_msgs::Header::default(),
+            ..b.clone()
+        }
+    };
+    if last
+        .as_ref()
+        .is_some_and(|(t, l)| same(l, &status) && now.saturating_sub(*t) < STATUS_EVERY)
+    {
+        return;
+    }
+    if publisher.send(status.clone()).is_err() {
+        tracing::warn!("could not publish ~status");
+    }
+    *last = Some((now, status));
+}
+
 /// The `~set_plan` service's answer to `req`.
 fn answer(state: &Mutex<Node>, req: &SetPlanReq) -> Result<SetPlanRes, String> {
     let mut s = state
@@ -316,6 +437,7 @@ fn answer(state: &Mutex<Node>, req: &SetPlanReq) -> Result<SetPlanRes, String> {
     Ok(match result {
         Ok(a) => {
             log_accepted(&a, "~set_plan");
+            s.save();
             write_params(&a.plan);
             SetPlanRes {
                 ok: true,
@@ -334,6 +456,48 @@ fn answer(state: &Mutex<Node>, req: &SetPlanReq) -> Result<SetPlanRes, String> {
     })
 }
 
+/// The light to run and its epoch: the state file's, or a fresh one from
+/// the arguments (ROS time must be known first).
+fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
+    let groups = plan.groups().to_vec();
+    let resumed = a
+        .state
+        .as_deref()
+        .map(|p| crate::state_file::load(p, &groups))
+        .transpose()?
+        .flatten();
+    let node = |light, epoch, resumed| Node {
+        light,
+        epoch,
+        state_file: a.state.clone(),
+        resumed,
+        params_put_back: 0,
+    };
+    let node = match resumed {
+        Some((epoch_ns, light)) => {
+            tracing::info!(state = %a.state.as_deref().map(|p| p.display().to_string()).unwrap_or_default(),
+                mode = %light.current().mode, green_s = light.current().green_s, red_s = light.current().red_s,
+                pending = light.pending().is_some(), "resuming the light from its state file");
+            node(light, rosrust::Time::from_nanos(epoch_ns), true)
+        }
+        None => {
+            let epoch = match a.epoch_s {
+                Some(t) => rosrust::Time::from_nanos((t * 1e9).round() as i64),
+                None => match known_now() {
+                    Some(t) => t,
+                    None => return Ok(None),
+                },
+            };
+            node(Light::new(plan, Duration::ZERO), epoch, false)
+        }
+    };
+    if known_now().is_none() || !wait_for(node.epoch) {
+        return Ok(None);
+    }
+    node.save();
+    Ok(Some(node))
+}
+
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
     if let Some(Command::Keygen { dir }) = &a.command {
@@ -346,17 +510,17 @@ pub fn run(a: &Args) -> Result<()> {
         return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
     }
     let transports = Boards::transports(a)?;
+    let operators = ros_glue::access::Operators::with(&a.operators).context("--operator")?;
     // Kept for the node's life: the master's thread runs until the process ends.
     let _master = ros_glue::master::start(a.embedded_master)?;
-    ros_glue::node::init(&a.name, a.sim_time)?;
-    let epoch = a.epoch_s.map_or_else(rosrust::now, |t| {
-        rosrust::Time::from_nanos((t * 1e9).round() as i64)
-    });
+    ros_glue::node::init_with(&a.name, a.sim_time, operators.clone())?;
     let groups = plan.groups().to_vec();
-    let state = Arc::new(Mutex::new(Node {
-        light: Light::new(plan, Duration::ZERO),
-        epoch,
-    }));
+    let Some(node) = start_light(a, plan)? else {
+        return ros_glue::node::check_not_displaced();
+    };
+    let epoch = node.epoch;
+    let cfg = node.light.latest().clone();
+    let state = Arc::new(Mutex::new(node));
 
     let mut paper_pubs = Vec::new();
     for g in &groups {
@@ -370,24 +534,31 @@ pub fn run(a: &Args) -> Result<()> {
     // Latched: a simulator that holds /clock until it hears the light gets
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
+    let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
     let mut boards = Boards::start(transports, &groups)?;
     write_params(&cfg);
     let service_state = Arc::clone(&state);
-    let _service = ros_glue::node::service::<SetPlan, _>("~set_plan", move |req| {
-        answer(&service_state, &req)
-    })?;
+    let _service =
+        ros_glue::node::service::<SetPlan, _>("~set_plan", operators.clone(), move |req| {
+            answer(&service_state, &req)
+        })?;
 
     tracing::info!(groups = ?groups, mode = %cfg.mode, green_s = cfg.green_s, red_s = cfg.red_s,
         spat = signer.as_ref().map_or("unsigned", |_| "signed"),
-        key_id = signer.as_ref().map_or("", |s| s.key_id()), "RSU running");
+        key_id = signer.as_ref().map_or("", |s| s.key_id()),
+        operators = %operators.describe(), "RSU running");
     let mut last_seq = None;
     let mut last_paper = Duration::ZERO;
     let mut last_param_check = Duration::ZERO;
+    let mut last_status: Option<(Duration, RsuStatus)> = None;
     while rosrust::is_ok() {
-        let (now, spat, to_boundary) = {
+        let (now, spat, to_boundary, status) = {
             let mut s = lock(&state)?;
             let now = s.now();
             let spat = s.light.snapshot(now);
+            if last_seq.is_some_and(|q| q != spat.seq) {
+                s.save();
+            }
             // Wake at the next 10 Hz tick, or at the phase boundary if that
             // comes first: a change goes out the moment it happens.
             let to_boundary = s
@@ -395,11 +566,12 @@ pub fn run(a: &Args) -> Result<()> {
                 .controller()
                 .phase_end()
                 .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
-            (now, spat, to_boundary)
+            (now, spat, to_boundary, s.status())
         };
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
+        publish_status(&status_pub, &mut last_status, now, status);
         let mut msg = spat_msg(&spat, "intersection", epoch);
         if let Some(s) = &mut signer {
             sign(&mut msg, s);
@@ -438,11 +610,15 @@ pub fn run(a: &Args) -> Result<()> {
             // Read, decide and put back under the lock: a service edit in
             // between would otherwise be undone by parameters read before it.
             let mut s = lock(&state)?;
-            match s.light.reconcile(&read_params(), now) {
+            match s.light.reconcile(&read_params(), now, a.params_show_only) {
                 Reconciled::Unchanged => {}
-                Reconciled::Accepted(acc) => log_accepted(&acc, "parameters"),
+                Reconciled::Accepted(acc) => {
+                    log_accepted(&acc, "parameters");
+                    s.save();
+                }
                 Reconciled::Refused { why, restore } => {
                     tracing::warn!(%why, "parameter change refused; parameters restored");
+                    s.params_put_back = s.params_put_back.saturating_add(1);
                     write_params(&restore);
                 }
             }

@@ -24,22 +24,16 @@ fn known(x: f64) -> Option<f64> {
     (x >= 0.0 && x.is_finite()).then_some(x)
 }
 
-/// When a SPaT was sent, on the receiver's clock: its stamp, unless the
-/// stamp is missing or out of all reason (more than [`rsu::auth::MAX_AGE_S`]
-/// before `arrived_s` or [`rsu::auth::MAX_AHEAD_S`] after it), when the
-/// arrival is the better guess. (A signed SPaT's stamp is checked before
-/// this; an unsigned one's is the sender's word.)
+/// When a SPaT was sent, on the receiver's clock: its stamp, or its
+/// arrival if the stamp is (by at most [`rsu::auth::MAX_AHEAD_S`]) after
+/// it. A message stamped outside [`rsu::auth::timely`]'s window never gets
+/// here: the car's gate refuses it (it says nothing about now: before,
+/// such a message was taken at its arrival, and a restarted RSU's first
+/// SPaT, the light at its t = 0 sent before it knew the time, read as the
+/// light now).
 #[must_use]
 pub fn sent_at(msg: &intersection_msgs::Spat, arrived_s: f64) -> f64 {
-    let stamp = msg.header.stamp.seconds();
-    let plausible = stamp > 0.0
-        && stamp - arrived_s <= rsu::auth::MAX_AHEAD_S
-        && arrived_s - stamp <= rsu::auth::MAX_AGE_S;
-    if plausible {
-        stamp.min(arrived_s)
-    } else {
-        arrived_s
-    }
+    msg.header.stamp.seconds().min(arrived_s)
 }
 
 /// A SPaT message as a car keeps it, arrived at `t_s`.

@@ -9,13 +9,17 @@
 //!   ROS (with `/use_sim_time` set first when asked), advertising and
 //!   subscribing with errors that name the topic, service or parameter, and
 //!   loading its course.
+//! - [`access`] and [`service`]: who may drive a node: `shutdown` and
+//!   services only from the operators' hosts (ROS1 takes them from anyone).
 //! - [`msg_check`]: a message's lengths walked against its type's own
 //!   definition before rosrust decodes it, for every subscription and
 //!   service of the nodes and for the station's readers.
 
+pub mod access;
 pub mod master;
 pub mod msg_check;
 pub mod node;
+pub mod service;
 
 /// The bytes a SPaT's signature covers: the message as it travels, with
 /// its `signature` field empty (so its key id, sequence number and stamp
@@ -57,6 +61,7 @@ pub mod msg {
         intersection_msgs / Spat,
         intersection_msgs / VehicleStatus,
         intersection_msgs / LightLink,
+        intersection_msgs / RsuStatus,
         intersection_msgs / SetPlan
     );
 }

@@ -39,7 +39,20 @@ pub fn course(arg: &str) -> Result<(waypoints::Course, waypoints::Route)> {
 ///
 /// A name another live node holds is refused: ROS1's master would shut
 /// that node down (a second `rsu` would silently stop the real light).
+///
+/// The node takes `shutdown` (`rosnode kill`) only from its master's host
+/// and its own ([`crate::access`]).
 pub fn init(name: &str, sim_time: bool) -> Result<()> {
+    let from = crate::access::Operators::master_of(&crate::master::master_uri())?;
+    init_with(name, sim_time, from)
+}
+
+/// [`init`], taking `shutdown` only from `shutdown_from`'s hosts.
+pub fn init_with(
+    name: &str,
+    sim_time: bool,
+    shutdown_from: crate::access::Operators,
+) -> Result<()> {
     let uri = crate::master::master_uri();
     let master = rosrust::api::Master::new(&uri, &format!("/{name}"), "http://127.0.0.1:0/")
         .map_err(|e| anyhow!("reaching the ROS master at {uri}: {e}"))?;
@@ -56,6 +69,7 @@ pub fn init(name: &str, sim_time: bool) -> Result<()> {
             .set_param("/use_sim_time", &true)
             .map_err(|e| anyhow!("setting /use_sim_time at {uri}: {e}"))?;
     }
+    crate::access::guard_shutdown(shutdown_from)?;
     rosrust::try_init_with_options(name, false)
         .map_err(|e| anyhow!("starting the ROS node {name:?}: {e}"))
 }
@@ -261,17 +275,18 @@ pub fn set_param<T: serde::Serialize>(name: &str, value: &T) -> Result<()> {
         .map_err(|e| anyhow!("setting parameter {name}: {e}"))
 }
 
-/// Advertise service `name`; an error names it.
-pub fn service<T, F>(name: &str, handler: F) -> Result<rosrust::Service>
+/// Advertise service `name`, served to `operators`' hosts only (ROS1
+/// would serve any host; [`crate::service`]); an error names it.
+pub fn service<T, F>(
+    name: &str,
+    operators: crate::access::Operators,
+    handler: F,
+) -> Result<crate::service::GuardedService>
 where
     T: rosrust::ServicePair,
     T::Request: rosrust::Message,
     T::Response: rosrust::Message,
     F: Fn(T::Request) -> Result<T::Response, String> + Send + Sync + 'static,
 {
-    // Requests checked before rosrust decodes them, as subscriptions are.
-    rosrust::service::<crate::msg_check::CheckedService<T>, _>(name, move |r| {
-        handler(r.0).map(crate::msg_check::Checked)
-    })
-    .map_err(|e| anyhow!("advertising service {name}: {e}"))
+    crate::service::guarded::<T, F>(name, operators, handler)
 }

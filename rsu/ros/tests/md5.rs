@@ -14,7 +14,7 @@ fn md5<T: Message>() -> String {
 
 #[test]
 fn md5sums_match_ros() {
-    let table: [(&str, String, &str); 16] = [
+    let table: [(&str, String, &str); 17] = [
         (
             "rosgraph_msgs/Clock",
             md5::<msg::rosgraph_msgs::Clock>(),
@@ -89,6 +89,11 @@ fn md5sums_match_ros() {
             "intersection_msgs/VehicleStatus",
             md5::<msg::intersection_msgs::VehicleStatus>(),
             "8a5eda566e4247d5c4f46eb90ce39988",
+        ),
+        (
+            "intersection_msgs/RsuStatus",
+            md5::<msg::intersection_msgs::RsuStatus>(),
+            "99ed96e77085f2c0ddca94803c982869",
         ),
         (
             "intersection_msgs/SetPlan",

@@ -50,17 +50,19 @@ pub struct Args {
 /// Without a SPaT for this long (wall time), the subscription starts again.
 const SPAT_QUIET: std::time::Duration = std::time::Duration::from_secs(1);
 
-/// The SPaT this car accepts: all of it, or only what verifies.
+/// The SPaT this car accepts: without a key, every message that is news
+/// (stamped within [`rsu::auth::timely`]'s window of this car's clock);
+/// with one, only what also verifies.
 #[derive(Debug)]
 enum Gate {
-    Open,
+    Open(rsu::auth::Counts),
     Verified(Box<rsu::auth::Verifier>),
 }
 
 impl Gate {
     fn new(a: &Args) -> Result<Self> {
         match &a.spat_pubkey {
-            None => Ok(Self::Open),
+            None => Ok(Self::Open(rsu::auth::Counts::default())),
             Some(p) => {
                 let key = rsu::auth::keyfile::load_public(p)
                     .map_err(|e| anyhow!("--spat-pubkey: {e}"))?;
@@ -72,19 +74,30 @@ impl Gate {
     /// Whether to act on `msg`, arrived at `now_s`. A refusal is logged
     /// the 1st, 2nd, 4th, 8th... time of its kind.
     fn admit(&mut self, msg: &intersection_msgs::Spat, now_s: f64) -> bool {
-        let Self::Verified(v) = self else {
-            return true;
+        let stamp_s = msg.header.stamp.seconds();
+        let (verdict, counts) = match self {
+            Self::Open(counts) => {
+                let v = rsu::auth::timely(stamp_s, now_s);
+                counts.count(v);
+                (v, *counts)
+            }
+            Self::Verified(v) => {
+                let claim = rsu::auth::Claim {
+                    key_id: &msg.key_id,
+                    seq: msg.auth_seq,
+                    stamp_s,
+                    signature: &msg.signature,
+                };
+                (
+                    v.check(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s),
+                    v.counts(),
+                )
+            }
         };
-        let claim = rsu::auth::Claim {
-            key_id: &msg.key_id,
-            seq: msg.auth_seq,
-            stamp_s: msg.header.stamp.seconds(),
-            signature: &msg.signature,
-        };
-        match v.check(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s) {
+        match verdict {
             Ok(()) => true,
             Err(why) => {
-                let n = v.counts().refused(why);
+                let n = counts.refused(why);
                 if n.is_power_of_two() {
                     tracing::warn!(%why, times = n, seq = msg.auth_seq, "SPaT refused");
                 }
@@ -96,7 +109,11 @@ impl Gate {
     /// For the status: "unauthenticated", or the counts; and how many refused.
     fn status(&self) -> (String, u64) {
         match self {
-            Self::Open => ("unauthenticated".to_owned(), 0),
+            Self::Open(c) if c.refused_total() == 0 => ("unauthenticated".to_owned(), 0),
+            Self::Open(c) => (
+                format!("unauthenticated, {}", c.refusals()),
+                c.refused_total(),
+            ),
             Self::Verified(v) => (v.counts().to_string(), v.counts().refused_total()),
         }
     }

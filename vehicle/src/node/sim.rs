@@ -156,7 +156,7 @@ type Pending = (rsu::Edit, std::sync::mpsc::Sender<Result<String, String>>);
 
 struct Edits {
     queue: Arc<Mutex<Vec<Pending>>>,
-    _service: rosrust::Service,
+    _service: ros_glue::service::GuardedService,
 }
 
 impl Edits {
@@ -179,8 +179,10 @@ impl Edits {
 fn edit_service() -> Result<Edits> {
     let queue: Arc<Mutex<Vec<_>>> = Arc::default();
     let q = Arc::clone(&queue);
-    let service =
-        ros_glue::node::service::<intersection_msgs::SetPlan, _>("~set_plan", move |req| {
+    let service = ros_glue::node::service::<intersection_msgs::SetPlan, _>(
+        "~set_plan",
+        ros_glue::access::Operators::this_host(),
+        move |req| {
             let edit = rsu::Edit::from_request(&req.mode, req.green_s, req.red_s)
                 .map_err(|e| e.to_string());
             let (ok, message) = match edit {
@@ -202,7 +204,8 @@ fn edit_service() -> Result<Edits> {
                 message,
                 takes_effect_in_s: -1.0,
             })
-        })?;
+        },
+    )?;
     Ok(Edits {
         queue,
         _service: service,
