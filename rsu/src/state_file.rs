@@ -85,7 +85,8 @@ mod tests {
     fn a_saved_light_with_a_pending_edit_loads_as_it_was() {
         let path = dir("round").join("rsu.yaml");
         assert!(load(&path, &groups()).unwrap().is_none());
-        let plan = SignalPlan::fixed(&["northbound", "southbound"], Mode::FourWay, 25.0, 5.0).unwrap();
+        let plan =
+            SignalPlan::fixed(&["northbound", "southbound"], Mode::FourWay, 25.0, 5.0).unwrap();
         let mut light = Light::new(plan, Duration::ZERO);
         let edit = Edit {
             mode: Mode::FourWay,

@@ -60,7 +60,13 @@ pub fn console(
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    let (stop_tx, supervisor) = supervise(&rt, launch.processes(programs, None), tx.clone());
+    // The RSU's state file (a restarted RSU goes on from it), removed at the end.
+    let session_dir = crate::launch::SessionDir::new()?;
+    let files = crate::launch::SessionFiles {
+        summary: None,
+        ..session_dir.files()
+    };
+    let (stop_tx, supervisor) = supervise(&rt, launch.processes(programs, &files), tx.clone());
 
     // Join ROS once the master is up.
     let cars: Vec<(String, String, String)> = launch

@@ -222,6 +222,11 @@ pub struct LaunchFile {
     /// reads the same path there).
     #[serde(default)]
     pub security: Option<Security>,
+    /// Hosts (addresses or names) besides the station's own whose orders
+    /// the RSU takes: `~set_plan` and `shutdown` (`rosnode kill`). ROS1
+    /// takes them from any host on the network.
+    #[serde(default)]
+    pub operators: Vec<String>,
 }
 
 /// The SPaT key pair of a session.
@@ -473,6 +478,13 @@ impl Launch {
                 bail!("{source}: vehicles: a simulated lot needs at least one vehicle");
             }
         }
+        for (i, h) in file.operators.iter().enumerate() {
+            if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
+                bail!("{source}: operators[{i}]: {h:?} is not a host name or address");
+            }
+            ros_glue::access::Operators::with(std::slice::from_ref(h))
+                .map_err(|e| anyhow!("{source}: operators[{i}]: {e}"))?;
+        }
         if file.restart.max_restarts > MAX_RESTARTS {
             bail!(
                 "{source}: restart.max_restarts: {} is more than {MAX_RESTARTS}",
@@ -532,9 +544,10 @@ impl Launch {
     }
 
     /// The processes, in start order (the one that may host the master
-    /// first). `summary`: where the simulator writes its end-of-run summary.
+    /// first), writing the session's files to `files`.
     #[must_use]
-    pub fn processes(&self, programs: &Programs, summary: Option<&Path>) -> Vec<Spec> {
+    pub fn processes(&self, programs: &Programs, files: &SessionFiles) -> Vec<Spec> {
+        let summary = files.summary.as_deref();
         let f = &self.file;
         let restart = Restart {
             on_failure: f.restart.on_failure,
@@ -587,6 +600,17 @@ impl Launch {
         if let Some((secret, _)) = &self.keys {
             rsu.extend(["--spat-key".into(), secret.display().to_string()]);
         }
+        if let Some(state) = &files.rsu_state {
+            // A restarted RSU goes on with the cycle and the operator's edits.
+            rsu.extend(["--state".into(), state.display().to_string()]);
+        }
+        for h in &f.operators {
+            rsu.push(format!("--operator={h}"));
+        }
+        if f.sim.is_none() {
+            // On the lot, only the station's `~set_plan` edits the light.
+            rsu.push("--params-show-only".into());
+        }
         out.push(spec("rsu", Node::Rsu, rsu));
         for v in f.vehicles.iter().filter(|v| v.start) {
             let mut args = vec![
@@ -633,6 +657,50 @@ impl Launch {
             out.push(s);
         }
         out
+    }
+}
+
+/// Where a session's processes keep their files.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SessionFiles {
+    /// The simulator's end-of-run summary.
+    pub summary: Option<PathBuf>,
+    /// The RSU's state, which a restarted RSU goes on from.
+    pub rsu_state: Option<PathBuf>,
+}
+
+/// A session's own folder for its files, removed when dropped.
+#[derive(Debug)]
+pub struct SessionDir(PathBuf);
+
+impl SessionDir {
+    /// A new folder under the system's temporary folder.
+    pub fn new() -> Result<Self> {
+        let path = std::env::temp_dir().join(format!(
+            "station-session-{}-{}",
+            std::process::id(),
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos())
+        ));
+        std::fs::create_dir_all(&path)
+            .with_context(|| format!("making the session's folder {}", path.display()))?;
+        Ok(Self(path))
+    }
+
+    /// The files of a session in this folder.
+    #[must_use]
+    pub fn files(&self) -> SessionFiles {
+        SessionFiles {
+            summary: Some(self.0.join("summary.json")),
+            rsu_state: Some(self.0.join("rsu-state.yaml")),
+        }
+    }
+}
+
+impl Drop for SessionDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
     }
 }
 

@@ -28,6 +28,7 @@ pub mod light_cmd;
 pub mod plot;
 pub mod proxy;
 pub mod record_cmd;
+pub mod restart_sweep;
 pub mod run_cmd;
 pub mod session;
 pub mod session_bag;

@@ -149,6 +149,28 @@ enum FaultTool {
         #[arg(long, default_value = "pass")]
         mode: station::proxy::Mode,
     },
+    /// Restarts on the real node path: a simulated scenario runs as real
+    /// processes while its rsu's process (and with --cars a car's) is
+    /// ended at random moments, by kill -9 and by rosnode kill's XML-RPC
+    /// shutdown in turn, and restarted by the supervisor; the simulator's
+    /// own light judges every crossing. Exits non-zero on any crossing.
+    #[command(
+        after_help = "Example: station faults restarts --restarts 50 builtin:sim-four-way builtin:sim-crosswalk"
+    )]
+    Restarts {
+        /// Simulated scenarios (launch files or builtin:NAME), one session each.
+        #[arg(default_values_t = ["builtin:sim-four-way".to_owned(), "builtin:sim-crosswalk".to_owned()])]
+        scenarios: Vec<String>,
+        /// Restarts per scenario.
+        #[arg(long, default_value_t = 50)]
+        restarts: u32,
+        /// Every fifth restart is a car's node instead of the rsu's.
+        #[arg(long)]
+        cars: bool,
+        /// Run the nodes from this folder's rsu, sim and vehicle binaries.
+        #[arg(long)]
+        bin_dir: Option<PathBuf>,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -695,6 +717,44 @@ fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
     Ok(unsafe_runs == 0)
 }
 
+/// `station faults restarts`: one session per scenario, the table; false
+/// (exit 1) on any red-light crossing.
+fn restart_sweep(
+    scenarios: &[String],
+    restarts: u32,
+    cars: bool,
+    bin_dir: Option<PathBuf>,
+    seed: u64,
+) -> anyhow::Result<bool> {
+    use station::restart_sweep;
+    let programs = station::launch::Programs::new(bin_dir);
+    let started = std::time::Instant::now();
+    let mut rows = Vec::new();
+    for (i, s) in scenarios.iter().enumerate() {
+        rows.push(restart_sweep::run(
+            s,
+            &programs,
+            restarts,
+            cars,
+            seed + i as u64,
+        )?);
+    }
+    emit(&restart_sweep::table(&rows));
+    emit(&format!(
+        "({} sessions in {:.0} s)\n",
+        rows.len(),
+        started.elapsed().as_secs_f64()
+    ));
+    let crossings: u32 = rows
+        .iter()
+        .map(restart_sweep::Outcome::red_light_crossings)
+        .sum();
+    if crossings > 0 {
+        eprintln!("station faults restarts: {crossings} red-light crossings");
+    }
+    Ok(crossings == 0)
+}
+
 /// `station` alone: the console on the built-in simulated lot.
 fn default_command() -> Command {
     Command::Console {
@@ -783,6 +843,17 @@ fn main() -> ExitCode {
                 }),
             ..
         } => proxy(listen.zip(to), mirror_pid.zip(listen_ip.zip(to_ip)), mode),
+        Command::Faults {
+            seed,
+            tool:
+                Some(FaultTool::Restarts {
+                    scenarios,
+                    restarts,
+                    cars,
+                    bin_dir,
+                }),
+            ..
+        } => restart_sweep(&scenarios, restarts, cars, bin_dir, seed),
         Command::Faults {
             runs,
             seed,

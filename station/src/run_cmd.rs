@@ -11,7 +11,7 @@ use std::time::Duration;
 use anyhow::{anyhow, Context, Result};
 use vehicle::plant::RunSummary;
 
-use crate::launch::{Launch, Programs};
+use crate::launch::{Launch, Programs, SessionDir, SessionFiles};
 use crate::session_bag::{BagTo, SessionBag};
 use crate::supervisor::{EventKind, State, Supervisor};
 
@@ -48,10 +48,16 @@ pub fn run(
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    let summary = SummaryFile::new();
+    // The summary and the RSU's state file, removed when the session ends.
+    let dir = SessionDir::new()?;
     let bag = bag_to.resolve(&launch.file.name);
     rt.block_on(session(
-        &launch, programs, &summary, duration_s, progress, bag,
+        &launch,
+        programs,
+        &dir.files(),
+        duration_s,
+        progress,
+        bag,
     ))
 }
 
@@ -78,36 +84,15 @@ fn record(launch: &Launch, path: &std::path::Path) -> Option<SessionBag> {
     }
 }
 
-/// Where the simulator writes its summary: a file of this session's own,
-/// removed at the end.
-struct SummaryFile(std::path::PathBuf);
-
-impl SummaryFile {
-    fn new() -> Self {
-        let path = std::env::temp_dir().join(format!(
-            "station-run-{}-{}.json",
-            std::process::id(),
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_nanos())
-        ));
-        Self(path)
-    }
-
-    fn read(&self) -> Result<Option<RunSummary>> {
-        match std::fs::read_to_string(&self.0) {
-            Ok(text) => serde_json::from_str(&text)
-                .map(Some)
-                .with_context(|| format!("the simulator's summary {}", self.0.display())),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(e).with_context(|| format!("reading {}", self.0.display())),
-        }
-    }
-}
-
-impl Drop for SummaryFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
+/// The simulator's summary, once it wrote one.
+pub(crate) fn read_summary(path: Option<&std::path::Path>) -> Result<Option<RunSummary>> {
+    let Some(path) = path else { return Ok(None) };
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .with_context(|| format!("the simulator's summary {}", path.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
     }
 }
 
@@ -115,12 +100,12 @@ impl Drop for SummaryFile {
 async fn session(
     launch: &Launch,
     programs: &Programs,
-    summary_file: &SummaryFile,
+    files: &SessionFiles,
     duration_s: Option<f64>,
     progress: bool,
     bag: Option<std::path::PathBuf>,
 ) -> Result<String> {
-    let specs = launch.processes(programs, Some(&summary_file.0));
+    let specs = launch.processes(programs, files);
     let order: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     let (mut sup, mut rx) = Supervisor::new();
     let bar = if progress {
@@ -213,7 +198,7 @@ async fn session(
             c.restarts
         );
     }
-    if let Some(summary) = summary_file.read()? {
+    if let Some(summary) = read_summary(files.summary.as_deref())? {
         let _ = writeln!(
             out,
             "\n{:<8} {:<12} {:>8} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8}",

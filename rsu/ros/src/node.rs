@@ -115,6 +115,11 @@ pub fn check_not_displaced() -> Result<()> {
         .ok()
         .and_then(|m| m.lookup_node(&name).ok())
         .unwrap_or_else(|| "an unknown address".to_owned());
+    if holder == rosrust::uri() {
+        return Err(anyhow!(
+            "shut down by an operator's XML-RPC shutdown (rosnode kill {name})"
+        ));
+    }
     Err(anyhow!(
         "the ROS master shut this node down: another node registered as {name} (at {holder})"
     ))

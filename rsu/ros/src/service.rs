@@ -258,7 +258,10 @@ where
             .map_err(|e| format!("{e:#}"))
             .and_then(|req| handler(req));
         let mut out = Vec::new();
-        match reply.map(|r| r.encode_vec()) {
+        match reply.map(|r| {
+            let mut bytes = Vec::new();
+            r.encode(&mut bytes).map(|()| bytes)
+        }) {
             Ok(Ok(bytes)) => {
                 out.push(1);
                 out.extend_from_slice(&u32::try_from(bytes.len()).unwrap_or(0).to_le_bytes());

@@ -9,13 +9,13 @@ fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
     let l = builtin("sim-crosswalk");
     let programs = Programs::BinDir("/bin".into());
     let names: Vec<String> = l
-        .processes(&programs, None)
+        .processes(&programs, &SessionFiles::default())
         .into_iter()
         .map(|p| p.name)
         .collect();
     assert_eq!(names, ["sim", "rsu", "car1", "car2"]);
     assert_eq!(builtin("sim-four-way").file.light.mode, Mode::FourWay);
-    let real = builtin("real-lot").processes(&programs, None);
+    let real = builtin("real-lot").processes(&programs, &SessionFiles::default());
     assert_eq!(real.len(), 1);
     assert!(real[0].args.contains(&"--embedded-master".to_owned()));
     for (name, _) in BUILTIN {
@@ -39,7 +39,7 @@ fn a_light_board_in_the_launch_file_reaches_the_rsu() {
         tcp: Some("127.0.0.1:11411".into()),
         serial: None,
     });
-    let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
+    let rsu = &l.processes(&Programs::BinDir("/bin".into()), &SessionFiles::default())[0];
     assert!(rsu
         .args
         .windows(2)
@@ -48,7 +48,7 @@ fn a_light_board_in_the_launch_file_reaches_the_rsu() {
         tcp: None,
         serial: Some("/dev/ttyUSB0".into()),
     });
-    let rsu = &l.processes(&Programs::BinDir("/bin".into()), None)[0];
+    let rsu = &l.processes(&Programs::BinDir("/bin".into()), &SessionFiles::default())[0];
     assert!(rsu
         .args
         .windows(2)
@@ -60,7 +60,19 @@ fn nodes_run_as_station_subcommands_unless_a_bin_dir_is_given() {
     let l = builtin("sim-crosswalk");
     let own = l.processes(
         &Programs::Station("/opt/station".into()),
-        Some(Path::new("/tmp/s.json")),
+        &SessionFiles {
+            summary: Some("/tmp/s.json".into()),
+            rsu_state: Some("/tmp/rsu.yaml".into()),
+        },
+    );
+    let rsu = own.iter().find(|s| s.name == "rsu").unwrap();
+    assert!(rsu
+        .args
+        .windows(2)
+        .any(|w| w == ["--state", "/tmp/rsu.yaml"]));
+    assert!(
+        !rsu.args.iter().any(|a| a == "--params-show-only"),
+        "a simulated lot's parameters may edit its light"
     );
     assert_eq!(own[0].program, Path::new("/opt/station"));
     assert_eq!(own[0].args[..2], ["node", "sim"]);
@@ -73,7 +85,10 @@ fn nodes_run_as_station_subcommands_unless_a_bin_dir_is_given() {
     assert!(own[1].args.contains(&"--sim-time".to_owned()));
     assert!(own[2].args.contains(&"--sim-time".to_owned()));
     assert!(own[2].args.windows(2).any(|w| w == ["--driver", "glide"]));
-    let bins = l.processes(&Programs::BinDir("/usr/lib/st".into()), None);
+    let bins = l.processes(
+        &Programs::BinDir("/usr/lib/st".into()),
+        &SessionFiles::default(),
+    );
     assert_eq!(bins[1].program, Path::new("/usr/lib/st/rsu"));
     assert_eq!(bins[1].args[0], "--course");
 }
@@ -257,7 +272,7 @@ fn a_launch_file_signs_the_spat_with_a_checked_key_pair() {
     let file = dir.join("signed.yaml");
     std::fs::write(&file, &text).unwrap();
     let l = Launch::load(&file.display().to_string()).unwrap();
-    let specs = l.processes(&Programs::BinDir("/bin".into()), None);
+    let specs = l.processes(&Programs::BinDir("/bin".into()), &SessionFiles::default());
     let has = |i: usize, flag: &str, path: &Path| {
         specs[i]
             .args
@@ -352,7 +367,7 @@ fn a_car_that_starts_its_own_node_is_shown_but_not_started() {
     let l = Launch::parse(&text, "lot.yaml", None).unwrap();
     assert_eq!(l.file.vehicles.len(), 1);
     let names: Vec<String> = l
-        .processes(&Programs::BinDir("/bin".into()), None)
+        .processes(&Programs::BinDir("/bin".into()), &SessionFiles::default())
         .into_iter()
         .map(|p| p.name)
         .collect();
@@ -380,5 +395,28 @@ fn a_short_launch_file_takes_the_embedded_master_and_the_default_restarts() {
         l.file.restart,
         builtin("sim-crosswalk").file.restart,
         "the shipped scenarios' restarts"
+    );
+}
+
+#[test]
+fn on_the_lot_the_rsu_takes_orders_from_the_named_operators_only() {
+    let l = Launch::parse(
+        "name: lot\ncourse: builtin:campus-lot\nlight: { mode: crosswalk, green_s: 25, red_s: 25 }\nvehicles: []\noperators: [\"192.0.2.10\"]\n",
+        "lot.yaml",
+        None,
+    )
+    .unwrap();
+    let rsu = &l.processes(&Programs::BinDir("/bin".into()), &SessionFiles::default())[0];
+    assert!(rsu.args.iter().any(|a| a == "--operator=192.0.2.10"));
+    assert!(rsu.args.iter().any(|a| a == "--params-show-only"));
+    let e = Launch::parse(
+        "name: lot\ncourse: builtin:campus-lot\nlight: { mode: crosswalk, green_s: 25, red_s: 25 }\nvehicles: []\noperators: [\"-oProxy\"]\n",
+        "lot.yaml",
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "lot.yaml: operators[0]: \"-oProxy\" is not a host name or address"
     );
 }

@@ -3,5 +3,6 @@
 mod book;
 mod paper_courses;
 mod real_drives;
+mod restarts;
 mod ros;
 mod simulation;

@@ -14,18 +14,18 @@ use vehicle::{DriverKind, SimConfig};
 /// another test's nodes for two cores.
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-fn serial() -> std::sync::MutexGuard<'static, ()> {
+pub(crate) fn serial() -> std::sync::MutexGuard<'static, ()> {
     SERIAL
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 /// Start `cmd` with its output thrown away (killed when dropped).
-fn quiet(cmd: &mut Command) -> Child {
+pub(crate) fn quiet(cmd: &mut Command) -> Child {
     Child::spawn(cmd.stdout(Stdio::null()).stderr(Stdio::null()))
 }
 
-fn ros_env(cmd: &mut Command, port: u16) -> &mut Command {
+pub(crate) fn ros_env(cmd: &mut Command, port: u16) -> &mut Command {
     cmd.env("ROS_MASTER_URI", format!("http://127.0.0.1:{port}/"))
         .env("ROS_IP", "127.0.0.1")
         .env(
@@ -183,7 +183,7 @@ fn embedded_master_four_way_two_laps_without_a_red_crossing() {
 }
 
 /// Generate rospy classes for our messages, as catkin would.
-fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
+pub(crate) fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
     let src =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../rsu/ros/msg/intersection_msgs");
     let out = dir.join("py");
@@ -204,23 +204,35 @@ fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
             .expect("generating rospy classes");
         assert!(ok.success(), "genmsg_py {}", path.display());
     }
-    let ok = Command::new("/usr/bin/python3")
-        .args([
-            "/usr/lib/genpy/genmsg_py.py",
-            "--initpy",
-            "-p",
-            "intersection_msgs",
-            "-o",
-        ])
-        .arg(pkg.join("msg"))
-        .status()
-        .expect("generating rospy classes");
-    assert!(ok.success());
+    std::fs::create_dir_all(pkg.join("srv")).expect("generating rospy classes");
+    for entry in std::fs::read_dir(src.join("srv")).expect("generating rospy classes") {
+        let path = entry.expect("generating rospy classes").path();
+        let ok = Command::new("/usr/bin/python3")
+            .arg("/usr/lib/genpy/gensrv_py.py")
+            .args(["-p", "intersection_msgs"])
+            .arg(format!("-Iintersection_msgs:{}", src.join("msg").display()))
+            .arg("-Istd_msgs:/usr/share/std_msgs/msg")
+            .arg("-o")
+            .arg(pkg.join("srv"))
+            .arg(&path)
+            .status()
+            .expect("generating rospy classes");
+        assert!(ok.success(), "gensrv_py {}", path.display());
+    }
+    for (tool, dir) in [("genmsg_py.py", "msg"), ("gensrv_py.py", "srv")] {
+        let ok = Command::new("/usr/bin/python3")
+            .arg(format!("/usr/lib/genpy/{tool}"))
+            .args(["--initpy", "-p", "intersection_msgs", "-o"])
+            .arg(pkg.join(dir))
+            .status()
+            .expect("generating rospy classes");
+        assert!(ok.success());
+    }
     out
 }
 
 /// A real roscore on a free port, up and answering.
-fn roscore() -> (u16, Child) {
+pub(crate) fn roscore() -> (u16, Child) {
     let port = free_port();
     let core = quiet(ros_env(&mut Command::new("roscore"), port).args(["-p", &port.to_string()]));
     for _ in 0..100 {
@@ -236,7 +248,7 @@ fn roscore() -> (u16, Child) {
     panic!("roscore did not come up on port {port}");
 }
 
-fn scratch(port: u16) -> std::path::PathBuf {
+pub(crate) fn scratch(port: u16) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("ros-real-{port}"));
     std::fs::create_dir_all(&dir).expect("scratch dir");
     dir
@@ -391,6 +403,7 @@ rate = rospy.Rate(10)
 start = rospy.get_time()
 while not rospy.is_shutdown():
     s = Spat(intersection="intersection", phase_count=1, mode="crosswalk", cycle_s=120.0)
+    s.header.stamp = rospy.Time.now()
     left = 60.0 - (rospy.get_time() - start)
     for name in ["northbound", "southbound"]:
         s.groups.append(SignalGroup(name=name, state=SignalGroup.RED, time_left_s=left,

@@ -6,7 +6,8 @@
 //! faster (or slower) than real time and drives `/clock` (and sets
 //! `/use_sim_time`), so every node follows its time. When every car has
 //! done its laps it prints the [`RunSummary`] as JSON (and writes it to
-//! `--summary FILE`) and exits.
+//! `--summary FILE`) and exits; so it does when asked to stop (SIGINT, as
+//! the station's supervisor asks first), with what it judged so far.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -95,9 +96,15 @@ fn car_start(spec: &str) -> Result<CarStart> {
     })
 }
 
+/// A car whose node has sent no command for this long (simulated s) is
+/// braked to a stop, as a drive-by-wire's watchdog would: a node that
+/// died must not leave its car driving at its last speed.
+pub const COMMAND_TIMEOUT_S: f64 = 0.5;
+
 /// One car's ROS ends.
 struct Wire {
-    command: Arc<Mutex<(f64, f64)>>,
+    /// The last command, and how many have arrived.
+    command: Arc<Mutex<(f64, f64, u64)>>,
     cmd_sub: rosrust::Subscriber,
     odom_pub: rosrust::Publisher<nav_msgs::Odometry>,
     gps_pub: rosrust::Publisher<sensor_msgs::NavSatFix>,
@@ -214,14 +221,14 @@ fn edit_service() -> Result<Edits> {
 
 /// Car `name`'s topics.
 fn wire(name: &str) -> Result<Wire> {
-    let command = Arc::new(Mutex::new((0.0, 0.0)));
+    let command = Arc::new(Mutex::new((0.0, 0.0, 0)));
     let c2 = Arc::clone(&command);
     let cmd_sub = subscribe(
         &format!("/{name}/cmd_vel"),
         2,
         move |t: geometry_msgs::Twist| {
             if let Ok(mut c) = c2.lock() {
-                *c = (t.linear.x, t.angular.z);
+                *c = (t.linear.x, t.angular.z, c.2 + 1);
             }
         },
     )?;
@@ -281,6 +288,10 @@ fn fleet(a: &Args) -> Result<Fleet> {
 /// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
 pub fn run(a: &Args) -> Result<()> {
     let mut fleet = fleet(a)?;
+    let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let asked = Arc::clone(&stop);
+    ctrlc::set_handler(move || asked.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("listening for Ctrl-C")?;
     let _master = ros_glue::master::start(a.embedded_master)?;
     let sim_time = (a.speed_factor - 1.0).abs() > 1e-9;
     ros_glue::node::init("sim", sim_time)?;
@@ -325,6 +336,9 @@ pub fn run(a: &Args) -> Result<()> {
         if connected && lamps.lock().is_ok_and(|l| !l.is_empty()) {
             break;
         }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(anyhow!("stopped before the run began"));
+        }
         if waited.elapsed().as_secs_f64() > a.wait_s {
             return Err(anyhow!(
                 "the RSU or a car's node did not connect within {} s (RSU on /spat: {}, cars on cmd_vel: {}/{})",
@@ -346,14 +360,23 @@ pub fn run(a: &Args) -> Result<()> {
     let wall_start = Instant::now();
     let mut k: u64 = 0;
     let mut watch = Disagreement::default();
+    // Per car: commands counted, and when the count last changed.
+    let mut heard = vec![(0u64, 0.0); wires.len()];
     while rosrust::is_ok() {
         edits.apply(&mut fleet);
         let said = lamps.lock().map(|l| l.clone()).unwrap_or_default();
         let shown = fleet.lamps();
         watch.check(&said, &shown, fleet.t_s());
-        for (i, w) in wires.iter().enumerate() {
-            let (v, yaw) = w.command.lock().map_or((0.0, 0.0), |x| *x);
-            fleet.command(i, v, yaw);
+        for (i, (w, heard)) in wires.iter().zip(&mut heard).enumerate() {
+            let (v, yaw, n) = w.command.lock().map_or((0.0, 0.0, 0), |x| *x);
+            if n != heard.0 {
+                *heard = (n, fleet.t_s());
+            }
+            if fleet.t_s() - heard.1 > COMMAND_TIMEOUT_S {
+                fleet.command(i, 0.0, yaw);
+            } else {
+                fleet.command(i, v, yaw);
+            }
         }
         let judged = fleet.step(dt_s);
         let t_s = fleet.t_s();
@@ -371,7 +394,10 @@ pub fn run(a: &Args) -> Result<()> {
         if k.is_multiple_of(sensor_every) {
             publish_sensors(&fleet, t_next);
         }
-        if (a.laps > 0.0 && fleet.done()) || fleet.t_s() >= a.max_s {
+        if (a.laps > 0.0 && fleet.done())
+            || fleet.t_s() >= a.max_s
+            || stop.load(std::sync::atomic::Ordering::Relaxed)
+        {
             break;
         }
         // Pace: simulated time runs `speed_factor` times the wall clock.
