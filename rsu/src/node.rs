@@ -556,9 +556,6 @@ pub fn run(a: &Args) -> Result<()> {
             let mut s = lock(&state)?;
             let now = s.now();
             let spat = s.light.snapshot(now);
-            if last_seq.is_some_and(|q| q != spat.seq) {
-                s.save();
-            }
             // Wake at the next 10 Hz tick, or at the phase boundary if that
             // comes first: a change goes out the moment it happens.
             let to_boundary = s
@@ -601,6 +598,11 @@ pub fn run(a: &Args) -> Result<()> {
                         tracing::warn!(group = %g.name, "could not publish /light/{}/*", g.name);
                     }
                 }
+            }
+            if last_seq.is_some_and(|q| q != spat.seq) {
+                // After the boundary's messages went out: a slow disk
+                // must not delay them.
+                lock(&state)?.save();
             }
             last_seq = Some(spat.seq);
             last_paper = now;

@@ -91,6 +91,8 @@ pub fn run(
         if s.name == "sim" {
             set_arg(&mut s.args, "--laps", "1000");
             s.args.push(format!("--max-s={sim_s}"));
+            // Its "simulation running" line starts the sweep's clock.
+            s.env.push(("RUST_LOG".into(), "info".into()));
         } else {
             // Restarted every time: each run lasts a second or more.
             s.restart.max_restarts = u32::MAX;
