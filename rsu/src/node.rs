@@ -473,23 +473,20 @@ fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
         resumed,
         params_put_back: 0,
     };
-    let node = match resumed {
-        Some((epoch_ns, light)) => {
-            tracing::info!(state = %a.state.as_deref().map(|p| p.display().to_string()).unwrap_or_default(),
-                mode = %light.current().mode, green_s = light.current().green_s, red_s = light.current().red_s,
-                pending = light.pending().is_some(), "resuming the light from its state file");
-            node(light, rosrust::Time::from_nanos(epoch_ns), true)
-        }
-        None => {
-            let epoch = match a.epoch_s {
-                Some(t) => rosrust::Time::from_nanos((t * 1e9).round() as i64),
-                None => match known_now() {
-                    Some(t) => t,
-                    None => return Ok(None),
-                },
-            };
-            node(Light::new(plan, Duration::ZERO), epoch, false)
-        }
+    let node = if let Some((epoch_ns, light)) = resumed {
+        tracing::info!(state = %a.state.as_deref().map(|p| p.display().to_string()).unwrap_or_default(),
+            mode = %light.current().mode, green_s = light.current().green_s, red_s = light.current().red_s,
+            pending = light.pending().is_some(), "resuming the light from its state file");
+        node(light, rosrust::Time::from_nanos(epoch_ns), true)
+    } else {
+        let epoch = match a.epoch_s {
+            Some(t) => rosrust::Time::from_nanos((t * 1e9).round() as i64),
+            None => match known_now() {
+                Some(t) => t,
+                None => return Ok(None),
+            },
+        };
+        node(Light::new(plan, Duration::ZERO), epoch, false)
     };
     if known_now().is_none() || !wait_for(node.epoch) {
         return Ok(None);

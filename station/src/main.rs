@@ -717,6 +717,27 @@ fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
     Ok(unsafe_runs == 0)
 }
 
+/// `station faults [proxy | restarts]`.
+fn faults_command(runs: u32, seed: u64, tool: Option<FaultTool>) -> anyhow::Result<bool> {
+    match tool {
+        Some(FaultTool::Proxy {
+            listen,
+            to,
+            mirror_pid,
+            listen_ip,
+            to_ip,
+            mode,
+        }) => proxy(listen.zip(to), mirror_pid.zip(listen_ip.zip(to_ip)), mode),
+        Some(FaultTool::Restarts {
+            scenarios,
+            restarts,
+            cars,
+            bin_dir,
+        }) => restart_sweep(&scenarios, restarts, cars, bin_dir, seed),
+        None => faults(runs, seed),
+    }
+}
+
 /// `station faults restarts`: one session per scenario, the table; false
 /// (exit 1) on any red-light crossing.
 fn restart_sweep(
@@ -831,34 +852,7 @@ fn main() -> ExitCode {
             plain,
             for_s,
         }) => light_emulate(tcp, serial.as_deref(), pty, groups, &course, plain, for_s),
-        Command::Faults {
-            tool:
-                Some(FaultTool::Proxy {
-                    listen,
-                    to,
-                    mirror_pid,
-                    listen_ip,
-                    to_ip,
-                    mode,
-                }),
-            ..
-        } => proxy(listen.zip(to), mirror_pid.zip(listen_ip.zip(to_ip)), mode),
-        Command::Faults {
-            seed,
-            tool:
-                Some(FaultTool::Restarts {
-                    scenarios,
-                    restarts,
-                    cars,
-                    bin_dir,
-                }),
-            ..
-        } => restart_sweep(&scenarios, restarts, cars, bin_dir, seed),
-        Command::Faults {
-            runs,
-            seed,
-            tool: None,
-        } => faults(runs, seed),
+        Command::Faults { runs, seed, tool } => faults_command(runs, seed, tool),
         Command::Analyze { files, plots } => {
             station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {
                 emit(&s);

@@ -137,7 +137,7 @@ pub fn run(
 fn set_arg(args: &mut Vec<String>, flag: &str, value: &str) {
     if let Some(i) = args.iter().position(|a| a == flag) {
         if i + 1 < args.len() {
-            args[i + 1] = value.to_owned();
+            value.clone_into(&mut args[i + 1]);
             return;
         }
     }

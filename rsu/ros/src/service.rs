@@ -256,7 +256,7 @@ where
         };
         let reply = crate::msg_check::decode::<S::Request>(&body)
             .map_err(|e| format!("{e:#}"))
-            .and_then(|req| handler(req));
+            .and_then(handler);
         let mut out = Vec::new();
         match reply.map(|r| {
             let mut bytes = Vec::new();

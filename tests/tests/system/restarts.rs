@@ -233,7 +233,7 @@ fn only_the_operators_host_may_stop_the_rsu_or_edit_its_plan() {
     let n = free_port() % 200 + 20;
     let hosts = system_tests::TwoHosts::new(n);
     let master = format!("http://{}:11311/", hosts.a_ip);
-    let dir = scratch(u16::try_from(n).unwrap_or(0) + 40000);
+    let dir = scratch(n + 40000);
     let py = python_msgs(&dir);
     let script = dir.join("set_plan.py");
     std::fs::write(&script, SET_PLAN_PY).expect("script");

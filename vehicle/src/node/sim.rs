@@ -285,13 +285,46 @@ fn fleet(a: &Args) -> Result<Fleet> {
     .map_err(|e| anyhow!("--cars: {e}"))
 }
 
-/// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
-pub fn run(a: &Args) -> Result<()> {
-    let mut fleet = fleet(a)?;
+/// Say which cars entered on red or finished in the last step.
+fn log_judged(fleet: &Fleet, judged: &[crate::sim::Judged]) {
+    let t_s = fleet.t_s();
+    for (c, j) in fleet.cars().iter().zip(judged) {
+        if j.entered_on_red {
+            tracing::warn!(car = %c.name, t_s, "entered the crossing zone on red");
+        }
+        if j.finished {
+            tracing::info!(car = %c.name, t_s, "finished");
+        }
+    }
+}
+
+/// Set when Ctrl-C (SIGINT) asks the run to end.
+fn stop_on_ctrl_c() -> Result<Arc<std::sync::atomic::AtomicBool>> {
     let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
     let asked = Arc::clone(&stop);
     ctrlc::set_handler(move || asked.store(true, std::sync::atomic::Ordering::Relaxed))
         .context("listening for Ctrl-C")?;
+    Ok(stop)
+}
+
+/// Each car's last command into the fleet, or a stop for a car whose
+/// node has been quiet for [`COMMAND_TIMEOUT_S`]; `heard`: per car, the
+/// commands counted and when the count last changed (simulated s).
+fn apply_commands(wires: &[Wire], heard: &mut [(u64, f64)], fleet: &mut Fleet) {
+    for (i, (w, heard)) in wires.iter().zip(heard).enumerate() {
+        let (v, yaw, n) = w.command.lock().map_or((0.0, 0.0, 0), |x| *x);
+        if n != heard.0 {
+            *heard = (n, fleet.t_s());
+        }
+        let quiet = fleet.t_s() - heard.1 > COMMAND_TIMEOUT_S;
+        fleet.command(i, if quiet { 0.0 } else { v }, yaw);
+    }
+}
+
+/// Run the node until the laps are done (or `--max-s`, or ROS shuts down).
+pub fn run(a: &Args) -> Result<()> {
+    let mut fleet = fleet(a)?;
+    let stop = stop_on_ctrl_c()?;
     let _master = ros_glue::master::start(a.embedded_master)?;
     let sim_time = (a.speed_factor - 1.0).abs() > 1e-9;
     ros_glue::node::init("sim", sim_time)?;
@@ -367,27 +400,9 @@ pub fn run(a: &Args) -> Result<()> {
         let said = lamps.lock().map(|l| l.clone()).unwrap_or_default();
         let shown = fleet.lamps();
         watch.check(&said, &shown, fleet.t_s());
-        for (i, (w, heard)) in wires.iter().zip(&mut heard).enumerate() {
-            let (v, yaw, n) = w.command.lock().map_or((0.0, 0.0, 0), |x| *x);
-            if n != heard.0 {
-                *heard = (n, fleet.t_s());
-            }
-            if fleet.t_s() - heard.1 > COMMAND_TIMEOUT_S {
-                fleet.command(i, 0.0, yaw);
-            } else {
-                fleet.command(i, v, yaw);
-            }
-        }
+        apply_commands(&wires, &mut heard, &mut fleet);
         let judged = fleet.step(dt_s);
-        let t_s = fleet.t_s();
-        for (c, j) in fleet.cars().iter().zip(judged) {
-            if j.entered_on_red {
-                tracing::warn!(car = %c.name, t_s, "entered the crossing zone on red");
-            }
-            if j.finished {
-                tracing::info!(car = %c.name, t_s, "finished");
-            }
-        }
+        log_judged(&fleet, &judged);
         k += 1;
         let t_next = T0_S + fleet.t_s();
         send_clock(t_next);
