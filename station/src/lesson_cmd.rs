@@ -199,12 +199,15 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
          waypoints = {{ path = \"{}\" }}\nrsu = {{ path = \"{}\" }}\nvehicle = {{ path = \"{}\" }}\n\
          lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\n\
          [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n\n\
-         [profile.dev]\ndebug = \"line-tables-only\"\n\n[profile.dev.package.\"*\"]\ndebug = false\n",
+         [profile.dev]\ndebug = \"line-tables-only\"\n\n[profile.dev.package.\"*\"]\ndebug = false\n\n\
+         [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\n",
         path("waypoints"),
         path("rsu"),
         path("vehicle"),
         path("lessons"),
         path("rsu/ros"),
+        // The project's patched XML-RPC server (rsu/ros/vendor/xml-rpc/PATCHED.md).
+        path("rsu/ros/vendor/xml-rpc"),
     );
     for (bin, file) in bins {
         let _ = write!(
