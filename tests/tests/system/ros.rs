@@ -188,36 +188,25 @@ pub(crate) fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../rsu/ros/msg/intersection_msgs");
     let out = dir.join("py");
     let pkg = out.join("intersection_msgs");
-    std::fs::create_dir_all(pkg.join("msg")).expect("generating rospy classes");
+    std::fs::create_dir_all(&pkg).expect("generating rospy classes");
     std::fs::write(pkg.join("__init__.py"), "").expect("generating rospy classes");
-    for entry in std::fs::read_dir(src.join("msg")).expect("generating rospy classes") {
-        let path = entry.expect("generating rospy classes").path();
-        let ok = Command::new("/usr/bin/python3")
-            .arg("/usr/lib/genpy/genmsg_py.py")
-            .args(["-p", "intersection_msgs"])
-            .arg(format!("-Iintersection_msgs:{}", src.join("msg").display()))
-            .arg("-Istd_msgs:/usr/share/std_msgs/msg")
-            .arg("-o")
-            .arg(pkg.join("msg"))
-            .arg(&path)
-            .status()
-            .expect("generating rospy classes");
-        assert!(ok.success(), "genmsg_py {}", path.display());
-    }
-    std::fs::create_dir_all(pkg.join("srv")).expect("generating rospy classes");
-    for entry in std::fs::read_dir(src.join("srv")).expect("generating rospy classes") {
-        let path = entry.expect("generating rospy classes").path();
-        let ok = Command::new("/usr/bin/python3")
-            .arg("/usr/lib/genpy/gensrv_py.py")
-            .args(["-p", "intersection_msgs"])
-            .arg(format!("-Iintersection_msgs:{}", src.join("msg").display()))
-            .arg("-Istd_msgs:/usr/share/std_msgs/msg")
-            .arg("-o")
-            .arg(pkg.join("srv"))
-            .arg(&path)
-            .status()
-            .expect("generating rospy classes");
-        assert!(ok.success(), "gensrv_py {}", path.display());
+    // Messages and services alike, each with its genpy tool.
+    for (tool, kind) in [("genmsg_py.py", "msg"), ("gensrv_py.py", "srv")] {
+        std::fs::create_dir_all(pkg.join(kind)).expect("generating rospy classes");
+        for entry in std::fs::read_dir(src.join(kind)).expect("generating rospy classes") {
+            let path = entry.expect("generating rospy classes").path();
+            let ok = Command::new("/usr/bin/python3")
+                .arg(format!("/usr/lib/genpy/{tool}"))
+                .args(["-p", "intersection_msgs"])
+                .arg(format!("-Iintersection_msgs:{}", src.join("msg").display()))
+                .arg("-Istd_msgs:/usr/share/std_msgs/msg")
+                .arg("-o")
+                .arg(pkg.join(kind))
+                .arg(&path)
+                .status()
+                .expect("generating rospy classes");
+            assert!(ok.success(), "{tool} {}", path.display());
+        }
     }
     for (tool, dir) in [("genmsg_py.py", "msg"), ("gensrv_py.py", "srv")] {
         let ok = Command::new("/usr/bin/python3")
