@@ -83,6 +83,29 @@ pub enum ResumeError {
     },
 }
 
+/// A checkpoint's plan validated, with its phases, and a phase index
+/// within them; errors name the fields.
+fn checked(
+    cfg: PlanConfig,
+    plan_field: &'static str,
+    index: usize,
+    index_field: &'static str,
+) -> Result<(SignalPlan, Vec<Phase>), ResumeError> {
+    let plan = SignalPlan::new(cfg).map_err(|source| ResumeError::Plan {
+        field: plan_field,
+        source,
+    })?;
+    let phases = plan.phases();
+    if index >= phases.len() {
+        return Err(ResumeError::Phase {
+            field: index_field,
+            value: index,
+            phases: phases.len(),
+        });
+    }
+    Ok((plan, phases))
+}
+
 impl Controller {
     #[must_use]
     pub fn new(plan: SignalPlan, start: Duration) -> Self {
@@ -225,37 +248,16 @@ impl Controller {
     /// A controller exactly where `cp` left one: every plan validated again
     /// (the safety floors too), every phase index within its plan.
     pub fn resume(cp: Checkpoint) -> Result<Self, ResumeError> {
-        let plan = SignalPlan::new(cp.plan).map_err(|source| ResumeError::Plan {
-            field: "plan",
-            source,
-        })?;
-        let phases = plan.phases();
-        if cp.phase_index >= phases.len() {
-            return Err(ResumeError::Phase {
-                field: "phase_index",
-                value: cp.phase_index,
-                phases: phases.len(),
-            });
-        }
+        let (plan, phases) = checked(cp.plan, "plan", cp.phase_index, "phase_index")?;
         let pending = cp
             .pending
             .map(|p| {
-                let next = SignalPlan::new(p.plan).map_err(|source| ResumeError::Plan {
-                    field: "pending.plan",
-                    source,
-                })?;
+                let (next, next_phases) =
+                    checked(p.plan, "pending.plan", p.first_phase, "pending.first_phase")?;
                 if next.groups() != plan.groups() {
                     return Err(ResumeError::Groups {
                         have: plan.groups().to_vec(),
                         asked: next.groups().to_vec(),
-                    });
-                }
-                let next_phases = next.phases();
-                if p.first_phase >= next_phases.len() {
-                    return Err(ResumeError::Phase {
-                        field: "pending.first_phase",
-                        value: p.first_phase,
-                        phases: next_phases.len(),
                     });
                 }
                 Ok(Pending {

@@ -231,6 +231,41 @@ impl Boards {
     }
 }
 
+/// The paper's three topics per approach, latched.
+struct PaperTopics(
+    Vec<(
+        rosrust::Publisher<std_msgs::Bool>,
+        rosrust::Publisher<std_msgs::Time>,
+        rosrust::Publisher<std_msgs::Int32>,
+    )>,
+);
+
+impl PaperTopics {
+    fn advertise(groups: &[String]) -> Result<Self> {
+        let mut pubs = Vec::new();
+        for g in groups {
+            let topic = |leaf: &str| format!("/light/{g}/{leaf}");
+            pubs.push((
+                publish_latched::<std_msgs::Bool>(&topic("state"), 10)?,
+                publish_latched::<std_msgs::Time>(&topic("time_to_next_state"), 10)?,
+                publish_latched::<std_msgs::Int32>(&topic("duration_of_next_state"), 10)?,
+            ));
+        }
+        Ok(Self(pubs))
+    }
+
+    fn send(&self, spat: &crate::Spat) {
+        for (g, (st, left, next)) in spat.groups.iter().zip(&self.0) {
+            if let Some((state_msg, left_msg, next_msg)) = paper_msgs(g) {
+                let sent = [st.send(state_msg), left.send(left_msg), next.send(next_msg)];
+                if sent.iter().any(Result::is_err) {
+                    tracing::warn!(group = %g.name, "could not publish /light/{}/*", g.name);
+                }
+            }
+        }
+    }
+}
+
 /// Re-publish the paper's topics this often even without a change, so a
 /// subscriber that missed the latch is never blind long.
 const REPUBLISH: Duration = Duration::from_secs(1);
@@ -283,6 +318,22 @@ impl Node {
         if let Some(path) = &self.state_file {
             if let Err(e) = crate::state_file::save(path, self.epoch.nanos(), &self.light) {
                 tracing::warn!("keeping the light's state: {e:#}");
+            }
+        }
+    }
+
+    /// Act on what the parameters say now: an edit, or put them back.
+    fn reconcile_params(&mut self, now: Duration, show_only: bool) {
+        match self.light.reconcile(&read_params(), now, show_only) {
+            Reconciled::Unchanged => {}
+            Reconciled::Accepted(acc) => {
+                log_accepted(&acc, "parameters");
+                self.save();
+            }
+            Reconciled::Refused { why, restore } => {
+                tracing::warn!(%why, "parameter change refused; parameters restored");
+                self.params_put_back = self.params_put_back.saturating_add(1);
+                write_params(&restore);
             }
         }
     }
@@ -519,15 +570,7 @@ pub fn run(a: &Args) -> Result<()> {
     let cfg = node.light.latest().clone();
     let state = Arc::new(Mutex::new(node));
 
-    let mut paper_pubs = Vec::new();
-    for g in &groups {
-        let topic = |leaf: &str| format!("/light/{g}/{leaf}");
-        paper_pubs.push((
-            publish_latched::<std_msgs::Bool>(&topic("state"), 10)?,
-            publish_latched::<std_msgs::Time>(&topic("time_to_next_state"), 10)?,
-            publish_latched::<std_msgs::Int32>(&topic("duration_of_next_state"), 10)?,
-        ));
-    }
+    let paper = PaperTopics::advertise(&groups)?;
     // Latched: a simulator that holds /clock until it hears the light gets
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
@@ -588,14 +631,7 @@ pub fn run(a: &Args) -> Result<()> {
                     .collect();
                 tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
             }
-            for (g, (st, left, next)) in spat.groups.iter().zip(&paper_pubs) {
-                if let Some((state_msg, left_msg, next_msg)) = paper_msgs(g) {
-                    let sent = [st.send(state_msg), left.send(left_msg), next.send(next_msg)];
-                    if sent.iter().any(Result::is_err) {
-                        tracing::warn!(group = %g.name, "could not publish /light/{}/*", g.name);
-                    }
-                }
-            }
+            paper.send(&spat);
             if last_seq.is_some_and(|q| q != spat.seq) {
                 // After the boundary's messages went out: a slow disk
                 // must not delay them.
@@ -608,19 +644,7 @@ pub fn run(a: &Args) -> Result<()> {
             last_param_check = now;
             // Read, decide and put back under the lock: a service edit in
             // between would otherwise be undone by parameters read before it.
-            let mut s = lock(&state)?;
-            match s.light.reconcile(&read_params(), now, a.params_show_only) {
-                Reconciled::Unchanged => {}
-                Reconciled::Accepted(acc) => {
-                    log_accepted(&acc, "parameters");
-                    s.save();
-                }
-                Reconciled::Refused { why, restore } => {
-                    tracing::warn!(%why, "parameter change refused; parameters restored");
-                    s.params_put_back = s.params_put_back.saturating_add(1);
-                    write_params(&restore);
-                }
-            }
+            lock(&state)?.reconcile_params(now, a.params_show_only);
         }
         let wait = SPAT_PERIOD.min(to_boundary).max(MIN_SLEEP);
         rosrust::sleep(rosrust::Duration::from_nanos(

@@ -22,6 +22,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context, Result};
+use ros_glue::service::header;
 use tokio::io::{AsyncReadExt, AsyncWriteExt, BufReader};
 
 /// How often the publishers are looked up.
@@ -125,31 +126,12 @@ fn tcpros_address(publisher: &str, topic: &str) -> Result<String> {
     Ok(format!("{host}:{port}"))
 }
 
-/// A TCPROS connection header.
-fn header(fields: &[(&str, &str)]) -> Vec<u8> {
-    let mut body = Vec::new();
-    for (k, v) in fields {
-        let f = format!("{k}={v}");
-        body.extend_from_slice(&(f.len() as u32).to_le_bytes());
-        body.extend_from_slice(f.as_bytes());
-    }
-    let mut out = (body.len() as u32).to_le_bytes().to_vec();
-    out.extend(body);
-    out
-}
-
-/// The `error=` field of a publisher's answer header, if it sent one.
+/// The `error=` field of a publisher's answer header, if it sent one (and
+/// the header is whole).
 fn header_error(h: &[u8]) -> Option<String> {
-    let mut i = 0;
-    while i + 4 <= h.len() {
-        let len = u32::from_le_bytes(h[i..i + 4].try_into().ok()?) as usize;
-        let f = h.get(i + 4..i + 4 + len)?;
-        if let Some(e) = f.strip_prefix(b"error=") {
-            return Some(String::from_utf8_lossy(e).into_owned());
-        }
-        i += 4 + len;
-    }
-    None
+    ros_glue::service::parse_header(h)
+        .ok()
+        .and_then(|mut f| f.remove("error"))
 }
 
 /// One publisher's connection: frames to `handler` until it ends.

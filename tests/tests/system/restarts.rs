@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use system_tests::{bin, free_port, ros_tests_enabled, Child};
 
-use crate::ros::{python_msgs, quiet, ros_env, roscore, scratch, serial};
+use crate::ros::{echo_once, python_msgs, quiet, ros_env, roscore, scratch, serial};
 
 /// `station faults restarts` against the master at `port`; its table.
 fn restart_sweep(port: u16, restarts: u32, cars: bool) -> String {
@@ -103,14 +103,7 @@ fn an_rsu_publishes_nothing_before_it_knows_the_time() {
     let py = python_msgs(&scratch(port));
     let _rsu =
         quiet(ros_env(&mut Command::new(bin("rsu")), port).args(["--sim-time", "--epoch-s", "1"]));
-    let echo = || {
-        let out = ros_env(&mut Command::new("timeout"), port)
-            .args(["4", "rostopic", "echo", "-n", "1", "/spat/header/stamp"])
-            .env("PYTHONPATH", &py)
-            .output()
-            .expect("rostopic runs");
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let echo = || echo_once(port, &py, "/spat/header/stamp", 4);
     // The rsu is up (its service is there) long before this ends.
     std::thread::sleep(Duration::from_secs(2));
     let before = echo();
@@ -189,14 +182,7 @@ fn an_edit_survives_a_kill_9_of_the_rsu() {
     let _ = first.0.wait();
     let _second = rsu();
     let status = (0..10)
-        .map(|_| {
-            let out = ros_env(&mut Command::new("timeout"), port)
-                .args(["4", "rostopic", "echo", "-n", "1", "/rsu/status"])
-                .env("PYTHONPATH", &py)
-                .output()
-                .expect("rostopic runs");
-            String::from_utf8_lossy(&out.stdout).into_owned()
-        })
+        .map(|_| echo_once(port, &py, "/rsu/status", 4))
         .find(|t| t.contains("resumed: True"))
         .expect("the restarted rsu says it resumed");
     assert!(

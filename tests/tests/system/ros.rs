@@ -220,6 +220,18 @@ pub(crate) fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
     out
 }
 
+/// One message of `topic` as `rostopic echo -n 1` prints it (our messages
+/// from `py`, [`python_msgs`]), or "" after `timeout_s`.
+pub(crate) fn echo_once(port: u16, py: &std::path::Path, topic: &str, timeout_s: u32) -> String {
+    let out = ros_env(&mut Command::new("timeout"), port)
+        .arg(timeout_s.to_string())
+        .args(["rostopic", "echo", "-n", "1", topic])
+        .env("PYTHONPATH", py)
+        .output()
+        .expect("rostopic runs");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// A real roscore on a free port, up and answering.
 pub(crate) fn roscore() -> (u16, Child) {
     let port = free_port();
@@ -328,12 +340,7 @@ fn rostopic_reads_the_light_boards_link_from_the_rsu() {
     ]));
     // The status goes out every second: wait for the board to be served.
     let connected = (0..15).find_map(|_| {
-        let out = ros_env(&mut Command::new("timeout"), port)
-            .args(["10", "rostopic", "echo", "-n", "1", "/rsu/light_link"])
-            .env("PYTHONPATH", &py)
-            .output()
-            .expect("rostopic runs");
-        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let text = echo_once(port, &py, "/rsu/light_link", 10);
         text.contains("state: \"connected\"").then_some(text)
     });
     let text = connected.expect("the RSU reports a connected board on /rsu/light_link");
@@ -369,12 +376,7 @@ fn a_late_subscriber_hears_the_light_while_ros_time_stands_still() {
         quiet(ros_env(&mut Command::new(bin("rsu")), port).args(["--sim-time", "--epoch-s", "1"]));
     // Long enough for the rsu to be up, publish, and fall asleep.
     std::thread::sleep(Duration::from_secs(4));
-    let out = ros_env(&mut Command::new("timeout"), port)
-        .args(["15", "rostopic", "echo", "-n", "1", "/spat"])
-        .env("PYTHONPATH", &py)
-        .output()
-        .expect("rostopic runs");
-    let spat = String::from_utf8_lossy(&out.stdout);
+    let spat = echo_once(port, &py, "/spat", 15);
     assert!(
         spat.contains("name: \"northbound\""),
         "no SPaT for a late subscriber while ROS time stands still: {spat:?}"
