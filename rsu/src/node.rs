@@ -563,18 +563,19 @@ pub fn run(a: &Args) -> Result<()> {
     let _master = ros_glue::master::start(a.embedded_master)?;
     ros_glue::node::init_with(&a.name, a.sim_time, operators.clone())?;
     let groups = plan.groups().to_vec();
+    // Advertised at once (subscribers connect now, as they always did),
+    // sent to only once the time is known.
+    let paper = PaperTopics::advertise(&groups)?;
+    // Latched: a simulator that holds /clock until it hears the light gets
+    // the last SPaT when it connects, however late that is.
+    let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
+    let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
     let Some(node) = start_light(a, plan)? else {
         return ros_glue::node::check_not_displaced();
     };
     let epoch = node.epoch;
     let cfg = node.light.latest().clone();
     let state = Arc::new(Mutex::new(node));
-
-    let paper = PaperTopics::advertise(&groups)?;
-    // Latched: a simulator that holds /clock until it hears the light gets
-    // the last SPaT when it connects, however late that is.
-    let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
-    let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
     let mut boards = Boards::start(transports, &groups)?;
     write_params(&cfg);
     let service_state = Arc::clone(&state);
