@@ -132,6 +132,10 @@ pub struct LessonScore {
     /// and the figure.
     pub findings: Vec<String>,
     pub scenarios: Vec<ScenarioScore>,
+    /// The word the station gave this run on stdin, said back once every
+    /// scenario was scored: only a complete report carries it.
+    #[serde(default)]
+    pub nonce: String,
 }
 
 /// Laps each scenario drives.
@@ -416,6 +420,7 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
         passed: findings.is_empty(),
         findings,
         scenarios,
+        nonce: String::new(),
     }
 }
 
@@ -448,6 +453,7 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
         passed: findings.is_empty(),
         findings,
         scenarios,
+        nonce: String::new(),
     }
 }
 
@@ -472,6 +478,7 @@ pub fn score_fallback(
         passed: findings.is_empty(),
         findings,
         scenarios,
+        nonce: String::new(),
     }
 }
 
@@ -483,7 +490,15 @@ pub fn main(score: impl FnOnce() -> LessonScore, driver: impl FnOnce() -> Driver
     let mut args = std::env::args();
     let program = args.next().unwrap_or_default();
     match args.next().as_deref() {
-        Some("score") => match serde_json::to_string(&score()) {
+        Some("score") => match serde_json::to_string(&{
+            // The station's word for this run, read before any of the
+            // student's code runs, and said back only after all of it.
+            let mut nonce = String::new();
+            let _ = std::io::stdin().read_line(&mut nonce);
+            let mut s = score();
+            nonce.trim().clone_into(&mut s.nonce);
+            s
+        }) {
             Ok(json) => println!("{json}"),
             Err(e) => {
                 eprintln!("encoding the score: {e}");

@@ -20,6 +20,7 @@
 pub mod catalogue;
 pub mod data;
 pub mod drive;
+pub mod verdict;
 
 pub use catalogue::{Kind, Lesson, LESSONS};
 

@@ -351,23 +351,14 @@ fn check_lesson_driver(at: &str, n: u8, remote: bool, simulated: bool) -> Result
         );
     }
     if !simulated {
-        let dir = crate::lesson_cmd::default_dir();
-        let work = crate::lesson_cmd::Work { dir: dir.clone() };
-        let progress = work.state()?.lessons.get(&n).cloned().unwrap_or_default();
-        if !progress.passed {
+        // A real car: the station judges the copy again, now, with its own
+        // tests and scenarios; progress.json is the student's file and
+        // decides nothing here.
+        let (passed, report) = crate::lesson_cmd::judge(n)?;
+        if !passed {
             bail!(
-                "{at}.driver: lesson-{n} has not passed its simulator scenarios ({}): it drives a real car once `station lesson run {n}` passes",
-                dir.display()
-            );
-        }
-        let file = lessons::catalogue::lesson_by_number(n).map(|l| work.file(l));
-        let now = file
-            .as_ref()
-            .and_then(|f| std::fs::read_to_string(f).ok())
-            .map(|t| crate::lesson_cmd::text_hash(&t));
-        if now.is_none() || now != progress.passed_hash {
-            bail!(
-                "{at}.driver: lesson-{n}: your copy changed since it passed: run `station lesson run {n}` again before it drives a real car"
+                "{at}.driver: lesson-{n} does not pass the station's tests and scenarios now, so it drives no real car:\n{}",
+                report.trim_end()
             );
         }
     }

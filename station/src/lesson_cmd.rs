@@ -127,6 +127,18 @@ pub struct Work {
     pub dir: PathBuf,
 }
 
+/// The folder (in the work folder) of the sources the station judges.
+const VERDICT_DIR: &str = ".verdict";
+
+/// Write `text` unless the file holds it already (cargo rebuilds on a
+/// file's time).
+fn write_if_changed(path: &Path, text: &str) -> Result<()> {
+    if std::fs::read_to_string(path).ok().as_deref() != Some(text) {
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
 impl Work {
     /// The folder, with a copy of every exercise not yet copied and its
     /// cargo package written.
@@ -139,9 +151,20 @@ impl Work {
                     .with_context(|| format!("writing {}", copy.display()))?;
             }
         }
+        // What is built and judged: the shipped exercise around each
+        // copy's region (`lessons::verdict`), never the copy itself.
+        let verdicts = dir.join(VERDICT_DIR);
+        std::fs::create_dir_all(&verdicts)
+            .with_context(|| format!("creating {}", verdicts.display()))?;
+        for l in &LESSONS {
+            let file = verdicts.join(l.file);
+            if !file.exists() {
+                write_if_changed(&file, l.exercise)?;
+            }
+        }
         let bins: Vec<(String, PathBuf)> = LESSONS
             .iter()
-            .map(|l| (l.bin(), PathBuf::from(l.file)))
+            .map(|l| (l.bin(), Path::new(VERDICT_DIR).join(l.file)))
             .collect();
         write_package(dir, "lesson-work", &bins)?;
         Ok(Self {
@@ -357,15 +380,33 @@ pub const RUN_LIMIT: Duration = Duration::from_secs(60);
 
 /// Run `cmd` to its end, or kill it after `limit`; `None` if it was killed.
 fn output_within(cmd: &mut Command, limit: Duration) -> Result<Option<std::process::Output>> {
+    output_with_input(cmd, limit, None)
+}
+
+/// [`output_within`], with `input` on its stdin (then closed).
+fn output_with_input(
+    cmd: &mut Command,
+    limit: Duration,
+    input: Option<&[u8]>,
+) -> Result<Option<std::process::Output>> {
     use std::os::unix::process::CommandExt;
     // Its own process group: a kill reaches whatever it started, and so
     // nothing keeps its pipes open after it.
     let mut child = cmd
-        .stdin(Stdio::null())
+        .stdin(if input.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .process_group(0)
         .spawn()?;
+    if let (Some(bytes), Some(mut stdin)) = (input, child.stdin.take()) {
+        use std::io::Write as _;
+        // A child that does not read it is its own business.
+        let _ = stdin.write_all(bytes);
+    }
     let pipe = |r: Option<Box<dyn std::io::Read + Send>>| {
         std::thread::spawn(move || {
             let mut buf = Vec::new();
@@ -416,6 +457,17 @@ fn output_within(cmd: &mut Command, limit: Duration) -> Result<Option<std::proce
         stdout,
         stderr,
     }))
+}
+
+/// How many tests the harness holds (its `--list`: no test runs).
+fn listed_tests(exe: &Path) -> Result<u32> {
+    let out = output_within(Command::new(exe).args(["--list"]), RUN_LIMIT)
+        .with_context(|| format!("listing the tests of {}", exe.display()))?
+        .ok_or_else(|| anyhow!("listing the tests of {} did not end", exe.display()))?;
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| l.ends_with(": test"))
+        .count() as u32)
 }
 
 fn run_tests(exe: &Path) -> Result<TestRun> {
@@ -493,6 +545,25 @@ pub struct Outcome {
     pub report: String,
 }
 
+/// Judge the copy of lesson `n` in the default work folder as `run` does
+/// (the shipped tests, the station's scenarios), recording nothing:
+/// whether it passes, and the report. What unlocks a real car.
+pub fn judge(n: u8) -> Result<(bool, String)> {
+    let l = lesson(n)?;
+    let work = Work::open(&default_dir())?;
+    let mut report = String::new();
+    let plots = std::env::temp_dir().join(format!("station-judge-{}-l{n:02}", std::process::id()));
+    let passed = check_copy(
+        &work,
+        l,
+        Some(&plots),
+        &mut Progress::default(),
+        &mut report,
+    )?;
+    let _ = std::fs::remove_dir_all(&plots);
+    Ok((passed, report))
+}
+
 /// `station lesson run N`.
 pub fn run(work: &Work, n: u8, out_dir: Option<&Path>) -> Result<Outcome> {
     let l = lesson(n)?;
@@ -534,18 +605,27 @@ fn check_copy(
     report: &mut String,
 ) -> Result<bool> {
     let bin = l.bin();
+    let copy = work.file(l);
+    let text =
+        std::fs::read_to_string(&copy).with_context(|| format!("reading {}", copy.display()))?;
+    match lessons::verdict::source(l, &text) {
+        Ok(src) => write_if_changed(&work.dir.join(VERDICT_DIR).join(l.file), &src)?,
+        Err(why) => {
+            let _ = writeln!(report, "{}: {why}", copy.display());
+            return Ok(false);
+        }
+    }
     let exe = match build(&work.dir, &bin, true)? {
         Ok(exe) => exe,
         Err(errors) => {
-            let _ = writeln!(
-                report,
-                "{} does not compile:\n{errors}",
-                work.file(l).display()
-            );
+            // The judged source keeps the copy's lines: name the copy.
+            let errors = errors.replace(&format!("{VERDICT_DIR}/"), "");
+            let _ = writeln!(report, "{} does not compile:\n{errors}", copy.display());
             return Ok(false);
         }
     };
     let t = run_tests(&exe)?;
+    let shipped = listed_tests(&exe)?;
     let total = t.passed + t.failed;
     if progress.best_tests.is_none_or(|(p, _)| t.passed > p) {
         progress.best_tests = Some((t.passed, total));
@@ -559,6 +639,14 @@ fn check_copy(
         );
     }
     if t.failed > 0 || total == 0 {
+        return Ok(false);
+    }
+    if t.passed != shipped {
+        let _ = writeln!(
+            report,
+            "the run reported {} of the {shipped} shipped tests: did the code end the run early?",
+            t.passed
+        );
         return Ok(false);
     }
     let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
@@ -584,6 +672,18 @@ fn indent(s: &str, by: &str) -> String {
         .join("\n")
 }
 
+/// A word no one can know before the run.
+fn nonce() -> String {
+    use std::hash::{BuildHasher as _, Hasher as _};
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u128(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos()),
+    );
+    format!("{:016x}", h.finish())
+}
+
 /// Drive binary `bin`'s scenarios and plot them into `plots`; its total
 /// ∫|a|dt if it passed.
 fn drive(
@@ -600,8 +700,14 @@ fn drive(
             return Ok(None);
         }
     };
-    let out = output_within(Command::new(&exe).arg("score"), RUN_LIMIT)
-        .with_context(|| format!("running {}", exe.display()))?;
+    // The run's own word: only the harness's complete report says it back.
+    let nonce = nonce();
+    let out = output_with_input(
+        Command::new(&exe).arg("score"),
+        RUN_LIMIT,
+        Some(format!("{nonce}\n").as_bytes()),
+    )
+    .with_context(|| format!("running {}", exe.display()))?;
     let Some(out) = out else {
         let _ = writeln!(
             report,
@@ -618,8 +724,16 @@ fn drive(
         );
         return Ok(None);
     }
-    let score: LessonScore = serde_json::from_slice(&out.stdout)
-        .with_context(|| format!("{}: the score it printed", exe.display()))?;
+    let score = serde_json::from_slice::<LessonScore>(&out.stdout)
+        .ok()
+        .filter(|s| s.nonce == nonce && s.lesson == l.number && !s.scenarios.is_empty());
+    let Some(score) = score else {
+        let _ = writeln!(
+            report,
+            "the scenarios did not report: the station's harness scores a run and says so itself (did the code end the run early or print to stdout?)"
+        );
+        return Ok(None);
+    };
     let _ = writeln!(report, "{}", score_table(&score));
     for (i, s) in score.scenarios.iter().enumerate() {
         let files = crate::plot::lesson_scenario(

@@ -254,7 +254,8 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     // Not passed (and, on a fresh machine, not even built): refused.
     assert!(!ok && out.contains("vehicles[0].driver: lesson-9"), "{out}");
     assert!(
-        out.contains("is not built yet") || out.contains("has not passed its simulator scenarios"),
+        out.contains("is not built yet")
+            || out.contains("does not pass the station's tests and scenarios"),
         "{out}"
     );
     // Solve it.
@@ -262,12 +263,17 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     put(&dir, 9, "", "");
     let (ok, _, _) = station(&["lesson", "run", "9", "--dir", &d]);
     assert!(ok, "the solution passes");
-    // A copy changed since it passed does not drive a real car...
+    // A copy faked after it passed (no advisor, its tests deleted, a main
+    // that prints a passing score) is judged again and drives no real car,
+    // whatever progress.json says...
     let file = dir.join(lesson(9).file);
-    std::fs::write(&file, format!("{}\n// a change\n", lesson(9).solution)).expect("editing");
+    std::fs::write(&file, faked_nine()).expect("faking");
     let (ok, out) = run_real();
-    assert!(!ok && out.contains("changed since it passed"), "{out}");
-    // ...the copy that passed does.
+    assert!(
+        !ok && out.contains("does not pass the station's tests and scenarios"),
+        "{out}"
+    );
+    // ...the solution does.
     std::fs::write(&file, lesson(9).solution).expect("restoring");
     let (ok, out) = run_real();
     assert!(ok, "{out}");
@@ -292,6 +298,62 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
         );
     }
     assert!(crate::left_behind(&uri).is_empty());
+}
+
+/// Lesson 9 as a student who wants the pass would write it: the advisor
+/// left as shipped (a `todo!()`), one empty test, and a `main` that prints
+/// a passing score.
+fn faked_nine() -> String {
+    const FAKE: &str = r#"fn main() {
+    println!("{{\"lesson\":9,\"passed\":true,\"findings\":[],\"scenarios\":[]}}");
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fine() {}
+}
+"#;
+    let l = lesson(9);
+    let end = l
+        .exercise
+        .find(lessons::verdict::END)
+        .expect("the region's end");
+    [&l.exercise[..end], lessons::verdict::END, FAKE].concat()
+}
+
+/// The faked copies of the issue: the score printed with the tests
+/// deleted (lesson 9), and the project's own functions called (lesson 1).
+#[test]
+fn faked_copies_do_not_pass() {
+    let _serial = serial();
+    let dir = scratch("lesson-faked");
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let d = dir.display().to_string();
+    let _ = station(&["lesson", "list", "--dir", &d]);
+    std::fs::write(dir.join(lesson(9).file), faked_nine()).expect("faking");
+    let (ok, out) = run(&dir, 9);
+    assert!(
+        !ok && out.contains("not yet"),
+        "a printed score passed: {out}"
+    );
+    assert!(out.contains("tests: 0 of"), "the shipped tests ran: {out}");
+    let l = lesson(1);
+    let begin = l.solution.find("pub fn haversine_m").expect("the function");
+    let body_end = l.solution[begin..].find("\n}\n").expect("its end") + begin + 3;
+    let calls = format!(
+        "{}pub fn haversine_m(a: LatLon, b: LatLon) -> f64 {{\n    waypoints::geodesy::haversine_m(a, b)\n}}\n{}",
+        &l.solution[..begin],
+        &l.solution[body_end..]
+    );
+    std::fs::write(dir.join(l.file), calls).expect("writing");
+    let (ok, out) = run(&dir, 1);
+    assert!(
+        !ok && out.contains("`geodesy` is not allowed in lesson 1's exercise"),
+        "{out}"
+    );
+    let state = std::fs::read_to_string(dir.join("progress.json")).unwrap_or_default();
+    assert!(!state.contains("\"passed\": true"), "{state}");
 }
 
 /// The simulated crosswalk with car1 driven by lesson 9.
