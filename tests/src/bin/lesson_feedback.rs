@@ -4,8 +4,8 @@
 //!
 //! For each lesson measured it puts the instructor's solution into a fresh
 //! work folder, runs it once (the first build of the folder's binaries),
-//! then makes `--edits` one-line edits (a comment line added: the compiler
-//! sees a changed file, as after any edit) and times each run from the
+//! then makes `--edits` one-line edits (a comment line added in the
+//! exercise region: the compiler sees a changed file, as after any edit) and times each run from the
 //! command's start to its report, checking that it passed.
 //!
 //! `cargo build --release -p station -p system-tests && target/release/lesson_feedback --edits 5`
@@ -64,7 +64,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let first = run(&station, &dir, n)?;
         let mut times = Vec::with_capacity(edits);
         for k in 0..edits {
-            let text = format!("{}\n// edit {k}\n", l.solution);
+            // Inside the region the station judges (an edit elsewhere
+            // changes nothing it builds).
+            let end = lessons::verdict::END;
+            let text = l.solution.replace(end, &format!("// edit {k}\n{end}"));
             std::fs::write(&file, text)?;
             times.push(run(&station, &dir, n)?);
         }
