@@ -78,6 +78,17 @@ mod tests {
     }
 
     #[test]
+    fn the_green_must_last_until_the_car_has_cleared_the_zone() {
+        // 20 m to the stop point at 2 m/s: 10 s to the line, but 14.15 s
+        // until the car has crossed the 8.3 m zone; 12 s of green left.
+        let v = paper_speed(20.0, 2.0, 2.24, &light(LightState::Green, 12.0, 25.0));
+        assert!(
+            (v - 20.0 / 38.5).abs() < 1e-9,
+            "(20 + 8.3) m at 2 m/s needs 14.15 s > 12 s of green: wait for the next green, 20 / (12 + 25 + 1.5) = 0.52 m/s; got {v}: the check is (dx + ZONE_M) / v, not dx / v"
+        );
+    }
+
+    #[test]
     fn never_faster_than_the_target() {
         let v = paper_speed(60.0, 2.24, 2.24, &light(LightState::Red, 1.0, 25.0));
         assert!((v - 2.24).abs() < 1e-9, "the rule only lowers the speed: got {v}");

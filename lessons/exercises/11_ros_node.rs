@@ -59,6 +59,18 @@ mod tests {
     }
 
     #[test]
+    fn yellow_and_dark_are_named_not_shown_as_red() {
+        for (state, name) in [(SignalGroup::YELLOW, "yellow"), (SignalGroup::DARK, "dark")] {
+            let got = countdown(&spat(state, 2.0), "northbound");
+            assert_eq!(
+                got.as_deref(),
+                Some(format!("northbound {name} 2.0 s").as_str()),
+                "state code {state} is {name}: got {got:?}; a match that sends every other code to red shows a dark light as red"
+            );
+        }
+    }
+
+    #[test]
     fn another_approach_is_not_this_one() {
         assert_eq!(countdown(&spat(SignalGroup::GREEN, 1.0), "eastbound"), None);
     }

@@ -86,5 +86,20 @@ mod tests {
     #[test]
     fn past_the_stop_point_there_is_none() {
         assert_eq!(distance_to_stop_m(&straight(), Enu::new(25.0, 0.0), 7), None);
+        // On the stop point's own outgoing segment the car is past it too.
+        let d = distance_to_stop_m(&straight(), Enu::new(22.5, 0.0), 7);
+        assert_eq!(
+            d, None,
+            "the car is 1.5 m past the stop point (on the segment that starts there): expected None, got {d:?}: compare the car's segment with the stop's index, `>=` not `>`"
+        );
+    }
+
+    #[test]
+    fn exactly_on_the_stop_point_it_is_zero() {
+        let d = distance_to_stop_m(&straight(), Enu::new(21.0, 0.0), 7);
+        assert!(
+            d.is_some_and(|d| d.abs() < 1e-9),
+            "the car stands on the stop point: expected Some(0.0), got {d:?}"
+        );
     }
 }

@@ -42,7 +42,7 @@ fn run(dir: &Path, n: u8) -> (bool, String) {
 fn solutions_pass_and_typical_mistakes_fail_pointing_at_the_mistake() {
     let _serial = serial();
     let dir = scratch("lesson-mistakes");
-    let mistakes: [(u8, &str, &str, &str); 4] = [
+    let mistakes: [(u8, &str, &str, &str); 7] = [
         (
             1,
             "let (phi1, phi2) = (a.lat_deg.to_radians(), b.lat_deg.to_radians());",
@@ -60,6 +60,19 @@ fn solutions_pass_and_typical_mistakes_fail_pointing_at_the_mistake() {
             "(dx_m / (dt + TOLERANCE_S))",
             "(dx_m / dt)",
             "Δt includes the code's 1.5 s tolerance",
+        ),
+        (3, "if seg >= stop {", "if seg > stop {", "`>=` not `>`"),
+        (
+            8,
+            "if (dx_m + ZONE_M) / v_mps <= left {",
+            "if dx_m / v_mps <= left {",
+            "not dx / v",
+        ),
+        (
+            11,
+            "SignalGroup::YELLOW => \"yellow\",",
+            "",
+            "shows a dark light as red",
         ),
         (
             10,
