@@ -61,6 +61,18 @@ mod tests {
     }
 
     #[test]
+    fn an_age_that_is_no_number_is_not_trusted_and_the_timeout_itself_is() {
+        let got = trusted_light(green(), Some(f64::NAN), 0.3);
+        assert_eq!(got, None, "an age of NaN is no age at all: expected None, got {got:?}");
+        let got = trusted_light(green(), Some(0.3), 0.3);
+        assert_eq!(
+            got,
+            green(),
+            "a message exactly as old as the timeout is still within it: expected the light, got {got:?}"
+        );
+    }
+
+    #[test]
     fn no_message_and_future_messages_are_not_trusted() {
         assert_eq!(trusted_light(None, None, 0.3), None);
         assert_eq!(

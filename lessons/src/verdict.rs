@@ -66,10 +66,13 @@ const PROCESS: &[&str] = &[
 const PROCESS_WHY: &str =
     "an exercise computes its answer; it does not end, steer or look outside the process, nor rewrite the tests";
 
-/// Per lesson, the project's own implementations of what it asks for.
+/// Per lesson, the project's own implementations of what it asks for: the
+/// crate they live in (a region needs none of its paths: the shipped `use`
+/// lines bring the types it works with), and their names.
 fn answers(lesson: u8) -> &'static [&'static str] {
     match lesson {
         1 | 2 => &[
+            "waypoints",
             "geodesy",
             "initial_bearing_deg",
             "LocalFrame",
@@ -79,6 +82,7 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Polyline",
         ],
         3 => &[
+            "waypoints",
             "route",
             "Route",
             "LaneRoute",
@@ -87,8 +91,16 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "next_stop_index",
             "project_onto",
         ],
-        4 => &["record", "Recorder", "RecorderConfig", "kalman", "journal"],
+        4 => &[
+            "waypoints",
+            "record",
+            "Recorder",
+            "RecorderConfig",
+            "kalman",
+            "journal",
+        ],
         5..=7 => &[
+            "rsu",
             "Controller",
             "controller",
             "Light",
@@ -97,8 +109,9 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "PlanConfig",
             "fixed",
         ],
-        8 => &["paper", "PaperRule", "Driver", "DriverKind", "glide"],
-        9 => &[
+        8 | 9 => &[
+            "vehicle",
+            "lessons",
             "paper",
             "PaperRule",
             "glide",
@@ -106,12 +119,23 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Driver",
             "DriverKind",
         ],
-        10 => &["LightInput", "view", "conservative", "Driver", "DriverKind"],
-        12 => &["metrics", "drives", "Running", "figures", "energy"],
+        10 => &[
+            "vehicle",
+            "lessons",
+            "LightInput",
+            "view",
+            "conservative",
+            "Driver",
+            "DriverKind",
+        ],
+        12 => &[
+            "vehicle", "lessons", "metrics", "drives", "Running", "figures", "energy",
+        ],
         _ => &[],
     }
 }
-const ANSWER_WHY: &str = "it is the project's own answer to this lesson: write yours";
+const ANSWER_WHY: &str =
+    "it names the project's own answer to this lesson (or the crate it lives in): write yours";
 
 /// The region's byte range in `text`: after [`BEGIN`]'s line, up to [`END`].
 fn region(text: &str) -> Option<(usize, usize)> {
@@ -258,8 +282,14 @@ mod tests {
         let err = source(l, &calls).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "line 14: `geodesy` is not allowed in lesson 1's exercise: it is the project's own answer to this lesson: write yours"
+            "line 14: `waypoints` is not allowed in lesson 1's exercise: it names the project's own answer to this lesson (or the crate it lives in): write yours"
         );
+        // The crate's root re-export is its answer too.
+        let root = calls.replace("waypoints::geodesy::haversine_m", "waypoints::haversine_m");
+        assert!(matches!(
+            source(l, &root),
+            Err(Refusal::Forbidden { word, .. }) if word == "waypoints"
+        ));
         let exits = calls.replace(
             "waypoints::geodesy::haversine_m(a, b)",
             "std::process::exit(0)",

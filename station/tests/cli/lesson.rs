@@ -362,7 +362,7 @@ fn faked_copies_do_not_pass() {
     std::fs::write(dir.join(l.file), calls).expect("writing");
     let (ok, out) = run(&dir, 1);
     assert!(
-        !ok && out.contains("`geodesy` is not allowed in lesson 1's exercise"),
+        !ok && out.contains("`waypoints` is not allowed in lesson 1's exercise"),
         "{out}"
     );
     let state = std::fs::read_to_string(dir.join("progress.json")).unwrap_or_default();
