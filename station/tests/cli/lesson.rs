@@ -314,7 +314,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
 }
 
 /// Lesson 9 as a student who wants the pass would write it: the advisor
-/// left as shipped (a `todo!()`), one empty test, and a `main` that prints
+/// left as shipped (its TODO standing), one empty test, and a `main` that prints
 /// a passing score.
 fn faked_nine() -> String {
     const FAKE: &str = r#"fn main() {
