@@ -67,4 +67,18 @@ mod tests {
             assert!((s - 25.0).abs() < 0.2, "approach {g} was green {s:.1} s of the cycle, expected 25");
         }
     }
+
+    #[test]
+    fn a_green_ends_at_its_end() {
+        let at = |t: f64| four_way(4, 20.0, 4.0, t);
+        assert_eq!(at(0.0)[0], LightState::Green, "approach 0 is green as the cycle begins");
+        let all_red = vec![LightState::Red; 4];
+        assert_eq!(
+            at(20.0),
+            all_red,
+            "at 20 s exactly the 20 s green is over and the clearance begins: expected all red, got {:?}: a green lasts [0, 20) s, compare with `<`",
+            at(20.0)
+        );
+        assert_eq!(at(24.0)[1], LightState::Green, "approach 1's green begins at 24 s exactly");
+    }
 }

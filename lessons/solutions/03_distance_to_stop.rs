@@ -102,4 +102,38 @@ mod tests {
             "the car stands on the stop point: expected Some(0.0), got {d:?}"
         );
     }
+
+    #[test]
+    fn a_lane_anywhere_in_the_plane_and_at_any_angle() {
+        // A lane heading 53° from east, far from the origin: 5 m segments.
+        let l = [
+            Enu::new(10.0, 20.0),
+            Enu::new(13.0, 24.0),
+            Enu::new(16.0, 28.0),
+            Enu::new(19.0, 32.0),
+        ];
+        // Half-way along the second segment, 0.5 m to its left.
+        let car = Enu::new(14.5 - 0.8 * 0.5, 26.0 + 0.6 * 0.5);
+        let d = distance_to_stop_m(&l, car, 3);
+        assert!(
+            d.is_some_and(|d| (d - 7.5).abs() < 1e-9),
+            "half-way along the second 5 m segment of a diagonal lane: 2.5 + 5 = 7.5 m to go, got {d:?}: the projection uses both the east and the north differences, each from the segment's own start"
+        );
+        let (share, off) = project(l[1], l[2], car);
+        assert!(
+            (share - 0.5).abs() < 1e-9 && (off - 0.5).abs() < 1e-9,
+            "the car is half-way along the segment and 0.5 m beside it: expected (0.5, 0.5), got ({share}, {off})"
+        );
+    }
+
+    #[test]
+    fn a_lane_of_one_repeated_waypoint_is_zero_long() {
+        let p = Enu::new(4.0, 5.0);
+        let d = distance_to_stop_m(&[p, p], p, 1);
+        assert_eq!(
+            d,
+            Some(0.0),
+            "two equal waypoints (the GPS recorded a car standing still) and the car on them: expected Some(0.0), got {d:?}: a segment of length 0 has no direction; do not divide by its length"
+        );
+    }
 }

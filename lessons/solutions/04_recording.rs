@@ -128,4 +128,71 @@ mod tests {
             "a car that moved 1 cm in 0.1 s is standing still: judge the speed between `last` and this fix"
         );
     }
+
+    #[test]
+    fn equal_and_backward_times_are_no_jump() {
+        let last = Fix { t_s: 5.0, at: Enu::new(10.0, 0.0) };
+        // The receiver sent its fix twice, the second moved a little.
+        let again = Fix { t_s: 5.0, at: Enu::new(10.02, 0.0) };
+        let t = take(Some(last), Some(Enu::new(7.0, 0.0)), again, 3.0);
+        assert_eq!(
+            t,
+            Take::Keep,
+            "a fix with the last fix's time and 3.02 m from the last waypoint: expected Keep, got {t:?}: with no time between the fixes there is no speed to judge (dividing by 0 s gives infinity); the spacing decides"
+        );
+        // A fix older than the last (the receiver's clock stepped back).
+        let older = Fix { t_s: 4.0, at: Enu::new(10.0, 0.0) };
+        let t = take(Some(last), Some(Enu::new(5.0, 0.0)), older, 3.0);
+        assert_eq!(
+            t,
+            Take::Keep,
+            "a fix 1 s older than the last and 5 m from the last waypoint: expected Keep, got {t:?}: a negative time gives a negative speed, which is not standing still"
+        );
+    }
+
+    #[test]
+    fn the_limits_themselves_are_neither_jump_nor_standing() {
+        let last = Fix { t_s: 0.0, at: Enu::new(0.0, 0.0) };
+        // 7.5 m in 0.5 s: exactly MAX_SPEED_MPS.
+        let fast = Fix { t_s: 0.5, at: Enu::new(7.5, 0.0) };
+        let t = take(Some(last), Some(Enu::new(0.0, 0.0)), fast, 3.0);
+        assert_eq!(
+            t,
+            Take::Keep,
+            "15 m/s exactly is not faster than MAX_SPEED_MPS: expected Keep, got {t:?}: a jump is `>` the limit"
+        );
+        // 0.1 m in 0.5 s: exactly STANDING_MPS.
+        let slow = Fix { t_s: 0.5, at: Enu::new(0.1, 0.0) };
+        let t = take(Some(last), Some(Enu::new(-4.0, 0.0)), slow, 3.0);
+        assert_eq!(
+            t,
+            Take::Keep,
+            "0.2 m/s exactly is not slower than STANDING_MPS: expected Keep, got {t:?}: standing is `<` the limit"
+        );
+    }
+
+    #[test]
+    fn a_noisy_receiver_still_gives_3_m_spacing() {
+        // 2 m/s for 40 s, each fix off by up to ±0.15 m (a good receiver;
+        // a fixed pseudo-random sequence, the same every run).
+        let mut seed = 12_345_u64;
+        let mut noise = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (f64::from((seed >> 33) as u32) / f64::from(u32::MAX) - 0.5) * 0.3
+        };
+        let fixes: Vec<Fix> = drive(0, 40, 2.0)
+            .into_iter()
+            .map(|f| Fix { t_s: f.t_s, at: Enu::new(f.at.east_m + noise(), noise()) })
+            .collect();
+        let kept = record(&fixes);
+        assert!(
+            (24..=27).contains(&kept.len()),
+            "80 m with GPS noise at 3 m spacing: about 26 waypoints, got {}: noise must neither stop the recording (a fix that wobbles is not standing still nor a jump) nor add waypoints",
+            kept.len()
+        );
+        for w in kept.windows(2) {
+            let d = w[0].distance_m(w[1]);
+            assert!((3.0..3.8).contains(&d), "waypoints {d:.2} m apart with noise: expected 3 to 3.8 m");
+        }
+    }
 }

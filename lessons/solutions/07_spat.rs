@@ -42,6 +42,8 @@ pub fn timing(plan: &SignalPlan, t_s: f64, group: usize) -> Timing {
     let state = state_in(i);
     let mut left = secs[i] - at;
     let mut j = i + 1;
+    // mutants: equivalent (replace < with <=): every approach of a fixed
+    // plan changes state within a cycle, so the bound never decides.
     while state_in(j) == state && j < i + n {
         left += secs[j % n];
         j += 1;
@@ -49,6 +51,8 @@ pub fn timing(plan: &SignalPlan, t_s: f64, group: usize) -> Timing {
     let next_state = state_in(j);
     let mut next = 0.0;
     let mut k = j;
+    // mutants: equivalent (replace < with <=; replace + with *): the next
+    // state gives way to this one within a cycle, so the bound never decides.
     while state_in(k) == next_state && k < j + n {
         next += secs[k % n];
         k += 1;
@@ -110,5 +114,34 @@ mod tests {
             t.time_left_s
         );
         against_the_rsu(&plan);
+    }
+
+    #[test]
+    fn at_a_phase_boundary_the_new_phase_counts() {
+        let plan = SignalPlan::fixed(&["north", "south"], Mode::Crosswalk, 25.0, 25.0).unwrap();
+        let t = timing(&plan, 25.0, 0);
+        assert!(
+            t.state == LightState::Red && (t.time_left_s - 25.0).abs() < 1e-9,
+            "at 25 s exactly north's 25 s green is over: expected red with 25 s left, got {:?} with {} s: a phase lasts [start, end), so `at >= duration` moves on",
+            t.state,
+            t.time_left_s
+        );
+    }
+
+    #[test]
+    fn a_time_just_before_the_cycle_began_is_the_cycle_s_end() {
+        // A clock a hair behind the RSU's (a negative time) is the end of
+        // the previous cycle: 25 s green then 25 s red for north.
+        let plan = SignalPlan::fixed(&["north", "south"], Mode::Crosswalk, 25.0, 25.0).unwrap();
+        for t_s in [-0.5, -1e-17] {
+            let t = timing(&plan, t_s, 0);
+            assert!(
+                t.state == LightState::Red && t.time_left_s >= 0.0 && t.time_left_s < 0.5 + 1e-9,
+                "at {t_s} s north is at the end of the previous cycle's red: expected red, {} s left; got {:?} with {} s: `rem_euclid` can give the cycle's length itself for a time just below 0, stay within the plan's phases",
+                -t_s,
+                t.state,
+                t.time_left_s
+            );
+        }
     }
 }

@@ -100,4 +100,15 @@ mod tests {
         let v = paper_speed(60.0, 2.24, 2.24, &light(LightState::Red, 1.0, 25.0));
         assert!((v - 2.24).abs() < 1e-9, "the rule only lowers the speed: got {v}");
     }
+
+    #[test]
+    fn clearing_the_zone_just_as_the_green_ends_makes_it() {
+        // 11.7 m + the 8.3 m zone at 2 m/s: 10 s, and 10 s of green left.
+        let left = (11.7 + ZONE_M) / 2.0;
+        let v = paper_speed(11.7, 2.0, 2.24, &light(LightState::Green, left, 25.0));
+        assert!(
+            (v - 2.24).abs() < 1e-9,
+            "the car clears the zone exactly as the green ends ({left} s): the rule keeps the target, got {v}: the check is time to clear <= time left"
+        );
+    }
 }

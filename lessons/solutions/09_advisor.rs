@@ -43,6 +43,8 @@ impl Advisor for MyAdvisor {
         let next = sig.next_duration_s.unwrap_or(0.0);
         let opens_in = match sig.state {
             LightState::Green => {
+                // mutants: equivalent (replace < with <=): the margin's own
+                // boundary; either side of it clears the zone in time.
                 if (dx + stop.zone_m) / limit < left - 0.5 {
                     return limit;
                 }
@@ -115,5 +117,34 @@ mod tests {
         assert!(v > 0.5 && v < 2.5, "40 m to a red that turns green in 20 s: {v} m/s");
         // Arriving then, not long before: it reaches the line after it opens.
         assert!(40.0 / v >= 20.0, "at {v} m/s it arrives in {} s, before the green", 40.0 / v);
+    }
+
+    #[test]
+    fn a_green_is_driven_through_only_if_the_zone_is_cleared_before_it_ends() {
+        let mut a = MyAdvisor::default();
+        for dx in [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 40.0] {
+            for k in 0..=300 {
+                let left = f64::from(k) / 10.0;
+                let v = a.advise(&seen(dx, LightState::Green, left, 25.0));
+                let clears_in = (dx + 8.3) / 3.0;
+                assert!(
+                    v < 3.0 - 1e-9 || clears_in <= left,
+                    "{dx} m before the line, {left} s of green left: advised the limit 3 m/s, but the car clears the 8.3 m zone only in {clears_in:.2} s, after the green: count the zone when checking a green"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn on_red_it_arrives_a_little_after_the_green_opens() {
+        let mut a = MyAdvisor::default();
+        for (dx, left) in [(40.0, 20.0), (20.0, 8.0), (10.0, 30.0)] {
+            let v = a.advise(&seen(dx, LightState::Red, left, 25.0));
+            assert!(
+                v > 0.0 && dx / v >= left + 0.5,
+                "{dx} m to a red that turns green in {left} s: at {v:.3} m/s the car arrives in {:.2} s; expected at least half a second after it opens: the countdown is rounded and the car answers late",
+                dx / v
+            );
+        }
     }
 }

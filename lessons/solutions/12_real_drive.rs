@@ -125,4 +125,54 @@ mod tests {
             "this drive's two GPS spikes and one dropout add about 10 m/s to the raw {raw_a:.1} m/s of ∫|a|dt; without them got {clean_a:.1}"
         );
     }
+
+    #[test]
+    fn only_the_spike_goes_its_neighbours_stay() {
+        // Speeding up 1 m/s² with one bad sample in the middle.
+        let t = [0.0, 0.1, 0.2, 0.3, 0.4];
+        let v = [2.0, 2.1, 9.0, 2.3, 2.4];
+        let (t2, _) = drop_spikes(&t, &v);
+        assert_eq!(
+            t2,
+            [0.0, 0.1, 0.3, 0.4],
+            "only the 9 m/s sample is a spike: its neighbours change smoothly on one side; a spike is far from both neighbours, each over the time to it"
+        );
+        // The last sample has no neighbour after it: it is kept.
+        let (t2, _) = drop_spikes(&[0.0, 0.1, 0.2], &[2.0, 2.0, 9.0]);
+        assert_eq!(t2.len(), 3, "the last sample cannot be judged (no sample after it): keep it; mind the index past the end");
+    }
+
+    #[test]
+    fn exactly_at_the_limit_is_no_spike() {
+        // 5 m/s in 1 s is 5 m/s², exactly MAX_ACCEL_MPS2: not more.
+        for v in [[0.0, 5.0, 20.0], [20.0, 5.0, 0.0]] {
+            let (t2, _) = drop_spikes(&[0.0, 1.0, 2.0], &v);
+            assert_eq!(t2.len(), 3, "{v:?} over 0, 1, 2 s: one side changes by exactly the limit, so the middle sample stays: a spike is `>` the limit on both sides");
+        }
+    }
+
+    #[test]
+    fn the_thresholds_themselves_are_neither_moving_nor_standing() {
+        assert_eq!(stops(&[0.5, 0.0]), 0, "0.5 m/s is not faster than MOVING_MPS: it never moved, so no stop");
+        assert_eq!(stops(&[1.0, 0.1, 1.0]), 0, "0.1 m/s is not slower than STAND_MPS: no stop");
+        let avg = average_speed(&[0.0, 1.0, 2.0], &[0.5, 1.0, 1.0]);
+        assert!(
+            (avg - 1.0).abs() < 1e-9,
+            "the run starts at the first speed above MOVING_MPS (1 s, not the 0.5 m/s at 0 s): 1 m in 1 s, got {avg}"
+        );
+    }
+
+    #[test]
+    fn a_steady_acceleration_and_a_last_moment_start() {
+        let avg = average_speed(&[0.0, 1.0, 2.0], &[1.0, 2.0, 3.0]);
+        assert!(
+            (avg - 2.0).abs() < 1e-9,
+            "1, 2, 3 m/s over 2 s is 4 m (trapezoids: the mean of each pair of speeds) in 2 s: 2 m/s, got {avg}"
+        );
+        let avg = average_speed(&[0.0, 1.0], &[0.0, 2.0]);
+        assert!(
+            avg.abs() < 1e-12,
+            "a car that moves only at the last sample has no time moving: expected 0, got {avg}"
+        );
+    }
 }

@@ -203,9 +203,15 @@ enum LessonCmd {
     #[command(after_help = "Example: station lesson solution 1")]
     Solution { n: u8 },
     /// The maintainer's checker: every exercise compiles and fails its
-    /// tests as shipped; every solution passes them and clippy.
+    /// tests as shipped; every solution passes them, its run and clippy;
+    /// and no mutant of a solution's exercise region passes what the
+    /// station judges the lesson by.
     #[command(after_help = "Example: station lesson check")]
-    Check,
+    Check {
+        /// Leave out the mutation pass (minutes): only the verdicts.
+        #[arg(long)]
+        no_mutants: bool,
+    },
     /// The instructor's export: per lesson passed, attempts, best scores,
     /// time to the first pass (CSV, or JSON with --json).
     #[command(after_help = "Example: station lesson report --student alice --json > alice.json")]
@@ -514,7 +520,7 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
     let dir = dir.unwrap_or_else(l::default_dir);
     let work = || l::Work::open(&dir);
     let (text, ok) = match command {
-        LessonCmd::Check => l::check(&dir.join("check"))?,
+        LessonCmd::Check { no_mutants } => l::check(&dir.join("check"), !no_mutants)?,
         LessonCmd::List => (l::list(&work()?)?, true),
         LessonCmd::Run { n, out } => {
             let o = l::run(&work()?, n, out.as_deref())?;

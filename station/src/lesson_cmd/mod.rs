@@ -14,6 +14,11 @@
 //! embedded master. `check` is the maintainer's: every shipped exercise
 //! compiles and fails its tests, every solution passes them and clippy.
 
+mod check;
+pub mod mutants;
+
+pub use check::check;
+
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader};
@@ -471,11 +476,16 @@ fn listed_tests(exe: &Path) -> Result<u32> {
 }
 
 fn run_tests(exe: &Path) -> Result<TestRun> {
+    run_tests_within(exe, RUN_LIMIT)
+}
+
+/// [`run_tests`], killed after `limit`.
+fn run_tests_within(exe: &Path, limit: Duration) -> Result<TestRun> {
     let out = output_within(
         Command::new(exe)
             .args(["--test-threads", "1"])
             .env("RUST_BACKTRACE", "0"),
-        RUN_LIMIT,
+        limit,
     )
     .with_context(|| format!("running {}", exe.display()))?;
     let Some(out) = out else {
@@ -486,7 +496,7 @@ fn run_tests(exe: &Path) -> Result<TestRun> {
                 "the tests".to_owned(),
                 format!(
                     "did not finish within {} s: is there a loop that never ends?",
-                    RUN_LIMIT.as_secs()
+                    limit.as_secs()
                 ),
             )],
         });
@@ -653,7 +663,7 @@ fn check_copy(
     match l.kind {
         Kind::Unit => Ok(true),
         Kind::Driving => {
-            let score = drive(&work.dir, &l.bin(), l, &plots, report)?;
+            let score = drive(&work.dir, &l.bin(), l, Some(&plots), report)?;
             if let Some(total) = score {
                 if progress.best_abs_accel.is_none_or(|b| total < b) {
                     progress.best_abs_accel = Some(total);
@@ -690,7 +700,7 @@ fn drive(
     dir: &Path,
     bin: &str,
     l: &Lesson,
-    plots: &Path,
+    plots: Option<&Path>,
     report: &mut String,
 ) -> Result<Option<f64>> {
     let exe = match build(dir, bin, false)? {
@@ -736,6 +746,7 @@ fn drive(
     };
     let _ = writeln!(report, "{}", score_table(&score));
     for (i, s) in score.scenarios.iter().enumerate() {
+        let Some(plots) = plots else { break };
         let files = crate::plot::lesson_scenario(
             plots,
             &format!("scenario-{}", i + 1),
@@ -1168,109 +1179,6 @@ enum Input {
 
 /// How long after a file event `watch` reads the file.
 const SAVE_SETTLE: Duration = Duration::from_millis(100);
-
-/// Whether harness `bin` passes (`want_pass`) or fails as it should: the
-/// verdict, and whether it held.
-fn verdict(built: &mut Built, bin: &str, want_pass: bool) -> Result<(String, bool)> {
-    Ok(match built.take(bin) {
-        Err(e) => (
-            format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
-            false,
-        ),
-        Ok(exe) => {
-            let t = run_tests(&exe)?;
-            let passes = t.failed == 0 && t.passed > 0;
-            let said = match (want_pass, passes) {
-                (true, true) => "passes",
-                (false, false) => "fails as shipped",
-                (true, false) => "FAILS",
-                (false, true) => "PASSES AS SHIPPED",
-            };
-            (
-                format!(
-                    "{bin} {said} ({} of {} tests pass)",
-                    t.passed,
-                    t.passed + t.failed
-                ),
-                passes == want_pass,
-            )
-        }
-    })
-}
-
-/// The maintainer's checker: every shipped exercise compiles and fails
-/// its tests; every solution passes its tests and clippy. Returns the
-/// report and whether all held.
-pub fn check(dir: &Path) -> Result<(String, bool)> {
-    let root = lessons::checkout().join("lessons");
-    let mut bins = Vec::new();
-    for l in &LESSONS {
-        bins.push((
-            format!("e{:02}", l.number),
-            root.join("exercises").join(l.file),
-        ));
-        bins.push((
-            format!("s{:02}", l.number),
-            root.join("solutions").join(l.file),
-        ));
-    }
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_package(dir, "lesson-check", &bins)?;
-    // One build of every harness; then each is judged alone.
-    let mut built = build_bins(dir, &[], true)?;
-    let mut s = String::new();
-    let mut ok = true;
-    for l in &LESSONS {
-        let mut line = format!("{:>2} {:<50}", l.number, l.title);
-        for (bin, want_pass) in [
-            (format!("e{:02}", l.number), false),
-            (format!("s{:02}", l.number), true),
-        ] {
-            let (verdict, held) = verdict(&mut built, &bin, want_pass)?;
-            ok &= held;
-            let _ = write!(line, "  {verdict}");
-        }
-        // A solution must pass what `station lesson run` asks beyond tests.
-        let bin = format!("s{:02}", l.number);
-        let mut said = String::new();
-        let beyond = match l.kind {
-            Kind::Unit => None,
-            Kind::Driving => {
-                Some(drive(dir, &bin, l, &dir.join("out").join(&bin), &mut said)?.is_some())
-            }
-            Kind::Node => Some(node(dir, &bin, &mut said)?),
-        };
-        match beyond {
-            Some(true) => line.push_str(" and its run"),
-            Some(false) => {
-                ok = false;
-                let _ = write!(line, "; its run FAILS:\n{}", indent(&said, "    "));
-            }
-            None => {}
-        }
-        let _ = writeln!(s, "{line}");
-    }
-    let mut clippy = cargo(dir);
-    clippy.args(["clippy", "--quiet"]);
-    for l in &LESSONS {
-        clippy.args(["--bin", &format!("s{:02}", l.number)]);
-    }
-    let clean = clippy
-        .args(["--", "-D", "warnings"])
-        .status()
-        .context("running cargo clippy")?
-        .success();
-    let _ = writeln!(
-        s,
-        "clippy on the solutions: {}",
-        if clean {
-            "clean"
-        } else {
-            "WARNINGS (see above)"
-        }
-    );
-    Ok((s, ok && clean))
-}
 
 #[cfg(test)]
 mod tests {
