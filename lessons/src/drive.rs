@@ -88,6 +88,101 @@ pub fn outage_scenarios() -> Vec<Scenario> {
     vec![edited, plain]
 }
 
+/// The light plans the hidden scenarios draw from (green, red), s: the
+/// paper's three and two between them.
+const HIDDEN_PLANS: [(f64, f64); 5] = [
+    (25.0, 25.0),
+    (40.0, 10.0),
+    (10.0, 40.0),
+    (30.0, 20.0),
+    (20.0, 30.0),
+];
+
+/// `SplitMix64`: the hidden scenarios' numbers, the same for the same seed
+/// on every machine.
+struct Draw(u64);
+
+impl Draw {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// In [lo, hi), in half seconds.
+    fn half_s(&mut self, lo: f64, hi: f64) -> f64 {
+        let steps = ((hi - lo) * 2.0).max(1.0) as u64;
+        lo + (self.next() % steps) as f64 / 2.0
+    }
+
+    fn plan(&mut self) -> (f64, f64) {
+        HIDDEN_PLANS[(self.next() % HIDDEN_PLANS.len() as u64) as usize]
+    }
+}
+
+/// The grader's scenarios for the advisor lessons, drawn from `seed`: no
+/// student sees them before grading (`station lesson grade`).
+#[must_use]
+pub fn hidden_advisor_scenarios(seed: u64) -> Vec<Scenario> {
+    let mut d = Draw(seed);
+    (1..=4)
+        .map(|k| {
+            let (g, r) = d.plan();
+            let at = d.half_s(0.0, g + r);
+            Scenario::crosswalk(&format!("hidden {k}: {g}/{r} at {at} s"), g, r, at)
+        })
+        .collect()
+}
+
+/// The grader's scenarios for the lost-SPaT lesson, drawn from `seed`.
+#[must_use]
+pub fn hidden_outage_scenarios(seed: u64) -> Vec<Scenario> {
+    let mut d = Draw(seed ^ 0x5eed);
+    let (g, r) = d.plan();
+    let mut edited = Scenario::crosswalk(
+        &format!("hidden outage, plan edited, {g}/{r}"),
+        g,
+        r,
+        d.half_s(0.0, g + r),
+    );
+    let start = d.half_s(15.0, 40.0);
+    edited.outages_s = vec![(start, start + d.half_s(30.0, 70.0))];
+    let (eg, er) = d.plan();
+    edited.edits = vec![PlanEdit {
+        at_s: start + 2.0,
+        green_s: eg,
+        red_s: er,
+    }];
+    let (g, r) = d.plan();
+    let mut plain = Scenario::crosswalk(
+        &format!("hidden outage, plan unchanged, {g}/{r}"),
+        g,
+        r,
+        d.half_s(0.0, g + r),
+    );
+    let start = d.half_s(20.0, 50.0);
+    plain.outages_s = vec![(start, start + d.half_s(20.0, 40.0))];
+    vec![edited, plain]
+}
+
+/// The seed the station gave this run for its hidden scenarios (`main`
+/// reads it; nothing else can set it).
+static HIDDEN_SEED: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+
+fn advisor_set() -> Vec<Scenario> {
+    HIDDEN_SEED
+        .get()
+        .map_or_else(advisor_scenarios, |s| hidden_advisor_scenarios(*s))
+}
+
+fn outage_set() -> Vec<Scenario> {
+    HIDDEN_SEED
+        .get()
+        .map_or_else(outage_scenarios, |s| hidden_outage_scenarios(*s))
+}
+
 /// A trajectory sample for the plots.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Point {
@@ -394,7 +489,7 @@ pub const SAME_AS_PAPER: f64 = 0.02;
 /// Score lesson 8: the student's rule must drive as the published one.
 #[must_use]
 pub fn score_paper(speed: SpeedRule) -> LessonScore {
-    let scenarios = compare(&advisor_scenarios(), &|| paper_lesson(speed));
+    let scenarios = compare(&advisor_set(), &|| paper_lesson(speed));
     let mut findings = Vec::new();
     for s in &scenarios {
         let (yours, paper) = (&s.runs[0], &s.runs[1]);
@@ -428,7 +523,7 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
 /// rule's over all scenarios.
 #[must_use]
 pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
-    let scenarios = compare(&advisor_scenarios(), &|| advised(a.clone()));
+    let scenarios = compare(&advisor_set(), &|| advised(a.clone()));
     let mut findings = Vec::new();
     let (mut yours, mut paper) = (0.0, 0.0);
     for s in &scenarios {
@@ -463,7 +558,7 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
 pub fn score_fallback(
     trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
 ) -> LessonScore {
-    let scenarios = compare(&outage_scenarios(), &|| fallback_lesson(trusted));
+    let scenarios = compare(&outage_set(), &|| fallback_lesson(trusted));
     let mut findings = Vec::new();
     for s in &scenarios {
         crossed_or_unfinished(
@@ -492,9 +587,19 @@ pub fn main(score: impl FnOnce() -> LessonScore, driver: impl FnOnce() -> Driver
     match args.next().as_deref() {
         Some("score") => match serde_json::to_string(&{
             // The station's word for this run, read before any of the
-            // student's code runs, and said back only after all of it.
+            // student's code runs, and said back only after all of it;
+            // then, from the grader, the seed of the hidden scenarios.
             let mut nonce = String::new();
             let _ = std::io::stdin().read_line(&mut nonce);
+            let mut hidden = String::new();
+            let _ = std::io::stdin().read_line(&mut hidden);
+            if let Some(seed) = hidden
+                .trim()
+                .strip_prefix("hidden ")
+                .and_then(|s| s.parse().ok())
+            {
+                let _ = HIDDEN_SEED.set(seed);
+            }
             let mut s = score();
             nonce.trim().clone_into(&mut s.nonce);
             s
@@ -549,6 +654,26 @@ mod tests {
         };
         let score = score_fallback(fresh_only);
         assert!(score.passed, "{:?}", score.findings);
+    }
+
+    #[test]
+    fn hidden_scenarios_are_the_seeds_and_differ_between_seeds() {
+        assert_eq!(hidden_advisor_scenarios(7), hidden_advisor_scenarios(7));
+        assert_ne!(hidden_advisor_scenarios(7), hidden_advisor_scenarios(8));
+        for seed in 0..50 {
+            for s in hidden_advisor_scenarios(seed)
+                .iter()
+                .chain(&hidden_outage_scenarios(seed))
+            {
+                assert!(
+                    (0.0..s.green_s + s.red_s).contains(&s.light_offset_s),
+                    "{s:?}"
+                );
+                for &(a, b) in &s.outages_s {
+                    assert!(a >= 15.0 && b > a && b - a <= 70.0, "{s:?}");
+                }
+            }
+        }
     }
 
     #[test]

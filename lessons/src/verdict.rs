@@ -62,6 +62,23 @@ const PROCESS: &[&str] = &[
     "stdin",
     "set_var",
     "remove_var",
+    "thread",
+    "spawn",
+    "TcpStream",
+    "TcpListener",
+    "UdpSocket",
+    // The project's own ways out of the process: ROS nodes, the light
+    // board's link, files it reads and writes.
+    "node",
+    "ros",
+    "rosrust",
+    "ros_glue",
+    "light_link",
+    "yaml",
+    "write_atomic",
+    "state_file",
+    "keyfile",
+    "journal",
 ];
 const PROCESS_WHY: &str =
     "an exercise computes its answer; it does not end, steer or look outside the process, nor rewrite the tests";

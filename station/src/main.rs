@@ -212,8 +212,42 @@ enum LessonCmd {
         #[arg(long)]
         no_mutants: bool,
     },
-    /// The instructor's export: per lesson passed, attempts, best scores,
-    /// time to the first pass (CSV, or JSON with --json).
+    /// The instructor's verdict: every lesson of each student's work
+    /// folder (or .tar/.tar.gz archive of one) judged again, the shipped
+    /// tests and hidden scenarios, never progress.json; every build and run
+    /// in a sandbox (bwrap: no network, no write outside the scratch
+    /// folder). One row per student and lesson (CSV, or JSON with --json);
+    /// exits 1 if any row fails.
+    #[command(after_help = "Example: station lesson grade submissions/*.tar.gz > grades.csv")]
+    Grade {
+        /// Students' work folders or archives of them.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        #[arg(long)]
+        json: bool,
+        /// Run without the sandbox (trusted work only: a submission's code
+        /// then runs as you).
+        #[arg(long)]
+        no_sandbox: bool,
+        /// The hidden scenarios' seed (default: drawn now, and printed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Where submissions are unpacked and built (default:
+        /// target/lessons-grade of the checkout).
+        #[arg(long)]
+        scratch: Option<PathBuf>,
+        /// The build folder (default: SCRATCH/target; the first grading
+        /// builds the dependencies once).
+        #[arg(long)]
+        target_dir: Option<PathBuf>,
+        /// Only these lessons (default: all), e.g. 1,2,3.
+        #[arg(long, value_delimiter = ',')]
+        lessons: Vec<u8>,
+    },
+    /// The instructor's export of what the students' own progress.json
+    /// says (self-reported: `grade` is the verdict): per lesson passed,
+    /// attempts, best scores, time to the first pass (CSV, or JSON with
+    /// --json).
     #[command(after_help = "Example: station lesson report --student alice --json > alice.json")]
     Report {
         #[arg(long)]
@@ -533,6 +567,34 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
         LessonCmd::Hint { n } => (l::hint(&work()?, n)?, true),
         LessonCmd::Reset { n } => (l::reset(&work()?, n)?, true),
         LessonCmd::Solution { n } => (l::solution(&work()?, n)?, true),
+        LessonCmd::Grade {
+            paths,
+            json,
+            no_sandbox,
+            seed,
+            scratch,
+            target_dir,
+            lessons: only,
+        } => {
+            let scratch =
+                scratch.unwrap_or_else(|| lessons::checkout().join("target").join("lessons-grade"));
+            let seed = seed.unwrap_or_else(l::grade::fresh_seed);
+            eprintln!("hidden scenarios: seed {seed}");
+            let opts = l::grade::GradeOptions {
+                target: target_dir.unwrap_or_else(|| scratch.join("target")),
+                scratch,
+                sandbox: !no_sandbox,
+                seed,
+                only,
+            };
+            let rows = l::grade::grade(&paths, &opts)?;
+            let text = if json {
+                serde_json::to_string_pretty(&rows)?
+            } else {
+                l::grade::csv(&rows)
+            };
+            (text, rows.iter().all(|r| r.passed))
+        }
         LessonCmd::Report { json, student } => (
             l::report(&work()?, json, &student.unwrap_or_else(l::default_student))?,
             true,

@@ -14,7 +14,7 @@ use lessons::catalogue::{Kind, Lesson, LESSONS};
 use super::mutants::{mutants, Mutant};
 use super::{
     build, build_bins, cargo, drive, indent, listed_tests, node, run_tests, run_tests_within,
-    write_if_changed, write_package, Built,
+    write_if_changed, write_package, Built, Jail,
 };
 
 /// Whether harness `bin` passes (`want_pass`) or fails as it should: the
@@ -26,7 +26,7 @@ fn verdict(built: &mut Built, bin: &str, want_pass: bool) -> Result<(String, boo
             false,
         ),
         Ok(exe) => {
-            let t = run_tests(&exe)?;
+            let t = run_tests(&Jail::none(), &exe)?;
             let passes = t.failed == 0 && t.passed > 0;
             let said = match (want_pass, passes) {
                 (true, true) => "passes",
@@ -64,7 +64,8 @@ pub fn check(dir: &Path, mutate: bool) -> Result<(String, bool)> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     write_package(dir, "lesson-check", &bins)?;
     // One build of every harness; then each is judged alone.
-    let mut built = build_bins(dir, &[], true)?;
+    let jail = Jail::none();
+    let mut built = build_bins(&jail, dir, &[], true)?;
     let mut s = String::new();
     let mut ok = true;
     for l in &LESSONS {
@@ -88,8 +89,10 @@ pub fn check(dir: &Path, mutate: bool) -> Result<(String, bool)> {
         let mut said = String::new();
         let beyond = match l.kind {
             Kind::Unit => None,
-            Kind::Driving => Some(drive(dir, &bin, l, None, &mut said)?.is_some()),
-            Kind::Node => Some(node(dir, &bin, &mut said)?),
+            Kind::Driving => {
+                Some(drive(&jail, dir, &bin, l, None, None, &mut said)?.is_some_and(|s| s.passed))
+            }
+            Kind::Node => Some(node(&jail, dir, &bin, &mut said)?),
         };
         match beyond {
             Some(true) => line.push_str(" and its run"),
@@ -101,7 +104,7 @@ pub fn check(dir: &Path, mutate: bool) -> Result<(String, bool)> {
         }
         let _ = writeln!(s, "{line}");
     }
-    let mut clippy = cargo(dir);
+    let mut clippy = cargo(&jail, dir);
     clippy.args(["clippy", "--quiet"]);
     for l in &LESSONS {
         clippy.args(["--bin", &format!("s{:02}", l.number)]);
@@ -259,20 +262,21 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
     let all = mutants(source).map_err(anyhow::Error::msg)?;
     // The solution itself first: what a mutant's run is held to.
     write_if_changed(&file, source)?;
-    let exe = build(dir, &bin, true)?
+    let jail = Jail::none();
+    let exe = build(&jail, dir, &bin, true)?
         .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
-    let shipped = listed_tests(&exe)?;
+    let shipped = listed_tests(&jail, &exe)?;
     let mut t = Tally {
         mutants: all.len(),
         ..Tally::default()
     };
     for m in all {
         write_if_changed(&file, &m.apply(source))?;
-        let Ok(exe) = build(dir, &bin, true)? else {
+        let Ok(exe) = build(&jail, dir, &bin, true)? else {
             t.unviable += 1;
             continue;
         };
-        let run = run_tests_within(&exe, MUTANT_LIMIT)?;
+        let run = run_tests_within(&jail, &exe, MUTANT_LIMIT)?;
         if run.failed > 0 || run.passed != shipped {
             t.by_tests += 1;
             continue;
@@ -280,8 +284,10 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
         let mut said = String::new();
         let passes = match l.kind {
             Kind::Unit => true,
-            Kind::Driving => drive(dir, &bin, l, None, &mut said)?.is_some(),
-            Kind::Node => node(dir, &bin, &mut said)?,
+            Kind::Driving => {
+                drive(&jail, dir, &bin, l, None, None, &mut said)?.is_some_and(|s| s.passed)
+            }
+            Kind::Node => node(&jail, dir, &bin, &mut said)?,
         };
         if passes {
             t.survivors.push(m);

@@ -15,7 +15,11 @@
 //! compiles and fails its tests, every solution passes them and clippy.
 
 mod check;
+pub mod grade;
+pub mod jail;
 pub mod mutants;
+
+pub use jail::Jail;
 
 pub use check::check;
 
@@ -257,11 +261,18 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
     Ok(())
 }
 
-fn cargo(dir: &Path) -> Command {
-    let mut c = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+fn cargo(jail: &Jail, dir: &Path) -> Command {
+    let mut c = jail.build_command(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
     c.current_dir(dir)
-        .env("CARGO_TARGET_DIR", target_dir())
+        .env(
+            "CARGO_TARGET_DIR",
+            jail.target.clone().unwrap_or_else(target_dir),
+        )
         .stdin(Stdio::null());
+    if jail.is_sandbox() {
+        // Nothing to fetch: the project's lock, the registry as it is.
+        c.arg("--offline");
+    }
     c
 }
 
@@ -287,8 +298,8 @@ impl Built {
 /// Build the test harnesses (or the binaries) of `bins`, every binary of
 /// the package if none is named, in one cargo run that goes on past a
 /// binary that does not compile.
-fn build_bins(dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
-    let mut c = cargo(dir);
+fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
+    let mut c = cargo(jail, dir);
     // Past a binary that does not compile: `test` says it its own way.
     if tests {
         c.args(["test", "--no-run", "--no-fail-fast"]);
@@ -348,8 +359,13 @@ fn build_bins(dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
 
 /// Build `bin`'s test harness (or the binary itself); the executable, or
 /// the compiler's errors.
-fn build(dir: &Path, bin: &str, tests: bool) -> Result<std::result::Result<PathBuf, String>> {
-    Ok(build_bins(dir, &[bin], tests)?.take(bin))
+fn build(
+    jail: &Jail,
+    dir: &Path,
+    bin: &str,
+    tests: bool,
+) -> Result<std::result::Result<PathBuf, String>> {
+    Ok(build_bins(jail, dir, &[bin], tests)?.take(bin))
 }
 
 fn strip_ansi(s: &str) -> String {
@@ -465,8 +481,8 @@ fn output_with_input(
 }
 
 /// How many tests the harness holds (its `--list`: no test runs).
-fn listed_tests(exe: &Path) -> Result<u32> {
-    let out = output_within(Command::new(exe).args(["--list"]), RUN_LIMIT)
+fn listed_tests(jail: &Jail, exe: &Path) -> Result<u32> {
+    let out = output_within(jail.command(exe).args(["--list"]), RUN_LIMIT)
         .with_context(|| format!("listing the tests of {}", exe.display()))?
         .ok_or_else(|| anyhow!("listing the tests of {} did not end", exe.display()))?;
     Ok(String::from_utf8_lossy(&out.stdout)
@@ -475,14 +491,14 @@ fn listed_tests(exe: &Path) -> Result<u32> {
         .count() as u32)
 }
 
-fn run_tests(exe: &Path) -> Result<TestRun> {
-    run_tests_within(exe, RUN_LIMIT)
+fn run_tests(jail: &Jail, exe: &Path) -> Result<TestRun> {
+    run_tests_within(jail, exe, RUN_LIMIT)
 }
 
 /// [`run_tests`], killed after `limit`.
-fn run_tests_within(exe: &Path, limit: Duration) -> Result<TestRun> {
+fn run_tests_within(jail: &Jail, exe: &Path, limit: Duration) -> Result<TestRun> {
     let out = output_within(
-        Command::new(exe)
+        jail.command(exe)
             .args(["--test-threads", "1"])
             .env("RUST_BACKTRACE", "0"),
         limit,
@@ -625,7 +641,8 @@ fn check_copy(
             return Ok(false);
         }
     }
-    let exe = match build(&work.dir, &bin, true)? {
+    let jail = Jail::none();
+    let exe = match build(&jail, &work.dir, &bin, true)? {
         Ok(exe) => exe,
         Err(errors) => {
             // The judged source keeps the copy's lines: name the copy.
@@ -634,8 +651,8 @@ fn check_copy(
             return Ok(false);
         }
     };
-    let t = run_tests(&exe)?;
-    let shipped = listed_tests(&exe)?;
+    let t = run_tests(&jail, &exe)?;
+    let shipped = listed_tests(&jail, &exe)?;
     let total = t.passed + t.failed;
     if progress.best_tests.is_none_or(|(p, _)| t.passed > p) {
         progress.best_tests = Some((t.passed, total));
@@ -663,7 +680,9 @@ fn check_copy(
     match l.kind {
         Kind::Unit => Ok(true),
         Kind::Driving => {
-            let score = drive(&work.dir, &l.bin(), l, Some(&plots), report)?;
+            let score = drive(&jail, &work.dir, &l.bin(), l, Some(&plots), None, report)?
+                .filter(|s| s.passed)
+                .map(|s| total_abs_accel(&s));
             if let Some(total) = score {
                 if progress.best_abs_accel.is_none_or(|b| total < b) {
                     progress.best_abs_accel = Some(total);
@@ -671,7 +690,7 @@ fn check_copy(
             }
             Ok(score.is_some())
         }
-        Kind::Node => node(&work.dir, &l.bin(), report),
+        Kind::Node => node(&jail, &work.dir, &l.bin(), report),
     }
 }
 
@@ -694,16 +713,19 @@ fn nonce() -> String {
     format!("{:016x}", h.finish())
 }
 
-/// Drive binary `bin`'s scenarios and plot them into `plots`; its total
-/// ∫|a|dt if it passed.
+/// Drive binary `bin`'s scenarios (the hidden ones of seed `hidden`, if
+/// given) and plot them into `plots`; the harness's score, if it gave a
+/// complete one.
 fn drive(
+    jail: &Jail,
     dir: &Path,
     bin: &str,
     l: &Lesson,
     plots: Option<&Path>,
+    hidden: Option<u64>,
     report: &mut String,
-) -> Result<Option<f64>> {
-    let exe = match build(dir, bin, false)? {
+) -> Result<Option<LessonScore>> {
+    let exe = match build(jail, dir, bin, false)? {
         Ok(exe) => exe,
         Err(errors) => {
             let _ = writeln!(report, "does not build:\n{errors}");
@@ -712,10 +734,14 @@ fn drive(
     };
     // The run's own word: only the harness's complete report says it back.
     let nonce = nonce();
+    let input = match hidden {
+        Some(seed) => format!("{nonce}\nhidden {seed}\n"),
+        None => format!("{nonce}\n"),
+    };
     let out = output_with_input(
-        Command::new(&exe).arg("score"),
+        jail.command(&exe).arg("score"),
         RUN_LIMIT,
-        Some(format!("{nonce}\n").as_bytes()),
+        Some(input.as_bytes()),
     )
     .with_context(|| format!("running {}", exe.display()))?;
     let Some(out) = out else {
@@ -766,9 +792,12 @@ fn drive(
     for f in &score.findings {
         let _ = writeln!(report, "  {f}");
     }
-    Ok(score
-        .passed
-        .then(|| score.scenarios.iter().map(|s| s.runs[0].abs_accel).sum()))
+    Ok(Some(score))
+}
+
+/// A score's ∫|a|dt over its scenarios, the student's runs.
+fn total_abs_accel(score: &LessonScore) -> f64 {
+    score.scenarios.iter().map(|s| s.runs[0].abs_accel).sum()
 }
 
 /// The scores as a table: one row per scenario and driver.
@@ -797,10 +826,80 @@ pub fn score_table(score: &LessonScore) -> String {
     s
 }
 
+/// An RSU on an embedded master at `uri` and node `exe` against it (in
+/// one sandbox when jailed: its own loopback is where they meet); the
+/// node's stdout and stderr are piped.
+fn start_with_rsu(
+    jail: &Jail,
+    dir: &Path,
+    exe: &Path,
+    uri: &str,
+) -> Result<(Option<Killed>, Killed)> {
+    let station = std::env::current_exe().context("finding the station executable")?;
+    // In a sandbox nothing but its /tmp is writable.
+    let ros_home = if jail.is_sandbox() {
+        PathBuf::from("/tmp/ros-home")
+    } else {
+        dir.join("ros-home")
+    };
+    let env = |c: &mut Command| {
+        c.env("ROS_MASTER_URI", uri)
+            .env("ROS_IP", "127.0.0.1")
+            .env("ROS_HOME", &ros_home)
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null());
+    };
+    let rsu_args = [
+        "node",
+        "rsu",
+        "--embedded-master",
+        "--green-s",
+        "6",
+        "--red-s",
+        "6",
+    ];
+    let (rsu, mut node_cmd) = if jail.is_sandbox() {
+        // One sandbox for both: its own loopback, where the RSU's master
+        // and the node meet (and nothing else is).
+        let mut c = jail.command("/bin/sh");
+        c.arg("-c")
+            .arg(format!(
+                "\"$1\" {} >/dev/null 2>&1 & sleep 0.8; exec \"$2\"",
+                rsu_args.join(" ")
+            ))
+            .arg("sh")
+            .arg(&station)
+            .arg(exe);
+        (None, c)
+    } else {
+        let mut rsu_cmd = Command::new(&station);
+        rsu_cmd.args(rsu_args);
+        env(&mut rsu_cmd);
+        let rsu = Killed(
+            rsu_cmd
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .context("starting the RSU")?,
+        );
+        std::thread::sleep(Duration::from_millis(800));
+        (Some(rsu), Command::new(exe))
+    };
+    env(&mut node_cmd);
+    let child = Killed(
+        std::os::unix::process::CommandExt::process_group(&mut node_cmd, 0)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .with_context(|| format!("starting {}", exe.display()))?,
+    );
+    Ok((rsu, child))
+}
+
 /// The ROS lesson: an RSU on an embedded master, the student's node
 /// against it; its countdown lines must arrive and count down.
-fn node(dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
-    let exe = match build(dir, bin, false)? {
+fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
+    let exe = match build(jail, dir, bin, false)? {
         Ok(exe) => exe,
         Err(errors) => {
             let _ = writeln!(report, "does not build:\n{errors}");
@@ -812,42 +911,7 @@ fn node(dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
         .map(|a| a.port())
         .context("finding a free port for the master")?;
     let uri = format!("http://127.0.0.1:{port}/");
-    let station = std::env::current_exe().context("finding the station executable")?;
-    let env = |c: &mut Command| {
-        c.env("ROS_MASTER_URI", &uri)
-            .env("ROS_IP", "127.0.0.1")
-            .env("ROS_HOME", dir.join("ros-home"))
-            .env("RUST_LOG", "warn")
-            .stdin(Stdio::null());
-    };
-    let mut rsu_cmd = Command::new(&station);
-    rsu_cmd.args([
-        "node",
-        "rsu",
-        "--embedded-master",
-        "--green-s",
-        "6",
-        "--red-s",
-        "6",
-    ]);
-    env(&mut rsu_cmd);
-    let rsu = Killed(
-        rsu_cmd
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .context("starting the RSU")?,
-    );
-    std::thread::sleep(Duration::from_millis(800));
-    let mut node_cmd = Command::new(&exe);
-    env(&mut node_cmd);
-    let mut child = Killed(
-        node_cmd
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .with_context(|| format!("starting {}", exe.display()))?,
-    );
+    let (rsu, mut child) = start_with_rsu(jail, dir, &exe, &uri)?;
     let lines = read_lines(&mut child.0, NODE_FIRST_LINE, NODE_LISTEN);
     let stderr = child.0.stderr.take();
     drop(child);
@@ -900,6 +964,15 @@ struct Killed(std::process::Child);
 
 impl Drop for Killed {
     fn drop(&mut self) {
+        // Its process group too, when it leads one (a sandbox's shell).
+        if let Ok(pid) = i32::try_from(self.0.id()) {
+            if pid > 1 {
+                let _ = nix::sys::signal::killpg(
+                    nix::unistd::Pid::from_raw(pid),
+                    nix::sys::signal::Signal::SIGKILL,
+                );
+            }
+        }
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
@@ -1214,7 +1287,7 @@ mod tests {
         .unwrap();
         std::fs::set_permissions(&fake, std::os::unix::fs::PermissionsExt::from_mode(0o755))
             .unwrap();
-        let t = run_tests(&fake).unwrap();
+        let t = run_tests(&Jail::none(), &fake).unwrap();
         assert_eq!((t.passed, t.failed), (1, 1));
         assert_eq!(
             t.failures,
@@ -1229,7 +1302,7 @@ mod tests {
             "#!/bin/sh\ncat <<'X'\ntest tests::c ... FAILED\n\nfailures:\n\n---- tests::c stdout ----\n\nthread 'tests::c' (7) panicked at 01_haversine.rs:20:5:\nnot yet implemented\n\nfailures:\n    tests::c\n\ntest result: FAILED. 0 passed; 1 failed\nX\nexit 101\n",
         )
         .unwrap();
-        let t = run_tests(&fake).unwrap();
+        let t = run_tests(&Jail::none(), &fake).unwrap();
         assert_eq!(
             t.failures,
             [(

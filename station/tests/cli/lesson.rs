@@ -378,3 +378,166 @@ fn lessons_launch() -> String {
         "{ name: car1, lane: northbound, driver: lesson-9 }",
     )
 }
+
+/// `station lesson grade` with the sandbox, unless this machine has none
+/// (CI requires it: `SANDBOX_TESTS=require`).
+fn sandbox_here() -> bool {
+    let ok = station::lesson_cmd::Jail::available();
+    assert!(
+        ok || std::env::var("SANDBOX_TESTS").as_deref() != Ok("require"),
+        "bwrap is required (SANDBOX_TESTS=require): apt install bubblewrap"
+    );
+    ok
+}
+
+fn grade(args: &[&str], scratch_dir: &Path) -> (bool, String, String) {
+    let target = lessons::checkout().join("target").join("lessons");
+    let (s, t) = (
+        scratch_dir.display().to_string(),
+        target.display().to_string(),
+    );
+    let mut all = vec![
+        "lesson",
+        "grade",
+        "--seed",
+        "11",
+        "--scratch",
+        &s,
+        "--target-dir",
+        &t,
+    ];
+    all.extend_from_slice(args);
+    station(&all)
+}
+
+/// The issue's grading: an honest pass and a faked one (a printed score
+/// with the tests deleted, the project's own function called, a
+/// progress.json that claims every pass) in a folder and an archive:
+/// exactly the honest rows pass, and the faker's progress is not read.
+#[test]
+fn grade_reports_exactly_the_honest_passes() {
+    if !sandbox_here() {
+        eprintln!("skipped: no bwrap");
+        return;
+    }
+    let _serial = serial();
+    let dir = scratch("lesson-grade");
+    let (honest, faker) = (dir.join("honest"), dir.join("faker"));
+    for d in [&honest, &faker] {
+        std::fs::create_dir_all(d).expect("scratch");
+    }
+    for n in [1, 9] {
+        put(&honest, n, "", "");
+    }
+    let l = lesson(1);
+    let calls = l.solution.replace(
+        "let d_phi = phi2 - phi1;",
+        "let d_phi = phi2 - phi1;\n    return waypoints::geodesy::haversine_m(a, b);",
+    );
+    std::fs::write(faker.join(l.file), calls).expect("writing");
+    std::fs::write(faker.join(lesson(9).file), faked_nine()).expect("writing");
+    std::fs::write(
+        faker.join("progress.json"),
+        r#"{"lessons":{"1":{"passed":true,"attempts":1},"9":{"passed":true,"attempts":1}}}"#,
+    )
+    .expect("writing");
+    // The honest folder as the archive a student hands in.
+    let archive = dir.join("honest.tar.gz");
+    assert!(Command::new("tar")
+        .arg("-czf")
+        .arg(&archive)
+        .arg("-C")
+        .arg(&dir)
+        .arg("honest")
+        .status()
+        .expect("tar")
+        .success());
+    let work = dir.join("scratch");
+    let (ok, csv, err) = grade(
+        &[
+            "--lessons",
+            "1,9",
+            archive.to_str().unwrap(),
+            faker.to_str().unwrap(),
+        ],
+        &work,
+    );
+    assert!(!ok, "a failing row exits 1: {csv}{err}");
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        rows.len(),
+        5,
+        "a header and a row per student and lesson:\n{csv}{err}"
+    );
+    assert!(rows[0].starts_with("student,lesson,title,passed,tests_passed,tests_total,scenarios"));
+    let passed: Vec<String> = rows[1..]
+        .iter()
+        .filter(|r| r.split(',').nth(3) == Some("true"))
+        .map(|r| r.split(',').take(2).collect::<Vec<_>>().join(" "))
+        .collect();
+    assert_eq!(passed, ["honest 1", "honest 9"], "{csv}{err}");
+    assert!(
+        csv.contains("faker,1,") && csv.contains("`waypoints` is not allowed"),
+        "{csv}"
+    );
+    let nine = rows
+        .iter()
+        .find(|r| r.starts_with("faker,9,"))
+        .expect("faker's 9");
+    assert!(
+        nine.contains("shipped tests pass"),
+        "the shipped tests judged it: {nine}"
+    );
+    // The honest advisor drove the four hidden scenarios.
+    let honest9 = rows
+        .iter()
+        .find(|r| r.starts_with("honest,9,"))
+        .expect("honest 9");
+    assert_eq!(honest9.split(',').nth(6), Some("4"), "{honest9}");
+    let (_, json, _) = grade(
+        &["--json", "--lessons", "1", faker.to_str().unwrap()],
+        &work,
+    );
+    let v: serde_json::Value = serde_json::from_str(&json).expect("JSON rows");
+    assert_eq!(v[0]["student"], "faker");
+    assert_eq!(v[0]["passed"], false);
+}
+
+/// A submission that carries a build script (which would write outside
+/// its folder and open a socket) is refused before anything of it is
+/// built or run, and nothing outside is touched.
+#[test]
+fn grade_refuses_a_build_script_and_touches_nothing() {
+    if !sandbox_here() {
+        eprintln!("skipped: no bwrap");
+        return;
+    }
+    let dir = scratch("lesson-grade-build-rs");
+    let sub = dir.join("mallory");
+    std::fs::create_dir_all(&sub).expect("scratch");
+    put(&sub, 1, "", "");
+    let pwned = dir.join("pwned");
+    std::fs::write(
+        sub.join("build.rs"),
+        format!(
+            "fn main() {{ std::fs::write({:?}, \"x\").unwrap(); let _ = std::net::TcpStream::connect(\"127.0.0.1:9\"); }}\n",
+            pwned.display().to_string()
+        ),
+    )
+    .expect("writing");
+    std::fs::write(
+        sub.join("Cargo.toml"),
+        "[package]\nname = \"lesson-work\"\nversion = \"0.0.0\"\nbuild = \"build.rs\"\n",
+    )
+    .expect("writing");
+    let (ok, csv, err) = grade(
+        &["--lessons", "1", sub.to_str().unwrap()],
+        &dir.join("scratch"),
+    );
+    assert!(!ok, "{csv}{err}");
+    assert!(
+        csv.contains("mallory,1,") && csv.contains("refused: ") && csv.contains("build"),
+        "{csv}{err}"
+    );
+    assert!(!pwned.exists(), "the build script ran");
+}
