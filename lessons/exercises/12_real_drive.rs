@@ -10,16 +10,19 @@
 //! the paper's own human drive from ../shared/reference/reu2024).
 
 // ANCHOR: exercise
-/// More than this from both neighbours, in and out, is a spike, m/s² (a
-/// car in the lot brakes at most ~5 m/s²).
+/// A change faster than this is impossible, m/s² (a car in the lot brakes
+/// at most ~5 m/s²).
 pub const MAX_ACCEL_MPS2: f64 = 5.0;
 
-/// The samples (time s, speed m/s) without the spikes: a sample whose
-/// speed is more than `MAX_ACCEL_MPS2` away from both its neighbours, over
-/// the time to each, is dropped.
+/// The samples (time s, speed m/s) without the spikes. A spike is a run of
+/// one or two samples that jumps away from the sample before it and back to
+/// the sample after it, each faster than `MAX_ACCEL_MPS2` over the time
+/// between them; the first and last samples are kept.
 pub fn drop_spikes(t: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    // TODO: keep the first and last samples; drop sample i when |v[i] − v[i−1]| and
-    //   |v[i] − v[i+1]| both exceed MAX_ACCEL_MPS2 × the time between them.
+    // TODO: a jump from sample i to j is |v[j] − v[i]| > MAX_ACCEL_MPS2 × (t[j] − t[i]).
+    //   For each run of one or two samples (first..after, with a sample before
+    //   and one after it): a jump into its first sample and a jump out of its
+    //   last makes the whole run a spike. Keep every other sample.
     todo!()
 }
 
@@ -43,8 +46,9 @@ pub fn stops(v: &[f64]) -> u32 {
 /// `MOVING_MPS` to the last sample, m/s (the distance from the speeds,
 /// trapezoids): the paper's average velocity.
 pub fn average_speed(t: &[f64], v: &[f64]) -> f64 {
-    // TODO: distance = Σ (v[i] + v[i+1]) / 2 · (t[i+1] − t[i]); divide by the time
-    //   from first to last sample.
+    // TODO: start at the first sample faster than MOVING_MPS (none: 0). From
+    //   there, distance = Σ (v[i] + v[i+1]) / 2 · (t[i+1] − t[i]); divide it by
+    //   the time from that sample to the last (0 if it is the last).
     todo!()
 }
 // ANCHOR_END: exercise
@@ -61,7 +65,7 @@ mod tests {
         let mut v = vec![2.0; 50];
         v[20] = 7.0;
         let (t2, v2) = drop_spikes(&t, &v);
-        assert_eq!(t2.len(), 49, "one sample 5 m/s off for 0.1 s is a spike");
+        assert_eq!(t2.len(), 49, "one sample 5 m/s off for 0.1 s is a spike: expected 49 samples kept, got {}", t2.len());
         assert!(
             abs_accel(&v2) < 1e-9,
             "a steady 2 m/s has no ∫|a|dt once the spike is gone, got {}",
@@ -69,14 +73,14 @@ mod tests {
         );
         // A real braking (2 m/s² over seconds) is kept.
         let braking: Vec<f64> = t.iter().map(|s| (4.0 - 2.0 * s).max(0.0)).collect();
-        assert_eq!(drop_spikes(&t, &braking).0.len(), 50);
+        assert_eq!(drop_spikes(&t, &braking).0.len(), 50, "braking at 2 m/s² is a real drive: every sample stays");
     }
 
     #[test]
     fn stops_and_average_speed_of_a_simple_trace() {
         let t: Vec<f64> = (0..=40).map(f64::from).collect();
         let v: Vec<f64> = (0..=40).map(|k| if (10..20).contains(&k) { 0.0 } else { 2.0 }).collect();
-        assert_eq!(stops(&v), 1);
+        assert_eq!(stops(&v), 1, "2 m/s, 10 s standing, 2 m/s again: one stop, got {}", stops(&v));
         assert_eq!(stops(&[0.0, 0.0, 1.0, 2.0]), 0, "standing before leaving is no stop");
         let avg = average_speed(&t, &v);
         assert!((avg - 1.5).abs() < 1e-9, "60 m in 40 s is 1.5 m/s, got {avg}");
@@ -84,7 +88,11 @@ mod tests {
         let late: Vec<f64> = (0..=40).map(|k| if k < 20 { 0.0 } else { 2.0 }).collect();
         let avg = average_speed(&t, &late);
         assert!((avg - 2.0).abs() < 1e-9, "from when it moves: 2 m/s, got {avg}");
-        assert!((abs_accel(&v) - 4.0).abs() < 1e-9);
+        assert!(
+            (abs_accel(&v) - 4.0).abs() < 1e-9,
+            "down 2 m/s and up 2 m/s is 4 m/s of ∫|a|dt, got {}: add the size of every change, up or down",
+            abs_accel(&v)
+        );
     }
 
     #[test]
@@ -120,6 +128,34 @@ mod tests {
         // The last sample has no neighbour after it: it is kept.
         let (t2, _) = drop_spikes(&[0.0, 0.1, 0.2], &[2.0, 2.0, 9.0]);
         assert_eq!(t2.len(), 3, "the last sample cannot be judged (no sample after it): keep it; mind the index past the end");
+    }
+
+    #[test]
+    fn a_two_sample_spike_goes_too() {
+        // The receiver held a wrong fix for two samples.
+        let t = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+        let v = [2.0, 2.0, 8.0, 8.1, 2.0, 2.0];
+        let (t2, v2) = drop_spikes(&t, &v);
+        assert_eq!(
+            t2,
+            [0.0, 0.1, 0.4, 0.5],
+            "8.0 and 8.1 m/s for 0.2 s, between 2 m/s on both sides, is a spike of two samples: each of them has a neighbour close to it, so judge the run by the samples before and after it; kept {v2:?}"
+        );
+        // A real change of speed is a step, not a spike: it stays.
+        let step = [2.0, 2.0, 8.0, 8.1, 8.0, 8.0];
+        assert_eq!(drop_spikes(&t, &step).0.len(), 6, "a jump that does not come back is no spike");
+    }
+
+    #[test]
+    fn a_noisy_stop_is_one_stop() {
+        // Stopping at a light, the GPS speed wobbling around a few tenths.
+        let v = [2.0, 1.0, 0.05, 0.3, 0.02, 0.4, 0.0, 0.3, 2.0, 2.0, 0.0];
+        assert_eq!(
+            stops(&v),
+            2,
+            "one stop with a wobble (0.3, 0.4 m/s never reach MOVING_MPS again), then a second after driving on: expected 2, got {}: a stop counts once until the car moves faster than MOVING_MPS again",
+            stops(&v)
+        );
     }
 
     #[test]

@@ -54,7 +54,10 @@ mod tests {
         let c = LatLon::new(42.472_010, -83.249_940);
         for (p, q) in [(a, b), (b, c), (c, a)] {
             let (ours, yours) = (waypoints::haversine_m(p, q), haversine_m(p, q));
-            assert!((ours - yours).abs() < 1e-6, "{p:?} to {q:?}: {yours} m, expected {ours} m");
+            assert!(
+                (ours - yours).abs() < 1e-6,
+                "{p:?} to {q:?}: expected {ours} m, got {yours} m: the Earth's radius is EARTH_RADIUS_M, and the haversine takes half the differences"
+            );
         }
     }
 
@@ -73,9 +76,24 @@ mod tests {
                 "towards {to:?}: {got}°, expected {want}° (0 is north, 90 east; keep it in [0, 360))"
             );
         }
+        // Between the axes: a formula fed degrees where it takes radians
+        // still gets the four above right, and these wrong (28.4° for NE).
+        for (to, want) in [
+            (LatLon::new(1.0, 1.0), 44.995_636_455_344_85),
+            (LatLon::new(-1.0, 1.0), 135.004_363_544_655_15),
+            (LatLon::new(-1.0, -1.0), 224.995_636_455_344_85),
+            (LatLon::new(1.0, -1.0), 315.004_363_544_655_1),
+        ] {
+            let got = bearing_deg(o, to);
+            assert!(
+                (got - want).abs() < 1e-9,
+                "towards {to:?}: expected {want:.4}°, got {got:.4}°: sin, cos and atan2 work in radians (convert every angle with to_radians, the result with to_degrees)"
+            );
+        }
         let a = LatLon::new(42.472, -83.25);
         let b = LatLon::new(42.4721, -83.2498);
         let want = waypoints::initial_bearing_deg(a, b);
-        assert!((bearing_deg(a, b) - want).abs() < 1e-9, "expected {want}°");
+        let got = bearing_deg(a, b);
+        assert!((got - want).abs() < 1e-9, "across the lot: expected {want}°, got {got}°");
     }
 }

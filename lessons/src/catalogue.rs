@@ -271,8 +271,8 @@ pub const LESSONS: [Lesson; 12] = [
             "clean GPS spikes before integrating",
         ],
         &[
-            "A spike is a sample far from both its neighbours: physically impossible in 0.1 s.",
-            "Drop sample i when both |v[i] − v[i±1]| > 5 m/s² × Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
+            "A spike jumps away and comes back faster than any car can change speed: one sample, or two held by the receiver.",
+            "A run first..after (one or two samples) is a spike when |v[first] − v[first−1]| and |v[after] − v[after−1]| both exceed 5 m/s² × their Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
         ],
     ),
 ];
