@@ -39,8 +39,9 @@ use serde::{Deserialize, Serialize};
 /// not arrive on every file system a class uses: a network share, some
 /// editors' containers; a poll always works).
 pub const WATCH_POLL: Duration = Duration::from_millis(400);
-/// How long the ROS lesson's node is listened to.
-pub const NODE_LISTEN: Duration = Duration::from_secs(5);
+/// How long the ROS lesson's node is listened to beyond the light's
+/// longer phase (so a change of state is always heard).
+pub const NODE_LISTEN_EXTRA: Duration = Duration::from_secs(2);
 /// How long the ROS lesson waits for its node's first line.
 pub const NODE_FIRST_LINE: Duration = Duration::from_secs(30);
 /// Countdown lines the ROS lesson wants to see.
@@ -826,6 +827,75 @@ pub fn score_table(score: &LessonScore) -> String {
     s
 }
 
+/// One countdown line of the northbound approach as heard.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Heard {
+    /// Its arrival, s after the first line.
+    at_s: f64,
+    green: bool,
+    left_s: f64,
+}
+
+/// Whether countdown lines follow a crosswalk light of `green_s`/`red_s`
+/// (durations drawn for the run): each within its state's duration,
+/// counting down within a state, two changes heard, each with the new
+/// state's full duration, and the phase between them as long on the clock
+/// as it is. What a node that prints without listening cannot fake.
+fn follows_light(lines: &[Heard], green_s: f64, red_s: f64) -> std::result::Result<(), String> {
+    let name = |h: &Heard| if h.green { "green" } else { "red" };
+    let dur = |h: &Heard| if h.green { green_s } else { red_s };
+    for h in lines {
+        if !(0.0..=dur(h) + 0.3).contains(&h.left_s) {
+            return Err(format!(
+                "`{} {} s` is outside the {}'s {} s",
+                name(h),
+                h.left_s,
+                name(h),
+                dur(h)
+            ));
+        }
+    }
+    let mut changes = Vec::new();
+    for w in lines.windows(2) {
+        if w[0].green == w[1].green {
+            if w[1].left_s > w[0].left_s + 0.15 {
+                return Err(format!(
+                    "{} s then {} s within one {}: a countdown goes down",
+                    w[0].left_s,
+                    w[1].left_s,
+                    name(&w[0])
+                ));
+            }
+        } else {
+            let new = w[1];
+            if !(dur(&new) - 0.4..=dur(&new) + 0.2).contains(&new.left_s) {
+                return Err(format!(
+                    "after the change to {} the first line says {} s; that phase lasts {} s",
+                    name(&new),
+                    new.left_s,
+                    dur(&new)
+                ));
+            }
+            changes.push(new);
+        }
+    }
+    let [a, b, ..] = changes[..] else {
+        return Err(format!(
+            "{} change(s) of state heard, expected two",
+            changes.len()
+        ));
+    };
+    let lasted = b.at_s - a.at_s;
+    if (lasted - dur(&a)).abs() > 0.5 {
+        return Err(format!(
+            "the {} printed lasted {lasted:.1} s, the light's lasts {} s",
+            name(&a),
+            dur(&a)
+        ));
+    }
+    Ok(())
+}
+
 /// An RSU on an embedded master at `uri` and node `exe` against it (in
 /// one sandbox when jailed: its own loopback is where they meet); the
 /// node's stdout and stderr are piped.
@@ -834,6 +904,7 @@ fn start_with_rsu(
     dir: &Path,
     exe: &Path,
     uri: &str,
+    (green_s, red_s): (f64, f64),
 ) -> Result<(Option<Killed>, Killed)> {
     let station = std::env::current_exe().context("finding the station executable")?;
     // In a sandbox nothing but its /tmp is writable.
@@ -849,14 +920,15 @@ fn start_with_rsu(
             .env("RUST_LOG", "warn")
             .stdin(Stdio::null());
     };
+    let (green, red) = (green_s.to_string(), red_s.to_string());
     let rsu_args = [
         "node",
         "rsu",
         "--embedded-master",
         "--green-s",
-        "6",
+        &green,
         "--red-s",
-        "6",
+        &red,
     ];
     let (rsu, mut node_cmd) = if jail.is_sandbox() {
         // One sandbox for both: its own loopback, where the RSU's master
@@ -911,18 +983,31 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
         .map(|a| a.port())
         .context("finding a free port for the master")?;
     let uri = format!("http://127.0.0.1:{port}/");
-    let (rsu, mut child) = start_with_rsu(jail, dir, &exe, &uri)?;
-    let lines = read_lines(&mut child.0, NODE_FIRST_LINE, NODE_LISTEN);
+    // Durations the node cannot know unless it listens: 3.0 to 9.0 s each,
+    // in tenths.
+    let draw = u64::from_str_radix(&nonce(), 16).unwrap_or(0);
+    let tenths = |k: u64| 3.0 + f64::from(u32::try_from(k % 61).unwrap_or(0)) / 10.0;
+    let (green_s, red_s) = (tenths(draw), tenths(draw / 61));
+    let (rsu, mut child) = start_with_rsu(jail, dir, &exe, &uri, (green_s, red_s))?;
+    // Long enough for two changes from anywhere in the cycle.
+    let listen = Duration::from_secs_f64(green_s + red_s) + NODE_LISTEN_EXTRA;
+    let lines = read_lines(&mut child.0, NODE_FIRST_LINE, listen);
     let stderr = child.0.stderr.take();
     drop(child);
     drop(rsu);
-    let good: Vec<(String, f64)> = lines
+    let good: Vec<Heard> = lines
         .iter()
-        .filter_map(|line| {
+        .filter_map(|(at_s, line)| {
             let mut w = line.split_whitespace();
             let (g, state, t, unit) = (w.next()?, w.next()?, w.next()?, w.next()?);
             (g == "northbound" && matches!(state, "green" | "red") && unit == "s")
-                .then(|| Some((state.to_owned(), t.parse().ok()?)))
+                .then(|| {
+                    Some(Heard {
+                        at_s: *at_s,
+                        green: state == "green",
+                        left_s: t.parse().ok()?,
+                    })
+                })
                 .flatten()
         })
         .collect();
@@ -931,13 +1016,23 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
         "your node printed {} lines; the last ones:",
         lines.len()
     );
-    for line in lines.iter().rev().take(3).rev() {
+    for (_, line) in lines.iter().rev().take(3).rev() {
         let _ = writeln!(report, "  {line}");
     }
-    let counts_down = good.windows(2).any(|w| w[0].0 == w[1].0 && w[1].1 < w[0].1);
-    if good.len() >= NODE_LINES && counts_down {
-        let _ = writeln!(report, "the countdown arrives and counts down");
+    let follows = follows_light(&good, green_s, red_s);
+    if good.len() >= NODE_LINES && follows.is_ok() {
+        let _ = writeln!(
+            report,
+            "the countdown arrives, counts down and follows the light ({green_s} s green, {red_s} s red this run)"
+        );
         return Ok(true);
+    }
+    if let (true, Err(why)) = (good.len() >= NODE_LINES, &follows) {
+        let _ = writeln!(
+            report,
+            "the lines do not follow the light ({green_s} s green, {red_s} s red this run): {why}: print each message's own countdown"
+        );
+        return Ok(false);
     }
     if lines.is_empty() {
         let mut err = String::new();
@@ -980,7 +1075,13 @@ impl Drop for Killed {
 
 /// Lines a child prints: wait up to `first` for the first, then listen
 /// for `then`.
-fn read_lines(child: &mut std::process::Child, first: Duration, then: Duration) -> Vec<String> {
+/// The lines `child` prints, each with its arrival (s after the first):
+/// for `first` until the first, then for `then`.
+fn read_lines(
+    child: &mut std::process::Child,
+    first: Duration,
+    then: Duration,
+) -> Vec<(f64, String)> {
     let Some(out) = child.stdout.take() else {
         return Vec::new();
     };
@@ -995,13 +1096,15 @@ fn read_lines(child: &mut std::process::Child, first: Duration, then: Duration) 
     let mut lines = Vec::new();
     let start = Instant::now();
     let mut deadline = start + first;
+    let mut first_at = start;
     while let Some(left) = deadline.checked_duration_since(Instant::now()) {
         match rx.recv_timeout(left) {
             Ok(line) => {
                 if lines.is_empty() {
-                    deadline = Instant::now() + then;
+                    first_at = Instant::now();
+                    deadline = first_at + then;
                 }
-                lines.push(line);
+                lines.push((first_at.elapsed().as_secs_f64(), line));
             }
             Err(_) => break,
         }
@@ -1256,6 +1359,68 @@ const SAVE_SETTLE: Duration = Duration::from_millis(100);
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_countdown_must_follow_the_light_it_heard() {
+        // 10 lines a second of a light 5 s green, 7 s red, heard from 1.2 s
+        // before a change to red.
+        let light = |at_s: f64| {
+            let t = (at_s + 3.8) % 12.0;
+            if t < 5.0 {
+                (true, 5.0 - t)
+            } else {
+                (false, 12.0 - t)
+            }
+        };
+        let heard: Vec<Heard> = (0..100)
+            .map(|k| {
+                let at_s = f64::from(k) / 10.0 + 0.05;
+                let (green, left_s) = light(at_s);
+                Heard {
+                    at_s,
+                    green,
+                    left_s,
+                }
+            })
+            .collect();
+        assert_eq!(follows_light(&heard, 5.0, 7.0), Ok(()));
+        assert!(follows_light(&heard, 5.0, 7.5)
+            .unwrap_err()
+            .contains("that phase lasts 7.5 s"));
+        assert!(follows_light(&heard[..60], 5.0, 7.0)
+            .unwrap_err()
+            .contains("1 change(s)"));
+        // Printed without listening: 6 s phases, guessed.
+        let guessed: Vec<Heard> = (0..150)
+            .map(|k| Heard {
+                at_s: f64::from(k) / 10.0,
+                green: (k / 60) % 2 == 0,
+                left_s: 6.0 - f64::from(k % 60) / 10.0,
+            })
+            .collect();
+        assert!(
+            follows_light(&guessed, 6.0, 6.8).is_err(),
+            "a red guessed 0.8 s short fails"
+        );
+        assert!(follows_light(&guessed, 5.5, 7.0)
+            .unwrap_err()
+            .contains("outside the green's 5.5 s"));
+        let up = [
+            Heard {
+                at_s: 0.0,
+                green: false,
+                left_s: 3.0,
+            },
+            Heard {
+                at_s: 0.1,
+                green: false,
+                left_s: 4.0,
+            },
+        ];
+        assert!(follows_light(&up, 5.0, 7.0)
+            .unwrap_err()
+            .contains("goes down"));
+    }
 
     #[test]
     fn a_run_that_never_ends_is_killed_at_its_limit() {

@@ -365,6 +365,22 @@ fn faked_copies_do_not_pass() {
         !ok && out.contains("`waypoints` is not allowed in lesson 1's exercise"),
         "{out}"
     );
+    // A node that prints a countdown without listening to the light
+    // (from 9.9 s: longer than any phase the station draws, 3 to 9 s).
+    let l = lesson(11);
+    let main_at = l.solution.find("fn main() {").expect("main");
+    let end = l.solution.find(lessons::verdict::END).expect("region end");
+    let printed = format!(
+        "{}fn main() {{\n    for k in 0..200 {{\n        let t = 9.9 - f64::from(k % 60) / 10.0;\n        let s = if (k / 60) % 2 == 0 {{ \"green\" }} else {{ \"red\" }};\n        println!(\"northbound {{s}} {{t:.1}} s\");\n        std::thread::sleep(std::time::Duration::from_millis(100));\n    }}\n}}\n{}",
+        &l.solution[..main_at],
+        &l.solution[end..]
+    );
+    std::fs::write(dir.join(l.file), printed).expect("writing");
+    let (ok, out) = run(&dir, 11);
+    assert!(
+        !ok && out.contains("do not follow the light"),
+        "a node that never subscribed passed: {out}"
+    );
     let state = std::fs::read_to_string(dir.join("progress.json")).unwrap_or_default();
     assert!(!state.contains("\"passed\": true"), "{state}");
 }
