@@ -983,11 +983,11 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
         .map(|a| a.port())
         .context("finding a free port for the master")?;
     let uri = format!("http://127.0.0.1:{port}/");
-    // Durations the node cannot know unless it listens: 3.0 to 9.0 s each,
-    // in tenths.
+    // Durations the node cannot know unless it listens: 4.0 s (the minimum
+    // green) to 9.0 s, in tenths.
     let draw = u64::from_str_radix(&nonce(), 16).unwrap_or(0);
-    let tenths = |k: u64| 3.0 + f64::from(u32::try_from(k % 61).unwrap_or(0)) / 10.0;
-    let (green_s, red_s) = (tenths(draw), tenths(draw / 61));
+    let tenths = |k: u64| 4.0 + f64::from(u32::try_from(k % 51).unwrap_or(0)) / 10.0;
+    let (green_s, red_s) = (tenths(draw), tenths(draw / 51));
     let (rsu, mut child) = start_with_rsu(jail, dir, &exe, &uri, (green_s, red_s))?;
     // Long enough for two changes from anywhere in the cycle.
     let listen = Duration::from_secs_f64(green_s + red_s) + NODE_LISTEN_EXTRA;

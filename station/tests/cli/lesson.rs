@@ -366,7 +366,7 @@ fn faked_copies_do_not_pass() {
         "{out}"
     );
     // A node that prints a countdown without listening to the light
-    // (from 9.9 s: longer than any phase the station draws, 3 to 9 s).
+    // (from 9.9 s: longer than any phase the station draws, 4 to 9 s).
     let l = lesson(11);
     let main_at = l.solution.find("fn main() {").expect("main");
     let end = l.solution.find(lessons::verdict::END).expect("region end");
