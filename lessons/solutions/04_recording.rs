@@ -178,7 +178,7 @@ mod tests {
         let mut seed = 12_345_u64;
         let mut noise = || {
             seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (f64::from((seed >> 33) as u32) / f64::from(u32::MAX) - 0.5) * 0.3
+            (f64::from((seed >> 32) as u32) / f64::from(u32::MAX) - 0.5) * 0.3
         };
         let fixes: Vec<Fix> = drive(0, 40, 2.0)
             .into_iter()

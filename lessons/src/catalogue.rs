@@ -79,7 +79,7 @@ const fn lesson(
 }
 
 /// The lessons, in the order they are taken.
-pub const LESSONS: [Lesson; 12] = [
+pub const LESSONS: [Lesson; 16] = [
     lesson(
         1,
         files!("01_haversine.rs"),
@@ -275,6 +275,70 @@ pub const LESSONS: [Lesson; 12] = [
             "A run first..after (one or two samples) is a spike when |v[first] − v[first−1]| and |v[after] − v[after−1]| both exceed 5 m/s² × their Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
         ],
     ),
+    lesson(
+        13,
+        files!("13_signal_plan.rs"),
+        "A signal plan the lot can run safely",
+        35,
+        Kind::Unit,
+        "lessons/13-signal-plan.md",
+        &[
+            "derive the all-red clearance from the zone, the car and its speed",
+            "refuse an unsafe plan with a reason that names the field",
+        ],
+        &[
+            "The last car in on green must be out, its back too, before the next approach's green: what distance does it cover, at what speed?",
+            "clearance = max((zone + car) / speed, MIN_CLEARANCE_S), infinite at speed ≤ 0; check NaN/∞/negative first and alone, then green ≥ MIN_GREEN_S and red ≥ its floor.",
+        ],
+    ),
+    lesson(
+        14,
+        files!("14_signed_spat.rs"),
+        "A signed SPaT, and when to believe it",
+        40,
+        Kind::Unit,
+        "lessons/14-signed-spat.md",
+        &[
+            "check a signature, and know what it does not prove",
+            "refuse replays, stale and future-dated messages; take the age from the stamp",
+        ],
+        &[
+            "A recorded real message has a valid signature: what in it says it is old news?",
+            "Future if the stamp is NaN or more than MAX_AHEAD_S ahead, Stale if older than MAX_AGE_S, Forged if `verifies` fails, Replayed if seq ≤ last_seq; only then remember seq.",
+        ],
+    ),
+    lesson(
+        15,
+        files!("15_car_following.rs"),
+        "Following the car ahead (IDM)",
+        35,
+        Kind::Unit,
+        "lessons/15-car-following.md",
+        &[
+            "model car following with the Intelligent Driver Model",
+            "show a no-collision property behind any leader",
+        ],
+        &[
+            "The IDM is the free-road term minus how much the leader holds you back: (desired gap / gap)².",
+            "s* = s₀ + max(0, v·T + v·Δv/(2√(ab))); accel = a·(1 − (v/v₀)⁴ − (s*/s)²), the last term only with a car ahead.",
+        ],
+    ),
+    lesson(
+        16,
+        files!("16_capstone.rs"),
+        "The capstone: your whole car",
+        90,
+        Kind::Driving,
+        "lessons/16-capstone.md",
+        &[
+            "compose localisation, trust, advisor and car following into one car",
+            "score it on mixed scenarios against a ladder of baselines",
+        ],
+        &[
+            "Each part is a lesson you did: start from your own code, then tune on the scenario table.",
+            "A red crossing fails whatever the score: localise with a margin, trust only fresh predictions, and let the stop-line guard do its job.",
+        ],
+    ),
 ];
 
 /// Lesson `n` (1-based).
@@ -354,6 +418,6 @@ mod tests {
             );
         }
         let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
-        assert_eq!(total, 490, "the book says eight hours and ten minutes");
+        assert_eq!(total, 690, "the book says eleven hours and a half");
     }
 }

@@ -43,10 +43,17 @@ pub struct Scenario {
     /// Radio outages (start, end), s: no SPaT reaches the car.
     pub outages_s: Vec<(f64, f64)>,
     pub edits: Vec<PlanEdit>,
+    /// The error of each distance the car measures, m (standard deviation;
+    /// the capstone's localisation must cope with it).
+    #[serde(default)]
+    pub gps_noise_m: f64,
+    /// A human-driven car starts 12 m ahead on the same lane.
+    #[serde(default)]
+    pub leader: bool,
 }
 
 impl Scenario {
-    fn crosswalk(name: &str, green_s: f64, red_s: f64, light_offset_s: f64) -> Self {
+    pub(crate) fn crosswalk(name: &str, green_s: f64, red_s: f64, light_offset_s: f64) -> Self {
         Self {
             name: name.to_owned(),
             mode: Mode::Crosswalk,
@@ -55,6 +62,8 @@ impl Scenario {
             light_offset_s,
             outages_s: Vec::new(),
             edits: Vec::new(),
+            gps_noise_m: 0.0,
+            leader: false,
         }
     }
 }
@@ -100,10 +109,10 @@ const HIDDEN_PLANS: [(f64, f64); 5] = [
 
 /// `SplitMix64`: the hidden scenarios' numbers, the same for the same seed
 /// on every machine.
-struct Draw(u64);
+pub(crate) struct Draw(pub(crate) u64);
 
 impl Draw {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -112,12 +121,12 @@ impl Draw {
     }
 
     /// In [lo, hi), in half seconds.
-    fn half_s(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn half_s(&mut self, lo: f64, hi: f64) -> f64 {
         let steps = ((hi - lo) * 2.0).max(1.0) as u64;
         lo + (self.next() % steps) as f64 / 2.0
     }
 
-    fn plan(&mut self) -> (f64, f64) {
+    pub(crate) fn plan(&mut self) -> (f64, f64) {
         HIDDEN_PLANS[(self.next() % HIDDEN_PLANS.len() as u64) as usize]
     }
 }
@@ -171,6 +180,11 @@ pub fn hidden_outage_scenarios(seed: u64) -> Vec<Scenario> {
 /// reads it; nothing else can set it).
 static HIDDEN_SEED: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
 
+/// The hidden scenarios' seed of this run, if the grader gave one.
+pub(crate) fn hidden_seed() -> Option<u64> {
+    HIDDEN_SEED.get().copied()
+}
+
 fn advisor_set() -> Vec<Scenario> {
     HIDDEN_SEED
         .get()
@@ -204,6 +218,12 @@ pub struct RunScore {
     /// ∫|a|dt over the run, m/s.
     pub abs_accel: f64,
     pub avg_velocity_mps: f64,
+    /// EV battery energy over the run (VT-CPEM form), Wh.
+    #[serde(default)]
+    pub energy_wh: f64,
+    /// Collisions with the car ahead.
+    #[serde(default)]
+    pub collisions: u32,
     /// Finish time beyond two laps at the course's speed limit, s
     /// (`None`: it did not finish within the scenario's time).
     pub time_lost_s: Option<f64>,
@@ -216,6 +236,14 @@ pub struct RunScore {
 pub struct ScenarioScore {
     pub scenario: Scenario,
     pub runs: Vec<RunScore>,
+}
+
+/// The capstone's composite scores over its scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Composite {
+    pub yours: Option<f64>,
+    pub paper: Option<f64>,
+    pub glide: Option<f64>,
 }
 
 /// What `station lesson run` reads from a driving exercise.
@@ -231,6 +259,10 @@ pub struct LessonScore {
     /// scenario was scored: only a complete report carries it.
     #[serde(default)]
     pub nonce: String,
+    /// The capstone's composite scores (lower is better; `None` where a
+    /// run failed): the student's, the paper rule's and glide's.
+    #[serde(default)]
+    pub composite: Option<Composite>,
 }
 
 /// Laps each scenario drives.
@@ -266,28 +298,31 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
         .lane("northbound")
         .expect("the built-in lot has northbound");
     let stop_m = lane.stops()[0].stop_m;
-    let spec = VehicleSpec {
+    let spec = |name: &str, driver, start_m| VehicleSpec {
         name: name.to_owned(),
         lane: "northbound".into(),
-        driver: DriverKind::NonAdaptive,
-        start_m: stop_m - 1.0,
+        driver,
+        start_m,
         start_speed_mps: 0.0,
         laps: LAPS,
     };
+    // With a leader, the scored car starts 12 m behind it.
+    let mut specs = Vec::new();
+    if scenario.leader {
+        specs.push(spec("leader", DriverKind::Human, stop_m - 1.0));
+    }
+    let me = specs.len();
+    let behind = if scenario.leader { 12.0 } else { 0.0 };
+    specs.push(spec(name, DriverKind::NonAdaptive, stop_m - 1.0 - behind));
     let cfg = SimConfig {
         light_offset_s: scenario.light_offset_s,
         link_outages_s: scenario.outages_s.clone(),
         t_max_s: MAX_S,
         ..SimConfig::default()
     };
-    let mut world = World::new(
-        &course,
-        plan(scenario.green_s, scenario.red_s),
-        &[spec],
-        cfg,
-    )
-    .expect("a scenario's world is valid");
-    world.set_driver(0, driver);
+    let mut world = World::new(&course, plan(scenario.green_s, scenario.red_s), &specs, cfg)
+        .expect("a scenario's world is valid");
+    world.set_driver(me, driver);
     let mut edits = scenario.edits.clone();
     while !world.done() && world.t_s() < MAX_S {
         if let Some(i) = edits.iter().position(|e| e.at_s <= world.t_s()) {
@@ -299,7 +334,7 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
         }
         world.step();
     }
-    let v = &world.vehicles[0];
+    let v = &world.vehicles[me];
     let t: Vec<f64> = v.trajectory.iter().map(|s| s.t_s).collect();
     let speed: Vec<f64> = v.trajectory.iter().map(|s| s.v_mps).collect();
     let f = vehicle::metrics::figures(&t, &speed).unwrap_or_default();
@@ -310,7 +345,11 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
         stops: f.stops,
         abs_accel: f.abs_accel_run,
         avg_velocity_mps: f.avg_velocity_mps,
-        time_lost_s: v.finished_at_s().map(|end| end - free_s),
+        energy_wh: f.energy_wh,
+        collisions: v.collisions,
+        time_lost_s: v
+            .finished_at_s()
+            .map(|end| end - free_s + behind / course.speed_limit_mps),
         trajectory: v
             .trajectory
             .iter()
@@ -516,6 +555,7 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
         findings,
         scenarios,
         nonce: String::new(),
+        composite: None,
     }
 }
 
@@ -549,6 +589,7 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
         findings,
         scenarios,
         nonce: String::new(),
+        composite: None,
     }
 }
 
@@ -574,6 +615,7 @@ pub fn score_fallback(
         findings,
         scenarios,
         nonce: String::new(),
+        composite: None,
     }
 }
 

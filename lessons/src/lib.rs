@@ -8,7 +8,12 @@
 //!   driver in seeded simulator scenarios, scored (red-light crossings,
 //!   stops, ∫|a|dt, time lost) beside the paper rule and glide, with the
 //!   trajectories for the plots. An exercise's `main` calls it.
+//! - [`capstone`]: the last lesson's harness: the student's localisation,
+//!   trust, advisor and following composed behind traits, scored with a
+//!   composite against the paper rule and glide.
 //! - [`data`]: where the paper's real data is, for the lesson on real drives.
+//! - [`signing`]: an RSU's key pair and the signature check, for the lesson
+//!   on signed SPaT.
 //!
 //! The exercises themselves (`exercises/NN_*.rs`) and the solutions
 //! (`solutions/NN_*.rs`, the instructor's folder) are not part of this
@@ -17,9 +22,11 @@
 //! lesson check` proves every exercise fails as shipped and every solution
 //! passes its tests and clippy.
 
+pub mod capstone;
 pub mod catalogue;
 pub mod data;
 pub mod drive;
+pub mod signing;
 pub mod verdict;
 
 pub use catalogue::{Kind, Lesson, LESSONS};

@@ -148,6 +148,23 @@ fn answers(lesson: u8) -> &'static [&'static str] {
         12 => &[
             "vehicle", "lessons", "metrics", "drives", "Running", "figures", "energy",
         ],
+        13 => &["rsu", "SignalPlan", "PlanConfig", "PlanError"],
+        14 => &["rsu", "auth", "Verifier", "timely", "Rejection"],
+        15 => &["vehicle", "following", "Leader"],
+        16 => &[
+            "vehicle",
+            "lessons",
+            "capstone",
+            "glide",
+            "Glide",
+            "paper",
+            "PaperRule",
+            "kalman",
+            "Idm",
+            "following",
+            "Driver",
+            "DriverKind",
+        ],
         _ => &[],
     }
 }

@@ -211,6 +211,9 @@ enum LessonCmd {
         /// Leave out the mutation pass (minutes): only the verdicts.
         #[arg(long)]
         no_mutants: bool,
+        /// Mutate only these lessons' solutions (default: all), e.g. 13,14.
+        #[arg(long, value_delimiter = ',')]
+        mutate: Vec<u8>,
     },
     /// The instructor's verdict: every lesson of each student's work
     /// folder (or .tar/.tar.gz archive of one) judged again, the shipped
@@ -243,6 +246,17 @@ enum LessonCmd {
         /// Only these lessons (default: all), e.g. 1,2,3.
         #[arg(long, value_delimiter = ',')]
         lessons: Vec<u8>,
+    },
+    /// The class's capstone ranked: the graded rows (`grade --json`
+    /// files) of lesson 16 by composite score, lower first; failed runs
+    /// listed, never ranked.
+    #[command(
+        after_help = "Example: station lesson grade --json class/* > graded.json && station lesson leaderboard graded.json"
+    )]
+    Leaderboard {
+        /// Files written by `station lesson grade --json`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
     },
     /// The instructor's export of what the students' own progress.json
     /// says (self-reported: `grade` is the verdict): per lesson passed,
@@ -554,7 +568,9 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
     let dir = dir.unwrap_or_else(l::default_dir);
     let work = || l::Work::open(&dir);
     let (text, ok) = match command {
-        LessonCmd::Check { no_mutants } => l::check(&dir.join("check"), !no_mutants)?,
+        LessonCmd::Check { no_mutants, mutate } => {
+            l::check(&dir.join("check"), !no_mutants, &mutate)?
+        }
         LessonCmd::List => (l::list(&work()?)?, true),
         LessonCmd::Run { n, out } => {
             let o = l::run(&work()?, n, out.as_deref())?;
@@ -595,6 +611,7 @@ fn lesson(dir: Option<PathBuf>, command: LessonCmd) -> anyhow::Result<bool> {
             };
             (text, rows.iter().all(|r| r.passed))
         }
+        LessonCmd::Leaderboard { files } => (l::grade::leaderboard(&files)?, true),
         LessonCmd::Report { json, student } => (
             l::report(&work()?, json, &student.unwrap_or_else(l::default_student))?,
             true,

@@ -47,8 +47,8 @@ fn verdict(built: &mut Built, bin: &str, want_pass: bool) -> Result<(String, boo
 }
 
 /// The checker's report and whether all held. `mutate`: also the
-/// mutation pass.
-pub fn check(dir: &Path, mutate: bool) -> Result<(String, bool)> {
+/// mutation pass, of the lessons `only` (empty: all).
+pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
     let root = lessons::checkout().join("lessons");
     let mut bins = Vec::new();
     for l in &LESSONS {
@@ -125,7 +125,7 @@ pub fn check(dir: &Path, mutate: bool) -> Result<(String, bool)> {
     );
     ok &= clean;
     if mutate {
-        let (table, held) = mutation_pass(&dir.join("mutants"))?;
+        let (table, held) = mutation_pass(&dir.join("mutants"), only)?;
         s.push_str(&table);
         ok &= held;
     }
@@ -177,7 +177,7 @@ const MUTANT_LIMIT: Duration = Duration::from_secs(10);
 
 /// Every solution's mutants judged as the station judges a student's
 /// copy: a table, and whether none survived.
-fn mutation_pass(dir: &Path) -> Result<(String, bool)> {
+fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
     std::fs::create_dir_all(dir.join("src"))
         .with_context(|| format!("creating {}", dir.display()))?;
     let root = lessons::checkout().join("lessons").join("solutions");
@@ -196,7 +196,10 @@ fn mutation_pass(dir: &Path) -> Result<(String, bool)> {
     );
     let mut total = Tally::default();
     let mut survivors = String::new();
-    for l in &LESSONS {
+    for l in LESSONS
+        .iter()
+        .filter(|l| only.is_empty() || only.contains(&l.number))
+    {
         let path = root.join(l.file);
         let source = std::fs::read_to_string(&path)
             .with_context(|| format!("reading {}", path.display()))?;

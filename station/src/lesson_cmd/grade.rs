@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use lessons::catalogue::{Kind, Lesson, LESSONS};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{
     build, drive, indent, listed_tests, node, run_tests, write_if_changed, write_package, Jail,
@@ -20,7 +20,7 @@ use super::{
 };
 
 /// One student's verdict on one lesson.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GradeRow {
     pub student: String,
     pub lesson: u8,
@@ -36,6 +36,14 @@ pub struct GradeRow {
     pub abs_accel_mps: Option<f64>,
     /// `None`: not a driving lesson, or a scenario not finished.
     pub time_lost_s: Option<f64>,
+    /// The capstone's composite score over the hidden scenarios (lower is
+    /// better), and the paper rule's and glide's on the same ones.
+    #[serde(default)]
+    pub composite: Option<f64>,
+    #[serde(default)]
+    pub paper_composite: Option<f64>,
+    #[serde(default)]
+    pub glide_composite: Option<f64>,
     /// Why it did not pass (empty when it did).
     pub reason: String,
 }
@@ -133,6 +141,9 @@ fn row(student: &str, l: &Lesson, reason: &str) -> GradeRow {
         stops: 0,
         abs_accel_mps: None,
         time_lost_s: None,
+        composite: None,
+        paper_composite: None,
+        glide_composite: None,
         reason: reason.to_owned(),
     }
 }
@@ -414,6 +425,10 @@ fn judge(
                 r.stops = runs.clone().map(|x| x.stops).sum();
                 r.abs_accel_mps = Some(runs.clone().map(|x| x.abs_accel).sum());
                 r.time_lost_s = runs.map(|x| x.time_lost_s).sum();
+                if let Some(c) = s.composite {
+                    (r.composite, r.paper_composite, r.glide_composite) =
+                        (c.yours, c.paper, c.glide);
+                }
                 if !s.passed {
                     r.reason = s.findings.join("; ");
                 }
@@ -448,12 +463,12 @@ pub fn csv(rows: &[GradeRow]) -> String {
     let opt =
         |x: Option<f64>, digits: usize| x.map_or_else(String::new, |v| format!("{v:.digits$}"));
     let mut s = String::from(
-        "student,lesson,title,passed,tests_passed,tests_total,scenarios,red_crossings,stops,abs_accel_mps,time_lost_s,reason\n",
+        "student,lesson,title,passed,tests_passed,tests_total,scenarios,red_crossings,stops,abs_accel_mps,time_lost_s,composite,reason\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             quote(&r.student),
             r.lesson,
             quote(&r.title),
@@ -465,15 +480,122 @@ pub fn csv(rows: &[GradeRow]) -> String {
             r.stops,
             opt(r.abs_accel_mps, 2),
             opt(r.time_lost_s, 1),
+            opt(r.composite, 2),
             quote(&r.reason)
         );
     }
     s
 }
 
+/// The capstone's lesson number.
+pub const CAPSTONE: u8 = 16;
+
+/// `station lesson leaderboard`: the graded capstone rows of `files`
+/// (`station lesson grade --json` output) ranked by composite, lower
+/// first; rows that failed listed after, with their reason.
+///
+/// # Errors
+/// A file that cannot be read or is not grade rows, named.
+pub fn leaderboard(files: &[PathBuf]) -> Result<String> {
+    let mut rows: Vec<GradeRow> = Vec::new();
+    for f in files {
+        let text =
+            std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+        let these: Vec<GradeRow> = serde_json::from_str(&text).with_context(|| {
+            format!(
+                "{}: not the rows of `station lesson grade --json`",
+                f.display()
+            )
+        })?;
+        rows.extend(these.into_iter().filter(|r| r.lesson == CAPSTONE));
+    }
+    let (mut ranked, failed): (Vec<GradeRow>, Vec<GradeRow>) = rows
+        .into_iter()
+        .partition(|r| r.passed && r.composite.is_some());
+    ranked.sort_by(|a, b| {
+        a.composite
+            .unwrap_or(f64::INFINITY)
+            .total_cmp(&b.composite.unwrap_or(f64::INFINITY))
+            .then_with(|| a.student.cmp(&b.student))
+    });
+    let mut s = format!(
+        "capstone leaderboard (composite = ∫|a|dt + energy Wh + time lost / 10 over the hidden scenarios; lower is better)\n{:>4} {:<20} {:>9} {:>9} {:>9} {:>8} {:>9}\n",
+        "rank", "student", "composite", "paper", "glide", "∫|a|dt", "lost s"
+    );
+    let num = |x: Option<f64>, d: usize| x.map_or_else(|| "-".to_owned(), |v| format!("{v:.d$}"));
+    for (i, r) in ranked.iter().enumerate() {
+        let rung = match (r.composite, r.glide_composite) {
+            (Some(c), Some(g)) if c <= g => "  beats glide",
+            _ => "  beats the paper rule",
+        };
+        let _ = writeln!(
+            s,
+            "{:>4} {:<20} {:>9} {:>9} {:>9} {:>8} {:>9}{rung}",
+            i + 1,
+            r.student,
+            num(r.composite, 2),
+            num(r.paper_composite, 2),
+            num(r.glide_composite, 2),
+            num(r.abs_accel_mps, 2),
+            num(r.time_lost_s, 1),
+        );
+    }
+    if ranked.is_empty() {
+        s.push_str("     (no passing capstone)\n");
+    }
+    for r in &failed {
+        let _ = writeln!(s, "   - {:<20} not ranked: {}", r.student, r.reason);
+    }
+    Ok(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_leaderboard_ranks_passing_capstones_by_composite() {
+        let dir = std::env::temp_dir().join(format!("leaderboard-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let capstone = LESSONS.iter().find(|l| l.number == CAPSTONE).unwrap();
+        let graded = |name: &str, passed: bool, c: Option<f64>| GradeRow {
+            passed,
+            composite: c,
+            paper_composite: Some(90.0),
+            glide_composite: Some(75.0),
+            ..row(name, capstone, if passed { "" } else { "crossed on red" })
+        };
+        let a = vec![graded("ann", true, Some(80.0)), row("ann", &LESSONS[0], "")];
+        let b = vec![
+            graded("bo", true, Some(70.5)),
+            graded("cy", false, Some(60.0)),
+        ];
+        std::fs::write(dir.join("a.json"), serde_json::to_string(&a).unwrap()).unwrap();
+        std::fs::write(dir.join("b.json"), serde_json::to_string(&b).unwrap()).unwrap();
+        let board = leaderboard(&[dir.join("a.json"), dir.join("b.json")]).unwrap();
+        let lines: Vec<&str> = board.lines().collect();
+        assert!(
+            lines[2].contains("   1 bo")
+                && lines[2].contains("70.50")
+                && lines[2].ends_with("beats glide"),
+            "{board}"
+        );
+        assert!(
+            lines[3].contains("   2 ann") && lines[3].ends_with("beats the paper rule"),
+            "{board}"
+        );
+        assert!(
+            lines[4].contains("cy") && lines[4].contains("not ranked: crossed on red"),
+            "a failed run is never ranked, whatever its score: {board}"
+        );
+        std::fs::write(dir.join("bad.json"), "[{\"x\": 1}]").unwrap();
+        let err = leaderboard(&[dir.join("bad.json")]).unwrap_err();
+        assert!(
+            format!("{err:#}").contains("bad.json: not the rows of `station lesson grade --json`"),
+            "{err:#}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn names_and_folders_of_submissions() {

@@ -313,11 +313,11 @@ fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) -> Result<Bui
     for bin in bins {
         c.args(["--bin", bin]);
     }
-    let out = c
-        .arg("--message-format=json-diagnostic-rendered-ansi")
-        .env("CARGO_TERM_COLOR", "never")
-        .output()
-        .context("running cargo (is the Rust toolchain installed?)")?;
+    let out = with_progress(
+        c.arg("--message-format=json-diagnostic-rendered-ansi")
+            .env("CARGO_TERM_COLOR", "never"),
+    )
+    .context("running cargo (is the Rust toolchain installed?)")?;
     let mut built = Built::default();
     for line in String::from_utf8_lossy(&out.stdout).lines() {
         let Ok(msg) = serde_json::from_str::<serde_json::Value>(line) else {
@@ -356,6 +356,62 @@ fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) -> Result<Bui
         }
     }
     Ok(built)
+}
+
+/// How many crates a build compiles before it says how far it is (a
+/// one-line edit compiles one; a fresh checkout's first build ~200).
+const PROGRESS_AFTER: usize = 8;
+
+/// Run cargo `c` (JSON messages on stdout) to its end, saying on stderr how
+/// far a long build is: the first build of a fresh checkout compiles every
+/// dependency once, a few minutes of silence otherwise.
+fn with_progress(c: &mut Command) -> std::io::Result<std::process::Output> {
+    let mut child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
+    let err = child.stderr.take().map(|e| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            let _ = std::io::Read::read_to_end(&mut BufReader::new(e), &mut buf);
+            buf
+        })
+    });
+    let mut stdout = Vec::new();
+    let (mut crates, start) = (0_usize, Instant::now());
+    if let Some(out) = child.stdout.take() {
+        for line in BufReader::new(out)
+            .split(b'\n')
+            .map_while(std::result::Result::ok)
+        {
+            if line
+                .windows(28)
+                .any(|w| w == b"\"reason\":\"compiler-artifact\"")
+            {
+                crates += 1;
+                if crates == PROGRESS_AFTER {
+                    eprintln!("building the lessons' dependencies (once: about two minutes on a fresh checkout)...");
+                } else if crates > PROGRESS_AFTER && crates % 25 == 0 {
+                    eprintln!(
+                        "  {crates} crates built, {:.0} s",
+                        start.elapsed().as_secs_f64()
+                    );
+                }
+            }
+            stdout.extend_from_slice(&line);
+            stdout.push(b'\n');
+        }
+    }
+    let status = child.wait()?;
+    if crates >= PROGRESS_AFTER {
+        eprintln!(
+            "  built {crates} crates in {:.0} s",
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let stderr = err.and_then(|h| h.join().ok()).unwrap_or_default();
+    Ok(std::process::Output {
+        status,
+        stdout,
+        stderr,
+    })
 }
 
 /// Build `bin`'s test harness (or the binary itself); the executable, or
