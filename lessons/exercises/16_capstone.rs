@@ -134,6 +134,22 @@ mod tests {
     }
 
     #[test]
+    fn localisation_follows_the_car_through_a_lost_fix() {
+        // Exact measurements at 2 m/s for 5 s, then none for a second.
+        let mut l = MyLocalise::default();
+        for k in 0..50 {
+            let t = 100.0 + f64::from(k) / 10.0;
+            l.distance_m(60.0 - 2.0 * (t - 100.0), t);
+        }
+        let d = l.distance_m(60.0 - 2.0 * 6.0, 106.0);
+        assert!(
+            (d + MARGIN_M - 48.0).abs() < 0.05,
+            "after a second with no fix the car is at 48 m: expected {} (less the margin), got {d:.3}: predict with the car's rate times the time since the last estimate",
+            48.0 - MARGIN_M
+        );
+    }
+
+    #[test]
     fn localisation_starts_again_at_a_new_stop() {
         let mut l = MyLocalise::default();
         for k in 0..20 {

@@ -115,6 +115,7 @@ pub struct MyFollow;
 impl Follow for MyFollow {
     fn accel(&mut self, v_mps: f64, gap_m: f64, leader_mps: f64) -> f64 {
         let (a, b, time_gap, s0): (f64, f64, f64, f64) = (1.0, 1.5, 1.0, 2.0);
+        // mutants: equivalent (replace * with /): T is 1 s, so v·T = v/T.
         let wanted = s0 + (v_mps * time_gap + v_mps * (v_mps - leader_mps) / (2.0 * (a * b).sqrt())).max(0.0);
         let ratio = wanted / gap_m.max(0.1);
         a * (1.0 - ratio * ratio)
@@ -169,6 +170,22 @@ mod tests {
         assert!(
             est_err < 0.5 * raw_err,
             "the estimate's squared error {est_err:.2} is not under half the raw {raw_err:.2}: smooth the measurements, following the car's motion"
+        );
+    }
+
+    #[test]
+    fn localisation_follows_the_car_through_a_lost_fix() {
+        // Exact measurements at 2 m/s for 5 s, then none for a second.
+        let mut l = MyLocalise::default();
+        for k in 0..50 {
+            let t = 100.0 + f64::from(k) / 10.0;
+            l.distance_m(60.0 - 2.0 * (t - 100.0), t);
+        }
+        let d = l.distance_m(60.0 - 2.0 * 6.0, 106.0);
+        assert!(
+            (d + MARGIN_M - 48.0).abs() < 0.05,
+            "after a second with no fix the car is at 48 m: expected {} (less the margin), got {d:.3}: predict with the car's rate times the time since the last estimate",
+            48.0 - MARGIN_M
         );
     }
 

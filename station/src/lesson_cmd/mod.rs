@@ -381,10 +381,9 @@ fn with_progress(c: &mut Command) -> std::io::Result<std::process::Output> {
             .split(b'\n')
             .map_while(std::result::Result::ok)
         {
-            if line
-                .windows(28)
-                .any(|w| w == b"\"reason\":\"compiler-artifact\"")
-            {
+            // A crate compiled now (cargo also reports the fresh ones).
+            let has = |needle: &[u8]| line.windows(needle.len()).any(|w| w == needle);
+            if has(b"\"reason\":\"compiler-artifact\"") && has(b"\"fresh\":false") {
                 crates += 1;
                 if crates == PROGRESS_AFTER {
                     eprintln!("building the lessons' dependencies (once: about two minutes on a fresh checkout)...");
