@@ -9,8 +9,8 @@
 //! everything (crosswalk and four-way lights, radio outages, GPS noise, a
 //! leader), beside the paper's rule and glide. A red crossing or a
 //! collision fails; otherwise the composite score (∫|a|dt + energy in Wh +
-//! a tenth of the time lost, lower is better) must be no worse than the
-//! paper rule's. `station lesson grade` drives hidden scenarios of the
+//! a tenth of the time lost, lower is better) must be within 5 % of the
+//! paper rule's, or better. `station lesson grade` drives hidden scenarios of the
 //! same kinds, and `station lesson leaderboard` ranks the class.
 //!
 //! Fill in the four parts (take what you wrote in lessons 4, 8-10 and 15),

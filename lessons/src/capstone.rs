@@ -182,10 +182,16 @@ pub fn total(scores: &[ScenarioScore], index: usize) -> Option<f64> {
     scores.iter().map(|s| composite(&s.runs[index])).sum()
 }
 
+/// How far above the paper rule's composite a pass may be: the hidden
+/// scenarios are drawn, and one draw can favour the paper's rule by a
+/// point or two where a careful car waits.
+pub const PAPER_SLACK: f64 = 0.05;
+
 /// Score the capstone: every scenario (the hidden ones when the grader
 /// gave a seed) with the student's car, the paper rule and glide. Passed:
 /// no red crossing, no collision, every run finished, and a composite no
-/// worse than the paper rule's (the ladder's first rung).
+/// more than [`PAPER_SLACK`] above the paper rule's (the ladder's first
+/// rung).
 #[must_use]
 pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
     parts: &Parts<L, T, A, F>,
@@ -234,9 +240,10 @@ pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
     }
     let (yours, paper, glide) = (total(&scores, 0), total(&scores, 1), total(&scores, 2));
     if let (Some(y), Some(p)) = (yours, paper) {
-        if y > p {
+        if y > p * (1.0 + PAPER_SLACK) {
             findings.push(format!(
-                "composite {y:.1}, the paper rule's {p:.1}: the first rung of the ladder is to drive at least as well as the paper's rule"
+                "composite {y:.1}, the paper rule's {p:.1}: the first rung of the ladder is to drive about as well as the paper's rule (within {:.0} %)",
+                PAPER_SLACK * 100.0
             ));
         }
     }

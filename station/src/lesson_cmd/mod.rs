@@ -668,10 +668,14 @@ pub fn run(work: &Work, n: u8, out_dir: Option<&Path>) -> Result<Outcome> {
     work.save(&state)?;
     outcome?;
     if passed {
+        let next = if usize::from(n) < LESSONS.len() {
+            format!("next: lesson {}", n + 1)
+        } else {
+            "that was the last lesson: `station lesson grade` is the instructor's".to_owned()
+        };
         let _ = writeln!(
             report,
-            "passed. `station lesson solution {n}` shows the instructor's solution; next: lesson {}",
-            n + 1
+            "passed. `station lesson solution {n}` shows the instructor's solution; {next}"
         );
     } else {
         let _ = writeln!(report, "not yet: `station lesson hint {n}` gives a hint");
@@ -827,6 +831,16 @@ fn drive(
         return Ok(None);
     };
     let _ = writeln!(report, "{}", score_table(&score));
+    if let Some(c) = score.composite {
+        let f = |x: Option<f64>| x.map_or_else(|| "failed".to_owned(), |v| format!("{v:.1}"));
+        let _ = writeln!(
+            report,
+            "composite (∫|a|dt + energy Wh + time lost / 10, lower is better): yours {}, paper {}, glide {}",
+            f(c.yours),
+            f(c.paper),
+            f(c.glide)
+        );
+    }
     for (i, s) in score.scenarios.iter().enumerate() {
         let Some(plots) = plots else { break };
         let files = crate::plot::lesson_scenario(
