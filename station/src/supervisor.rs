@@ -463,7 +463,13 @@ async fn supervise(
         let mut cmd = match &spec.remote {
             None => {
                 let mut c = Command::new(&spec.program);
-                c.args(&spec.args).envs(spec.env.iter().cloned());
+                c.args(&spec.args)
+                    .envs(spec.env.iter().cloned())
+                    // The node stops when this station is gone.
+                    .env(
+                        ros_glue::node::SUPERVISOR_PID,
+                        std::process::id().to_string(),
+                    );
                 c
             }
             Some(r) => {

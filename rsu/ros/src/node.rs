@@ -15,12 +15,61 @@ pub fn main(run: impl FnOnce() -> Result<()>) -> ExitCode {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .init();
+    watch_supervisor();
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             tracing::error!("{e:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// The variable a supervisor (the console, `station run`) sets on the nodes
+/// it starts: its own process id.
+pub const SUPERVISOR_PID: &str = "STATION_SUPERVISOR_PID";
+
+/// How often a node looks whether its supervisor is still there, and how
+/// long it then has to stop before it is ended.
+const SUPERVISOR_POLL: std::time::Duration = std::time::Duration::from_millis(200);
+const ORPHAN_GRACE: std::time::Duration = std::time::Duration::from_millis(1500);
+
+/// A node started by a station stops when that station is gone, however
+/// it ended (quit, a signal, kill -9, its terminal closed): no orphaned RSU
+/// keeps driving the light. Its parent changes when the station dies (it
+/// is handed to init or a subreaper); then the node stops as on Ctrl-C,
+/// and ends outright if that has not ended it within [`ORPHAN_GRACE`].
+fn watch_supervisor() {
+    let Some(pid) = std::env::var(SUPERVISOR_PID)
+        .ok()
+        .and_then(|p| p.parse::<u32>().ok())
+    else {
+        return;
+    };
+    if std::os::unix::process::parent_id() != pid {
+        // Started by something else (by hand, with the variable copied).
+        return;
+    }
+    let spawned = std::thread::Builder::new()
+        .name("supervisor-watch".into())
+        .spawn(move || loop {
+            std::thread::sleep(SUPERVISOR_POLL);
+            if std::os::unix::process::parent_id() != pid {
+                let _ = nix::sys::signal::raise(nix::sys::signal::Signal::SIGINT);
+                // The station's end closed the pipes this node logs to: a
+                // log line may fail, the stop must not.
+                let _ = std::panic::catch_unwind(|| {
+                    tracing::warn!(
+                        supervisor = pid,
+                        "the station that started this node is gone: stopping"
+                    );
+                });
+                std::thread::sleep(ORPHAN_GRACE);
+                std::process::exit(1);
+            }
+        });
+    if let Err(e) = spawned {
+        tracing::warn!("cannot watch the station that started this node: {e}");
     }
 }
 

@@ -117,3 +117,55 @@ fn the_simulated_four_way_runs_to_the_end() {
         assert_eq!((r[2].as_str(), r[5].as_str()), ("true", "0"), "{stdout}");
     }
 }
+
+/// However the station ends, the nodes it started end within 2 s: here
+/// SIGKILL, which the station cannot answer (and SIGHUP, a terminal
+/// closed, and SIGTERM). An orphaned RSU would keep driving the light.
+#[test]
+fn the_nodes_end_with_the_station_however_it_ends() {
+    let _ = system_tests::bin("sim");
+    for signal in ["KILL", "HUP", "TERM"] {
+        let port = system_tests::free_port();
+        let uri = format!("http://127.0.0.1:{port}/");
+        let mut station = Command::new(env!("CARGO_BIN_EXE_station"))
+            .args(["run", "builtin:sim-crosswalk", "--no-bag"])
+            .env("ROS_MASTER_URI", &uri)
+            .env("ROS_IP", "127.0.0.1")
+            .env(
+                "ROS_HOME",
+                std::env::temp_dir().join(format!("ros-home-orphans-{port}")),
+            )
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("station runs");
+        // The rsu, the simulator and both cars up.
+        let up = std::time::Instant::now();
+        while left_behind(&uri).len() < 5 && up.elapsed() < std::time::Duration::from_secs(30) {
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        let running = left_behind(&uri);
+        assert!(running.len() >= 5, "the session did not start: {running:?}");
+        let pid = station.id().to_string();
+        assert!(Command::new("kill")
+            .args([&format!("-{signal}"), &pid])
+            .status()
+            .unwrap()
+            .success());
+        let _ = station.wait();
+        let gone = std::time::Instant::now();
+        while !left_behind(&uri).is_empty() && gone.elapsed() < std::time::Duration::from_secs(5) {
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        let took = gone.elapsed();
+        let left = left_behind(&uri);
+        assert!(
+            left.is_empty(),
+            "SIG{signal}: left running 5 s after the station ended: {left:?}"
+        );
+        assert!(
+            took < std::time::Duration::from_secs(2),
+            "SIG{signal}: the nodes took {took:?} to end (within 2 s is the rule)"
+        );
+    }
+}
