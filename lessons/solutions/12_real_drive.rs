@@ -6,8 +6,8 @@
 //! jumps by several m/s and comes back. A spike of 5 m/s up and down adds
 //! 10 m/s of ∫|a|dt that no car drove. Drop the impossible samples first.
 //!
-//! Fill in the four functions, then `station lesson run 12` (the tests read
-//! the paper's own human drive from ../shared/reference/reu2024).
+//! Fill in the four functions, then `station lesson run 12` (a test reads
+//! the paper's own human drive: a clone of its repository, REU2024_DIR).
 
 // ANCHOR: exercise
 /// A change faster than this is impossible, m/s² (a car in the lot brakes
@@ -120,7 +120,7 @@ mod tests {
     fn the_papers_human_drive() {
         let path = lessons::data::paper_drive("human_10green_40red");
         let text = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("{}: {e} (set REU2024_DIR to the paper's data)", path.display()));
+            .unwrap_or_else(|e| panic!("{}: {e}: this test reads the paper's own drive; get it with {}", path.display(), lessons::data::HOW_TO_GET_IT));
         let raw = vehicle::drives::parse_csv(&text, &path.display().to_string(), 1).unwrap();
         let (t, v) = drop_spikes(&raw.t_s, &raw.v_mps);
         let avg = average_speed(&t, &v);

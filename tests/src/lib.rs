@@ -3,35 +3,72 @@
 
 use std::path::PathBuf;
 
-/// `../shared/reference/reu2024` beside the repository (override with
-/// `REU2024_DIR`). Tests that need it fail loudly if it is missing: the data
-/// is part of every checkout's surroundings, on developer machines and CI.
+/// Where the paper's data is: `REU2024_DIR` (a clone of the paper's
+/// repository, MMachado05/REU-2024, or a folder laid out as
+/// `../shared/reference/reu2024`), else `../shared/reference/reu2024`
+/// beside the checkout; `None` if neither is there. The data is never
+/// copied into this tree (GPL-3.0; this project is MIT).
 #[must_use]
-pub fn reference_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("REU2024_DIR") {
-        return PathBuf::from(dir);
-    }
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/reu2024");
-    assert!(
-        dir.is_dir(),
-        "reference data not found at {}: set REU2024_DIR",
-        dir.display()
+pub fn reference_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("REU2024_DIR").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/reu2024"),
+        PathBuf::from,
     );
-    dir
+    dir.is_dir().then_some(dir)
+}
+
+/// How to get the paper's data, for a message.
+pub const HOW_TO_GET_IT: &str = "git clone https://github.com/MMachado05/REU-2024 && git -C REU-2024 checkout d38e175b850217e5a14b7a434078ce0909314912, then REU2024_DIR=$PWD/REU-2024";
+
+/// For a test that reads the paper's data: whether it must skip (the data
+/// is not here and `REFERENCE_TESTS` is not `require`), saying so on
+/// stderr. With `REFERENCE_TESTS=require` (CI) missing data fails.
+///
+/// # Panics
+/// If the data is required and missing.
+#[must_use]
+pub fn skip_without_reference() -> bool {
+    if reference_dir().is_some() {
+        return false;
+    }
+    assert!(
+        std::env::var("REFERENCE_TESTS").as_deref() != Ok("require"),
+        "REFERENCE_TESTS=require but the paper's data is not here: {HOW_TO_GET_IT}"
+    );
+    eprintln!("skipped: the paper's data is not here ({HOW_TO_GET_IT})");
+    true
+}
+
+/// `file` of the paper's data: at `shared` in the ../shared layout, or at
+/// `clone` in a clone of the paper's repository.
+fn reference_file(shared: &str, clone: &str) -> PathBuf {
+    let Some(dir) = reference_dir() else {
+        panic!("the paper's data is not here: {HOW_TO_GET_IT}");
+    };
+    let at = dir.join(shared);
+    if at.is_file() {
+        at
+    } else {
+        dir.join(clone)
+    }
 }
 
 /// A file of the paper's waypoints (`northbound` or `eastbound`).
 #[must_use]
 pub fn paper_waypoints(lane: &str) -> PathBuf {
-    reference_dir()
-        .join("waypoints")
-        .join(format!("{lane}.yaml"))
+    reference_file(
+        &format!("waypoints/{lane}.yaml"),
+        &format!("src/architecture/gps_pkg/waypoints/{lane}.yaml"),
+    )
 }
 
 /// A drive CSV of the paper (`human_25green_25red`, ...).
 #[must_use]
 pub fn paper_drive(stem: &str) -> PathBuf {
-    reference_dir().join("drives").join(format!("{stem}.csv"))
+    reference_file(
+        &format!("drives/{stem}.csv"),
+        &format!("comfort_bags/michaels_bags/csv/{stem}.csv"),
+    )
 }
 
 /// A built binary of the workspace (`rsu`, `sim`, `vehicle`, `station`):

@@ -5,6 +5,9 @@ use system_tests::paper_waypoints;
 
 #[test]
 fn check_summarises_a_paper_file() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let nb = paper_waypoints("northbound");
     let (ok, out, err) = station(&["course", "check", nb.to_str().unwrap()]);
     assert!(ok, "{err}");
@@ -119,6 +122,9 @@ fn check_names_a_missing_file() {
 
 #[test]
 fn import_merges_the_paper_lanes_into_one_course() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let dir = scratch("import");
     let out_file = dir.join("lot-h.yaml");
     let (nb, eb) = (paper_waypoints("northbound"), paper_waypoints("eastbound"));

@@ -188,6 +188,9 @@ fn bad_experiment_input_is_named() {
 
 #[test]
 fn analyze_reports_the_nine_real_drives() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let mut files = Vec::new();
     for d in ["human", "stop", "adaptive"] {
         for c in ["40green_10red", "25green_25red", "10green_40red"] {
@@ -237,6 +240,9 @@ fn analyze_names_nan_and_the_missing_file() {
 
 #[test]
 fn analyze_drops_shuffled_rows_and_a_time_leap_and_says_so() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let real = paper_drive("human_25green_25red");
     let text = std::fs::read_to_string(&real).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();

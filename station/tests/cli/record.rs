@@ -229,6 +229,9 @@ fn gga(unix_s: f64, p: waypoints::LatLon, quality: u8) -> String {
 fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts() {
     use serialport::SerialPort as _;
     use std::io::Write;
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let dir = scratch("usb-gps");
     let lap = real_lap();
     let (opened, slave) = serialport::TTYPort::pair().expect("a pty pair");

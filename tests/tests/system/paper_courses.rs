@@ -40,6 +40,9 @@ const EXPECT: [Expect; 2] = [
 
 #[test]
 fn each_paper_file_loads_and_measures_as_computed_independently() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     for e in &EXPECT {
         let (format, course) = yaml::load_course(&paper_waypoints(e.lane)).unwrap();
         assert_eq!(format, Format::Paper);
@@ -92,6 +95,9 @@ fn merged() -> waypoints::Course {
 
 #[test]
 fn both_lanes_merge_into_one_valid_course() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let course = merged();
     assert!(
         waypoints::validate(&course).is_empty(),
@@ -112,6 +118,9 @@ fn both_lanes_merge_into_one_valid_course() {
 /// jumps to the other lane, and counts two laps.
 #[test]
 fn tracking_the_inner_lane_is_not_fooled_by_noise_or_the_outer_lane() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let route = Route::new(&merged()).unwrap();
     let nb = route.lane("northbound").unwrap();
     let eb = route.lane("eastbound").unwrap();

@@ -17,6 +17,9 @@ const CONFIGS: [&str; 3] = ["40green_10red", "25green_25red", "10green_40red"];
 /// own drives: distance over time from when the car starts rolling.
 #[test]
 fn average_velocity_of_the_real_drives_matches_the_paper() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let paper = [[2.34, 2.07], [2.14, 2.06], [2.14, 1.95]];
     for (cfg, [human, adaptive]) in CONFIGS.iter().zip(paper) {
         for (driver, want) in [("human", human), ("adaptive", adaptive)] {
@@ -32,6 +35,9 @@ fn average_velocity_of_the_real_drives_matches_the_paper() {
 
 #[test]
 fn cleaning_removes_the_impossible_spike_and_keeps_the_rest() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     // stop_10green_40red holds a 9.46e7 m/s first difference from (0, 0).
     let d = load("stop_10green_40red");
     assert!(
@@ -49,6 +55,9 @@ fn cleaning_removes_the_impossible_spike_and_keeps_the_rest() {
 /// The human model's constants are the fit (rounded), not a guess.
 #[test]
 fn fitted_human_constants_are_the_fit_of_the_real_drives() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
     let drives: Vec<CleanDrive> = CONFIGS
         .iter()
         .map(|c| load(&format!("human_{c}")))
