@@ -108,6 +108,9 @@ fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {
         let text =
             std::fs::read_to_string(f).with_context(|| format!("{}: cannot read", f.display()))?;
         let raw = parse_csv(&text, &f.display().to_string(), 1)?;
+        if let Some(why) = raw.unusable() {
+            bail!("{}: no figures from this drive: {why}", f.display());
+        }
         if let Some(note) = raw.dropped_note() {
             notes.push(format!("{}: {note}", f.display()));
         }

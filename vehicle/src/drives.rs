@@ -83,7 +83,41 @@ impl RawDrive {
         }
         (!why.is_empty()).then(|| format!("dropped rows: {}", why.join("; ")))
     }
+
+    /// Why no figures should come from this drive, if none should: more
+    /// than [`MAX_DROPPED_SHARE`] of its timed rows dropped (shuffled rows,
+    /// corrupted times), or under [`MIN_DRIVE_S`] of samples left. Figures
+    /// from what is left of such a file describe no drive.
+    #[must_use]
+    pub fn unusable(&self) -> Option<String> {
+        let dropped = self.dropped_not_after + self.dropped_jumps;
+        let total = dropped + self.t_s.len();
+        #[allow(clippy::cast_precision_loss)] // row counts
+        if dropped as f64 > MAX_DROPPED_SHARE * total as f64 {
+            return Some(format!(
+                "{dropped} of its {total} timed rows were dropped (more than a fifth: rows shuffled or times corrupted), {} kept",
+                self.t_s.len()
+            ));
+        }
+        let span = match (self.t_s.first(), self.t_s.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        };
+        (span < MIN_DRIVE_S).then(|| {
+            format!(
+                "{span:.1} s of samples ({} rows kept, {dropped} dropped): under the {MIN_DRIVE_S} s a drive's figures need",
+                self.t_s.len()
+            )
+        })
+    }
 }
+
+/// More than this share of a drive's rows dropped, and no figures come from
+/// it.
+pub const MAX_DROPPED_SHARE: f64 = 0.2;
+
+/// Under this many seconds of samples, and no figures come from a drive.
+pub const MIN_DRIVE_S: f64 = 10.0;
 
 /// Keep the rows whose times increase: a row not after the last kept one
 /// is dropped, and so is a lone leap of more than [`MAX_TIME_GAP_S`] that
@@ -423,6 +457,38 @@ pub fn fit_human(drives: &[CleanDrive]) -> HumanFit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_drive_mostly_dropped_or_too_short_gives_no_figures() {
+        let rows = |n: usize| RawDrive {
+            t_s: (0..n).map(|k| k as f64 / 10.0).collect(),
+            v_mps: vec![1.0; n],
+            distance_m: vec![0.0; n],
+            dropped_not_after: 0,
+            dropped_jumps: 0,
+        };
+        assert_eq!(rows(200).unusable(), None, "20 s, nothing dropped");
+        let mut shuffled = rows(200);
+        shuffled.dropped_not_after = 51;
+        let why = shuffled.unusable().expect("refused");
+        assert!(
+            why.starts_with("51 of its 251 timed rows were dropped"),
+            "{why}"
+        );
+        let mut a_fifth = rows(200);
+        a_fifth.dropped_jumps = 50;
+        assert_eq!(
+            a_fifth.unusable(),
+            None,
+            "exactly a fifth dropped is still a drive"
+        );
+        let why = rows(50).unusable().expect("refused");
+        assert!(
+            why.starts_with("4.9 s of samples (50 rows kept, 0 dropped)"),
+            "{why}"
+        );
+        assert!(rows(0).unusable().is_some(), "an empty drive");
+    }
 
     const CSV: &str = "time,/actor1/acceleration_data,/actor1/distance_data,/actor1/imu_data,/actor1/velocity_data
 100.0,0,50,0,95000000.0

@@ -272,3 +272,40 @@ fn analyze_drops_shuffled_rows_and_a_time_leap_and_says_so() {
     let wh: f64 = cols[9].parse().unwrap();
     assert!(start >= 0.0 && wh < 100.0, "{row}");
 }
+
+/// A drive whose rows are shuffled, or too short, gives no figures: exit 1,
+/// naming the file and the counts.
+#[test]
+fn analyze_refuses_a_drive_mostly_dropped_or_too_short() {
+    if system_tests::skip_without_reference() {
+        return;
+    }
+    let text = std::fs::read_to_string(paper_drive("human_25green_25red")).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    let (header, rows) = lines.split_at_mut(1);
+    // A fixed shuffle: every row swapped with one far from it.
+    let n = rows.len();
+    for i in 0..n / 2 {
+        rows.swap(i, (i * 7919 + 13) % n);
+    }
+    let dir = scratch("analyze-refused");
+    let shuffled = dir.join("shuffled.csv");
+    std::fs::write(&shuffled, [header, rows].concat().join("\n") + "\n").unwrap();
+    let (ok, out, err) = station(&["analyze", shuffled.to_str().unwrap()]);
+    assert!(!ok, "a shuffled drive gave figures: {out}");
+    assert!(
+        err.contains("shuffled.csv: no figures from this drive:")
+            && err.contains("timed rows were dropped"),
+        "{err}"
+    );
+    let short = dir.join("short.csv");
+    let head: Vec<&str> = text.lines().take(51).collect();
+    std::fs::write(&short, head.join("\n") + "\n").unwrap();
+    let (ok, _, err) = station(&["analyze", short.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        err.contains("short.csv: no figures from this drive:")
+            && err.contains("s of samples (50 rows kept"),
+        "{err}"
+    );
+}
