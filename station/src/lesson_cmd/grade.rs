@@ -15,8 +15,7 @@ use lessons::catalogue::{Kind, Lesson, LESSONS};
 use serde::{Deserialize, Serialize};
 
 use super::{
-    build, drive, indent, listed_tests, node, run_tests, write_if_changed, write_package, Jail,
-    VERDICT_DIR,
+    build, drive, listed_tests, node, run_tests, write_if_changed, write_package, Jail, VERDICT_DIR,
 };
 
 /// One student's verdict on one lesson.
@@ -438,7 +437,8 @@ fn judge(
         Kind::Node => {
             let ok = node(jail, pkg, &bin, report)?;
             if !ok {
-                r.reason = indent(report.trim(), "")
+                r.reason = report
+                    .trim()
                     .lines()
                     .take(4)
                     .collect::<Vec<_>>()
