@@ -79,6 +79,8 @@ const PROCESS: &[&str] = &[
     "state_file",
     "keyfile",
     "journal",
+    // The work package depends on the station only for its features.
+    "station",
 ];
 const PROCESS_WHY: &str =
     "an exercise computes its answer; it does not end, steer or look outside the process, nor rewrite the tests";

@@ -13,7 +13,7 @@ use lessons::catalogue::{Kind, Lesson, LESSONS};
 
 use super::mutants::{mutants, Mutant};
 use super::{
-    build, build_bins, cargo, drive, indent, listed_tests, node, run_tests, run_tests_within,
+    build, build_bins, cargo_sub, drive, indent, listed_tests, node, run_tests, run_tests_within,
     write_if_changed, write_package, Built, Jail,
 };
 
@@ -104,8 +104,8 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         }
         let _ = writeln!(s, "{line}");
     }
-    let mut clippy = cargo(&jail, dir);
-    clippy.args(["clippy", "--quiet"]);
+    let mut clippy = cargo_sub(&jail, dir, "clippy");
+    clippy.arg("--quiet");
     for l in &LESSONS {
         clippy.args(["--bin", &format!("s{:02}", l.number)]);
     }

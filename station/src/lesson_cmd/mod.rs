@@ -59,15 +59,41 @@ pub fn default_dir() -> PathBuf {
 /// The student's built binary of lesson `n` (what `run` last built).
 #[must_use]
 pub fn lesson_exe(n: u8) -> PathBuf {
-    target_dir().join("debug").join(format!("l{n:02}"))
+    target_dir().join(PROFILE_DIR).join(format!("l{n:02}"))
 }
 
-/// The target folder the lesson builds share.
+/// The target folder the lesson builds share: the checkout's own, so a
+/// lesson build reuses every dependency the station's build compiled (the
+/// work package's features and profiles are the station's: see
+/// [`write_package`]).
 fn target_dir() -> PathBuf {
-    std::env::var_os("STATION_LESSONS_TARGET").map_or_else(
-        || lessons::checkout().join("target").join("lessons"),
-        PathBuf::from,
-    )
+    std::env::var_os("STATION_LESSONS_TARGET")
+        .map_or_else(|| lessons::checkout().join("target"), PathBuf::from)
+}
+
+/// The lessons build with the station's own profile (`cargo run --release`
+/// built the dependencies in release: a lesson reuses them), the student's
+/// code itself unoptimised with debug assertions and overflow checks.
+const RELEASE: bool = !cfg!(debug_assertions);
+const PROFILE_DIR: &str = if RELEASE { "release" } else { "debug" };
+
+/// The `[profile.*]` tables of the checkout's `Cargo.toml`, as they are:
+/// a dependency built with the same profile, features and lock has the
+/// same hash, so the lesson build finds it built.
+fn workspace_profiles(manifest: &str) -> String {
+    let mut out = String::new();
+    let mut inside = false;
+    for line in manifest.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            inside = t.starts_with("[profile.");
+        }
+        if inside && !t.starts_with('#') {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
 }
 
 fn lesson(n: u8) -> Result<&'static Lesson> {
@@ -225,20 +251,33 @@ impl Work {
 fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<()> {
     let root = lessons::checkout();
     let path = |p: &str| root.join(p).display().to_string().replace('\\', "/");
+    let workspace = root.join("Cargo.toml");
+    let profiles = workspace_profiles(
+        &std::fs::read_to_string(&workspace)
+            .with_context(|| format!("reading {}", workspace.display()))?,
+    );
+    // `station` is a dependency only so that cargo resolves every shared
+    // crate with the station's features (and so finds them built); an
+    // exercise may not name it (`lessons::verdict`).
     let mut toml = format!(
         "# Written by `station lesson`: the exercises, built against the project.\n\
          [package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
          [workspace]\n\n[dependencies]\n\
          waypoints = {{ path = \"{}\" }}\nrsu = {{ path = \"{}\" }}\nvehicle = {{ path = \"{}\" }}\n\
-         lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\n\
+         lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\
+         station = {{ path = \"{}\" }}\n\n\
          [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n\n\
-         [profile.dev]\ndebug = \"line-tables-only\"\n\n[profile.dev.package.\"*\"]\ndebug = false\n\n\
+         # The project's profiles (its Cargo.toml), then the student's code\n\
+         # unoptimised and checked in either.\n\
+         {profiles}\n\
+         [profile.release.package.{name}]\nopt-level = 0\ndebug = \"line-tables-only\"\ndebug-assertions = true\noverflow-checks = true\n\n\
          [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\n",
         path("waypoints"),
         path("rsu"),
         path("vehicle"),
         path("lessons"),
         path("rsu/ros"),
+        path("station"),
         // The project's patched XML-RPC server (rsu/ros/vendor/xml-rpc/PATCHED.md).
         path("rsu/ros/vendor/xml-rpc"),
     );
@@ -277,6 +316,16 @@ fn cargo(jail: &Jail, dir: &Path) -> Command {
     c
 }
 
+/// `cargo SUB` in `dir`, with the station's own profile.
+pub(super) fn cargo_sub(jail: &Jail, dir: &Path, sub: &str) -> Command {
+    let mut c = cargo(jail, dir);
+    c.arg(sub);
+    if RELEASE {
+        c.arg("--release");
+    }
+    c
+}
+
 /// What one cargo build of some binaries gave: each binary's executable,
 /// or the compiler's errors about it.
 #[derive(Debug, Default)]
@@ -300,13 +349,16 @@ impl Built {
 /// the package if none is named, in one cargo run that goes on past a
 /// binary that does not compile.
 fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
-    let mut c = cargo(jail, dir);
     // Past a binary that does not compile: `test` says it its own way.
-    if tests {
-        c.args(["test", "--no-run", "--no-fail-fast"]);
+    let mut c = if tests {
+        let mut c = cargo_sub(jail, dir, "test");
+        c.args(["--no-run", "--no-fail-fast"]);
+        c
     } else {
-        c.args(["build", "--keep-going"]);
-    }
+        let mut c = cargo_sub(jail, dir, "build");
+        c.arg("--keep-going");
+        c
+    };
     if bins.is_empty() {
         c.arg("--bins");
     }
