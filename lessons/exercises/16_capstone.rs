@@ -53,7 +53,7 @@ pub struct MyTrust;
 
 impl Trust for MyTrust {
     fn trusted(&mut self, predicted: Option<Signal>, age_s: Option<f64>) -> Option<Signal> {
-        // TODO: lesson 10: the prediction only when 0 ≤ age ≤ TIMEOUT_S.
+        // TODO: lesson 12: the prediction only when 0 ≤ age ≤ TIMEOUT_S.
         todo!()
     }
 }
@@ -64,7 +64,7 @@ pub struct MyAdvisor;
 
 impl Advisor for MyAdvisor {
     fn advise(&mut self, p: &Perception) -> f64 {
-        // TODO: lesson 9: the limit through a green the car clears (zone and
+        // TODO: lesson 11: the limit through a green the car clears (zone and
         //   all) with a margin; else arrive a little after the next green opens.
         todo!()
     }

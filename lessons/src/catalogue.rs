@@ -197,11 +197,44 @@ pub const LESSONS: [Lesson; 16] = [
     ),
     lesson(
         8,
-        files!("08_paper_rule.rs"),
+        files!("08_ros_node.rs"),
+        "A ROS1 node: the countdown and an advised speed",
+        45,
+        Kind::Node,
+        "lessons/08-ros-node.md",
+        &[
+            "join a ROS graph, subscribe a topic with a callback, spin",
+            "read the RSU's SPaT message",
+            "read a node's private parameters and publish a topic of your own",
+        ],
+        &[
+            "rosrust::init(name), then rosrust::publish and rosrust::subscribe(topic, queue, callback); keep both alive (move the publisher into the callback) while rosrust::spin() runs.",
+            "In the callback: print countdown(&msg, \"northbound\") if there is one, and send Float64 { data: v } for advised_speed(&msg, \"northbound\", distance_m, limit_mps); on red v = (distance / time left).min(limit).",
+        ],
+    ),
+    lesson(
+        9,
+        files!("09_real_drive.rs"),
+        "∫|a|dt, stops and average speed of a real drive",
+        40,
+        Kind::Unit,
+        "lessons/09-real-drive.md",
+        &[
+            "compute the paper's metrics from a speed log",
+            "clean GPS spikes before integrating",
+        ],
+        &[
+            "A spike jumps away and comes back faster than any car can change speed: one sample, or two held by the receiver.",
+            "A run first..after (one or two samples) is a spike when |v[first] − v[first−1]| and |v[after] − v[after−1]| both exceed 5 m/s² × their Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
+        ],
+    ),
+    lesson(
+        10,
+        files!("10_paper_rule.rs"),
         "The paper's adaptive rule v = Δx/Δt",
         45,
         Kind::Driving,
-        "lessons/08-paper-rule.md",
+        "lessons/10-paper-rule.md",
         &[
             "implement the published rule with its 1.5 s tolerance and 8.3 m zone",
             "drive it in the simulator and compare with the published rule and glide",
@@ -212,12 +245,12 @@ pub const LESSONS: [Lesson; 16] = [
         ],
     ),
     lesson(
-        9,
-        files!("09_advisor.rs"),
+        11,
+        files!("11_advisor.rs"),
         "Your own advisor against the paper rule",
         60,
         Kind::Driving,
-        "lessons/09-advisor.md",
+        "lessons/11-advisor.md",
         &[
             "design a speed advisor with everything the car perceives",
             "score it in the simulator: no red crossing, no stop, less ∫|a|dt than the paper",
@@ -228,12 +261,12 @@ pub const LESSONS: [Lesson; 16] = [
         ],
     ),
     lesson(
-        10,
-        files!("10_fallback.rs"),
+        12,
+        files!("12_fallback.rs"),
         "A lost or stale SPaT: a safe fallback",
         35,
         Kind::Driving,
-        "lessons/10-fallback.md",
+        "lessons/12-fallback.md",
         &[
             "tell a fresh SPaT from a stale or future-dated one",
             "fail safe: no evidence of green is a red",
@@ -241,38 +274,6 @@ pub const LESSONS: [Lesson; 16] = [
         &[
             "A prediction from an old message is only right if nobody changed the plan since.",
             "Trust the prediction only when 0 ≤ age ≤ timeout; otherwise None (the car plans as at red).",
-        ],
-    ),
-    lesson(
-        11,
-        files!("11_ros_node.rs"),
-        "A ROS1 node that prints the countdown",
-        45,
-        Kind::Node,
-        "lessons/11-ros-node.md",
-        &[
-            "join a ROS graph, subscribe a topic with a callback, spin",
-            "read the RSU's SPaT message",
-        ],
-        &[
-            "rosrust::init(name), then rosrust::subscribe(topic, queue, callback) and keep the subscriber alive while rosrust::spin() runs.",
-            "In the callback: if let Some(line) = countdown(&msg, \"northbound\") { println!(\"{line}\") }.",
-        ],
-    ),
-    lesson(
-        12,
-        files!("12_real_drive.rs"),
-        "∫|a|dt, stops and average speed of a real drive",
-        40,
-        Kind::Unit,
-        "lessons/12-real-drive.md",
-        &[
-            "compute the paper's metrics from a speed log",
-            "clean GPS spikes before integrating",
-        ],
-        &[
-            "A spike jumps away and comes back faster than any car can change speed: one sample, or two held by the receiver.",
-            "A run first..after (one or two samples) is a spike when |v[first] − v[first−1]| and |v[after] − v[after−1]| both exceed 5 m/s² × their Δt; ∫|a|dt = Σ|Δv|; stops: a fall below 0.1 m/s after moving above 0.5.",
         ],
     ),
     lesson(
@@ -419,5 +420,60 @@ mod tests {
         }
         let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
         assert_eq!(total, 690, "the book says eleven hours and a half");
+        // The tables' titles are the catalogue's (a `|` escaped in a table).
+        for (file, text) in [("lessons/index.md", &index), ("instructor.md", &guide)] {
+            for l in &LESSONS {
+                let title = l.title.replace('|', "\\|");
+                let row = text
+                    .lines()
+                    .find(|r| r.starts_with(&format!("| {} | ", l.number)))
+                    .unwrap_or_default();
+                assert!(
+                    row.contains(&format!("| {title} |")) || row.contains(&format!("| [{title}](")),
+                    "{file}: the row {row:?} does not name lesson {} {:?}",
+                    l.number,
+                    l.title
+                );
+            }
+        }
+        // The book's contents list the chapters in the catalogue's order.
+        let summary = std::fs::read_to_string(book.join("SUMMARY.md")).unwrap();
+        let listed: Vec<&str> = summary
+            .lines()
+            .filter_map(|r| r.trim().strip_prefix("- ["))
+            .filter_map(|r| r.split("](").nth(1)?.strip_suffix(')'))
+            .filter(|c| c.starts_with("lessons/") && !c.ends_with("index.md"))
+            .collect();
+        let chapters: Vec<&str> = LESSONS.iter().map(|l| l.chapter).collect();
+        assert_eq!(listed, chapters, "SUMMARY.md's lessons");
+        // Each day of the schedule adds up: `**Day 2 (..., 3 h 15)**: lessons 5–8 and 13`.
+        let mut scheduled = Vec::new();
+        for day in guide.lines().filter(|r| r.starts_with("- **Day ")) {
+            let (head, rest) = day.split_once(")**: lessons ").expect("a day's lessons");
+            let said = head.rsplit(", ").next().unwrap_or_default();
+            let (h, m) = said.split_once(" h").expect("a day's total, `3 h 15`");
+            let said_min =
+                h.trim().parse::<u32>().unwrap() * 60 + m.trim().parse::<u32>().unwrap_or(0);
+            let list = rest.split([';', ',']).next().unwrap_or_default();
+            let mut numbers = Vec::new();
+            for part in list.split(" and ") {
+                let part = part.trim();
+                match part.split_once('–') {
+                    Some((a, b)) => {
+                        numbers.extend(a.parse::<u8>().unwrap()..=b.parse::<u8>().unwrap());
+                    }
+                    None => numbers.push(part.parse::<u8>().unwrap()),
+                }
+            }
+            let sum: u32 = numbers
+                .iter()
+                .map(|n| lesson_by_number(*n).expect("a lesson").minutes)
+                .sum();
+            assert_eq!(sum, said_min, "{day}: its lessons take {sum} min");
+            scheduled.extend(numbers);
+        }
+        scheduled.sort_unstable();
+        let all: Vec<u8> = LESSONS.iter().map(|l| l.number).collect();
+        assert_eq!(scheduled, all, "every lesson on one day of the schedule");
     }
 }

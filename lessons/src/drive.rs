@@ -407,7 +407,7 @@ impl DriverLogic for PaperLesson {
     }
 }
 
-/// The driver of lesson 8 from the student's speed function.
+/// The driver of lesson 10 from the student's speed function.
 #[must_use]
 pub fn paper_lesson(speed: SpeedRule) -> Driver {
     Driver::Custom(Custom(Box::new(PaperLesson {
@@ -453,7 +453,7 @@ impl<A: Advisor> DriverLogic for Advised<A> {
     }
 }
 
-/// The driver of lesson 9 from the student's advisor.
+/// The driver of lesson 11 from the student's advisor.
 #[must_use]
 pub fn advised<A: Advisor>(a: A) -> Driver {
     Driver::Custom(Custom(Box::new(Advised(a))))
@@ -496,7 +496,7 @@ impl DriverLogic for FallbackLesson {
     }
 }
 
-/// The driver of lesson 10 from the student's trust function.
+/// The driver of lesson 12 from the student's trust function.
 #[must_use]
 pub fn fallback_lesson(trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>) -> Driver {
     Driver::Custom(Custom(Box::new(FallbackLesson { trusted })))
@@ -521,11 +521,11 @@ fn crossed_or_unfinished(s: &ScenarioScore, red: &str, unfinished: &str, out: &m
     }
 }
 
-/// How close to the published rule lesson 8 must drive: ∫|a|dt and
+/// How close to the published rule lesson 10 must drive: ∫|a|dt and
 /// average speed within this share of the paper rule's.
 pub const SAME_AS_PAPER: f64 = 0.02;
 
-/// Score lesson 8: the student's rule must drive as the published one.
+/// Score lesson 10: the student's rule must drive as the published one.
 #[must_use]
 pub fn score_paper(speed: SpeedRule) -> LessonScore {
     let scenarios = compare(&advisor_set(), &|| paper_lesson(speed));
@@ -550,7 +550,7 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
         }
     }
     LessonScore {
-        lesson: 8,
+        lesson: 10,
         passed: findings.is_empty(),
         findings,
         scenarios,
@@ -559,7 +559,7 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
     }
 }
 
-/// Score lesson 9: no red crossing, no stop, and ∫|a|dt at most the paper
+/// Score lesson 11: no red crossing, no stop, and ∫|a|dt at most the paper
 /// rule's over all scenarios.
 #[must_use]
 pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
@@ -584,7 +584,7 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
         ));
     }
     LessonScore {
-        lesson: 9,
+        lesson: 11,
         passed: findings.is_empty(),
         findings,
         scenarios,
@@ -593,7 +593,7 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
     }
 }
 
-/// Score lesson 10: no red crossing while the radio is out, and every lap
+/// Score lesson 12: no red crossing while the radio is out, and every lap
 /// driven.
 #[must_use]
 pub fn score_fallback(
@@ -610,7 +610,7 @@ pub fn score_fallback(
         );
     }
     LessonScore {
-        lesson: 10,
+        lesson: 12,
         passed: findings.is_empty(),
         findings,
         scenarios,
@@ -723,7 +723,7 @@ mod tests {
         let score = score_fallback(|p, _, _| p);
         let json = serde_json::to_string(&score).unwrap();
         let back: LessonScore = serde_json::from_str(&json).unwrap();
-        assert_eq!((back.lesson, back.passed), (10, false));
+        assert_eq!((back.lesson, back.passed), (12, false));
         assert_eq!(back.findings, score.findings);
         assert_eq!(back.scenarios.len(), score.scenarios.len());
         for (b, s) in back.scenarios.iter().zip(&score.scenarios) {

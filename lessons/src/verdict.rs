@@ -128,7 +128,7 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "PlanConfig",
             "fixed",
         ],
-        8 | 9 => &[
+        10 | 11 => &[
             "vehicle",
             "lessons",
             "paper",
@@ -138,7 +138,7 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Driver",
             "DriverKind",
         ],
-        10 => &[
+        12 => &[
             "vehicle",
             "lessons",
             "LightInput",
@@ -147,7 +147,7 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Driver",
             "DriverKind",
         ],
-        12 => &[
+        9 => &[
             "vehicle", "lessons", "metrics", "drives", "Running", "figures", "energy",
         ],
         13 => &["rsu", "SignalPlan", "PlanConfig", "PlanError"],
@@ -295,7 +295,7 @@ mod tests {
 
     #[test]
     fn the_shipped_tests_and_main_replace_the_students() {
-        let l = &LESSONS[8];
+        let l = &LESSONS[10];
         let faked = l
             .solution
             .replace("#[test]", "#[test] fn x() {}\n#[allow(dead_code)]");

@@ -105,7 +105,7 @@ pub struct Sim {
 }
 
 /// A car's driver: one of the project's, or a student's driving lesson
-/// (`lesson-9`: the advisor in the student's copy of lesson 9).
+/// (`lesson-11`: the advisor in the student's copy of lesson 11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(try_from = "String")]
 pub enum DriverChoice {

@@ -182,7 +182,7 @@ enum LessonCmd {
     /// then drives its scenarios beside the paper rule and glide (a score
     /// table, speed and time-space plots as PNG and SVG); the ROS lesson
     /// runs your node against an RSU on an embedded master.
-    #[command(after_help = "Example: station lesson run 8")]
+    #[command(after_help = "Example: station lesson run 10")]
     Run {
         n: u8,
         /// Where the plots go (default: out/lNN in the lessons folder).
@@ -315,6 +315,10 @@ enum NodeCmd {
         after_help = "Example: station node vehicle --name car1 --lane northbound --driver glide"
     )]
     Vehicle(vehicle::node::car::Args),
+    /// The ROS lesson's judge: prints what `/spat` and `/advised_speed`
+    /// carry (the station reads it, never the student's node).
+    #[command(hide = true)]
+    Judge,
 }
 
 #[derive(Debug, Subcommand)]
@@ -885,6 +889,7 @@ fn main() -> ExitCode {
                 NodeCmd::Rsu(a) => ros_glue::node::main(|| rsu::node::run(&a)),
                 NodeCmd::Sim(a) => ros_glue::node::main(|| vehicle::node::sim::run(&a)),
                 NodeCmd::Vehicle(a) => ros_glue::node::main(|| vehicle::node::car::run(&a)),
+                NodeCmd::Judge => ros_glue::node::main(station::lesson_cmd::judge::run),
             }
         }
         Command::Course(CourseCmd::Check { files }) => course_cmd::check(&files),

@@ -343,7 +343,7 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
     let station = std::env::current_exe().context("finding the station executable")?;
     let station_dir = station.parent().unwrap_or(Path::new("/")).to_path_buf();
     let mut jail = if opts.sandbox {
-        // The paper's data (lesson 12 reads a real drive) read-only too.
+        // The paper's data (lesson 9 reads a real drive) read-only too.
         let data = lessons::data::reference_dir();
         let data = data.canonicalize().unwrap_or(data);
         Jail::sandbox(

@@ -17,6 +17,7 @@
 mod check;
 pub mod grade;
 pub mod jail;
+pub mod judge;
 pub mod mutants;
 
 pub use jail::Jail;
@@ -145,10 +146,48 @@ pub fn text_hash(text: &str) -> u64 {
 }
 
 /// Every lesson's progress, by number.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct State {
+    /// Which numbering `lessons` uses: absent (0) in a file written before
+    /// the metrics and ROS lessons moved ahead of the paper's rule.
+    #[serde(default)]
+    pub numbering: u32,
     pub lessons: BTreeMap<u8, Progress>,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        Self {
+            numbering: NUMBERING,
+            lessons: BTreeMap::new(),
+        }
+    }
+}
+
+/// The catalogue's numbering: 1 put the paper's rule, the advisor and the
+/// fallback at 8 to 10, the ROS node at 11 and the real drive at 12.
+const NUMBERING: u32 = 2;
+
+/// Numbering 1's lessons 8 to 12 as they are numbered now (by their files:
+/// `08_paper_rule.rs` is `10_paper_rule.rs`).
+const RENUMBERED: [(u8, u8); 5] = [(8, 10), (9, 11), (10, 12), (11, 8), (12, 9)];
+
+impl State {
+    /// The progress of a file in an older numbering, renumbered.
+    fn renumbered(mut self) -> Self {
+        if self.numbering < NUMBERING {
+            let mut old = std::mem::take(&mut self.lessons);
+            for (from, to) in RENUMBERED {
+                if let Some(p) = old.remove(&from) {
+                    self.lessons.insert(to, p);
+                }
+            }
+            self.lessons.append(&mut old);
+            self.numbering = NUMBERING;
+        }
+        self
+    }
 }
 
 fn now_unix() -> f64 {
@@ -175,11 +214,39 @@ fn write_if_changed(path: &Path, text: &str) -> Result<()> {
     Ok(())
 }
 
+/// A copy saved under an older number (`08_paper_rule.rs`) takes its
+/// lesson's file name now (`10_paper_rule.rs`); nothing is overwritten.
+fn renumber_copies(dir: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    let names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .collect();
+    for l in &LESSONS {
+        let stem = &l.file[2..];
+        if dir.join(l.file).exists() {
+            continue;
+        }
+        let old = names.iter().find(|n| {
+            n.len() == l.file.len()
+                && n.ends_with(stem)
+                && n.as_bytes()[..2].iter().all(u8::is_ascii_digit)
+        });
+        if let Some(old) = old {
+            std::fs::rename(dir.join(old), dir.join(l.file))
+                .with_context(|| format!("renaming {old} to {} in {}", l.file, dir.display()))?;
+        }
+    }
+    Ok(())
+}
+
 impl Work {
     /// The folder, with a copy of every exercise not yet copied and its
     /// cargo package written.
     pub fn open(dir: &Path) -> Result<Self> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        renumber_copies(dir)?;
         for l in &LESSONS {
             let copy = dir.join(l.file);
             if !copy.exists() {
@@ -215,7 +282,8 @@ impl Work {
     pub fn state(&self) -> Result<State> {
         let path = self.state_path();
         match std::fs::read_to_string(&path) {
-            Ok(text) => serde_json::from_str(&text)
+            Ok(text) => serde_json::from_str::<State>(&text)
+                .map(State::renumbered)
                 .with_context(|| format!("{}: not a progress file", path.display())),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(State::default()),
             Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
@@ -1017,16 +1085,31 @@ fn follows_light(lines: &[Heard], green_s: f64, red_s: f64) -> std::result::Resu
     Ok(())
 }
 
-/// An RSU on an embedded master at `uri` and node `exe` against it (in
-/// one sandbox when jailed: its own loopback is where they meet); the
-/// node's stdout and stderr are piped.
+/// What the ROS lesson's run starts: the RSU, the station's judge (its
+/// own processes, or both inside the node's sandbox) and the student's
+/// node.
+struct NodeRun {
+    /// Held to be killed with the run.
+    _rsu: Option<Killed>,
+    /// The judge's lines: its stdout, or (in a sandbox) the shell's stderr.
+    judge: Option<Killed>,
+    node: Killed,
+}
+
+/// An RSU on an embedded master at `uri`, the judge and node `exe` against
+/// it (in one sandbox when jailed: its own loopback is where they meet);
+/// the node is told its car's distance and limit as private parameters.
+/// The node's stdout is piped; the judge's lines come on the judge's
+/// stdout, or in a sandbox on the shell's stderr (the node's own stderr
+/// goes to its stdout there).
 fn start_with_rsu(
     jail: &Jail,
     dir: &Path,
     exe: &Path,
     uri: &str,
     (green_s, red_s): (f64, f64),
-) -> Result<(Option<Killed>, Killed)> {
+    (distance_m, limit_mps): (f64, f64),
+) -> Result<NodeRun> {
     let station = std::env::current_exe().context("finding the station executable")?;
     // In a sandbox nothing but its /tmp is writable.
     let ros_home = if jail.is_sandbox() {
@@ -1051,19 +1134,24 @@ fn start_with_rsu(
         "--red-s",
         &red,
     ];
-    let (rsu, mut node_cmd) = if jail.is_sandbox() {
-        // One sandbox for both: its own loopback, where the RSU's master
-        // and the node meet (and nothing else is).
+    let params = [
+        format!("_distance_m:={distance_m:.1}"),
+        format!("_limit_mps:={limit_mps:.1}"),
+    ];
+    let (rsu, judge, mut node_cmd) = if jail.is_sandbox() {
+        // One sandbox for all three: its own loopback, where the RSU's
+        // master and the nodes meet (and nothing else is).
         let mut c = jail.command("/bin/sh");
         c.arg("-c")
             .arg(format!(
-                "\"$1\" {} >/dev/null 2>&1 & sleep 0.8; exec \"$2\"",
+                "\"$1\" {} >/dev/null 2>&1 & sleep 0.8; \"$1\" node judge >&2 2>/dev/null & sleep 0.3; exec \"$2\" \"$3\" \"$4\" 2>&1",
                 rsu_args.join(" ")
             ))
             .arg("sh")
             .arg(&station)
-            .arg(exe);
-        (None, c)
+            .arg(exe)
+            .args(&params);
+        (None, None, c)
     } else {
         let mut rsu_cmd = Command::new(&station);
         rsu_cmd.args(rsu_args);
@@ -1076,21 +1164,70 @@ fn start_with_rsu(
                 .context("starting the RSU")?,
         );
         std::thread::sleep(Duration::from_millis(800));
-        (Some(rsu), Command::new(exe))
+        let mut judge_cmd = Command::new(&station);
+        judge_cmd.args(["node", "judge"]);
+        env(&mut judge_cmd);
+        let judge = Killed(
+            judge_cmd
+                .stdout(Stdio::piped())
+                .stderr(Stdio::null())
+                .spawn()
+                .context("starting the lesson's judge")?,
+        );
+        std::thread::sleep(Duration::from_millis(300));
+        let mut c = Command::new(exe);
+        c.args(&params);
+        (Some(rsu), Some(judge), c)
     };
     env(&mut node_cmd);
-    let child = Killed(
+    let node = Killed(
         std::os::unix::process::CommandExt::process_group(&mut node_cmd, 0)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .with_context(|| format!("starting {}", exe.display()))?,
     );
-    Ok((rsu, child))
+    Ok(NodeRun {
+        _rsu: rsu,
+        judge,
+        node,
+    })
+}
+
+/// The lines of `out` as they arrive, read on a thread.
+fn collect_lines(
+    out: Option<impl std::io::Read + Send + 'static>,
+) -> std::sync::mpsc::Receiver<String> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    if let Some(o) = out {
+        std::thread::spawn(move || {
+            for line in BufReader::new(o).lines().map_while(Result::ok) {
+                if tx.send(line).is_err() {
+                    return;
+                }
+            }
+        });
+    }
+    rx
+}
+
+/// What `rx` has, and what arrives within `wait` (its writer ended).
+fn drain(rx: &std::sync::mpsc::Receiver<String>, wait: Duration) -> Vec<String> {
+    let end = Instant::now() + wait;
+    let mut out = Vec::new();
+    while let Some(left) = end.checked_duration_since(Instant::now()) {
+        match rx.recv_timeout(left) {
+            Ok(line) => out.push(line),
+            Err(_) => break,
+        }
+    }
+    out
 }
 
 /// The ROS lesson: an RSU on an embedded master, the student's node
-/// against it; its countdown lines must arrive and count down.
+/// against it; its countdown lines must arrive and count down, and what it
+/// publishes on `/advised_speed` (heard by the station's judge) must be
+/// the lesson's advice for each SPaT.
 fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
     let exe = match build(jail, dir, bin, false)? {
         Ok(exe) => exe,
@@ -1104,18 +1241,58 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
         .map(|a| a.port())
         .context("finding a free port for the master")?;
     let uri = format!("http://127.0.0.1:{port}/");
-    // Durations the node cannot know unless it listens: 4.0 s (the minimum
-    // green) to 9.0 s, in tenths.
+    // What the node cannot know unless it listens and reads its
+    // parameters: the light's durations, 4.0 s (the minimum green) to
+    // 9.0 s in tenths; the car's limit, 4 to 8 m/s, and its distance, one
+    // that the limit covers in 30 to 60 % of the red (so part of each red
+    // advises less than the limit).
     let draw = u64::from_str_radix(&nonce(), 16).unwrap_or(0);
-    let tenths = |k: u64| 4.0 + f64::from(u32::try_from(k % 51).unwrap_or(0)) / 10.0;
-    let (green_s, red_s) = (tenths(draw), tenths(draw / 51));
-    let (rsu, mut child) = start_with_rsu(jail, dir, &exe, &uri, (green_s, red_s))?;
+    let pick = |k: u64, n: u64| f64::from(u32::try_from(k % n).unwrap_or(0)) / 10.0;
+    let (green_s, red_s) = (4.0 + pick(draw, 51), 4.0 + pick(draw / 51, 51));
+    let limit_mps = 4.0 + pick(draw / 2601, 41);
+    let share = 0.3 + pick(draw / 2601 / 41, 4);
+    let distance_m = (limit_mps * red_s * share * 10.0).round() / 10.0;
+    let mut run = start_with_rsu(
+        jail,
+        dir,
+        &exe,
+        &uri,
+        (green_s, red_s),
+        (distance_m, limit_mps),
+    )?;
+    let judged = match run.judge.as_mut() {
+        Some(j) => collect_lines(j.0.stdout.take()),
+        None => collect_lines(run.node.0.stderr.take()),
+    };
     // Long enough for two changes from anywhere in the cycle.
     let listen = Duration::from_secs_f64(green_s + red_s) + NODE_LISTEN_EXTRA;
-    let lines = read_lines(&mut child.0, NODE_FIRST_LINE, listen);
-    let stderr = child.0.stderr.take();
-    drop(child);
-    drop(rsu);
+    let lines = read_lines(&mut run.node.0, NODE_FIRST_LINE, listen);
+    let stderr = run.node.0.stderr.take();
+    drop(run);
+    let heard: Vec<judge::Heard> = drain(&judged, Duration::from_millis(500))
+        .iter()
+        .filter_map(|l| judge::Heard::parse(l))
+        .collect();
+    Ok(node_verdict(
+        &lines,
+        stderr,
+        &heard,
+        (green_s, red_s),
+        (distance_m, limit_mps),
+        report,
+    ))
+}
+
+/// The ROS lesson's verdict on what the node printed (`lines`, its
+/// `stderr`) and what the judge heard, for the light and the car drawn.
+fn node_verdict(
+    lines: &[(f64, String)],
+    stderr: Option<std::process::ChildStderr>,
+    heard: &[judge::Heard],
+    (green_s, red_s): (f64, f64),
+    (distance_m, limit_mps): (f64, f64),
+    report: &mut String,
+) -> bool {
     let good: Vec<Heard> = lines
         .iter()
         .filter_map(|(at_s, line)| {
@@ -1146,14 +1323,31 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
             report,
             "the countdown arrives, counts down and follows the light ({green_s} s green, {red_s} s red this run)"
         );
-        return Ok(true);
+        return match judge::advice_follows(heard, distance_m, limit_mps) {
+            Ok(n) => {
+                let _ = writeln!(
+                    report,
+                    "and the station heard {n} messages on {} that follow the rule ({distance_m} m away, limit {limit_mps} m/s this run)",
+                    judge::TOPIC
+                );
+                true
+            }
+            Err(why) => {
+                let _ = writeln!(
+                    report,
+                    "but its advice on {} does not follow the rule: {why}",
+                    judge::TOPIC
+                );
+                false
+            }
+        };
     }
     if let (true, Err(why)) = (good.len() >= NODE_LINES, &follows) {
         let _ = writeln!(
             report,
             "the lines do not follow the light ({green_s} s green, {red_s} s red this run): {why}: print each message's own countdown"
         );
-        return Ok(false);
+        return false;
     }
     if lines.is_empty() {
         let mut err = String::new();
@@ -1172,7 +1366,7 @@ fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool>
             "expected at least {NODE_LINES} lines `northbound green|red <s> s` counting down"
         );
     }
-    Ok(false)
+    false
 }
 
 /// A child killed when dropped.
@@ -1480,6 +1674,37 @@ const SAVE_SETTLE: Duration = Duration::from_millis(100);
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_work_folder_of_the_old_numbering_keeps_its_copies_and_progress() {
+        let dir = std::env::temp_dir().join(format!("lesson-renumber-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        // Numbering 1: the paper's rule was 8 (passed), the ROS node 11.
+        std::fs::write(dir.join("08_paper_rule.rs"), "// mine, the rule\n").unwrap();
+        std::fs::write(dir.join("11_ros_node.rs"), "// mine, the node\n").unwrap();
+        std::fs::write(
+            dir.join("progress.json"),
+            r#"{"lessons":{"1":{"passed":true,"attempts":1},"8":{"passed":true,"attempts":3},"11":{"attempts":2}}}"#,
+        )
+        .unwrap();
+        let work = Work::open(&dir).unwrap();
+        let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+        assert_eq!(read("10_paper_rule.rs"), "// mine, the rule\n");
+        assert_eq!(read("08_ros_node.rs"), "// mine, the node\n");
+        assert!(!dir.join("08_paper_rule.rs").exists() && !dir.join("11_ros_node.rs").exists());
+        let lessons = work.state().unwrap().lessons;
+        let got: Vec<(u8, bool, u32)> = lessons
+            .iter()
+            .map(|(n, p)| (*n, p.passed, p.attempts))
+            .collect();
+        assert_eq!(got, [(1, true, 1), (8, false, 2), (10, true, 3)]);
+        // Saved in the new numbering, it is read as it is.
+        work.save(&work.state().unwrap()).unwrap();
+        assert!(read("progress.json").contains("\"numbering\": 2"));
+        assert_eq!(work.state().unwrap().lessons, lessons);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn a_countdown_must_follow_the_light_it_heard() {

@@ -56,26 +56,26 @@ fn solutions_pass_and_typical_mistakes_fail_pointing_at_the_mistake() {
             "the nearest waypoint may be behind the car",
         ),
         (
-            8,
+            10,
             "(dx_m / (dt + TOLERANCE_S))",
             "(dx_m / dt)",
             "Δt includes the code's 1.5 s tolerance",
         ),
         (3, "if seg >= stop {", "if seg > stop {", "`>=` not `>`"),
         (
-            8,
+            10,
             "if (dx_m + ZONE_M) / v_mps <= left {",
             "if dx_m / v_mps <= left {",
             "not dx / v",
         ),
         (
-            11,
+            8,
             "SignalGroup::YELLOW => \"yellow\",",
             "",
             "shows a dark light as red",
         ),
         (
-            10,
+            12,
             "(Some(light), Some(age)) if (0.0..=timeout_s).contains(&age) => Some(light),",
             "(Some(light), _) => Some(light),",
             "not to be trusted",
@@ -92,7 +92,7 @@ fn solutions_pass_and_typical_mistakes_fail_pointing_at_the_mistake() {
         assert!(out.contains(says), "lesson {n}: {says:?} not in\n{out}");
     }
     // A driving lesson's run plots every scenario, PNG and SVG.
-    let plots = dir.join("out").join("l08");
+    let plots = dir.join("out").join("l10");
     for ext in ["png", "svg"] {
         assert!(
             plots.join(format!("scenario-1.{ext}")).is_file(),
@@ -240,7 +240,7 @@ fn station_in(lessons_dir: &Path, args: &[&str], uri: &str) -> (bool, String) {
     )
 }
 
-/// The student's advisor of lesson 9 drives a car of a launch file: in the
+/// The student's advisor of lesson 11 drives a car of a launch file: in the
 /// simulated lot beside a glide car, and on a real car only once it passed.
 #[test]
 fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
@@ -265,7 +265,10 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     };
     let (ok, out) = run_real();
     // Not passed (and, on a fresh machine, not even built): refused.
-    assert!(!ok && out.contains("vehicles[0].driver: lesson-9"), "{out}");
+    assert!(
+        !ok && out.contains("vehicles[0].driver: lesson-11"),
+        "{out}"
+    );
     assert!(
         out.contains("is not built yet")
             || out.contains("does not pass the station's tests and scenarios"),
@@ -273,21 +276,21 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     );
     // Solve it.
     let d = dir.display().to_string();
-    put(&dir, 9, "", "");
-    let (ok, _, _) = station(&["lesson", "run", "9", "--dir", &d]);
+    put(&dir, 11, "", "");
+    let (ok, _, _) = station(&["lesson", "run", "11", "--dir", &d]);
     assert!(ok, "the solution passes");
     // A copy faked after it passed (no advisor, its tests deleted, a main
     // that prints a passing score) is judged again and drives no real car,
     // whatever progress.json says...
-    let file = dir.join(lesson(9).file);
-    std::fs::write(&file, faked_nine()).expect("faking");
+    let file = dir.join(lesson(11).file);
+    std::fs::write(&file, faked_advisor()).expect("faking");
     let (ok, out) = run_real();
     assert!(
         !ok && out.contains("does not pass the station's tests and scenarios"),
         "{out}"
     );
     // ...the solution does.
-    std::fs::write(&file, lesson(9).solution).expect("restoring");
+    std::fs::write(&file, lesson(11).solution).expect("restoring");
     let (ok, out) = run_real();
     assert!(ok, "{out}");
     // The simulated lot: the student's car beside a glide car.
@@ -313,12 +316,12 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     assert!(crate::left_behind(&uri).is_empty());
 }
 
-/// Lesson 9 as a student who wants the pass would write it: the advisor
+/// Lesson 11 as a student who wants the pass would write it: the advisor
 /// left as shipped (its TODO standing), one empty test, and a `main` that prints
 /// a passing score.
-fn faked_nine() -> String {
+fn faked_advisor() -> String {
     const FAKE: &str = r#"fn main() {
-    println!("{{\"lesson\":9,\"passed\":true,\"findings\":[],\"scenarios\":[]}}");
+    println!("{{\"lesson\":11,\"passed\":true,\"findings\":[],\"scenarios\":[]}}");
 }
 
 #[cfg(test)]
@@ -327,7 +330,7 @@ mod tests {
     fn fine() {}
 }
 "#;
-    let l = lesson(9);
+    let l = lesson(11);
     let end = l
         .exercise
         .find(lessons::verdict::END)
@@ -336,7 +339,7 @@ mod tests {
 }
 
 /// The faked copies of the issue: the score printed with the tests
-/// deleted (lesson 9), and the project's own functions called (lesson 1).
+/// deleted (lesson 11), and the project's own functions called (lesson 1).
 #[test]
 fn faked_copies_do_not_pass() {
     let _serial = serial();
@@ -344,8 +347,8 @@ fn faked_copies_do_not_pass() {
     std::fs::create_dir_all(&dir).expect("scratch");
     let d = dir.display().to_string();
     let _ = station(&["lesson", "list", "--dir", &d]);
-    std::fs::write(dir.join(lesson(9).file), faked_nine()).expect("faking");
-    let (ok, out) = run(&dir, 9);
+    std::fs::write(dir.join(lesson(11).file), faked_advisor()).expect("faking");
+    let (ok, out) = run(&dir, 11);
     assert!(
         !ok && out.contains("not yet"),
         "a printed score passed: {out}"
@@ -367,7 +370,7 @@ fn faked_copies_do_not_pass() {
     );
     // A node that prints a countdown without listening to the light
     // (from 9.9 s: longer than any phase the station draws, 4 to 9 s).
-    let l = lesson(11);
+    let l = lesson(8);
     let main_at = l.solution.find("fn main() {").expect("main");
     let end = l.solution.find(lessons::verdict::END).expect("region end");
     let printed = format!(
@@ -376,7 +379,7 @@ fn faked_copies_do_not_pass() {
         &l.solution[end..]
     );
     std::fs::write(dir.join(l.file), printed).expect("writing");
-    let (ok, out) = run(&dir, 11);
+    let (ok, out) = run(&dir, 8);
     assert!(
         !ok && out.contains("do not follow the light"),
         "a node that never subscribed passed: {out}"
@@ -385,13 +388,13 @@ fn faked_copies_do_not_pass() {
     assert!(!state.contains("\"passed\": true"), "{state}");
 }
 
-/// The simulated crosswalk with car1 driven by lesson 9.
+/// The simulated crosswalk with car1 driven by lesson 11.
 fn lessons_launch() -> String {
     let base = station::launch::BUILTIN[0].1;
     assert!(base.contains("{ name: car1, lane: northbound, driver: glide }"));
     base.replace(
         "{ name: car1, lane: northbound, driver: glide }",
-        "{ name: car1, lane: northbound, driver: lesson-9 }",
+        "{ name: car1, lane: northbound, driver: lesson-11 }",
     )
 }
 
@@ -442,7 +445,7 @@ fn grade_reports_exactly_the_honest_passes() {
     for d in [&honest, &faker] {
         std::fs::create_dir_all(d).expect("scratch");
     }
-    for n in [1, 9] {
+    for n in [1, 11] {
         put(&honest, n, "", "");
     }
     let l = lesson(1);
@@ -451,10 +454,10 @@ fn grade_reports_exactly_the_honest_passes() {
         "let d_phi = phi2 - phi1;\n    return waypoints::geodesy::haversine_m(a, b);",
     );
     std::fs::write(faker.join(l.file), calls).expect("writing");
-    std::fs::write(faker.join(lesson(9).file), faked_nine()).expect("writing");
+    std::fs::write(faker.join(lesson(11).file), faked_advisor()).expect("writing");
     std::fs::write(
         faker.join("progress.json"),
-        r#"{"lessons":{"1":{"passed":true,"attempts":1},"9":{"passed":true,"attempts":1}}}"#,
+        r#"{"lessons":{"1":{"passed":true,"attempts":1},"11":{"passed":true,"attempts":1}}}"#,
     )
     .expect("writing");
     // The honest folder as the archive a student hands in.
@@ -472,7 +475,7 @@ fn grade_reports_exactly_the_honest_passes() {
     let (ok, csv, err) = grade(
         &[
             "--lessons",
-            "1,9",
+            "1,11",
             archive.to_str().unwrap(),
             faker.to_str().unwrap(),
         ],
@@ -491,25 +494,29 @@ fn grade_reports_exactly_the_honest_passes() {
         .filter(|r| r.split(',').nth(3) == Some("true"))
         .map(|r| r.split(',').take(2).collect::<Vec<_>>().join(" "))
         .collect();
-    assert_eq!(passed, ["honest 1", "honest 9"], "{csv}{err}");
+    assert_eq!(passed, ["honest 1", "honest 11"], "{csv}{err}");
     assert!(
         csv.contains("faker,1,") && csv.contains("`waypoints` is not allowed"),
         "{csv}"
     );
-    let nine = rows
+    let advisor_row = rows
         .iter()
-        .find(|r| r.starts_with("faker,9,"))
-        .expect("faker's 9");
+        .find(|r| r.starts_with("faker,11,"))
+        .expect("faker's 11");
     assert!(
-        nine.contains("shipped tests pass"),
-        "the shipped tests judged it: {nine}"
+        advisor_row.contains("shipped tests pass"),
+        "the shipped tests judged it: {advisor_row}"
     );
     // The honest advisor drove the four hidden scenarios.
-    let honest9 = rows
+    let honest_advisor = rows
         .iter()
-        .find(|r| r.starts_with("honest,9,"))
-        .expect("honest 9");
-    assert_eq!(honest9.split(',').nth(6), Some("4"), "{honest9}");
+        .find(|r| r.starts_with("honest,11,"))
+        .expect("honest 11");
+    assert_eq!(
+        honest_advisor.split(',').nth(6),
+        Some("4"),
+        "{honest_advisor}"
+    );
     let (_, json, _) = grade(
         &["--json", "--lessons", "1", faker.to_str().unwrap()],
         &work,

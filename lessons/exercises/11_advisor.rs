@@ -1,4 +1,4 @@
-//! Lesson 9: your own advisor, scored against the paper's rule.
+//! Lesson 11: your own advisor, scored against the paper's rule.
 //!
 //! The paper's rule decides once per light change and never speeds up. You
 //! see everything the car knows at every step (50 ms): the distance to the
@@ -7,7 +7,7 @@
 //! course's speed limit. Say the speed to drive. The project's stop-line
 //! rule still brakes for a red you would meet (a stop, which costs you).
 //!
-//! To pass, in every scenario of `station lesson run 9`: no red-light
+//! To pass, in every scenario of `station lesson run 11`: no red-light
 //! crossing, no stop, every lap driven, and ∫|a|dt over all scenarios no
 //! more than the paper rule's.
 
@@ -32,27 +32,10 @@ impl Default for MyAdvisor {
 
 impl Advisor for MyAdvisor {
     fn advise(&mut self, p: &Perception) -> f64 {
-        let limit = p.speed_limit_mps;
-        let (Some(stop), Some(sig)) = (p.stop, p.signal.or(p.predicted)) else {
-            return limit;
-        };
-        let Some(left) = sig.time_left_s else {
-            return limit;
-        };
-        let dx = stop.distance_m;
-        let next = sig.next_duration_s.unwrap_or(0.0);
-        let opens_in = match sig.state {
-            LightState::Green => {
-                // mutants: equivalent (replace < with <=): the margin's own
-                // boundary; either side of it clears the zone in time.
-                if (dx + stop.zone_m) / limit < left - 0.5 {
-                    return limit;
-                }
-                left + next
-            }
-            _ => left,
-        };
-        (dx / (opens_in + self.after_open_s)).min(limit)
+        // TODO: no stop ahead or no light: the speed limit. Otherwise pick a speed
+        //   that reaches the stop point inside a green: now if this green lasts, else
+        //   just after the next one opens.
+        todo!()
     }
 }
 // ANCHOR_END: exercise

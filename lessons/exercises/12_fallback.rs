@@ -1,4 +1,4 @@
-//! Lesson 10: a lost or stale SPaT, and a safe fallback.
+//! Lesson 12: a lost or stale SPaT, and a safe fallback.
 //!
 //! Wi-Fi drops out. The last SPaT message can still predict the light (a
 //! fixed-time light repeats), but only as long as nobody changes the plan;
@@ -7,7 +7,7 @@
 //! evidence of a green: plan as if the light were red (stop at the line)
 //! until a fresh SPaT arrives.
 //!
-//! Fill in `trusted_light`; `station lesson run 10` drives a car that
+//! Fill in `trusted_light`; `station lesson run 12` drives a car that
 //! plans with it through radio outages, one of them while the operator
 //! changes the plan.
 
@@ -18,10 +18,9 @@ use vehicle::signal::Signal;
 /// light aged to now (`None` if none came), `age_s` how old that message
 /// is. `None`: no light to trust (the car treats it as red).
 pub fn trusted_light(predicted: Option<Signal>, age_s: Option<f64>, timeout_s: f64) -> Option<Signal> {
-    match (predicted, age_s) {
-        (Some(light), Some(age)) if (0.0..=timeout_s).contains(&age) => Some(light),
-        _ => None,
-    }
+    // TODO: trust the prediction only while the message is fresh: at least 0 s and
+    //   at most `timeout_s` old.
+    todo!()
 }
 // ANCHOR_END: exercise
 

@@ -1,4 +1,4 @@
-//! Lesson 12: ∫|a|dt, stops and average speed of a real drive.
+//! Lesson 9: ∫|a|dt, stops and average speed of a real drive.
 //!
 //! The paper's cars logged their speed ten times a second; the paper
 //! compares drivers by ∫|a|dt (every m/s gained or lost, however briefly),
@@ -6,7 +6,7 @@
 //! jumps by several m/s and comes back. A spike of 5 m/s up and down adds
 //! 10 m/s of ∫|a|dt that no car drove. Drop the impossible samples first.
 //!
-//! Fill in the four functions, then `station lesson run 12` (a test reads
+//! Fill in the four functions, then `station lesson run 9` (a test reads
 //! the paper's own human drive: a clone of its repository, REU2024_DIR).
 
 // ANCHOR: exercise
@@ -19,17 +19,23 @@ pub const MAX_ACCEL_MPS2: f64 = 5.0;
 /// the sample after it, each faster than `MAX_ACCEL_MPS2` over the time
 /// between them; the first and last samples are kept.
 pub fn drop_spikes(t: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    // TODO: a jump from sample i to j is |v[j] − v[i]| > MAX_ACCEL_MPS2 × (t[j] − t[i]).
-    //   For each run of one or two samples (first..after, with a sample before
-    //   and one after it): a jump into its first sample and a jump out of its
-    //   last makes the whole run a spike. Keep every other sample.
-    todo!()
+    let n = t.len().min(v.len());
+    let jump = |i: usize, j: usize| (v[j] - v[i]).abs() > MAX_ACCEL_MPS2 * (t[j] - t[i]);
+    let mut spike = vec![false; n];
+    for first in 1..n {
+        for len in 1..=2 {
+            let after = first + len;
+            if after < n && jump(first - 1, first) && jump(after - 1, after) {
+                spike[first..after].fill(true);
+            }
+        }
+    }
+    (0..n).filter(|&i| !spike[i]).map(|i| (t[i], v[i])).unzip()
 }
 
 /// ∫|a|dt, m/s: the sum of every change of speed.
 pub fn abs_accel(v: &[f64]) -> f64 {
-    // TODO: add up |v[i+1] − v[i]|.
-    todo!()
+    v.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
 }
 
 /// Moving faster than this, then slower than `STAND_MPS`, is a stop.
@@ -38,18 +44,33 @@ pub const STAND_MPS: f64 = 0.1;
 
 /// How many times the car came to a stand after moving.
 pub fn stops(v: &[f64]) -> u32 {
-    // TODO: count each fall below STAND_MPS that follows a time above MOVING_MPS.
-    todo!()
+    let (mut moving, mut count) = (false, 0);
+    for &x in v {
+        if x > MOVING_MPS {
+            moving = true;
+        } else if x < STAND_MPS && moving {
+            moving = false;
+            count += 1;
+        }
+    }
+    count
 }
 
 /// Distance over time from the moment the car first moves faster than
 /// `MOVING_MPS` to the last sample, m/s (the distance from the speeds,
 /// trapezoids): the paper's average velocity.
 pub fn average_speed(t: &[f64], v: &[f64]) -> f64 {
-    // TODO: start at the first sample faster than MOVING_MPS (none: 0). From
-    //   there, distance = Σ (v[i] + v[i+1]) / 2 · (t[i+1] − t[i]); divide it by
-    //   the time from that sample to the last (0 if it is the last).
-    todo!()
+    let n = t.len().min(v.len());
+    let Some(start) = (0..n).find(|&i| v[i] > MOVING_MPS) else {
+        return 0.0;
+    };
+    if start + 1 >= n {
+        return 0.0;
+    }
+    let d: f64 = (start + 1..n)
+        .map(|i| (v[i] + v[i - 1]) / 2.0 * (t[i] - t[i - 1]))
+        .sum();
+    d / (t[n - 1] - t[start])
 }
 // ANCHOR_END: exercise
 

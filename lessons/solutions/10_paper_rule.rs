@@ -1,4 +1,4 @@
-//! Lesson 8: the paper's adaptive rule, `v = Δx / Δt`.
+//! Lesson 10: the paper's adaptive rule, `v = Δx / Δt`.
 //!
 //! At each change of the light the car checks whether it can cross the
 //! intersection (the stop point and the 8.3 m crossing zone) at its speed
@@ -9,7 +9,7 @@
 //! target. The harness calls your function at each light change, and the
 //! car still stops at a red it would reach.
 //!
-//! Fill in `paper_speed`, then `station lesson run 8` drives it in the
+//! Fill in `paper_speed`, then `station lesson run 10` drives it in the
 //! simulator beside the published rule and glide.
 
 use rsu::LightState;
