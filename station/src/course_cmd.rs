@@ -1,4 +1,4 @@
-//! `station course check` and `station course import`.
+//! `station course check`, `import` and `merge`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -126,4 +126,27 @@ pub fn import(name: &str, files: &[PathBuf], out: &Path) -> Result<String> {
     }
     yaml::save_course(&course, out).with_context(|| format!("writing {}", out.display()))?;
     summary(&out.display().to_string(), Format::Course, &course)
+}
+
+/// Merge course files (the console's one-lane files, or any) into one
+/// course file, checked as `check` checks it; nothing is written unless
+/// it passes.
+pub fn merge(name: &str, files: &[PathBuf], out: &Path) -> Result<String> {
+    let mut courses = Vec::new();
+    for f in files {
+        let (format, course) = load(f)?;
+        if format == Format::Paper {
+            bail!(
+                "{}: a paper waypoint file (no intersection): use `station course import` for those",
+                f.display()
+            );
+        }
+        courses.push((f.display().to_string(), course));
+    }
+    let course = waypoints::merge::merge(name, &courses).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let source = out.display().to_string();
+    // What `check` says of it, before anything is written.
+    let text = summary(&source, Format::Course, &course)?;
+    yaml::save_course(&course, out).with_context(|| format!("writing {}", out.display()))?;
+    Ok(text)
 }

@@ -513,6 +513,24 @@ enum CourseCmd {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Merge course files (the lanes the console saved, one each) into one
+    /// course: every lane, the approaches of each intersection id one
+    /// intersection (the console's are all `intersection`), checked as
+    /// `check` checks a file; refused where lanes clash or the files are
+    /// not of one lot.
+    #[command(
+        after_help = "Example: station course merge -o lot.yaml lanes/northbound.yaml lanes/southbound.yaml"
+    )]
+    Merge {
+        /// The course's name.
+        #[arg(long, default_value = "lot")]
+        name: String,
+        /// Where to write the course file.
+        #[arg(short, long)]
+        out: PathBuf,
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// Print the built-in course file.
     #[command(after_help = "Example: station course builtin > campus-lot.yaml")]
     Builtin,
@@ -895,6 +913,12 @@ fn main() -> ExitCode {
         Command::Course(CourseCmd::Check { files }) => course_cmd::check(&files),
         Command::Course(CourseCmd::Import { name, out, files }) => {
             course_cmd::import(&name, &files, &out).map(|s| {
+                emit(&s);
+                true
+            })
+        }
+        Command::Course(CourseCmd::Merge { name, out, files }) => {
+            course_cmd::merge(&name, &files, &out).map(|s| {
                 emit(&s);
                 true
             })

@@ -9,6 +9,7 @@
 //! - [`builtin`]: a course of our own modelled on the paper's test lot.
 //! - [`record`]: recording a lane from GPS fixes while a student drives.
 //! - [`nmea`]: NMEA 0183 sentences from a USB GPS, and which fixes to record.
+//! - [`merge`]: the lanes recorded in a session as one course.
 //!
 //! Everything but [`yaml`] is pure logic: no clock, no files.
 
@@ -16,6 +17,7 @@ pub mod builtin;
 pub mod course;
 pub mod geodesy;
 pub mod kalman;
+pub mod merge;
 pub mod nmea;
 pub mod record;
 pub mod route;

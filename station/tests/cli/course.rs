@@ -147,3 +147,101 @@ fn import_merges_the_paper_lanes_into_one_course() {
         "{out}"
     );
 }
+
+/// A lane of the built-in lot recorded as the console records it: fixes
+/// along the lane a second apart at 2 m/s, the zone marked at its
+/// approach's stop and end, saved with the console's own calls.
+fn record_as_the_console_does(dir: &std::path::Path, lane: &str) -> std::path::PathBuf {
+    use waypoints::record::{Mark, Recorder, RecorderConfig};
+    let lot = waypoints::builtin::campus_lot();
+    let route = waypoints::Route::new(&lot).expect("the built-in lot");
+    let path = route.lane(lane).expect("a lane");
+    let approach = lot.intersections[0]
+        .approaches
+        .iter()
+        .find(|a| a.lane == lane)
+        .expect("an approach");
+    let mut r = Recorder::new(lane, RecorderConfig::default());
+    let frame = *route.frame();
+    let length = path.length_m();
+    let mut k = 0;
+    while f64::from(k) * 2.0 < length {
+        let (at, _) = path.line.pose_at(f64::from(k) * 2.0);
+        r.push(f64::from(k), frame.to_geo(at));
+        k += 1;
+    }
+    r.mark(Mark::Begin, approach.stop_deg);
+    r.mark(Mark::End, approach.end_deg);
+    let course = r
+        .to_course(lane, waypoints::course::DEFAULT_SPEED_LIMIT_MPS, true)
+        .expect("a valid recording");
+    let out = dir.join(format!("{lane}.yaml"));
+    waypoints::yaml::save_course(&course, &out).expect("saving as the console does");
+    out
+}
+
+#[test]
+fn lanes_saved_by_the_console_merge_into_a_course_that_checks_and_drives() {
+    let dir = scratch("merge");
+    let north = record_as_the_console_does(&dir, "northbound");
+    let south = record_as_the_console_does(&dir, "southbound");
+    let lot = dir.join("lot.yaml");
+    let (ok, out, err) = station(&[
+        "course",
+        "merge",
+        "-o",
+        lot.to_str().unwrap(),
+        north.to_str().unwrap(),
+        south.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("intersection \"intersection\""), "{out}");
+    let (ok, out, err) = station(&["course", "check", lot.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        out.lines().filter(|l| l.contains(" group ")).count(),
+        2,
+        "both approaches at one intersection:\n{out}"
+    );
+    let (ok, out, err) = station(&[
+        "experiment",
+        "--course",
+        lot.to_str().unwrap(),
+        "--configs",
+        "25/25",
+        "--drivers",
+        "paper,glide",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("glide"), "{out}");
+    // The same lane twice, or a lane of another lot, is refused; nothing
+    // is written.
+    let bad = dir.join("bad.yaml");
+    let (ok, _, err) = station(&[
+        "course",
+        "merge",
+        "-o",
+        bad.to_str().unwrap(),
+        north.to_str().unwrap(),
+        north.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("lane \"northbound\" is also in"),
+        "{err}"
+    );
+    let far = dir.join("far.yaml");
+    let text = std::fs::read_to_string(&south)
+        .unwrap()
+        .replace("42.47", "42.57");
+    std::fs::write(&far, text).unwrap();
+    let (ok, _, err) = station(&[
+        "course",
+        "merge",
+        "-o",
+        bad.to_str().unwrap(),
+        north.to_str().unwrap(),
+        far.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("not the same lot"), "{err}");
+    assert!(!bad.exists(), "a refused merge writes nothing");
+}
