@@ -21,6 +21,16 @@ const MASTER_POLL: Duration = Duration::from_millis(100);
 /// The chart's clock.
 const TICK: Duration = Duration::from_millis(100);
 
+/// The launch: a built-in scenario is the demo, which runs until the
+/// operator quits (a launch file says for itself how many laps).
+fn for_the_console(scenario: &str) -> Result<Launch> {
+    let mut launch = Launch::load(scenario)?;
+    if launch.source.starts_with("builtin:") {
+        launch.endless();
+    }
+    Ok(launch)
+}
+
 /// Run the console until the operator quits; everything started is
 /// stopped on the way out.
 pub fn console(
@@ -36,7 +46,7 @@ pub fn console(
             "--spacing-m {spacing_m}: expected metres in (0, 50]"
         ));
     }
-    let launch = Launch::load(scenario)?;
+    let launch = for_the_console(scenario)?;
     if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(anyhow!(
             "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
@@ -53,6 +63,7 @@ pub fn console(
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);
     app.recorder_config.spacing_m = spacing_m;
+    app.speed_factor = launch.file.sim.as_ref().map(|s| s.speed_factor);
     let (tx, rx) = mpsc::channel::<Action>();
 
     // The supervisor on its own runtime; its events become the process table.

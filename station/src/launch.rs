@@ -100,7 +100,7 @@ impl BoardLink {
 pub struct Sim {
     /// Simulated seconds per wall second, in (0, 1000].
     pub speed_factor: f64,
-    /// Laps each car drives before the run ends.
+    /// Laps each car drives before the run ends; 0: until stopped.
     pub laps: f64,
 }
 
@@ -462,8 +462,11 @@ impl Launch {
                     sim.speed_factor
                 );
             }
-            if !(sim.laps.is_finite() && sim.laps > 0.0 && sim.laps <= MAX_LAPS) {
-                bail!("{source}: sim.laps: {} is not in (0, {MAX_LAPS}]", sim.laps);
+            if !(sim.laps.is_finite() && sim.laps >= 0.0 && sim.laps <= MAX_LAPS) {
+                bail!(
+                    "{source}: sim.laps: {} is not in [0, {MAX_LAPS}] (0: until stopped)",
+                    sim.laps
+                );
             }
             if file.vehicles.is_empty() {
                 bail!("{source}: vehicles: a simulated lot needs at least one vehicle");
@@ -491,6 +494,14 @@ impl Launch {
             plan,
             keys,
         })
+    }
+
+    /// A simulated lot that runs until stopped (the console's demo of a
+    /// built-in scenario): laps without end.
+    pub fn endless(&mut self) {
+        if let Some(sim) = &mut self.file.sim {
+            sim.laps = 0.0;
+        }
     }
 
     /// Whether the nodes follow the simulator's `/clock`.
@@ -525,6 +536,10 @@ impl Launch {
             format!("--green-s={}", self.file.light.green_s),
             format!("--red-s={}", self.file.light.red_s),
         ];
+        if sim.laps == 0.0 {
+            // Until stopped: no time limit either.
+            args.push("--max-s=inf".into());
+        }
         if let Some(s) = summary {
             args.extend(["--summary".into(), s.display().to_string()]);
         }

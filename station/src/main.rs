@@ -16,9 +16,31 @@ use station::course_cmd;
     about,
     after_help = "Examples:\n  station                                  the console on the simulated lot\n  station console builtin:sim-four-way     the four-way light\n  station run builtin:sim-crosswalk        the same lot headless, with a summary\n  station experiment --out results         the paper's experiment"
 )]
+#[command(args_conflicts_with_subcommands = true)]
 struct Cli {
+    /// With no command: the console's options (`station --journal-dir
+    /// lanes` is `station console --journal-dir lanes`).
+    #[command(flatten)]
+    console: ConsoleArgs,
     #[command(subcommand)]
     command: Option<Command>,
+}
+
+/// The console's options (also `station`'s, with no command).
+#[derive(Debug, clap::Args)]
+struct ConsoleArgs {
+    #[command(flatten)]
+    session: SessionArgs,
+    /// Where recordings are journaled and saved.
+    #[arg(long, default_value = ".")]
+    journal_dir: PathBuf,
+    /// Travel between recorded waypoints, m.
+    #[arg(long, default_value_t = 3.0)]
+    spacing_m: f64,
+    /// A USB GPS receiver to record from, `DEV[:BAUD]` (9600 unless
+    /// given): it appears among the cars as usb-gps.
+    #[arg(long, value_name = "DEV[:BAUD]")]
+    gps_serial: Option<String>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -44,17 +66,7 @@ enum Command {
         #[arg(default_value = station::launch::DEFAULT_SCENARIO)]
         scenario: String,
         #[command(flatten)]
-        session: SessionArgs,
-        /// Where recordings are journaled and saved.
-        #[arg(long, default_value = ".")]
-        journal_dir: PathBuf,
-        /// Travel between recorded waypoints, m.
-        #[arg(long, default_value_t = 3.0)]
-        spacing_m: f64,
-        /// A USB GPS receiver to record from, `DEV[:BAUD]` (9600 unless
-        /// given): it appears among the cars as usb-gps.
-        #[arg(long, value_name = "DEV[:BAUD]")]
-        gps_serial: Option<String>,
+        options: ConsoleArgs,
     },
     /// Run a scenario headless: start its processes, supervise them, and
     /// print the processes' final states and each car's figures when the
@@ -883,24 +895,21 @@ fn restart_sweep(
     Ok(crossings == 0)
 }
 
-/// `station` alone: the console on the built-in simulated lot.
-fn default_command() -> Command {
+/// `station` alone: the console on the built-in simulated lot, with the
+/// options given.
+fn default_command(options: ConsoleArgs) -> Command {
     Command::Console {
         scenario: station::launch::DEFAULT_SCENARIO.to_owned(),
-        session: SessionArgs {
-            bin_dir: None,
-            bag: None,
-            no_bag: false,
-        },
-        journal_dir: PathBuf::from("."),
-        spacing_m: waypoints::record::RecorderConfig::default().spacing_m,
-        gps_serial: None,
+        options,
     }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let command = cli.command.unwrap_or_else(default_command);
+    let command = match cli.command {
+        Some(c) => c,
+        None => default_command(cli.console),
+    };
     let result = match command {
         Command::Node(node) => {
             return match node {
@@ -924,21 +933,15 @@ fn main() -> ExitCode {
             })
         }
         Command::Experiment(a) => experiment(a),
-        Command::Console {
-            scenario,
-            session,
-            journal_dir,
-            spacing_m,
-            gps_serial,
-        } => {
-            let bag = session.bag();
-            let programs = station::launch::Programs::new(session.bin_dir);
+        Command::Console { scenario, options } => {
+            let bag = options.session.bag();
+            let programs = station::launch::Programs::new(options.session.bin_dir);
             station::console_cmd::console(
                 &scenario,
                 &programs,
-                &journal_dir,
-                spacing_m,
-                gps_serial.as_deref(),
+                &options.journal_dir,
+                options.spacing_m,
+                options.gps_serial.as_deref(),
                 &bag,
             )
             .map(|()| true)

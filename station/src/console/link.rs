@@ -161,15 +161,27 @@ pub fn connect(
     for (name, lane, driver) in cars {
         let (t, n) = (tx.clone(), name.clone());
         topics.add(&format!("/{name}/gps"), tap, move |f: NavSatFix| {
+            // The fix's own stamp (the simulator's clock in a simulated
+            // lot, however fast it runs): the recorder judges speeds from
+            // it. A fix without one takes the console's clock.
+            let stamp = f64::from(f.header.stamp.sec) + f64::from(f.header.stamp.nsec) * 1e-9;
             let _ = t.send(Action::Gps {
                 car: n.clone(),
-                t_s: start.elapsed().as_secs_f64(),
+                t_s: if stamp > 0.0 {
+                    stamp
+                } else {
+                    start.elapsed().as_secs_f64()
+                },
                 fix: waypoints::LatLon::new(f.latitude, f.longitude),
             });
         });
         let p = Arc::clone(&positions);
         let n = name.clone();
+        let t = tx.clone();
         topics.add(&format!("/{name}/odom"), tap, move |o: Odometry| {
+            let _ = t.send(Action::SimClock(
+                f64::from(o.header.stamp.sec) + f64::from(o.header.stamp.nsec) * 1e-9,
+            ));
             let q = &o.pose.pose.orientation;
             let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
             if let Ok(mut p) = p.lock() {

@@ -137,6 +137,38 @@ pub struct Process {
 }
 
 impl Process {
+    /// It is no longer running (exited, killed, failed, gave up).
+    #[must_use]
+    pub fn ended(&self) -> bool {
+        ["exited", "killed", "gave up", "failed"]
+            .iter()
+            .any(|w| self.state.starts_with(w))
+    }
+
+    /// What the header says when it ends: its name, how, and its last
+    /// line (the simulator's summary as each car's figures).
+    #[must_use]
+    pub fn ended_notice(&self) -> String {
+        let said = match serde_json::from_str::<vehicle::plant::RunSummary>(&self.last_line) {
+            Ok(run) => {
+                let cars: Vec<String> = run
+                    .cars
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "{} {} stops, {} red, ∫|a|dt {:.2}",
+                            c.name, c.stops, c.red_light_violations, c.abs_accel_run
+                        )
+                    })
+                    .collect();
+                format!("the run is over: {}", cars.join("; "))
+            }
+            Err(_) if self.last_line.is_empty() => "no output".to_owned(),
+            Err(_) => self.last_line.clone(),
+        };
+        format!("{} {}: {said}", self.name, self.state)
+    }
+
     /// It ended or is being restarted: the console highlights it.
     #[must_use]
     pub fn trouble(&self) -> bool {
@@ -196,6 +228,8 @@ pub enum Action {
         pending: bool,
     },
     Processes(Vec<Process>),
+    /// The simulated clock, s (a car's odometry stamp).
+    SimClock(f64),
     /// A line a process wrote.
     ProcessLine {
         name: String,
@@ -384,6 +418,13 @@ pub struct App {
     pub journal_found: Option<String>,
     /// How recordings take waypoints (spacing etc.).
     pub recorder_config: RecorderConfig,
+    /// A simulated lot's speed factor (the header shows it).
+    pub speed_factor: Option<f64>,
+    /// The simulated clock, from the cars' odometry stamps, s.
+    pub sim_t_s: Option<f64>,
+    /// The last process that ended, how, and its last words (the header
+    /// says it, not only the process table).
+    pub ended: Option<String>,
 }
 
 impl App {
@@ -440,6 +481,9 @@ impl App {
             lessons: None,
             journal_found: None,
             recorder_config: RecorderConfig::default(),
+            speed_factor: None,
+            sim_t_s: None,
+            ended: None,
         }
     }
 
@@ -492,8 +536,15 @@ impl App {
             Action::Board(b) => self.board = Some(b),
             Action::Processes(p) => {
                 self.process_selected = self.process_selected.min(p.len().saturating_sub(1));
+                for now in &p {
+                    let was = self.processes.iter().find(|q| q.name == now.name);
+                    if now.ended() && !was.is_some_and(Process::ended) {
+                        self.ended = Some(now.ended_notice());
+                    }
+                }
                 self.processes = p;
             }
+            Action::SimClock(t) => self.sim_t_s = Some(t),
             Action::ProcessLine { name, line } => {
                 let log = self.logs.entry(name).or_default();
                 log.push_back(line);

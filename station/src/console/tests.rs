@@ -738,3 +738,51 @@ fn a_long_process_list_scrolls_with_the_picked_one() {
     assert!(s.contains("c39 ") && !s.contains("c00 "), "{s}");
     assert!(s.contains("-14 of 14 "), "{s}");
 }
+
+#[test]
+fn the_header_shows_the_simulated_clock_and_says_when_a_process_ends() {
+    let mut a = app();
+    a.speed_factor = Some(10.0);
+    assert!(screen(&a, 120, 40)
+        .lines()
+        .next()
+        .unwrap()
+        .contains("sim at 10×"));
+    a.update(Action::SimClock(84.04));
+    let proc = |name: &str, state: &str, last: &str| Process {
+        name: name.into(),
+        state: state.into(),
+        last_line: last.into(),
+        restarts: 0,
+    };
+    a.update(Action::Processes(vec![
+        proc("sim", "running", ""),
+        proc("rsu", "running", ""),
+    ]));
+    let head = screen(&a, 120, 40).lines().next().unwrap().to_owned();
+    assert!(head.contains("sim 84.0 s at 10×"), "{head}");
+    assert!(a.ended.is_none(), "nothing ended yet");
+    let summary = r#"{"cars":[{"name":"car1","lane":"northbound","finished":true,"finished_s":120.0,"end_fair_s":125.0,"red_light_violations":0,"stops":1,"distance_m":300.0,"speed_mps":2.0,"avg_velocity_mps":2.4,"abs_accel_run":3.21,"abs_accel_window":1.0}]}"#;
+    a.update(Action::Processes(vec![
+        proc("sim", "exited 0", summary),
+        proc("rsu", "running", ""),
+    ]));
+    let head = screen(&a, 160, 40).lines().next().unwrap().to_owned();
+    assert!(
+        head.contains("sim exited 0: the run is over: car1 1 stops, 0 red, ∫|a|dt 3.21"),
+        "{head}"
+    );
+    // Another node ending says its own last words; staying ended says
+    // nothing new.
+    a.update(Action::Processes(vec![
+        proc("sim", "exited 0", summary),
+        proc("rsu", "killed", "lost the master"),
+    ]));
+    assert_eq!(a.ended.as_deref(), Some("rsu killed: lost the master"));
+    a.ended = None;
+    a.update(Action::Processes(vec![
+        proc("sim", "exited 0", summary),
+        proc("rsu", "killed", "lost the master"),
+    ]));
+    assert_eq!(a.ended, None);
+}

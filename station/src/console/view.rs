@@ -177,19 +177,29 @@ impl App {
             Constraint::Length(1),
         ])
         .areas(area);
-        frame.render_widget(
-            Paragraph::new(Line::from(vec![
-                Span::styled(
-                    " intersection-station ",
-                    Style::new().add_modifier(Modifier::BOLD),
-                ),
-                Span::raw(format!(
-                    "scenario {}  t = {:.1} s",
-                    self.scenario, self.now_s
-                )),
-            ])),
-            title,
-        );
+        let mut header = vec![
+            Span::styled(
+                " intersection-station ",
+                Style::new().add_modifier(Modifier::BOLD),
+            ),
+            Span::raw(format!(
+                "scenario {}  t = {:.1} s",
+                self.scenario, self.now_s
+            )),
+        ];
+        if let Some(k) = self.speed_factor {
+            header.push(Span::raw(match self.sim_t_s {
+                Some(t) => format!("  sim {t:.1} s at {k}×"),
+                None => format!("  sim at {k}×"),
+            }));
+        }
+        if let Some(e) = &self.ended {
+            header.push(Span::styled(
+                format!("  {e}"),
+                Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
+            ));
+        }
+        frame.render_widget(Paragraph::new(Line::from(header)), title);
         // Wide: the map, the time-space diagram and the light side by
         // side; narrow: `t` switches the first panel.
         if area.width >= 110 {

@@ -5,6 +5,34 @@ fn builtin(name: &str) -> Launch {
 }
 
 #[test]
+fn an_endless_lot_drives_laps_without_end_or_time_limit() {
+    let programs = Programs::BinDir("/bin".into());
+    let sim_args = |l: &Launch| {
+        l.processes(&programs, &SessionFiles::default())
+            .into_iter()
+            .find(|p| p.name == "sim")
+            .expect("a simulator")
+            .args
+    };
+    let mut l = builtin("sim-crosswalk");
+    let two = sim_args(&l);
+    assert!(two.windows(2).any(|w| w == ["--laps", "2"]), "{two:?}");
+    assert!(!two.iter().any(|a| a.starts_with("--max-s")), "{two:?}");
+    l.endless();
+    let endless = sim_args(&l);
+    assert!(
+        endless.windows(2).any(|w| w == ["--laps", "0"]),
+        "{endless:?}"
+    );
+    assert!(endless.contains(&"--max-s=inf".to_owned()), "{endless:?}");
+    // The simulator takes them.
+    let mut argv = vec!["sim".to_owned()];
+    argv.extend(endless);
+    let parsed = <vehicle::node::sim::Args as clap::Parser>::try_parse_from(argv).expect("parses");
+    assert!(parsed.max_s.is_infinite() && parsed.laps == 0.0);
+}
+
+#[test]
 fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
     let l = builtin("sim-crosswalk");
     let programs = Programs::BinDir("/bin".into());
@@ -198,7 +226,7 @@ fn broken_launch_files_fail_at_load_with_file_field_and_value() {
             "speed_factor: 0",
             "sim.speed_factor: 0 is not in (0, 1000]",
         ),
-        ("laps: 2", "laps: -1", "sim.laps: -1 is not in (0, 2000]"),
+        ("laps: 2", "laps: -1", "sim.laps: -1 is not in [0, 2000]"),
         (
             "driver: glide }\nrestart",
             "driver: glide, host: \"-oProxyCommand=x\" }\nrestart",

@@ -102,8 +102,59 @@ fn speed_of(screen: &str, car: &str) -> Option<f64> {
         .and_then(|v| v.parse().ok())
 }
 
+/// Record car1's lane for 8 s (80 s of the lot's time) in the console of
+/// `session`, journaled in `lanes`: the waypoints keep their ~3 m.
+fn record_at_ten_times(session: &str, lanes: &std::path::Path) {
+    tmux(&["send-keys", "-t", session, "r"]);
+    wait_for(
+        session,
+        "the lane name asked",
+        Duration::from_secs(10),
+        |s| s.contains("lane name for car1: northbound_"),
+    );
+    tmux(&["send-keys", "-t", session, "Enter"]);
+    std::thread::sleep(Duration::from_secs(8));
+    tmux(&["send-keys", "-t", session, "r"]);
+    let journal = std::fs::read_to_string(lanes.join("northbound.journal"))
+        .expect("the recording's journal, in --journal-dir");
+    let fixes: Vec<waypoints::LatLon> = journal
+        .lines()
+        .filter_map(|l| {
+            let mut w = l.strip_prefix("P ")?.split_whitespace();
+            Some(waypoints::LatLon::new(
+                w.next()?.parse().ok()?,
+                w.next()?.parse().ok()?,
+            ))
+        })
+        .collect();
+    let mut gaps: Vec<f64> = fixes
+        .windows(2)
+        .map(|w| waypoints::haversine_m(w[0], w[1]))
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    assert!(
+        gaps.len() >= 10,
+        "{} waypoints in 40 s of driving",
+        fixes.len()
+    );
+    let (median, max) = (gaps[gaps.len() / 2], gaps[gaps.len() - 1]);
+    eprintln!(
+        "recorded at 10×: {} waypoints, spacing median {median:.2} m, max {max:.2} m",
+        fixes.len()
+    );
+    assert!(
+        // A fix every 0.1 s of the lot's time at under 2.3 m/s: a waypoint
+        // at most 3.23 m after the last, unless fixes are lost or refused.
+        (2.9..=3.25).contains(&median) && max <= 3.5,
+        "spacing at 10×: median {median:.2} m, max {max:.2} m (want ~3 m): {gaps:?}"
+    );
+}
+
 /// A new user's first command: `station`, from a folder that is not the
-/// checkout (the scenario and the nodes are inside the binary).
+/// checkout (the scenario and the nodes are inside the binary), with one
+/// of the console's options. The demo runs on past its old two laps (70 s
+/// at 10×), its header shows the simulated clock, and a lane recorded at
+/// 10× keeps its ~3 m spacing.
 #[test]
 fn station_with_no_arguments_opens_the_simulated_lot_from_anywhere() {
     let _serial = SERIAL
@@ -114,18 +165,45 @@ fn station_with_no_arguments_opens_the_simulated_lot_from_anywhere() {
     let session = format!("bare{port}");
     let dir = crate::scratch("console-bare");
     assert!(!dir.starts_with(env!("CARGO_MANIFEST_DIR")));
-    if start_station(&session, &uri, &dir, (80, 24), "").is_none() {
+    std::fs::create_dir_all(dir.join("lanes")).unwrap();
+    let started = Instant::now();
+    if start_station(&session, &uri, &dir, (120, 40), "--journal-dir lanes").is_none() {
         return;
     }
     let screen = wait_for(&session, "both cars moving", Duration::from_secs(40), |s| {
         speed_of(s, "car1").is_some_and(|v| v > 0.3) && speed_of(s, "car2").is_some_and(|v| v > 0.3)
     });
     assert!(screen.contains("sim-crosswalk (campus-lot)"), "{screen}");
+    wait_for(
+        &session,
+        "the simulated clock",
+        Duration::from_secs(10),
+        |s| s.lines().next().is_some_and(|h| h.contains(" s at 10×")),
+    );
     // Its children are `station node ...` of the same binary.
     let children = crate::left_behind(&uri);
     assert!(
         children.iter().any(|c| c.contains("node rsu")),
         "{children:?}"
+    );
+    record_at_ten_times(&session, &dir.join("lanes"));
+    // Past the two laps the old demo stopped after: still moving, nothing
+    // ended.
+    while started.elapsed() < Duration::from_secs(70) {
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    let screen = wait_for(
+        &session,
+        "the cars still moving after 70 s",
+        Duration::from_secs(20),
+        |s| {
+            speed_of(s, "car1").is_some_and(|v| v > 0.3)
+                || speed_of(s, "car2").is_some_and(|v| v > 0.3)
+        },
+    );
+    assert!(
+        !screen.lines().next().unwrap_or_default().contains("exited"),
+        "{screen}"
     );
     // SIGTERM quits as q does: children stopped, the bag finished.
     let pid = tmux(&["display-message", "-p", "-t", &session, "#{pane_pid}"])

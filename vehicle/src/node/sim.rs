@@ -40,7 +40,7 @@ pub struct Args {
     /// Laps each car drives before the run ends (0: run until killed).
     #[arg(long, default_value_t = 2.0)]
     pub laps: f64,
-    /// Give up after this much simulated time, s.
+    /// Give up after this much simulated time, s (`inf`: never).
     #[arg(long, default_value_t = 600.0)]
     pub max_s: f64,
     /// Wait this long (wall) for every car's node and the RSU to connect.
@@ -250,9 +250,10 @@ fn check(a: &Args) -> Result<()> {
     if a.dt_ms == 0 || a.dt_ms > 1000 {
         return Err(anyhow!("--dt-ms {}: expected 1..=1000", a.dt_ms));
     }
-    if !(a.max_s.is_finite() && a.max_s > 0.0) {
+    // `inf`: no limit (laps without end, until stopped).
+    if a.max_s.is_nan() || a.max_s <= 0.0 {
         return Err(anyhow!(
-            "--max-s {}: expected seconds, more than 0",
+            "--max-s {}: expected seconds, more than 0 (inf: no limit)",
             a.max_s
         ));
     }
