@@ -145,30 +145,6 @@ impl Process {
             .any(|w| self.state.starts_with(w))
     }
 
-    /// What the header says when it ends: its name, how, and its last
-    /// line (the simulator's summary as each car's figures).
-    #[must_use]
-    pub fn ended_notice(&self) -> String {
-        let said = match serde_json::from_str::<vehicle::plant::RunSummary>(&self.last_line) {
-            Ok(run) => {
-                let cars: Vec<String> = run
-                    .cars
-                    .iter()
-                    .map(|c| {
-                        format!(
-                            "{} {} stops, {} red, ∫|a|dt {:.2}",
-                            c.name, c.stops, c.red_light_violations, c.abs_accel_run
-                        )
-                    })
-                    .collect();
-                format!("the run is over: {}", cars.join("; "))
-            }
-            Err(_) if self.last_line.is_empty() => "no output".to_owned(),
-            Err(_) => self.last_line.clone(),
-        };
-        format!("{} {}: {said}", self.name, self.state)
-    }
-
     /// It ended or is being restarted: the console highlights it.
     #[must_use]
     pub fn trouble(&self) -> bool {
@@ -428,6 +404,39 @@ pub struct App {
 }
 
 impl App {
+    /// What the header says when `p` ends: its name, how, and its last
+    /// words: the simulator's summary (the last one in its log) as each
+    /// car's figures, or its last line.
+    #[must_use]
+    pub fn ended_notice(&self, p: &Process) -> String {
+        let summary = self
+            .logs
+            .get(&p.name)
+            .into_iter()
+            .flatten()
+            .rev()
+            .chain(std::iter::once(&p.last_line))
+            .find_map(|l| serde_json::from_str::<vehicle::plant::RunSummary>(l).ok());
+        let said = match summary {
+            Some(run) => {
+                let cars: Vec<String> = run
+                    .cars
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "{} {} stops, {} red, ∫|a|dt {:.2}",
+                            c.name, c.stops, c.red_light_violations, c.abs_accel_run
+                        )
+                    })
+                    .collect();
+                format!("the run is over: {}", cars.join("; "))
+            }
+            None if p.last_line.is_empty() => "no output".to_owned(),
+            None => p.last_line.clone(),
+        };
+        format!("{} {}: {said}", p.name, p.state)
+    }
+
     /// A console for a course and a plan.
     #[must_use]
     pub fn new(scenario: &str, route: &waypoints::Route, plan: &PlanConfig) -> Self {
@@ -539,17 +548,24 @@ impl App {
                 for now in &p {
                     let was = self.processes.iter().find(|q| q.name == now.name);
                     if now.ended() && !was.is_some_and(Process::ended) {
-                        self.ended = Some(now.ended_notice());
+                        self.ended = Some(self.ended_notice(now));
                     }
                 }
                 self.processes = p;
             }
             Action::SimClock(t) => self.sim_t_s = Some(t),
             Action::ProcessLine { name, line } => {
-                let log = self.logs.entry(name).or_default();
+                let summary = line.starts_with('{');
+                let log = self.logs.entry(name.clone()).or_default();
                 log.push_back(line);
                 while log.len() > LOG_LINES {
                     log.pop_front();
+                }
+                // A summary that comes after its process's end is said too.
+                if let Some(p) = self.processes.iter().find(|p| p.name == name && p.ended()) {
+                    if summary {
+                        self.ended = Some(self.ended_notice(p));
+                    }
                 }
             }
             Action::ToggleView => {

@@ -563,3 +563,87 @@ fn at_80x24_every_child_shows_and_a_process_log_opens() {
     let left = left_behind(&uri);
     assert!(left.is_empty(), "left running: {left:?}");
 }
+
+/// However the console ends (q, SIGTERM, its terminal closed, kill -9),
+/// and even after the simulator (the embedded master's host) has ended,
+/// every process it started is gone within 2 s.
+#[test]
+fn every_process_ends_with_the_console_however_it_ends_after_the_sim_has() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let dir = crate::scratch("console-ends");
+    let scenario = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sim-crosswalk.yaml"),
+    )
+    .unwrap()
+    .replace("laps: 2", "laps: 0.2");
+    let launch = dir.join("short.yaml");
+    std::fs::write(&launch, scenario).unwrap();
+    for how in ["q", "TERM", "HUP", "KILL"] {
+        let port = system_tests::free_port();
+        let uri = format!("http://127.0.0.1:{port}/");
+        let session = format!("end{how}{port}");
+        let args = format!("console {} --no-bag", launch.display());
+        if start_station(&session, &uri, &dir, (160, 40), &args).is_none() {
+            return;
+        }
+        wait_for(
+            &session,
+            "the simulator's end said",
+            Duration::from_secs(60),
+            |s| {
+                s.lines()
+                    .next()
+                    .is_some_and(|h| h.contains("sim exited 0: the run is over"))
+            },
+        );
+        assert!(
+            !left_behind(&uri).is_empty(),
+            "{how}: the rsu and the cars still run after the sim"
+        );
+        let pid = tmux(&["display-message", "-p", "-t", &session, "#{pane_pid}"])
+            .trim()
+            .to_owned();
+        match how {
+            "q" => tmux(&["send-keys", "-t", &session, "q"]),
+            // Closing the terminal: the pane's pty goes, the console gets SIGHUP.
+            "HUP" => tmux(&["kill-session", "-t", &session]),
+            signal => {
+                Command::new("kill")
+                    .args([format!("-{signal}"), pid.clone()])
+                    .status()
+                    .unwrap();
+                String::new()
+            }
+        };
+        // The console itself ends...
+        let start = Instant::now();
+        while std::path::Path::new(&format!("/proc/{pid}/stat")).exists()
+            && !std::fs::read_to_string(format!("/proc/{pid}/stat"))
+                .unwrap_or_default()
+                .rsplit_once(')')
+                .is_some_and(|(_, r)| r.trim_start().starts_with('Z'))
+        {
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "{how}: the console did not end"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        // ...and within 2 s nothing it started is left.
+        let ended = Instant::now();
+        let mut left = left_behind(&uri);
+        while !left.is_empty() && ended.elapsed() < Duration::from_secs(2) {
+            std::thread::sleep(Duration::from_millis(100));
+            left = left_behind(&uri);
+        }
+        let _ = Command::new("tmux")
+            .args(["kill-session", "-t", &session])
+            .status();
+        assert!(
+            left.is_empty(),
+            "{how}: left running 2 s after the console ended: {left:?}"
+        );
+    }
+}
