@@ -36,6 +36,13 @@ pub fn analyze_bag(file: &Path, plots: Option<&Path>) -> Result<String> {
     let bytes = std::fs::read(file).with_context(|| format!("{shown}: cannot read"))?;
     let bag = crate::bag::read(&bytes).with_context(|| format!("{shown}: not a readable bag"))?;
     let session = crate::session::Session::from_bag(&bag, &shown)?;
+    // A car's odometry mostly out of order, or too short: no figures.
+    for c in &session.cars {
+        let t: Vec<f64> = c.samples.iter().map(|s| s.t_s).collect();
+        if let Some(why) = vehicle::drives::unusable(&t, c.dropped) {
+            bail!("{shown}: car {}: no figures from it: {why}", c.name);
+        }
+    }
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -169,4 +176,87 @@ fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {
          the window is 35–65 s after the car starts rolling."
     );
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Cursor;
+
+    use ros_glue::msg::nav_msgs::Odometry;
+    use ros_glue::msg::std_msgs;
+    use rosrust::RosMsg as _;
+
+    use crate::bag::{Connection, Time, Writer};
+
+    /// A session's bag: the lot's course and car1's odometry at 10 Hz for
+    /// `seconds`, driving its lane at 2 m/s, stamped in the order `order`
+    /// gives (`k` → the stamp's index).
+    fn bag(seconds: u32, order: impl Fn(u32) -> u32) -> std::path::PathBuf {
+        let lot = waypoints::builtin::campus_lot();
+        let route = waypoints::Route::new(&lot).unwrap();
+        let lane = route.lane("northbound").unwrap();
+        let mut w = Writer::new(Cursor::new(Vec::new())).unwrap();
+        let course = w.connect(Connection::of::<std_msgs::String>(
+            crate::session_bag::COURSE_TOPIC,
+            true,
+        ));
+        let odom = w.connect(Connection::of::<Odometry>("/car1/odom", false));
+        let mut b = Vec::new();
+        std_msgs::String {
+            data: waypoints::yaml::course_to_string(&lot).unwrap(),
+        }
+        .encode(&mut b)
+        .unwrap();
+        w.write(course, Time::from_secs_f64(1.0), &b).unwrap();
+        let n = seconds * 10;
+        for k in 0..n {
+            let i = order(k) % n;
+            let t = 1.0 + f64::from(i) / 10.0;
+            let (p, _) = lane.line.pose_at(2.0 * f64::from(i) / 10.0);
+            let mut o = Odometry::default();
+            o.header.stamp = rosrust::Time::from_nanos((t * 1e9) as i64);
+            o.pose.pose.position.x = p.east_m;
+            o.pose.pose.position.y = p.north_m;
+            o.twist.twist.linear.x = 2.0;
+            let mut bytes = Vec::new();
+            o.encode(&mut bytes).unwrap();
+            w.write(odom, Time::from_secs_f64(1.0 + f64::from(k) / 10.0), &bytes)
+                .unwrap();
+        }
+        let path = std::env::temp_dir().join(format!(
+            "analyze-{}-{seconds}-{}.bag",
+            std::process::id(),
+            order(1)
+        ));
+        std::fs::write(&path, w.finish().unwrap().into_inner()).unwrap();
+        path
+    }
+
+    #[test]
+    fn a_bag_mostly_out_of_order_or_too_short_gives_no_figures() {
+        let good = bag(30, |k| k);
+        let table = super::analyze_bag(&good, None).expect("an ordered 30 s bag");
+        assert!(table.contains("car1"), "{table}");
+        // Stamps shuffled (a stride through them): most go backwards.
+        let shuffled = bag(30, |k| k * 7);
+        let err = super::analyze_bag(&shuffled, None).unwrap_err().to_string();
+        assert!(
+            err.contains("car car1: no figures from it:")
+                && err.contains("were dropped (more than a fifth"),
+            "{err}"
+        );
+        assert!(
+            err.contains(&shuffled.display().to_string()),
+            "names the file: {err}"
+        );
+        let short = bag(5, |k| k);
+        let err = super::analyze_bag(&short, None).unwrap_err().to_string();
+        assert!(
+            err.contains("under the 10 s a drive's figures need"),
+            "{err}"
+        );
+        for p in [good, shuffled, short] {
+            let _ = std::fs::remove_file(p);
+        }
+    }
 }

@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use waypoints::record::{Mark, Outcome, Recorder, RecorderConfig};
 use waypoints::LatLon;
 
@@ -230,6 +230,18 @@ impl Session {
 /// and remove the journal.
 pub fn replay(r: &Replay<'_>) -> Result<String> {
     let fixes = read_fixes(r.fixes)?;
+    // The rule `analyze` keeps for a drive: fixes mostly out of order (or
+    // without a time), or too few seconds of them, make no lane; nothing
+    // is journaled then.
+    let mut kept: Vec<f64> = Vec::with_capacity(fixes.len());
+    for &(t, _) in &fixes {
+        if t.is_finite() && kept.last().is_none_or(|last| t > *last) {
+            kept.push(t);
+        }
+    }
+    if let Some(why) = vehicle::drives::unusable(&kept, fixes.len() - kept.len()) {
+        bail!("{}: no lane from these fixes: {why}", r.fixes.display());
+    }
     let mut session = Session::new(r.lane, r.journal, r.spacing_m, r.begin_at_s, r.end_at_s)?;
     let start = Instant::now();
     let mut stdout = std::io::stdout().lock();

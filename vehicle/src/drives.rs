@@ -90,26 +90,35 @@ impl RawDrive {
     /// from what is left of such a file describe no drive.
     #[must_use]
     pub fn unusable(&self) -> Option<String> {
-        let dropped = self.dropped_not_after + self.dropped_jumps;
-        let total = dropped + self.t_s.len();
-        #[allow(clippy::cast_precision_loss)] // row counts
-        if dropped as f64 > MAX_DROPPED_SHARE * total as f64 {
-            return Some(format!(
-                "{dropped} of its {total} timed rows were dropped (more than a fifth: rows shuffled or times corrupted), {} kept",
-                self.t_s.len()
-            ));
-        }
-        let span = match (self.t_s.first(), self.t_s.last()) {
-            (Some(a), Some(b)) => b - a,
-            _ => 0.0,
-        };
-        (span < MIN_DRIVE_S).then(|| {
-            format!(
-                "{span:.1} s of samples ({} rows kept, {dropped} dropped): under the {MIN_DRIVE_S} s a drive's figures need",
-                self.t_s.len()
-            )
-        })
+        unusable(&self.t_s, self.dropped_not_after + self.dropped_jumps)
     }
+}
+
+/// Why no figures should come from samples at times `kept_t` (in order)
+/// when `dropped` more were refused, if none should: more than
+/// [`MAX_DROPPED_SHARE`] of them dropped (rows shuffled, times corrupted),
+/// or under [`MIN_DRIVE_S`] kept. The one rule for a drive CSV, a session
+/// bag's car and a replayed recording.
+#[must_use]
+pub fn unusable(kept_t: &[f64], dropped: usize) -> Option<String> {
+    let total = dropped + kept_t.len();
+    #[allow(clippy::cast_precision_loss)] // row counts
+    if dropped as f64 > MAX_DROPPED_SHARE * total as f64 {
+        return Some(format!(
+            "{dropped} of its {total} timed rows were dropped (more than a fifth: rows shuffled or times corrupted), {} kept",
+            kept_t.len()
+        ));
+    }
+    let span = match (kept_t.first(), kept_t.last()) {
+        (Some(a), Some(b)) => b - a,
+        _ => 0.0,
+    };
+    (span < MIN_DRIVE_S).then(|| {
+        format!(
+            "{span:.1} s of samples ({} rows kept, {dropped} dropped): under the {MIN_DRIVE_S} s a drive's figures need",
+            kept_t.len()
+        )
+    })
 }
 
 /// More than this share of a drive's rows dropped, and no figures come from

@@ -3,9 +3,11 @@
 //! A student works on copies of the exercises in a work folder
 //! (`lessons/work/` of the checkout, or `--dir`, or `STATION_LESSONS_DIR`).
 //! The folder is a small cargo package this module writes: one binary per
-//! lesson (`l01` ...), built against the project's crates with a target
-//! folder of its own (`target/lessons/`), so a one-line edit rebuilds one
-//! binary. Progress (attempts, passes, best scores, hints seen) is kept in
+//! lesson (`l01` ...), built against the project's crates in the target
+//! folder of the station's own build (the checkout's `target/`, with the
+//! station's profile and features: [`write_package`]), so the first run
+//! reuses what the station's build compiled and a one-line edit rebuilds
+//! one binary. Progress (attempts, passes, best scores, hints seen) is kept in
 //! `progress.json` beside the copies.
 //!
 //! `run N` compiles the copy and runs its tests; a driving lesson then runs
@@ -78,16 +80,20 @@ fn target_dir() -> PathBuf {
 const RELEASE: bool = !cfg!(debug_assertions);
 const PROFILE_DIR: &str = if RELEASE { "release" } else { "debug" };
 
-/// The `[profile.*]` tables of the checkout's `Cargo.toml`, as they are:
-/// a dependency built with the same profile, features and lock has the
-/// same hash, so the lesson build finds it built.
+/// The `[profile.*]` tables of the checkout's `Cargo.toml`, as they are
+/// (less those of [`REBUILT`]): a registry crate built with the same
+/// profile, features and lock has the same hash, so the lesson build finds
+/// it built.
 fn workspace_profiles(manifest: &str) -> String {
     let mut out = String::new();
     let mut inside = false;
     for line in manifest.lines() {
         let t = line.trim_start();
         if t.starts_with('[') {
-            inside = t.starts_with("[profile.");
+            inside = t.starts_with("[profile.")
+                && !REBUILT
+                    .iter()
+                    .any(|(name, _)| t == format!("[profile.release.package.{name}]"));
         }
         if inside && !t.starts_with('#') {
             out.push_str(line);
@@ -96,6 +102,25 @@ fn workspace_profiles(manifest: &str) -> String {
     }
     out
 }
+
+/// The crates a lesson's release build compiles again whatever the
+/// station built: the project's own (cargo hashes a path crate by its
+/// path from the workspace's root, and the work folder is a workspace of
+/// its own) and those built on the patched XML-RPC crate. Each at the
+/// lowest optimisation that keeps the lessons quick: the simulator's
+/// crates run the scenarios, the others are only linked or send a few
+/// messages.
+const REBUILT: [(&str, u8); 9] = [
+    ("xml-rpc", 0),
+    ("rosrust", 0),
+    ("ros-core-rs", 0),
+    ("ros-glue", 0),
+    ("station", 0),
+    ("lessons", 1),
+    ("waypoints", 2),
+    ("rsu", 2),
+    ("vehicle", 2),
+];
 
 fn lesson(n: u8) -> Result<&'static Lesson> {
     lesson_by_number(n)
@@ -324,6 +349,13 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
         &std::fs::read_to_string(&workspace)
             .with_context(|| format!("reading {}", workspace.display()))?,
     );
+    let mut rebuilt = String::new();
+    for (crate_name, opt) in REBUILT {
+        let _ = write!(
+            rebuilt,
+            "[profile.release.package.{crate_name}]\nopt-level = {opt}\ndebug = false\n\n"
+        );
+    }
     // `station` is a dependency only so that cargo resolves every shared
     // crate with the station's features (and so finds them built); an
     // exercise may not name it (`lessons::verdict`).
@@ -339,6 +371,7 @@ fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<(
          # unoptimised and checked in either.\n\
          {profiles}\n\
          [profile.release.package.{name}]\nopt-level = 0\ndebug = \"line-tables-only\"\ndebug-assertions = true\noverflow-checks = true\n\n\
+         {rebuilt}\
          [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\n",
         path("waypoints"),
         path("rsu"),

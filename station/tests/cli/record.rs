@@ -368,3 +368,57 @@ fn replay_says_which_fixes_it_skipped_and_why() {
         "{stdout}"
     );
 }
+
+/// The rule `analyze` keeps: fixes mostly out of order, or under 10 s of
+/// them, make no lane; the command says why, naming the file and the
+/// counts, and journals nothing.
+#[test]
+fn replay_refuses_fixes_mostly_out_of_order_or_too_short() {
+    let dir = scratch("replay-refused");
+    let frame = waypoints::LocalFrame::new(waypoints::LatLon::new(42.472, -83.25));
+    let write = |name: &str, times: &[f64]| {
+        let mut text = String::from("t_s,lat,lon\n");
+        for (k, t) in times.iter().enumerate() {
+            let p = frame.to_geo(waypoints::Enu::new(f64::from(k as u32) * 0.5, 0.0));
+            let _ = writeln!(text, "{t},{},{}", p.lat_deg, p.lon_deg);
+        }
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    // 300 fixes over 30 s with their times in a stride order.
+    let shuffled: Vec<f64> = (0..300u32)
+        .map(|k| f64::from((k * 7) % 300) / 10.0)
+        .collect();
+    let short: Vec<f64> = (0..50u32).map(|k| f64::from(k) / 10.0).collect();
+    for (name, times, says) in [
+        (
+            "shuffled.csv",
+            shuffled,
+            "timed rows were dropped (more than a fifth",
+        ),
+        ("short.csv", short, "under the 10 s"),
+    ] {
+        let fixes = write(name, &times);
+        let journal = dir.join(format!("{name}.journal"));
+        let (ok, _, err) = station(&[
+            "record",
+            "replay",
+            "--lane",
+            "north",
+            "--fixes",
+            fixes.to_str().unwrap(),
+            "--journal",
+            journal.to_str().unwrap(),
+            "--out",
+            dir.join(format!("{name}.yaml")).to_str().unwrap(),
+        ]);
+        assert!(!ok, "{name}: refused");
+        assert!(
+            err.contains(&format!("{}: no lane from these fixes", fixes.display()))
+                && err.contains(says),
+            "{name}: {err}"
+        );
+        assert!(!journal.exists(), "{name}: nothing journaled");
+    }
+}

@@ -205,3 +205,136 @@ fn heading_ids_are_mdbooks() {
     assert_eq!(heading_id(" 3. Record a lane"), "3-record-a-lane");
     assert_eq!(heading_id("V2X, RSU, SPaT"), "v2x-rsu-spat");
 }
+
+/// The prose of a chapter: paragraphs outside code blocks, SVG, tables,
+/// headings and includes, with code spans as one word and links as their
+/// text.
+fn prose(md: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut in_code = false;
+    let mut in_svg = false;
+    let mut para = String::new();
+    let mut flush = |para: &mut String| {
+        if !para.trim().is_empty() {
+            out.push(std::mem::take(para));
+        }
+        para.clear();
+    };
+    for line in md.lines() {
+        let t = line.trim_start();
+        if t.starts_with("```") {
+            in_code = !in_code;
+            flush(&mut para);
+            continue;
+        }
+        if t.starts_with("<svg") {
+            in_svg = true;
+        }
+        if in_code || in_svg {
+            if t.contains("</svg>") {
+                in_svg = false;
+            }
+            continue;
+        }
+        if t.is_empty()
+            || t.starts_with('-')
+            || t.starts_with("* ")
+            || t.chars().next().is_some_and(|c| c.is_ascii_digit())
+                && t.contains(". ")
+                && t.split(". ")
+                    .next()
+                    .is_some_and(|n| n.chars().all(|c| c.is_ascii_digit()))
+        {
+            // A blank line or a list item starts a new run of prose.
+            flush(&mut para);
+        }
+        if t.is_empty() || t.starts_with('|') || t.starts_with('#') || t.starts_with("{{") {
+            continue;
+        }
+        para.push(' ');
+        para.push_str(t);
+    }
+    flush(&mut para);
+    out
+}
+
+/// A sentence's words, a code span or a link's target counted as one.
+fn words(sentence: &str) -> usize {
+    let mut n = 0;
+    let mut in_tick = false;
+    let mut word = false;
+    for c in sentence.chars() {
+        if c == '`' {
+            in_tick = !in_tick;
+            if in_tick {
+                n += 1;
+                word = true;
+            }
+            continue;
+        }
+        if in_tick {
+            continue;
+        }
+        if c.is_whitespace() {
+            word = false;
+        } else if !word {
+            word = true;
+            n += 1;
+        }
+    }
+    n
+}
+
+#[test]
+fn every_sentence_is_under_forty_words() {
+    let mut long = Vec::new();
+    for ch in chapters() {
+        let md = std::fs::read_to_string(&ch).expect("a chapter");
+        for para in prose(&md) {
+            // Links count as their text.
+            let para = para
+                .split("](")
+                .enumerate()
+                .map(|(i, part)| {
+                    if i == 0 {
+                        part.to_owned()
+                    } else {
+                        part.split_once(')')
+                            .map_or(part.to_owned(), |(_, rest)| format!("]{rest}"))
+                    }
+                })
+                .collect::<String>();
+            let mut sentence = String::new();
+            let chars: Vec<char> = para.chars().collect();
+            for (i, c) in chars.iter().enumerate() {
+                sentence.push(*c);
+                let next = chars.get(i + 1).copied().unwrap_or(' ');
+                if matches!(c, '.' | '!' | '?') && next.is_whitespace() {
+                    if words(&sentence) > 40 {
+                        long.push(format!(
+                            "{}: {} words: {}",
+                            ch.strip_prefix(src()).unwrap_or(&ch).display(),
+                            words(&sentence),
+                            sentence.trim()
+                        ));
+                    }
+                    sentence.clear();
+                }
+            }
+            if words(&sentence) > 40 {
+                long.push(format!(
+                    "{}: {} words: {}",
+                    ch.strip_prefix(src()).unwrap_or(&ch).display(),
+                    words(&sentence),
+                    sentence.trim()
+                ));
+            }
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "{} sentences over 40 words; split them:\n{}",
+        long.len(),
+        long.join("\n")
+    );
+}
