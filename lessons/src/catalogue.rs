@@ -454,7 +454,7 @@ mod tests {
             let (h, m) = said.split_once(" h").expect("a day's total, `3 h 15`");
             let said_min =
                 h.trim().parse::<u32>().unwrap() * 60 + m.trim().parse::<u32>().unwrap_or(0);
-            let list = rest.split([';', ',']).next().unwrap_or_default();
+            let list = rest.split([';', ',', '.']).next().unwrap_or_default();
             let mut numbers = Vec::new();
             for part in list.split(" and ") {
                 let part = part.trim();

@@ -366,19 +366,44 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
 }
 
 /// Every scenario with the student's driver, the paper rule and glide.
+/// The runs are independent: they go on as many threads as there are
+/// runs (a one-line edit's verdict waits for the slowest, not the sum),
+/// and each is the same as it would be alone.
 #[must_use]
 pub fn compare(scenarios: &[Scenario], student: MakeDriver<'_>) -> Vec<ScenarioScore> {
-    scenarios
+    let jobs: Vec<Vec<(&'static str, Driver)>> = scenarios
         .iter()
-        .map(|s| ScenarioScore {
-            scenario: s.clone(),
-            runs: vec![
-                drive(s, "yours", student()),
-                drive(s, "paper", Driver::new(DriverKind::Paper, 1)),
-                drive(s, "glide", Driver::new(DriverKind::Glide, 1)),
-            ],
+        .map(|_| {
+            vec![
+                ("yours", student()),
+                ("paper", Driver::new(DriverKind::Paper, 1)),
+                ("glide", Driver::new(DriverKind::Glide, 1)),
+            ]
         })
-        .collect()
+        .collect();
+    std::thread::scope(|scope| {
+        let running: Vec<Vec<_>> = scenarios
+            .iter()
+            .zip(jobs)
+            .map(|(s, drivers)| {
+                drivers
+                    .into_iter()
+                    .map(|(name, d)| scope.spawn(move || drive(s, name, d)))
+                    .collect()
+            })
+            .collect();
+        scenarios
+            .iter()
+            .zip(running)
+            .map(|(s, runs)| ScenarioScore {
+                scenario: s.clone(),
+                runs: runs
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                    .collect(),
+            })
+            .collect()
+    })
 }
 
 // ANCHOR: paper_driver

@@ -1,6 +1,7 @@
 //! `lesson_feedback`: a bench command. How long a student waits for
 //! `station lesson run N` after a one-line edit (target: a driving
-//! lesson's score in under 5 s on this 2-core machine).
+//! lesson's score in under 2 s, a unit lesson's under 1 s, on this 2-core
+//! machine).
 //!
 //! For each lesson measured it puts the instructor's solution into a fresh
 //! work folder, runs it once (the first build of the folder's binaries),
@@ -18,7 +19,7 @@ use lessons::catalogue::{lesson_by_number, Kind};
 
 /// The lessons measured: the three driving ones, and a unit lesson to
 /// show what the build alone costs.
-const MEASURED: [u8; 4] = [1, 8, 9, 10];
+const MEASURED: [u8; 4] = [1, 10, 11, 12];
 
 fn run(station: &Path, dir: &Path, n: u8) -> Result<f64, String> {
     let start = Instant::now();
