@@ -10,3 +10,8 @@ course: builtin:campus-lot
 light: { mode: crosswalk, green_s: 25, red_s: 25 }
 vehicles: []
 restart: { on_failure: true, max_restarts: 10 }
+# Its SPaT is signed: on the first start the station makes a key pair in
+# real-lot-keys/ of the folder it runs in (the secret 0600); each car's node
+# takes the public key: --spat-pubkey real-lot-keys/spat.pub (copy the file
+# to the car). `security: { keys_dir: DIR }` keeps it elsewhere;
+# `security: { allow_unsigned: true }` runs the lot unsigned.

@@ -23,12 +23,15 @@ const TICK: Duration = Duration::from_millis(100);
 
 /// The launch: a built-in scenario is the demo, which runs until the
 /// operator quits (a launch file says for itself how many laps).
-fn for_the_console(scenario: &str) -> Result<Launch> {
+/// The real lot signs: its key pair is made on the first start (what was
+/// made is said on screen).
+fn for_the_console(scenario: &str) -> Result<(Launch, Option<String>)> {
     let mut launch = Launch::load(scenario)?;
     if launch.source.starts_with("builtin:") {
         launch.endless();
     }
-    Ok(launch)
+    let made = launch.ensure_keys()?;
+    Ok((launch, made))
 }
 
 /// Run the console until the operator quits; everything started is
@@ -46,7 +49,7 @@ pub fn console(
             "--spacing-m {spacing_m}: expected metres in (0, 50]"
         ));
     }
-    let launch = for_the_console(scenario)?;
+    let (launch, keys_made) = for_the_console(scenario)?;
     if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(anyhow!(
             "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
@@ -112,14 +115,12 @@ pub fn console(
     if let Some(found) = find_journal(journal_dir) {
         let _ = tx.send(Action::JournalFound(found.display().to_string()));
     }
-    match (&link, &bag) {
-        (Err(e), _) => app.message = Some(format!("no ROS link: {e:#}")),
-        (Ok(_), Some(Ok(b))) => {
-            app.message = Some(format!("recording the session to {}", b.path().display()));
-        }
-        (Ok(_), Some(Err(e))) => app.message = Some(format!("no bag: {e:#}")),
-        (Ok(_), None) => {}
-    }
+    app.message = keys_made.or_else(|| match (&link, &bag) {
+        (Err(e), _) => Some(format!("no ROS link: {e:#}")),
+        (Ok(_), Some(Ok(b))) => Some(format!("recording the session to {}", b.path().display())),
+        (Ok(_), Some(Err(e))) => Some(format!("no bag: {e:#}")),
+        (Ok(_), None) => None,
+    });
 
     let mut terminal = match ratatui::try_init() {
         Ok(t) => t,

@@ -229,12 +229,24 @@ pub struct LaunchFile {
     pub operators: Vec<String>,
 }
 
-/// The SPaT key pair of a session.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// The SPaT key pair of a session. A launch of the real lot (no `sim:`)
+/// signs whatever it says: with the pair it names, or with one the station
+/// makes on first start in `keys_dir` (default: `<name>-keys/` beside the
+/// launch file, or in the current folder for a built-in launch). Only
+/// `allow_unsigned: true` runs the lot unsigned.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Security {
-    pub spat_key: PathBuf,
-    pub spat_pubkey: PathBuf,
+    #[serde(default)]
+    pub spat_key: Option<PathBuf>,
+    #[serde(default)]
+    pub spat_pubkey: Option<PathBuf>,
+    /// Where the station keeps the pair it makes.
+    #[serde(default)]
+    pub keys_dir: Option<PathBuf>,
+    /// Run the real lot unsigned (a forged SPaT then reaches its cars).
+    #[serde(default)]
+    pub allow_unsigned: bool,
 }
 
 /// A checked launch file with its course, loaded once.
@@ -251,16 +263,15 @@ pub struct Launch {
     pub plan: PlanConfig,
     /// The SPaT key files (secret, public), resolved and checked.
     pub keys: Option<(PathBuf, PathBuf)>,
+    /// A lot launch with no key pair named: the folder its pair is made
+    /// in ([`Launch::ensure_keys`]) before anything starts.
+    pub keys_to_make: Option<PathBuf>,
 }
 
 /// The key pair: both readable, the secret private to its owner, and the
 /// public key the secret's own.
-fn check_keys(k: &Security, dir: Option<&Path>, source: &str) -> Result<(PathBuf, PathBuf)> {
-    let resolve = |p: &Path| match dir {
-        Some(d) if p.is_relative() => d.join(p),
-        _ => p.to_owned(),
-    };
-    let (secret, public) = (resolve(&k.spat_key), resolve(&k.spat_pubkey));
+fn check_keys(secret: &Path, public: &Path, source: &str) -> Result<(PathBuf, PathBuf)> {
+    let (secret, public) = (secret.to_owned(), public.to_owned());
     let key = rsu::auth::keyfile::load_secret(&secret)
         .map_err(|e| anyhow!("{source}: security.spat_key: {e}"))?;
     let public_key = rsu::auth::keyfile::load_public(&public)
@@ -277,11 +288,65 @@ fn check_keys(k: &Security, dir: Option<&Path>, source: &str) -> Result<(PathBuf
     Ok((secret, public))
 }
 
+/// A SPaT key pair's files: the secret and the public key.
+type KeyPair = (PathBuf, PathBuf);
+
+/// A launch's SPaT keys: the pair it names (checked), or for the real lot
+/// the folder a pair is to be made in; neither in a simulated lot without
+/// keys or with `allow_unsigned`.
+fn security(
+    file: &LaunchFile,
+    dir: Option<&Path>,
+    source: &str,
+) -> Result<(Option<KeyPair>, Option<PathBuf>)> {
+    let resolve = |p: &Path| match dir {
+        Some(d) if p.is_relative() => d.join(p),
+        _ => p.to_owned(),
+    };
+    let k = file.security.clone().unwrap_or_default();
+    match (&k.spat_key, &k.spat_pubkey) {
+        (Some(secret), Some(public)) => {
+            if k.allow_unsigned {
+                bail!("{source}: security.allow_unsigned: true with a key pair: the lot signs with it, or runs unsigned; leave one out");
+            }
+            Ok((
+                Some(check_keys(&resolve(secret), &resolve(public), source)?),
+                None,
+            ))
+        }
+        (Some(_), None) => {
+            bail!("{source}: security.spat_pubkey: missing (the cars' key, beside spat_key)")
+        }
+        (None, Some(_)) => {
+            bail!("{source}: security.spat_key: missing (the RSU's key, beside spat_pubkey)")
+        }
+        (None, None) if file.sim.is_some() || k.allow_unsigned => Ok((None, None)),
+        (None, None) => {
+            let folder = k.keys_dir.as_deref().map_or_else(
+                || {
+                    dir.unwrap_or_else(|| Path::new("."))
+                        .join(format!("{}-keys", file.name))
+                },
+                resolve,
+            );
+            Ok((None, Some(folder)))
+        }
+    }
+}
+
 /// Most laps a simulated session may ask for (a lap of the lot is a
 /// minute; this is more than a day).
 const MAX_LAPS: f64 = 2000.0;
 /// Most restarts a launch file may allow a child in a row.
 const MAX_RESTARTS: u32 = 1000;
+
+/// The key files of a folder of keys (`rsu keygen DIR`'s names).
+fn key_files(folder: &Path) -> (PathBuf, PathBuf) {
+    (
+        folder.join(rsu::auth::keyfile::SECRET_FILE),
+        folder.join(rsu::auth::keyfile::PUBLIC_FILE),
+    )
+}
 
 /// A ROS graph name's base: a letter, then letters, digits or `_`.
 fn ros_name_ok(s: &str) -> bool {
@@ -434,11 +499,7 @@ impl Launch {
             b.args().map_err(|e| anyhow!("{source}: {e:#}"))?;
         }
         check_vehicles(&file, &course, source)?;
-        let keys = file
-            .security
-            .as_ref()
-            .map(|k| check_keys(k, dir, source))
-            .transpose()?;
+        let (keys, keys_to_make) = security(&file, dir, source)?;
         for (i, o) in file.ssh_options.iter().enumerate() {
             if o.is_empty() || o.contains(['\n', '\r', '\0']) {
                 bail!("{source}: ssh_options[{i}]: {o:?} is not an ssh argument");
@@ -493,7 +554,43 @@ impl Launch {
             route,
             plan,
             keys,
+            keys_to_make,
         })
+    }
+
+    /// The key pair a lot launch signs with, made on its first start in
+    /// the folder it names (the secret 0600) and taken from there after;
+    /// what the operator should know about it (a new pair's key id and
+    /// where the cars' key is), if anything.
+    pub fn ensure_keys(&mut self) -> Result<Option<String>> {
+        let Some(folder) = self.keys_to_make.clone() else {
+            return Ok(None);
+        };
+        let (secret, public) = key_files(&folder);
+        let made = if !secret.exists() && !public.exists() {
+            let g = rsu::auth::keyfile::generate_into(&folder)
+                .map_err(|e| anyhow!("{}: making the SPaT key pair: {e}", self.source))?;
+            Some(format!(
+                "made the lot's SPaT key pair in {} (key id {}): each car needs {} (the same path, or --spat-pubkey)",
+                folder.display(),
+                g.key_id,
+                g.public.display()
+            ))
+        } else {
+            None
+        };
+        self.keys = Some(check_keys(&secret, &public, &self.source)?);
+        self.keys_to_make = None;
+        Ok(made)
+    }
+
+    /// The pair the nodes sign and verify with. A lot launch whose pair
+    /// was not made yet names where it will be: its nodes refuse to start
+    /// without it, never run unsigned.
+    fn signing_keys(&self) -> Option<KeyPair> {
+        self.keys
+            .clone()
+            .or_else(|| self.keys_to_make.as_deref().map(key_files))
     }
 
     /// A simulated lot that runs until stopped (the console's demo of a
@@ -549,6 +646,50 @@ impl Launch {
         args
     }
 
+    /// The RSU's arguments.
+    fn rsu_args(&self, files: &SessionFiles, keys: Option<&KeyPair>) -> Vec<String> {
+        let f = &self.file;
+        let embed = f.master == MasterMode::Embedded;
+        let sim_time = self.sim_time();
+        let mut rsu = vec![
+            "--course".into(),
+            self.course_arg.clone(),
+            "--mode".into(),
+            f.light.mode.to_string(),
+            // `=`: a value is never read as a flag.
+            format!("--green-s={}", f.light.green_s),
+            format!("--red-s={}", f.light.red_s),
+        ];
+        if f.sim.is_some() {
+            // The sim holds /clock at 1 s until every node is up.
+            rsu.extend(["--epoch-s".into(), "1".into()]);
+        } else if embed {
+            rsu.push("--embedded-master".into());
+        }
+        if sim_time {
+            rsu.push("--sim-time".into());
+        }
+        // Checked at load.
+        if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
+            rsu.extend(args);
+        }
+        if let Some((secret, _)) = keys {
+            rsu.extend(["--spat-key".into(), secret.display().to_string()]);
+        }
+        if let Some(state) = &files.rsu_state {
+            // A restarted RSU goes on with the cycle and the operator's edits.
+            rsu.extend(["--state".into(), state.display().to_string()]);
+        }
+        for h in &f.operators {
+            rsu.push(format!("--operator={h}"));
+        }
+        if f.sim.is_none() {
+            // On the lot, only the station's `~set_plan` edits the light.
+            rsu.push("--params-show-only".into());
+        }
+        rsu
+    }
+
     /// The processes, in start order (the one that may host the master
     /// first), writing the session's files to `files`.
     #[must_use]
@@ -572,7 +713,6 @@ impl Launch {
                 remote: None,
             }
         };
-        let embed = f.master == MasterMode::Embedded;
         let sim_time = self.sim_time();
         let mut out = Vec::new();
         if let Some(sim) = &f.sim {
@@ -581,42 +721,8 @@ impl Launch {
             s.restart.on_failure = false;
             out.push(s);
         }
-        let mut rsu = vec![
-            "--course".into(),
-            self.course_arg.clone(),
-            "--mode".into(),
-            f.light.mode.to_string(),
-            // `=`: a value is never read as a flag.
-            format!("--green-s={}", f.light.green_s),
-            format!("--red-s={}", f.light.red_s),
-        ];
-        if f.sim.is_some() {
-            // The sim holds /clock at 1 s until every node is up.
-            rsu.extend(["--epoch-s".into(), "1".into()]);
-        } else if embed {
-            rsu.push("--embedded-master".into());
-        }
-        if sim_time {
-            rsu.push("--sim-time".into());
-        }
-        // Checked at load.
-        if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
-            rsu.extend(args);
-        }
-        if let Some((secret, _)) = &self.keys {
-            rsu.extend(["--spat-key".into(), secret.display().to_string()]);
-        }
-        if let Some(state) = &files.rsu_state {
-            // A restarted RSU goes on with the cycle and the operator's edits.
-            rsu.extend(["--state".into(), state.display().to_string()]);
-        }
-        for h in &f.operators {
-            rsu.push(format!("--operator={h}"));
-        }
-        if f.sim.is_none() {
-            // On the lot, only the station's `~set_plan` edits the light.
-            rsu.push("--params-show-only".into());
-        }
+        let keys = self.signing_keys();
+        let rsu = self.rsu_args(files, keys.as_ref());
         out.push(spec("rsu", Node::Rsu, rsu));
         for v in f.vehicles.iter().filter(|v| v.start) {
             let mut args = vec![
@@ -633,7 +739,7 @@ impl Launch {
             if sim_time {
                 args.push("--sim-time".into());
             }
-            if let Some((_, public)) = &self.keys {
+            if let Some((_, public)) = &keys {
                 args.extend(["--spat-pubkey".into(), public.display().to_string()]);
             }
             let mut s = spec(&v.name, Node::Vehicle, args.clone());

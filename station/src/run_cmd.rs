@@ -43,7 +43,11 @@ pub fn run(
     if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
         return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
     }
-    let launch = Launch::load(scenario)?;
+    let mut launch = Launch::load(scenario)?;
+    // The real lot signs: its key pair, made on the first start.
+    if let Some(said) = launch.ensure_keys()? {
+        eprintln!("{said}");
+    }
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

@@ -448,3 +448,87 @@ fn on_the_lot_the_rsu_takes_orders_from_the_named_operators_only() {
         "lot.yaml: operators[0]: \"-oProxy\" is not a host name or address"
     );
 }
+
+#[test]
+fn a_lot_launch_signs_by_default_with_a_pair_made_on_first_start() {
+    let dir = std::env::temp_dir().join(format!("launch-lot-keys-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The real lot (no `sim:`), with a car whose node the station starts.
+    let lot = "name: lot-day\ncourse: builtin:campus-lot\nlight: { mode: crosswalk, green_s: 25, red_s: 25 }\nvehicles:\n  - { name: car1, lane: northbound, driver: glide }\n";
+    let file = dir.join("lot-day.yaml");
+    std::fs::write(&file, lot).unwrap();
+    let programs = Programs::BinDir("/bin".into());
+    let arg = |specs: &[crate::supervisor::Spec], name: &str, flag: &str| {
+        specs.iter().find(|s| s.name == name).and_then(|s| {
+            s.args
+                .windows(2)
+                .find(|w| w[0] == flag)
+                .map(|w| w[1].clone())
+        })
+    };
+    let mut l = Launch::load(&file.display().to_string()).unwrap();
+    let folder = dir.join("lot-day-keys");
+    assert_eq!(l.keys_to_make.as_deref(), Some(folder.as_path()));
+    // Before the pair exists, the nodes are still told where it will be:
+    // they fail to start rather than run unsigned.
+    let before = l.processes(&programs, &SessionFiles::default());
+    assert_eq!(
+        arg(&before, "rsu", "--spat-key"),
+        Some(folder.join("spat.key").display().to_string())
+    );
+    let said = l.ensure_keys().unwrap().expect("a new pair is said");
+    assert!(
+        said.contains("made the lot's SPaT key pair in") && said.contains("spat.pub"),
+        "{said}"
+    );
+    let mode = std::os::unix::fs::PermissionsExt::mode(
+        &std::fs::metadata(folder.join("spat.key"))
+            .unwrap()
+            .permissions(),
+    );
+    assert_eq!(mode & 0o777, 0o600, "the secret is its owner's only");
+    let specs = l.processes(&programs, &SessionFiles::default());
+    assert_eq!(
+        arg(&specs, "rsu", "--spat-key"),
+        Some(folder.join("spat.key").display().to_string())
+    );
+    assert_eq!(
+        arg(&specs, "car1", "--spat-pubkey"),
+        Some(folder.join("spat.pub").display().to_string()),
+        "the lot's cars refuse unsigned SPaT"
+    );
+    // The next start takes the same pair, and says nothing.
+    let mut again = Launch::load(&file.display().to_string()).unwrap();
+    assert_eq!(again.ensure_keys().unwrap(), None);
+    assert_eq!(again.keys, l.keys);
+    // Unsigned only where the file says so.
+    std::fs::write(
+        &file,
+        format!("{lot}security: {{ allow_unsigned: true }}\n"),
+    )
+    .unwrap();
+    let mut open = Launch::load(&file.display().to_string()).unwrap();
+    assert_eq!(open.ensure_keys().unwrap(), None);
+    let specs = open.processes(&programs, &SessionFiles::default());
+    assert_eq!(arg(&specs, "rsu", "--spat-key"), None);
+    assert_eq!(arg(&specs, "car1", "--spat-pubkey"), None);
+    // A folder of its own; half a pair, or a pair with allow_unsigned, is an error.
+    std::fs::write(&file, format!("{lot}security: {{ keys_dir: k }}\n")).unwrap();
+    let named = Launch::load(&file.display().to_string()).unwrap();
+    assert_eq!(named.keys_to_make.as_deref(), Some(dir.join("k").as_path()));
+    for (sec, says) in [
+        ("{ spat_key: lot-day-keys/spat.key }", "security.spat_pubkey: missing"),
+        (
+            "{ spat_key: lot-day-keys/spat.key, spat_pubkey: lot-day-keys/spat.pub, allow_unsigned: true }",
+            "security.allow_unsigned",
+        ),
+    ] {
+        std::fs::write(&file, format!("{lot}security: {sec}\n")).unwrap();
+        let err = Launch::load(&file.display().to_string()).unwrap_err().to_string();
+        assert!(err.contains(says), "{err}");
+    }
+    // A simulated lot is not signed unless it names a pair.
+    assert_eq!(builtin("sim-crosswalk").keys_to_make, None);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1140,6 +1140,8 @@ fn a_sessions_listener_is_a_subscriber_and_reconnects_to_a_restarted_rsu() {
         ros_env(&mut Command::new(bin("station")), port)
             .args(["run", "builtin:real-lot", "--duration-s", "16", "--bag"])
             .arg(&bag)
+            // The lot signs: its key pair is made in the session's folder.
+            .current_dir(&dir)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped()),
     );
