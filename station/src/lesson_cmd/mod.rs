@@ -116,10 +116,10 @@ const REBUILT: [(&str, u8); 9] = [
     ("ros-core-rs", 0),
     ("ros-glue", 0),
     ("station", 0),
-    ("lessons", 1),
-    ("waypoints", 2),
-    ("rsu", 2),
-    ("vehicle", 2),
+    ("lessons", 2),
+    ("waypoints", 3),
+    ("rsu", 3),
+    ("vehicle", 3),
 ];
 
 fn lesson(n: u8) -> Result<&'static Lesson> {
