@@ -210,6 +210,8 @@ pub fn connect(
                 spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
                 position: position.map(|(p, _)| p),
                 heading_rad: position.map(|(_, h)| h),
+                clock_offset_s: clock_offset(&s.header),
+                spat_refused: s.spat_refused,
                 ..Car::default()
             };
             let _ = t.send(Action::Status {
@@ -219,6 +221,18 @@ pub fn connect(
         });
     }
     topics.listen()
+}
+
+/// A status's stamp (its car's clock) less this laptop's clock now, s;
+/// none for a message without a stamp. The message's own travel (a few
+/// ms on the lot's Wi-Fi) is in it.
+fn clock_offset(h: &ros_glue::msg::std_msgs::Header) -> Option<f64> {
+    let stamp = f64::from(h.stamp.sec) + f64::from(h.stamp.nsec) * 1e-9;
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .ok()?
+        .as_secs_f64();
+    (stamp > 0.0).then_some(stamp - now)
 }
 
 /// Ask the RSU for a plan on a worker thread; the answer comes back as an

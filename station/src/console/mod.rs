@@ -50,7 +50,20 @@ pub struct Car {
     pub group: Option<usize>,
     /// Follows it along its lane (kept by the console between statuses).
     pub follower: Option<crate::session::Follower>,
+    /// Its clock less this laptop's, s (its status's stamp against the
+    /// console's clock when it arrives): what signed SPaT depends on.
+    pub clock_offset_s: Option<f64>,
+    /// SPaT messages it refused (signature, replay, stale or future stamp).
+    pub spat_refused: u64,
 }
+
+/// A car whose clock is this much behind the station's (s) is warned of:
+/// it refuses SPaT stamped more than [`rsu::auth::MAX_AHEAD_S`] after its
+/// own clock.
+pub const CLOCK_WARN_BEHIND_S: f64 = 0.15;
+/// A car whose clock is this much ahead (s) is warned of: it refuses SPaT
+/// stamped more than [`rsu::auth::MAX_AGE_S`] before its clock.
+pub const CLOCK_WARN_AHEAD_S: f64 = 1.5;
 
 /// A car's sample as the console keeps it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -404,6 +417,45 @@ pub struct App {
 }
 
 impl App {
+    /// On the real lot, the cars whose clocks are near or past the window
+    /// signed SPaT allows, with what they refused and the likely cause.
+    #[must_use]
+    pub fn clock_warning(&self) -> Option<String> {
+        if self.speed_factor.is_some() {
+            return None;
+        }
+        let off: Vec<String> = self
+            .cars
+            .iter()
+            .filter_map(|(name, c)| {
+                let o = c.clock_offset_s?;
+                let said = if o < -CLOCK_WARN_BEHIND_S {
+                    format!("{name}'s clock is {:.1} s behind this laptop's", -o)
+                } else if o > CLOCK_WARN_AHEAD_S {
+                    format!("{name}'s clock is {o:.1} s ahead of this laptop's")
+                } else {
+                    return None;
+                };
+                Some(if c.spat_refused > 0 {
+                    let why = if o < 0.0 {
+                        "stamped in its future"
+                    } else {
+                        "as too old"
+                    };
+                    format!("{said}: it refused {} SPaT {why}", c.spat_refused)
+                } else {
+                    said
+                })
+            })
+            .collect();
+        (!off.is_empty()).then(|| {
+            format!(
+                "{}; the lot's clocks must agree (chrony: the lot chapter)",
+                off.join("; ")
+            )
+        })
+    }
+
     /// What the header says when `p` ends: its name, how, and its last
     /// words: the simulator's summary (the last one in its log) as each
     /// car's figures, or its last line.

@@ -786,3 +786,37 @@ fn the_header_shows_the_simulated_clock_and_says_when_a_process_ends() {
     ]));
     assert_eq!(a.ended, None);
 }
+
+#[test]
+fn on_the_real_lot_a_car_whose_clock_drifts_is_named_with_the_cause() {
+    let mut a = app();
+    let status = |offset: f64, refused: u64| Action::Status {
+        car: "car1".into(),
+        car_state: Box::new(Car {
+            lane: "northbound".into(),
+            clock_offset_s: Some(offset),
+            spat_refused: refused,
+            ..Car::default()
+        }),
+    };
+    a.update(status(0.02, 0));
+    assert_eq!(a.clock_warning(), None, "in step");
+    assert!(
+        screen(&a, 120, 40).contains("clock"),
+        "the clock column on the lot"
+    );
+    a.update(status(1.8, 0));
+    assert_eq!(
+        a.clock_warning().as_deref(),
+        Some("car1's clock is 1.8 s ahead of this laptop's; the lot's clocks must agree (chrony: the lot chapter)"),
+        "warned before the 2 s window"
+    );
+    a.update(status(2.6, 7));
+    assert!(a
+        .clock_warning()
+        .unwrap()
+        .contains("it refused 7 SPaT as too old"));
+    // A simulated lot's stamps are the simulator's clock: nothing to say.
+    a.speed_factor = Some(10.0);
+    assert_eq!(a.clock_warning(), None);
+}

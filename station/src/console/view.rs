@@ -199,6 +199,12 @@ impl App {
                 Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
             ));
         }
+        if let Some(w) = self.clock_warning() {
+            header.push(Span::styled(
+                format!("  {w}"),
+                Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+            ));
+        }
         frame.render_widget(Paragraph::new(Line::from(header)), title);
         // Wide: the map, the time-space diagram and the light side by
         // side; narrow: `t` switches the first panel.
@@ -685,6 +691,9 @@ impl App {
 
     fn draw_cars(&self, frame: &mut Frame<'_>, area: Rect) {
         let wide = area.width >= 100;
+        // The real lot's cars say their clocks (what signed SPaT needs).
+        let clocks =
+            self.speed_factor.is_none() && self.cars.values().any(|c| c.clock_offset_s.is_some());
         let selected = self.selected_car();
         let rows = self.cars.iter().enumerate().map(|(i, (name, c))| {
             let mut cells = vec![Span::styled(
@@ -717,6 +726,20 @@ impl App {
                         .map_or_else(|| "-".into(), |a| format!("{:.0}", a * 1000.0)),
                 ),
             ]);
+            if clocks {
+                let off = c.clock_offset_s;
+                let bad = off.is_some_and(|o| {
+                    !(-super::CLOCK_WARN_BEHIND_S..=super::CLOCK_WARN_AHEAD_S).contains(&o)
+                });
+                cells.push(Span::styled(
+                    off.map_or_else(|| "-".into(), |o| format!("{o:+.1}")),
+                    if bad {
+                        Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
+                    } else {
+                        Style::new()
+                    },
+                ));
+            }
             let row = Row::new(cells);
             if selected == Some(name) {
                 row.style(Style::new().add_modifier(Modifier::BOLD))
@@ -743,6 +766,10 @@ impl App {
         header.extend([
             "m/s", "target", "stop m", "advice", "∫|a|", "stops", "red", "SPaT",
         ]);
+        if clocks {
+            widths.push(Constraint::Length(6));
+            header.push("clock");
+        }
         let table = Table::new(rows, widths)
             .header(Row::new(header).style(Style::new().add_modifier(Modifier::BOLD)))
             .block(

@@ -647,3 +647,124 @@ fn every_process_ends_with_the_console_however_it_ends_after_the_sim_has() {
         );
     }
 }
+
+/// The simulator (the car's wheels and GPS) and car1's node under
+/// `faketime` 3 s behind, against the master at `uri`, in `dir`.
+fn sim_and_a_car_3_s_behind(
+    dir: &std::path::Path,
+    uri: &str,
+) -> (std::process::Child, std::process::Child) {
+    let env = |c: &mut Command| {
+        c.current_dir(dir)
+            .env("ROS_MASTER_URI", uri)
+            .env("ROS_IP", "127.0.0.1")
+            .env("ROS_HOME", dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null());
+    };
+    // The simulator stands in for the car's wheels and GPS.
+    let mut sim = Command::new(env!("CARGO_BIN_EXE_station"));
+    sim.args([
+        "node",
+        "sim",
+        "--course",
+        "builtin:campus-lot",
+        "--cars",
+        "car1:northbound",
+        "--laps",
+        "0",
+        "--max-s=inf",
+    ]);
+    env(&mut sim);
+    let sim = sim.spawn().expect("the simulator");
+    let mut car = Command::new("faketime");
+    car.args(["-f", "-3s"])
+        .arg(env!("CARGO_BIN_EXE_station"))
+        .args([
+            "node",
+            "vehicle",
+            "--name",
+            "car1",
+            "--lane",
+            "northbound",
+            "--course",
+            "builtin:campus-lot",
+            "--driver",
+            "glide",
+            "--spat-pubkey",
+            "lot-keys/spat.pub",
+        ]);
+    env(&mut car);
+    let car = car.spawn().expect("car1 under faketime");
+    (sim, car)
+}
+
+/// A car whose clock is 3 s behind (its node under `faketime`) on the real
+/// lot: the console shows its offset, the SPaT it refuses, and the cause.
+#[test]
+fn a_car_whose_clock_is_behind_is_shown_with_its_refusals_and_the_cause() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if Command::new("faketime").arg("--version").output().is_err() {
+        assert!(std::env::var("CI").is_err(), "faketime is required in CI");
+        eprintln!("skipped: faketime is not installed");
+        return;
+    }
+    let dir = crate::scratch("console-clock");
+    // The lot: the RSU (signing, with a pair made on this first start) and
+    // car1, whose node runs on "its own computer" (here, by hand).
+    let launch = dir.join("lot.yaml");
+    std::fs::write(
+        &launch,
+        "name: lot\ncourse: builtin:campus-lot\nlight: { mode: crosswalk, green_s: 25, red_s: 25 }\nvehicles:\n  - { name: car1, lane: northbound, driver: glide, start: false }\n",
+    )
+    .unwrap();
+    let port = system_tests::free_port();
+    let uri = format!("http://127.0.0.1:{port}/");
+    let session = format!("clock{port}");
+    let args = format!("console {} --no-bag", launch.display());
+    if start_station(&session, &uri, &dir, (160, 40), &args).is_none() {
+        return;
+    }
+    wait_for(
+        &session,
+        "the key pair made",
+        Duration::from_secs(30),
+        |s| s.contains("made the lot's SPaT key pair"),
+    );
+    let (mut sim, mut car) = sim_and_a_car_3_s_behind(&dir, &uri);
+    let screen = wait_for(
+        &session,
+        "car1's clock and refusals shown",
+        Duration::from_secs(60),
+        |s| {
+            s.contains("car1's clock is 3.0 s behind this laptop's: it refused")
+                && s.contains("stamped in its future")
+        },
+    );
+    assert!(
+        screen.contains("clock"),
+        "the cars table's clock column: {screen}"
+    );
+    assert!(
+        screen
+            .lines()
+            .any(|l| l.contains("car1") && l.contains("-3.0")),
+        "car1's offset in its row: {screen}"
+    );
+    // faketime runs the node as its child: end the group it leads.
+    for p in [&mut car, &mut sim] {
+        let _ = Command::new("pkill")
+            .args(["-KILL", "-P", &p.id().to_string()])
+            .status();
+        let _ = p.kill();
+        let _ = p.wait();
+    }
+    quit_and_wait(&session);
+    let start = Instant::now();
+    while !left_behind(&uri).is_empty() && start.elapsed() < Duration::from_secs(5) {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert_eq!(left_behind(&uri), Vec::<String>::new());
+}
