@@ -473,16 +473,24 @@ async fn supervise(
                 c
             }
             Some(r) => {
+                // The remote node stops when this ssh's input ends: when
+                // this station is gone, however it ended.
+                let mut env = spec.env.clone();
+                env.push((ros_glue::node::WATCH_STDIN.to_owned(), "1".to_owned()));
                 let mut c = Command::new("ssh");
-                c.args(r.ssh_args(&spec.program, &spec.args, &spec.env));
+                c.args(r.ssh_args(&spec.program, &spec.args, &env));
                 c
             }
         };
-        cmd.stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .process_group(0)
-            .kill_on_drop(true);
+        cmd.stdin(if spec.remote.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .process_group(0)
+        .kill_on_drop(true);
         let mut child = match cmd.spawn() {
             Ok(c) => c,
             Err(e) => {
@@ -497,6 +505,9 @@ async fn supervise(
             }
         };
         let pid = child.id().unwrap_or(0);
+        // Held, never written, for as long as the child runs (a remote
+        // child's lifeline: see above).
+        let _lifeline = child.stdin.take();
         let started = tokio::time::Instant::now();
         send(&events, name, EventKind::State(State::Running { pid }));
         let remote_pid: Arc<Mutex<Option<u32>>> = Arc::default();

@@ -16,6 +16,7 @@ pub fn main(run: impl FnOnce() -> Result<()>) -> ExitCode {
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .init();
     watch_supervisor();
+    watch_stdin();
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -67,6 +68,37 @@ fn watch_supervisor() {
                 std::thread::sleep(ORPHAN_GRACE);
                 std::process::exit(1);
             }
+        });
+    if let Err(e) = spawned {
+        tracing::warn!("cannot watch the station that started this node: {e}");
+    }
+}
+
+/// The variable a station sets on a node it starts over ssh: the node
+/// stops when its standard input ends.
+pub const WATCH_STDIN: &str = "STATION_WATCH_STDIN";
+
+/// A node a station started on another machine (over ssh) cannot see the
+/// station's pid; it sees its ssh session's input instead, which the
+/// station holds open and its end closes (however it ended: the local ssh
+/// then sends end of file). At that end the node stops as on Ctrl-C, and
+/// ends outright if that has not ended it within [`ORPHAN_GRACE`].
+fn watch_stdin() {
+    if std::env::var(WATCH_STDIN).as_deref() != Ok("1") {
+        return;
+    }
+    let spawned = std::thread::Builder::new()
+        .name("stdin-watch".into())
+        .spawn(|| {
+            let mut buf = [0_u8; 256];
+            let mut input = std::io::stdin().lock();
+            while matches!(std::io::Read::read(&mut input, &mut buf), Ok(n) if n > 0) {}
+            let _ = nix::sys::signal::raise(nix::sys::signal::Signal::SIGINT);
+            let _ = std::panic::catch_unwind(|| {
+                tracing::warn!("the station that started this node over ssh is gone: stopping");
+            });
+            std::thread::sleep(ORPHAN_GRACE);
+            std::process::exit(1);
         });
     if let Err(e) = spawned {
         tracing::warn!("cannot watch the station that started this node: {e}");

@@ -191,3 +191,108 @@ fn a_remote_child_streams_restarts_and_stops_over_ssh() {
     std::thread::sleep(Duration::from_millis(300));
     assert!(live(&marker).is_empty(), "the remote child is gone");
 }
+
+/// Live processes whose command line holds `part`.
+fn live_with(part: &str) -> Vec<String> {
+    std::fs::read_dir("/proc")
+        .expect("/proc")
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().parse::<u32>().is_ok())
+        .filter(|e| {
+            let stat = std::fs::read_to_string(e.path().join("stat")).unwrap_or_default();
+            stat.rsplit_once(')')
+                .is_some_and(|(_, rest)| !rest.trim_start().starts_with('Z'))
+        })
+        .map(|e| {
+            std::fs::read_to_string(e.path().join("cmdline"))
+                .unwrap_or_default()
+                .replace('\0', " ")
+        })
+        .filter(|c| c.contains(part))
+        .collect()
+}
+
+/// A station killed with kill -9 while a car's node runs on "another
+/// machine" over ssh leaves nothing running: the RSU (its station is gone),
+/// the local ssh, and the remote node (its ssh session's input ended).
+#[test]
+fn a_station_killed_leaves_no_remote_node_behind() {
+    if !std::path::Path::new("/usr/sbin/sshd").exists() {
+        assert!(
+            std::env::var("CI").is_err(),
+            "sshd (openssh-server) is required in CI"
+        );
+        eprintln!("skipped: no sshd here");
+        return;
+    }
+    let dir = crate::scratch("sshd-kill");
+    let (_sshd, port, user_key) = start_sshd(&dir);
+    let user = String::from_utf8(Command::new("id").arg("-un").output().unwrap().stdout)
+        .unwrap()
+        .trim()
+        .to_owned();
+    // A name no other test's car has.
+    let car = format!("remote{port}");
+    let launch = dir.join("lot.yaml");
+    std::fs::write(
+        &launch,
+        format!(
+            "name: lot\ncourse: builtin:campus-lot\nlight: {{ mode: crosswalk, green_s: 25, red_s: 25 }}\n\
+             vehicles:\n  - {{ name: {car}, lane: northbound, driver: glide, host: \"{user}@127.0.0.1\" }}\n\
+             ssh_options: [\"-p\", \"{port}\", \"-i\", \"{}\", \"-o\", \"StrictHostKeyChecking=no\", \"-o\", \"UserKnownHostsFile=/dev/null\", \"-o\", \"LogLevel=ERROR\"]\n",
+            user_key.display()
+        ),
+    )
+    .unwrap();
+    let master = system_tests::free_port();
+    let mut station = Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(["run"])
+        .arg(&launch)
+        .arg("--no-bag")
+        .current_dir(&dir)
+        .env("ROS_MASTER_URI", format!("http://127.0.0.1:{master}/"))
+        .env("ROS_IP", "127.0.0.1")
+        .env("ROS_HOME", &dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("station run");
+    let node = format!("node vehicle --name {car}");
+    let start = Instant::now();
+    while live_with(&node).is_empty() {
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "the remote node did not start"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let _ = station.kill();
+    let _ = station.wait();
+    let killed = Instant::now();
+    let ssh = format!("-p {port}");
+    let rsu = "node rsu --course builtin:campus-lot";
+    let left = || {
+        let mut l = live_with(&node);
+        l.extend(
+            live_with(&ssh)
+                .into_iter()
+                .filter(|c| c.starts_with("ssh ")),
+        );
+        l.extend(
+            live_with(rsu)
+                .into_iter()
+                .filter(|c| c.contains(&dir.display().to_string())),
+        );
+        l
+    };
+    while !left().is_empty() && killed.elapsed() < Duration::from_millis(2500) {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert_eq!(
+        left(),
+        Vec::<String>::new(),
+        "left running {:?} after the station's kill -9",
+        killed.elapsed()
+    );
+}
