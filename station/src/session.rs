@@ -154,7 +154,8 @@ fn decode<T: rosrust::Message>(m: &Message, topic: &str) -> Result<T> {
         .map_err(|e| anyhow!("a message on {topic} does not decode: {e}"))
 }
 
-fn stamp(t: &ros_glue::msg::std_msgs::Header) -> f64 {
+/// A message's stamp, in seconds.
+pub(crate) fn stamp(t: &ros_glue::msg::std_msgs::Header) -> f64 {
     f64::from(t.stamp.sec) + f64::from(t.stamp.nsec) * 1e-9
 }
 

@@ -164,7 +164,7 @@ pub fn connect(
             // The fix's own stamp (the simulator's clock in a simulated
             // lot, however fast it runs): the recorder judges speeds from
             // it. A fix without one takes the console's clock.
-            let stamp = f64::from(f.header.stamp.sec) + f64::from(f.header.stamp.nsec) * 1e-9;
+            let stamp = crate::session::stamp(&f.header);
             let _ = t.send(Action::Gps {
                 car: n.clone(),
                 t_s: if stamp > 0.0 {
@@ -179,9 +179,7 @@ pub fn connect(
         let n = name.clone();
         let t = tx.clone();
         topics.add(&format!("/{name}/odom"), tap, move |o: Odometry| {
-            let _ = t.send(Action::SimClock(
-                f64::from(o.header.stamp.sec) + f64::from(o.header.stamp.nsec) * 1e-9,
-            ));
+            let _ = t.send(Action::SimClock(crate::session::stamp(&o.header)));
             let q = &o.pose.pose.orientation;
             let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
             if let Ok(mut p) = p.lock() {
@@ -227,7 +225,7 @@ pub fn connect(
 /// none for a message without a stamp. The message's own travel (a few
 /// ms on the lot's Wi-Fi) is in it.
 fn clock_offset(h: &ros_glue::msg::std_msgs::Header) -> Option<f64> {
-    let stamp = f64::from(h.stamp.sec) + f64::from(h.stamp.nsec) * 1e-9;
+    let stamp = crate::session::stamp(h);
     let now = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .ok()?

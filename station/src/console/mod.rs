@@ -161,10 +161,7 @@ impl Process {
     /// It ended or is being restarted: the console highlights it.
     #[must_use]
     pub fn trouble(&self) -> bool {
-        self.restarts > 0
-            || ["exited", "killed", "restarting", "gave up", "failed"]
-                .iter()
-                .any(|w| self.state.starts_with(w))
+        self.restarts > 0 || self.ended() || self.state.starts_with("restarting")
     }
 }
 

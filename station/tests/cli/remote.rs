@@ -109,22 +109,30 @@ fn start_sshd(dir: &std::path::Path) -> (Sshd, u16, std::path::PathBuf) {
     (sshd, port, user_key)
 }
 
-#[test]
-fn a_remote_child_streams_restarts_and_stops_over_ssh() {
+/// An sshd for a test in a scratch folder `name` (see [`start_sshd`]),
+/// with the user it logs in as; `None` where there is no sshd (which CI
+/// does not allow).
+fn sshd_here(name: &str) -> Option<(std::path::PathBuf, Sshd, u16, std::path::PathBuf, String)> {
     if !std::path::Path::new("/usr/sbin/sshd").exists() {
         assert!(
             std::env::var("CI").is_err(),
             "sshd (openssh-server) is required in CI"
         );
         eprintln!("skipped: no sshd here");
-        return;
+        return None;
     }
-    let dir = crate::scratch("sshd");
-    let (_sshd, port, user_key) = start_sshd(&dir);
-    let user = String::from_utf8(Command::new("id").arg("-un").output().unwrap().stdout)
-        .unwrap()
-        .trim()
-        .to_owned();
+    let dir = crate::scratch(name);
+    let (sshd, port, user_key) = start_sshd(&dir);
+    let id = Command::new("id").arg("-un").output().expect("id runs");
+    let user = String::from_utf8_lossy(&id.stdout).trim().to_owned();
+    Some((dir, sshd, port, user_key, user))
+}
+
+#[test]
+fn a_remote_child_streams_restarts_and_stops_over_ssh() {
+    let Some((_dir, _sshd, port, user_key, user)) = sshd_here("sshd") else {
+        return;
+    };
     let remote = Remote {
         destination: format!("{user}@127.0.0.1"),
         options: [
@@ -217,20 +225,9 @@ fn live_with(part: &str) -> Vec<String> {
 /// the local ssh, and the remote node (its ssh session's input ended).
 #[test]
 fn a_station_killed_leaves_no_remote_node_behind() {
-    if !std::path::Path::new("/usr/sbin/sshd").exists() {
-        assert!(
-            std::env::var("CI").is_err(),
-            "sshd (openssh-server) is required in CI"
-        );
-        eprintln!("skipped: no sshd here");
+    let Some((dir, _sshd, port, user_key, user)) = sshd_here("sshd-kill") else {
         return;
-    }
-    let dir = crate::scratch("sshd-kill");
-    let (_sshd, port, user_key) = start_sshd(&dir);
-    let user = String::from_utf8(Command::new("id").arg("-un").output().unwrap().stdout)
-        .unwrap()
-        .trim()
-        .to_owned();
+    };
     // A name no other test's car has.
     let car = format!("remote{port}");
     let launch = dir.join("lot.yaml");
