@@ -1,7 +1,6 @@
 //! `station console SCENARIO`: launch and supervise the scenario's
 //! processes and show them live in the terminal.
 
-use std::collections::HashMap;
 use std::path::Path;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -194,47 +193,21 @@ fn supervise(
     tokio::task::JoinHandle<()>,
 ) {
     let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
-    let order: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     let sup_tx = tx;
     let task = rt.spawn(async move {
         let (mut sup, mut events) = Supervisor::new();
-        let mut table: HashMap<String, Process> = order
-            .iter()
-            .map(|n| {
-                (
-                    n.clone(),
-                    Process {
-                        name: n.clone(),
-                        state: "starting".into(),
-                        ..Process::default()
-                    },
-                )
-            })
-            .collect();
+        let mut table = crate::supervisor::Table::new(specs.iter().map(|s| s.name.clone()));
         sup.start_in_order(specs).await;
         tokio::pin!(stop_rx);
         loop {
             tokio::select! {
                 ev = events.recv() => {
                     let Some(ev) = ev else { break };
-                    if let Some(p) = table.get_mut(&ev.name) {
-                        match ev.kind {
-                            EventKind::State(s) => {
-                                if matches!(s, crate::supervisor::State::Restarting { .. }) {
-                                    p.restarts += 1;
-                                }
-                                p.state = s.to_string();
-                            }
-                            EventKind::Line(l) => {
-                                let _ = sup_tx.send(Action::ProcessLine {
-                                    name: ev.name.clone(),
-                                    line: l.clone(),
-                                });
-                                p.last_line = l;
-                            }
-                        }
+                    table.fold(&ev);
+                    if let EventKind::Line(line) = ev.kind {
+                        let _ = sup_tx.send(Action::ProcessLine { name: ev.name, line });
                     }
-                    let rows = order.iter().filter_map(|n| table.get(n).cloned()).collect();
+                    let rows = table.rows().iter().map(Process::from).collect();
                     let _ = sup_tx.send(Action::Processes(rows));
                 }
                 _ = &mut stop_rx => break,

@@ -88,7 +88,7 @@ enum Command {
     /// bags (same metrics as the simulator's runs; a bag's red-light
     /// crossings judged from its /spat), with a bag's plots.
     #[command(
-        after_help = "Examples:\n  station analyze ../shared/reference/reu2024/drives/*.csv\n  station analyze sessions/sim-crosswalk-20261215-074301.bag --plots plots"
+        after_help = "Examples:\n  station analyze \"$REU2024_DIR\"/comfort_bags/michaels_bags/csv/*.csv\n  station analyze sessions/sim-crosswalk-20261215-074301.bag --plots plots"
     )]
     Analyze {
         #[arg(required = true)]

@@ -195,7 +195,7 @@ impl Sweep {
                             break Err(anyhow!("{} could not be kept running", ev.name));
                         }
                         EventKind::State(_) => { self.pids.remove(&ev.name); }
-                        EventKind::Line(_) => {}
+                        EventKind::Line(_) | EventKind::Clock { .. } => {}
                     }
                 }
                 () = &mut settle, if done == restarts => break Ok(()),

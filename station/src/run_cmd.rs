@@ -4,7 +4,6 @@
 //! `--duration-s` on the real lot, or on Ctrl-C) stops everything and
 //! prints a summary table.
 
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::time::Duration;
 
@@ -13,24 +12,13 @@ use vehicle::plant::RunSummary;
 
 use crate::launch::{Launch, Programs, SessionDir, SessionFiles};
 use crate::session_bag::{BagTo, SessionBag};
-use crate::supervisor::{EventKind, State, Supervisor};
+use crate::supervisor::{EventKind, State, Supervisor, Table};
 
 /// How long a real-lot session runs without `--duration-s`, or a simulated
 /// one at most: an hour is longer than any class's drive.
 pub const DEFAULT_LIMIT: Duration = Duration::from_secs(3600);
 /// How often the spinner redraws.
 const SPINNER_TICK: Duration = Duration::from_millis(200);
-
-#[derive(Debug, Default)]
-struct Child {
-    state: Option<State>,
-    restarts: u32,
-    last_line: String,
-}
-
-fn state_name(s: Option<&State>) -> String {
-    s.map_or_else(|| "starting".to_owned(), ToString::to_string)
-}
 
 /// Run a scenario headless; returns the summary.
 pub fn run(
@@ -110,7 +98,6 @@ async fn session(
     bag: Option<std::path::PathBuf>,
 ) -> Result<String> {
     let specs = launch.processes(programs, files);
-    let order: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     let (mut sup, mut rx) = Supervisor::new();
     let bar = if progress {
         indicatif::ProgressBar::new_spinner()
@@ -118,10 +105,7 @@ async fn session(
         indicatif::ProgressBar::hidden()
     };
     bar.enable_steady_tick(SPINNER_TICK);
-    let mut children: HashMap<String, Child> = order
-        .iter()
-        .map(|n| (n.clone(), Child::default()))
-        .collect();
+    let mut children = Table::new(specs.iter().map(|s| s.name.clone()));
     sup.start_in_order(specs).await;
     let recorder = bag.map(|path| {
         let launch = launch.clone();
@@ -136,28 +120,30 @@ async fn session(
         tokio::select! {
             ev = rx.recv() => {
                 let Some(ev) = ev else { break Ok(()) };
-                let c = children.entry(ev.name.clone()).or_default();
-                match ev.kind {
-                    EventKind::Line(line) => c.last_line = line,
+                let c = children.fold(&ev);
+                match &ev.kind {
+                    EventKind::Line(_) => {}
+                    EventKind::Clock { offset_s } => {
+                        let said = crate::clocks::concern(&ev.name, *offset_s).map_or_else(String::new, |c| {
+                            format!("; warning: {c}, and signed SPaT will be refused; {}", crate::clocks::ADVICE)
+                        });
+                        bar.suspend(|| eprintln!("{}: its machine's clock is {offset_s:+.3} s from this station's{said}", ev.name));
+                    }
                     EventKind::State(s) => {
-                        if matches!(s, State::Restarting { .. }) {
-                            c.restarts += 1;
-                        }
                         let sim_done = ev.name == "sim" && matches!(s, State::Exited { .. } | State::GaveUp | State::FailedToStart { .. });
                         let failed = matches!(s, State::GaveUp | State::FailedToStart { .. });
-                        c.state = Some(s.clone());
                         if sim_done {
                             break match s {
                                 State::Exited { code: Some(0), .. } => Ok(()),
-                                other => Err(anyhow!("the simulator ended: {}; last line: {}", state_name(Some(&other)), c.last_line)),
+                                other => Err(anyhow!("the simulator ended: {other}; last line: {}", c.last_line)),
                             };
                         }
                         if failed {
-                            break Err(anyhow!("{}: {}; last line: {}", ev.name, state_name(Some(&s)), c.last_line));
+                            break Err(anyhow!("{}: {s}; last line: {}", ev.name, c.last_line));
                         }
                     }
                 }
-                let line: Vec<String> = order.iter().map(|n| format!("{n}: {}", state_name(children.get(n).and_then(|c| c.state.as_ref())))).collect();
+                let line: Vec<String> = children.rows().iter().map(|r| format!("{}: {}", r.name, r.state_name())).collect();
                 bar.set_message(line.join(" | "));
             }
             () = &mut deadline, if !has_sim || duration_s.is_some() => break Ok(()),
@@ -182,9 +168,7 @@ async fn session(
     sup.shutdown().await;
     // Drain the last states (stopped).
     while let Ok(ev) = rx.try_recv() {
-        if let EventKind::State(s) = ev.kind {
-            children.entry(ev.name).or_default().state = Some(s);
-        }
+        children.fold(&ev);
     }
     let mut out = String::new();
     let _ = writeln!(out, "scenario {}", launch.file.name);
@@ -193,12 +177,12 @@ async fn session(
         "{:<10} {:<28} {:>8}",
         "process", "final state", "restarts"
     );
-    for n in &order {
-        let c = &children[n];
+    for c in children.rows() {
         let _ = writeln!(
             out,
-            "{n:<10} {:<28} {:>8}",
-            state_name(c.state.as_ref()),
+            "{:<10} {:<28} {:>8}",
+            c.name,
+            c.state_name(),
             c.restarts
         );
     }

@@ -18,6 +18,9 @@ use tokio::io::{AsyncBufReadExt, BufReader};
 use tokio::process::Command;
 use tokio::sync::{mpsc, watch};
 
+pub mod table;
+pub use table::{Row, Table};
+
 /// After asking a child to stop (SIGINT, as Ctrl-C would), how long it has
 /// to shut down cleanly: a ROS node unregisters from the master in well
 /// under a second.
@@ -141,7 +144,9 @@ pub struct Remote {
     pub options: Vec<String>,
 }
 
-/// The first line a remote child prints: its pid on the remote machine.
+/// The first line a remote child prints: its pid on the remote machine and
+/// that machine's clock (Unix seconds), so the station knows the offset
+/// before the node says anything.
 const REMOTE_PID_TAG: &str = "__station_remote_pid__";
 
 /// `s` quoted for a POSIX shell.
@@ -152,14 +157,15 @@ pub fn shell_quote(s: &str) -> String {
 
 impl Remote {
     /// ssh arguments that run `program args` with `env` there, first
-    /// printing the remote pid, then replacing the shell with the program.
+    /// printing the remote pid and clock, then replacing the shell with the
+    /// program.
     fn ssh_args(
         &self,
         program: &std::path::Path,
         args: &[String],
         env: &[(String, String)],
     ) -> Vec<String> {
-        let mut cmd = format!("echo {REMOTE_PID_TAG} $$; exec env");
+        let mut cmd = format!("echo {REMOTE_PID_TAG} $$ $(date +%s.%N); exec env");
         for (k, v) in env {
             cmd.push(' ');
             cmd.push_str(&shell_quote(&format!("{k}={v}")));
@@ -249,15 +255,21 @@ impl std::fmt::Display for State {
 pub const MASTER_HEAD_START: Duration = Duration::from_millis(800);
 
 /// What a child did.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum EventKind {
     State(State),
     /// A line it wrote (stdout or stderr).
     Line(String),
+    /// A remote child's machine told its clock as the child started: that
+    /// clock less this station's, s (the ssh's one-way delay, a few ms on
+    /// a LAN, is in it).
+    Clock {
+        offset_s: f64,
+    },
 }
 
 /// An event of the child named `name`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     pub name: String,
     pub kind: EventKind,
@@ -367,6 +379,28 @@ fn signal_group(pid: u32, sig: Signal) {
 
 /// Forward a child's stdout and stderr lines as events; the handles end
 /// at the pipes' end.
+/// A remote child's first line after its tag: its pid and, where the
+/// remote `date` gave one, its clock in Unix seconds.
+fn remote_hello(rest: &str) -> Option<(u32, Option<f64>)> {
+    let mut words = rest.split_whitespace();
+    let pid = words.next()?.parse().ok()?;
+    let clock = words.next().and_then(|c| c.parse::<f64>().ok());
+    Some((pid, clock.filter(|c| c.is_finite() && *c > 0.0)))
+}
+
+/// This machine's clock, Unix seconds.
+fn unix_now() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// A remote clock `remote_s` less this station's `now_s`; none where this
+/// station's own clock is unknown.
+fn clock_offset(remote_s: f64, now_s: f64) -> Option<f64> {
+    (now_s > 0.0).then_some(remote_s - now_s)
+}
+
 fn stream_output(
     child: &mut tokio::process::Child,
     events: &mpsc::UnboundedSender<Event>,
@@ -389,12 +423,14 @@ fn stream_output(
             tokio::spawn(async move {
                 let mut lines = BufReader::new(stream).lines();
                 while let Ok(Some(line)) = lines.next_line().await {
-                    if let Some(pid) = line
-                        .strip_prefix(REMOTE_PID_TAG)
-                        .and_then(|p| p.trim().parse().ok())
+                    if let Some((pid, clock)) =
+                        line.strip_prefix(REMOTE_PID_TAG).and_then(remote_hello)
                     {
                         if let Ok(mut p) = remote_pid.lock() {
                             *p = Some(pid);
+                        }
+                        if let Some(offset_s) = clock.and_then(|c| clock_offset(c, unix_now())) {
+                            send(&events, &name, EventKind::Clock { offset_s });
                         }
                         continue;
                     }
@@ -570,6 +606,22 @@ mod tests {
     const MIN: Duration = Duration::from_secs(60);
 
     #[test]
+    fn a_remote_hello_gives_the_pid_and_the_clock_where_date_gave_one() {
+        assert_eq!(
+            remote_hello(" 4242 1797589845.849011602"),
+            Some((4242, Some(1_797_589_845.849_011_6)))
+        );
+        // An older station's hello, or a date without %N (busybox prints
+        // it as is): the pid alone, no clock (a whole second is too coarse).
+        assert_eq!(remote_hello(" 4242"), Some((4242, None)));
+        assert_eq!(remote_hello(" 4242 1797589845.N"), Some((4242, None)));
+        assert_eq!(remote_hello(" 4242 inf"), Some((4242, None)));
+        assert_eq!(remote_hello(" x 1797589845.8"), None);
+        assert_eq!(clock_offset(100.0, 103.25), Some(-3.25));
+        assert_eq!(clock_offset(100.0, 0.0), None);
+    }
+
+    #[test]
     fn a_crash_loop_backs_off_doubling_and_is_given_up() {
         let mut p = RestartPolicy::new(Restart {
             max_restarts: 3,
@@ -719,7 +771,7 @@ mod tests {
             .iter()
             .filter_map(|e| match &e.kind {
                 EventKind::State(s) => Some(s),
-                EventKind::Line(_) => None,
+                EventKind::Line(_) | EventKind::Clock { .. } => None,
             })
             .collect();
         let exits = states

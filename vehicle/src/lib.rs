@@ -51,8 +51,9 @@ pub use driver::{Custom, Driver, DriverKind, DriverLogic};
 pub use perception::{Advisory, Command, Perception};
 pub use sim::{SimConfig, VehicleSpec, World};
 
-/// A SPaT older than this is treated as lost (the paper's rule then keeps
-/// its target velocity).
+/// A SPaT older than this is treated as lost: glide predicts the light
+/// from it for a while ([`signal::PREDICT_FOR_S`]), the other automated
+/// drivers stop at the line as for a red ([`perception::lost_light`]).
 pub const DEFAULT_SPAT_TIMEOUT: Duration = Duration::from_millis(300);
 
 #[cfg(feature = "ros")]

@@ -2,7 +2,8 @@
 //!
 //! At each light state change the car checks whether it can cross the
 //! intersection at its current velocity before the state changes again. If
-//! so, or if it has lost the RSU, it keeps its target velocity. If not, it
+//! so (or, in the paper's code, if it has lost the RSU; here it stops at
+//! the line as for a red) it keeps its target velocity. If not, it
 //! drives the average velocity `v = Δx / Δt` that brings it to the stop
 //! point as the light turns green: Δx the distance along the waypoints, Δt
 //! the time until green plus the code's 1.5 s tolerance. The code's crossing

@@ -57,14 +57,6 @@ pub struct Car {
     pub spat_refused: u64,
 }
 
-/// A car whose clock is this much behind the station's (s) is warned of:
-/// it refuses SPaT stamped more than [`rsu::auth::MAX_AHEAD_S`] after its
-/// own clock.
-pub const CLOCK_WARN_BEHIND_S: f64 = 0.15;
-/// A car whose clock is this much ahead (s) is warned of: it refuses SPaT
-/// stamped more than [`rsu::auth::MAX_AGE_S`] before its clock.
-pub const CLOCK_WARN_AHEAD_S: f64 = 1.5;
-
 /// A car's sample as the console keeps it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
@@ -141,12 +133,27 @@ pub struct Approach {
 }
 
 /// A supervised process's line in the console.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Process {
     pub name: String,
     pub state: String,
     pub last_line: String,
     pub restarts: u32,
+    /// Its machine's clock less this laptop's, told as it started over
+    /// ssh, s.
+    pub clock_offset_s: Option<f64>,
+}
+
+impl From<&crate::supervisor::Row> for Process {
+    fn from(r: &crate::supervisor::Row) -> Self {
+        Self {
+            name: r.name.clone(),
+            state: r.state_name(),
+            last_line: r.last_line.clone(),
+            restarts: r.restarts,
+            clock_offset_s: r.clock_offset_s,
+        }
+    }
 }
 
 impl Process {
@@ -415,42 +422,42 @@ pub struct App {
 
 impl App {
     /// On the real lot, the cars whose clocks are near or past the window
-    /// signed SPaT allows, with what they refused and the likely cause.
+    /// signed SPaT allows, with what they refused and the likely cause:
+    /// from each car's status, or, before its first, from the clock its
+    /// machine told as its node started over ssh.
     #[must_use]
     pub fn clock_warning(&self) -> Option<String> {
+        use crate::clocks;
         if self.speed_factor.is_some() {
             return None;
         }
-        let off: Vec<String> = self
-            .cars
-            .iter()
-            .filter_map(|(name, c)| {
-                let o = c.clock_offset_s?;
-                let said = if o < -CLOCK_WARN_BEHIND_S {
-                    format!("{name}'s clock is {:.1} s behind this laptop's", -o)
-                } else if o > CLOCK_WARN_AHEAD_S {
-                    format!("{name}'s clock is {o:.1} s ahead of this laptop's")
-                } else {
-                    return None;
-                };
-                Some(if c.spat_refused > 0 {
-                    let why = if o < 0.0 {
-                        "stamped in its future"
-                    } else {
-                        "as too old"
-                    };
-                    format!("{said}: it refused {} SPaT {why}", c.spat_refused)
-                } else {
-                    said
-                })
+        let live = self.cars.iter().filter_map(|(name, c)| {
+            let o = c.clock_offset_s?;
+            let said = clocks::concern(name, o)?;
+            Some(if c.spat_refused > 0 {
+                format!(
+                    "{said}: it refused {} SPaT {}",
+                    c.spat_refused,
+                    clocks::refusal(o)
+                )
+            } else {
+                said
             })
-            .collect();
-        (!off.is_empty()).then(|| {
-            format!(
-                "{}; the lot's clocks must agree (chrony: the lot chapter)",
-                off.join("; ")
-            )
-        })
+        });
+        let at_start = self
+            .processes
+            .iter()
+            .filter(|p| {
+                self.cars
+                    .get(&p.name)
+                    .is_none_or(|c| c.clock_offset_s.is_none())
+            })
+            .filter_map(|p| {
+                clocks::concern(&p.name, p.clock_offset_s?)
+                    .map(|s| format!("{s} (told at its start)"))
+            });
+        let off: Vec<String> = live.chain(at_start).collect();
+        (!off.is_empty()).then(|| format!("{}; {}", off.join("; "), clocks::ADVICE))
     }
 
     /// What the header says when `p` ends: its name, how, and its last

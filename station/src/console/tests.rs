@@ -753,7 +753,7 @@ fn the_header_shows_the_simulated_clock_and_says_when_a_process_ends() {
         name: name.into(),
         state: state.into(),
         last_line: last.into(),
-        restarts: 0,
+        ..Process::default()
     };
     a.update(Action::Processes(vec![
         proc("sim", "running", ""),
@@ -819,4 +819,32 @@ fn on_the_real_lot_a_car_whose_clock_drifts_is_named_with_the_cause() {
     // A simulated lot's stamps are the simulator's clock: nothing to say.
     a.speed_factor = Some(10.0);
     assert_eq!(a.clock_warning(), None);
+}
+
+#[test]
+fn a_remote_cars_clock_told_at_its_start_is_warned_of_until_its_status_says() {
+    let mut a = app();
+    let proc = |offset: f64| Process {
+        name: "car1".into(),
+        state: "running (pid 9)".into(),
+        clock_offset_s: Some(offset),
+        ..Process::default()
+    };
+    a.update(Action::Processes(vec![proc(0.01)]));
+    assert_eq!(a.clock_warning(), None, "in step at its start");
+    a.update(Action::Processes(vec![proc(-3.02)]));
+    assert_eq!(
+        a.clock_warning().as_deref(),
+        Some("car1's clock is 3.0 s behind this laptop's (told at its start); the lot's clocks must agree (chrony: the lot chapter)")
+    );
+    // Its status's own stamp is the newer word.
+    a.update(Action::Status {
+        car: "car1".into(),
+        car_state: Box::new(Car {
+            lane: "northbound".into(),
+            clock_offset_s: Some(0.03),
+            ..Car::default()
+        }),
+    });
+    assert_eq!(a.clock_warning(), None, "fixed since (chrony caught up)");
 }

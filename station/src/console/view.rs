@@ -728,9 +728,7 @@ impl App {
             ]);
             if clocks {
                 let off = c.clock_offset_s;
-                let bad = off.is_some_and(|o| {
-                    !(-super::CLOCK_WARN_BEHIND_S..=super::CLOCK_WARN_AHEAD_S).contains(&o)
-                });
+                let bad = off.is_some_and(crate::clocks::off);
                 cells.push(Span::styled(
                     off.map_or_else(|| "-".into(), |o| format!("{o:+.1}")),
                     if bad {

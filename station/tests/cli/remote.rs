@@ -67,7 +67,9 @@ fn keygen(path: &std::path::Path) {
 }
 
 /// An sshd on a free loopback port with generated host and user keys;
-/// returns it, the port and the user's private key.
+/// returns it, the port and the user's private key. It takes `FAKETIME`
+/// and `LD_PRELOAD` from the client: a test can set a "remote machine's"
+/// clock with libfaketime.
 fn start_sshd(dir: &std::path::Path) -> (Sshd, u16, std::path::PathBuf) {
     let (host_key, user_key) = (dir.join("host_key"), dir.join("user_key"));
     keygen(&host_key);
@@ -80,7 +82,7 @@ fn start_sshd(dir: &std::path::Path) -> (Sshd, u16, std::path::PathBuf) {
         format!(
             "Port {port}\nListenAddress 127.0.0.1\nHostKey {}\nAuthorizedKeysFile {}\nPidFile {}\n\
              PasswordAuthentication no\nKbdInteractiveAuthentication no\nUsePAM no\nStrictModes no\n\
-             PermitRootLogin prohibit-password\n",
+             PermitRootLogin prohibit-password\nAcceptEnv FAKETIME LD_PRELOAD\n",
             host_key.display(),
             dir.join("authorized_keys").display(),
             dir.join("sshd.pid").display()
@@ -291,5 +293,73 @@ fn a_station_killed_leaves_no_remote_node_behind() {
         Vec::<String>::new(),
         "left running {:?} after the station's kill -9",
         killed.elapsed()
+    );
+}
+
+/// libfaketime's library, where it is installed.
+fn libfaketime() -> Option<std::path::PathBuf> {
+    let found = std::fs::read_dir("/usr/lib")
+        .ok()?
+        .filter_map(Result::ok)
+        .map(|e| e.path().join("faketime/libfaketime.so.1"))
+        .find(|p| p.exists());
+    if found.is_none() {
+        assert!(std::env::var("CI").is_err(), "faketime is required in CI");
+        eprintln!("skipped: no libfaketime here");
+    }
+    found
+}
+
+/// A car's machine whose clock is 3 s behind (libfaketime in its ssh
+/// session): `station run` says the offset as the node starts, before the
+/// car has said anything, and warns that signed SPaT will be refused.
+#[test]
+fn a_remote_cars_clock_is_checked_as_its_node_starts() {
+    let Some(lib) = libfaketime() else { return };
+    let Some((dir, _sshd, port, user_key, user)) = sshd_here("sshd-clock") else {
+        return;
+    };
+    let car = format!("clock{port}");
+    let launch = dir.join("lot.yaml");
+    std::fs::write(
+        &launch,
+        format!(
+            "name: lot\ncourse: builtin:campus-lot\nlight: {{ mode: crosswalk, green_s: 25, red_s: 25 }}\n\
+             vehicles:\n  - {{ name: {car}, lane: northbound, driver: glide, host: \"{user}@127.0.0.1\" }}\n\
+             ssh_options: [\"-p\", \"{port}\", \"-i\", \"{}\", \"-o\", \"StrictHostKeyChecking=no\", \"-o\", \"UserKnownHostsFile=/dev/null\", \"-o\", \"LogLevel=ERROR\", \"-o\", \"SetEnv=FAKETIME=-3s LD_PRELOAD={}\"]\n",
+            user_key.display(),
+            lib.display()
+        ),
+    )
+    .unwrap();
+    let master = system_tests::free_port();
+    let out = Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(["run"])
+        .arg(&launch)
+        .args(["--no-bag", "--duration-s", "4"])
+        .current_dir(&dir)
+        .env("ROS_MASTER_URI", format!("http://127.0.0.1:{master}/"))
+        .env("ROS_IP", "127.0.0.1")
+        .env("ROS_HOME", &dir)
+        .output()
+        .expect("station run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    let said = err
+        .lines()
+        .find(|l| l.starts_with(&format!("{car}: its machine's clock is ")))
+        .unwrap_or_else(|| panic!("no clock line for {car}:\n{err}"));
+    eprintln!("{said}");
+    let offset: f64 = said
+        .trim_start_matches(&format!("{car}: its machine's clock is "))
+        .split_whitespace()
+        .next()
+        .and_then(|o| o.parse().ok())
+        .unwrap_or_else(|| panic!("no offset in {said:?}"));
+    assert!((-3.3..=-2.9).contains(&offset), "{said}");
+    assert!(
+        said.contains(&format!(
+            "warning: {car}'s clock is 3.0 s behind this laptop's, and signed SPaT will be refused"
+        )),
+        "{said}"
     );
 }
