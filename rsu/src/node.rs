@@ -287,7 +287,7 @@ pub fn plan_config(a: &Args) -> Result<PlanConfig> {
             &path.display().to_string(),
         )?);
     }
-    let (_, course) = waypoints::yaml::load_course_or_builtin(&a.course)?;
+    let (_, course) = waypoints::load_course_or_builtin(&a.course)?;
     Ok(PlanConfig::fixed(
         course.signal_groups(),
         a.mode,

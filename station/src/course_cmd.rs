@@ -10,7 +10,7 @@ use waypoints::{Course, Route};
 
 /// Load a course by path, or the built-in one by its name.
 pub fn load(arg: &Path) -> Result<(Format, Course)> {
-    Ok(yaml::load_course_or_builtin(&arg.to_string_lossy())?)
+    Ok(waypoints::load_course_or_builtin(&arg.to_string_lossy())?)
 }
 
 /// A human summary of a valid course.

@@ -479,7 +479,7 @@ impl Launch {
             }
             _ => file.course.clone(),
         };
-        let (_, course) = waypoints::yaml::load_course_or_builtin(&course_arg)
+        let (_, course) = waypoints::load_course_or_builtin(&course_arg)
             .with_context(|| format!("{source}: course: {:?}", file.course))?;
         let route = waypoints::Route::new(&course).map_err(|p| {
             anyhow!(

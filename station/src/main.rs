@@ -678,9 +678,7 @@ fn light_emulate(
         }
     };
     let groups = if groups.is_empty() {
-        waypoints::yaml::load_course_or_builtin(course)?
-            .1
-            .signal_groups()
+        waypoints::load_course_or_builtin(course)?.1.signal_groups()
     } else {
         groups
     };

@@ -71,18 +71,6 @@ impl Idm {
         }
     }
 
-    /// A human with its fitted accelerations and reaction time.
-    #[must_use]
-    pub fn human(h: &crate::human::HumanParams) -> Self {
-        Self {
-            accel_mps2: h.accel_mps2,
-            brake_mps2: h.brake_mps2,
-            time_gap_s: TIME_GAP_S,
-            min_gap_m: MIN_GAP_M,
-            startup_s: h.reaction_s,
-        }
-    }
-
     // ANCHOR: idm
     /// The desired gap `s*` at speed `v` closing on the leader at `dv`
     /// (own speed minus the leader's), m.

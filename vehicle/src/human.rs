@@ -52,6 +52,21 @@ pub const FITTED: HumanParams = HumanParams {
     warning_s: 5.0,
 };
 
+impl crate::following::Idm {
+    /// A human with its fitted accelerations and reaction time (here, with
+    /// the human, so car following need not know the human driver).
+    #[must_use]
+    pub fn human(h: &HumanParams) -> Self {
+        Self {
+            accel_mps2: h.accel_mps2,
+            brake_mps2: h.brake_mps2,
+            time_gap_s: crate::following::TIME_GAP_S,
+            min_gap_m: crate::following::MIN_GAP_M,
+            startup_s: h.reaction_s,
+        }
+    }
+}
+
 /// A human at the wheel, with its own random stream.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Human {

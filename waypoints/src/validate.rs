@@ -9,7 +9,7 @@ use std::fmt;
 
 use crate::course::{Approach, Course};
 use crate::geodesy::{haversine_m, LatLon, LocalFrame};
-use crate::route::{zone_on, Polyline};
+use crate::polyline::{zone_on, Polyline};
 
 /// Two consecutive points closer than this are one point recorded twice.
 pub const DUPLICATE_M: f64 = 0.01;

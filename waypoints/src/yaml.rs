@@ -244,15 +244,6 @@ pub fn load_course(path: &Path) -> Result<(Format, Course), CourseError> {
     course_from_str(&text, &path.display().to_string())
 }
 
-/// A course by what a user typed: the built-in course's name
-/// (`builtin:campus-lot`) or a file's path.
-pub fn load_course_or_builtin(arg: &str) -> Result<(Format, Course), CourseError> {
-    if arg == crate::builtin::CAMPUS_LOT {
-        return Ok((Format::Course, crate::builtin::campus_lot()));
-    }
-    load_course(Path::new(arg))
-}
-
 /// Load a paper file (for merging several lanes into one course).
 pub fn load_paper(path: &Path) -> Result<PaperLane, YamlError> {
     from_str(&read(path)?, &path.display().to_string())

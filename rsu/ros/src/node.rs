@@ -108,7 +108,7 @@ fn watch_stdin() {
 /// The course a `--course` argument names (a file, or `builtin:campus-lot`)
 /// and its routes.
 pub fn course(arg: &str) -> Result<(waypoints::Course, waypoints::Route)> {
-    let (_, course) = waypoints::yaml::load_course_or_builtin(arg)?;
+    let (_, course) = waypoints::load_course_or_builtin(arg)?;
     let route = waypoints::Route::new(&course)
         .map_err(|p| anyhow!("{arg}: {}", waypoints::validate::describe(&p)))?;
     Ok((course, route))

@@ -16,7 +16,7 @@ const RED_S: f64 = 1.0;
 
 /// The built-in lot's heads.
 fn groups() -> Vec<String> {
-    waypoints::yaml::load_course_or_builtin("builtin:campus-lot")
+    waypoints::load_course_or_builtin("builtin:campus-lot")
         .expect("built-in lot")
         .1
         .signal_groups()

@@ -1,6 +1,7 @@
 //! System tests, one module per topic.
 
 mod book;
+mod modules;
 mod paper_courses;
 mod real_drives;
 mod restarts;
