@@ -26,7 +26,10 @@ fn modules(root: &Path) -> BTreeMap<Module, PathBuf> {
     let mut out = BTreeMap::new();
     let mut dirs = vec![root.to_path_buf()];
     while let Some(d) = dirs.pop() {
-        for e in std::fs::read_dir(&d).expect("a source folder reads").filter_map(Result::ok) {
+        for e in std::fs::read_dir(&d)
+            .expect("a source folder reads")
+            .filter_map(Result::ok)
+        {
             let p = e.path();
             if p.is_dir() {
                 if p != root.join("bin") {
@@ -37,7 +40,10 @@ fn modules(root: &Path) -> BTreeMap<Module, PathBuf> {
             if p.extension().is_none_or(|x| x != "rs") {
                 continue;
             }
-            let rel = p.strip_prefix(root).expect("under its root").with_extension("");
+            let rel = p
+                .strip_prefix(root)
+                .expect("under its root")
+                .with_extension("");
             let mut m: Module = rel
                 .components()
                 .map(|c| c.as_os_str().to_string_lossy().into_owned())

@@ -1,0 +1,514 @@
+//! The world: a course, the RSU's controller and the vehicles, stepped at a
+//! fixed rate. Each step is five phases, in this order:
+//!
+//! 1. **broadcast** ([`World::broadcast`], at the end of the step before):
+//!    the lamps now, a SPaT on the air when one is due, what has arrived;
+//! 2. **perceive** ([`World::perceive`]): what a car knows (its stop, its
+//!    leader, what the radio says, its own position or its estimate);
+//! 3. **decide** ([`Vehicle::decide`]): its driver's command under car
+//!    following;
+//! 4. **integrate** ([`Vehicle::drive`]): its motion over the step;
+//! 5. **judge** ([`Vehicle::judge`]): red-light entries, its laps, the zone
+//!    it is in; then its senses ([`World::sense`]: its trajectory, a GPS
+//!    fix) and, for every car at once, the collision count.
+
+use std::time::Duration;
+
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rsu::{Controller, LightState, SignalPlan};
+use waypoints::{Course, LaneRoute, Route};
+
+use super::car::{gps_fix, zone_behind, Estimate, Sample, Vehicle};
+use super::config::{ns, SimConfig, SimError, VehicleSpec};
+use super::radio::{Message, Radio};
+use super::traffic::{check_overlaps, follow, Traffic};
+use crate::driver::Driver;
+use crate::following::Leader;
+use crate::params::Limits;
+use crate::perception::{Command, Perception, StopAhead};
+use crate::signal::{LightMode, LightView, Signal, HELD_GREEN};
+
+/// The world: a course, a light and vehicles.
+#[derive(Debug)]
+pub struct World {
+    cfg: SimConfig,
+    route: Route,
+    controller: Controller,
+    pub vehicles: Vec<Vehicle>,
+    step: u64,
+    /// The lamps (true light) at this step, per group.
+    lamps: Vec<Signal>,
+    /// The air between the RSU and the cars.
+    radio: Radio,
+    /// Plan edits so far.
+    revision: u64,
+    /// The controller's last answer, when, and its sequence number.
+    snap_lamps: Vec<Signal>,
+    snap_t_s: f64,
+    snap_seq: u64,
+    /// GPS noise.
+    rng: Xoshiro256PlusPlus,
+    speed_limit_mps: f64,
+    spat_every: u64,
+    gps_every: u64,
+    /// Leaders, conflicts and collisions.
+    traffic: Traffic,
+}
+
+/// What the radio says at a step, read once for every car.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Heard {
+    /// Per signal group, the light as the cars read it.
+    views: Vec<LightView>,
+    /// Per signal group, how long until a crossing approach turns green.
+    conflicts: Vec<Option<f64>>,
+    /// The age of the last message, s.
+    age_s: Option<f64>,
+    /// The last delivery changed what the light says.
+    updated: bool,
+}
+
+impl World {
+    pub fn new(
+        course: &Course,
+        plan: SignalPlan,
+        specs: &[VehicleSpec],
+        cfg: SimConfig,
+    ) -> Result<Self, SimError> {
+        let route =
+            Route::new(course).map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
+        cfg.check()?;
+        let dt_ns = ns(cfg.dt);
+        let vehicles = specs
+            .iter()
+            .enumerate()
+            .map(|(i, spec)| {
+                Vehicle::new(
+                    &route,
+                    &plan,
+                    spec,
+                    cfg.seed ^ 0x9E37_79B9_7F4A_7C15u64.wrapping_mul(i as u64 + 1),
+                    &cfg,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        check_overlaps(&route, &vehicles, cfg.limits.length_m)?;
+        let traffic = Traffic::new(&route, &plan, &vehicles);
+        let offset = Duration::from_secs_f64(cfg.light_offset_s);
+        let mut controller = Controller::new(plan, Duration::ZERO);
+        controller.advance(offset);
+        let spat_every = (ns(cfg.spat_period) / dt_ns).max(1);
+        let gps_every = if cfg.gps.rate_hz == 0 {
+            0
+        } else {
+            (1_000_000_000 / u64::from(cfg.gps.rate_hz) / dt_ns).max(1)
+        };
+        let mut world = Self {
+            rng: Xoshiro256PlusPlus::seed_from_u64(cfg.seed),
+            radio: Radio::new(cfg.seed ^ 0x5EED_FA17),
+            speed_limit_mps: course.speed_limit_mps,
+            cfg,
+            route,
+            controller,
+            vehicles,
+            step: 0,
+            lamps: Vec::new(),
+            revision: 0,
+            snap_lamps: Vec::new(),
+            snap_t_s: 0.0,
+            snap_seq: 0,
+            spat_every,
+            gps_every,
+            traffic,
+        };
+        world.broadcast(true);
+        Ok(world)
+    }
+
+    #[must_use]
+    pub fn route(&self) -> &Route {
+        &self.route
+    }
+
+    #[must_use]
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    #[must_use]
+    pub fn config(&self) -> &SimConfig {
+        &self.cfg
+    }
+
+    /// Simulation time, s.
+    #[must_use]
+    pub fn t_s(&self) -> f64 {
+        self.now().as_secs_f64()
+    }
+
+    fn now(&self) -> Duration {
+        Duration::from_nanos(self.step * ns(self.cfg.dt))
+    }
+
+    fn light_time(&self) -> Duration {
+        self.now() + Duration::from_secs_f64(self.cfg.light_offset_s)
+    }
+
+    /// Give vehicle `i` another driver (a lesson's advisor, say).
+    pub fn set_driver(&mut self, i: usize, driver: Driver) {
+        if let Some(v) = self.vehicles.get_mut(i) {
+            v.driver = driver;
+        }
+    }
+
+    /// Ask the light for a new plan (takes effect at the next boundary).
+    pub fn edit_plan(&mut self, plan: SignalPlan) -> Result<Duration, rsu::PlanError> {
+        let next = plan.clone();
+        let at = self.controller.edit(plan, self.light_time())?;
+        // Conflicts of both plans hold until the new one takes effect.
+        self.traffic.add_conflicts(&next);
+        self.revision += 1;
+        self.broadcast(true);
+        Ok(at)
+    }
+
+    /// Phase 1, **broadcast**: the lamps now, and a SPaT on the air if one
+    /// is due and the link and the RSU are up; then what has arrived. The
+    /// controller is asked at broadcasts and edits (`force`); between them
+    /// the lamps are its last answer aged forward (exact for fixed time).
+    fn broadcast(&mut self, force: bool) {
+        let t = self.t_s();
+        let due = self.step.is_multiple_of(self.spat_every);
+        if force || due {
+            let spat = self.controller.snapshot(self.light_time());
+            let cycle = spat.cycle.map(|c| c.as_secs_f64());
+            self.snap_lamps.clear();
+            self.snap_lamps.extend(
+                spat.groups
+                    .iter()
+                    .map(|g| Signal::from_timing(g).with_cycle(cycle)),
+            );
+            self.snap_t_s = t;
+            self.snap_seq = spat.seq;
+        }
+        let age = t - self.snap_t_s;
+        self.lamps.clear();
+        self.lamps
+            .extend(self.snap_lamps.iter().map(|l| l.aged(age)));
+        let faults = &self.cfg.faults;
+        let link_up = !self
+            .cfg
+            .link_outages_s
+            .iter()
+            .any(|&(a, b)| (a..b).contains(&t));
+        let restarts = faults
+            .rsu_restarts_s
+            .iter()
+            .filter(|&&(at, _)| at <= t)
+            .count() as u64;
+        let rsu_up = !faults
+            .rsu_restarts_s
+            .iter()
+            .any(|&(at, down)| (at..at + down).contains(&t));
+        if due && link_up && rsu_up {
+            let msg = Message {
+                sent_s: t,
+                arrive_s: t,
+                signals: self.lamps.clone(),
+                key: (self.snap_seq, self.revision, restarts),
+                plan_pending: self.controller.pending().is_some(),
+            };
+            self.radio
+                .transmit(msg, faults, self.cfg.spat_period.as_secs_f64());
+        }
+        self.radio.deliver(t);
+    }
+
+    /// Whether vehicle `i` is inside a crossing zone now (true motion).
+    #[must_use]
+    pub fn in_zone(&self, i: usize) -> bool {
+        self.vehicles.get(i).is_some_and(|v| v.zone.is_some())
+    }
+
+    /// Whether every vehicle with a lap count has ended its run.
+    #[must_use]
+    pub fn done(&self) -> bool {
+        self.vehicles
+            .iter()
+            .all(|v| v.spec.laps <= 0.0 || v.progress.done())
+    }
+
+    /// The car ahead of car `i` on its lane at the last step's start.
+    #[must_use]
+    pub fn leader_of(&self, i: usize) -> Option<Leader> {
+        self.traffic.leader(i).map(|(l, _)| l)
+    }
+
+    /// Collisions so far, counted once per car in each.
+    #[must_use]
+    pub fn collisions(&self) -> u32 {
+        self.vehicles.iter().map(|v| v.collisions).sum()
+    }
+
+    /// Run until every vehicle is done or the time limit.
+    pub fn run(&mut self) {
+        while !self.done() && self.t_s() < self.cfg.t_max_s {
+            self.step();
+        }
+    }
+
+    /// What the radio says at `t`, read once for every car.
+    fn hear(&self, t: f64) -> Heard {
+        let views = self.radio.views(t, self.cfg.spat_timeout.as_secs_f64());
+        Heard {
+            conflicts: self.traffic.conflicts_heard(&views),
+            views,
+            age_s: self.radio.age_s(t),
+            updated: self.radio.changed(),
+        }
+    }
+
+    /// Phase 2, **perceive**: what car `i` knows at `t`, and the true lamp
+    /// of its next stop's approach.
+    fn perceive(&self, i: usize, t: f64, heard: &Heard) -> (Perception, Signal) {
+        let veh = &self.vehicles[i];
+        let lane = &self.route.lanes()[veh.lane];
+        let (next, position_sd_m) = match &veh.estimate {
+            Some(e) if self.cfg.gps.localise => e.to_stop(lane, t),
+            _ => (veh.progress.to_stop(), 0.0),
+        };
+        let group = next.map(|(i, _)| veh.groups[i]);
+        // No stop ahead: nothing to stop for.
+        let lamp = group.map_or(HELD_GREEN, |g| self.lamps[g]);
+        let read = group.and_then(|g| heard.views.get(g).copied());
+        let perception = Perception {
+            t_s: t,
+            v_mps: veh.lon.v_mps,
+            stop: next.map(|(i, d)| StopAhead {
+                distance_m: d,
+                zone_m: lane.stops()[i].zone_m,
+            }),
+            clearing: veh.zone.is_some(),
+            position_sd_m,
+            signal: read.and_then(|r| r.signal),
+            light_mode: read.map_or(LightMode::Unheard, |r| r.mode),
+            predicted: read.map(|r| r.predicted),
+            heard_age_s: heard.age_s,
+            updated: heard.updated,
+            lap_m: lane.line.closed().then(|| lane.length_m()),
+            lamp,
+            speed_limit_mps: self.speed_limit_mps,
+            leader: self.traffic.leader(i).map(|(l, _)| l),
+            route_left_m: veh
+                .end_odometer_m
+                .map(|end| (end - veh.tracker.odometer_m(lane)).max(0.0)),
+            conflict_green_s: group.and_then(|g| heard.conflicts.get(g).copied().flatten()),
+        };
+        (perception, lamp)
+    }
+
+    /// After the judge: what car `i` leaves behind at `t_end` (its
+    /// trajectory's sample) and senses (a GPS fix when one is due, into
+    /// its estimate when it localises).
+    fn sense(&mut self, i: usize, t_end: f64, lamp: Signal, cmd: &Command, gps_due: bool) {
+        let veh = &mut self.vehicles[i];
+        let lane = &self.route.lanes()[veh.lane];
+        let record = self.cfg.record;
+        if record {
+            veh.trajectory.push(Sample {
+                t_s: t_end,
+                distance_m: veh.progress.distance_m(lane, &veh.tracker),
+                v_mps: veh.lon.v_mps,
+                a_mps2: veh.lon.a_mps2,
+                x_m: veh.pose.x_m,
+                y_m: veh.pose.y_m,
+                to_stop_m: veh.progress.to_stop().map_or(f64::NAN, |(_, d)| d),
+                lamp: lamp.state,
+                target_mps: cmd.target_mps,
+            });
+        }
+        if gps_due {
+            let frame = *self.route.frame();
+            let fix = gps_fix(
+                &mut self.rng,
+                &self.cfg.gps,
+                &frame,
+                veh.pose.position(),
+                t_end,
+            );
+            if self.cfg.gps.localise {
+                let noise = self.cfg.gps.noise_sd_m;
+                let e = veh
+                    .estimate
+                    .get_or_insert_with(|| Box::new(Estimate::new(veh.tracker, noise)));
+                e.fix(lane, t_end, frame.to_local(fix.position));
+            }
+            if record {
+                veh.gps.push(fix);
+            }
+        }
+    }
+
+    /// One fixed step of every vehicle: the five phases of the module's
+    /// head, car by car, then the collision count and the next broadcast.
+    pub fn step(&mut self) {
+        let dt = self.cfg.dt.as_secs_f64();
+        let t = self.t_s();
+        let lim = self.cfg.limits;
+        let k_max = lim.max_curvature();
+        let heard = self.hear(t);
+        let gps_due = (self.cfg.record || self.cfg.gps.localise)
+            && self.gps_every > 0
+            && self.step.is_multiple_of(self.gps_every);
+        self.traffic.find_leaders(&self.route, lim.length_m);
+        for i in 0..self.vehicles.len() {
+            if self.vehicles[i].progress.done() {
+                continue;
+            }
+            let (perception, lamp) = self.perceive(i, t, &heard);
+            let leader = self.traffic.leader(i);
+            let veh = &mut self.vehicles[i];
+            let lane = &self.route.lanes()[veh.lane];
+            let cmd = veh.decide(&perception, leader, dt, &lim);
+            let before = veh.drive(lane, cmd.a_mps2, (t, dt), &lim, k_max);
+            veh.judge(lane, before, t + dt, lim.length_m, &self.lamps);
+            self.traffic.moved(i, veh, &self.route);
+            self.sense(i, t + dt, lamp, &cmd, gps_due);
+        }
+        let groups = self.controller.plan().groups().len();
+        self.traffic
+            .count_collisions(&self.route, lim.length_m, groups, &mut self.vehicles);
+        self.step += 1;
+        self.broadcast(false);
+    }
+}
+
+impl Vehicle {
+    /// Phase 3, **decide**: its driver's command on what it perceives,
+    /// under car following behind `leader`.
+    pub(super) fn decide(
+        &mut self,
+        p: &Perception,
+        leader: Option<(Leader, Option<f64>)>,
+        dt: f64,
+        lim: &Limits,
+    ) -> Command {
+        let mut cmd = self.driver.command(p, dt, lim);
+        cmd.a_mps2 = follow(self, leader, p, cmd.a_mps2, lim);
+        self.last = Some(cmd);
+        self.light_mode = p.light_mode;
+        cmd
+    }
+
+    /// Phase 5, **judge**: the step from odometer `before_m` to here, ending
+    /// at `t_end_s`, by the true `lamps` (red-light entries, its laps), and
+    /// the crossing zone it is in now.
+    pub(super) fn judge(
+        &mut self,
+        lane: &LaneRoute,
+        before_m: f64,
+        t_end_s: f64,
+        length_m: f64,
+        lamps: &[Signal],
+    ) {
+        let groups = &self.groups;
+        self.progress
+            .judge(lane, &self.tracker, before_m, t_end_s, length_m, |stop| {
+                lamps[groups[stop]].state == LightState::Green
+            });
+        self.zone = zone_behind(lane, &self.progress, self.tracker.progress_m(), length_m);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rsu::{Mode, SignalPlan};
+    use waypoints::builtin::campus_lot;
+
+    use super::*;
+    use crate::driver::DriverKind;
+
+    fn world(specs: &[(&str, f64)], cfg: SimConfig) -> World {
+        let course = campus_lot();
+        let groups = course.signal_groups();
+        let groups: Vec<&str> = groups.iter().map(String::as_str).collect();
+        let plan = SignalPlan::fixed(&groups, Mode::Crosswalk, 25.0, 25.0).expect("plan");
+        let specs: Vec<VehicleSpec> = specs
+            .iter()
+            .map(|&(name, start_m)| VehicleSpec {
+                name: name.into(),
+                lane: "northbound".into(),
+                driver: DriverKind::Glide,
+                start_m,
+                start_speed_mps: 0.0,
+                laps: 1.0,
+            })
+            .collect();
+        World::new(&course, plan, &specs, cfg).expect("world")
+    }
+
+    #[test]
+    fn perceive_gives_a_car_its_stop_its_leader_and_the_radio() {
+        let mut w = world(&[("rear", 40.0), ("front", 50.0)], SimConfig::default());
+        let t = w.t_s();
+        let heard = w.hear(t);
+        w.traffic.find_leaders(&w.route, w.cfg.limits.length_m);
+        let (p, lamp) = w.perceive(0, t, &heard);
+        let stop = p.stop.expect("the line ahead");
+        assert!((stop.distance_m - (67.25 - 40.0)).abs() < 0.1, "{stop:?}");
+        let leader = p.leader.expect("the front car");
+        assert!(
+            (leader.gap_m - (10.0 - w.cfg.limits.length_m)).abs() < 0.05,
+            "{leader:?}"
+        );
+        assert!(leader.standing);
+        assert_eq!(
+            p.light_mode,
+            LightMode::Fresh,
+            "the first broadcast is heard"
+        );
+        assert_eq!(lamp.state, LightState::Green);
+        let (front, _) = w.perceive(1, t, &heard);
+        assert_eq!(
+            front.leader.map(|l| l.gap_m > 60.0),
+            Some(true),
+            "round the loop"
+        );
+    }
+
+    #[test]
+    fn no_broadcast_in_an_outage_so_a_car_hears_nothing() {
+        let cfg = SimConfig {
+            link_outages_s: vec![(0.0, 5.0)],
+            ..SimConfig::default()
+        };
+        let mut w = world(&[("car", 40.0)], cfg);
+        for _ in 0..20 {
+            w.step();
+        }
+        let t = w.t_s();
+        let (p, _) = w.perceive(0, t, &w.hear(t));
+        assert_eq!(p.light_mode, LightMode::Unheard);
+        assert_eq!(p.signal, None);
+    }
+
+    #[test]
+    fn decide_keeps_a_car_behind_a_standing_leader_from_driving_into_it() {
+        let mut w = world(&[("rear", 40.0), ("front", 43.0)], SimConfig::default());
+        let t = w.t_s();
+        let heard = w.hear(t);
+        w.traffic.find_leaders(&w.route, w.cfg.limits.length_m);
+        let (p, _) = w.perceive(0, t, &heard);
+        let leader = w.traffic.leader(0);
+        let lim = w.cfg.limits;
+        let alone = w.vehicles[0].driver.clone().command(&p, 0.05, &lim);
+        let cmd = w.vehicles[0].decide(&p, leader, 0.05, &lim);
+        assert!(alone.a_mps2 > 0.0, "alone on green it would go: {alone:?}");
+        assert!(
+            cmd.a_mps2 <= 0.0,
+            "0.3 m behind a standing car it waits: {cmd:?}"
+        );
+        assert_eq!(w.vehicles[0].last, Some(cmd));
+    }
+}
