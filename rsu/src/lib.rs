@@ -9,6 +9,7 @@
 //!   next state and its duration), from which the paper's three values follow.
 //! - [`light`]: the light as the node serves it: edits from the service or
 //!   the parameters, their validation, and what a refusal restores.
+//! - [`timing`]: when the node sends what, told the time.
 //! - `ros` and `node` (feature `ros`): SPaT and the paper's topics as ROS
 //!   messages, and the `rsu` node, a thin shell around [`light`].
 
@@ -18,6 +19,7 @@ pub mod light;
 pub mod plan;
 pub mod rosserial;
 pub mod spat;
+pub mod timing;
 
 pub use controller::Controller;
 pub use light::{Edit, Light, ParamValue, Params, Reconciled, Refused};

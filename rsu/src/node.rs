@@ -33,6 +33,7 @@ use crate::light::{
 use crate::light_link::{LightLink, RosNow, Transport};
 use crate::ros::{paper_msgs, sign, spat_msg};
 use crate::rosserial::LinkState;
+use crate::timing::{Timing, SPAT_PERIOD};
 use crate::{Mode, PlanConfig, SignalPlan};
 
 /// The roadside unit: a fixed-time traffic light on ROS1.
@@ -266,18 +267,6 @@ impl PaperTopics {
     }
 }
 
-/// Re-publish the paper's topics this often even without a change, so a
-/// subscriber that missed the latch is never blind long.
-const REPUBLISH: Duration = Duration::from_secs(1);
-/// The SPaT rate.
-const SPAT_PERIOD: Duration = Duration::from_millis(100);
-/// How often the parameters are read back: an operator's `rosparam set`
-/// takes effect within this.
-const PARAM_CHECK: Duration = Duration::from_secs(1);
-/// The shortest sleep of the loop, so a boundary that is due now does not
-/// spin it.
-const MIN_SLEEP: Duration = Duration::from_micros(200);
-
 /// The plan the arguments ask for, checked before any ROS traffic.
 pub fn plan_config(a: &Args) -> Result<PlanConfig> {
     if let Some(path) = &a.plan {
@@ -446,35 +435,28 @@ fn log_accepted(a: &crate::light::Accepted, via: &str) {
     );
 }
 
-/// The status goes out this often, and at every change.
-const STATUS_EVERY: Duration = Duration::from_secs(1);
-
-/// Send `status` if it changed or [`STATUS_EVERY`] passed.
+/// Send `status` if [`Timing::status_due`] says so; `last` is the last
+/// sent.
 fn publish_status(
     publisher: &rosrust::Publisher<RsuStatus>,
-    last: &mut Option<(Duration, RsuStatus)>,
+    timing: &mut Timing,
+    last: &mut Option<RsuStatus>,
     now: Duration,
     status: RsuStatus,
 ) {
-    let same = |a: &RsuStatus, b: &RsuStatus| {
-        RsuStatus {
-            header: std_msgs::Header::default(),
-            ..a.clone()
-        } == RsuStatus {
-            header: std_msgs::Header::default(),
-            ..b.clone()
-        }
+    let bare = |s: &RsuStatus| RsuStatus {
+        header: std_msgs::Header::default(),
+        ..s.clone()
     };
-    if last
-        .as_ref()
-        .is_some_and(|(t, l)| same(l, &status) && now.saturating_sub(*t) < STATUS_EVERY)
-    {
+    let changed = last.as_ref().is_none_or(|l| bare(l) != bare(&status));
+    if !timing.status_due(now, changed) {
         return;
     }
     if publisher.send(status.clone()).is_err() {
         tracing::warn!("could not publish ~status");
     }
-    *last = Some((now, status));
+    timing.status_sent(now);
+    *last = Some(status);
 }
 
 /// The `~set_plan` service's answer to `req`.
@@ -588,17 +570,13 @@ pub fn run(a: &Args) -> Result<()> {
         spat = signer.as_ref().map_or("unsigned", |_| "signed"),
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
-    let mut last_seq = None;
-    let mut last_paper = Duration::ZERO;
-    let mut last_param_check = Duration::ZERO;
-    let mut last_status: Option<(Duration, RsuStatus)> = None;
+    let mut timing = Timing::new();
+    let mut last_status = None;
     while rosrust::is_ok() {
         let (now, spat, to_boundary, status) = {
             let mut s = lock(&state)?;
             let now = s.now();
             let spat = s.light.snapshot(now);
-            // Wake at the next 10 Hz tick, or at the phase boundary if that
-            // comes first: a change goes out the moment it happens.
             let to_boundary = s
                 .light
                 .controller()
@@ -609,7 +587,8 @@ pub fn run(a: &Args) -> Result<()> {
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
-        publish_status(&status_pub, &mut last_status, now, status);
+        let due = timing.tick(now, spat.seq, to_boundary);
+        publish_status(&status_pub, &mut timing, &mut last_status, now, status);
         let mut msg = spat_msg(&spat, "intersection", epoch);
         if let Some(s) = &mut signer {
             sign(&mut msg, s);
@@ -617,39 +596,32 @@ pub fn run(a: &Args) -> Result<()> {
         if spat_pub.send(msg).is_err() {
             tracing::warn!("could not publish /spat");
         }
-        let changed = last_seq != Some(spat.seq);
-        if changed {
+        if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);
+            let states: Vec<String> = spat
+                .groups
+                .iter()
+                .map(|g| format!("{}={:?}", g.name, g.state))
+                .collect();
+            tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
         }
         boards.report(now);
-        if changed || now.saturating_sub(last_paper) >= REPUBLISH {
-            if changed {
-                let states: Vec<String> = spat
-                    .groups
-                    .iter()
-                    .map(|g| format!("{}={:?}", g.name, g.state))
-                    .collect();
-                tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
-            }
+        if due.paper {
             paper.send(&spat);
-            if last_seq.is_some_and(|q| q != spat.seq) {
-                // After the boundary's messages went out: a slow disk
-                // must not delay them.
-                lock(&state)?.save();
-            }
-            last_seq = Some(spat.seq);
-            last_paper = now;
         }
-        if now.saturating_sub(last_param_check) >= PARAM_CHECK {
-            last_param_check = now;
+        if due.save_state() {
+            // After the boundary's messages went out: a slow disk must not
+            // delay them.
+            lock(&state)?.save();
+        }
+        if due.params {
             // Read, decide and put back under the lock: a service edit in
             // between would otherwise be undone by parameters read before it.
             lock(&state)?.reconcile_params(now, a.params_show_only);
         }
-        let wait = SPAT_PERIOD.min(to_boundary).max(MIN_SLEEP);
         rosrust::sleep(rosrust::Duration::from_nanos(
-            i64::try_from(wait.as_nanos()).unwrap_or(i64::MAX),
+            i64::try_from(due.sleep.as_nanos()).unwrap_or(i64::MAX),
         ));
     }
     ros_glue::node::check_not_displaced()
