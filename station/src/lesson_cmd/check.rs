@@ -11,11 +11,14 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use lessons::catalogue::{Kind, Lesson, LESSONS};
 
+use super::exec::indent;
+use super::exec::{listed_tests, run_tests, run_tests_within};
+use super::jail::Jail;
 use super::mutants::{mutants, Mutant};
-use super::{
-    build, build_bins, cargo_sub, drive, indent, listed_tests, node, run_tests, run_tests_within,
-    write_if_changed, write_package, Built, Jail,
-};
+use super::node_run::node;
+use super::package::{build, build_bins, cargo_sub, write_package, Built};
+use super::run::drive;
+use super::work::write_if_changed;
 
 /// Whether harness `bin` passes (`want_pass`) or fails as it should: the
 /// verdict, and whether it held.

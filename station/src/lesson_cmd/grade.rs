@@ -14,9 +14,12 @@ use anyhow::{Context, Result};
 use lessons::catalogue::{Kind, Lesson, LESSONS};
 use serde::{Deserialize, Serialize};
 
-use super::{
-    build, drive, listed_tests, node, run_tests, write_if_changed, write_package, Jail, VERDICT_DIR,
-};
+use super::exec::{listed_tests, run_tests};
+use super::jail::Jail;
+use super::node_run::node;
+use super::package::{build, write_package};
+use super::run::drive;
+use super::work::{write_if_changed, VERDICT_DIR};
 
 /// One student's verdict on one lesson.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,7 +75,7 @@ impl GradeOptions {
 /// A seed no one can know before the grading.
 #[must_use]
 pub fn fresh_seed() -> u64 {
-    u64::from_str_radix(&super::nonce(), 16).unwrap_or(1)
+    u64::from_str_radix(&super::exec::nonce(), 16).unwrap_or(1)
 }
 
 /// Grade every submission: a row per student and lesson.

@@ -1,0 +1,313 @@
+//! Writing the work folder's cargo package and building it, in the
+//! checkout's target folder with the station's profile and features, with
+//! a progress line while cargo works.
+
+use super::exec::strip_ansi;
+use super::jail::Jail;
+use anyhow::{bail, Context, Result};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+/// The student's built binary of lesson `n` (what `run` last built).
+#[must_use]
+pub fn lesson_exe(n: u8) -> PathBuf {
+    target_dir().join(PROFILE_DIR).join(format!("l{n:02}"))
+}
+
+/// The target folder the lesson builds share: the checkout's own, so a
+/// lesson build reuses every dependency the station's build compiled (the
+/// work package's features and profiles are the station's: see
+/// [`write_package`]).
+pub(super) fn target_dir() -> PathBuf {
+    std::env::var_os("STATION_LESSONS_TARGET")
+        .map_or_else(|| lessons::checkout().join("target"), PathBuf::from)
+}
+
+/// The lessons build with the station's own profile (`cargo run --release`
+/// built the dependencies in release: a lesson reuses them), the student's
+/// code itself unoptimised with debug assertions and overflow checks.
+pub(super) const RELEASE: bool = !cfg!(debug_assertions);
+pub(super) const PROFILE_DIR: &str = if RELEASE { "release" } else { "debug" };
+
+/// The `[profile.*]` tables of the checkout's `Cargo.toml`, as they are
+/// (less those of [`REBUILT`]): a registry crate built with the same
+/// profile, features and lock has the same hash, so the lesson build finds
+/// it built.
+pub(super) fn workspace_profiles(manifest: &str) -> String {
+    let mut out = String::new();
+    let mut inside = false;
+    for line in manifest.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            inside = t.starts_with("[profile.")
+                && !REBUILT
+                    .iter()
+                    .any(|(name, _)| t == format!("[profile.release.package.{name}]"));
+        }
+        if inside && !t.starts_with('#') {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The crates a lesson's release build compiles again whatever the
+/// station built: the project's own (cargo hashes a path crate by its
+/// path from the workspace's root, and the work folder is a workspace of
+/// its own) and those built on the patched XML-RPC crate. Each at the
+/// lowest optimisation that keeps the lessons quick: the simulator's
+/// crates run the scenarios, the others are only linked or send a few
+/// messages.
+pub(super) const REBUILT: [(&str, u8); 9] = [
+    ("xml-rpc", 0),
+    ("rosrust", 0),
+    ("ros-core-rs", 0),
+    ("ros-glue", 0),
+    ("station", 0),
+    ("lessons", 2),
+    ("waypoints", 3),
+    ("rsu", 3),
+    ("vehicle", 3),
+];
+
+/// Write `dir/Cargo.toml`: a package of `bins` against the checkout.
+pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) -> Result<()> {
+    let root = lessons::checkout();
+    let path = |p: &str| root.join(p).display().to_string().replace('\\', "/");
+    let workspace = root.join("Cargo.toml");
+    let profiles = workspace_profiles(
+        &std::fs::read_to_string(&workspace)
+            .with_context(|| format!("reading {}", workspace.display()))?,
+    );
+    let mut rebuilt = String::new();
+    for (crate_name, opt) in REBUILT {
+        let _ = write!(
+            rebuilt,
+            "[profile.release.package.{crate_name}]\nopt-level = {opt}\ndebug = false\n\n"
+        );
+    }
+    // `station` is a dependency only so that cargo resolves every shared
+    // crate with the station's features (and so finds them built); an
+    // exercise may not name it (`lessons::verdict`).
+    let mut toml = format!(
+        "# Written by `station lesson`: the exercises, built against the project.\n\
+         [package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+         [workspace]\n\n[dependencies]\n\
+         waypoints = {{ path = \"{}\" }}\nrsu = {{ path = \"{}\" }}\nvehicle = {{ path = \"{}\" }}\n\
+         lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\
+         station = {{ path = \"{}\" }}\n\n\
+         [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n\n\
+         # The project's profiles (its Cargo.toml), then the student's code\n\
+         # unoptimised and checked in either.\n\
+         {profiles}\n\
+         [profile.release.package.{name}]\nopt-level = 0\ndebug = \"line-tables-only\"\ndebug-assertions = true\noverflow-checks = true\n\n\
+         {rebuilt}\
+         [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\n",
+        path("waypoints"),
+        path("rsu"),
+        path("vehicle"),
+        path("lessons"),
+        path("rsu/ros"),
+        path("station"),
+        // The project's patched XML-RPC server (rsu/ros/vendor/xml-rpc/PATCHED.md).
+        path("rsu/ros/vendor/xml-rpc"),
+    );
+    for (bin, file) in bins {
+        let _ = write!(
+            toml,
+            "\n[[bin]]\nname = \"{bin}\"\npath = \"{}\"\n",
+            file.display().to_string().replace('\\', "/")
+        );
+    }
+    let manifest = dir.join("Cargo.toml");
+    if std::fs::read_to_string(&manifest).ok().as_deref() != Some(toml.as_str()) {
+        std::fs::write(&manifest, toml)
+            .with_context(|| format!("writing {}", manifest.display()))?;
+    }
+    // The project's own lock, every time (cargo trims it to what the
+    // package uses): the same versions as the project, nothing to fetch.
+    let lock = dir.join("Cargo.lock");
+    std::fs::copy(root.join("Cargo.lock"), &lock)
+        .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
+    Ok(())
+}
+
+pub(super) fn cargo(jail: &Jail, dir: &Path) -> Command {
+    let mut c = jail.build_command(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+    c.current_dir(dir)
+        .env(
+            "CARGO_TARGET_DIR",
+            jail.target.clone().unwrap_or_else(target_dir),
+        )
+        .stdin(Stdio::null());
+    if jail.is_sandbox() {
+        // Nothing to fetch: the project's lock, the registry as it is.
+        c.arg("--offline");
+    }
+    c
+}
+
+/// `cargo SUB` in `dir`, with the station's own profile.
+pub(super) fn cargo_sub(jail: &Jail, dir: &Path, sub: &str) -> Command {
+    let mut c = cargo(jail, dir);
+    c.arg(sub);
+    if RELEASE {
+        c.arg("--release");
+    }
+    c
+}
+
+/// What one cargo build of some binaries gave: each binary's executable,
+/// or the compiler's errors about it.
+#[derive(Debug, Default)]
+pub(super) struct Built {
+    pub(super) exes: BTreeMap<String, PathBuf>,
+    pub(super) errors: BTreeMap<String, String>,
+}
+
+impl Built {
+    /// `bin`'s executable, or what stopped it.
+    pub(super) fn take(&mut self, bin: &str) -> std::result::Result<PathBuf, String> {
+        match (self.exes.remove(bin), self.errors.remove(bin)) {
+            (Some(exe), None) => Ok(exe),
+            (_, Some(errors)) => Err(errors),
+            (None, None) => Err(format!("cargo did not build {bin}")),
+        }
+    }
+}
+
+/// Build the test harnesses (or the binaries) of `bins`, every binary of
+/// the package if none is named, in one cargo run that goes on past a
+/// binary that does not compile.
+pub(super) fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) -> Result<Built> {
+    // Past a binary that does not compile: `test` says it its own way.
+    let mut c = if tests {
+        let mut c = cargo_sub(jail, dir, "test");
+        c.args(["--no-run", "--no-fail-fast"]);
+        c
+    } else {
+        let mut c = cargo_sub(jail, dir, "build");
+        c.arg("--keep-going");
+        c
+    };
+    if bins.is_empty() {
+        c.arg("--bins");
+    }
+    for bin in bins {
+        c.args(["--bin", bin]);
+    }
+    let out = with_progress(
+        c.arg("--message-format=json-diagnostic-rendered-ansi")
+            .env("CARGO_TERM_COLOR", "never"),
+    )
+    .context("running cargo (is the Rust toolchain installed?)")?;
+    let mut built = Built::default();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Ok(msg) = serde_json::from_str::<serde_json::Value>(line) else {
+            continue;
+        };
+        let Some(target) = msg["target"]["name"].as_str() else {
+            continue;
+        };
+        match msg["reason"].as_str() {
+            Some("compiler-artifact") => {
+                if let Some(e) = msg["executable"].as_str() {
+                    built.exes.insert(target.to_owned(), PathBuf::from(e));
+                }
+            }
+            Some("compiler-message") if msg["message"]["level"] == "error" => {
+                if let Some(r) = msg["message"]["rendered"].as_str() {
+                    built
+                        .errors
+                        .entry(target.to_owned())
+                        .or_default()
+                        .push_str(&strip_ansi(r));
+                }
+            }
+            _ => {}
+        }
+    }
+    // A failure no compiler message explains (a bad manifest, a missing
+    // crate) is every binary's.
+    if !out.status.success() && built.errors.is_empty() {
+        let why = String::from_utf8_lossy(&out.stderr).into_owned();
+        for bin in bins {
+            built.errors.insert((*bin).to_owned(), why.clone());
+        }
+        if bins.is_empty() {
+            bail!("cargo failed: {why}");
+        }
+    }
+    Ok(built)
+}
+
+/// How many crates a build compiles before it says how far it is (a
+/// one-line edit compiles one; a fresh checkout's first build ~200).
+pub(super) const PROGRESS_AFTER: usize = 8;
+
+/// Run cargo `c` (JSON messages on stdout) to its end, saying on stderr how
+/// far a long build is: the first build of a fresh checkout compiles every
+/// dependency once, a few minutes of silence otherwise.
+pub(super) fn with_progress(c: &mut Command) -> std::io::Result<std::process::Output> {
+    let mut child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
+    let err = child.stderr.take().map(|e| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            let _ = std::io::Read::read_to_end(&mut BufReader::new(e), &mut buf);
+            buf
+        })
+    });
+    let mut stdout = Vec::new();
+    let (mut crates, start) = (0_usize, Instant::now());
+    if let Some(out) = child.stdout.take() {
+        for line in BufReader::new(out)
+            .split(b'\n')
+            .map_while(std::result::Result::ok)
+        {
+            // A crate compiled now (cargo also reports the fresh ones).
+            let has = |needle: &[u8]| line.windows(needle.len()).any(|w| w == needle);
+            if has(b"\"reason\":\"compiler-artifact\"") && has(b"\"fresh\":false") {
+                crates += 1;
+                if crates == PROGRESS_AFTER {
+                    eprintln!("building the lessons' dependencies (once: about two minutes on a fresh checkout)...");
+                } else if crates > PROGRESS_AFTER && crates % 25 == 0 {
+                    eprintln!(
+                        "  {crates} crates built, {:.0} s",
+                        start.elapsed().as_secs_f64()
+                    );
+                }
+            }
+            stdout.extend_from_slice(&line);
+            stdout.push(b'\n');
+        }
+    }
+    let status = child.wait()?;
+    if crates >= PROGRESS_AFTER {
+        eprintln!(
+            "  built {crates} crates in {:.0} s",
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let stderr = err.and_then(|h| h.join().ok()).unwrap_or_default();
+    Ok(std::process::Output {
+        status,
+        stdout,
+        stderr,
+    })
+}
+
+/// Build `bin`'s test harness (or the binary itself); the executable, or
+/// the compiler's errors.
+pub(super) fn build(
+    jail: &Jail,
+    dir: &Path,
+    bin: &str,
+    tests: bool,
+) -> Result<std::result::Result<PathBuf, String>> {
+    Ok(build_bins(jail, dir, &[bin], tests)?.take(bin))
+}
