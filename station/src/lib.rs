@@ -16,6 +16,7 @@
 
 pub mod analyze_cmd;
 pub mod bag;
+pub mod cli;
 pub mod clocks;
 pub mod console;
 pub mod console_cmd;

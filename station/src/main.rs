@@ -3,571 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::Parser;
+use station::cli::{
+    Cli, Command, CourseCmd, ExperimentArgs, FaultTool, LessonCmd, LightCmd, NodeCmd, RecordCmd,
+};
 use station::course_cmd;
-
-/// The operator's station for infrastructure-assisted intersection control.
-///
-/// With no command it opens the console on the built-in simulated crosswalk
-/// lot (`station console builtin:sim-crosswalk`): no ROS install needed.
-#[derive(Debug, Parser)]
-#[command(
-    version,
-    about,
-    after_help = "Examples:\n  station                                  the console on the simulated lot\n  station console builtin:sim-four-way     the four-way light\n  station run builtin:sim-crosswalk        the same lot headless, with a summary\n  station experiment --out results         the paper's experiment"
-)]
-#[command(args_conflicts_with_subcommands = true)]
-struct Cli {
-    /// With no command: the console's options (`station --journal-dir
-    /// lanes` is `station console --journal-dir lanes`).
-    #[command(flatten)]
-    console: ConsoleArgs,
-    #[command(subcommand)]
-    command: Option<Command>,
-}
-
-/// The console's options (also `station`'s, with no command).
-#[derive(Debug, clap::Args)]
-struct ConsoleArgs {
-    #[command(flatten)]
-    session: SessionArgs,
-    /// Where recordings are journaled and saved.
-    #[arg(long, default_value = ".")]
-    journal_dir: PathBuf,
-    /// Travel between recorded waypoints, m.
-    #[arg(long, default_value_t = 3.0)]
-    spacing_m: f64,
-    /// A USB GPS receiver to record from, `DEV[:BAUD]` (9600 unless
-    /// given): it appears among the cars as usb-gps.
-    #[arg(long, value_name = "DEV[:BAUD]")]
-    gps_serial: Option<String>,
-}
-
-#[derive(Debug, Subcommand)]
-enum Command {
-    /// Course (waypoint) files.
-    #[command(subcommand)]
-    Course(CourseCmd),
-    /// The paper's experiment in the simulator: light configs × drivers, one
-    /// car per lane (or platoons, with car following), two laps, every
-    /// driver under one speed cap; prints the paper's tables beside ours,
-    /// the fair end of run, the queues, and a Pareto plot with --out.
-    #[command(
-        after_help = "Examples:\n  station experiment --configs 25/25 --drivers human,glide --out results\n  station experiment --cars-per-lane 1,4 --sweep 10"
-    )]
-    Experiment(ExperimentArgs),
-    /// The operator's console: launch a scenario, supervise its processes
-    /// and show the lot, the light, the cars and the processes live; edit
-    /// the light and record lanes.
-    #[command(after_help = "Example: station console builtin:sim-four-way --journal-dir lanes")]
-    Console {
-        /// A launch file, or a built-in scenario: builtin:sim-crosswalk,
-        /// builtin:sim-four-way, builtin:real-lot.
-        #[arg(default_value = station::launch::DEFAULT_SCENARIO)]
-        scenario: String,
-        #[command(flatten)]
-        options: ConsoleArgs,
-    },
-    /// Run a scenario headless: start its processes, supervise them, and
-    /// print the processes' final states and each car's figures when the
-    /// simulation ends.
-    #[command(after_help = "Example: station run builtin:sim-crosswalk")]
-    Run {
-        /// A launch file, or a built-in scenario (see `station console --help`).
-        scenario: String,
-        #[command(flatten)]
-        session: SessionArgs,
-        /// Stop after this many seconds (the real lot has no end of its own).
-        #[arg(long)]
-        duration_s: Option<f64>,
-    },
-    /// Record a lane from GPS fixes, journaled to disk as it goes.
-    #[command(subcommand)]
-    Record(RecordCmd),
-    /// Figures of the paper's real drive CSVs and of the station's session
-    /// bags (same metrics as the simulator's runs; a bag's red-light
-    /// crossings judged from its /spat), with a bag's plots.
-    #[command(
-        after_help = "Examples:\n  station analyze \"$REU2024_DIR\"/comfort_bags/michaels_bags/csv/*.csv\n  station analyze sessions/sim-crosswalk-20261215-074301.bag --plots plots"
-    )]
-    Analyze {
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-        /// Write each bag's speed plot and time-space diagram (PNG and SVG) here.
-        #[arg(long, value_name = "DIR")]
-        plots: Option<PathBuf>,
-    },
-    /// The fault sweep: randomized runs of the lot under SPaT loss,
-    /// latency, outages, duplicates and reordering, GPS spikes and RSU
-    /// restarts, each beside a clean twin; prints red-light crossings,
-    /// collisions, and what the faults cost in stops and ∫|a|dt, then glide
-    /// under 30 % loss against the human. Exits non-zero on any crossing or
-    /// collision.
-    #[command(after_help = "Example: station faults --runs 200")]
-    Faults {
-        /// Runs per fault kind.
-        #[arg(long, default_value_t = 200)]
-        runs: u32,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        #[command(subcommand)]
-        tool: Option<FaultTool>,
-    },
-    /// Run one ROS node, as the `rsu`, `sim` and `vehicle` binaries do (the
-    /// console and `station run` start their nodes this way).
-    #[command(subcommand)]
-    Node(NodeCmd),
-    /// The physical light: a board emulator for classes without hardware.
-    #[command(subcommand)]
-    Light(LightCmd),
-    /// The lessons: exercises on the project's own code, run, scored and
-    /// tracked offline (rustlings-style).
-    Lesson {
-        /// The folder of your copies and progress (default: lessons/work
-        /// of the checkout, or `STATION_LESSONS_DIR`).
-        #[arg(long, global = true)]
-        dir: Option<PathBuf>,
-        #[command(subcommand)]
-        command: LessonCmd,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum FaultTool {
-    /// A TCP proxy for the nodes' connections that can delay, stall and
-    /// cut them (the kernel has no netem). Relays one port, or mirrors
-    /// every port a process listens on (a ROS node started with
-    /// `ROS_HOSTNAME` set to the proxy's address). Type `pass`, `delay MS`,
-    /// `stall` or `cut` and enter to switch.
-    #[command(
-        after_help = "Example: station faults proxy --listen 0.0.0.0:11411 --to 127.0.0.1:11412"
-    )]
-    Proxy {
-        /// Where to listen (with --to).
-        #[arg(long, requires = "to", conflicts_with = "mirror_pid")]
-        listen: Option<std::net::SocketAddr>,
-        /// Where to relay to (with --listen).
-        #[arg(long)]
-        to: Option<std::net::SocketAddr>,
-        /// Mirror every port this process listens on (with --listen-ip and
-        /// --to-ip).
-        #[arg(long, requires_all = ["listen_ip", "to_ip"])]
-        mirror_pid: Option<u32>,
-        #[arg(long)]
-        listen_ip: Option<std::net::IpAddr>,
-        #[arg(long)]
-        to_ip: Option<std::net::IpAddr>,
-        /// The mode to start in: pass, "delay MS", stall or cut.
-        #[arg(long, default_value = "pass")]
-        mode: station::proxy::Mode,
-    },
-    /// Restarts on the real node path: a simulated scenario runs as real
-    /// processes while its rsu's process (and with --cars a car's) is
-    /// ended at random moments, by kill -9 and by rosnode kill's XML-RPC
-    /// shutdown in turn, and restarted by the supervisor; the simulator's
-    /// own light judges every crossing. Exits non-zero on any crossing.
-    #[command(
-        after_help = "Example: station faults restarts --restarts 50 builtin:sim-four-way builtin:sim-crosswalk"
-    )]
-    Restarts {
-        /// Simulated scenarios (launch files or builtin:NAME), one session each.
-        #[arg(default_values_t = ["builtin:sim-four-way".to_owned(), "builtin:sim-crosswalk".to_owned()])]
-        scenarios: Vec<String>,
-        /// Restarts per scenario.
-        #[arg(long, default_value_t = 50)]
-        restarts: u32,
-        /// Every fifth restart is a car's node instead of the rsu's.
-        #[arg(long)]
-        cars: bool,
-        /// Run the nodes from this folder's rsu, sim and vehicle binaries.
-        #[arg(long)]
-        bin_dir: Option<PathBuf>,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum LessonCmd {
-    /// Every lesson with its minutes, state and best score.
-    #[command(after_help = "Example: station lesson list")]
-    List,
-    /// Compile your copy of lesson N and run its tests; a driving lesson
-    /// then drives its scenarios beside the paper rule and glide (a score
-    /// table, speed and time-space plots as PNG and SVG); the ROS lesson
-    /// runs your node against an RSU on an embedded master.
-    #[command(after_help = "Example: station lesson run 10")]
-    Run {
-        n: u8,
-        /// Where the plots go (default: out/lNN in the lessons folder).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
-    /// Run lesson N (default: the first not passed) at every save of its
-    /// file; type h (hint), n (next lesson) or q (quit) and enter.
-    #[command(after_help = "Example: station lesson watch 3")]
-    Watch { n: Option<u8> },
-    /// The next hint of lesson N: a nudge first, then the key idea.
-    #[command(after_help = "Example: station lesson hint 1")]
-    Hint { n: u8 },
-    /// Put the shipped exercise back (your copy is kept as .rs.bak).
-    #[command(after_help = "Example: station lesson reset 4")]
-    Reset { n: u8 },
-    /// The instructor's solution of lesson N, once it has passed.
-    #[command(after_help = "Example: station lesson solution 1")]
-    Solution { n: u8 },
-    /// The maintainer's checker: every exercise compiles and fails its
-    /// tests as shipped; every solution passes them, its run and clippy;
-    /// and no mutant of a solution's exercise region passes what the
-    /// station judges the lesson by.
-    #[command(after_help = "Example: station lesson check")]
-    Check {
-        /// Leave out the mutation pass (minutes): only the verdicts.
-        #[arg(long)]
-        no_mutants: bool,
-        /// Mutate only these lessons' solutions (default: all), e.g. 13,14.
-        #[arg(long, value_delimiter = ',')]
-        mutate: Vec<u8>,
-    },
-    /// The instructor's verdict: every lesson of each student's work
-    /// folder (or .tar/.tar.gz archive of one) judged again, the shipped
-    /// tests and hidden scenarios, never progress.json; every build and run
-    /// in a sandbox (bwrap: no network, no write outside the scratch
-    /// folder). One row per student and lesson (CSV, or JSON with --json);
-    /// exits 1 if any row fails.
-    #[command(after_help = "Example: station lesson grade submissions/*.tar.gz > grades.csv")]
-    Grade {
-        /// Students' work folders or archives of them.
-        #[arg(required = true)]
-        paths: Vec<PathBuf>,
-        #[arg(long)]
-        json: bool,
-        /// Run without the sandbox (trusted work only: a submission's code
-        /// then runs as you).
-        #[arg(long)]
-        no_sandbox: bool,
-        /// The hidden scenarios' seed (default: drawn now, and printed).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Where submissions are unpacked and built (default:
-        /// target/lessons-grade of the checkout).
-        #[arg(long)]
-        scratch: Option<PathBuf>,
-        /// The build folder (default: SCRATCH/target; the first grading
-        /// builds the dependencies once).
-        #[arg(long)]
-        target_dir: Option<PathBuf>,
-        /// Only these lessons (default: all), e.g. 1,2,3.
-        #[arg(long, value_delimiter = ',')]
-        lessons: Vec<u8>,
-    },
-    /// The class's capstone ranked: the graded rows (`grade --json`
-    /// files) of lesson 16 by composite score, lower first; failed runs
-    /// listed, never ranked.
-    #[command(
-        after_help = "Example: station lesson grade --json class/* > graded.json && station lesson leaderboard graded.json"
-    )]
-    Leaderboard {
-        /// Files written by `station lesson grade --json`.
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
-    /// The instructor's export of what the students' own progress.json
-    /// says (self-reported: `grade` is the verdict): per lesson passed,
-    /// attempts, best scores, time to the first pass (CSV, or JSON with
-    /// --json).
-    #[command(after_help = "Example: station lesson report --student alice --json > alice.json")]
-    Report {
-        #[arg(long)]
-        json: bool,
-        /// The name on every row (default: the login name).
-        #[arg(long)]
-        student: Option<String>,
-    },
-}
-
-#[derive(Debug, clap::Args)]
-struct SessionArgs {
-    /// Start the nodes from the `rsu`, `sim` and `vehicle` binaries in this
-    /// folder (default: as `station node ...` of this executable).
-    #[arg(long)]
-    bin_dir: Option<PathBuf>,
-    /// Keep the session in this rosbag (default:
-    /// sessions/<scenario>-<UTC date-time>.bag).
-    #[arg(long, value_name = "FILE", conflicts_with = "no_bag")]
-    bag: Option<PathBuf>,
-    /// Record no rosbag of the session.
-    #[arg(long)]
-    no_bag: bool,
-}
-
-impl SessionArgs {
-    fn bag(&self) -> station::session_bag::BagTo {
-        use station::session_bag::BagTo;
-        match (&self.bag, self.no_bag) {
-            (_, true) => BagTo::Off,
-            (Some(f), false) => BagTo::File(f.clone()),
-            (None, false) => BagTo::Folder(PathBuf::from("sessions")),
-        }
-    }
-}
-
-#[derive(Debug, Subcommand)]
-enum NodeCmd {
-    /// The roadside unit: the light, its SPaT and the paper's topics.
-    #[command(
-        after_help = "Example: station node rsu --embedded-master --mode four-way --green-s 25 --red-s 5"
-    )]
-    Rsu(rsu::node::Args),
-    /// The simulator, in GazelleSim's role.
-    #[command(
-        after_help = "Example: station node sim --embedded-master --speed-factor 10 --cars car1:northbound"
-    )]
-    Sim(vehicle::node::sim::Args),
-    /// One connected car.
-    #[command(
-        after_help = "Example: station node vehicle --name car1 --lane northbound --driver glide"
-    )]
-    Vehicle(vehicle::node::car::Args),
-    /// The ROS lesson's judge: prints what `/spat` and `/advised_speed`
-    /// carry (the station reads it, never the student's node).
-    #[command(hide = true)]
-    Judge,
-}
-
-#[derive(Debug, Subcommand)]
-enum LightCmd {
-    /// Play the light board: speak rosserial to the RSU as the paper's
-    /// Wemos D1 does and draw its heads; with no link they flash yellow.
-    #[command(
-        after_help = "Examples:\n  station light emulate --tcp 127.0.0.1:11411       then: station node rsu --embedded-master --rosserial-tcp 127.0.0.1:11411\n  station light emulate --pty                       prints the pty for: station node rsu --rosserial-serial PATH"
-    )]
-    Emulate {
-        /// Connect to the RSU's rosserial TCP port.
-        #[arg(long, value_name = "ADDR:PORT", group = "via")]
-        tcp: Option<std::net::SocketAddr>,
-        /// Open this serial device: `DEV[:BAUD]`.
-        #[arg(long, value_name = "DEV[:BAUD]", group = "via")]
-        serial: Option<String>,
-        /// Make a pty pair and print the path the RSU opens.
-        #[arg(long, group = "via")]
-        pty: bool,
-        /// The heads (signal groups), comma separated (default: the course's).
-        #[arg(long, value_delimiter = ',')]
-        groups: Vec<String>,
-        /// Course whose signal groups give the heads.
-        #[arg(long, default_value = "builtin:campus-lot")]
-        course: String,
-        /// One line per change (seconds, then each head) instead of drawing.
-        #[arg(long)]
-        plain: bool,
-        /// Stop after this many seconds.
-        #[arg(long)]
-        for_s: Option<f64>,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-enum RecordCmd {
-    /// Feed fixes from a CSV (`t_s,lat,lon`) as a drive would; save the
-    /// course at the end.
-    #[command(
-        after_help = "Example: station record replay --lane north --fixes drive.csv --journal north.journal --out north.yaml --closed"
-    )]
-    Replay {
-        #[arg(long)]
-        lane: String,
-        #[arg(long)]
-        fixes: PathBuf,
-        /// The journal (must not exist yet).
-        #[arg(long)]
-        journal: PathBuf,
-        /// The course file to write.
-        #[arg(long)]
-        out: PathBuf,
-        /// Fixes per second of wall time (0: as fast as possible).
-        #[arg(long, default_value_t = 0.0)]
-        rate_hz: f64,
-        /// Mark the crossing zone's begin at the car's position at this time.
-        #[arg(long)]
-        begin_at_s: Option<f64>,
-        /// Mark its end likewise.
-        #[arg(long)]
-        end_at_s: Option<f64>,
-        /// The lane is a loop.
-        #[arg(long)]
-        closed: bool,
-        /// Travel between waypoints, m.
-        #[arg(long, default_value_t = 3.0)]
-        spacing_m: f64,
-    },
-    /// Record from a USB GPS receiver (NMEA 0183 GGA/RMC on a serial port),
-    /// no ROS needed: type b and e (then Enter) to mark the crossing zone's
-    /// begin and end, q to stop and save. Fixes without a fix, with a poor
-    /// HDOP or from a bad sentence are shown and not recorded.
-    #[command(
-        after_help = "Example: station record serial --port /dev/ttyUSB0 --baud 9600 --lane north --out north.yaml --closed"
-    )]
-    Serial {
-        /// The receiver's serial device.
-        #[arg(long)]
-        port: String,
-        #[arg(long, default_value_t = 9600)]
-        baud: u32,
-        #[arg(long)]
-        lane: String,
-        /// The course file to write.
-        #[arg(long)]
-        out: PathBuf,
-        /// The journal (default: the course file's path with `.journal`;
-        /// must not exist yet).
-        #[arg(long)]
-        journal: Option<PathBuf>,
-        /// Mark the zone's begin at this many seconds after the first fix.
-        #[arg(long)]
-        begin_at_s: Option<f64>,
-        /// Mark its end likewise.
-        #[arg(long)]
-        end_at_s: Option<f64>,
-        /// The lane is a loop.
-        #[arg(long)]
-        closed: bool,
-        /// Travel between waypoints, m.
-        #[arg(long, default_value_t = 3.0)]
-        spacing_m: f64,
-        /// Fixes with a higher HDOP are not recorded.
-        #[arg(long, default_value_t = waypoints::nmea::GateConfig::default().max_hdop)]
-        max_hdop: f64,
-        /// Stop after this many seconds of fixes.
-        #[arg(long)]
-        for_s: Option<f64>,
-    },
-    /// Recover a journal left by a crash and save the course it holds.
-    #[command(
-        after_help = "Example: station record resume --journal north.journal --out north.yaml --closed"
-    )]
-    Resume {
-        #[arg(long)]
-        journal: PathBuf,
-        #[arg(long)]
-        out: PathBuf,
-        #[arg(long)]
-        closed: bool,
-    },
-}
-
-#[derive(Debug, clap::Args)]
-struct ExperimentArgs {
-    /// Course file (default: the built-in campus lot).
-    #[arg(long)]
-    course: Option<PathBuf>,
-    /// Seed of every random stream (human drivers, GPS noise).
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Light configs, GREEN/RED seconds, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "40/10,25/25,10/40")]
-    configs: Vec<vehicle::experiment::LightConfig>,
-    /// Drivers, comma separated.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "human,non-adaptive,paper,glide"
-    )]
-    drivers: Vec<vehicle::DriverKind>,
-    /// Folder for CSV trajectories and PNG/SVG plots.
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Write every figure of the tables as JSON (schema in the README).
-    #[arg(long)]
-    json: Option<PathBuf>,
-    /// Also run N light phases at the start, evenly over the cycle.
-    #[arg(long, default_value_t = 0)]
-    sweep: usize,
-    /// Skip the plots (CSV only).
-    #[arg(long)]
-    no_plots: bool,
-    /// Simulation step, milliseconds.
-    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=1000))]
-    dt_ms: u64,
-    /// Cars per lane, queued at the line as a platoon (with car
-    /// following); several, comma separated, run side by side.
-    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = clap::value_parser!(u64).range(1..=100))]
-    cars_per_lane: Vec<u64>,
-    /// One speed cap for every driver, m/s (default: the human's fitted
-    /// cruise, 2.64).
-    #[arg(long, default_value_t = vehicle::experiment::DEFAULT_MAX_SPEED_MPS, value_parser = positive_speed)]
-    max_speed_mps: f64,
-    /// Glide's comfort/speed weight, 0 (fastest speed that makes the
-    /// green) to 1 (least change of speed).
-    #[arg(long, default_value_t = vehicle::glide::DEFAULT_WEIGHT, value_parser = unit_weight)]
-    glide_weight: f64,
-}
-
-#[derive(Debug, Subcommand)]
-enum CourseCmd {
-    /// Validate course files (ours or the paper's) and summarise them.
-    /// `builtin:campus-lot` names the built-in course.
-    #[command(after_help = "Example: station course check builtin:campus-lot lanes/north.yaml")]
-    Check {
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
-    /// Merge the paper's waypoint files (one lane each, named after the
-    /// file) into one course file with one intersection.
-    #[command(
-        after_help = "Example: station course import -o lot.yaml northbound.yaml eastbound.yaml"
-    )]
-    Import {
-        /// The course's name.
-        #[arg(long, default_value = "lot")]
-        name: String,
-        /// Where to write the course file.
-        #[arg(short, long)]
-        out: PathBuf,
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
-    /// Merge course files (the lanes the console saved, one each) into one
-    /// course: every lane, the approaches of each intersection id one
-    /// intersection (the console's are all `intersection`), checked as
-    /// `check` checks a file; refused where lanes clash or the files are
-    /// not of one lot.
-    #[command(
-        after_help = "Example: station course merge -o lot.yaml lanes/northbound.yaml lanes/southbound.yaml"
-    )]
-    Merge {
-        /// The course's name.
-        #[arg(long, default_value = "lot")]
-        name: String,
-        /// Where to write the course file.
-        #[arg(short, long)]
-        out: PathBuf,
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
-    /// Print the built-in course file.
-    #[command(after_help = "Example: station course builtin > campus-lot.yaml")]
-    Builtin,
-}
-
-/// A speed cap: a finite number of m/s above 0 (and within a GEM e2's).
-fn positive_speed(s: &str) -> Result<f64, String> {
-    let v: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
-    let top = vehicle::params::GEM_E2.max_speed_mps;
-    if v.is_finite() && v > 0.0 && v <= top {
-        Ok(v)
-    } else {
-        Err(format!("{s} m/s is not a speed in (0, {top}] m/s"))
-    }
-}
-
-/// A weight in [0, 1].
-fn unit_weight(s: &str) -> Result<f64, String> {
-    let w: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
-    if (0.0..=1.0).contains(&w) {
-        Ok(w)
-    } else {
-        Err(format!("{s} is not a weight in [0, 1]"))
-    }
-}
 
 fn experiment(a: ExperimentArgs) -> anyhow::Result<bool> {
     let course = match &a.course {
@@ -766,49 +206,6 @@ fn emit(text: &str) {
     let _ = o.write_all(text.as_bytes()).and_then(|()| o.flush());
 }
 
-/// `station faults proxy`: relay (or mirror) under the mode typed on stdin.
-fn proxy(
-    relay: Option<(std::net::SocketAddr, std::net::SocketAddr)>,
-    mirror: Option<(u32, (std::net::IpAddr, std::net::IpAddr))>,
-    mode: station::proxy::Mode,
-) -> anyhow::Result<bool> {
-    use tokio::io::AsyncBufReadExt as _;
-    let rt = tokio::runtime::Runtime::new()?;
-    rt.block_on(async move {
-        let (tx, rx) = tokio::sync::watch::channel(mode);
-        let serving = match (relay, mirror) {
-            (Some((listen, to)), None) => {
-                tokio::spawn(async move { station::proxy::serve(listen, to, rx).await })
-            }
-            (None, Some((pid, (listen_ip, to_ip)))) => {
-                tokio::spawn(async move { station::proxy::mirror(pid, listen_ip, to_ip, rx).await })
-            }
-            _ => anyhow::bail!(
-                "give --listen and --to, or --mirror-pid with --listen-ip and --to-ip"
-            ),
-        };
-        emit(&format!("mode: {mode}\n"));
-        let mut lines = tokio::io::BufReader::new(tokio::io::stdin()).lines();
-        tokio::select! {
-            done = serving => done??,
-            () = async {
-                while let Ok(Some(line)) = lines.next_line().await {
-                    match line.trim().parse::<station::proxy::Mode>() {
-                        Ok(m) => {
-                            let _ = tx.send(m);
-                            emit(&format!("mode: {m}\n"));
-                        }
-                        Err(e) => eprintln!("{e}"),
-                    }
-                }
-                // Stdin closed: keep relaying until killed.
-                std::future::pending::<()>().await;
-            } => {}
-        }
-        Ok(true)
-    })
-}
-
 /// `station faults`: the sweep's table and the loss target's; false
 /// (exit 1) on any red-light crossing or collision.
 fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
@@ -824,10 +221,7 @@ fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
         runs as usize * rows.len(),
         started.elapsed().as_secs_f64()
     ));
-    let unsafe_runs: u32 = rows
-        .iter()
-        .map(|r| r.red_light_crossings + r.collisions + r.clean_crossings)
-        .sum();
+    let unsafe_runs = faults::unsafe_runs(&rows);
     if unsafe_runs > 0 {
         eprintln!("station faults: {unsafe_runs} red-light crossings or collisions");
     }
@@ -844,7 +238,13 @@ fn faults_command(runs: u32, seed: u64, tool: Option<FaultTool>) -> anyhow::Resu
             listen_ip,
             to_ip,
             mode,
-        }) => proxy(listen.zip(to), mirror_pid.zip(listen_ip.zip(to_ip)), mode),
+        }) => station::proxy::interactive(
+            listen.zip(to),
+            mirror_pid.zip(listen_ip.zip(to_ip)),
+            mode,
+            &mut std::io::stdout(),
+        )
+        .map(|()| true),
         Some(FaultTool::Restarts {
             scenarios,
             restarts,
@@ -883,40 +283,28 @@ fn restart_sweep(
         rows.len(),
         started.elapsed().as_secs_f64()
     ));
-    let crossings: u32 = rows
-        .iter()
-        .map(restart_sweep::Outcome::red_light_crossings)
-        .sum();
+    let crossings = restart_sweep::red_light_crossings(&rows);
     if crossings > 0 {
         eprintln!("station faults restarts: {crossings} red-light crossings");
     }
     Ok(crossings == 0)
 }
 
-/// `station` alone: the console on the built-in simulated lot, with the
-/// options given.
-fn default_command(options: ConsoleArgs) -> Command {
-    Command::Console {
-        scenario: station::launch::DEFAULT_SCENARIO.to_owned(),
-        options,
+/// A node runs as its own program would (its own exit codes).
+fn node(node: NodeCmd) -> ExitCode {
+    match node {
+        NodeCmd::Rsu(a) => ros_glue::node::main(|| rsu::node::run(&a)),
+        NodeCmd::Sim(a) => ros_glue::node::main(|| vehicle::node::sim::run(&a)),
+        NodeCmd::Vehicle(a) => ros_glue::node::main(|| vehicle::node::car::run(&a)),
+        NodeCmd::Judge => ros_glue::node::main(station::lesson_cmd::judge::run),
     }
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let command = match cli.command {
-        Some(c) => c,
-        None => default_command(cli.console),
-    };
-    let result = match command {
-        Command::Node(node) => {
-            return match node {
-                NodeCmd::Rsu(a) => ros_glue::node::main(|| rsu::node::run(&a)),
-                NodeCmd::Sim(a) => ros_glue::node::main(|| vehicle::node::sim::run(&a)),
-                NodeCmd::Vehicle(a) => ros_glue::node::main(|| vehicle::node::car::run(&a)),
-                NodeCmd::Judge => ros_glue::node::main(station::lesson_cmd::judge::run),
-            }
-        }
+/// Every other command: true when it passed (exit 0), false when it ran
+/// and failed (exit 1).
+fn dispatch(command: Command) -> anyhow::Result<bool> {
+    match command {
+        Command::Node(n) => Ok(node(n) == ExitCode::SUCCESS),
         Command::Course(CourseCmd::Check { files }) => course_cmd::check(&files),
         Command::Course(CourseCmd::Import { name, out, files }) => {
             course_cmd::import(&name, &files, &out).map(|s| {
@@ -978,7 +366,15 @@ fn main() -> ExitCode {
             emit(waypoints::builtin::CAMPUS_LOT_YAML);
             Ok(true)
         }
-    };
+    }
+}
+
+fn main() -> ExitCode {
+    let command = Cli::parse().into_command();
+    if let Command::Node(n) = command {
+        return node(n);
+    }
+    let result = dispatch(command);
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
@@ -986,106 +382,5 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every `station ...` command the README and the book show, as a
-    /// console line (`$ station ...`) or in code (`` `station ...` ``).
-    fn documented_commands() -> Vec<(String, String)> {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let mut files = vec![root.join("README.md"), root.join("ARCHITECTURE.md")];
-        let mut dirs = vec![root.join("book/src")];
-        while let Some(d) = dirs.pop() {
-            for e in std::fs::read_dir(&d).unwrap().filter_map(Result::ok) {
-                let p = e.path();
-                if p.is_dir() && !p.ends_with("generated") {
-                    dirs.push(p);
-                } else if p.extension().is_some_and(|x| x == "md") {
-                    files.push(p);
-                }
-            }
-        }
-        let mut out = Vec::new();
-        for f in files {
-            let text = std::fs::read_to_string(&f).unwrap();
-            let name = f.display().to_string();
-            for line in text.lines() {
-                if let Some(cmd) = line.trim_start().strip_prefix("$ station") {
-                    let cmd = cmd.split(" #").next().unwrap_or_default();
-                    let cmd = cmd.split(['>', '|']).next().unwrap_or_default();
-                    out.push((name.clone(), format!("station{cmd}")));
-                }
-            }
-            // Code spans, joined across a line break.
-            let flat = text.replace('\n', " ");
-            for (i, span) in flat.split('`').enumerate() {
-                if i % 2 == 1 && span.starts_with("station ") {
-                    out.push((name.clone(), span.to_owned()));
-                }
-            }
-        }
-        out
-    }
-
-    #[test]
-    fn every_documented_command_is_one_the_station_takes() {
-        use clap::error::ErrorKind;
-        let mut wrong = Vec::new();
-        let mut checked = 0;
-        for (file, cmd) in documented_commands() {
-            // A list of choices or an elided part is prose, not a command.
-            if cmd.contains("...") || cmd.contains('|') {
-                continue;
-            }
-            let mut placeholder = false;
-            let words: Vec<String> = cmd
-                .split_whitespace()
-                .map(|w| w.trim_matches(|c| matches!(c, '"' | '\'' | '[' | ']')))
-                .map(|w| {
-                    let upper = !w.is_empty()
-                        && w.chars().any(|c| c.is_ascii_uppercase())
-                        && w.chars()
-                            .all(|c| c.is_ascii_uppercase() || "._:-[]".contains(c));
-                    if upper || w.starts_with('<') {
-                        placeholder = true;
-                        if w == "N" || w == "K" {
-                            "1".to_owned()
-                        } else {
-                            "x".to_owned()
-                        }
-                    } else {
-                        w.to_owned()
-                    }
-                })
-                .collect();
-            checked += 1;
-            let Err(e) = Cli::try_parse_from(&words) else {
-                continue;
-            };
-            // Naming a command without its arguments is prose too.
-            let fine = match e.kind() {
-                ErrorKind::DisplayHelp
-                | ErrorKind::DisplayVersion
-                | ErrorKind::MissingRequiredArgument
-                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => true,
-                ErrorKind::InvalidValue | ErrorKind::ValueValidation => placeholder,
-                _ => false,
-            };
-            if !fine {
-                let first = e.to_string().lines().next().unwrap_or_default().to_owned();
-                wrong.push(format!("{file}: `{cmd}`: {first}"));
-            }
-        }
-        assert!(checked > 60, "{checked} commands found");
-        assert!(
-            wrong.is_empty(),
-            "{} documented commands the station refuses:\n{}",
-            wrong.len(),
-            wrong.join("\n")
-        );
     }
 }

@@ -187,6 +187,56 @@ pub async fn mirror(
     }
 }
 
+/// `station faults proxy`: relay `listen → to` (or mirror every port of
+/// process `pid`, `listen_ip → to_ip`) under `mode`, switched by the mode
+/// typed on stdin, each switch said on `out`. Stdin closed, it relays on
+/// until killed.
+pub fn interactive(
+    relay: Option<(SocketAddr, SocketAddr)>,
+    mirror_to: Option<(u32, (IpAddr, IpAddr))>,
+    mode: Mode,
+    out: &mut (dyn std::io::Write + Send),
+) -> Result<()> {
+    use tokio::io::AsyncBufReadExt as _;
+    let say = |out: &mut (dyn std::io::Write + Send), m: Mode| {
+        let _ = writeln!(out, "mode: {m}").and_then(|()| out.flush());
+    };
+    let rt = tokio::runtime::Runtime::new()?;
+    rt.block_on(async move {
+        let (tx, rx) = watch::channel(mode);
+        let serving = match (relay, mirror_to) {
+            (Some((listen, to)), None) => tokio::spawn(async move { serve(listen, to, rx).await }),
+            (None, Some((pid, (listen_ip, to_ip)))) => {
+                tokio::spawn(async move { mirror(pid, listen_ip, to_ip, rx).await })
+            }
+            _ => {
+                return Err(anyhow!(
+                    "give --listen and --to, or --mirror-pid with --listen-ip and --to-ip"
+                ))
+            }
+        };
+        say(out, mode);
+        let mut lines = tokio::io::BufReader::new(tokio::io::stdin()).lines();
+        tokio::select! {
+            done = serving => done??,
+            () = async {
+                while let Ok(Some(line)) = lines.next_line().await {
+                    match line.trim().parse::<Mode>() {
+                        Ok(m) => {
+                            let _ = tx.send(m);
+                            say(out, m);
+                        }
+                        Err(e) => eprintln!("{e}"),
+                    }
+                }
+                // Stdin closed: keep relaying until killed.
+                std::future::pending::<()>().await;
+            } => {}
+        }
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

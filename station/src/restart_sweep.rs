@@ -276,6 +276,13 @@ fn shutdown(node: &str) -> Result<()> {
     Ok(())
 }
 
+/// The restarts' verdict: every red-light crossing of every session (0 is
+/// the only pass).
+#[must_use]
+pub fn red_light_crossings(rows: &[Outcome]) -> u32 {
+    rows.iter().map(Outcome::red_light_crossings).sum()
+}
+
 /// The sweep's rows, with the fault sweep's columns.
 #[must_use]
 pub fn table(rows: &[Outcome]) -> String {

@@ -275,6 +275,15 @@ pub fn sweep(course: &Course, runs: u32, seed: u64) -> Result<Vec<Row>, SimError
     Ok(rows)
 }
 
+/// The sweep's verdict: the runs that crossed on red or collided, the
+/// faulty runs and their clean twins alike (0 is the only pass).
+#[must_use]
+pub fn unsafe_runs(rows: &[Row]) -> u32 {
+    rows.iter()
+        .map(|r| r.red_light_crossings + r.collisions + r.clean_crossings)
+        .sum()
+}
+
 /// The sweep as a table.
 #[must_use]
 pub fn table(rows: &[Row]) -> String {
