@@ -7,9 +7,7 @@
 use divan::{black_box, Bencher};
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
-mod common;
-
-use common::{busy_app, status};
+use station::console::fixtures::{busy_app, status};
 
 fn main() {
     divan::main();

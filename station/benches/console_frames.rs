@@ -5,8 +5,7 @@
 //!
 //! `cargo bench -p station --bench console_frames`
 
-mod common;
-
+use station::console::fixtures as common;
 use std::time::Instant;
 
 use ratatui::backend::TestBackend;

@@ -64,7 +64,7 @@ pub fn console(
     };
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);
-    app.recorder_config.spacing_m = spacing_m;
+    app.record.config.spacing_m = spacing_m;
     app.speed_factor = launch.file.sim.as_ref().map(|s| s.speed_factor);
     let (tx, rx) = mpsc::channel::<Action>();
 
@@ -112,7 +112,9 @@ pub fn console(
     }
     spawn_input(&tx);
     if let Some(found) = find_journal(journal_dir) {
-        let _ = tx.send(Action::JournalFound(found.display().to_string()));
+        let _ = tx.send(Action::from(console::RecordAction::JournalFound(
+            found.display().to_string(),
+        )));
     }
     app.message = keys_made.or_else(|| match (&link, &bag) {
         (Err(e), _) => Some(format!("no ROS link: {e:#}")),
@@ -205,10 +207,10 @@ fn supervise(
                     let Some(ev) = ev else { break };
                     table.fold(&ev);
                     if let EventKind::Line(line) = ev.kind {
-                        let _ = sup_tx.send(Action::ProcessLine { name: ev.name, line });
+                        let _ = sup_tx.send(Action::from(console::ProcessAction::Line { name: ev.name, line }));
                     }
                     let rows = table.rows().iter().map(Process::from).collect();
-                    let _ = sup_tx.send(Action::Processes(rows));
+                    let _ = sup_tx.send(Action::from(console::ProcessAction::Table(rows)));
                 }
                 _ = &mut stop_rx => break,
             }
@@ -313,10 +315,10 @@ impl Requests {
                 .and_then(|r| {
                     self.journal = Some(crate::journal::Journal::reopen(Path::new(&path))?);
                     // The car is the first one on the recorded lane, if any.
-                    let _ = self.tx.send(Action::Resumed {
+                    let _ = self.tx.send(Action::from(console::RecordAction::Resumed {
                         car: String::new(),
                         recorder: Box::new(r.recorder),
-                    });
+                    }));
                     Ok(())
                 }),
         };

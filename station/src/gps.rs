@@ -109,11 +109,11 @@ pub fn feed_console(
             if let Verdict::Fix { t_s, fix, .. } = v {
                 let p = frame.to_local(fix);
                 position = Some((p.east_m, p.north_m));
-                let _ = tx.send(Action::Gps {
+                let _ = tx.send(Action::from(crate::console::RecordAction::Gps {
                     car: USB_GPS.into(),
                     t_s,
                     fix,
-                });
+                }));
             }
             match v {
                 Verdict::Ignored => continue,

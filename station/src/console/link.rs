@@ -125,11 +125,11 @@ fn spat(topics: &mut Topics, tx: &Sender<Action>, tap: Option<&Tap>) {
                 }),
             })
             .collect();
-        let _ = t.send(Action::Lights(lights));
-        let _ = t.send(Action::Plan {
+        let _ = t.send(Action::from(super::LightAction::Lights(lights)));
+        let _ = t.send(Action::from(super::LightAction::Plan {
             cycle_s: (s.cycle_s > 0.0).then_some(s.cycle_s),
             pending: s.plan_pending,
-        });
+        }));
     });
 }
 
@@ -147,13 +147,13 @@ pub fn connect(
     spat(&mut topics, tx, tap);
     let t = tx.clone();
     topics.add("/rsu/light_link", tap, move |l: LightLink| {
-        let _ = t.send(Action::Board(Board {
+        let _ = t.send(Action::from(super::LightAction::Board(Board {
             transport: l.transport,
             state: l.state,
             last_frame_age_s: (l.last_frame_age_s >= 0.0).then_some(l.last_frame_age_s),
             fallback: l.fallback,
             last_log: l.last_log,
-        }));
+        })));
     });
     // Position and heading (odometry), for the status that follows.
     let positions: Poses = Arc::default();
@@ -165,7 +165,7 @@ pub fn connect(
             // lot, however fast it runs): the recorder judges speeds from
             // it. A fix without one takes the console's clock.
             let stamp = crate::session::stamp(&f.header);
-            let _ = t.send(Action::Gps {
+            let _ = t.send(Action::from(super::RecordAction::Gps {
                 car: n.clone(),
                 t_s: if stamp > 0.0 {
                     stamp
@@ -173,7 +173,7 @@ pub fn connect(
                     start.elapsed().as_secs_f64()
                 },
                 fix: waypoints::LatLon::new(f.latitude, f.longitude),
-            });
+            }));
         });
         let p = Arc::clone(&positions);
         let n = name.clone();
@@ -266,6 +266,6 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
             }
         });
         let (ok, message) = answer.unwrap_or_else(|e| (false, format!("{e:#}")));
-        let _ = tx.send(Action::PlanAnswer { ok, message });
+        let _ = tx.send(Action::from(super::LightAction::PlanAnswer { ok, message }));
     });
 }

@@ -4,49 +4,10 @@ use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::KeyCode;
 use ratatui::Terminal;
 
+use super::fixtures::{app, crosswalk_at, screen, with_telemetry};
 use super::*;
-
-fn app() -> App {
-    let course = waypoints::builtin::campus_lot();
-    let route = waypoints::Route::new(&course).unwrap();
-    let plan = PlanConfig::fixed(["northbound", "southbound"], Mode::Crosswalk, 25.0, 25.0);
-    App::new("sim-crosswalk", &route, &plan)
-}
-
-fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| app.draw(f)).unwrap();
-    let buf = t.backend().buffer().clone();
-    (0..h)
-        .map(|y| {
-            (0..w)
-                .map(|x| buf[(x, y)].symbol().to_owned())
-                .collect::<String>()
-                .trim_end()
-                .to_owned()
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// The crosswalk light at `t`: green for the first 25 s of each 50.
-fn crosswalk_at(t: f64) -> Vec<Approach> {
-    let phase = t.rem_euclid(50.0);
-    let (state, left, next) = if phase < 25.0 {
-        (LightState::Green, 25.0 - phase, LightState::Red)
-    } else {
-        (LightState::Red, 50.0 - phase, LightState::Green)
-    };
-    ["northbound", "southbound"]
-        .into_iter()
-        .map(|name| Approach {
-            name: name.into(),
-            state,
-            time_left_s: Some(left),
-            next: Some((next, Some(25.0))),
-        })
-        .collect()
-}
+use rsu::{LightState, Mode};
+use waypoints::record::{Mark, Recorder};
 
 /// A car's status at `s_m` along its lane.
 fn status_on(
@@ -58,65 +19,7 @@ fn status_on(
     target: f64,
     advisory: &str,
 ) -> Action {
-    let l = a.lot.0.lane(lane).unwrap();
-    let (p, d) = l.line.pose_at(s_m);
-    Action::Status {
-        car: name.into(),
-        car_state: Box::new(Car {
-            lane: lane.into(),
-            driver: "glide".into(),
-            speed_mps: v,
-            target_mps: target,
-            to_stop_m: l.next_stop(s_m).map(|n| n.distance_m),
-            advisory: advisory.into(),
-            spat_age_s: Some(0.04),
-            position: Some((p.east_m, p.north_m)),
-            heading_rad: Some(d.north_m.atan2(d.east_m)),
-            ..Car::default()
-        }),
-    }
-}
-
-/// 40 s of a session: two cars pacing for the green, the light cycling.
-fn with_telemetry() -> App {
-    let mut a = app();
-    let mut s = [2.0, 2.0];
-    for k in 0..80 {
-        let t = f64::from(k) * 0.5;
-        a.update(Action::Tick(t));
-        a.update(Action::Lights(crosswalk_at(t)));
-        a.update(Action::Plan {
-            cycle_s: Some(50.0),
-            pending: false,
-        });
-        for (i, (name, lane, v, target)) in [
-            ("car1", "northbound", 1.5 * (t / 4.0).min(1.0), 1.5),
-            ("car2", "southbound", 2.0 * (t / 4.0).min(1.0), 2.0),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            s[i] += v * 0.5;
-            let advisory = if i == 0 { "glide" } else { "cruise" };
-            let st = status_on(&a, name, lane, s[i], v, target, advisory);
-            a.update(st);
-        }
-    }
-    a.update(Action::Processes(vec![
-        Process {
-            name: "sim".into(),
-            state: "running (pid N)".into(),
-            last_line: "simulation running".into(),
-            ..Process::default()
-        },
-        Process {
-            name: "rsu".into(),
-            state: "running (pid N)".into(),
-            last_line: "phase change".into(),
-            ..Process::default()
-        },
-    ]));
-    a
+    super::fixtures::status_on(&a.lot.0, (name, lane), s_m, (v, target), advisory)
 }
 
 #[test]
@@ -133,10 +36,10 @@ fn screens_at_80x24_and_120x40() {
 #[test]
 fn typing_a_duration_and_sending_it() {
     let mut a = app();
-    assert_eq!(a.edit.field, Field::Green);
-    a.update(Action::Digit('3'));
-    a.update(Action::Digit('0'));
-    let req = a.update(Action::Submit);
+    assert_eq!(a.light.edit.field, Field::Green);
+    a.update(Action::Light(LightAction::Digit('3')));
+    a.update(Action::Light(LightAction::Digit('0')));
+    let req = a.update(Action::Light(LightAction::Submit));
     assert_eq!(
         req,
         Some(Request::SetPlan {
@@ -156,9 +59,9 @@ fn typing_a_duration_and_sending_it() {
 #[test]
 fn an_invalid_duration_is_refused_on_screen_and_nothing_is_sent() {
     let mut a = app();
-    a.update(Action::NextField); // red
-    a.update(Action::Digit('0'));
-    assert_eq!(a.update(Action::Submit), None);
+    a.update(Action::Light(LightAction::NextField)); // red
+    a.update(Action::Light(LightAction::Digit('0')));
+    assert_eq!(a.update(Action::Light(LightAction::Submit)), None);
     let m = a.message.clone().unwrap();
     assert!(
         m.starts_with("refused: red_s: 0 s is not a duration"),
@@ -166,10 +69,10 @@ fn an_invalid_duration_is_refused_on_screen_and_nothing_is_sent() {
     );
     assert!(screen(&a, 80, 24).contains("refused: red_s: 0 s"));
     // The RSU's own refusal is shown as such.
-    a.update(Action::PlanAnswer {
+    a.update(Action::Light(LightAction::PlanAnswer {
         ok: false,
         message: "busy".into(),
-    });
+    }));
     assert_eq!(a.message.as_deref(), Some("refused by the RSU: busy"));
 }
 
@@ -179,13 +82,13 @@ fn keys_map_to_actions_and_mode_cycles() {
     assert_eq!(key_action(KeyCode::Char('?')), Some(Action::ToggleHelp));
     assert_eq!(key_action(KeyCode::Char('x')), None);
     let mut a = app();
-    a.update(Action::NextField);
-    a.update(Action::NextField); // mode
-    a.update(Action::Increase);
-    assert_eq!(a.edit.mode, Mode::FourWay);
-    a.update(Action::Decrease);
-    a.update(Action::Decrease);
-    assert_eq!(a.edit.mode, Mode::Manual);
+    a.update(Action::Light(LightAction::NextField));
+    a.update(Action::Light(LightAction::NextField)); // mode
+    a.update(Action::Light(LightAction::Increase));
+    assert_eq!(a.light.edit.mode, Mode::FourWay);
+    a.update(Action::Light(LightAction::Decrease));
+    a.update(Action::Light(LightAction::Decrease));
+    assert_eq!(a.light.edit.mode, Mode::Manual);
 }
 
 #[test]
@@ -232,9 +135,9 @@ fn the_event_loop_draws_the_latest_state_and_sends_requests() {
         }),
     })
     .unwrap();
-    tx.send(Action::Digit('3')).unwrap();
-    tx.send(Action::Digit('5')).unwrap();
-    tx.send(Action::Submit).unwrap();
+    tx.send(Action::Light(LightAction::Digit('3'))).unwrap();
+    tx.send(Action::Light(LightAction::Digit('5'))).unwrap();
+    tx.send(Action::Light(LightAction::Submit)).unwrap();
     tx.send(Action::Tick(1.0)).unwrap();
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
     let mut sent = Vec::new();
@@ -269,7 +172,7 @@ fn recording_a_car_journals_each_waypoint_and_saves_a_course() {
     // `r` asks for the lane's name, the car's lane to start with.
     assert_eq!(a.update(Action::Key(KeyCode::Char('r'))), None);
     assert_eq!(
-        a.prompt.as_ref().map(|p| p.lane.as_str()),
+        a.record.prompt.as_ref().map(|p| p.lane.as_str()),
         Some("northbound")
     );
     let req = a.update(Action::Key(KeyCode::Enter));
@@ -279,60 +182,62 @@ fn recording_a_car_journals_each_waypoint_and_saves_a_course() {
             lane: "northbound".into()
         })
     );
-    let frame = a.frame;
+    let frame = a.map.frame;
     let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).unwrap();
     let lane = route.lane("northbound").unwrap();
     let mut journaled = 0;
     for k in 0..=380 {
         let s = f64::from(k) * 0.2; // 2 m/s at 10 Hz, one lap
         let (p, _) = lane.line.pose_at(s);
-        if let Some(Request::JournalPoint(_)) = a.update(Action::Gps {
+        if let Some(Request::JournalPoint(_)) = a.update(Action::Record(RecordAction::Gps {
             car: "car1".into(),
             t_s: f64::from(k) * 0.1,
             fix: frame.to_geo(p),
-        }) {
+        })) {
             journaled += 1;
         }
         if k == 300 {
             assert!(matches!(
-                a.update(Action::Mark(Mark::Begin)),
+                a.update(Action::Record(RecordAction::Mark(Mark::Begin))),
                 Some(Request::JournalMark(Mark::Begin, _))
             ));
         }
         if k == 340 {
             assert!(matches!(
-                a.update(Action::Mark(Mark::End)),
+                a.update(Action::Record(RecordAction::Mark(Mark::End))),
                 Some(Request::JournalMark(Mark::End, _))
             ));
         }
     }
     // Fixes of another car are not recorded.
     assert_eq!(
-        a.update(Action::Gps {
+        a.update(Action::Record(RecordAction::Gps {
             car: "car2".into(),
             t_s: 99.0,
             fix: frame.to_geo(waypoints::Enu::new(50.0, 50.0))
-        }),
+        })),
         None
     );
-    let points = a.recording.as_ref().unwrap().recorder.points().len();
+    let points = a.record.recording.as_ref().unwrap().recorder.points().len();
     assert_eq!(journaled, points, "every waypoint goes to the journal");
     assert!((22..=27).contains(&points), "{points}");
     insta::assert_snapshot!("recording_80x24", screen(&a, 80, 24));
-    let Some(Request::Save(course)) = a.update(Action::SaveRecording) else {
+    let Some(Request::Save(course)) = a.update(Action::Record(RecordAction::Save)) else {
         panic!("saved")
     };
     assert_eq!(course.lanes[0].name, "northbound");
     assert_eq!(course.intersections.len(), 1);
-    assert!(a.recording.is_none());
+    assert!(a.record.recording.is_none());
 }
 
 #[test]
 fn a_found_journal_is_offered_and_resumed_on_the_cars_lane() {
     let mut a = with_telemetry();
-    a.update(Action::JournalFound("northbound.journal".into()));
+    a.update(Action::Record(RecordAction::JournalFound(
+        "northbound.journal".into(),
+    )));
     assert!(a.message.as_deref().unwrap().contains("press R to resume"));
-    a.recorder_config.spacing_m = 5.0;
+    a.record.config.spacing_m = 5.0;
     assert_eq!(
         a.update(Action::Key(KeyCode::Char('R'))),
         Some(Request::Resume {
@@ -346,12 +251,12 @@ fn a_found_journal_is_offered_and_resumed_on_the_cars_lane() {
     );
     let mut r = Recorder::new("southbound", RecorderConfig::default());
     r.restore_point(LatLon::new(42.472, -83.25));
-    a.update(Action::Resumed {
+    a.update(Action::Record(RecordAction::Resumed {
         car: String::new(),
         recorder: Box::new(r),
-    });
+    }));
     assert_eq!(
-        a.recording.as_ref().unwrap().car,
+        a.record.recording.as_ref().unwrap().car,
         "car2",
         "the car on the journal's lane"
     );
@@ -361,16 +266,16 @@ fn a_found_journal_is_offered_and_resumed_on_the_cars_lane() {
 fn drive(a: &mut App, from_m: f64, steps: u32, t0: f64) -> usize {
     let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).unwrap();
     let lane = route.lane("northbound").unwrap();
-    let frame = a.frame;
+    let frame = a.map.frame;
     (0..steps)
         .filter(|k| {
             let (p, _) = lane.line.pose_at(from_m + f64::from(*k) * 0.2);
             matches!(
-                a.update(Action::Gps {
+                a.update(Action::Record(RecordAction::Gps {
                     car: "car1".into(),
                     t_s: t0 + f64::from(*k) * 0.1,
                     fix: frame.to_geo(p),
-                }),
+                })),
                 Some(Request::JournalPoint(_))
             )
         })
@@ -380,24 +285,27 @@ fn drive(a: &mut App, from_m: f64, steps: u32, t0: f64) -> usize {
 #[test]
 fn pause_takes_no_points_and_resume_goes_on() {
     let mut a = with_telemetry();
-    a.update(Action::ToggleRecording);
-    a.update(Action::PromptConfirm);
+    a.update(Action::Record(RecordAction::Toggle));
+    a.update(Action::Record(RecordAction::PromptConfirm));
     let first = drive(&mut a, 0.0, 100, 0.0);
     assert!(first >= 5, "{first}");
     a.update(Action::Key(KeyCode::Char('r')));
-    assert!(a.recording.as_ref().unwrap().paused);
+    assert!(a.record.recording.as_ref().unwrap().paused);
     assert!(a.message.as_deref().unwrap().contains("paused"));
     // Paused: nothing journaled, nothing taken, while the car drives on.
     assert_eq!(drive(&mut a, 20.0, 100, 10.0), 0);
-    assert_eq!(a.recording.as_ref().unwrap().recorder.points().len(), first);
+    assert_eq!(
+        a.record.recording.as_ref().unwrap().recorder.points().len(),
+        first
+    );
     assert!(screen(&a, 80, 24).contains("PAUSED car1"));
     insta::assert_snapshot!("paused_80x24", screen(&a, 80, 24));
     a.update(Action::Key(KeyCode::Char('r')));
-    assert!(!a.recording.as_ref().unwrap().paused);
+    assert!(!a.record.recording.as_ref().unwrap().paused);
     let more = drive(&mut a, 40.0, 100, 20.0);
     assert!(more >= 5, "{more}");
     assert_eq!(
-        a.recording.as_ref().unwrap().recorder.points().len(),
+        a.record.recording.as_ref().unwrap().recorder.points().len(),
         first + more
     );
 }
@@ -414,7 +322,7 @@ fn the_lane_name_can_be_typed_and_escape_cancels() {
         a.update(Action::Key(KeyCode::Char(c)));
     }
     assert!(!a.quit);
-    assert_eq!(a.edit.typing, None);
+    assert_eq!(a.light.edit.typing, None);
     assert!(screen(&a, 120, 40).contains("lane name for car1: lot-q2_"));
     insta::assert_snapshot!("prompt_80x24", screen(&a, 80, 24));
     assert_eq!(
@@ -424,11 +332,11 @@ fn the_lane_name_can_be_typed_and_escape_cancels() {
         }),
         "a path separator is not taken"
     );
-    assert_eq!(a.recording.as_ref().unwrap().recorder.lane, "lot-q2");
+    assert_eq!(a.record.recording.as_ref().unwrap().recorder.lane, "lot-q2");
     let mut b = with_telemetry();
     b.update(Action::Key(KeyCode::Char('r')));
     assert_eq!(b.update(Action::Key(KeyCode::Esc)), None);
-    assert!(b.prompt.is_none() && b.recording.is_none() && !b.quit);
+    assert!(b.record.prompt.is_none() && b.record.recording.is_none() && !b.quit);
 }
 
 #[test]
@@ -438,20 +346,20 @@ fn the_lessons_screen_lists_progress_and_runs_the_selected_lesson() {
         a.update(Action::Key(KeyCode::Char('L'))),
         Some(Request::LoadLessons)
     );
-    let rows = lessons::LESSONS
+    let rows = ::lessons::LESSONS
         .iter()
         .map(|l| LessonRow {
             number: l.number,
             title: l.title.to_owned(),
             minutes: l.minutes,
             state: if l.number < 3 { "passed" } else { "new" }.to_owned(),
-            driving: l.kind == lessons::Kind::Driving,
+            driving: l.kind == ::lessons::Kind::Driving,
         })
         .collect();
     a.update(Action::Lessons(LessonAction::Loaded(rows)));
     // While it is open, keys move and run; recording keys do nothing.
     assert_eq!(a.update(Action::Key(KeyCode::Char('r'))), None);
-    assert!(a.prompt.is_none());
+    assert!(a.record.prompt.is_none());
     for _ in 0..7 {
         a.update(Action::Key(KeyCode::Down));
     }
@@ -478,23 +386,23 @@ fn the_lessons_screen_lists_progress_and_runs_the_selected_lesson() {
 #[test]
 fn the_light_panel_shows_the_boards_link_and_its_fallback() {
     let mut a = with_telemetry();
-    a.update(Action::Board(Board {
+    a.update(Action::Light(LightAction::Board(Board {
         transport: "tcp 0.0.0.0:11411".into(),
         state: "connected".into(),
         last_frame_age_s: Some(0.2),
         fallback: false,
         last_log: String::new(),
-    }));
+    })));
     let s = screen(&a, 120, 40);
     assert!(s.contains("board connected, frame 0.2 s ago"), "{s}");
     assert!(screen(&a, 80, 24).contains("board connected, frame 0.2 s"));
-    a.update(Action::Board(Board {
+    a.update(Action::Light(LightAction::Board(Board {
         transport: "tcp 0.0.0.0:11411".into(),
         state: "waiting".into(),
         last_frame_age_s: None,
         fallback: true,
         last_log: String::new(),
-    }));
+    })));
     let s = screen(&a, 120, 40);
     assert!(s.contains("board waiting: flashing yellow"), "{s}");
 }
@@ -517,18 +425,18 @@ fn a_usb_gps_is_a_car_to_record_from() {
             ..Car::default()
         }),
     });
-    a.update(Action::ToggleRecording);
-    a.update(Action::PromptConfirm);
-    let r = a.recording.as_ref().expect("recording");
+    a.update(Action::Record(RecordAction::Toggle));
+    a.update(Action::Record(RecordAction::PromptConfirm));
+    let r = a.record.recording.as_ref().expect("recording");
     assert_eq!(
         (r.car.as_str(), r.recorder.lane.as_str()),
         (USB_GPS, USB_GPS)
     );
-    let req = a.update(Action::Gps {
+    let req = a.update(Action::Record(RecordAction::Gps {
         car: USB_GPS.into(),
         t_s: 0.0,
         fix,
-    });
+    }));
     assert!(matches!(req, Some(Request::JournalPoint(_))));
 }
 
@@ -536,17 +444,20 @@ fn a_usb_gps_is_a_car_to_record_from() {
 fn the_time_space_diagram_and_a_process_log_at_80x24_and_120x40() {
     let mut a = with_telemetry();
     for k in 0..300 {
-        a.update(Action::ProcessLine {
+        a.update(Action::Process(ProcessAction::Line {
             name: "rsu".into(),
             line: format!("rsu line {k}"),
-        });
+        }));
     }
     a.update(Action::ToggleView);
     insta::assert_snapshot!("time_space_80x24", screen(&a, 80, 24));
-    a.update(Action::FocusProcesses);
+    a.update(Action::Process(ProcessAction::Focus));
     a.update(Action::Key(KeyCode::Down));
     a.update(Action::Key(KeyCode::Enter));
-    assert_eq!(a.log.as_ref().map(|l| l.process.as_str()), Some("rsu"));
+    assert_eq!(
+        a.processes.log.as_ref().map(|l| l.process.as_str()),
+        Some("rsu")
+    );
     insta::assert_snapshot!("log_80x24", screen(&a, 80, 24));
     let s = screen(&a, 120, 40);
     assert!(
@@ -561,16 +472,19 @@ fn the_time_space_diagram_and_a_process_log_at_80x24_and_120x40() {
     );
     insta::assert_snapshot!("log_120x40", s);
     a.update(Action::Key(KeyCode::Esc));
-    assert!(a.log.is_none());
+    assert!(a.processes.log.is_none());
     // Only 500 lines are kept.
     for k in 0..600 {
-        a.update(Action::ProcessLine {
+        a.update(Action::Process(ProcessAction::Line {
             name: "sim".into(),
             line: format!("{k}"),
-        });
+        }));
     }
-    assert_eq!(a.logs["sim"].len(), LOG_LINES);
-    assert_eq!(a.logs["sim"].front().map(String::as_str), Some("100"));
+    assert_eq!(a.processes.logs["sim"].len(), LOG_LINES);
+    assert_eq!(
+        a.processes.logs["sim"].front().map(String::as_str),
+        Some("100")
+    );
 }
 
 /// The cells of `screen` whose symbol is drawn in `colour` inside `area`.
@@ -597,13 +511,13 @@ fn the_stop_lines_are_drawn_in_their_groups_colour() {
     let mut a = with_telemetry();
     // The map is the top-left panel at 80×24: rows 1-10, columns 0-43.
     let map = (1, 2, 43, 10);
-    a.update(Action::Lights(crosswalk_at(10.0)));
+    a.update(Action::Light(LightAction::Lights(crosswalk_at(10.0))));
     let (green, red) = (
         cells_in(&a, 80, 24, map, Color::Green),
         cells_in(&a, 80, 24, map, Color::Red),
     );
     assert!(green >= 4 && red == 0, "green {green}, red {red}");
-    a.update(Action::Lights(crosswalk_at(30.0)));
+    a.update(Action::Light(LightAction::Lights(crosswalk_at(30.0))));
     let (green, red) = (
         cells_in(&a, 80, 24, map, Color::Green),
         cells_in(&a, 80, 24, map, Color::Red),
@@ -622,23 +536,23 @@ fn the_light_panel_predicts_the_cycle_and_shows_a_pending_edit() {
     // Heard: green until 25 s.
     assert_eq!(a.state_at(0, 20.0), Some(LightState::Green));
     assert_eq!(a.state_at(0, 30.0), Some(LightState::Red));
-    a.update(Action::Digit('3'));
-    a.update(Action::Digit('0'));
-    a.update(Action::Submit);
-    a.update(Action::PlanAnswer {
+    a.update(Action::Light(LightAction::Digit('3')));
+    a.update(Action::Light(LightAction::Digit('0')));
+    a.update(Action::Light(LightAction::Submit));
+    a.update(Action::Light(LightAction::PlanAnswer {
         ok: true,
         message: "accepted".into(),
-    });
-    a.update(Action::Plan {
+    }));
+    a.update(Action::Light(LightAction::Plan {
         cycle_s: Some(50.0),
         pending: true,
-    });
+    }));
     let s = screen(&a, 120, 40);
     assert!(s.contains("pending crosswalk 30/25s in 10.5s"), "{s}");
-    a.update(Action::Plan {
+    a.update(Action::Light(LightAction::Plan {
         cycle_s: Some(55.0),
         pending: false,
-    });
+    }));
     assert!(!screen(&a, 120, 40).contains("pending"));
 }
 
@@ -646,7 +560,7 @@ fn the_light_panel_predicts_the_cycle_and_shows_a_pending_edit() {
 fn every_child_of_the_four_way_lot_shows_at_80x24_and_trouble_is_marked() {
     let mut a = with_telemetry();
     let names = ["sim", "rsu", "car1", "car2", "car3", "car4", "light"];
-    a.update(Action::Processes(
+    a.update(Action::Process(ProcessAction::Table(
         names
             .iter()
             .enumerate()
@@ -661,7 +575,7 @@ fn every_child_of_the_four_way_lot_shows_at_80x24_and_trouble_is_marked() {
                 ..Process::default()
             })
             .collect(),
-    ));
+    )));
     let s = screen(&a, 80, 24);
     for n in names {
         assert!(s.contains(&format!("{n} ")), "{n} missing:\n{s}");
@@ -679,7 +593,7 @@ fn the_cars_table_gives_each_advisory_in_words_and_counts_a_red_crossing() {
     for k in 0..40 {
         let t = f64::from(k) * 0.5;
         a.update(Action::Tick(t));
-        a.update(Action::Lights(crosswalk_at(30.0)));
+        a.update(Action::Light(LightAction::Lights(crosswalk_at(30.0))));
         let st = status_on(
             &a,
             "car1",
@@ -718,7 +632,7 @@ fn the_cars_table_gives_each_advisory_in_words_and_counts_a_red_crossing() {
 #[test]
 fn a_long_process_list_scrolls_with_the_picked_one() {
     let mut a = with_telemetry();
-    a.update(Action::Processes(
+    a.update(Action::Process(ProcessAction::Table(
         (0..40)
             .map(|i| Process {
                 name: format!("c{i:02}"),
@@ -726,11 +640,11 @@ fn a_long_process_list_scrolls_with_the_picked_one() {
                 ..Process::default()
             })
             .collect(),
-    ));
+    )));
     let s = screen(&a, 80, 24);
     assert!(s.contains("c00 ") && !s.contains("c39 "), "{s}");
     assert!(s.contains(" rows 1-") && s.contains(" of 14 "), "{s}");
-    a.update(Action::FocusProcesses);
+    a.update(Action::Process(ProcessAction::Focus));
     for _ in 0..39 {
         a.update(Action::Key(KeyCode::Down));
     }
@@ -755,18 +669,18 @@ fn the_header_shows_the_simulated_clock_and_says_when_a_process_ends() {
         last_line: last.into(),
         ..Process::default()
     };
-    a.update(Action::Processes(vec![
+    a.update(Action::Process(ProcessAction::Table(vec![
         proc("sim", "running", ""),
         proc("rsu", "running", ""),
-    ]));
+    ])));
     let head = screen(&a, 120, 40).lines().next().unwrap().to_owned();
     assert!(head.contains("sim 84.0 s at 10×"), "{head}");
-    assert!(a.ended.is_none(), "nothing ended yet");
+    assert!(a.processes.ended.is_none(), "nothing ended yet");
     let summary = r#"{"cars":[{"name":"car1","lane":"northbound","finished":true,"finished_s":120.0,"end_fair_s":125.0,"red_light_violations":0,"stops":1,"distance_m":300.0,"speed_mps":2.0,"avg_velocity_mps":2.4,"abs_accel_run":3.21,"abs_accel_window":1.0}]}"#;
-    a.update(Action::Processes(vec![
+    a.update(Action::Process(ProcessAction::Table(vec![
         proc("sim", "exited 0", summary),
         proc("rsu", "running", ""),
-    ]));
+    ])));
     let head = screen(&a, 160, 40).lines().next().unwrap().to_owned();
     assert!(
         head.contains("sim exited 0: the run is over: car1 1 stops, 0 red, ∫|a|dt 3.21"),
@@ -774,17 +688,20 @@ fn the_header_shows_the_simulated_clock_and_says_when_a_process_ends() {
     );
     // Another node ending says its own last words; staying ended says
     // nothing new.
-    a.update(Action::Processes(vec![
+    a.update(Action::Process(ProcessAction::Table(vec![
         proc("sim", "exited 0", summary),
         proc("rsu", "killed", "lost the master"),
-    ]));
-    assert_eq!(a.ended.as_deref(), Some("rsu killed: lost the master"));
-    a.ended = None;
-    a.update(Action::Processes(vec![
+    ])));
+    assert_eq!(
+        a.processes.ended.as_deref(),
+        Some("rsu killed: lost the master")
+    );
+    a.processes.ended = None;
+    a.update(Action::Process(ProcessAction::Table(vec![
         proc("sim", "exited 0", summary),
         proc("rsu", "killed", "lost the master"),
-    ]));
-    assert_eq!(a.ended, None);
+    ])));
+    assert_eq!(a.processes.ended, None);
 }
 
 #[test]
@@ -830,9 +747,9 @@ fn a_remote_cars_clock_told_at_its_start_is_warned_of_until_its_status_says() {
         clock_offset_s: Some(offset),
         ..Process::default()
     };
-    a.update(Action::Processes(vec![proc(0.01)]));
+    a.update(Action::Process(ProcessAction::Table(vec![proc(0.01)])));
     assert_eq!(a.clock_warning(), None, "in step at its start");
-    a.update(Action::Processes(vec![proc(-3.02)]));
+    a.update(Action::Process(ProcessAction::Table(vec![proc(-3.02)])));
     assert_eq!(
         a.clock_warning().as_deref(),
         Some("car1's clock is 3.0 s behind this laptop's (told at its start); the lot's clocks must agree (chrony: the lot chapter)")
