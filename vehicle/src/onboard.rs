@@ -50,6 +50,12 @@ pub struct Onboard {
     tracker: Option<Tracker>,
     spat: Option<HeardSpat>,
     spat_changed: bool,
+    /// When the last odometry was true (its stamp on the car's clock), s.
+    odometry_at_s: f64,
+    /// The curvature steered last and the light as read last (held
+    /// while the odometry is stale).
+    kappa: f64,
+    light_mode: LightMode,
     /// The speed commanded last: the driver's acceleration is integrated
     /// into it, so the car's speed loop follows a ramp of that slope.
     commanded_mps: Option<f64>,
@@ -58,6 +64,13 @@ pub struct Onboard {
 /// The commanded speed stays within this of the measured speed, m/s: it
 /// leads the car by about the drive's response, never by a runaway.
 const COMMAND_LEAD_MPS: f64 = 0.5;
+
+/// Odometry older than this (s, on the car's clock: six periods of the
+/// simulator's 20 Hz) no longer says where the car is. Younger, the car
+/// reckons on from it at its speed; older, it brakes to a stop until
+/// odometry comes again: a car that drove on a stale position would reach
+/// a red stop line it believes metres away.
+pub const ODOMETRY_TIMEOUT_S: f64 = 0.3;
 
 impl Onboard {
     #[must_use]
@@ -72,12 +85,21 @@ impl Onboard {
             tracker: None,
             spat: None,
             spat_changed: false,
+            odometry_at_s: f64::NEG_INFINITY,
+            kappa: 0.0,
+            light_mode: LightMode::Unheard,
             commanded_mps: None,
         }
     }
 
-    /// Odometry: position in the course's plane, heading, speed.
-    pub fn on_odometry(&mut self, lane: &LaneRoute, pose: Pose, speed_mps: f64) {
+    /// Odometry: position in the course's plane, heading, speed, and when
+    /// it was true (its stamp on the car's clock), s.
+    pub fn on_odometry(&mut self, lane: &LaneRoute, pose: Pose, speed_mps: f64, stamp_s: f64) {
+        if stamp_s < self.odometry_at_s {
+            // Overtaken on the way: the newer one stands.
+            return;
+        }
+        self.odometry_at_s = stamp_s;
         match &mut self.tracker {
             Some(t) => {
                 t.update(lane, pose.position());
@@ -111,41 +133,25 @@ impl Onboard {
         self.tracker.map(|t| t.progress_m())
     }
 
-    /// The command for now; `None` until the first odometry.
+    /// How old the odometry is at `t_s`, s (`None` before the first).
+    #[must_use]
+    pub fn odometry_age_s(&self, t_s: f64) -> Option<f64> {
+        self.pose.map(|_| (t_s - self.odometry_at_s).max(0.0))
+    }
+
+    /// The command for now; `None` until the first odometry. On odometry
+    /// older than [`ODOMETRY_TIMEOUT_S`], a stop.
     pub fn control(&mut self, lane: &LaneRoute, t_s: f64, dt_s: f64) -> Option<Control> {
         let (pose, tracker) = (self.pose?, self.tracker?);
-        let next = lane.next_stop_index(tracker.progress_m());
+        let age = self.odometry_age_s(t_s)?;
+        if age > ODOMETRY_TIMEOUT_S {
+            return Some(self.stop_blind(lane, tracker.progress_m(), t_s, dt_s));
+        }
+        // Where the car is now: on from its last odometry at its speed.
+        let progress_m = tracker.progress_m() + self.speed_mps * age;
+        let next = lane.next_stop_index(progress_m);
         let group = next.map(|(i, _)| lane.stops()[i].signal_group.as_str());
-        let input = match (&self.spat, group) {
-            (Some(h), Some(g)) => h
-                .groups
-                .iter()
-                .find(|(n, _)| n == g)
-                .map(|(_, s)| LightInput {
-                    signal: *s,
-                    received_at_s: h.stamp_s,
-                    plan_pending: h.plan_pending,
-                }),
-            _ => None,
-        };
-        let view = input.map(|i| i.view(t_s, self.spat_timeout_s));
-        // One RSU, one intersection: the SPaT's other groups are the other
-        // approaches of the car's crossing.
-        let conflict_green_s = match (&self.spat, group) {
-            (Some(h), Some(g)) => crate::perception::conflict_green_s(
-                view.and_then(|v| v.signal).as_ref(),
-                h.groups.iter().filter(|(n, _)| n != g).map(|(_, s)| {
-                    LightInput {
-                        signal: *s,
-                        received_at_s: h.stamp_s,
-                        plan_pending: h.plan_pending,
-                    }
-                    .view(t_s, self.spat_timeout_s)
-                    .signal
-                }),
-            ),
-            _ => None,
-        };
+        let (view, conflict_green_s) = self.light_for(group, t_s);
         // A car has no lamp of its own to look at: it sees what it heard
         // (a human in the real lot would look at the lamp).
         let lamp = view.map_or(HELD_RED, |v| v.predicted);
@@ -157,7 +163,7 @@ impl Onboard {
                 distance_m: d,
                 zone_m: lane.stops()[i].zone_m,
             }),
-            clearing: crate::perception::clearing(lane, tracker.progress_m(), self.limits.length_m),
+            clearing: crate::perception::clearing(lane, progress_m, self.limits.length_m),
             position_sd_m: 0.0,
             signal: view.and_then(|v| v.signal),
             light_mode,
@@ -191,6 +197,8 @@ impl Onboard {
             speed,
             k_max,
         );
+        self.kappa = kappa;
+        self.light_mode = light_mode;
         Some(Control {
             speed_mps: speed,
             yaw_rate: speed * kappa,
@@ -202,8 +210,127 @@ impl Onboard {
     }
 }
 
+impl Onboard {
+    /// The light of `group` as heard, at `t_s`, and how long until a
+    /// crossing approach turns green (one RSU, one intersection: the
+    /// SPaT's other groups are the other approaches of the car's crossing).
+    fn light_for(
+        &self,
+        group: Option<&str>,
+        t_s: f64,
+    ) -> (Option<crate::signal::LightView>, Option<f64>) {
+        let (Some(h), Some(g)) = (&self.spat, group) else {
+            return (None, None);
+        };
+        let view_of = |s: &Signal| {
+            LightInput {
+                signal: *s,
+                received_at_s: h.stamp_s,
+                plan_pending: h.plan_pending,
+            }
+            .view(t_s, self.spat_timeout_s)
+        };
+        let view = h
+            .groups
+            .iter()
+            .find(|(n, _)| n == g)
+            .map(|(_, s)| view_of(s));
+        let conflict = crate::perception::conflict_green_s(
+            view.and_then(|v| v.signal).as_ref(),
+            h.groups
+                .iter()
+                .filter(|(n, _)| n != g)
+                .map(|(_, s)| view_of(s).signal),
+        );
+        (view, conflict)
+    }
+
+    /// No position to trust: brake at the car's hardest to a stop, on the
+    /// curvature steered last.
+    fn stop_blind(&mut self, lane: &LaneRoute, progress_m: f64, t_s: f64, dt_s: f64) -> Control {
+        let brake = self.limits.max_brake_mps2;
+        let base = self.commanded_mps.unwrap_or(self.speed_mps);
+        let speed = (base - brake * dt_s).max(0.0);
+        self.commanded_mps = Some(speed);
+        Control {
+            speed_mps: speed,
+            yaw_rate: speed * self.kappa,
+            command: Command {
+                a_mps2: -brake,
+                target_mps: 0.0,
+                advisory: crate::perception::Advisory::Stop,
+            },
+            to_stop_m: lane.next_stop_index(progress_m).map(|(_, d)| d),
+            spat_age_s: self.spat.as_ref().map(|s| t_s - s.stamp_s),
+            light_mode: self.light_mode,
+        }
+    }
+}
+
 /// Where a car at (`x`, `y`) heading (`cos`, `sin`) is, as a pose.
 #[must_use]
 pub fn pose(x: f64, y: f64, cos: f64, sin: f64) -> Pose {
     Pose::new(Enu::new(x, y), Enu::new(cos, sin))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::Advisory;
+    use crate::DriverKind;
+
+    fn car() -> (waypoints::Route, Onboard) {
+        let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).expect("route");
+        let driver = Driver::new(DriverKind::Glide, 1);
+        (route, Onboard::new(driver, Limits::default(), 2.0))
+    }
+
+    /// The car at `s_m` along lane 0, at 2 m/s, as odometry stamped `t_s`.
+    fn odometry(route: &waypoints::Route, ob: &mut Onboard, s_m: f64, t_s: f64) {
+        let lane = &route.lanes()[0];
+        let (p, d) = lane.line.pose_at(s_m);
+        ob.on_odometry(
+            lane,
+            pose(p.east_m, p.north_m, d.east_m, d.north_m),
+            2.0,
+            t_s,
+        );
+    }
+
+    #[test]
+    fn a_car_reckons_on_from_late_odometry_and_stops_on_stale_odometry() {
+        let (route, mut ob) = car();
+        let lane = &route.lanes()[0];
+        let stop_m = lane.stops()[0].stop_m;
+        odometry(&route, &mut ob, stop_m - 30.0, 10.0);
+        let now = ob.control(lane, 10.0, 0.05).expect("localised");
+        let later = ob.control(lane, 10.2, 0.05).expect("localised");
+        let (d0, d1) = (
+            now.to_stop_m.expect("a stop"),
+            later.to_stop_m.expect("a stop"),
+        );
+        assert!(
+            (d0 - d1 - 0.4).abs() < 1e-6,
+            "0.2 s on at 2 m/s: {d0} then {d1}"
+        );
+        assert_ne!(later.command.advisory, Advisory::Stop);
+        // Six periods without odometry: it no longer knows where it is.
+        let blind = ob.control(lane, 10.35, 0.05).expect("localised");
+        assert_eq!(blind.command.advisory, Advisory::Stop);
+        assert!(blind.speed_mps < later.speed_mps, "{blind:?}");
+        assert_eq!(
+            ob.odometry_age_s(10.35).map(|a| a > ODOMETRY_TIMEOUT_S),
+            Some(true)
+        );
+        // An older message overtaken on the way changes nothing.
+        odometry(&route, &mut ob, stop_m - 40.0, 9.0);
+        assert_eq!(
+            ob.control(lane, 10.4, 0.05).map(|c| c.command.advisory),
+            Some(Advisory::Stop)
+        );
+        // Odometry again: it drives on.
+        odometry(&route, &mut ob, stop_m - 29.0, 10.4);
+        let again = ob.control(lane, 10.4, 0.05).expect("localised");
+        assert_ne!(again.command.advisory, Advisory::Stop);
+    }
 }

@@ -326,6 +326,80 @@ pub struct RunSummary {
     pub cars: Vec<CarSummary>,
 }
 
+/// A car whose node has sent no command for this long (simulated s) is
+/// braked to a stop, as a drive-by-wire's watchdog would: a node that
+/// died must not leave its car driving at its last speed.
+pub const COMMAND_TIMEOUT_S: f64 = 0.5;
+
+/// A car whose last command is older than this (simulated s, three of its
+/// 20 Hz control periods) lags behind the simulator: a loaded machine
+/// that has not scheduled its node. The simulator holds its clock for it.
+pub const LAG_S: f64 = 0.15;
+
+/// The cars' commands as the simulator counts them: when each car's count
+/// last changed (simulated s), which nodes lag behind the clock, and
+/// which the watchdog stops. A simulator that runs faster than real time
+/// must not outrun a node the machine has not yet run (its car would
+/// drive on a stale command, through a red its node saw); it holds its
+/// clock for a node that lags, and only for a while: a node silent that
+/// long is gone (killed, crashed), and the watchdog stops its car.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Commands {
+    /// Per car: the count, and when it last changed.
+    heard: Vec<(u64, f64)>,
+    /// Per car: the count at which the simulator stopped waiting for it.
+    given_up: Vec<Option<u64>>,
+}
+
+impl Commands {
+    /// `n` cars, none heard yet, at simulated `t_s`.
+    #[must_use]
+    pub fn new(n: usize, t_s: f64) -> Self {
+        Self {
+            heard: vec![(0, t_s); n],
+            given_up: vec![None; n],
+        }
+    }
+
+    /// Car `i`'s node has sent `count` commands in all, seen at `t_s`.
+    pub fn count(&mut self, i: usize, count: u64, t_s: f64) {
+        if let Some(h) = self.heard.get_mut(i) {
+            if h.0 != count {
+                *h = (count, t_s);
+            }
+        }
+    }
+
+    /// Whether a car's node lags at `t_s` and is still waited for.
+    #[must_use]
+    pub fn lagging(&self, t_s: f64) -> bool {
+        self.heard
+            .iter()
+            .zip(&self.given_up)
+            .any(|(&(n, at), &gave)| t_s - at > LAG_S && gave != Some(n))
+    }
+
+    /// Stop waiting for the nodes that lag at `t_s` (until they send again).
+    pub fn give_up(&mut self, t_s: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (i, (&(n, at), gave)) in self.heard.iter().zip(&mut self.given_up).enumerate() {
+            if t_s - at > LAG_S && *gave != Some(n) {
+                *gave = Some(n);
+                out.push(i);
+            }
+        }
+        out
+    }
+
+    /// Whether car `i`'s node has been quiet past the watchdog's limit.
+    #[must_use]
+    pub fn quiet(&self, i: usize, t_s: f64) -> bool {
+        self.heard
+            .get(i)
+            .is_none_or(|&(_, at)| t_s - at > COMMAND_TIMEOUT_S)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -467,5 +541,30 @@ mod tests {
         )
         .unwrap_err();
         assert!(err.to_string().starts_with("laps: NaN"), "{err}");
+    }
+
+    #[test]
+    fn a_lagging_node_is_waited_for_a_dead_one_given_up_and_its_car_stopped() {
+        let mut c = Commands::new(2, 1.0);
+        c.count(0, 1, 1.0);
+        c.count(1, 1, 1.0);
+        assert!(!c.lagging(1.1), "both heard 0.1 s ago");
+        c.count(0, 2, 1.1);
+        assert!(c.lagging(1.2), "car 1 silent for 0.2 s: hold the clock");
+        // The machine ran its node: it answers and the clock goes on.
+        c.count(1, 2, 1.2);
+        assert!(!c.lagging(1.2));
+        // Car 1's node dies: waited for, then given up.
+        c.count(0, 3, 1.4);
+        assert!(c.lagging(1.4));
+        assert_eq!(c.give_up(1.4), [1]);
+        assert!(!c.lagging(1.45), "not waited for again");
+        assert!(!c.quiet(1, 1.65), "0.45 s: its last command still holds");
+        assert!(c.quiet(1, 1.75), "0.55 s: the watchdog stops its car");
+        // Restarted, it is waited for again once it has spoken.
+        c.count(0, 9, 2.0);
+        c.count(1, 4, 2.0);
+        assert!(!c.quiet(1, 2.0));
+        assert!(!c.lagging(2.0));
     }
 }

@@ -151,6 +151,84 @@ fn status_of(c: &crate::onboard::Control) -> intersection_msgs::VehicleStatus {
     }
 }
 
+/// `/<name>/odom` into the onboard logic, localised on lane `lane_index`.
+fn listen_to_odometry(
+    name: &str,
+    onboard: &Arc<Mutex<Onboard>>,
+    route: &Arc<waypoints::Route>,
+    lane_index: usize,
+) -> Result<rosrust::Subscriber> {
+    let ob = Arc::clone(onboard);
+    let rt = Arc::clone(route);
+    subscribe(&format!("/{name}/odom"), 2, move |o: nav_msgs::Odometry| {
+        let (pose, speed) = crate::ros::from_odometry(&o);
+        // Unstamped odometry (some drivers leave it at zero) is taken as
+        // true when it arrives.
+        let stamp = o.header.stamp;
+        let stamp_s = if stamp.sec == 0 && stamp.nsec == 0 {
+            rosrust::now().seconds()
+        } else {
+            stamp.seconds()
+        };
+        if let Ok(mut ob) = ob.lock() {
+            ob.on_odometry(&rt.lanes()[lane_index], pose, speed, stamp_s);
+        }
+    })
+}
+
+/// What the node says of its control steps: each change of advisory or of
+/// how the light was read, and odometry going stale and coming again.
+#[derive(Debug, Default)]
+struct Narrator {
+    last: Option<(crate::perception::Advisory, crate::signal::LightMode)>,
+    blind: bool,
+}
+
+impl Narrator {
+    fn odometry(&mut self, age_s: Option<f64>, now_s: f64) {
+        let stale = age_s.is_some_and(|a| a > crate::onboard::ODOMETRY_TIMEOUT_S);
+        if stale == self.blind {
+            return;
+        }
+        if stale {
+            tracing::warn!(
+                age_s = age_s.unwrap_or(0.0),
+                ros_time_s = now_s,
+                "odometry stale: braking to a stop until it comes again"
+            );
+        } else {
+            tracing::info!(ros_time_s = now_s, "odometry again: driving on");
+        }
+        self.blind = stale;
+    }
+
+    fn control(&mut self, c: &crate::onboard::Control, now_s: f64) {
+        if self.last == Some((c.command.advisory, c.light_mode)) {
+            return;
+        }
+        tracing::info!(
+            advisory = %c.command.advisory,
+            light = %c.light_mode,
+            speed_mps = c.speed_mps,
+            ros_time_s = now_s,
+            spat_age_s = c.spat_age_s.unwrap_or(-1.0),
+            "advisory"
+        );
+        self.last = Some((c.command.advisory, c.light_mode));
+    }
+}
+
+/// The course `--course` names, its route, and `--lane`'s index in it.
+fn course_and_lane(a: &Args) -> Result<(waypoints::Course, waypoints::Route, usize)> {
+    let (course, route) = ros_glue::node::course(&a.course)?;
+    let lane_index = route
+        .lanes()
+        .iter()
+        .position(|l| l.name == a.lane)
+        .ok_or_else(|| anyhow!("--lane {:?} is not in the course {:?}", a.lane, course.name))?;
+    Ok((course, route, lane_index))
+}
+
 /// Run the node until ROS shuts down, with the driver `--driver` names.
 pub fn run(a: &Args) -> Result<()> {
     run_with(a, Driver::new(a.driver, a.seed))
@@ -168,12 +246,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         ));
     }
     let gate = Arc::new(Mutex::new(Gate::new(a)?));
-    let (course, route) = ros_glue::node::course(&a.course)?;
-    let lane_index = route
-        .lanes()
-        .iter()
-        .position(|l| l.name == a.lane)
-        .ok_or_else(|| anyhow!("--lane {:?} is not in the course {:?}", a.lane, course.name))?;
+    let (course, route, lane_index) = course_and_lane(a)?;
     let route = Arc::new(route);
     ros_glue::master::default_to_loopback();
     ros_glue::node::init(&a.name, a.sim_time)?;
@@ -182,18 +255,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         crate::params::Limits::default(),
         course.speed_limit_mps,
     )));
-    let ob = Arc::clone(&onboard);
-    let rt = Arc::clone(&route);
-    let _odom = subscribe(
-        &format!("/{}/odom", a.name),
-        2,
-        move |o: nav_msgs::Odometry| {
-            let (pose, speed) = crate::ros::from_odometry(&o);
-            if let Ok(mut ob) = ob.lock() {
-                ob.on_odometry(&rt.lanes()[lane_index], pose, speed);
-            }
-        },
-    )?;
+    let _odom = listen_to_odometry(&a.name, &onboard, &route, lane_index)?;
     let mut spat = listen_to_spat(&gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
@@ -202,14 +264,18 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     tracing::info!(name = %a.name, lane = %a.lane, driver = %name, "vehicle running");
     let rate = rosrust::rate(a.rate_hz);
     let dt = 1.0 / a.rate_hz;
-    let mut last_advisory = None;
+    let mut say = Narrator::default();
     while rosrust::is_ok() {
         spat.check();
         let now = rosrust::now();
-        let control = onboard
-            .lock()
-            .map_err(|_| anyhow!("the onboard lock is poisoned"))?
-            .control(&route.lanes()[lane_index], now.seconds(), dt);
+        let (control, odometry_age_s) = {
+            let mut ob = onboard
+                .lock()
+                .map_err(|_| anyhow!("the onboard lock is poisoned"))?;
+            let c = ob.control(&route.lanes()[lane_index], now.seconds(), dt);
+            (c, ob.odometry_age_s(now.seconds()))
+        };
+        say.odometry(odometry_age_s, now.seconds());
         if let Some(c) = control {
             let (spat_auth, spat_refused) = gate
                 .lock()
@@ -231,17 +297,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             {
                 tracing::warn!("could not publish {cmd_topic} or {status_topic}");
             }
-            if last_advisory != Some((c.command.advisory, c.light_mode)) {
-                tracing::info!(
-                    advisory = %c.command.advisory,
-                    light = %c.light_mode,
-                    speed_mps = c.speed_mps,
-                    ros_time_s = now.seconds(),
-                    spat_age_s = c.spat_age_s.unwrap_or(-1.0),
-                    "advisory"
-                );
-                last_advisory = Some((c.command.advisory, c.light_mode));
-            }
+            say.control(&c, now.seconds());
         }
         rate.sleep();
     }

@@ -18,7 +18,7 @@ use ros_glue::msg::{geometry_msgs, intersection_msgs, nav_msgs, rosgraph_msgs, s
 use ros_glue::node::{publish, subscribe};
 use rsu::LightState;
 
-use crate::plant::{CarStart, Fleet, RunSummary};
+use crate::plant::{CarStart, Commands, Fleet, RunSummary};
 
 /// The simulator node.
 #[derive(Debug, clap::Parser)]
@@ -96,10 +96,16 @@ fn car_start(spec: &str) -> Result<CarStart> {
     })
 }
 
-/// A car whose node has sent no command for this long (simulated s) is
-/// braked to a stop, as a drive-by-wire's watchdog would: a node that
-/// died must not leave its car driving at its last speed.
-pub const COMMAND_TIMEOUT_S: f64 = 0.5;
+pub use crate::plant::COMMAND_TIMEOUT_S;
+
+/// How long (wall) the simulator holds its clock for a node that lags
+/// before it takes the node for gone.
+const HOLD_WALL: Duration = Duration::from_millis(300);
+/// How often it looks again while it holds.
+const HOLD_POLL: Duration = Duration::from_millis(1);
+/// A simulator this far (wall) behind its pace starts its pace again from
+/// now instead of catching up in a burst of steps no node could follow.
+const REANCHOR_AFTER: Duration = Duration::from_millis(100);
 
 /// One car's ROS ends.
 struct Wire {
@@ -308,17 +314,114 @@ fn stop_on_ctrl_c() -> Result<Arc<std::sync::atomic::AtomicBool>> {
     Ok(stop)
 }
 
-/// Each car's last command into the fleet, or a stop for a car whose
-/// node has been quiet for [`COMMAND_TIMEOUT_S`]; `heard`: per car, the
-/// commands counted and when the count last changed (simulated s).
-fn apply_commands(wires: &[Wire], heard: &mut [(u64, f64)], fleet: &mut Fleet) {
-    for (i, (w, heard)) in wires.iter().zip(heard).enumerate() {
-        let (v, yaw, n) = w.command.lock().map_or((0.0, 0.0, 0), |x| *x);
-        if n != heard.0 {
-            *heard = (n, fleet.t_s());
+/// Count each car's commands at the fleet's time.
+fn count_commands(wires: &[Wire], commands: &mut Commands, t_s: f64) {
+    for (i, w) in wires.iter().enumerate() {
+        let n = w.command.lock().map_or(0, |x| x.2);
+        commands.count(i, n, t_s);
+    }
+}
+
+/// Hold the clock (wall time passes, simulated time does not) while a
+/// car's node lags, up to [`HOLD_WALL`]; a node silent longer is given up.
+fn hold_for_lagging(fleet: &Fleet, wires: &[Wire], commands: &mut Commands) {
+    let t = fleet.t_s();
+    let held = Instant::now();
+    loop {
+        count_commands(wires, commands, t);
+        if !commands.lagging(t) {
+            return;
         }
-        let quiet = fleet.t_s() - heard.1 > COMMAND_TIMEOUT_S;
-        fleet.command(i, if quiet { 0.0 } else { v }, yaw);
+        if held.elapsed() >= HOLD_WALL {
+            for i in commands.give_up(t) {
+                tracing::info!(car = %fleet.cars()[i].name, t_s = t,
+                    "its node is silent: the simulation goes on without it (the watchdog stops its car)");
+            }
+            return;
+        }
+        std::thread::sleep(HOLD_POLL);
+    }
+}
+
+/// Each car's last command into the fleet, or a stop for a car whose
+/// node has been quiet for [`COMMAND_TIMEOUT_S`].
+fn apply_commands(wires: &[Wire], commands: &Commands, fleet: &mut Fleet) {
+    let t = fleet.t_s();
+    for (i, w) in wires.iter().enumerate() {
+        let (v, yaw, _) = w.command.lock().map_or((0.0, 0.0, 0), |x| *x);
+        fleet.command(i, if commands.quiet(i, t) { 0.0 } else { v }, yaw);
+    }
+}
+
+/// Each car's odometry and GPS fix at simulated `t`.
+fn publish_sensors(fleet: &Fleet, wires: &[Wire], t: f64) {
+    let frame = *fleet.route().frame();
+    for (c, w) in fleet.cars().iter().zip(wires) {
+        let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
+        let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
+        let fix = crate::ros::nav_sat_fix(&frame, c.plant.pose.position(), stamp(t), &c.name);
+        if w.odom_pub.send(odom).is_err() || w.gps_pub.send(fix).is_err() {
+            tracing::warn!(car = %c.name, "could not publish odometry or GPS");
+        }
+    }
+}
+
+/// `/clock` at simulated `t`, when the simulator drives it.
+fn send_clock(clock: Option<&rosrust::Publisher<rosgraph_msgs::Clock>>, t: f64) {
+    if let Some(p) = clock {
+        if p.send(rosgraph_msgs::Clock { clock: stamp(t) }).is_err() {
+            tracing::warn!("could not publish /clock");
+        }
+    }
+}
+
+/// Hold the clock at the start until the RSU and every car's node are
+/// connected and the light is heard (the RSU's /spat is latched, so a
+/// late connection still brings the last one), so the run is the same
+/// however fast the others start, and in whatever order.
+fn wait_for_the_others(
+    a: &Args,
+    fleet: &Fleet,
+    (wires, clock): (&[Wire], Option<&rosrust::Publisher<rosgraph_msgs::Clock>>),
+    (spat_sub, lamps): (&rosrust::Subscriber, &Lamps),
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<()> {
+    let waited = Instant::now();
+    loop {
+        send_clock(clock, T0_S);
+        publish_sensors(fleet, wires, T0_S);
+        let connected =
+            spat_sub.publisher_count() > 0 && wires.iter().all(|w| w.cmd_sub.publisher_count() > 0);
+        if connected && lamps.lock().is_ok_and(|l| !l.is_empty()) {
+            return Ok(());
+        }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(anyhow!("stopped before the run began"));
+        }
+        if waited.elapsed().as_secs_f64() > a.wait_s {
+            return Err(anyhow!(
+                "the RSU or a car's node did not connect within {} s (RSU on /spat: {}, cars on cmd_vel: {}/{})",
+                a.wait_s,
+                spat_sub.publisher_count() > 0,
+                wires.iter().filter(|w| w.cmd_sub.publisher_count() > 0).count(),
+                wires.len()
+            ));
+        }
+        std::thread::sleep(WAIT_POLL);
+    }
+}
+
+/// Pace: simulated time runs `speed_factor` times the wall clock, so the
+/// step that ends at `wall_s` (its simulated time over the factor) waits
+/// for it; behind it (a hold, a loaded machine), the pace starts again
+/// from now rather than catching up in a burst no node could follow.
+fn pace(wall_start: &mut Instant, wall_s: f64) {
+    let due = *wall_start + Duration::from_secs_f64(wall_s);
+    let now = Instant::now();
+    match due.checked_duration_since(now) {
+        Some(wait) => std::thread::sleep(wait),
+        None if now - due > REANCHOR_AFTER => *wall_start += now - due,
+        None => {}
     }
 }
 
@@ -339,51 +442,8 @@ pub fn run(a: &Args) -> Result<()> {
         .iter()
         .map(|c| wire(&c.name))
         .collect::<Result<Vec<_>>>()?;
-    let frame = *fleet.route().frame();
-    let publish_sensors = |fleet: &Fleet, t: f64| {
-        for (c, w) in fleet.cars().iter().zip(&wires) {
-            let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
-            let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
-            let fix = crate::ros::nav_sat_fix(&frame, c.plant.pose.position(), stamp(t), &c.name);
-            if w.odom_pub.send(odom).is_err() || w.gps_pub.send(fix).is_err() {
-                tracing::warn!(car = %c.name, "could not publish odometry or GPS");
-            }
-        }
-    };
-    let send_clock = |t: f64| {
-        if let Some(p) = &clock_pub {
-            if p.send(rosgraph_msgs::Clock { clock: stamp(t) }).is_err() {
-                tracing::warn!("could not publish /clock");
-            }
-        }
-    };
-    // Hold the clock at the start until the RSU and every car's node are
-    // connected and the light is heard (the RSU's /spat is latched, so a
-    // late connection still brings the last one), so the run is the same
-    // however fast the others start, and in whatever order.
-    let waited = Instant::now();
-    loop {
-        send_clock(T0_S);
-        publish_sensors(&fleet, T0_S);
-        let connected =
-            spat_sub.publisher_count() > 0 && wires.iter().all(|w| w.cmd_sub.publisher_count() > 0);
-        if connected && lamps.lock().is_ok_and(|l| !l.is_empty()) {
-            break;
-        }
-        if stop.load(std::sync::atomic::Ordering::Relaxed) {
-            return Err(anyhow!("stopped before the run began"));
-        }
-        if waited.elapsed().as_secs_f64() > a.wait_s {
-            return Err(anyhow!(
-                "the RSU or a car's node did not connect within {} s (RSU on /spat: {}, cars on cmd_vel: {}/{})",
-                a.wait_s,
-                spat_sub.publisher_count() > 0,
-                wires.iter().filter(|w| w.cmd_sub.publisher_count() > 0).count(),
-                wires.len()
-            ));
-        }
-        std::thread::sleep(WAIT_POLL);
-    }
+    let clock = clock_pub.as_ref();
+    wait_for_the_others(a, &fleet, (&wires, clock), (&spat_sub, &lamps), &stop)?;
     tracing::info!(
         cars = wires.len(),
         speed_factor = a.speed_factor,
@@ -391,24 +451,24 @@ pub fn run(a: &Args) -> Result<()> {
     );
     let dt_s = Duration::from_millis(a.dt_ms).as_secs_f64();
     let sensor_every = ((1.0 / SENSOR_HZ) / dt_s).round().max(1.0) as u64;
-    let wall_start = Instant::now();
+    let mut wall_start = Instant::now();
     let mut k: u64 = 0;
     let mut watch = Disagreement::default();
-    // Per car: commands counted, and when the count last changed.
-    let mut heard = vec![(0u64, 0.0); wires.len()];
+    let mut commands = Commands::new(wires.len(), fleet.t_s());
     while rosrust::is_ok() {
         edits.apply(&mut fleet);
         let said = lamps.lock().map(|l| l.clone()).unwrap_or_default();
         let shown = fleet.lamps();
         watch.check(&said, &shown, fleet.t_s());
-        apply_commands(&wires, &mut heard, &mut fleet);
+        hold_for_lagging(&fleet, &wires, &mut commands);
+        apply_commands(&wires, &commands, &mut fleet);
         let judged = fleet.step(dt_s);
         log_judged(&fleet, &judged);
         k += 1;
         let t_next = T0_S + fleet.t_s();
-        send_clock(t_next);
+        send_clock(clock, t_next);
         if k.is_multiple_of(sensor_every) {
-            publish_sensors(&fleet, t_next);
+            publish_sensors(&fleet, &wires, t_next);
         }
         if (a.laps > 0.0 && fleet.done())
             || fleet.t_s() >= a.max_s
@@ -416,11 +476,7 @@ pub fn run(a: &Args) -> Result<()> {
         {
             break;
         }
-        // Pace: simulated time runs `speed_factor` times the wall clock.
-        let due = wall_start + Duration::from_secs_f64(fleet.t_s() / a.speed_factor);
-        if let Some(wait) = due.checked_duration_since(Instant::now()) {
-            std::thread::sleep(wait);
-        }
+        pace(&mut wall_start, fleet.t_s() / a.speed_factor);
     }
     ros_glue::node::check_not_displaced()?;
     write_summary(&fleet.summary(), a.summary.as_deref())
