@@ -183,6 +183,10 @@ pub enum FaultTool {
         /// Run the nodes from this folder's rsu, sim and vehicle binaries.
         #[arg(long)]
         bin_dir: Option<PathBuf>,
+        /// Write every node's lines and states here, with the wall time
+        /// since the start (the nodes log at info): what led to a crossing.
+        #[arg(long, value_name = "FILE")]
+        log: Option<PathBuf>,
     },
 }
 

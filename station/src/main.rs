@@ -250,7 +250,8 @@ fn faults_command(runs: u32, seed: u64, tool: Option<FaultTool>) -> anyhow::Resu
             restarts,
             cars,
             bin_dir,
-        }) => restart_sweep(&scenarios, restarts, cars, bin_dir, seed),
+            log,
+        }) => restart_sweep(&scenarios, restarts, cars, bin_dir, seed, log.as_deref()),
         None => faults(runs, seed),
     }
 }
@@ -263,9 +264,16 @@ fn restart_sweep(
     cars: bool,
     bin_dir: Option<PathBuf>,
     seed: u64,
+    log: Option<&std::path::Path>,
 ) -> anyhow::Result<bool> {
+    use anyhow::Context as _;
     use station::restart_sweep;
     let programs = station::launch::Programs::new(bin_dir);
+    if let Some(path) = log {
+        // Each session appends its part.
+        std::fs::write(path, "")
+            .with_context(|| format!("--log {}: cannot write it", path.display()))?;
+    }
     let started = std::time::Instant::now();
     let mut rows = Vec::new();
     for (i, s) in scenarios.iter().enumerate() {
@@ -275,6 +283,7 @@ fn restart_sweep(
             restarts,
             cars,
             seed + i as u64,
+            log,
         )?);
     }
     emit(&restart_sweep::table(&rows));

@@ -51,6 +51,9 @@ pub struct Outcome {
     /// Kills per tenth of the cycle (where in the cycle they fell).
     pub cycle_bins: [u32; BINS],
     pub summary: RunSummary,
+    /// Each red-light entry the simulator logged, with the last node ended
+    /// before it and how long before (wall): what to look at first.
+    pub crossings: Vec<String>,
 }
 
 impl Outcome {
@@ -71,6 +74,7 @@ pub fn run(
     restarts: u32,
     cars: bool,
     seed: u64,
+    log: Option<&std::path::Path>,
 ) -> Result<Outcome> {
     let launch = Launch::load(scenario)?;
     let Some(sim) = launch.file.sim.clone() else {
@@ -94,6 +98,10 @@ pub fn run(
             // Its "simulation running" line starts the sweep's clock.
             s.env.push(("RUST_LOG".into(), "info".into()));
         } else {
+            if log.is_some() {
+                // Every node's reasons (the cars' advisories) in the log.
+                s.env.push(("RUST_LOG".into(), "info".into()));
+            }
             // Restarted every time: each run lasts a second or more.
             s.restart.max_restarts = u32::MAX;
             s.restart.stable_after = Duration::from_millis(300);
@@ -119,7 +127,21 @@ pub fn run(
         bins: [0; BINS],
         rsu_restarts: 0,
         car_restarts: 0,
+        last_end: None,
+        crossings: Vec::new(),
+        log: match log {
+            Some(path) => Some(std::io::BufWriter::new(
+                std::fs::OpenOptions::new()
+                    .create(true)
+                    .append(true)
+                    .open(path)
+                    .with_context(|| format!("--log {}: cannot write it", path.display()))?,
+            )),
+            None => None,
+        },
+        t0: Instant::now(),
     };
+    sweep.note("sweep", &format!("{scenario}, seed {seed}"));
     rt.block_on(sweep.session(specs, restarts, cars.then_some(&car_names[..])))?;
     let summary = crate::run_cmd::read_summary(files.summary.as_deref())?
         .ok_or_else(|| anyhow!("the simulator wrote no summary"))?;
@@ -130,6 +152,7 @@ pub fn run(
         car_restarts: sweep.car_restarts,
         cycle_bins: sweep.bins,
         summary,
+        crossings: sweep.crossings,
     })
 }
 
@@ -156,9 +179,45 @@ struct Sweep {
     bins: [u32; BINS],
     rsu_restarts: u32,
     car_restarts: u32,
+    /// The last node ended: its name, how, and when.
+    last_end: Option<(String, How, Instant)>,
+    crossings: Vec<String>,
+    /// Every node's lines and states, with wall time (`--log`).
+    log: Option<std::io::BufWriter<std::fs::File>>,
+    t0: Instant,
 }
 
 impl Sweep {
+    /// Write what happened to the log, if one is kept.
+    fn note(&mut self, name: &str, what: &dyn std::fmt::Display) {
+        use std::io::Write as _;
+        if let Some(w) = &mut self.log {
+            let t = self.t0.elapsed().as_secs_f64();
+            if writeln!(w, "{t:9.3} {name}: {what}").is_err() {
+                tracing::warn!("the sweep's log could not be written: it is left off");
+                self.log = None;
+            }
+        }
+    }
+
+    /// The simulator said a car entered on red: keep it with the last end.
+    fn crossed(&mut self, line: &str) {
+        let after = self.last_end.as_ref().map_or_else(
+            || "before any restart".to_owned(),
+            |(name, how, at)| {
+                let how = match how {
+                    How::Kill9 => "kill -9",
+                    How::Shutdown => "shutdown",
+                };
+                format!(
+                    "{:.2} s (wall) after the {how} of {name}",
+                    at.elapsed().as_secs_f64()
+                )
+            },
+        );
+        self.crossings.push(format!("{}; {after}", line.trim()));
+    }
+
     fn gap(&mut self) -> Duration {
         Duration::from_secs_f64(self.rng.random_range(GAP_S.0..GAP_S.1))
     }
@@ -179,11 +238,17 @@ impl Sweep {
             tokio::select! {
                 ev = rx.recv() => {
                     let Some(ev) = ev else { break Ok(()) };
+                    match &ev.kind {
+                        EventKind::Line(l) => self.note(&ev.name, l),
+                        EventKind::State(st) => self.note(&ev.name, st),
+                        EventKind::Clock { offset_s } => self.note(&ev.name, &format!("clock offset {offset_s:+.3} s")),
+                    }
                     match ev.kind {
                         EventKind::Line(l) if ev.name == "sim" && l.contains("simulation running") && self.started.is_none() => {
                             self.started = Some(Instant::now());
                             next = tokio::time::Instant::now() + self.gap();
                         }
+                        EventKind::Line(l) if ev.name == "sim" && l.contains("entered the crossing zone on red") => self.crossed(&l),
                         EventKind::State(State::Running { pid }) => { self.pids.insert(ev.name, pid); }
                         EventKind::State(s) if ev.name == "sim" && matches!(s, State::Exited { .. } | State::GaveUp | State::FailedToStart { .. }) => {
                             break match s {
@@ -224,16 +289,13 @@ impl Sweep {
         outcome
     }
 
-    /// End `name`'s process now; whether it was running.
+    /// End `name`'s process now; whether it was running and was ended. A
+    /// shutdown the node did not take (it has not yet registered, and the
+    /// master still names the one before it) is tried again later.
     async fn end(&mut self, name: &str, how: How) -> bool {
         let Some(pid) = self.pids.remove(name) else {
             return false;
         };
-        if let Some(t0) = self.started {
-            let t = t0.elapsed().as_secs_f64() * self.speed;
-            let bin = ((t % self.cycle_s) / self.cycle_s * BINS as f64) as usize;
-            self.bins[bin.min(BINS - 1)] += 1;
-        }
         match how {
             How::Kill9 => {
                 if let Ok(p) = i32::try_from(pid) {
@@ -247,10 +309,19 @@ impl Sweep {
                 let node = format!("/{name}");
                 let sent = tokio::task::spawn_blocking(move || shutdown(&node)).await;
                 if let Ok(Err(e)) | Err(e) = sent.map_err(anyhow::Error::from) {
-                    tracing::warn!("shutdown of {name}: {e:#}");
+                    self.note("sweep", &format!("shutdown of {name} not taken: {e:#}"));
+                    self.pids.insert(name.to_owned(), pid);
+                    return false;
                 }
             }
         }
+        if let Some(t0) = self.started {
+            let t = t0.elapsed().as_secs_f64() * self.speed;
+            let bin = ((t % self.cycle_s) / self.cycle_s * BINS as f64) as usize;
+            self.bins[bin.min(BINS - 1)] += 1;
+        }
+        self.last_end = Some((name.to_owned(), how, Instant::now()));
+        self.note("sweep", &format!("ended {name} by {how:?}"));
         true
     }
 }
@@ -306,6 +377,11 @@ pub fn table(rows: &[Outcome]) -> String {
         );
     }
     s.push_str("(restarts: the rsu's + the cars'; each ended by kill -9 or by the XML-RPC shutdown of rosnode kill, in turn)\n");
+    for r in rows {
+        for c in &r.crossings {
+            let _ = writeln!(s, "red crossing ({}): {c}", r.mode);
+        }
+    }
     s
 }
 
