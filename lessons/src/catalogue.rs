@@ -377,9 +377,13 @@ mod tests {
         }
     }
 
+    fn book() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../book/src")
+    }
+
     #[test]
-    fn the_books_schedule_and_chapters_follow_the_catalogue() {
-        let book = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../book/src");
+    fn the_books_lesson_chapters_follow_the_catalogue() {
+        let book = book();
         let index = std::fs::read_to_string(book.join("lessons/index.md")).unwrap();
         for l in &LESSONS {
             let file = l.chapter.trim_start_matches("lessons/");
@@ -405,6 +409,12 @@ mod tests {
                 l.chapter
             );
         }
+    }
+
+    #[test]
+    fn the_instructors_schedule_follows_the_catalogue() {
+        let book = book();
+        let index = std::fs::read_to_string(book.join("lessons/index.md")).unwrap();
         let guide = std::fs::read_to_string(book.join("instructor.md")).unwrap();
         for l in &LESSONS {
             let row = guide
@@ -436,6 +446,12 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_books_contents_and_days_follow_the_catalogue() {
+        let book = book();
+        let guide = std::fs::read_to_string(book.join("instructor.md")).unwrap();
         // The book's contents list the chapters in the catalogue's order.
         let summary = std::fs::read_to_string(book.join("SUMMARY.md")).unwrap();
         let listed: Vec<&str> = summary

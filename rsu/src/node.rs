@@ -327,6 +327,19 @@ impl Node {
         }
     }
 
+    /// The light now: the time, its snapshot, the time to its next
+    /// boundary, and the status to report.
+    fn look(&mut self) -> (Duration, crate::Spat, Duration, RsuStatus) {
+        let now = self.now();
+        let spat = self.light.snapshot(now);
+        let to_boundary = self
+            .light
+            .controller()
+            .phase_end()
+            .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
+        (now, spat, to_boundary, self.status())
+    }
+
     fn status(&self) -> RsuStatus {
         let (cur, pending) = (self.light.current(), self.light.pending());
         let r = ros_glue::access::refusals();
@@ -528,6 +541,16 @@ fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
     Ok(Some(node))
 }
 
+/// A phase change in the log: its number and each group's state.
+fn log_phase(spat: &crate::Spat) {
+    let states: Vec<String> = spat
+        .groups
+        .iter()
+        .map(|g| format!("{}={:?}", g.name, g.state))
+        .collect();
+    tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
+}
+
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
     if let Some(Command::Keygen { dir }) = &a.command {
@@ -573,17 +596,7 @@ pub fn run(a: &Args) -> Result<()> {
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
-        let (now, spat, to_boundary, status) = {
-            let mut s = lock(&state)?;
-            let now = s.now();
-            let spat = s.light.snapshot(now);
-            let to_boundary = s
-                .light
-                .controller()
-                .phase_end()
-                .map_or(SPAT_PERIOD, |end| end.saturating_sub(now));
-            (now, spat, to_boundary, s.status())
-        };
+        let (now, spat, to_boundary, status) = lock(&state)?.look();
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
@@ -599,12 +612,7 @@ pub fn run(a: &Args) -> Result<()> {
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);
-            let states: Vec<String> = spat
-                .groups
-                .iter()
-                .map(|g| format!("{}={:?}", g.name, g.state))
-                .collect();
-            tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
+            log_phase(&spat);
         }
         boards.report(now);
         if due.paper {

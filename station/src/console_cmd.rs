@@ -33,6 +33,33 @@ fn for_the_console(scenario: &str) -> Result<(Launch, Option<String>)> {
     Ok((launch, made))
 }
 
+/// The USB GPS of `--gps-serial DEV[:BAUD]`, opened.
+fn open_gps(spec: &str) -> Result<Box<dyn serialport::SerialPort>> {
+    let (path, baud) = rsu::light_link::serial_spec(spec, 9600, "--gps-serial")?;
+    crate::gps::open(&path, baud, "--gps-serial")
+}
+
+/// Wait (up to [`MASTER_WAIT`]) for the master to answer.
+fn wait_for_the_master() -> Result<()> {
+    let addr = ros_glue::master::socket_addr(&ros_glue::master::master_uri())?;
+    let started = Instant::now();
+    while !ros_glue::master::answers(&addr) && started.elapsed() < MASTER_WAIT {
+        std::thread::sleep(MASTER_POLL);
+    }
+    Ok(())
+}
+
+/// What the console says first: that it has no ROS link, or where it
+/// records the session (or why it cannot).
+fn first_words<L>(link: &Result<L>, bag: Option<&Result<SessionBag>>) -> Option<String> {
+    match (link, bag) {
+        (Err(e), _) => Some(format!("no ROS link: {e:#}")),
+        (Ok(_), Some(Ok(b))) => Some(format!("recording the session to {}", b.path().display())),
+        (Ok(_), Some(Err(e))) => Some(format!("no bag: {e:#}")),
+        (Ok(_), None) => None,
+    }
+}
+
 /// Run the console until the operator quits; everything started is
 /// stopped on the way out.
 pub fn console(
@@ -55,13 +82,7 @@ pub fn console(
         ));
     }
     // Opened before any process starts: a wrong port stops nothing midway.
-    let gps = match gps_serial {
-        Some(spec) => {
-            let (path, baud) = rsu::light_link::serial_spec(spec, 9600, "--gps-serial")?;
-            Some(crate::gps::open(&path, baud, "--gps-serial")?)
-        }
-        None => None,
-    };
+    let gps = gps_serial.map(open_gps).transpose()?;
     let title = format!("{} ({})", launch.file.name, launch.course.name);
     let mut app = App::new(&title, &launch.route, &launch.plan);
     app.record.config.spacing_m = spacing_m;
@@ -88,11 +109,7 @@ pub fn console(
         .iter()
         .map(|v| (v.name.clone(), v.lane.clone(), v.driver.to_string()))
         .collect();
-    let addr = ros_glue::master::socket_addr(&ros_glue::master::master_uri())?;
-    let started = Instant::now();
-    while !ros_glue::master::answers(&addr) && started.elapsed() < MASTER_WAIT {
-        std::thread::sleep(MASTER_POLL);
-    }
+    wait_for_the_master()?;
     // One node for the link and the bag; the bag takes the link's topics
     // from it.
     let joined = console::link::join();
@@ -112,16 +129,10 @@ pub fn console(
     }
     spawn_input(&tx);
     if let Some(found) = find_journal(journal_dir) {
-        let _ = tx.send(Action::from(console::RecordAction::JournalFound(
-            found.display().to_string(),
-        )));
+        let found = found.display().to_string();
+        let _ = tx.send(console::RecordAction::JournalFound(found).into());
     }
-    app.message = keys_made.or_else(|| match (&link, &bag) {
-        (Err(e), _) => Some(format!("no ROS link: {e:#}")),
-        (Ok(_), Some(Ok(b))) => Some(format!("recording the session to {}", b.path().display())),
-        (Ok(_), Some(Err(e))) => Some(format!("no bag: {e:#}")),
-        (Ok(_), None) => None,
-    });
+    app.message = keys_made.or_else(|| first_words(&link, bag.as_ref()));
 
     let mut terminal = match ratatui::try_init() {
         Ok(t) => t,
@@ -132,27 +143,28 @@ pub fn console(
             return Err(anyhow!("cannot take over the terminal: {e}"));
         }
     };
-    let mut requests = Requests {
-        tx: tx.clone(),
-        dir: journal_dir.to_owned(),
-        journal: None,
-    };
+    let mut requests = Requests::new(&tx, journal_dir);
     let result = console::run::run_loop(&mut terminal, &mut app, &rx, |req| requests.handle(req));
     ratatui::restore();
     let _ = stop_tx.send(());
     let _ = rt.block_on(supervisor);
     if let Some(Ok(b)) = bag {
-        match b.close() {
-            Ok(w) => println!(
-                "session kept in {} ({} messages)",
-                w.path.display(),
-                w.messages
-            ),
-            Err(e) => eprintln!("the session's bag: {e:#}"),
-        }
+        close_bag(b);
     }
     drop(link);
     result.context("drawing the console")
+}
+
+/// Finish the session's bag and say where it is.
+fn close_bag(b: SessionBag) {
+    match b.close() {
+        Ok(w) => println!(
+            "session kept in {} ({} messages)",
+            w.path.display(),
+            w.messages
+        ),
+        Err(e) => eprintln!("the session's bag: {e:#}"),
+    }
 }
 
 /// Record the session (the node has joined ROS); the `tapped` topics come
@@ -270,6 +282,14 @@ struct Requests {
 }
 
 impl Requests {
+    fn new(tx: &mpsc::Sender<Action>, dir: &Path) -> Self {
+        Self {
+            tx: tx.clone(),
+            dir: dir.to_owned(),
+            journal: None,
+        }
+    }
+
     fn handle(&mut self, req: console::Request) {
         use console::Request as R;
         let result: Result<()> = match req {

@@ -88,7 +88,6 @@ pub(crate) fn read_summary(path: Option<&std::path::Path>) -> Result<Option<RunS
     }
 }
 
-#[allow(clippy::too_many_lines)]
 async fn session(
     launch: &Launch,
     programs: &Programs,
@@ -123,12 +122,7 @@ async fn session(
                 let c = children.fold(&ev);
                 match &ev.kind {
                     EventKind::Line(_) => {}
-                    EventKind::Clock { offset_s } => {
-                        let said = crate::clocks::concern(&ev.name, *offset_s).map_or_else(String::new, |c| {
-                            format!("; warning: {c}, and signed SPaT will be refused; {}", crate::clocks::ADVICE)
-                        });
-                        bar.suspend(|| eprintln!("{}: its machine's clock is {offset_s:+.3} s from this station's{said}", ev.name));
-                    }
+                    EventKind::Clock { offset_s } => bar.suspend(|| eprintln!("{}", clock_said(&ev.name, *offset_s))),
                     EventKind::State(s) => {
                         let sim_done = ev.name == "sim" && matches!(s, State::Exited { .. } | State::GaveUp | State::FailedToStart { .. });
                         let failed = matches!(s, State::GaveUp | State::FailedToStart { .. });
@@ -170,6 +164,30 @@ async fn session(
     while let Ok(ev) = rx.try_recv() {
         children.fold(&ev);
     }
+    let out = report(launch, &children, files, kept.as_deref())?;
+    outcome.map(|()| out)
+}
+
+/// What `station run` says of a remote node's clock as it starts.
+fn clock_said(name: &str, offset_s: f64) -> String {
+    let said = crate::clocks::concern(name, offset_s).map_or_else(String::new, |c| {
+        format!(
+            "; warning: {c}, and signed SPaT will be refused; {}",
+            crate::clocks::ADVICE
+        )
+    });
+    format!("{name}: its machine's clock is {offset_s:+.3} s from this station's{said}")
+}
+
+/// What the session says at its end: each process's final state and
+/// restarts, each car's figures from the simulator's summary, and where
+/// the session's bag went.
+fn report(
+    launch: &Launch,
+    children: &Table,
+    files: &SessionFiles,
+    kept: Option<&str>,
+) -> Result<String> {
     let mut out = String::new();
     let _ = writeln!(out, "scenario {}", launch.file.name);
     let _ = writeln!(
@@ -211,5 +229,5 @@ async fn session(
     if let Some(k) = kept {
         let _ = writeln!(out, "\n{k}");
     }
-    outcome.map(|()| out)
+    Ok(out)
 }

@@ -485,6 +485,43 @@ async fn stop_remote_in_steps(
     let _ = child.wait().await;
 }
 
+/// How `spec` is started: here, or over ssh; its output piped, in a
+/// process group of its own, killed if dropped.
+fn command(spec: &Spec) -> Command {
+    let mut cmd = match &spec.remote {
+        None => {
+            let mut c = Command::new(&spec.program);
+            c.args(&spec.args)
+                .envs(spec.env.iter().cloned())
+                // The node stops when this station is gone.
+                .env(
+                    ros_glue::node::SUPERVISOR_PID,
+                    std::process::id().to_string(),
+                );
+            c
+        }
+        Some(r) => {
+            // The remote node stops when this ssh's input ends: when
+            // this station is gone, however it ended.
+            let mut env = spec.env.clone();
+            env.push((ros_glue::node::WATCH_STDIN.to_owned(), "1".to_owned()));
+            let mut c = Command::new("ssh");
+            c.args(r.ssh_args(&spec.program, &spec.args, &env));
+            c
+        }
+    };
+    cmd.stdin(if spec.remote.is_some() {
+        Stdio::piped()
+    } else {
+        Stdio::null()
+    })
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .process_group(0)
+    .kill_on_drop(true);
+    cmd
+}
+
 async fn supervise(
     spec: Spec,
     events: mpsc::UnboundedSender<Event>,
@@ -496,37 +533,7 @@ async fn supervise(
     let mut policy = RestartPolicy::new(spec.restart);
     loop {
         send(&events, name, EventKind::State(State::Starting));
-        let mut cmd = match &spec.remote {
-            None => {
-                let mut c = Command::new(&spec.program);
-                c.args(&spec.args)
-                    .envs(spec.env.iter().cloned())
-                    // The node stops when this station is gone.
-                    .env(
-                        ros_glue::node::SUPERVISOR_PID,
-                        std::process::id().to_string(),
-                    );
-                c
-            }
-            Some(r) => {
-                // The remote node stops when this ssh's input ends: when
-                // this station is gone, however it ended.
-                let mut env = spec.env.clone();
-                env.push((ros_glue::node::WATCH_STDIN.to_owned(), "1".to_owned()));
-                let mut c = Command::new("ssh");
-                c.args(r.ssh_args(&spec.program, &spec.args, &env));
-                c
-            }
-        };
-        cmd.stdin(if spec.remote.is_some() {
-            Stdio::piped()
-        } else {
-            Stdio::null()
-        })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .process_group(0)
-        .kill_on_drop(true);
+        let mut cmd = command(&spec);
         let mut child = match cmd.spawn() {
             Ok(c) => c,
             Err(e) => {

@@ -117,6 +117,25 @@ pub fn ros_tests_enabled() -> bool {
     installed
 }
 
+/// Wait until `ready` holds, looking every 50 ms, for at most `deadline`;
+/// a test that waits longer fails with `what` it waited for. Tests wait on
+/// something they can see, not for a fixed time that a loaded machine
+/// overruns.
+///
+/// # Panics
+/// When `ready` does not hold within `deadline`.
+pub fn wait_until(deadline: std::time::Duration, what: &str, mut ready: impl FnMut() -> bool) {
+    let until = std::time::Instant::now() + deadline;
+    while !ready() {
+        assert!(
+            std::time::Instant::now() < until,
+            "waited {:.1} s for {what}",
+            deadline.as_secs_f64()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
 /// A child process killed (with its process group) when dropped, so a
 /// failing test leaves nothing running.
 #[derive(Debug)]

@@ -222,6 +222,23 @@ impl Processes {
         u16::try_from(rows).unwrap_or(4)
     }
 
+    /// A process's style: green running, red and bold in trouble, grey
+    /// otherwise; reversed when picked.
+    fn style(&self, i: usize, p: &Process) -> Style {
+        let s = if p.state.starts_with("running") {
+            Style::new().fg(Color::Green)
+        } else if p.trouble() {
+            Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
+        } else {
+            Style::new().fg(Color::Gray)
+        };
+        if self.focus && i == self.selected {
+            s.add_modifier(Modifier::REVERSED)
+        } else {
+            s
+        }
+    }
+
     /// The table in `area`: a row each when there is room, else compact
     /// cells that scroll with the picked one.
     pub fn draw(&self, frame: &mut Frame<'_>, area: Rect) {
@@ -231,33 +248,12 @@ impl Processes {
             " processes (p picks one, enter opens its log) "
         };
         let block = Block::bordered().title(title);
-        let style = |i: usize, p: &Process| {
-            let s = if p.state.starts_with("running") {
-                Style::new().fg(Color::Green)
-            } else if p.trouble() {
-                Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
-            } else {
-                Style::new().fg(Color::Gray)
-            };
-            if self.focus && i == self.selected {
-                s.add_modifier(Modifier::REVERSED)
-            } else {
-                s
-            }
-        };
-        let restarts = |p: &Process| {
-            if p.restarts > 0 {
-                format!(" ↻{}", p.restarts)
-            } else {
-                String::new()
-            }
-        };
         let tall = usize::from(area.height.saturating_sub(2)) >= self.list.len();
         if tall && area.width >= 100 {
             let rows = self.list.iter().enumerate().map(|(i, p)| {
                 Row::new(vec![
-                    Span::styled(p.name.clone(), style(i, p)),
-                    Span::styled(format!("{}{}", p.state, restarts(p)), style(i, p)),
+                    Span::styled(p.name.clone(), self.style(i, p)),
+                    Span::styled(format!("{}{}", p.state, restarts(p)), self.style(i, p)),
                     Span::raw(p.last_line.clone()),
                 ])
             });
@@ -267,12 +263,16 @@ impl Processes {
                 Constraint::Min(10),
             ];
             frame.render_widget(Table::new(rows, widths).block(block), area);
-            return;
+        } else {
+            self.draw_cells(frame, area, block);
         }
+    }
+
+    /// The compact table: cells side by side, the picked one's row in view.
+    fn draw_cells(&self, frame: &mut Frame<'_>, area: Rect, block: Block<'_>) {
         let per_row = Self::columns(area.width);
         let total = self.list.len().div_ceil(per_row);
         let visible = usize::from(area.height.saturating_sub(2)).max(1);
-        // The picked process's row stays in view.
         let first = (self.selected / per_row + 1)
             .saturating_sub(visible)
             .min(total.saturating_sub(visible));
@@ -285,6 +285,13 @@ impl Processes {
         } else {
             block
         };
+        let cell = |(i, p): &(usize, &Process)| {
+            let text: String = format!("{} {}{}", p.name, compact_state(&p.state), restarts(p))
+                .chars()
+                .take(PROCESS_CELL - 1)
+                .collect();
+            Span::styled(format!("{text:<PROCESS_CELL$}"), self.style(*i, p))
+        };
         let lines: Vec<Line<'_>> = self
             .list
             .iter()
@@ -293,20 +300,7 @@ impl Processes {
             .chunks(per_row)
             .skip(first)
             .take(visible)
-            .map(|row| {
-                Line::from(
-                    row.iter()
-                        .map(|(i, p)| {
-                            let text: String =
-                                format!("{} {}{}", p.name, compact_state(&p.state), restarts(p))
-                                    .chars()
-                                    .take(PROCESS_CELL - 1)
-                                    .collect();
-                            Span::styled(format!("{text:<PROCESS_CELL$}"), style(*i, p))
-                        })
-                        .collect::<Vec<_>>(),
-                )
-            })
+            .map(|row| Line::from(row.iter().map(cell).collect::<Vec<_>>()))
             .collect();
         frame.render_widget(Paragraph::new(lines).block(block), area);
     }
@@ -348,6 +342,15 @@ impl Processes {
             Paragraph::new(shown).block(Block::bordered().title(title)),
             popup,
         );
+    }
+}
+
+/// A process's restarts, when it has any (" ↻2").
+fn restarts(p: &Process) -> String {
+    if p.restarts > 0 {
+        format!(" ↻{}", p.restarts)
+    } else {
+        String::new()
     }
 }
 

@@ -1,4 +1,5 @@
 use super::*;
+use rsu::Mode;
 
 fn builtin(name: &str) -> Launch {
     Launch::load(&format!("builtin:{name}")).unwrap()
@@ -146,104 +147,107 @@ fn fxhash(a: &str, b: &str) -> u64 {
     h.finish()
 }
 
+/// Broken launch files: the line replaced, its replacement, and what
+/// the error must say.
+const BROKEN: [(&str, &str, &str); 19] = [
+    // Wrong types and unknown names: serde, with line and column.
+    (
+        "green_s: 25,",
+        "green_s: abc,",
+        "light.green_s: invalid type: string \"abc\"",
+    ),
+    (
+        "mode: crosswalk",
+        "mode: flying",
+        "unknown mode \"flying\": expected crosswalk",
+    ),
+    (
+        "lane: southbound, driver: glide",
+        "lane: southbound, driver: robot",
+        "unknown driver \"robot\": expected one of human",
+    ),
+    (
+        "laps: 2",
+        "laps: two",
+        "sim.laps: invalid type: string \"two\"",
+    ),
+    (
+        "name: sim-crosswalk",
+        "name: x\ncolour: red",
+        "unknown field `colour`",
+    ),
+    // Values: the field's path and the value.
+    (
+        "green_s: 25,",
+        "green_s: -5,",
+        "light.green_s: -5 s is not a duration in (0, 3600] s",
+    ),
+    (
+        "red_s: 25 }",
+        "red_s: 1e9 }",
+        "light.red_s: 1000000000 s is not a duration",
+    ),
+    (
+        "{ name: car2,",
+        "{ name: car1,",
+        "vehicles[1].name: \"car1\" is used twice",
+    ),
+    (
+        "red_s: 25 }",
+        "red_s: 25, board: { tcp: \"localhost\" } }",
+        "light.board.tcp: \"localhost\" is not ADDR:PORT",
+    ),
+    (
+        "red_s: 25 }",
+        "red_s: 25, board: { serial: \"/dev/ttyUSB0:fast\" } }",
+        "light.board.serial: --rosserial-serial \"/dev/ttyUSB0:fast\": the baud rate \"fast\"",
+    ),
+    (
+        "red_s: 25 }",
+        "red_s: 25, board: { radio: x } }",
+        "unknown field `radio`",
+    ),
+    (
+        "{ name: car2,",
+        "{ name: 2car,",
+        "vehicles[1].name: \"2car\" is not a ROS name",
+    ),
+    (
+        "lane: southbound",
+        "lane: westbound",
+        "vehicles[1].lane: \"westbound\" is not a lane of course \"campus-lot\"",
+    ),
+    (
+        "course: builtin:campus-lot",
+        "course: no-such-course.yaml",
+        "course: \"no-such-course.yaml\": ",
+    ),
+    (
+        "speed_factor: 10",
+        "speed_factor: 0",
+        "sim.speed_factor: 0 is not in (0, 1000]",
+    ),
+    ("laps: 2", "laps: -1", "sim.laps: -1 is not in [0, 2000]"),
+    (
+        "driver: glide }\nrestart",
+        "driver: glide, host: \"-oProxyCommand=x\" }\nrestart",
+        "vehicles[1].host: \"-oProxyCommand=x\" is not an ssh destination",
+    ),
+    (
+        "restart: { on_failure: true, max_restarts: 3 }",
+        "restart: { on_failure: true, max_restarts: 3 }\nremote_bin_dir: bin",
+        "remote_bin_dir: \"bin\" must be an absolute path",
+    ),
+    (
+        "max_restarts: 3",
+        "max_restarts: 99999",
+        "restart.max_restarts: 99999 is more than 1000",
+    ),
+];
+
 #[test]
 fn broken_launch_files_fail_at_load_with_file_field_and_value() {
-    let cases = [
-        // Wrong types and unknown names: serde, with line and column.
-        (
-            "green_s: 25,",
-            "green_s: abc,",
-            "light.green_s: invalid type: string \"abc\"",
-        ),
-        (
-            "mode: crosswalk",
-            "mode: flying",
-            "unknown mode \"flying\": expected crosswalk",
-        ),
-        (
-            "lane: southbound, driver: glide",
-            "lane: southbound, driver: robot",
-            "unknown driver \"robot\": expected one of human",
-        ),
-        (
-            "laps: 2",
-            "laps: two",
-            "sim.laps: invalid type: string \"two\"",
-        ),
-        (
-            "name: sim-crosswalk",
-            "name: x\ncolour: red",
-            "unknown field `colour`",
-        ),
-        // Values: the field's path and the value.
-        (
-            "green_s: 25,",
-            "green_s: -5,",
-            "light.green_s: -5 s is not a duration in (0, 3600] s",
-        ),
-        (
-            "red_s: 25 }",
-            "red_s: 1e9 }",
-            "light.red_s: 1000000000 s is not a duration",
-        ),
-        (
-            "{ name: car2,",
-            "{ name: car1,",
-            "vehicles[1].name: \"car1\" is used twice",
-        ),
-        (
-            "red_s: 25 }",
-            "red_s: 25, board: { tcp: \"localhost\" } }",
-            "light.board.tcp: \"localhost\" is not ADDR:PORT",
-        ),
-        (
-            "red_s: 25 }",
-            "red_s: 25, board: { serial: \"/dev/ttyUSB0:fast\" } }",
-            "light.board.serial: --rosserial-serial \"/dev/ttyUSB0:fast\": the baud rate \"fast\"",
-        ),
-        (
-            "red_s: 25 }",
-            "red_s: 25, board: { radio: x } }",
-            "unknown field `radio`",
-        ),
-        (
-            "{ name: car2,",
-            "{ name: 2car,",
-            "vehicles[1].name: \"2car\" is not a ROS name",
-        ),
-        (
-            "lane: southbound",
-            "lane: westbound",
-            "vehicles[1].lane: \"westbound\" is not a lane of course \"campus-lot\"",
-        ),
-        (
-            "course: builtin:campus-lot",
-            "course: no-such-course.yaml",
-            "course: \"no-such-course.yaml\": ",
-        ),
-        (
-            "speed_factor: 10",
-            "speed_factor: 0",
-            "sim.speed_factor: 0 is not in (0, 1000]",
-        ),
-        ("laps: 2", "laps: -1", "sim.laps: -1 is not in [0, 2000]"),
-        (
-            "driver: glide }\nrestart",
-            "driver: glide, host: \"-oProxyCommand=x\" }\nrestart",
-            "vehicles[1].host: \"-oProxyCommand=x\" is not an ssh destination",
-        ),
-        (
-            "restart: { on_failure: true, max_restarts: 3 }",
-            "restart: { on_failure: true, max_restarts: 3 }\nremote_bin_dir: bin",
-            "remote_bin_dir: \"bin\" must be an absolute path",
-        ),
-        (
-            "max_restarts: 3",
-            "max_restarts: 99999",
-            "restart.max_restarts: 99999 is more than 1000",
-        ),
-    ];
-    for (from, to, want) in cases {
+    for (from, to, want) in BROKEN {
         let err = broken(from, to);
         assert!(err.contains(want), "{to:?}: want {want:?} in\n{err}");
     }

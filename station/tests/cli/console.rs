@@ -285,6 +285,29 @@ fn the_console_runs_the_simulated_lot_and_edits_the_light_under_tmux() {
     assert!(left.is_empty(), "left running: {left:?}");
 }
 
+/// A session's bag cut short by a kill reads up to its last complete
+/// chunk (by our reader and by the rosbag crate's chunk scan).
+fn a_cut_bag_reads_to_its_last_chunk(bag: &std::path::Path) {
+    let bytes = std::fs::read(bag).expect("the bag");
+    let read = station::bag::read(&bytes).expect("a killed console's bag");
+    let s = station::session::Session::from_bag(&read, "killed").expect("a session");
+    assert!(
+        s.cars.iter().all(|c| c.samples.len() > 20),
+        "{} messages",
+        read.messages.len()
+    );
+    let crate_bag = rosbag::RosBag::new(bag).expect("the rosbag crate opens it");
+    let chunks = crate_bag
+        .chunk_records()
+        .filter(|r| matches!(r, Ok(rosbag::ChunkRecord::Chunk(_))))
+        .count();
+    assert!(
+        chunks >= 1 && chunks <= read.chunks,
+        "{chunks} of {}",
+        read.chunks
+    );
+}
+
 /// Kill the console with -9 in the middle of a recording: the journal is
 /// on disk; the next console offers it, and resuming keeps every waypoint.
 #[test]
@@ -331,26 +354,7 @@ fn a_console_killed_during_a_recording_offers_its_journal_next_time() {
     for (pid, _) in crate::left_behind_pids(&uri) {
         let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
     }
-    // The session's bag, cut short, reads up to its last complete chunk
-    // (by our reader and by the rosbag crate's chunk scan).
-    let bag = session_bag(&dir);
-    let read = station::bag::read(&std::fs::read(&bag).unwrap()).expect("a killed console's bag");
-    let s = station::session::Session::from_bag(&read, "killed").expect("a session");
-    assert!(
-        s.cars.iter().all(|c| c.samples.len() > 20),
-        "{} messages",
-        read.messages.len()
-    );
-    let crate_bag = rosbag::RosBag::new(&bag).expect("the rosbag crate opens it");
-    let chunks = crate_bag
-        .chunk_records()
-        .filter(|r| matches!(r, Ok(rosbag::ChunkRecord::Chunk(_))))
-        .count();
-    assert!(
-        chunks >= 1 && chunks <= read.chunks,
-        "{chunks} of {}",
-        read.chunks
-    );
+    a_cut_bag_reads_to_its_last_chunk(&session_bag(&dir));
     let journal = dir.join("northbound.journal");
     let recovered =
         station::journal::recover(&journal, waypoints::record::RecorderConfig::default()).unwrap();

@@ -429,6 +429,27 @@ fn grade(args: &[&str], scratch_dir: &Path) -> (bool, String, String) {
     station(&all)
 }
 
+/// An honest student's lessons 1 and 11, and a faker's: lesson 1 calling
+/// the project's own function, lesson 11 a printed score with the tests
+/// deleted, and a progress file that claims both passed.
+fn hand_in(honest: &std::path::Path, faker: &std::path::Path) {
+    for n in [1, 11] {
+        put(honest, n, "", "");
+    }
+    let l = lesson(1);
+    let calls = l.solution.replace(
+        "let d_phi = phi2 - phi1;",
+        "let d_phi = phi2 - phi1;\n    return waypoints::geodesy::haversine_m(a, b);",
+    );
+    std::fs::write(faker.join(l.file), calls).expect("writing");
+    std::fs::write(faker.join(lesson(11).file), faked_advisor()).expect("writing");
+    std::fs::write(
+        faker.join("progress.json"),
+        r#"{"lessons":{"1":{"passed":true,"attempts":1},"11":{"passed":true,"attempts":1}}}"#,
+    )
+    .expect("writing");
+}
+
 /// The issue's grading: an honest pass and a faked one (a printed score
 /// with the tests deleted, the project's own function called, a
 /// progress.json that claims every pass) in a folder and an archive:
@@ -445,21 +466,7 @@ fn grade_reports_exactly_the_honest_passes() {
     for d in [&honest, &faker] {
         std::fs::create_dir_all(d).expect("scratch");
     }
-    for n in [1, 11] {
-        put(&honest, n, "", "");
-    }
-    let l = lesson(1);
-    let calls = l.solution.replace(
-        "let d_phi = phi2 - phi1;",
-        "let d_phi = phi2 - phi1;\n    return waypoints::geodesy::haversine_m(a, b);",
-    );
-    std::fs::write(faker.join(l.file), calls).expect("writing");
-    std::fs::write(faker.join(lesson(11).file), faked_advisor()).expect("writing");
-    std::fs::write(
-        faker.join("progress.json"),
-        r#"{"lessons":{"1":{"passed":true,"attempts":1},"11":{"passed":true,"attempts":1}}}"#,
-    )
-    .expect("writing");
+    hand_in(&honest, &faker);
     // The honest folder as the archive a student hands in.
     let archive = dir.join("honest.tar.gz");
     assert!(Command::new("tar")

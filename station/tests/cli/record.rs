@@ -132,20 +132,23 @@ fn a_recording_killed_with_9_is_recovered_from_its_journal() {
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
+    // Killed mid-recording: as soon as it has reported four waypoints.
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let is_point = |l: &str| l.starts_with("waypoint ");
+    let mut printed = 0;
+    let mut line = String::new();
+    while printed < 4 {
+        line.clear();
+        if std::io::BufRead::read_line(&mut out, &mut line).unwrap() == 0 {
+            break;
+        }
+        printed += usize::from(is_point(&line));
+    }
     child.kill().unwrap(); // SIGKILL
     let _ = child.wait();
-    let mut printed = String::new();
-    child
-        .stdout
-        .take()
-        .unwrap()
-        .read_to_string(&mut printed)
-        .unwrap();
-    let printed = printed
-        .lines()
-        .filter(|l| l.starts_with("waypoint "))
-        .count();
+    let mut rest = String::new();
+    out.read_to_string(&mut rest).unwrap();
+    let printed = printed + rest.lines().filter(|l| is_point(l)).count();
     assert!(
         printed > 3 && printed < full.len(),
         "killed mid-recording: {printed} of {}",
@@ -225,6 +228,32 @@ fn gga(unix_s: f64, p: waypoints::LatLon, quality: u8) -> String {
     ))
 }
 
+/// The drive `lap` as GGA sentences: 30 fixes in the middle without a fix
+/// (and `far` from the lot), and every 40th followed by a corrupted one.
+fn write_the_drive(
+    master: &mut impl std::io::Write,
+    lap: &[(f64, waypoints::LatLon)],
+    far: waypoints::LatLon,
+) {
+    let no_fix = (lap.len() / 2)..(lap.len() / 2 + 30);
+    for (k, (t, p)) in lap.iter().enumerate() {
+        let mut lines = String::new();
+        if no_fix.contains(&k) {
+            lines.push_str(&gga(*t, far, 0));
+        } else {
+            lines.push_str(&gga(*t, *p, 1));
+        }
+        lines.push_str("\r\n");
+        if k % 40 == 7 {
+            // A corrupted sentence: one digit changed after the checksum was made.
+            let bad = gga(*t, far, 1).replacen("GPGGA,", "GPGGA,1", 1);
+            lines.push_str(&bad);
+            lines.push_str("\r\n");
+        }
+        master.write_all(lines.as_bytes()).expect("write");
+    }
+}
+
 #[test]
 fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts() {
     use serialport::SerialPort as _;
@@ -270,23 +299,7 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
     std::thread::sleep(Duration::from_millis(300));
     // Far from the lot: recorded, it would wreck the lane.
     let far = waypoints::LatLon::new(lap[0].1.lat_deg + 0.01, lap[0].1.lon_deg);
-    let no_fix = (lap.len() / 2)..(lap.len() / 2 + 30);
-    for (k, (t, p)) in lap.iter().enumerate() {
-        let mut lines = String::new();
-        if no_fix.contains(&k) {
-            lines.push_str(&gga(*t, far, 0));
-        } else {
-            lines.push_str(&gga(*t, *p, 1));
-        }
-        lines.push_str("\r\n");
-        if k % 40 == 7 {
-            // A corrupted sentence: one digit changed after the checksum was made.
-            let bad = gga(*t, far, 1).replacen("GPGGA,", "GPGGA,1", 1);
-            lines.push_str(&bad);
-            lines.push_str("\r\n");
-        }
-        master.write_all(lines.as_bytes()).expect("write");
-    }
+    write_the_drive(&mut master, &lap, far);
     master.flush().expect("flush");
     std::thread::sleep(Duration::from_millis(500));
     // The receiver unplugged: the recorder saves.

@@ -106,13 +106,8 @@ fn ticks(pid: u32) -> Result<(u64, u64, u64)> {
     Ok((field(&proc_stat), field(&main), bag))
 }
 
-fn main() -> Result<()> {
-    let a = args()?;
-    if let Some(path) = &a.write_launch {
-        std::fs::write(path, launch(a.cars)).with_context(|| format!("writing {path}"))?;
-        println!("wrote {path}: start `station console {path}`");
-        return Ok(());
-    }
+/// The master at `ROS_MASTER_URI`, waited for (two minutes at most).
+fn wait_for_the_master() -> Result<()> {
     let addr = ros_glue::master::socket_addr(&ros_glue::master::master_uri())?;
     ros_glue::master::default_to_loopback();
     let started = Instant::now();
@@ -122,6 +117,46 @@ fn main() -> Result<()> {
         }
         std::thread::sleep(Duration::from_millis(200));
     }
+    Ok(())
+}
+
+/// Car `i` at `t` s: its status, pose, position and speed.
+fn car_at(
+    route: &waypoints::Route,
+    i: usize,
+    t: f64,
+    stamp: rosrust::Time,
+) -> (VehicleStatus, vehicle::dynamics::Pose, waypoints::Enu, f64) {
+    let lane = &route.lanes()[i % route.lanes().len()];
+    let v = 1.5 + 0.5 * ((i % 2) as f64);
+    let s = lane.line.wrap_s(i as f64 * 1.7 + v * t);
+    let (p, d) = lane.line.pose_at(s);
+    let pose = vehicle::onboard::pose(p.east_m, p.north_m, d.east_m, d.north_m);
+    let mut st = VehicleStatus {
+        vehicle: name(i),
+        lane: lane.name.clone(),
+        driver: "glide".into(),
+        speed_mps: v,
+        target_mps: v,
+        distance_to_stop_m: lane.next_stop(s).map_or(-1.0, |n| n.distance_m),
+        advisory: "glide".into(),
+        spat_age_s: 0.05,
+        light_mode: "fresh".into(),
+        spat_auth: "unauthenticated".into(),
+        ..VehicleStatus::default()
+    };
+    st.header.stamp = stamp;
+    (st, pose, p, v)
+}
+
+fn main() -> Result<()> {
+    let a = args()?;
+    if let Some(path) = &a.write_launch {
+        std::fs::write(path, launch(a.cars)).with_context(|| format!("writing {path}"))?;
+        println!("wrote {path}: start `station console {path}`");
+        return Ok(());
+    }
+    wait_for_the_master()?;
     ros_glue::node::init("console_load", false)?;
     let route = waypoints::Route::new(&waypoints::builtin::campus_lot())
         .map_err(|p| anyhow!("{}", waypoints::validate::describe(&p)))?;
@@ -144,25 +179,7 @@ fn main() -> Result<()> {
         let t = t0.elapsed().as_secs_f64();
         let stamp = rosrust::now();
         for (i, (status, odom, gps)) in pubs.iter().enumerate() {
-            let lane = &route.lanes()[i % route.lanes().len()];
-            let v = 1.5 + 0.5 * ((i % 2) as f64);
-            let s = lane.line.wrap_s(i as f64 * 1.7 + v * t);
-            let (p, d) = lane.line.pose_at(s);
-            let pose = vehicle::onboard::pose(p.east_m, p.north_m, d.east_m, d.north_m);
-            let mut st = VehicleStatus {
-                vehicle: name(i),
-                lane: lane.name.clone(),
-                driver: "glide".into(),
-                speed_mps: v,
-                target_mps: v,
-                distance_to_stop_m: lane.next_stop(s).map_or(-1.0, |n| n.distance_m),
-                advisory: "glide".into(),
-                spat_age_s: 0.05,
-                light_mode: "fresh".into(),
-                spat_auth: "unauthenticated".into(),
-                ..VehicleStatus::default()
-            };
-            st.header.stamp = stamp;
+            let (st, pose, p, v) = car_at(&route, i, t, stamp);
             let _ = status.send(st);
             let _ = odom.send(vehicle::ros::odometry(&name(i), &pose, v, 0.0, stamp));
             let _ = gps.send(vehicle::ros::nav_sat_fix(&frame, p, stamp, &name(i)));

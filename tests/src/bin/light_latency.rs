@@ -45,6 +45,27 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[((sorted.len() as f64 - 1.0) * p).round() as usize]
 }
 
+/// The table of the changes' latencies, ms.
+fn report(ms: &mut [f64]) {
+    ms.sort_by(f64::total_cmp);
+    println!(
+        "light state change → emulator heads over a pty, {} changes",
+        ms.len()
+    );
+    println!(
+        "{:>8} {:>8} {:>8} {:>8} {:>8}",
+        "p50 ms", "p90 ms", "p99 ms", "max ms", "target"
+    );
+    println!(
+        "{:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8}",
+        percentile(ms, 0.5),
+        percentile(ms, 0.9),
+        percentile(ms, 0.99),
+        ms[ms.len() - 1],
+        "p99<20"
+    );
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let changes = system_tests::bench_arg("--changes", 300.0) as usize;
     let station = std::env::current_exe()?.with_file_name("station");
@@ -116,22 +137,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let _ = child.kill();
-    ms.sort_by(f64::total_cmp);
-    println!(
-        "light state change → emulator heads over a pty, {} changes",
-        ms.len()
-    );
-    println!(
-        "{:>8} {:>8} {:>8} {:>8} {:>8}",
-        "p50 ms", "p90 ms", "p99 ms", "max ms", "target"
-    );
-    println!(
-        "{:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8}",
-        percentile(&ms, 0.5),
-        percentile(&ms, 0.9),
-        percentile(&ms, 0.99),
-        ms[ms.len() - 1],
-        "p99<20"
-    );
+    report(&mut ms);
     Ok(())
 }

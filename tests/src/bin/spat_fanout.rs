@@ -97,37 +97,14 @@ fn cpu_ticks(pid: u32) -> f64 {
         + f.get(12).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0)
 }
 
-#[allow(clippy::too_many_lines)]
-fn main() {
-    let n = system_tests::bench_arg("--connections", 1000.0) as usize;
-    let seconds = system_tests::bench_arg("--seconds", 20.0);
-    let rospy = std::env::args().any(|a| a == "--rospy");
-    let threads = (system_tests::bench_arg("--receiver-threads", 1.0) as usize).clamp(1, 64);
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map_or(11999, |a| a.port());
-    let master_uri = format!("http://127.0.0.1:{port}/");
-    let _master = ros_glue::master::spawn(format!("127.0.0.1:{port}").parse().expect("address"))
-        .expect("embedded master");
-    let dir = std::env::current_exe()
-        .expect("exe")
-        .parent()
-        .expect("dir")
-        .to_path_buf();
-    let mut rsu = Command::new(dir.join("rsu"))
-        .args(["--green-s", "4", "--red-s", "1"])
-        .env("ROS_MASTER_URI", &master_uri)
-        .env("ROS_IP", "127.0.0.1")
-        .env("RUST_LOG", "warn")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("rsu starts (build it: cargo build --release --workspace)");
+/// The RSU's `/spat` TCPROS endpoint (host, port), from the master at
+/// `master_uri` and the RSU's `requestTopic`.
+fn rsu_topic(master_uri: &str) -> (String, String) {
     // Find the RSU's API and its TCPROS port.
     let mut node_uri = None;
     for _ in 0..100 {
         if let Ok(ans) = xmlrpc(
-            &master_uri,
+            master_uri,
             "lookupNode",
             &(string_param("/fanout") + &string_param("/rsu")),
         ) {
@@ -152,16 +129,25 @@ fn main() {
         .position(|v| v == "TCPROS")
         .expect("a TCPROS answer");
     let (host, tport) = (vals[i + 1].clone(), vals[i + 2].clone());
-    let md5 = Spat::md5sum();
-    let stop_at = Instant::now() + Duration::from_secs_f64(seconds + 2.0);
+    (host, tport)
+}
+
+/// `n` subscriptions to the RSU's `/spat` at `host`:`tport`, shared out
+/// over `threads` receiver threads, each listening until `stop_at`.
+fn spawn_receivers(
+    n: usize,
+    threads: usize,
+    (host, tport, md5): (&str, &str, &str),
+    stop_at: Instant,
+) -> Vec<std::thread::JoinHandle<Latencies>> {
     // All connections on one thread (an async runtime): the receivers do
     // not compete with the RSU for the two cores thread by thread, so the
     // figure is the RSU's fan-out and the kernel's, not our scheduler's.
     // Each receiver thread its own event loop (and epoll), a share of the
     // connections: one thread by default, `--receiver-threads` more.
-    let receivers: Vec<std::thread::JoinHandle<Latencies>> = (0..threads)
+    (0..threads)
         .map(|r| {
-            let (host, tport, md5) = (host.clone(), tport.clone(), md5.clone());
+            let (host, tport, md5) = (host.to_owned(), tport.to_owned(), md5.to_owned());
             std::thread::spawn(move || -> Latencies {
                 let Ok(rt) = tokio::runtime::Builder::new_current_thread()
                     .enable_all()
@@ -187,27 +173,15 @@ fn main() {
                 })
             })
         })
-        .collect();
-    std::thread::sleep(Duration::from_secs(2));
-    let (c0, t0) = (cpu_ticks(rsu.id()), Instant::now());
-    let rospy_out = rospy.then(|| {
-        Command::new("timeout")
-            .arg(format!("{}", seconds as u64))
-            .args(["/usr/bin/python3", "-c", ROSPY])
-            .env("ROS_MASTER_URI", &master_uri)
-            .env("ROS_IP", "127.0.0.1")
-            .output()
-    });
-    std::thread::sleep(Duration::from_secs_f64(seconds).saturating_sub(t0.elapsed()));
-    let (c1, t1) = (cpu_ticks(rsu.id()), t0.elapsed().as_secs_f64());
-    let both: Latencies = receivers
-        .into_iter()
-        .flat_map(|r| r.join().unwrap_or_default())
-        .collect();
-    let _ = rsu.kill();
-    let _ = rsu.wait();
-    let clk = 100.0; // USER_HZ on Linux
-    let cpu_pct = 100.0 * (c1 - c0) / clk / t1;
+        .collect()
+}
+
+/// The table: each way of timing the arrivals, and rospy's beside.
+fn print_table(
+    n: usize,
+    both: &Latencies,
+    rospy_out: Option<std::io::Result<std::process::Output>>,
+) {
     let count = both.len();
     println!("subscriber              connections  phase changes received  p50 ms  p99 ms  max ms");
     for (name, mut l) in [
@@ -248,6 +222,58 @@ fn main() {
             m * 1e3
         );
     }
+}
+
+fn main() {
+    let n = system_tests::bench_arg("--connections", 1000.0) as usize;
+    let seconds = system_tests::bench_arg("--seconds", 20.0);
+    let rospy = std::env::args().any(|a| a == "--rospy");
+    let threads = (system_tests::bench_arg("--receiver-threads", 1.0) as usize).clamp(1, 64);
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map_or(11999, |a| a.port());
+    let master_uri = format!("http://127.0.0.1:{port}/");
+    let _master = ros_glue::master::spawn(format!("127.0.0.1:{port}").parse().expect("address"))
+        .expect("embedded master");
+    let dir = std::env::current_exe()
+        .expect("exe")
+        .parent()
+        .expect("dir")
+        .to_path_buf();
+    let mut rsu = Command::new(dir.join("rsu"))
+        .args(["--green-s", "4", "--red-s", "1"])
+        .env("ROS_MASTER_URI", &master_uri)
+        .env("ROS_IP", "127.0.0.1")
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("rsu starts (build it: cargo build --release --workspace)");
+    let (host, tport) = rsu_topic(&master_uri);
+    let md5 = Spat::md5sum();
+    let stop_at = Instant::now() + Duration::from_secs_f64(seconds + 2.0);
+    let receivers = spawn_receivers(n, threads, (&host, &tport, &md5), stop_at);
+    std::thread::sleep(Duration::from_secs(2));
+    let (c0, t0) = (cpu_ticks(rsu.id()), Instant::now());
+    let rospy_out = rospy.then(|| {
+        Command::new("timeout")
+            .arg(format!("{}", seconds as u64))
+            .args(["/usr/bin/python3", "-c", ROSPY])
+            .env("ROS_MASTER_URI", &master_uri)
+            .env("ROS_IP", "127.0.0.1")
+            .output()
+    });
+    std::thread::sleep(Duration::from_secs_f64(seconds).saturating_sub(t0.elapsed()));
+    let (c1, t1) = (cpu_ticks(rsu.id()), t0.elapsed().as_secs_f64());
+    let both: Latencies = receivers
+        .into_iter()
+        .flat_map(|r| r.join().unwrap_or_default())
+        .collect();
+    let _ = rsu.kill();
+    let _ = rsu.wait();
+    let clk = 100.0; // USER_HZ on Linux
+    let cpu_pct = 100.0 * (c1 - c0) / clk / t1;
+    print_table(n, &both, rospy_out);
     println!("RSU CPU: {cpu_pct:.1} % of one core over {t1:.1} s");
 }
 

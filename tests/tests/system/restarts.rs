@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use system_tests::{bin, free_port, ros_tests_enabled, Child};
 
-use crate::ros::{echo_once, python_msgs, quiet, ros_env, roscore, scratch, serial};
+use crate::ros::{echo_once, python_msgs, quiet, ros_env, scratch, serial, RealRos};
 
 /// `station faults restarts` against the master at `port`; its table.
 fn restart_sweep(port: u16, restarts: u32, cars: bool) -> String {
@@ -80,11 +80,10 @@ fn real_path_restarts_at_random_phases_cross_no_red_on_the_embedded_master() {
 /// The same on Debian's roscore (fewer: the embedded run has the 50).
 #[test]
 fn real_path_restarts_cross_no_red_on_roscore() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let table = restart_sweep(port, 12, false);
     check(&table, 12);
 }
@@ -95,12 +94,11 @@ fn real_path_restarts_cross_no_red_on_roscore() {
 /// stamped at the clock.
 #[test]
 fn an_rsu_publishes_nothing_before_it_knows_the_time() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
-    let py = python_msgs(&scratch(port));
+    };
+    let port = ros.port;
+    let py = ros.python();
     let _rsu =
         quiet(ros_env(&mut Command::new(bin("rsu")), port).args(["--sim-time", "--epoch-s", "1"]));
     let echo = || echo_once(port, &py, "/spat/header/stamp", 4);
@@ -139,11 +137,10 @@ fn rosparam_get(port: u16, name: &str) -> String {
 /// in force, the parameters show it, the status says it resumed.
 #[test]
 fn an_edit_survives_a_kill_9_of_the_rsu() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let py = python_msgs(&dir);
     let state = dir.join("rsu-state.yaml");
@@ -207,6 +204,20 @@ except rospy.ServiceException as e:
     print("REFUSED %s" % e, flush=True)
 "#;
 
+/// The rsu's status counts the refused `set_plan` (rospy's
+/// `wait_for_service` probes the service first: that connection is refused
+/// and counted too) and names the host a shutdown was refused from.
+fn refusals_counted(status: &str, from: &str) {
+    assert!(
+        status.contains("refused_set_plan: ") && !status.contains("refused_set_plan: 0"),
+        "{status}"
+    );
+    assert!(
+        status.contains(&format!("refused shutdown from {from}")),
+        "{status}"
+    );
+}
+
 /// Two hosts: the rsu on the station's (A), a student's machine (B) on the
 /// same network. From B, `rosnode kill /rsu` and a rospy `set_plan` are
 /// refused and counted; from A both work.
@@ -258,14 +269,15 @@ fn only_the_operators_host_may_stop_the_rsu_or_edit_its_plan() {
     let script = script.display().to_string();
     let (a, b) = ((&hosts.a, &hosts.a_ip), (&hosts.b, &hosts.b_ip));
     // Up: a set_plan from the station's host is answered.
-    let mut last = String::new();
-    let from_a = (0..30)
-        .map(|_| {
-            last = run(a.0, a.1, "/usr/bin/python3", &[&script]);
-            last.clone()
-        })
-        .find(|t| t.contains("ANSWER"))
-        .unwrap_or_else(|| panic!("set_plan from the station's host: {last}"));
+    let mut from_a = String::new();
+    system_tests::wait_until(
+        Duration::from_secs(60),
+        "set_plan from the station's host",
+        || {
+            from_a = run(a.0, a.1, "/usr/bin/python3", &[&script]);
+            from_a.contains("ANSWER")
+        },
+    );
     assert!(from_a.contains("ANSWER ok=True"), "{from_a}");
     let from_b = run(b.0, b.1, "/usr/bin/python3", &[&script]);
     assert!(
@@ -273,29 +285,19 @@ fn only_the_operators_host_may_stop_the_rsu_or_edit_its_plan() {
         "set_plan from another host: {from_b}"
     );
     let kill_b = run(b.0, b.1, "rosnode", &["kill", "/rsu"]);
-    std::thread::sleep(Duration::from_millis(500));
+    // The refusal is counted (so the call was answered), and the rsu runs.
+    let status = run(a.0, a.1, "rostopic", &["echo", "-n", "1", "/rsu/status"]);
+    assert!(status.contains("refused_shutdown: 1"), "{status}");
     assert!(
         rsu.0.try_wait().expect("rsu").is_none(),
         "rosnode kill from another host stopped the rsu: {kill_b}"
     );
-    let status = run(a.0, a.1, "rostopic", &["echo", "-n", "1", "/rsu/status"]);
-    assert!(status.contains("refused_shutdown: 1"), "{status}");
-    // rospy's wait_for_service probes the service first: that connection
-    // is refused (and counted) too.
-    assert!(
-        status.contains("refused_set_plan: ") && !status.contains("refused_set_plan: 0"),
-        "{status}"
-    );
-    assert!(
-        status.contains(&format!("refused shutdown from {}", hosts.b_ip)),
-        "{status}"
-    );
+    refusals_counted(&status, &hosts.b_ip);
     let kill_a = run(a.0, a.1, "rosnode", &["kill", "/rsu"]);
-    let ended = (0..50).any(|_| {
-        std::thread::sleep(Duration::from_millis(100));
+    let why = format!("the rsu to end on rosnode kill from the station's host: {kill_a}");
+    system_tests::wait_until(Duration::from_secs(5), &why, || {
         rsu.0.try_wait().ok().flatten().is_some()
     });
-    assert!(ended, "rosnode kill from the station's host: {kill_a}");
     let out = rsu.kill_and_output();
     let log = String::from_utf8_lossy(&out.stderr);
     assert!(

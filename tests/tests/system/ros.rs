@@ -232,6 +232,35 @@ pub(crate) fn echo_once(port: u16, py: &std::path::Path, topic: &str, timeout_s:
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// A real-ROS test's world: the ROS tests' turn (one at a time), and a
+/// roscore of its own on a free port, up and answering; `None` when ROS is
+/// not installed (and not required), and the test skips.
+pub(crate) struct RealRos {
+    pub port: u16,
+    _core: Child,
+    _serial: std::sync::MutexGuard<'static, ()>,
+}
+
+impl RealRos {
+    pub(crate) fn start() -> Option<Self> {
+        let serial = serial();
+        if !ros_tests_enabled() {
+            return None;
+        }
+        let (port, core) = roscore();
+        Some(Self {
+            port,
+            _core: core,
+            _serial: serial,
+        })
+    }
+
+    /// The rospy classes of our messages, generated for this test.
+    pub(crate) fn python(&self) -> std::path::PathBuf {
+        python_msgs(&scratch(self.port))
+    }
+}
+
 /// A real roscore on a free port, up and answering.
 pub(crate) fn roscore() -> (u16, Child) {
     let port = free_port();
@@ -257,12 +286,11 @@ pub(crate) fn scratch(port: u16) -> std::path::PathBuf {
 
 #[test]
 fn real_ros_tools_decode_the_rsu_topics() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
-    let py = python_msgs(&scratch(port));
+    };
+    let port = ros.port;
+    let py = ros.python();
     let rostopic = |args: &[&str]| {
         let out = ros_env(&mut Command::new("timeout"), port)
             .arg("20")
@@ -320,12 +348,11 @@ fn real_ros_tools_decode_the_rsu_topics() {
 
 #[test]
 fn rostopic_reads_the_light_boards_link_from_the_rsu() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
-    let py = python_msgs(&scratch(port));
+    };
+    let port = ros.port;
+    let py = ros.python();
     let board = format!("127.0.0.1:{}", free_port());
     let _rsu = quiet(ros_env(&mut Command::new(bin("rsu")), port).args([
         "--green-s",
@@ -358,12 +385,11 @@ fn rostopic_reads_the_light_boards_link_from_the_rsu() {
 /// may wait on a message sent before it connected.
 #[test]
 fn a_late_subscriber_hears_the_light_while_ros_time_stands_still() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
-    let py = python_msgs(&scratch(port));
+    };
+    let port = ros.port;
+    let py = ros.python();
     let _clock = quiet(ros_env(&mut Command::new("rostopic"), port).args([
         "pub",
         "-r",
@@ -372,10 +398,20 @@ fn a_late_subscriber_hears_the_light_while_ros_time_stands_still() {
         "rosgraph_msgs/Clock",
         "clock: {secs: 1}",
     ]));
-    let _rsu =
-        quiet(ros_env(&mut Command::new(bin("rsu")), port).args(["--sim-time", "--epoch-s", "1"]));
-    // Long enough for the rsu to be up, publish, and fall asleep.
-    std::thread::sleep(Duration::from_secs(4));
+    let log = scratch(port).join("rsu-late.log");
+    let _rsu = Child::spawn(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args(["--sim-time", "--epoch-s", "1"])
+            .env("RUST_LOG", "info")
+            .stdout(Stdio::null())
+            .stderr(std::fs::File::create(&log).expect("log file")),
+    );
+    // The rsu has published its light (it logs its first phase change
+    // after sending it) and sleeps until ROS time moves, which it does not.
+    let read = || std::fs::read_to_string(&log).unwrap_or_default();
+    system_tests::wait_until(Duration::from_secs(20), "the rsu's first SPaT", || {
+        read().contains("phase change")
+    });
     let spat = echo_once(port, &py, "/spat", 15);
     assert!(
         spat.contains("name: \"northbound\""),
@@ -405,11 +441,10 @@ while not rospy.is_shutdown():
 
 #[test]
 fn a_car_stops_at_a_red_light_published_from_rospy() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let py = python_msgs(&dir);
     let script = dir.join("red.py");
@@ -516,31 +551,24 @@ fn two_hosts_the_car_notices_a_cut_link_within_the_timeout() {
             .stderr(file),
     );
     // SPaT flows across the link: the car leaves the "lost" advisory.
-    let mut flowing = false;
-    for _ in 0..150 {
-        let text = std::fs::read_to_string(&log).unwrap_or_default();
-        if text.contains("advisory=glide")
-            || text.contains("advisory=cruise")
-            || text.contains("advisory=stop")
-        {
-            flowing = true;
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    assert!(
-        flowing,
-        "no SPaT reached the car across the link:\n{}",
-        std::fs::read_to_string(&log).unwrap_or_default()
-    );
+    let read = || std::fs::read_to_string(&log).unwrap_or_default();
+    system_tests::wait_until(Duration::from_secs(15), "SPaT across the link", || {
+        ["advisory=glide", "advisory=cruise", "advisory=stop"]
+            .iter()
+            .any(|a| read().contains(a))
+    });
     std::thread::sleep(Duration::from_secs(1));
     let cut_at = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .expect("clock")
         .as_secs_f64();
     hosts.cut();
-    std::thread::sleep(Duration::from_secs(4));
-    let text = std::fs::read_to_string(&log).expect("log");
+    system_tests::wait_until(
+        Duration::from_secs(15),
+        "the fallback after the cut",
+        || first_after(&read(), cut_at, "light=fallback").is_some(),
+    );
+    let text = read();
     let (lost_at, age) = first_after(&text, cut_at, "light=predicted")
         .unwrap_or_else(|| panic!("no loss reported after the cut:\n{text}"));
     let after = lost_at - cut_at;
@@ -605,29 +633,14 @@ while not rospy.is_shutdown():
 /// the car's status.
 #[test]
 fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let py = python_msgs(&dir);
     let keys = dir.join("keys");
-    let _ = std::fs::remove_dir_all(&keys);
-    let made = Command::new(bin("rsu"))
-        .args(["keygen"])
-        .arg(&keys)
-        .output()
-        .expect("rsu keygen");
-    assert!(made.status.success(), "{made:?}");
-    let said = String::from_utf8_lossy(&made.stdout);
-    let key_id = said
-        .split_whitespace()
-        .nth(2)
-        .expect("the key id is printed")
-        .to_owned();
-    let secret = std::fs::read_to_string(keys.join("spat.key")).expect("key");
-    assert!(!said.contains(secret.trim()), "keygen printed the secret");
+    let key_id = keygen(&keys);
     let sim = Child::spawn(
         ros_env(&mut Command::new(bin("sim")), port)
             .args([
@@ -698,6 +711,27 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
     assert!(refused > 50, "{last}");
 }
 
+/// A key pair made by `rsu keygen` in `keys`; its key id (and the secret
+/// was not printed).
+fn keygen(keys: &std::path::Path) -> String {
+    let _ = std::fs::remove_dir_all(keys);
+    let made = Command::new(bin("rsu"))
+        .args(["keygen"])
+        .arg(keys)
+        .output()
+        .expect("rsu keygen");
+    assert!(made.status.success(), "{made:?}");
+    let said = String::from_utf8_lossy(&made.stdout);
+    let key_id = said
+        .split_whitespace()
+        .nth(2)
+        .expect("the key id is printed")
+        .to_owned();
+    let secret = std::fs::read_to_string(keys.join("spat.key")).expect("key");
+    assert!(!said.contains(secret.trim()), "keygen printed the secret");
+    key_id
+}
+
 /// The attacker's other weapon: four bytes. A `/spat` whose signature
 /// says it is 4 GB long (rosrust reserves a byte array's room before
 /// reading it), and a `/rsu/set_plan` request over raw TCPROS whose mode
@@ -761,11 +795,10 @@ print("AFTER %s %.2f" % (last.get("mode", "none"), age), flush=True)
 #[test]
 fn crafted_lengths_do_not_abort_the_nodes() {
     use rosrust::Message as _;
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let py = python_msgs(&dir);
     let limited = |node: &str| {
@@ -852,6 +885,15 @@ fn proxied_rsu(
     (rsu, proxy, control)
 }
 
+/// Give network namespace `ns` a second address `ip` on `link`.
+fn add_address(ns: &str, link: &str, ip: &str) {
+    let ok = Command::new("ip")
+        .args(["-n", ns, "addr", "add", &format!("{ip}/24"), "dev", link])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(ok, "adding the address {ip} in {ns}");
+}
+
 /// Whether `log` says `what` after its first `from` bytes.
 fn logged_after(log: &str, from: usize, what: &str) -> bool {
     log.get(from..).is_some_and(|rest| rest.contains(what))
@@ -861,8 +903,8 @@ fn logged_after(log: &str, from: usize, what: &str) -> bool {
 /// The RSU advertises a second address of the car's host (`ROS_HOSTNAME`),
 /// where `station faults proxy` mirrors its ports, so every connection to
 /// it (its XML-RPC, `/spat`, its service) runs through the proxy. At ×2:
-/// stalled 2 s, the car predicts the light; cut 5 s, it falls back to
-/// stopping at the line; passed again, it reads the light fresh. No
+/// stalled, the car predicts the light; passed, it reads it fresh; cut, it
+/// falls back to stopping at the line; passed again, fresh again. No
 /// red-light crossing (judged by the simulator's own light, which starts
 /// with the RSU's), and it finishes its lap.
 #[test]
@@ -875,19 +917,7 @@ fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
     let n = free_port() % 200 + 20;
     let hosts = system_tests::TwoHosts::new(n);
     let proxy_ip = format!("10.231.{n}.3");
-    let ok = Command::new("ip")
-        .args([
-            "-n",
-            &hosts.b,
-            "addr",
-            "add",
-            &format!("{proxy_ip}/24"),
-            "dev",
-            &hosts.b_link,
-        ])
-        .status()
-        .is_ok_and(|s| s.success());
-    assert!(ok, "adding the proxy's address");
+    add_address(&hosts.b, &hosts.b_link, &proxy_ip);
     let master = format!("http://{}:11311/", hosts.a_ip);
     let home = std::env::temp_dir().join(format!("ros-home-px{n}"));
     let (rsu, _proxy, mut control) = proxied_rsu(&hosts, &proxy_ip, &master, &home);
@@ -921,39 +951,29 @@ fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
     );
     let read = || std::fs::read_to_string(&log).unwrap_or_default();
     let now = || read().len();
-    // The light reaches the car through the proxy.
-    let flowing = (0..150).any(|_| {
-        std::thread::sleep(Duration::from_millis(100));
-        read().contains("light=fresh")
-    });
-    assert!(flowing, "no SPaT through the proxy:\n{}", read());
-    std::thread::sleep(Duration::from_secs(3));
+    let until = |from: usize, what: &str, why: &str| {
+        let deadline = Duration::from_secs(20);
+        system_tests::wait_until(deadline, why, || logged_after(&read(), from, what));
+    };
+    // The light reaches the car through the proxy. Then each switch holds
+    // until the car shows it: predicted while stalled, fresh once passed,
+    // fallback while cut, fresh again after.
+    until(0, "light=fresh", "SPaT through the proxy");
     let stalled_at = now();
     say("stall");
-    std::thread::sleep(Duration::from_secs(2));
-    say("pass");
-    std::thread::sleep(Duration::from_secs(3));
-    let cut_at = now();
-    say("cut");
-    std::thread::sleep(Duration::from_secs(5));
+    until(stalled_at, "light=predicted", "a prediction while stalled");
     let passed_at = now();
     say("pass");
+    until(passed_at, "light=fresh", "the light fresh once passed");
+    let cut_at = now();
+    say("cut");
+    until(cut_at, "light=fallback", "the fallback while cut");
+    let passed_at = now();
+    say("pass");
+    until(passed_at, "light=fresh", "the light fresh after the cut");
     let out = sim
         .wait_timeout(Duration::from_secs(150))
         .expect("the sim ends");
-    let text = read();
-    assert!(
-        logged_after(&text, stalled_at, "light=predicted"),
-        "no prediction while stalled:\n{text}"
-    );
-    assert!(
-        logged_after(&text, cut_at, "light=fallback"),
-        "no fallback while cut:\n{text}"
-    );
-    assert!(
-        logged_after(&text, passed_at, "light=fresh"),
-        "no recovery after the cut:\n{text}"
-    );
     let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("summary");
     let car = &summary.cars[0];
     assert_eq!(car.red_light_violations, 0, "{car:?}");
@@ -967,11 +987,10 @@ fn through_the_tcp_proxy_a_stalled_and_cut_rsu_leaves_the_car_safe() {
 /// with an error that says so, for the station's process table.
 #[test]
 fn a_second_node_named_rsu_is_refused_or_reported() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let mut first = Child::spawn(
         ros_env(&mut Command::new(bin("rsu")), port)
             .stdout(Stdio::null())
@@ -1026,11 +1045,10 @@ sys.stdout.flush()
 /// with its type and count, and `rosbag play` replays `/spat` to rospy.
 #[test]
 fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let py = python_msgs(&dir);
     let bag = dir.join("session.bag");
@@ -1129,11 +1147,10 @@ fn pids_of(port: u16, what: &str) -> Vec<u32> {
 /// on receiving `/spat` from the new one.
 #[test]
 fn a_sessions_listener_is_a_subscriber_and_reconnects_to_a_restarted_rsu() {
-    let _serial = serial();
-    if !ros_tests_enabled() {
+    let Some(ros) = RealRos::start() else {
         return;
-    }
-    let (port, _core) = roscore();
+    };
+    let port = ros.port;
     let dir = scratch(port);
     let bag = dir.join("restart.bag");
     let run = Child::spawn(

@@ -1,0 +1,267 @@
+//! A launch as the supervisor's specs: the nodes' arguments, the
+//! session's files, and the programs that run the nodes.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+use super::keys::KeyPair;
+use super::{DriverChoice, Launch, MasterMode, Sim};
+use crate::supervisor::{Restart, Spec};
+
+impl Launch {
+    /// The simulator's arguments.
+    fn sim_args(&self, sim: &Sim, summary: Option<&Path>) -> Vec<String> {
+        let cars: Vec<String> = self
+            .file
+            .vehicles
+            .iter()
+            .map(|v| format!("{}:{}", v.name, v.lane))
+            .collect();
+        let mut args = vec![
+            "--course".into(),
+            self.course_arg.clone(),
+            "--cars".into(),
+            cars.join(","),
+            "--speed-factor".into(),
+            sim.speed_factor.to_string(),
+            "--laps".into(),
+            sim.laps.to_string(),
+            // The world's own light, which judges crossings: the RSU's plan.
+            "--mode".into(),
+            self.file.light.mode.to_string(),
+            format!("--green-s={}", self.file.light.green_s),
+            format!("--red-s={}", self.file.light.red_s),
+        ];
+        if sim.laps == 0.0 {
+            // Until stopped: no time limit either.
+            args.push("--max-s=inf".into());
+        }
+        if let Some(s) = summary {
+            args.extend(["--summary".into(), s.display().to_string()]);
+        }
+        if self.file.master == MasterMode::Embedded {
+            args.push("--embedded-master".into());
+        }
+        args
+    }
+
+    /// The RSU's arguments.
+    fn rsu_args(&self, files: &SessionFiles, keys: Option<&KeyPair>) -> Vec<String> {
+        let f = &self.file;
+        let embed = f.master == MasterMode::Embedded;
+        let sim_time = self.sim_time();
+        let mut rsu = vec![
+            "--course".into(),
+            self.course_arg.clone(),
+            "--mode".into(),
+            f.light.mode.to_string(),
+            // `=`: a value is never read as a flag.
+            format!("--green-s={}", f.light.green_s),
+            format!("--red-s={}", f.light.red_s),
+        ];
+        if f.sim.is_some() {
+            // The sim holds /clock at 1 s until every node is up.
+            rsu.extend(["--epoch-s".into(), "1".into()]);
+        } else if embed {
+            rsu.push("--embedded-master".into());
+        }
+        if sim_time {
+            rsu.push("--sim-time".into());
+        }
+        // Checked at load.
+        if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
+            rsu.extend(args);
+        }
+        if let Some((secret, _)) = keys {
+            rsu.extend(["--spat-key".into(), secret.display().to_string()]);
+        }
+        if let Some(state) = &files.rsu_state {
+            // A restarted RSU goes on with the cycle and the operator's edits.
+            rsu.extend(["--state".into(), state.display().to_string()]);
+        }
+        for h in &f.operators {
+            rsu.push(format!("--operator={h}"));
+        }
+        if f.sim.is_none() {
+            // On the lot, only the station's `~set_plan` edits the light.
+            rsu.push("--params-show-only".into());
+        }
+        rsu
+    }
+
+    /// The processes, in start order (the one that may host the master
+    /// first), writing the session's files to `files`.
+    #[must_use]
+    pub fn processes(&self, programs: &Programs, files: &SessionFiles) -> Vec<Spec> {
+        let summary = files.summary.as_deref();
+        let f = &self.file;
+        let restart = Restart {
+            on_failure: f.restart.on_failure,
+            max_restarts: f.restart.max_restarts,
+            ..Restart::default()
+        };
+        let spec = |name: &str, node: Node, args: Vec<String>| {
+            let (program, mut all) = programs.command(node);
+            all.extend(args);
+            Spec {
+                name: name.to_owned(),
+                program,
+                args: all,
+                env: Vec::new(),
+                restart,
+                remote: None,
+            }
+        };
+        let sim_time = self.sim_time();
+        let mut out = Vec::new();
+        if let Some(sim) = &f.sim {
+            // The sim's run ends the session: it is not restarted when done.
+            let mut s = spec("sim", Node::Sim, self.sim_args(sim, summary));
+            s.restart.on_failure = false;
+            out.push(s);
+        }
+        let keys = self.signing_keys();
+        let rsu = self.rsu_args(files, keys.as_ref());
+        out.push(spec("rsu", Node::Rsu, rsu));
+        for v in f.vehicles.iter().filter(|v| v.start) {
+            let mut args = vec![
+                "--name".into(),
+                v.name.clone(),
+                "--lane".into(),
+                v.lane.clone(),
+                "--course".into(),
+                self.course_arg.clone(),
+            ];
+            if let DriverChoice::Kind(k) = v.driver {
+                args.extend(["--driver".into(), k.to_string()]);
+            }
+            if sim_time {
+                args.push("--sim-time".into());
+            }
+            if let Some((_, public)) = &keys {
+                args.extend(["--spat-pubkey".into(), public.display().to_string()]);
+            }
+            let mut s = spec(&v.name, Node::Vehicle, args.clone());
+            if let DriverChoice::Lesson(n) = v.driver {
+                // The student's binary is the car's node.
+                s.program = crate::lesson_cmd::lesson_exe(n);
+                s.args = std::iter::once("node".to_owned())
+                    .chain(args.clone())
+                    .collect();
+            }
+            if let Some(host) = &v.host {
+                s.remote = Some(crate::supervisor::Remote {
+                    destination: host.clone(),
+                    options: f.ssh_options.clone(),
+                });
+                // Without `remote_bin_dir`, the same program as here.
+                if let Some(dir) = &f.remote_bin_dir {
+                    s.program = dir.join(Node::Vehicle.binary());
+                    s.args = args;
+                }
+                // The car's node must find the master this session uses;
+                // its own ROS_IP is set on its machine.
+                s.env = std::env::var("ROS_MASTER_URI")
+                    .map(|v| vec![("ROS_MASTER_URI".to_owned(), v)])
+                    .unwrap_or_default();
+            }
+            out.push(s);
+        }
+        out
+    }
+}
+
+/// Where a session's processes keep their files.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SessionFiles {
+    /// The simulator's end-of-run summary.
+    pub summary: Option<PathBuf>,
+    /// The RSU's state, which a restarted RSU goes on from.
+    pub rsu_state: Option<PathBuf>,
+}
+
+/// A session's own folder for its files, removed when dropped.
+#[derive(Debug)]
+pub struct SessionDir(PathBuf);
+
+impl SessionDir {
+    /// A new folder under the system's temporary folder.
+    pub fn new() -> Result<Self> {
+        let path = std::env::temp_dir().join(format!(
+            "station-session-{}-{}",
+            std::process::id(),
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos())
+        ));
+        std::fs::create_dir_all(&path)
+            .with_context(|| format!("making the session's folder {}", path.display()))?;
+        Ok(Self(path))
+    }
+
+    /// The files of a session in this folder.
+    #[must_use]
+    pub fn files(&self) -> SessionFiles {
+        SessionFiles {
+            summary: Some(self.0.join("summary.json")),
+            rsu_state: Some(self.0.join("rsu-state.yaml")),
+        }
+    }
+}
+
+impl Drop for SessionDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The three nodes a session runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Node {
+    Rsu,
+    Sim,
+    Vehicle,
+}
+
+impl Node {
+    /// Its binary's name, and its `station node` subcommand.
+    #[must_use]
+    pub fn binary(self) -> &'static str {
+        match self {
+            Self::Rsu => "rsu",
+            Self::Sim => "sim",
+            Self::Vehicle => "vehicle",
+        }
+    }
+}
+
+/// How the nodes are started.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Programs {
+    /// As `station node <name>` of this executable: nothing else to build
+    /// or install.
+    Station(PathBuf),
+    /// The `rsu`, `sim` and `vehicle` binaries in this folder.
+    BinDir(PathBuf),
+}
+
+impl Programs {
+    /// `--bin-dir` if given, else this executable.
+    #[must_use]
+    pub fn new(bin_dir: Option<PathBuf>) -> Self {
+        bin_dir.map_or_else(
+            || Self::Station(std::env::current_exe().unwrap_or_else(|_| PathBuf::from("station"))),
+            Self::BinDir,
+        )
+    }
+
+    /// The program and its first arguments for `node`.
+    #[must_use]
+    pub fn command(&self, node: Node) -> (PathBuf, Vec<String>) {
+        match self {
+            Self::Station(exe) => (exe.clone(), vec!["node".into(), node.binary().into()]),
+            Self::BinDir(dir) => (dir.join(node.binary()), Vec::new()),
+        }
+    }
+}
