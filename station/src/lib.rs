@@ -22,6 +22,7 @@ pub mod console;
 pub mod console_cmd;
 pub mod course_cmd;
 pub mod experiment_cmd;
+pub mod faults_cmd;
 pub mod gps;
 pub mod journal;
 pub mod launch;
@@ -36,3 +37,10 @@ pub mod session;
 pub mod session_bag;
 pub mod supervisor;
 pub mod tcpros;
+
+/// Write to stdout; a reader that went away (`| head`) is not an error.
+pub fn emit(text: &str) {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    let _ = o.write_all(text.as_bytes()).and_then(|()| o.flush());
+}

@@ -322,6 +322,45 @@ fn draw(
     f.render_widget(Paragraph::new(text), footer);
 }
 
+/// `station light emulate`: the command line's options.
+///
+/// # Errors
+/// A missing way to reach the RSU, the course's, or the emulator's.
+pub fn emulate_from_cli(
+    tcp: Option<std::net::SocketAddr>,
+    serial: Option<&str>,
+    pty: bool,
+    groups: Vec<String>,
+    course: &str,
+    plain: bool,
+    for_s: Option<f64>,
+) -> anyhow::Result<bool> {
+    let via = match (tcp, serial, pty) {
+        (Some(a), _, _) => Via::Tcp(a),
+        (None, Some(spec), _) => {
+            let (path, baud) =
+                rsu::light_link::serial_spec(spec, rsu::rosserial::DEFAULT_BAUD, "--serial")?;
+            Via::Serial { path, baud }
+        }
+        (None, None, true) => Via::Pty,
+        (None, None, false) => {
+            anyhow::bail!("say how to reach the RSU: --tcp ADDR:PORT, --serial DEV[:BAUD] or --pty")
+        }
+    };
+    let groups = if groups.is_empty() {
+        waypoints::load_course_or_builtin(course)?.1.signal_groups()
+    } else {
+        groups
+    };
+    emulate(&Emulate {
+        via,
+        groups,
+        plain,
+        for_s,
+    })?;
+    Ok(true)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

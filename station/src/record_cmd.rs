@@ -383,3 +383,76 @@ pub fn resume(journal: &Path, out: &Path, closed: bool) -> Result<String> {
     text.push_str(&save(&r.recorder, out, closed)?);
     Ok(text)
 }
+
+/// `station record ...`: the command line's subcommand, its text printed.
+///
+/// # Errors
+/// The recording's.
+pub fn from_cli(cmd: crate::cli::RecordCmd) -> anyhow::Result<bool> {
+    use crate::cli::RecordCmd;
+    let print = |s: String| {
+        crate::emit(&s);
+        true
+    };
+    match cmd {
+        RecordCmd::Replay {
+            lane,
+            fixes,
+            journal,
+            out,
+            rate_hz,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+        } => replay(&Replay {
+            lane: &lane,
+            fixes: &fixes,
+            journal: &journal,
+            out: &out,
+            rate_hz,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+        })
+        .map(print),
+        RecordCmd::Serial {
+            port,
+            baud,
+            lane,
+            out,
+            journal,
+            begin_at_s,
+            end_at_s,
+            closed,
+            spacing_m,
+            max_hdop,
+            for_s,
+        } => {
+            let journal = journal.unwrap_or_else(|| out.with_extension("journal"));
+            serial(&SerialRecording {
+                lane: &lane,
+                port: &port,
+                baud,
+                journal: &journal,
+                out: &out,
+                begin_at_s,
+                end_at_s,
+                closed,
+                spacing_m,
+                gate: waypoints::nmea::GateConfig {
+                    max_hdop,
+                    ..waypoints::nmea::GateConfig::default()
+                },
+                for_s,
+            })
+            .map(print)
+        }
+        RecordCmd::Resume {
+            journal,
+            out,
+            closed,
+        } => resume(&journal, &out, closed).map(print),
+    }
+}

@@ -50,7 +50,7 @@ pub struct Onboard {
     tracker: Option<Tracker>,
     spat: Option<HeardSpat>,
     spat_changed: bool,
-    /// When the last odometry was true (its stamp on the car's clock), s.
+    /// When the last odometry came (on the car's clock), s.
     odometry_at_s: f64,
     /// The curvature steered last and the light as read last (held
     /// while the odometry is stale).
@@ -65,11 +65,11 @@ pub struct Onboard {
 /// leads the car by about the drive's response, never by a runaway.
 const COMMAND_LEAD_MPS: f64 = 0.5;
 
-/// Odometry older than this (s, on the car's clock: six periods of the
-/// simulator's 20 Hz) no longer says where the car is. Younger, the car
-/// reckons on from it at its speed; older, it brakes to a stop until
-/// odometry comes again: a car that drove on a stale position would reach
-/// a red stop line it believes metres away.
+/// Odometry that came longer ago than this (s, on the car's clock: six
+/// periods of the simulator's 20 Hz) no longer says where the car is.
+/// Until then the car reckons on from it at its speed; after, it brakes
+/// to a stop until odometry comes again: a car that drove on a stale
+/// position would reach a red stop line it believes metres away.
 pub const ODOMETRY_TIMEOUT_S: f64 = 0.3;
 
 impl Onboard {
@@ -93,13 +93,13 @@ impl Onboard {
     }
 
     /// Odometry: position in the course's plane, heading, speed, and when
-    /// it was true (its stamp on the car's clock), s.
-    pub fn on_odometry(&mut self, lane: &LaneRoute, pose: Pose, speed_mps: f64, stamp_s: f64) {
-        if stamp_s < self.odometry_at_s {
+    /// it came (on the car's clock), s.
+    pub fn on_odometry(&mut self, lane: &LaneRoute, pose: Pose, speed_mps: f64, at_s: f64) {
+        if at_s < self.odometry_at_s {
             // Overtaken on the way: the newer one stands.
             return;
         }
-        self.odometry_at_s = stamp_s;
+        self.odometry_at_s = at_s;
         match &mut self.tracker {
             Some(t) => {
                 t.update(lane, pose.position());
@@ -139,8 +139,8 @@ impl Onboard {
         self.pose.map(|_| (t_s - self.odometry_at_s).max(0.0))
     }
 
-    /// The command for now; `None` until the first odometry. On odometry
-    /// older than [`ODOMETRY_TIMEOUT_S`], a stop.
+    /// The command for now; `None` until the first odometry. With no
+    /// odometry for [`ODOMETRY_TIMEOUT_S`], a stop.
     pub fn control(&mut self, lane: &LaneRoute, t_s: f64, dt_s: f64) -> Option<Control> {
         let (pose, tracker) = (self.pose?, self.tracker?);
         let age = self.odometry_age_s(t_s)?;

@@ -14,7 +14,7 @@ use ratatui::Frame;
 use rsu::LightState;
 
 use super::light::Light;
-use super::view::CAR_COLOURS;
+use super::style::CAR_COLOURS;
 
 /// Seconds of speed history the chart shows.
 pub const HISTORY_S: f64 = 60.0;

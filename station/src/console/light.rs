@@ -9,7 +9,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 
-use super::view::{light_style, state_word};
+use super::style::{light_style, state_word};
 use super::Request;
 
 /// Seconds of the light's past kept (the time-space diagram's 60 s, and a

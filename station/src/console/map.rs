@@ -14,7 +14,7 @@ use ratatui::Frame;
 
 use super::cars::{Car, Lot, HISTORY_S};
 use super::light::Light;
-use super::view::CAR_COLOURS;
+use super::style::CAR_COLOURS;
 
 /// Seconds ahead the time-space diagram predicts.
 pub const AHEAD_S: f64 = 30.0;

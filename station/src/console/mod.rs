@@ -21,6 +21,7 @@ pub mod map;
 pub mod processes;
 pub mod recording;
 pub mod run;
+mod style;
 mod view;
 
 use std::collections::BTreeMap;

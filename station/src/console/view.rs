@@ -7,7 +7,6 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph};
 use ratatui::Frame;
-use rsu::LightState;
 
 use super::map::{MainView, Map};
 use super::{cars, App};
@@ -26,36 +25,6 @@ pub const KEYS: [(&str, &str); 11] = [
     ("b/e/s", "mark/save"),
     ("L", "lessons"),
 ];
-
-/// Each car's colour, in the order of their names.
-pub const CAR_COLOURS: [Color; 6] = [
-    Color::Cyan,
-    Color::Magenta,
-    Color::Yellow,
-    Color::Blue,
-    Color::LightGreen,
-    Color::LightRed,
-];
-
-/// A light state's colour.
-pub fn light_style(s: LightState) -> Style {
-    match s {
-        LightState::Green => Style::new().fg(Color::Green),
-        LightState::Red => Style::new().fg(Color::Red),
-        LightState::Yellow => Style::new().fg(Color::Yellow),
-        LightState::Dark => Style::new().fg(Color::DarkGray),
-    }
-}
-
-/// A light state in a word.
-pub fn state_word(s: LightState) -> &'static str {
-    match s {
-        LightState::Green => "green",
-        LightState::Red => "red",
-        LightState::Yellow => "yellow",
-        LightState::Dark => "dark",
-    }
-}
 
 impl App {
     /// Draw the whole screen (and the help over it when asked).

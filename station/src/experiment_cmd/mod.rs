@@ -116,3 +116,35 @@ pub fn execute(opts: &Options) -> Result<String> {
     }
     Ok(text)
 }
+
+/// `station experiment`: the command line's options run, the tables printed.
+///
+/// # Errors
+/// The course's, or the run's.
+pub fn from_cli(a: crate::cli::ExperimentArgs) -> anyhow::Result<bool> {
+    let course = match &a.course {
+        Some(p) => crate::course_cmd::load(p)?.1,
+        None => waypoints::builtin::campus_lot(),
+    };
+    let opts = Options {
+        course,
+        seed: a.seed,
+        configs: a.configs,
+        drivers: a.drivers,
+        out: a.out,
+        json: a.json,
+        sweep: a.sweep,
+        plots: !a.no_plots,
+        dt: std::time::Duration::from_millis(a.dt_ms),
+        progress: true,
+        cars_per_lane: a
+            .cars_per_lane
+            .iter()
+            .map(|&n| usize::try_from(n).unwrap_or(1))
+            .collect(),
+        max_speed_mps: a.max_speed_mps,
+        glide_weight: a.glide_weight,
+    };
+    crate::emit(&execute(&opts)?);
+    Ok(true)
+}

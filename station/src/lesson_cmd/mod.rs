@@ -45,3 +45,72 @@ pub use run::{judge, run};
 pub use student::{default_student, hint, list, report, reset, solution};
 pub use watch::{watch, WATCH_POLL};
 pub use work::{default_dir, Work};
+
+/// `station lesson ...`: the command line's subcommand run in the work
+/// folder `dir` (default: the checkout's), its text printed; whether it
+/// passed.
+///
+/// # Errors
+/// The subcommand's.
+pub fn from_cli(
+    dir: Option<std::path::PathBuf>,
+    command: crate::cli::LessonCmd,
+) -> anyhow::Result<bool> {
+    use crate as station;
+    use crate::cli::LessonCmd;
+    use station::lesson_cmd as l;
+    let dir = dir.unwrap_or_else(l::default_dir);
+    let work = || l::Work::open(&dir);
+    let (text, ok) = match command {
+        LessonCmd::Check { no_mutants, mutate } => {
+            l::check(&dir.join("check"), !no_mutants, &mutate)?
+        }
+        LessonCmd::List => (l::list(&work()?)?, true),
+        LessonCmd::Run { n, out } => {
+            let o = l::run(&work()?, n, out.as_deref())?;
+            (o.report, o.passed)
+        }
+        LessonCmd::Watch { n } => {
+            l::watch(&work()?, n, &mut std::io::stdout())?;
+            (String::new(), true)
+        }
+        LessonCmd::Hint { n } => (l::hint(&work()?, n)?, true),
+        LessonCmd::Reset { n } => (l::reset(&work()?, n)?, true),
+        LessonCmd::Solution { n } => (l::solution(&work()?, n)?, true),
+        LessonCmd::Grade {
+            paths,
+            json,
+            no_sandbox,
+            seed,
+            scratch,
+            target_dir,
+            lessons: only,
+        } => {
+            let scratch =
+                scratch.unwrap_or_else(|| lessons::checkout().join("target").join("lessons-grade"));
+            let seed = seed.unwrap_or_else(l::grade::fresh_seed);
+            eprintln!("hidden scenarios: seed {seed}");
+            let opts = l::grade::GradeOptions {
+                target: target_dir.unwrap_or_else(|| scratch.join("target")),
+                scratch,
+                sandbox: !no_sandbox,
+                seed,
+                only,
+            };
+            let rows = l::grade::grade(&paths, &opts)?;
+            let text = if json {
+                serde_json::to_string_pretty(&rows)?
+            } else {
+                l::grade::csv(&rows)
+            };
+            (text, rows.iter().all(|r| r.passed))
+        }
+        LessonCmd::Leaderboard { files } => (l::grade::leaderboard(&files)?, true),
+        LessonCmd::Report { json, student } => (
+            l::report(&work()?, json, &student.unwrap_or_else(l::default_student))?,
+            true,
+        ),
+    };
+    crate::emit(&text);
+    Ok(ok)
+}

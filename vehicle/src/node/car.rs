@@ -162,16 +162,11 @@ fn listen_to_odometry(
     let rt = Arc::clone(route);
     subscribe(&format!("/{name}/odom"), 2, move |o: nav_msgs::Odometry| {
         let (pose, speed) = crate::ros::from_odometry(&o);
-        // Unstamped odometry (some drivers leave it at zero) is taken as
-        // true when it arrives.
-        let stamp = o.header.stamp;
-        let stamp_s = if stamp.sec == 0 && stamp.nsec == 0 {
-            rosrust::now().seconds()
-        } else {
-            stamp.seconds()
-        };
+        // Aged from its arrival on this node's clock: a stamp may be on
+        // another clock (the simulator's at 1x, an unstamped driver's 0).
+        let at_s = rosrust::now().seconds();
         if let Ok(mut ob) = ob.lock() {
-            ob.on_odometry(&rt.lanes()[lane_index], pose, speed, stamp_s);
+            ob.on_odometry(&rt.lanes()[lane_index], pose, speed, at_s);
         }
     })
 }
