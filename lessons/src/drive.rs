@@ -350,19 +350,23 @@ pub fn drive(scenario: &Scenario, name: &str, driver: Driver) -> RunScore {
         time_lost_s: v
             .finished_at_s()
             .map(|end| end - free_s + behind / course.speed_limit_mps),
-        trajectory: v
-            .trajectory
-            .iter()
-            .step_by(PLOT_EVERY)
-            .map(|s| Point {
-                t_s: s.t_s,
-                to_stop_m: s.to_stop_m.is_finite().then_some(s.to_stop_m),
-                v_mps: s.v_mps,
-                target_mps: s.target_mps,
-                green: s.lamp == LightState::Green,
-            })
-            .collect(),
+        trajectory: plotted(&v.trajectory),
     }
+}
+
+/// A run's samples as its plots take them: every [`PLOT_EVERY`]th.
+fn plotted(trajectory: &[vehicle::sim::Sample]) -> Vec<Point> {
+    trajectory
+        .iter()
+        .step_by(PLOT_EVERY)
+        .map(|s| Point {
+            t_s: s.t_s,
+            to_stop_m: s.to_stop_m.is_finite().then_some(s.to_stop_m),
+            v_mps: s.v_mps,
+            target_mps: s.target_mps,
+            green: s.lamp == LightState::Green,
+        })
+        .collect()
 }
 
 /// Every scenario with the student's driver, the paper rule and glide.

@@ -85,6 +85,24 @@ const PROCESS: &[&str] = &[
 const PROCESS_WHY: &str =
     "an exercise computes its answer; it does not end, steer or look outside the process, nor rewrite the tests";
 
+/// What the capstone must not name: every piece of the project that
+/// already composes a car (its planner, the paper's rule, the filter, the
+/// car following).
+const CAPSTONE_ANSWERS: &[&str] = &[
+    "vehicle",
+    "lessons",
+    "capstone",
+    "glide",
+    "Glide",
+    "paper",
+    "PaperRule",
+    "kalman",
+    "Idm",
+    "following",
+    "Driver",
+    "DriverKind",
+];
+
 /// Per lesson, the project's own implementations of what it asks for: the
 /// crate they live in (a region needs none of its paths: the shipped `use`
 /// lines bring the types it works with), and their names.
@@ -153,20 +171,7 @@ fn answers(lesson: u8) -> &'static [&'static str] {
         13 => &["rsu", "SignalPlan", "PlanConfig", "PlanError"],
         14 => &["rsu", "auth", "Verifier", "timely", "Rejection"],
         15 => &["vehicle", "following", "Leader"],
-        16 => &[
-            "vehicle",
-            "lessons",
-            "capstone",
-            "glide",
-            "Glide",
-            "paper",
-            "PaperRule",
-            "kalman",
-            "Idm",
-            "following",
-            "Driver",
-            "DriverKind",
-        ],
+        16 => CAPSTONE_ANSWERS,
         _ => &[],
     }
 }

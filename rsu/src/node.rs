@@ -551,17 +551,22 @@ fn log_phase(spat: &crate::Spat) {
     tracing::info!(phase = spat.seq, states = %states.join(" "), "phase change");
 }
 
+/// The plan the arguments give, and the epoch checked.
+fn checked_plan(a: &Args) -> Result<SignalPlan> {
+    let plan = SignalPlan::new(plan_config(a)?).context("the signal plan")?;
+    if let Some(t) = a.epoch_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
+    }
+    Ok(plan)
+}
+
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
     if let Some(Command::Keygen { dir }) = &a.command {
         return keygen(dir);
     }
     let mut signer = signer(a)?;
-    let cfg = plan_config(a)?;
-    let plan = SignalPlan::new(cfg.clone()).context("the signal plan")?;
-    if let Some(t) = a.epoch_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
-        return Err(anyhow!("--epoch-s {t}: expected seconds, at least 0"));
-    }
+    let plan = checked_plan(a)?;
     let transports = Boards::transports(a)?;
     let operators = ros_glue::access::Operators::with(&a.operators).context("--operator")?;
     // Kept for the node's life: the master's thread runs until the process ends.

@@ -540,6 +540,18 @@ fn parse_connection(r: &Record<'_>) -> Result<(u32, Connection), ReadError> {
     ))
 }
 
+/// The bag header record, first after the version line.
+fn bag_header(c: &mut Cursor<'_>) -> Result<(), ReadError> {
+    match c.next() {
+        Some(Ok(r)) if r.op() == Some(OP_BAG_HEADER) => Ok(()),
+        Some(Err(e)) => Err(e),
+        _ => Err(ReadError::Malformed {
+            at: VERSION.len(),
+            what: "no bag header record".into(),
+        }),
+    }
+}
+
 /// Read a bag from its bytes, scanning its chunks in order (the index is
 /// not needed, so a bag cut short reads up to its last complete chunk).
 pub fn read(bytes: &[u8]) -> Result<Bag, ReadError> {
@@ -552,16 +564,7 @@ pub fn read(bytes: &[u8]) -> Result<Bag, ReadError> {
     };
     let mut bag = Bag::default();
     let mut ids: BTreeMap<u32, usize> = BTreeMap::new();
-    match c.next() {
-        Some(Ok(r)) if r.op() == Some(OP_BAG_HEADER) => {}
-        Some(Err(e)) => return Err(e),
-        _ => {
-            return Err(ReadError::Malformed {
-                at: VERSION.len(),
-                what: "no bag header record".into(),
-            })
-        }
-    }
+    bag_header(&mut c)?;
     while !c.at_end() {
         let Some(r) = c.next() else {
             bag.cut_short = true;

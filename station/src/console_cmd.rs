@@ -49,6 +49,26 @@ fn wait_for_the_master() -> Result<()> {
     Ok(())
 }
 
+/// The console's state for a launch: its title, course, plan, recording
+/// spacing and (simulated) speed factor.
+fn app_for(launch: &Launch, spacing_m: f64) -> App {
+    let title = format!("{} ({})", launch.file.name, launch.course.name);
+    let mut app = App::new(&title, &launch.route, &launch.plan);
+    app.record.config.spacing_m = spacing_m;
+    app.speed_factor = launch.file.sim.as_ref().map(|s| s.speed_factor);
+    app
+}
+
+/// Each car of a launch: its name, lane and driver.
+fn cars_of(launch: &Launch) -> Vec<(String, String, String)> {
+    launch
+        .file
+        .vehicles
+        .iter()
+        .map(|v| (v.name.clone(), v.lane.clone(), v.driver.to_string()))
+        .collect()
+}
+
 /// What the console says first: that it has no ROS link, or where it
 /// records the session (or why it cannot).
 fn first_words<L>(link: &Result<L>, bag: Option<&Result<SessionBag>>) -> Option<String> {
@@ -58,6 +78,23 @@ fn first_words<L>(link: &Result<L>, bag: Option<&Result<SessionBag>>) -> Option<
         (Ok(_), Some(Err(e))) => Some(format!("no bag: {e:#}")),
         (Ok(_), None) => None,
     }
+}
+
+/// What must hold before anything starts: the spacing, the launch, and
+/// a terminal to draw on.
+fn check_the_start(scenario: &str, spacing_m: f64) -> Result<(Launch, Option<String>)> {
+    if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
+        return Err(anyhow!(
+            "--spacing-m {spacing_m}: expected metres in (0, 50]"
+        ));
+    }
+    let launch = for_the_console(scenario)?;
+    if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+        return Err(anyhow!(
+            "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
+        ));
+    }
+    Ok(launch)
 }
 
 /// Run the console until the operator quits; everything started is
@@ -70,23 +107,10 @@ pub fn console(
     gps_serial: Option<&str>,
     bag_to: &BagTo,
 ) -> Result<()> {
-    if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
-        return Err(anyhow!(
-            "--spacing-m {spacing_m}: expected metres in (0, 50]"
-        ));
-    }
-    let (launch, keys_made) = for_the_console(scenario)?;
-    if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
-        return Err(anyhow!(
-            "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
-        ));
-    }
+    let (launch, keys_made) = check_the_start(scenario, spacing_m)?;
     // Opened before any process starts: a wrong port stops nothing midway.
     let gps = gps_serial.map(open_gps).transpose()?;
-    let title = format!("{} ({})", launch.file.name, launch.course.name);
-    let mut app = App::new(&title, &launch.route, &launch.plan);
-    app.record.config.spacing_m = spacing_m;
-    app.speed_factor = launch.file.sim.as_ref().map(|s| s.speed_factor);
+    let mut app = app_for(&launch, spacing_m);
     let (tx, rx) = mpsc::channel::<Action>();
 
     // The supervisor on its own runtime; its events become the process table.
@@ -103,12 +127,7 @@ pub fn console(
     let (stop_tx, supervisor) = supervise(&rt, launch.processes(programs, &files), tx.clone());
 
     // Join ROS once the master is up.
-    let cars: Vec<(String, String, String)> = launch
-        .file
-        .vehicles
-        .iter()
-        .map(|v| (v.name.clone(), v.lane.clone(), v.driver.to_string()))
-        .collect();
+    let cars = cars_of(&launch);
     wait_for_the_master()?;
     // One node for the link and the bag; the bag takes the link's topics
     // from it.

@@ -34,6 +34,20 @@ fn colour(d: DriverKind) -> RGBColor {
 }
 
 /// The series' names and colours in a box.
+/// A time axis and a `y` axis named `y_desc`, labelled alike in every
+/// plot.
+fn axes<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    y_desc: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(y_desc)
+        .label_style(("sans-serif", 12))
+        .draw()
+}
+
 fn legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
@@ -207,26 +221,14 @@ where
         .y_label_area_size(45)
         .build_cartesian_2d(0.0..t_max, 0.0..3.5)
         .map_err(e)?;
-    speed
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("speed (m/s)")
-        .label_style(("sans-serif", 12))
-        .draw()
-        .map_err(e)?;
+    axes(&mut speed, "speed (m/s)").map_err(e)?;
     let mut space = ChartBuilder::on(&panels[1])
         .margin(8)
         .x_label_area_size(30)
         .y_label_area_size(45)
         .build_cartesian_2d(0.0..t_max, -2.0..80.0)
         .map_err(e)?;
-    space
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("to the stop line (m)")
-        .label_style(("sans-serif", 12))
-        .draw()
-        .map_err(e)?;
+    axes(&mut space, "to the stop line (m)").map_err(e)?;
     // The light at the line, from the first run's lamp.
     if let Some(first) = s.runs.first() {
         for w in first.trajectory.windows(2) {
@@ -324,16 +326,9 @@ fn light_band<DB: DrawingBackend>(
 /// A session: every car's speed, then one time-space diagram per signal
 /// group (distance to the stop line against time for the cars approaching
 /// it, the group's red and green as a band on the line).
-fn draw_session<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    s: &crate::session::Session,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
-    root.fill(&WHITE).map_err(e)?;
+/// A session's axes: its time span (10 s when it has none), the top of
+/// its speed axis and of its distance axis (at most 150 m).
+fn session_span(s: &crate::session::Session) -> (f64, f64, f64, f64) {
     let samples = || s.cars.iter().flat_map(|c| c.samples.iter());
     let t0 = samples().map(|p| p.t_s).fold(f64::INFINITY, f64::min);
     let t1 = samples().map(|p| p.t_s).fold(f64::NEG_INFINITY, f64::max);
@@ -347,6 +342,20 @@ where
         .filter_map(|p| p.to_stop_m)
         .fold(10.0, f64::max)
         .min(150.0);
+    (t0, t1, v_max, d_max)
+}
+
+fn draw_session<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    s: &crate::session::Session,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let (t0, t1, v_max, d_max) = session_span(s);
     let panels = root.split_evenly((1 + s.groups.len(), 1));
     let mut speed = ChartBuilder::on(&panels[0])
         .caption(title, ("sans-serif", 18))
@@ -355,13 +364,7 @@ where
         .y_label_area_size(45)
         .build_cartesian_2d(t0..t1, 0.0..v_max)
         .map_err(e)?;
-    speed
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("speed (m/s)")
-        .label_style(("sans-serif", 12))
-        .draw()
-        .map_err(e)?;
+    axes(&mut speed, "speed (m/s)").map_err(e)?;
     for (i, c) in s.cars.iter().enumerate() {
         let col = car_colour(i);
         speed
@@ -382,13 +385,7 @@ where
             .y_label_area_size(45)
             .build_cartesian_2d(t0..t1, -0.06 * d_max..d_max)
             .map_err(e)?;
-        space
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc("to the stop line (m)")
-            .label_style(("sans-serif", 12))
-            .draw()
-            .map_err(e)?;
+        axes(&mut space, "to the stop line (m)").map_err(e)?;
         light_band(&mut space, s, g, (t0, t1), -0.05 * d_max).map_err(e)?;
         for (i, c) in s.cars.iter().enumerate() {
             let col = car_colour(i);

@@ -89,24 +89,7 @@ pub fn run(
     let dir = SessionDir::new()?;
     let files = dir.files();
     let mut specs = launch.processes(programs, &files);
-    // A bound only: the sweep stops the session after its last restart.
-    let sim_s = (f64::from(restarts) * (GAP_S.1 + 2.0) + 60.0) * sim.speed_factor;
-    for s in &mut specs {
-        if s.name == "sim" {
-            set_arg(&mut s.args, "--laps", "1000");
-            s.args.push(format!("--max-s={sim_s}"));
-            // Its "simulation running" line starts the sweep's clock.
-            s.env.push(("RUST_LOG".into(), "info".into()));
-        } else {
-            if log.is_some() {
-                // Every node's reasons (the cars' advisories) in the log.
-                s.env.push(("RUST_LOG".into(), "info".into()));
-            }
-            // Restarted every time: each run lasts a second or more.
-            s.restart.max_restarts = u32::MAX;
-            s.restart.stable_after = Duration::from_millis(300);
-        }
-    }
+    sweep_specs(&mut specs, restarts, sim.speed_factor, log.is_some());
     let car_names: Vec<String> = launch
         .file
         .vehicles
@@ -154,6 +137,30 @@ pub fn run(
         summary,
         crossings: sweep.crossings,
     })
+}
+
+/// The session's specs made for the sweep: the simulator runs laps
+/// without end (a bound only: the sweep stops the session after its last
+/// restart) and says at info when it starts; every other node is
+/// restarted every time, and with a log logs at info too.
+fn sweep_specs(specs: &mut [crate::supervisor::Spec], restarts: u32, speed_factor: f64, log: bool) {
+    let sim_s = (f64::from(restarts) * (GAP_S.1 + 2.0) + 60.0) * speed_factor;
+    for s in specs {
+        if s.name == "sim" {
+            set_arg(&mut s.args, "--laps", "1000");
+            s.args.push(format!("--max-s={sim_s}"));
+            // Its "simulation running" line starts the sweep's clock.
+            s.env.push(("RUST_LOG".into(), "info".into()));
+        } else {
+            if log {
+                // Every node's reasons (the cars' advisories) in the log.
+                s.env.push(("RUST_LOG".into(), "info".into()));
+            }
+            // Restarted every time: each run lasts a second or more.
+            s.restart.max_restarts = u32::MAX;
+            s.restart.stable_after = Duration::from_millis(300);
+        }
+    }
 }
 
 /// Replace `flag`'s value in `args` (`--flag VALUE` or `--flag=VALUE`).

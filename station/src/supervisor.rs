@@ -522,6 +522,16 @@ fn command(spec: &Spec) -> Command {
     cmd
 }
 
+/// Say that `spec`'s program could not be started, and why.
+fn failed_to_start(events: &mpsc::UnboundedSender<Event>, spec: &Spec, e: &std::io::Error) {
+    let reason = format!("{}: {e}", spec.program.display());
+    send(
+        events,
+        &spec.name,
+        EventKind::State(State::FailedToStart { reason }),
+    );
+}
+
 async fn supervise(
     spec: Spec,
     events: mpsc::UnboundedSender<Event>,
@@ -534,18 +544,8 @@ async fn supervise(
     loop {
         send(&events, name, EventKind::State(State::Starting));
         let mut cmd = command(&spec);
-        let mut child = match cmd.spawn() {
-            Ok(c) => c,
-            Err(e) => {
-                send(
-                    &events,
-                    name,
-                    EventKind::State(State::FailedToStart {
-                        reason: format!("{}: {e}", spec.program.display()),
-                    }),
-                );
-                return;
-            }
+        let Ok(mut child) = cmd.spawn().map_err(|e| failed_to_start(&events, &spec, &e)) else {
+            return;
         };
         let pid = child.id().unwrap_or(0);
         // Held, never written, for as long as the child runs (a remote

@@ -254,26 +254,38 @@ where
         let Ok(body) = read_frame(&mut conn, MAX_REQUEST) else {
             return;
         };
-        let reply = crate::msg_check::decode::<S::Request>(&body)
-            .map_err(|e| format!("{e:#}"))
-            .and_then(handler);
-        let mut out = Vec::new();
-        match reply.map(|r| {
-            let mut bytes = Vec::new();
-            r.encode(&mut bytes).map(|()| bytes)
-        }) {
-            Ok(Ok(bytes)) => {
-                out.push(1);
-                out.extend_from_slice(&u32::try_from(bytes.len()).unwrap_or(0).to_le_bytes());
-                out.extend(bytes);
-            }
-            Ok(Err(e)) => error_frame(&mut out, &e.to_string()),
-            Err(e) => error_frame(&mut out, &e),
-        }
+        let out = respond::<S>(&body, handler);
         if conn.write_all(&out).is_err() || !persistent {
             return;
         }
     }
+}
+
+/// The response frame to a request's `body`: the handler's answer, or
+/// an error frame (a request that does not decode, a refusal).
+fn respond<S>(body: &[u8], handler: &Handler<S>) -> Vec<u8>
+where
+    S: rosrust::ServicePair,
+    S::Request: rosrust::Message,
+    S::Response: rosrust::Message,
+{
+    let reply = crate::msg_check::decode::<S::Request>(body)
+        .map_err(|e| format!("{e:#}"))
+        .and_then(handler);
+    let mut out = Vec::new();
+    match reply.map(|r| {
+        let mut bytes = Vec::new();
+        r.encode(&mut bytes).map(|()| bytes)
+    }) {
+        Ok(Ok(bytes)) => {
+            out.push(1);
+            out.extend_from_slice(&u32::try_from(bytes.len()).unwrap_or(0).to_le_bytes());
+            out.extend(bytes);
+        }
+        Ok(Err(e)) => error_frame(&mut out, &e.to_string()),
+        Err(e) => error_frame(&mut out, &e),
+    }
+    out
 }
 
 fn error_frame(out: &mut Vec<u8>, why: &str) {

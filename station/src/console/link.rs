@@ -136,15 +136,8 @@ fn spat(topics: &mut Topics, tx: &Sender<Action>, tap: Option<&Tap>) {
 /// Each car's last position and heading (odometry), for its next status.
 type Poses = Arc<Mutex<HashMap<String, ((f64, f64), f64)>>>;
 
-/// Listen (the node has [`join`]ed) and forward what it hears; with a
-/// `tap`, every message goes to the session's bag as well.
-pub fn connect(
-    tx: &Sender<Action>,
-    cars: &[(String, String, String)],
-    tap: Option<&Tap>,
-) -> Result<Link> {
-    let mut topics = Topics::default();
-    spat(&mut topics, tx, tap);
+/// The RSU's light board link, for the light panel.
+fn light_link(topics: &mut Topics, tx: &Sender<Action>, tap: Option<&Tap>) {
     let t = tx.clone();
     topics.add("/rsu/light_link", tap, move |l: LightLink| {
         let _ = t.send(Action::from(super::LightAction::Board(Board {
@@ -155,6 +148,18 @@ pub fn connect(
             last_log: l.last_log,
         })));
     });
+}
+
+/// Listen (the node has [`join`]ed) and forward what it hears; with a
+/// `tap`, every message goes to the session's bag as well.
+pub fn connect(
+    tx: &Sender<Action>,
+    cars: &[(String, String, String)],
+    tap: Option<&Tap>,
+) -> Result<Link> {
+    let mut topics = Topics::default();
+    spat(&mut topics, tx, tap);
+    light_link(&mut topics, tx, tap);
     // Position and heading (odometry), for the status that follows.
     let positions: Poses = Arc::default();
     let start = std::time::Instant::now();

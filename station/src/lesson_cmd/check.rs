@@ -107,16 +107,7 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         }
         let _ = writeln!(s, "{line}");
     }
-    let mut clippy = cargo_sub(&jail, dir, "clippy");
-    clippy.arg("--quiet");
-    for l in &LESSONS {
-        clippy.args(["--bin", &format!("s{:02}", l.number)]);
-    }
-    let clean = clippy
-        .args(["--", "-D", "warnings"])
-        .status()
-        .context("running cargo clippy")?
-        .success();
+    let clean = solutions_lint_clean(&jail, dir)?;
     let _ = writeln!(
         s,
         "clippy on the solutions: {}",
@@ -133,6 +124,20 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         ok &= held;
     }
     Ok((s, ok))
+}
+
+/// Whether clippy finds nothing in any solution (`-D warnings`).
+fn solutions_lint_clean(jail: &Jail, dir: &Path) -> Result<bool> {
+    let mut clippy = cargo_sub(jail, dir, "clippy");
+    clippy.arg("--quiet");
+    for l in &LESSONS {
+        clippy.args(["--bin", &format!("s{:02}", l.number)]);
+    }
+    Ok(clippy
+        .args(["--", "-D", "warnings"])
+        .status()
+        .context("running cargo clippy")?
+        .success())
 }
 
 /// Where lesson `l`'s exercise and solution differ outside the exercise

@@ -161,31 +161,7 @@ pub(super) fn start_with_rsu(
             .args(&params);
         (None, None, c)
     } else {
-        let mut rsu_cmd = Command::new(&station);
-        rsu_cmd.args(rsu_args);
-        env(&mut rsu_cmd);
-        let rsu = Killed(
-            rsu_cmd
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .context("starting the RSU")?,
-        );
-        std::thread::sleep(Duration::from_millis(800));
-        let mut judge_cmd = Command::new(&station);
-        judge_cmd.args(["node", "judge"]);
-        env(&mut judge_cmd);
-        let judge = Killed(
-            judge_cmd
-                .stdout(Stdio::piped())
-                .stderr(Stdio::null())
-                .spawn()
-                .context("starting the lesson's judge")?,
-        );
-        std::thread::sleep(Duration::from_millis(300));
-        let mut c = Command::new(exe);
-        c.args(&params);
-        (Some(rsu), Some(judge), c)
+        start_here(&station, exe, &rsu_args, &params, &env)?
     };
     env(&mut node_cmd);
     let node = Killed(
@@ -200,6 +176,42 @@ pub(super) fn start_with_rsu(
         judge,
         node,
     })
+}
+
+/// Outside a sandbox: the RSU (which hosts the master), then the judge,
+/// each a process of its own; and the student's node's command.
+fn start_here(
+    station: &Path,
+    exe: &Path,
+    rsu_args: &[&str],
+    params: &[String],
+    env: &dyn Fn(&mut Command),
+) -> Result<(Option<Killed>, Option<Killed>, Command)> {
+    let mut rsu_cmd = Command::new(station);
+    rsu_cmd.args(rsu_args);
+    env(&mut rsu_cmd);
+    let rsu = Killed(
+        rsu_cmd
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .context("starting the RSU")?,
+    );
+    std::thread::sleep(Duration::from_millis(800));
+    let mut judge_cmd = Command::new(station);
+    judge_cmd.args(["node", "judge"]);
+    env(&mut judge_cmd);
+    let judge = Killed(
+        judge_cmd
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .context("starting the lesson's judge")?,
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    let mut c = Command::new(exe);
+    c.args(params);
+    Ok((Some(rsu), Some(judge), c))
 }
 
 /// The lines of `out` as they arrive, read on a thread.
@@ -291,6 +303,20 @@ pub(super) fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> R
     ))
 }
 
+/// A line `northbound green|red <s> s` the node printed at `at_s`.
+fn countdown(at_s: f64, line: &str) -> Option<Heard> {
+    let mut w = line.split_whitespace();
+    let (g, state, t, unit) = (w.next()?, w.next()?, w.next()?, w.next()?);
+    if g != "northbound" || !matches!(state, "green" | "red") || unit != "s" {
+        return None;
+    }
+    Some(Heard {
+        at_s,
+        green: state == "green",
+        left_s: t.parse().ok()?,
+    })
+}
+
 /// The ROS lesson's verdict on what the node printed (`lines`, its
 /// `stderr`) and what the judge heard, for the light and the car drawn.
 pub(super) fn node_verdict(
@@ -303,19 +329,7 @@ pub(super) fn node_verdict(
 ) -> bool {
     let good: Vec<Heard> = lines
         .iter()
-        .filter_map(|(at_s, line)| {
-            let mut w = line.split_whitespace();
-            let (g, state, t, unit) = (w.next()?, w.next()?, w.next()?, w.next()?);
-            (g == "northbound" && matches!(state, "green" | "red") && unit == "s")
-                .then(|| {
-                    Some(Heard {
-                        at_s: *at_s,
-                        green: state == "green",
-                        left_s: t.parse().ok()?,
-                    })
-                })
-                .flatten()
-        })
+        .filter_map(|(at_s, line)| countdown(*at_s, line))
         .collect();
     let _ = writeln!(
         report,

@@ -205,7 +205,14 @@ pub(super) fn drive(
         );
         return Ok(None);
     };
-    let _ = writeln!(report, "{}", score_table(&score));
+    tell(&score, l, plots, report)?;
+    Ok(Some(score))
+}
+
+/// The score's table, its composite, each scenario's plots (into
+/// `plots`) and the harness's findings, into `report`.
+fn tell(score: &LessonScore, l: &Lesson, plots: Option<&Path>, report: &mut String) -> Result<()> {
+    let _ = writeln!(report, "{}", score_table(score));
     if let Some(c) = score.composite {
         let f = |x: Option<f64>| x.map_or_else(|| "failed".to_owned(), |v| format!("{v:.1}"));
         let _ = writeln!(
@@ -237,7 +244,7 @@ pub(super) fn drive(
     for f in &score.findings {
         let _ = writeln!(report, "  {f}");
     }
-    Ok(Some(score))
+    Ok(())
 }
 
 /// A score's ∫|a|dt over its scenarios, the student's runs.
