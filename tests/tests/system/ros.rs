@@ -237,7 +237,7 @@ pub(crate) fn echo_once(port: u16, py: &std::path::Path, topic: &str, timeout_s:
 /// not installed (and not required), and the test skips.
 pub(crate) struct RealRos {
     pub port: u16,
-    _core: Child,
+    _core: Roscore,
     _serial: std::sync::MutexGuard<'static, ()>,
 }
 
@@ -261,10 +261,34 @@ impl RealRos {
     }
 }
 
+/// A roscore with its rosmaster and rosout, all ended when it is dropped.
+/// roslaunch starts them in sessions of their own, so killing roscore left
+/// them running: it is asked to stop (SIGINT, as at a terminal) and stops
+/// them itself.
+pub(crate) struct Roscore(Child);
+
+impl Drop for Roscore {
+    fn drop(&mut self) {
+        let Ok(pid) = i32::try_from(self.0 .0.id()) else {
+            return;
+        };
+        let pid = nix::unistd::Pid::from_raw(pid);
+        if nix::sys::signal::kill(pid, nix::sys::signal::Signal::SIGINT).is_ok() {
+            let ended = |c: &mut std::process::Child| c.try_wait().ok().flatten().is_some();
+            let until = std::time::Instant::now() + Duration::from_secs(10);
+            while !ended(&mut self.0 .0) && std::time::Instant::now() < until {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        }
+    }
+}
+
 /// A real roscore on a free port, up and answering.
-pub(crate) fn roscore() -> (u16, Child) {
+pub(crate) fn roscore() -> (u16, Roscore) {
     let port = free_port();
-    let core = quiet(ros_env(&mut Command::new("roscore"), port).args(["-p", &port.to_string()]));
+    let core = Roscore(quiet(
+        ros_env(&mut Command::new("roscore"), port).args(["-p", &port.to_string()]),
+    ));
     for _ in 0..100 {
         if ros_env(&mut Command::new("rostopic"), port)
             .arg("list")
