@@ -370,23 +370,27 @@ impl Commands {
         }
     }
 
-    /// Whether a car's node lags at `t_s` and is still waited for.
-    #[must_use]
-    pub fn lagging(&self, t_s: f64) -> bool {
+    /// The cars whose nodes lag at `t_s` and are still waited for.
+    fn waited_for(&self, t_s: f64) -> impl Iterator<Item = usize> + '_ {
         self.heard
             .iter()
             .zip(&self.given_up)
-            .any(|(&(n, at), &gave)| t_s - at > LAG_S && gave != Some(n))
+            .enumerate()
+            .filter(move |(_, (&(n, at), &gave))| t_s - at > LAG_S && gave != Some(n))
+            .map(|(i, _)| i)
+    }
+
+    /// Whether a car's node lags at `t_s` and is still waited for.
+    #[must_use]
+    pub fn lagging(&self, t_s: f64) -> bool {
+        self.waited_for(t_s).next().is_some()
     }
 
     /// Stop waiting for the nodes that lag at `t_s` (until they send again).
     pub fn give_up(&mut self, t_s: f64) -> Vec<usize> {
-        let mut out = Vec::new();
-        for (i, (&(n, at), gave)) in self.heard.iter().zip(&mut self.given_up).enumerate() {
-            if t_s - at > LAG_S && *gave != Some(n) {
-                *gave = Some(n);
-                out.push(i);
-            }
+        let out: Vec<usize> = self.waited_for(t_s).collect();
+        for &i in &out {
+            self.given_up[i] = Some(self.heard[i].0);
         }
         out
     }
