@@ -69,3 +69,36 @@ impl Spat {
         self.groups.iter().find(|g| g.name == name)
     }
 }
+
+fn v2x_light(s: LightState) -> v2x::spatem::LightState {
+    match s {
+        LightState::Red => v2x::spatem::LightState::Red,
+        LightState::Green => v2x::spatem::LightState::Green,
+        LightState::Yellow => v2x::spatem::LightState::Yellow,
+        LightState::Dark => v2x::spatem::LightState::Dark,
+    }
+}
+
+impl Spat {
+    /// The snapshot as the broadcast's SPATEM takes it ([`v2x::spatem`]).
+    #[must_use]
+    pub fn v2x(&self) -> v2x::spatem::Snapshot {
+        v2x::spatem::Snapshot {
+            phase_count: self.seq,
+            manual: self.mode == Mode::Manual,
+            plan_pending: self.plan_pending,
+            cycle_s: self.cycle.map(|c| c.as_secs_f64()),
+            groups: self
+                .groups
+                .iter()
+                .map(|g| v2x::spatem::GroupLight {
+                    name: g.name.clone(),
+                    state: v2x_light(g.state),
+                    time_left_s: g.time_left.map(|d| d.as_secs_f64()),
+                    next_state: g.next_state.map(v2x_light),
+                    next_duration_s: g.next_duration.map(|d| d.as_secs_f64()),
+                })
+                .collect(),
+        }
+    }
+}
