@@ -11,7 +11,8 @@
 //!   the parameters, their validation, and what a refusal restores.
 //! - [`timing`]: when the node sends what, told the time.
 //! - `ros` and `node` (feature `ros`): SPaT and the paper's topics as ROS
-//!   messages, and the `rsu` node, a thin shell around [`light`].
+//!   messages, and the `rsu` node, a thin shell around [`light`];
+//!   `broadcast`, its SPATEM and MAPEM on a multicast group.
 
 pub mod auth;
 pub mod controller;
@@ -29,6 +30,8 @@ pub use plan::{
 };
 pub use spat::{GroupTiming, PaperLight, Spat};
 
+#[cfg(feature = "ros")]
+pub mod broadcast;
 #[cfg(feature = "ros")]
 pub mod light_link;
 #[cfg(feature = "ros")]

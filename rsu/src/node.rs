@@ -102,6 +102,18 @@ pub struct Args {
     /// made it). The station sets it on a real lot.
     #[arg(long)]
     pub params_show_only: bool,
+    /// Broadcast the standard's messages too: SPATEM with every `/spat`
+    /// and the course's MAPEM once a second, GeoNetworking over UDP
+    /// multicast to GROUP:PORT (signed with --spat-key's key when given).
+    #[arg(long, value_name = "GROUP:PORT", value_parser = v2x::net::parse_group)]
+    pub v2x: Option<std::net::SocketAddrV4>,
+    /// The address of the interface the broadcast leaves by (default:
+    /// `ROS_IP` if it is an address, else the kernel's choice).
+    #[arg(long, value_name = "ADDR", requires = "v2x")]
+    pub v2x_interface: Option<std::net::Ipv4Addr>,
+    /// The RSU's `stationId` in the broadcast.
+    #[arg(long, default_value_t = 1)]
+    pub v2x_station_id: u32,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -580,6 +592,12 @@ pub fn run(a: &Args) -> Result<()> {
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
     let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
+    let mut v2x = a
+        .v2x
+        .map(|g| {
+            crate::broadcast::Broadcast::start(&a.course, g, a.v2x_interface, a.v2x_station_id)
+        })
+        .transpose()?;
     let Some(node) = start_light(a, plan)? else {
         return ros_glue::node::check_not_displaced();
     };
@@ -613,6 +631,10 @@ pub fn run(a: &Args) -> Result<()> {
         }
         if spat_pub.send(msg).is_err() {
             tracing::warn!("could not publish /spat");
+        }
+        if let Some(b) = &mut v2x {
+            let at_s = epoch.seconds() + spat.timestamp.as_secs_f64();
+            b.tick(&spat, at_s, now, signer.as_mut());
         }
         if due.phase_news() {
             // The board first: its heads change with the phase.

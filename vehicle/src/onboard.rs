@@ -22,6 +22,48 @@ pub struct HeardSpat {
     pub plan_pending: bool,
 }
 
+fn light_state(s: v2x::spatem::LightState) -> rsu::LightState {
+    match s {
+        v2x::spatem::LightState::Red => rsu::LightState::Red,
+        v2x::spatem::LightState::Green => rsu::LightState::Green,
+        v2x::spatem::LightState::Yellow => rsu::LightState::Yellow,
+        v2x::spatem::LightState::Dark => rsu::LightState::Dark,
+    }
+}
+
+impl HeardSpat {
+    /// A SPATEM as a car keeps it, arrived at `arrived_s`: its groups by
+    /// their names, stamped when its content was true (or at its arrival,
+    /// if its stamp is later); the revision changes with the phase, and a
+    /// light that is neither fixed-time nor manual has an edit waiting.
+    #[must_use]
+    pub fn from_spatem(r: &v2x::spatem::Reading, arrived_s: f64) -> Self {
+        let manual = r.intersections.iter().any(|i| i.manual);
+        let fixed = r.intersections.iter().all(|i| i.fixed_time);
+        Self {
+            groups: r
+                .intersections
+                .iter()
+                .flat_map(|i| &i.groups)
+                .map(|g| {
+                    (
+                        g.name.clone(),
+                        Signal {
+                            state: light_state(g.state),
+                            time_left_s: g.time_left_s,
+                            next_duration_s: g.next_duration_s,
+                            cycle_s: g.cycle_s,
+                        },
+                    )
+                })
+                .collect(),
+            stamp_s: r.stamp_s.min(arrived_s),
+            phase_count: r.intersections.first().map_or(0, |i| u64::from(i.revision)),
+            plan_pending: !manual && !fixed,
+        }
+    }
+}
+
 /// One control step's output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Control {

@@ -14,12 +14,16 @@
 //! - [`pcap`]: capture files of Ethernet frames (GeoNetworking ethertype)
 //!   that Wireshark opens as they are.
 //! - [`describe`]: a decoded message, field by field, for people.
+//! - `net` (feature `net`): the multicast sockets, the crate's one piece
+//!   of I/O.
 //!
 //! Encoding and decoding are `c-its-parser`'s (UPER on `rasn`); this crate
 //! decides what goes in the fields and checks what comes out.
 
 pub mod describe;
 pub mod mapem;
+#[cfg(feature = "net")]
+pub mod net;
 pub mod pcap;
 pub mod spatem;
 pub mod time;

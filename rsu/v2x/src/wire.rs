@@ -287,11 +287,10 @@ fn asn(what: &'static str) -> impl Fn(String) -> V2xError {
     move |why| V2xError::Asn { what, why }
 }
 
-/// Take a datagram apart. Refused with a reason: too large, truncated, a
-/// GeoNetworking version or header type other than a version 1 single-hop
-/// broadcast with BTP-B, a message that is neither SPATEM nor MAPEM or not
-/// on its port, bytes after the packet that are not an envelope.
-pub fn open(datagram: &[u8]) -> Result<Received<'_>, V2xError> {
+/// A datagram's GeoNetworking packet and its envelope, without decoding
+/// the message: what a receiver checks first (an envelope that does not
+/// verify costs no ASN.1 decoding). Refused with a reason as [`open`].
+pub fn split(datagram: &[u8]) -> Result<(&[u8], Option<Envelope>), V2xError> {
     if datagram.len() > MAX_DATAGRAM {
         return Err(V2xError::TooLarge(format!(
             "{} bytes (at most {MAX_DATAGRAM})",
@@ -305,19 +304,24 @@ pub fn open(datagram: &[u8]) -> Result<Received<'_>, V2xError> {
     let envelope = (!rest.is_empty())
         .then(|| Envelope::parse(rest))
         .transpose()?;
-    let source = d.decoded.source_position_vector().map_or((0, 0), |p| {
-        (
-            u32::from_be_bytes([
-                p.gn_address.address[2],
-                p.gn_address.address[3],
-                p.gn_address.address[4],
-                p.gn_address.address[5],
-            ]),
-            p.timestamp.0,
-        )
-    });
+    Ok((packet, envelope))
+}
+
+/// Take a datagram apart. Refused with a reason: too large, truncated, a
+/// GeoNetworking version or header type other than a version 1 single-hop
+/// broadcast with BTP-B, a message that is neither SPATEM nor MAPEM or not
+/// on its port, bytes after the packet that are not an envelope.
+pub fn open(datagram: &[u8]) -> Result<Received<'_>, V2xError> {
+    let (packet, envelope) = split(datagram)?;
     let its = c_its_parser::de::decode(packet, Headers::GnBtp)
         .map_err(asn("GeoNetworking/BTP payload"))?;
+    let source = its
+        .get_geonetworking()
+        .and_then(|g| g.source_position_vector())
+        .map_or((0, 0), |p| {
+            let a = p.gn_address.address;
+            (u32::from_be_bytes([a[2], a[3], a[4], a[5]]), p.timestamp.0)
+        });
     let port = match its.get_transport().as_deref() {
         Some(TransportHeader::BtpB(b)) => b.destination_port,
         _ => return Err(V2xError::Unsupported("a transport other than BTP-B".into())),

@@ -7,3 +7,4 @@ mod real_drives;
 mod restarts;
 mod ros;
 mod simulation;
+mod v2x_broadcast;

@@ -737,7 +737,7 @@ fn forged_and_replayed_spat_are_refused_by_a_car_with_the_key() {
 
 /// A key pair made by `rsu keygen` in `keys`; its key id (and the secret
 /// was not printed).
-fn keygen(keys: &std::path::Path) -> String {
+pub(crate) fn keygen(keys: &std::path::Path) -> String {
     let _ = std::fs::remove_dir_all(keys);
     let made = Command::new(bin("rsu"))
         .args(["keygen"])

@@ -45,6 +45,33 @@ pub struct Args {
     /// the status says "unauthenticated".
     #[arg(long, value_name = "FILE")]
     pub spat_pubkey: Option<std::path::PathBuf>,
+    /// Where the SPaT comes from: `ros` (the `/spat` topic) or
+    /// `v2x:GROUP:PORT` (the RSU's SPATEM broadcast on that multicast
+    /// group; signed ones are checked with --spat-pubkey as on ROS).
+    #[arg(long, default_value = "ros", value_parser = SpatSource::parse)]
+    pub spat_source: SpatSource,
+    /// The address of the interface the broadcast is heard on (default:
+    /// `ROS_IP` if it is an address, else the kernel's choice).
+    #[arg(long, value_name = "ADDR")]
+    pub v2x_interface: Option<std::net::Ipv4Addr>,
+}
+
+/// Where a car hears the light.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpatSource {
+    Ros,
+    V2x(std::net::SocketAddrV4),
+}
+
+impl SpatSource {
+    /// `ros` or `v2x:GROUP:PORT`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s.split_once(':') {
+            None if s == "ros" => Ok(Self::Ros),
+            Some(("v2x", group)) => v2x::net::parse_group(group).map(Self::V2x),
+            _ => Err(format!("{s:?}: expected ros or v2x:GROUP:PORT")),
+        }
+    }
 }
 
 /// Without a SPaT for this long (wall time), the subscription starts again.
@@ -71,35 +98,64 @@ impl Gate {
         }
     }
 
-    /// Whether to act on `msg`, arrived at `now_s`. A refusal is logged
-    /// the 1st, 2nd, 4th, 8th... time of its kind.
+    /// Whether to act on `msg`, arrived at `now_s`.
     fn admit(&mut self, msg: &intersection_msgs::Spat, now_s: f64) -> bool {
-        let stamp_s = msg.header.stamp.seconds();
+        let claim = rsu::auth::Claim {
+            key_id: &msg.key_id,
+            seq: msg.auth_seq,
+            stamp_s: msg.header.stamp.seconds(),
+            signature: &msg.signature,
+        };
+        self.judge(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s)
+    }
+
+    /// Whether to act on a broadcast datagram whose GeoNetworking packet
+    /// is `packet`, with its envelope if it has one, stamped `stamp_s`
+    /// (the envelope's when there is one), arrived at `now_s`.
+    fn admit_broadcast(
+        &mut self,
+        packet: &[u8],
+        envelope: Option<&v2x::Envelope>,
+        stamp_s: f64,
+        now_s: f64,
+    ) -> bool {
+        let Some(env) = envelope.filter(|_| matches!(self, Self::Verified(_))) else {
+            let claim = rsu::auth::Claim {
+                key_id: "",
+                seq: 0,
+                stamp_s,
+                signature: &[],
+            };
+            return self.judge(&claim, packet, now_s);
+        };
+        let id = env.key_id_hex();
+        let claim = rsu::auth::Claim {
+            key_id: &id,
+            seq: env.seq,
+            stamp_s: env.stamp_s(),
+            signature: &env.signature,
+        };
+        self.judge(&claim, &v2x::wire::signed_bytes(packet, env), now_s)
+    }
+
+    /// The verdict on a message that claims `claim` over `unsigned`,
+    /// counted; a refusal is logged the 1st, 2nd, 4th, 8th... time of its
+    /// kind.
+    fn judge(&mut self, claim: &rsu::auth::Claim<'_>, unsigned: &[u8], now_s: f64) -> bool {
         let (verdict, counts) = match self {
             Self::Open(counts) => {
-                let v = rsu::auth::timely(stamp_s, now_s);
+                let v = rsu::auth::timely(claim.stamp_s, now_s);
                 counts.count(v);
                 (v, *counts)
             }
-            Self::Verified(v) => {
-                let claim = rsu::auth::Claim {
-                    key_id: &msg.key_id,
-                    seq: msg.auth_seq,
-                    stamp_s,
-                    signature: &msg.signature,
-                };
-                (
-                    v.check(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s),
-                    v.counts(),
-                )
-            }
+            Self::Verified(v) => (v.check(claim, unsigned, now_s), v.counts()),
         };
         match verdict {
             Ok(()) => true,
             Err(why) => {
                 let n = counts.refused(why);
                 if n.is_power_of_two() {
-                    tracing::warn!(%why, times = n, seq = msg.auth_seq, "SPaT refused");
+                    tracing::warn!(%why, times = n, seq = claim.seq, "SPaT refused");
                 }
                 false
             }
@@ -136,6 +192,84 @@ fn listen_to_spat(
             }
         }
     })
+}
+
+/// The broadcast's SPATEMs through the gate into the onboard logic, on a
+/// thread of their own until ROS shuts down. A datagram that is not one
+/// (a MAPEM, another sender's junk) is passed over, counted and logged
+/// the 1st, 2nd, 4th... time.
+fn listen_to_broadcast(
+    group: std::net::SocketAddrV4,
+    interface: Option<std::net::Ipv4Addr>,
+    gate: &Arc<Mutex<Gate>>,
+    onboard: &Arc<Mutex<Onboard>>,
+) -> Result<std::thread::JoinHandle<()>> {
+    let interface = interface.unwrap_or_else(v2x::net::default_interface);
+    let rx = v2x::net::Receiver::join(group, interface)
+        .map_err(|e| anyhow!("--spat-source v2x:{group}: joining on {interface}: {e}"))?;
+    tracing::info!(%group, %interface, "hearing the SPATEM broadcast");
+    let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
+    Ok(std::thread::spawn(move || {
+        let mut buf = vec![0u8; v2x::wire::MAX_DATAGRAM + 1];
+        let mut unreadable = 0u64;
+        while rosrust::is_ok() {
+            let Ok(Some(n)) = rx.recv(&mut buf, std::time::Duration::from_millis(200)) else {
+                continue;
+            };
+            let t = rosrust::now().seconds();
+            let heard = hear(&g, &buf[..n], t);
+            match heard {
+                Ok(Some(reading)) => {
+                    if let Ok(mut ob) = ob.lock() {
+                        ob.on_spat(crate::onboard::HeardSpat::from_spatem(&reading, t));
+                    }
+                }
+                Ok(None) => {}
+                Err(why) => {
+                    unreadable += 1;
+                    if unreadable.is_power_of_two() {
+                        tracing::warn!(%why, times = unreadable, "broadcast datagram not read");
+                    }
+                }
+            }
+        }
+    }))
+}
+
+/// The SPATEM in a GeoNetworking packet, read at `now_s`; `None` for a
+/// MAPEM.
+fn spatem_reading(
+    packet: &[u8],
+    now_s: f64,
+) -> Result<Option<v2x::spatem::Reading>, v2x::V2xError> {
+    match v2x::wire::open(packet)?.message {
+        v2x::Message::Spatem(m) => v2x::spatem::read(&m, now_s).map(Some),
+        v2x::Message::Mapem(_) => Ok(None),
+    }
+}
+
+/// A datagram through the gate: with a key, its envelope is judged before
+/// the message is decoded (a forgery costs no ASN.1); without one, the
+/// SPATEM's own stamp is. `None` for a MAPEM (read by people, not cars)
+/// and for what the gate refuses.
+fn hear(
+    gate: &Mutex<Gate>,
+    datagram: &[u8],
+    now_s: f64,
+) -> Result<Option<v2x::spatem::Reading>, v2x::V2xError> {
+    let (packet, env) = v2x::wire::split(datagram)?;
+    let verified = gate.lock().is_ok_and(|g| matches!(*g, Gate::Verified(_)));
+    let admit = |stamp_s: f64| {
+        gate.lock()
+            .is_ok_and(|mut g| g.admit_broadcast(packet, env.as_ref(), stamp_s, now_s))
+    };
+    if verified && !admit(env.map_or(f64::NAN, |e| e.stamp_s())) {
+        return Ok(None);
+    }
+    let Some(reading) = spatem_reading(packet, now_s)? else {
+        return Ok(None);
+    };
+    Ok((verified || admit(reading.stamp_s)).then_some(reading))
 }
 
 /// The status fields that come from one control step.
@@ -251,7 +385,19 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         course.speed_limit_mps,
     )));
     let _odom = listen_to_odometry(&a.name, &onboard, &route, lane_index)?;
-    let mut spat = listen_to_spat(&gate, &onboard)?;
+    let mut spat = match a.spat_source {
+        SpatSource::Ros => Some(listen_to_spat(&gate, &onboard)?),
+        SpatSource::V2x(_) => None,
+    };
+    let _broadcast = match a.spat_source {
+        SpatSource::V2x(group) => Some(listen_to_broadcast(
+            group,
+            a.v2x_interface,
+            &gate,
+            &onboard,
+        )?),
+        SpatSource::Ros => None,
+    };
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
     let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
@@ -261,7 +407,9 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     let dt = 1.0 / a.rate_hz;
     let mut say = Narrator::default();
     while rosrust::is_ok() {
-        spat.check();
+        if let Some(s) = &mut spat {
+            s.check();
+        }
         let now = rosrust::now();
         let (control, odometry_age_s) = {
             let mut ob = onboard

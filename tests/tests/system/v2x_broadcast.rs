@@ -1,0 +1,197 @@
+//! The standard's broadcast end to end: the rsu's SPATEM and MAPEM on a
+//! multicast group on loopback, cars driven by it alone, and an attacker
+//! on the same group.
+
+use std::net::Ipv4Addr;
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use system_tests::{bin, free_port, Child};
+use vehicle::plant::RunSummary;
+
+use crate::ros::{keygen, quiet, ros_env, serial};
+
+/// A group of its own for a test (its port is free for TCP too).
+fn group(port: u16) -> std::net::SocketAddrV4 {
+    std::net::SocketAddrV4::new(Ipv4Addr::new(239, 23, 0, 1), port)
+}
+
+/// What the attacker sent, by kind.
+#[derive(Debug, Default)]
+struct Sent {
+    forged: u64,
+    replayed: u64,
+    stale: u64,
+    unsigned: u64,
+}
+
+/// An all-green SPATEM for the lot, unsigned, stamped as `like` is.
+fn all_green(like: &v2x::spatem::Reading) -> Vec<u8> {
+    let course = waypoints::builtin::campus_lot();
+    let layout = v2x::spatem::Layout::of(&course, 1);
+    let snapshot = v2x::spatem::Snapshot {
+        phase_count: 9,
+        manual: false,
+        plan_pending: false,
+        cycle_s: Some(60.0),
+        groups: layout
+            .groups
+            .iter()
+            .map(|name| v2x::spatem::GroupLight {
+                name: name.clone(),
+                state: v2x::spatem::LightState::Green,
+                time_left_s: Some(30.0),
+                next_state: Some(v2x::spatem::LightState::Red),
+                next_duration_s: Some(30.0),
+            })
+            .collect(),
+    };
+    let m = v2x::spatem::from_snapshot(&snapshot, like.stamp_s, &layout).expect("spatem");
+    let station = v2x::Station {
+        station_id: 1,
+        position: course.origin_deg,
+    };
+    v2x::wire::packet(&v2x::Message::Spatem(Box::new(m)), &station, like.stamp_s).expect("packet")
+}
+
+/// On the group until `stop`: for every fifth genuine SPATEM (the RSU's:
+/// not one this attacker sent), one forged (a byte of the message changed
+/// under its envelope), the same one again (a replay), one from 40
+/// messages before (stale), and an unsigned all-green one.
+fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
+    let lo = Ipv4Addr::LOCALHOST;
+    let rx = v2x::net::Receiver::join(group, lo).expect("join");
+    let tx = v2x::net::Sender::new(group, lo).expect("sender");
+    let mut history: Vec<Vec<u8>> = Vec::new();
+    let mut sent = Sent::default();
+    let mut buf = vec![0u8; 2048];
+    let mut genuine = 0u64;
+    let mut own = std::collections::HashSet::new();
+    while !stop.load(Ordering::Relaxed) {
+        let Ok(Some(n)) = rx.recv(&mut buf, Duration::from_millis(100)) else {
+            continue;
+        };
+        let d = buf[..n].to_vec();
+        if own.contains(&d) {
+            continue;
+        }
+        let Ok(r) = v2x::wire::open(&d) else { continue };
+        let (v2x::Message::Spatem(m), Some(_)) = (&r.message, r.envelope) else {
+            continue;
+        };
+        let Ok(reading) = v2x::spatem::read(m, 0.0) else {
+            continue;
+        };
+        genuine += 1;
+        history.push(d.clone());
+        // Its echo (the replay below) is not news either.
+        own.insert(d.clone());
+        if !genuine.is_multiple_of(5) {
+            continue;
+        }
+        let mut forged = d.clone();
+        // The SPATEM's last byte, under the envelope.
+        forged[r.packet.len() - 1] ^= 0x40;
+        let old = history.len().checked_sub(41).map(|i| history[i].clone());
+        let mut send = |b: &[u8]| {
+            own.insert(b.to_vec());
+            tx.send(b).expect("send");
+        };
+        send(&forged);
+        sent.forged += 1;
+        send(&d);
+        sent.replayed += 1;
+        if let Some(old) = old {
+            send(&old);
+            sent.stale += 1;
+        }
+        send(&all_green(&reading));
+        sent.unsigned += 1;
+    }
+    sent
+}
+
+/// Two glide cars hear the light only from the signed broadcast (no
+/// `/spat` subscriber), at ×5, while an attacker on the group forges,
+/// replays, resends old messages and sends an unsigned all-green light:
+/// both finish their laps with no red crossing (the simulator judges by
+/// its own light), drive as they do unattacked (the refusals cost them
+/// nothing: at most the one stop car2 makes anyway), and each kind of
+/// refusal is counted.
+#[test]
+fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack() {
+    let _serial = serial();
+    let port = free_port();
+    let g = group(port);
+    let keys = std::env::temp_dir().join(format!("v2x-keys-{port}"));
+    let _key_id = keygen(&keys);
+    let sim = Child::spawn(
+        ros_env(&mut Command::new(bin("sim")), port)
+            .args(["--embedded-master", "--speed-factor", "5"])
+            .args(["--cars", "car1:northbound,car2:southbound"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    std::thread::sleep(Duration::from_millis(800));
+    let _rsu = quiet(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args([
+                "--sim-time",
+                "--epoch-s",
+                "1",
+                "--v2x",
+                &g.to_string(),
+                "--spat-key",
+            ])
+            .arg(keys.join("spat.key")),
+    );
+    let cars: Vec<Child> = [("car1", "northbound"), ("car2", "southbound")]
+        .iter()
+        .map(|(name, lane)| {
+            Child::spawn(
+                ros_env(&mut Command::new(bin("vehicle")), port)
+                    .args(["--sim-time", "--name", name, "--lane", lane])
+                    .args(["--spat-source", &format!("v2x:{g}"), "--spat-pubkey"])
+                    .arg(keys.join("spat.pub"))
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped()),
+            )
+        })
+        .collect();
+    let stop = Arc::new(AtomicBool::new(false));
+    let attacker = {
+        let stop = Arc::clone(&stop);
+        std::thread::spawn(move || attack(g, &stop))
+    };
+    let out = sim
+        .wait_timeout(Duration::from_secs(180))
+        .expect("the sim ends within 180 s");
+    stop.store(true, Ordering::Relaxed);
+    let sent = attacker.join().expect("the attacker's thread");
+    let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("the sim's summary");
+    let logs: Vec<String> = cars
+        .into_iter()
+        .map(|c| String::from_utf8_lossy(&c.kill_and_output().stderr).into_owned())
+        .collect();
+    for car in &summary.cars {
+        assert!(car.finished, "{car:?}\n{}", logs.join("\n"));
+        assert_eq!(car.red_light_violations, 0, "{car:?}\n{}", logs.join("\n"));
+        assert!(car.stops <= 1, "{car:?}");
+    }
+    assert!(sent.forged > 20 && sent.stale > 10, "{sent:?}");
+    for (why, n) in [
+        ("signature does not verify", sent.forged),
+        ("sequence number not after the last accepted", sent.replayed),
+        ("stamped too long ago", sent.stale),
+        ("unsigned", sent.unsigned),
+    ] {
+        for log in &logs {
+            assert!(
+                log.contains(&format!("why={why}")) || log.contains(&format!("why=\"{why}\"")),
+                "{n} sent, no {why:?} refusal counted:\n{log}"
+            );
+        }
+    }
+}
