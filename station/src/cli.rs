@@ -121,6 +121,11 @@ pub enum Command {
     /// The physical light: a board emulator for classes without hardware.
     #[command(subcommand)]
     Light(LightCmd),
+    /// The RSU's standard broadcast (`rsu --v2x`, `light: { v2x: ... }`):
+    /// capture it to a file Wireshark opens, and decode a capture field by
+    /// field.
+    #[command(subcommand)]
+    V2x(V2xCmd),
     /// The lessons: exercises on the project's own code, run, scored and
     /// tracked offline (rustlings-style).
     Lesson {
@@ -368,6 +373,39 @@ pub enum LightCmd {
         /// Stop after this many seconds.
         #[arg(long)]
         for_s: Option<f64>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum V2xCmd {
+    /// Join the broadcast's multicast group and write what it hears to a
+    /// pcap file: Ethernet frames with the GeoNetworking ethertype, as
+    /// Wireshark opens them (`tshark -r FILE -V`).
+    #[command(
+        after_help = "Example: station v2x capture --listen 239.20.20.20:5004 --seconds 10 --out lot.pcap"
+    )]
+    Capture {
+        /// The group, `GROUP:PORT`.
+        #[arg(long, value_name = "GROUP:PORT", value_parser = v2x::net::parse_group)]
+        listen: std::net::SocketAddrV4,
+        /// How long to listen.
+        #[arg(long, default_value_t = 10.0)]
+        seconds: f64,
+        #[arg(long, value_name = "FILE.pcap")]
+        out: PathBuf,
+        /// The interface's address to join on (default: `ROS_IP` if it is
+        /// an address, else the kernel's choice).
+        #[arg(long, value_name = "ADDR")]
+        interface: Option<std::net::Ipv4Addr>,
+    },
+    /// Decode a capture, frame by frame and field by field (our decoder;
+    /// a frame it refuses is named with the reason).
+    #[command(after_help = "Example: station v2x decode lot.pcap")]
+    Decode {
+        file: PathBuf,
+        /// Only the first N frames.
+        #[arg(long)]
+        frames: Option<usize>,
     },
 }
 

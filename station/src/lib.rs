@@ -37,6 +37,7 @@ pub mod session;
 pub mod session_bag;
 pub mod supervisor;
 pub mod tcpros;
+pub mod v2x_cmd;
 
 /// Write to stdout; a reader that went away (`| head`) is not an error.
 pub fn emit(text: &str) {

@@ -79,6 +79,7 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
             plain,
             for_s,
         ),
+        Command::V2x(cmd) => station::v2x_cmd::from_cli(cmd),
         Command::Faults { runs, seed, tool } => station::faults_cmd::from_cli(runs, seed, tool),
         Command::Analyze { files, plots } => {
             station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {

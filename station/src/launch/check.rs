@@ -130,6 +130,13 @@ impl Launch {
         if let Some(b) = &file.light.board {
             b.args().map_err(|e| anyhow!("{source}: {e:#}"))?;
         }
+        file.light
+            .v2x_group()
+            .map_err(|e| anyhow!("{source}: {e:#}"))?;
+        for v in &file.vehicles {
+            v.spat_source(&file.light)
+                .map_err(|e| anyhow!("{source}: {e:#}"))?;
+        }
         check_vehicles(&file, &course, source)?;
         let (keys, keys_to_make) = security(&file, dir, source)?;
         check_processes(&file, source)?;

@@ -32,6 +32,20 @@ pub struct Light {
     /// Wemos D1): `{ tcp: "0.0.0.0:11411" }` or `{ serial: "/dev/ttyUSB0:57600" }`.
     #[serde(default)]
     pub board: Option<BoardLink>,
+    /// The standard's broadcast beside `/spat`: SPATEM and MAPEM over UDP
+    /// multicast to `"GROUP:PORT"` (`rsu --v2x`).
+    #[serde(default)]
+    pub v2x: Option<String>,
+}
+
+impl Light {
+    /// The broadcast's group, checked.
+    pub fn v2x_group(&self) -> Result<Option<std::net::SocketAddrV4>> {
+        self.v2x
+            .as_deref()
+            .map(|g| v2x::net::parse_group(g).map_err(|e| anyhow!("light.v2x: {e}")))
+            .transpose()
+    }
 }
 
 /// How the RSU reaches a light board: one of the two.
@@ -142,6 +156,30 @@ pub struct VehicleEntry {
     /// else); the session starts nothing for it, and the console shows it.
     #[serde(default = "yes")]
     pub start: bool,
+    /// Where the car hears the light: `ros` (`/spat`, the default), `v2x`
+    /// (the light's broadcast, `light.v2x`) or `v2x:GROUP:PORT`.
+    #[serde(default)]
+    pub spat_source: Option<String>,
+}
+
+impl VehicleEntry {
+    /// The car node's `--spat-source`, checked against the light's
+    /// broadcast; `None` for `/spat`.
+    pub fn spat_source(&self, light: &Light) -> Result<Option<String>> {
+        match self.spat_source.as_deref() {
+            None | Some("ros") => Ok(None),
+            Some("v2x") => match light.v2x_group()? {
+                Some(g) => Ok(Some(format!("v2x:{g}"))),
+                None => bail!(
+                    "vehicles: {}: spat_source v2x, but light.v2x names no group (add light: {{ v2x: \"239.20.20.20:5004\" }})",
+                    self.name
+                ),
+            },
+            Some(other) => vehicle::node::car::SpatSource::parse(other)
+                .map(|_| Some(other.to_owned()))
+                .map_err(|e| anyhow!("vehicles: {}: spat_source: {e}", self.name)),
+        }
+    }
 }
 
 fn yes() -> bool {

@@ -73,6 +73,9 @@ impl Launch {
         if let Some(args) = f.light.board.as_ref().and_then(|b| b.args().ok()) {
             rsu.extend(args);
         }
+        if let Ok(Some(g)) = f.light.v2x_group() {
+            rsu.extend(["--v2x".into(), g.to_string()]);
+        }
         if let Some((secret, _)) = keys {
             rsu.extend(["--spat-key".into(), secret.display().to_string()]);
         }
@@ -141,6 +144,10 @@ impl Launch {
             }
             if let Some((_, public)) = &keys {
                 args.extend(["--spat-pubkey".into(), public.display().to_string()]);
+            }
+            // Checked at load.
+            if let Ok(Some(source)) = v.spat_source(&f.light) {
+                args.extend(["--spat-source".into(), source]);
             }
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
             if let DriverChoice::Lesson(n) = v.driver {

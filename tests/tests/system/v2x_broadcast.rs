@@ -195,3 +195,179 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
         }
     }
 }
+
+/// Whether tshark is here; with `TSHARK_TESTS=require` (CI) it must be.
+fn tshark_here() -> bool {
+    let ok = Command::new("tshark")
+        .arg("-v")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok || std::env::var("TSHARK_TESTS").as_deref() != Ok("require"),
+        "TSHARK_TESTS=require but tshark is not installed (apt-get install tshark)"
+    );
+    if !ok {
+        eprintln!("tshark is not installed: skipped");
+    }
+    ok
+}
+
+fn tshark(file: &std::path::Path, args: &[&str]) -> String {
+    let out = Command::new("tshark")
+        .arg("-r")
+        .arg(file)
+        .args(args)
+        .output()
+        .expect("tshark runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// A running rsu's broadcast, captured by `station v2x capture` and read
+/// by Wireshark's dissectors (`tshark -V`): SPATEM and MAPEM found, no
+/// malformed packet, and each SPATEM's states and end times are the
+/// light's at the instant it says it was made (the test's own controller
+/// with the rsu's plan and epoch). `station v2x decode` reads it too.
+#[test]
+fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
+    if !tshark_here() {
+        return;
+    }
+    let _serial = serial();
+    let port = free_port();
+    let g = group(port);
+    let epoch_s = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .expect("clock")
+        .as_secs_f64()
+        .floor();
+    let _rsu = quiet(
+        ros_env(&mut Command::new(bin("rsu")), port)
+            .args(["--embedded-master", "--epoch-s", &epoch_s.to_string()])
+            .args(["--mode", "crosswalk", "--green-s", "4", "--red-s", "2"])
+            .args(["--v2x", &g.to_string()]),
+    );
+    let pcap = std::env::temp_dir().join(format!("v2x-capture-{port}.pcap"));
+    let cap = ros_env(&mut Command::new(bin("station")), port)
+        .args([
+            "v2x",
+            "capture",
+            "--listen",
+            &g.to_string(),
+            "--seconds",
+            "4",
+            "--out",
+        ])
+        .arg(&pcap)
+        .output()
+        .expect("station v2x capture");
+    let said = String::from_utf8_lossy(&cap.stdout);
+    assert!(
+        cap.status.success(),
+        "{said}{}",
+        String::from_utf8_lossy(&cap.stderr)
+    );
+    assert!(said.contains("0 unreadable"), "{said}");
+    let text = tshark(&pcap, &["-V"]);
+    assert!(
+        !text.contains("Malformed") && !text.contains("Expert Info (Error"),
+        "{text}"
+    );
+    let spatems = text.matches("messageID: spatem (4)").count();
+    assert!(spatems >= 30, "{spatems} SPATEMs in 4 s\n{said}");
+    assert!(text.matches("messageID: mapem (5)").count() >= 3, "{said}");
+    check_against_the_light(&pcap, epoch_s);
+    let decoded = Command::new(bin("station"))
+        .args(["v2x", "decode"])
+        .arg(&pcap)
+        .output()
+        .expect("station v2x decode");
+    let decoded = String::from_utf8_lossy(&decoded.stdout);
+    assert!(
+        decoded.contains("SPATEM: GeoNetworking single-hop broadcast"),
+        "{decoded}"
+    );
+    assert!(
+        decoded.contains("lane 1 \"northbound in\": ingress"),
+        "{decoded}"
+    );
+    assert!(decoded.contains(", 0 refused"), "{decoded}");
+    let _ = std::fs::remove_file(&pcap);
+}
+
+/// Each SPATEM of `pcap` as tshark reads it against the light the rsu ran
+/// (crosswalk, 4 s green, 2 s red, from `epoch_s`).
+fn check_against_the_light(pcap: &std::path::Path, epoch_s: f64) {
+    let plan = rsu::SignalPlan::fixed(
+        &["northbound", "southbound"],
+        rsu::Mode::Crosswalk,
+        4.0,
+        2.0,
+    )
+    .expect("plan");
+    let mut controller = rsu::Controller::new(plan, Duration::ZERO);
+    let rows = tshark(
+        pcap,
+        &[
+            "-Y",
+            "dsrc.moy",
+            "-T",
+            "fields",
+            "-E",
+            "occurrence=a",
+            "-E",
+            "aggregator=,",
+        ]
+        .into_iter()
+        .chain([
+            "-e",
+            "dsrc.moy",
+            "-e",
+            "dsrc.timeStamp",
+            "-e",
+            "dsrc.movementName",
+        ])
+        .chain([
+            "-e",
+            "dsrc.eventState",
+            "-e",
+            "dsrc.minEndTime",
+            "-e",
+            "dsrc.maxEndTime",
+        ])
+        .collect::<Vec<_>>(),
+    );
+    let mut checked = 0;
+    for row in rows.lines() {
+        let f: Vec<Vec<f64>> = row
+            .split('\t')
+            .map(|c| c.split(',').filter_map(|v| v.parse().ok()).collect())
+            .collect();
+        let names: Vec<&str> = row.split('\t').nth(2).unwrap_or("").split(',').collect();
+        // The state's own DSecond is the last timeStamp (the first is the
+        // SPAT's minute of the year).
+        let (Some(moy), Some(ms)) = (f[0].first(), f[1].last()) else {
+            panic!("no time stamp: {row}");
+        };
+        let at = v2x::time::instant(*moy as u32, *ms as u16, epoch_s).expect("a time");
+        // The stamp is cut to the millisecond: the light was as it says at
+        // some instant of [at, at + 1 ms).
+        let mut matches = |t: f64| {
+            let spat = controller.snapshot(Duration::from_secs_f64((t - epoch_s).max(0.0)));
+            names.iter().enumerate().all(|(i, name)| {
+                let g = spat.group(name).expect("group");
+                let end = ((t + g.time_left.expect("timed").as_secs_f64()) % 3600.0) * 10.0;
+                f[3][3 * i] as u8 == v2x::spatem::event_state(spat.v2x().groups[i].state) as u8
+                    && f[4][3 * i] <= end + 0.01
+                    && end <= f[5][3 * i] + 0.01
+            })
+        };
+        assert!(matches(at) || matches(at + 0.000_999), "at {at}: {row}");
+        checked += 1;
+    }
+    assert!(checked >= 30, "{checked} SPATEMs checked");
+}
