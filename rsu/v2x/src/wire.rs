@@ -373,6 +373,16 @@ fn check_gn(b: &[u8]) -> Result<(), V2xError> {
             b[5]
         )));
     }
+    // The source's speed, 15 bits of two's complement (0.01 m/s): the
+    // `geonetworking` decoder (0.4.2) panics on a negative one (it does
+    // not sign-extend), so one crafted datagram would end a car's node.
+    // An RSU stands still; a negative speed is refused here, with a reason.
+    let speed = u16::from_be_bytes([b[32], b[33]]) & 0x7fff;
+    if speed & 0x4000 != 0 {
+        return Err(V2xError::Unsupported(format!(
+            "a source moving backwards (speed field 0x{speed:04x}); an RSU stands still"
+        )));
+    }
     let payload = usize::from(u16::from_be_bytes([b[8], b[9]]));
     let need = 4 + 8 + 28 + payload;
     if b.len() < need {

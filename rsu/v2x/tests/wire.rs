@@ -89,6 +89,15 @@ fn bad_datagrams_are_refused_with_a_reason() {
     let mut port = p.clone();
     port[40..42].copy_from_slice(&2003u16.to_be_bytes());
     assert!(why(&port).contains("on BTP port 2003"), "{}", why(&port));
+    // A negative source speed: the GeoNetworking decoder would panic on it
+    // (found by the fuzz target).
+    let mut backwards = p.clone();
+    backwards[32] = 0x7f;
+    assert!(
+        why(&backwards).contains("moving backwards"),
+        "{}",
+        why(&backwards)
+    );
     let mut junk = p.clone();
     for b in &mut junk[44..] {
         *b = 0xff;
