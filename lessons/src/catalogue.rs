@@ -79,7 +79,7 @@ const fn lesson(
 }
 
 /// The lessons, in the order they are taken.
-pub const LESSONS: [Lesson; 16] = [
+pub const LESSONS: [Lesson; 17] = [
     lesson(
         1,
         files!("01_haversine.rs"),
@@ -340,6 +340,23 @@ pub const LESSONS: [Lesson; 16] = [
             "A red crossing fails whatever the score: localise with a margin, trust only fresh predictions, and let the stop-line guard do its job.",
         ],
     ),
+    lesson(
+        17,
+        files!("17_spatem.rs"),
+        "Reading a SPATEM, the standard's SPaT",
+        35,
+        Kind::Unit,
+        "lessons/17-spatem.md",
+        &[
+            "find an approach's movement state in a captured SPATEM",
+            "turn a time mark (tenths within the hour) into time left, across the top of the hour",
+            "read the safe side: a green's earliest end, a red's latest",
+        ],
+        &[
+            "The message's own time is moy % 60 minutes and timeStamp ms; a mark is tenths of a second within the same hour.",
+            "left = (mark·100 + 3 600 000 − made_ms) mod 3 600 000 ms; the mark is minEndTime for a green, maxEndTime (else minEndTime) for anything else.",
+        ],
+    ),
 ];
 
 /// Lesson `n` (1-based).
@@ -429,7 +446,7 @@ mod tests {
             );
         }
         let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
-        assert_eq!(total, 690, "the book says eleven hours and a half");
+        assert_eq!(total, 725, "the book says twelve hours (12 h 05)");
         // The tables' titles are the catalogue's (a `|` escaped in a table).
         for (file, text) in [("lessons/index.md", &index), ("instructor.md", &guide)] {
             for l in &LESSONS {

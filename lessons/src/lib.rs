@@ -14,6 +14,8 @@
 //! - [`data`]: where the paper's real data is, for the lesson on real drives.
 //! - [`signing`]: an RSU's key pair and the signature check, for the lesson
 //!   on signed SPaT.
+//! - [`spatem`]: the standard's SPATEM types and a capture of the lot's
+//!   broadcast, for the lesson on reading one.
 //!
 //! The exercises themselves (`exercises/NN_*.rs`) and the solutions
 //! (`solutions/NN_*.rs`, the instructor's folder) are not part of this
@@ -27,6 +29,7 @@ pub mod catalogue;
 pub mod data;
 pub mod drive;
 pub mod signing;
+pub mod spatem;
 pub mod verdict;
 
 pub use catalogue::{Kind, Lesson, LESSONS};

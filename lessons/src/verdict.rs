@@ -172,6 +172,17 @@ fn answers(lesson: u8) -> &'static [&'static str] {
         14 => &["rsu", "auth", "Verifier", "timely", "Rejection"],
         15 => &["vehicle", "following", "Leader"],
         16 => CAPSTONE_ANSWERS,
+        17 => &[
+            "v2x",
+            "rsu",
+            "Reading",
+            "GroupReading",
+            "until",
+            "tenths_between",
+            "spatems",
+            "capture_file",
+            "Frame",
+        ],
         _ => &[],
     }
 }

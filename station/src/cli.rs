@@ -63,7 +63,7 @@ pub enum Command {
     #[command(after_help = "Example: station console builtin:sim-four-way --journal-dir lanes")]
     Console {
         /// A launch file, or a built-in scenario: builtin:sim-crosswalk,
-        /// builtin:sim-four-way, builtin:real-lot.
+        /// builtin:sim-four-way, builtin:sim-v2x, builtin:real-lot.
         #[arg(default_value = crate::launch::DEFAULT_SCENARIO)]
         scenario: String,
         #[command(flatten)]

@@ -56,6 +56,8 @@ fn app_for(launch: &Launch, spacing_m: f64) -> App {
     let mut app = App::new(&title, &launch.route, &launch.plan);
     app.record.config.spacing_m = spacing_m;
     app.speed_factor = launch.file.sim.as_ref().map(|s| s.speed_factor);
+    // Checked at load.
+    app.v2x = console::V2xView::new(launch.file.light.v2x_group().ok().flatten());
     app
 }
 
@@ -147,6 +149,9 @@ pub fn console(
         crate::gps::feed_console(port, *launch.route.frame(), &tx);
     }
     spawn_input(&tx);
+    if let Some(group) = app.v2x.group {
+        console::link::listen_to_broadcast(group, &tx);
+    }
     if let Some(found) = find_journal(journal_dir) {
         let found = found.display().to_string();
         let _ = tx.send(console::RecordAction::JournalFound(found).into());

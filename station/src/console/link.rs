@@ -274,3 +274,54 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
         let _ = tx.send(Action::from(super::LightAction::PlanAnswer { ok, message }));
     });
 }
+
+/// The RSU's standard broadcast on `group`, each datagram decoded into the
+/// V2X screen's text (at most five a second of each kind: the screen
+/// shows the last), on a thread of its own until the console's channel
+/// closes.
+pub fn listen_to_broadcast(group: std::net::SocketAddrV4, tx: &Sender<Action>) {
+    use super::V2xAction;
+    let tx = tx.clone();
+    std::thread::spawn(move || {
+        let interface = v2x::net::default_interface();
+        let rx = match v2x::net::Receiver::join(group, interface) {
+            Ok(r) => r,
+            Err(e) => {
+                let _ = tx.send(Action::Notice(format!(
+                    "V2X: cannot join {group} on {interface}: {e}"
+                )));
+                return;
+            }
+        };
+        let mut buf = vec![0u8; v2x::wire::MAX_DATAGRAM + 1];
+        // When each kind was last passed on (`None`: never).
+        let mut last: [Option<std::time::Instant>; 2] = [None; 2];
+        loop {
+            let Ok(got) = rx.recv(&mut buf, Duration::from_millis(200)) else {
+                return;
+            };
+            let Some(n) = got else { continue };
+            let wall = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0.0, |d| d.as_secs_f64());
+            let action = match v2x::wire::open(&buf[..n]) {
+                Ok(r) => {
+                    let spatem = matches!(r.message, v2x::Message::Spatem(_));
+                    let k = usize::from(spatem);
+                    if last[k].is_some_and(|t| t.elapsed() < Duration::from_millis(200)) {
+                        continue;
+                    }
+                    last[k] = Some(std::time::Instant::now());
+                    V2xAction::Heard {
+                        spatem,
+                        text: v2x::describe::describe(&r, wall),
+                    }
+                }
+                Err(e) => V2xAction::Refused(e.to_string()),
+            };
+            if tx.send(action.into()).is_err() {
+                return;
+            }
+        }
+    });
+}

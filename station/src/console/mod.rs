@@ -22,6 +22,7 @@ pub mod processes;
 pub mod recording;
 pub mod run;
 mod style;
+pub mod v2x;
 mod view;
 
 use std::collections::BTreeMap;
@@ -37,6 +38,7 @@ pub use light::{Approach, Board, Field, Light, LightAction, LightEdit, LIGHT_HIS
 pub use map::{MainView, Map, AHEAD_S};
 pub use processes::{LogView, Process, ProcessAction, Processes, LOG_LINES};
 pub use recording::{LanePrompt, Record, RecordAction, Recording};
+pub use v2x::{V2xAction, V2xView};
 pub use view::KEYS;
 
 /// What the operator can do, and what the console hears.
@@ -67,6 +69,8 @@ pub enum Action {
     Process(ProcessAction),
     /// On the lessons screen.
     Lessons(LessonAction),
+    /// The V2X screen's, and what the broadcast brings.
+    V2x(V2xAction),
 }
 
 impl From<LightAction> for Action {
@@ -87,6 +91,12 @@ impl From<ProcessAction> for Action {
     }
 }
 
+impl From<V2xAction> for Action {
+    fn from(a: V2xAction) -> Self {
+        Self::V2x(a)
+    }
+}
+
 impl From<LessonAction> for Action {
     fn from(a: LessonAction) -> Self {
         Self::Lessons(a)
@@ -104,6 +114,17 @@ pub enum Keyed<A> {
     Done,
     /// It means nothing here.
     Ignored,
+}
+
+impl<A> Keyed<A> {
+    /// The same outcome with no action (for a caller of another type).
+    fn map_none<B>(self) -> Keyed<B> {
+        match self {
+            Self::Quit => Keyed::Quit,
+            Self::Done | Self::Act(_) => Keyed::Done,
+            Self::Ignored => Keyed::Ignored,
+        }
+    }
 }
 
 /// A request the console sends out (to the RSU, or to its journal).
@@ -148,6 +169,8 @@ pub struct App {
     pub map: Map,
     /// The lessons screen, when open.
     pub lessons: Option<LessonsView>,
+    /// The V2X screen (the RSU's standard broadcast).
+    pub v2x: V2xView,
     /// The last answer or refusal, shown under the light panel.
     pub message: Option<String>,
     pub show_help: bool,
@@ -172,6 +195,7 @@ impl App {
             processes: Processes::default(),
             map: Map::new(route),
             lessons: None,
+            v2x: V2xView::default(),
             message: None,
             show_help: false,
             quit: false,
@@ -226,6 +250,7 @@ impl App {
             Action::Record(a) => return self.record.update(a, &self.cars, &mut self.message),
             Action::Process(a) => self.processes.update(a),
             Action::Lessons(a) => return lessons::update(&mut self.lessons, a),
+            Action::V2x(a) => self.v2x.update(a, self.now_s),
         }
         None
     }
@@ -246,6 +271,11 @@ impl App {
                 Keyed::Quit => Keyed::Quit,
                 Keyed::Act(()) | Keyed::Done => Keyed::Done,
                 Keyed::Ignored => Keyed::Ignored,
+            }
+        } else if self.v2x.open {
+            match V2xView::key(code) {
+                Keyed::Act(a) => Keyed::Act(a.into()),
+                other => other.map_none(),
             }
         } else if self.lessons.is_some() {
             match lessons::key(code) {
@@ -326,6 +356,7 @@ pub fn key_action(code: KeyCode) -> Option<Action> {
         KeyCode::Char('L') => LessonAction::Toggle.into(),
         KeyCode::Char('t') => Action::ToggleView,
         KeyCode::Char('p') => ProcessAction::Focus.into(),
+        KeyCode::Char('v') => V2xAction::Toggle.into(),
         _ => return None,
     })
 }

@@ -12,7 +12,7 @@ use super::map::{MainView, Map};
 use super::{cars, App};
 
 /// The key bindings (shown in the footer and the help).
-pub const KEYS: [(&str, &str); 11] = [
+pub const KEYS: [(&str, &str); 12] = [
     ("q", "quit"),
     ("?", "help"),
     ("t", "map/time-space"),
@@ -24,6 +24,7 @@ pub const KEYS: [(&str, &str); 11] = [
     ("c/r", "car/rec/pause"),
     ("b/e/s", "mark/save"),
     ("L", "lessons"),
+    ("v", "V2X broadcast"),
 ];
 
 impl App {
@@ -90,6 +91,7 @@ impl App {
         if let Some(v) = &self.lessons {
             v.draw(frame, area);
         }
+        self.v2x.draw(frame, area, self.now_s);
         self.processes.draw_log(frame, area);
     }
 

@@ -34,7 +34,7 @@ pub use file::{
 pub use processes::{Node, Programs, SessionDir, SessionFiles};
 
 /// The scenarios shipped in the binary: (name, launch file).
-pub const BUILTIN: [(&str, &str); 3] = [
+pub const BUILTIN: [(&str, &str); 4] = [
     (
         "sim-crosswalk",
         include_str!("../../scenarios/sim-crosswalk.yaml"),
@@ -44,6 +44,7 @@ pub const BUILTIN: [(&str, &str); 3] = [
         include_str!("../../scenarios/sim-four-way.yaml"),
     ),
     ("real-lot", include_str!("../../scenarios/real-lot.yaml")),
+    ("sim-v2x", include_str!("../../scenarios/sim-v2x.yaml")),
 ];
 
 /// The scenario `station` opens with no arguments.

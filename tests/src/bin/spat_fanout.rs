@@ -11,6 +11,12 @@
 //! `cargo build --release --workspace && target/release/spat_fanout --connections 1000 --seconds 20`
 //! (`--receiver-threads N` spreads the subscriptions over N receiving
 //! threads, each with its own event loop).
+//!
+//! `--transport tcpros|v2x` measures one transport; without it, both, a
+//! row each. `v2x` is the rsu's standard broadcast (`--v2x`, signed):
+//! N sockets joined to its multicast group on loopback, each phase
+//! change timed from the envelope's stamp (ns) to each socket's kernel
+//! arrival stamp, and to this thread reading it.
 
 use std::io::{Read, Write};
 use std::net::TcpStream;
@@ -176,32 +182,38 @@ fn spawn_receivers(
         .collect()
 }
 
-/// The table: each way of timing the arrivals, and rospy's beside.
-fn print_table(
-    n: usize,
-    both: &Latencies,
-    rospy_out: Option<std::io::Result<std::process::Output>>,
-) {
-    let count = both.len();
-    println!("subscriber              connections  phase changes received  p50 ms  p99 ms  max ms");
-    for (name, mut l) in [
-        (
-            "arrival (kernel stamp)",
-            both.iter().map(|x| x.0).collect::<Vec<f64>>(),
-        ),
-        ("read by this thread", both.iter().map(|x| x.1).collect()),
-    ] {
-        let (p50, p99, max) = (
-            percentile(&mut l, 0.5),
-            percentile(&mut l, 0.99),
-            percentile(&mut l, 1.0),
-        );
-        println!(
-            "{name:<22}  {n:>11}  {count:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
-            p50 * 1e3,
-            p99 * 1e3,
-            max * 1e3
-        );
+/// The table: per transport, each way of timing the arrivals; rospy's
+/// beside; the RSU's CPU.
+fn print_table(rows: &[Row], rospy_out: Option<std::io::Result<std::process::Output>>) {
+    println!("transport  timed by                receivers  phase changes received  p50 ms  p99 ms  max ms  RSU CPU");
+    for row in rows {
+        let count = row.latencies.len();
+        for (name, mut l) in [
+            (
+                "arrival (kernel stamp)",
+                row.latencies.iter().map(|x| x.0).collect::<Vec<f64>>(),
+            ),
+            (
+                "read by this thread",
+                row.latencies.iter().map(|x| x.1).collect(),
+            ),
+        ] {
+            let (p50, p99, max) = (
+                percentile(&mut l, 0.5),
+                percentile(&mut l, 0.99),
+                percentile(&mut l, 1.0),
+            );
+            println!(
+                "{:<9}  {name:<22}  {:>9}  {count:>22}  {:>6.2}  {:>6.2}  {:>6.2}  {:>5.1} % over {:.0} s",
+                row.transport,
+                row.receivers,
+                p50 * 1e3,
+                p99 * 1e3,
+                max * 1e3,
+                row.cpu_pct,
+                row.seconds
+            );
+        }
     }
     if let Some(Ok(out)) = rospy_out {
         let mut v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
@@ -215,7 +227,7 @@ fn print_table(
             percentile(&mut v, 1.0),
         );
         println!(
-            "rospy (beside, read)    {:>11}  {c:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
+            "tcpros     rospy (beside, read)    {:>9}  {c:>22}  {:>6.2}  {:>6.2}  {:>6.2}",
             1,
             a * 1e3,
             b * 1e3,
@@ -224,29 +236,57 @@ fn print_table(
     }
 }
 
-fn main() {
-    let n = system_tests::bench_arg("--connections", 1000.0) as usize;
-    let seconds = system_tests::bench_arg("--seconds", 20.0);
-    let rospy = std::env::args().any(|a| a == "--rospy");
-    let threads = (system_tests::bench_arg("--receiver-threads", 1.0) as usize).clamp(1, 64);
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map_or(11999, |a| a.port());
-    let master_uri = format!("http://127.0.0.1:{port}/");
-    let _master = ros_glue::master::spawn(format!("127.0.0.1:{port}").parse().expect("address"))
-        .expect("embedded master");
+/// One transport's figures.
+struct Row {
+    transport: &'static str,
+    receivers: usize,
+    latencies: Latencies,
+    cpu_pct: f64,
+    seconds: f64,
+}
+
+fn rsu_command(master_uri: &str) -> Command {
     let dir = std::env::current_exe()
         .expect("exe")
         .parent()
         .expect("dir")
         .to_path_buf();
-    let mut rsu = Command::new(dir.join("rsu"))
-        .args(["--green-s", "4", "--red-s", "1"])
-        .env("ROS_MASTER_URI", &master_uri)
+    let mut c = Command::new(dir.join("rsu"));
+    c.args(["--green-s", "4", "--red-s", "1"])
+        .env("ROS_MASTER_URI", master_uri)
         .env("ROS_IP", "127.0.0.1")
         .env("RUST_LOG", "warn")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(Stdio::null());
+    c
+}
+
+fn embedded_master() -> (String, impl Sized) {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map_or(11999, |a| a.port());
+    let master = ros_glue::master::spawn(format!("127.0.0.1:{port}").parse().expect("address"))
+        .expect("embedded master");
+    (format!("http://127.0.0.1:{port}/"), master)
+}
+
+/// The RSU's CPU over `seconds` from now, % of a core.
+fn cpu_over(pid: u32, seconds: f64) -> (f64, f64) {
+    let (c0, t0) = (cpu_ticks(pid), Instant::now());
+    std::thread::sleep(Duration::from_secs_f64(seconds));
+    let (c1, t1) = (cpu_ticks(pid), t0.elapsed().as_secs_f64());
+    let clk = 100.0; // USER_HZ on Linux
+    (100.0 * (c1 - c0) / clk / t1, t1)
+}
+
+fn run_tcpros(
+    n: usize,
+    threads: usize,
+    seconds: f64,
+    rospy: bool,
+) -> (Row, Option<std::io::Result<std::process::Output>>) {
+    let (master_uri, _master) = embedded_master();
+    let mut rsu = rsu_command(&master_uri)
         .spawn()
         .expect("rsu starts (build it: cargo build --release --workspace)");
     let (host, tport) = rsu_topic(&master_uri);
@@ -254,27 +294,214 @@ fn main() {
     let stop_at = Instant::now() + Duration::from_secs_f64(seconds + 2.0);
     let receivers = spawn_receivers(n, threads, (&host, &tport, &md5), stop_at);
     std::thread::sleep(Duration::from_secs(2));
-    let (c0, t0) = (cpu_ticks(rsu.id()), Instant::now());
-    let rospy_out = rospy.then(|| {
-        Command::new("timeout")
-            .arg(format!("{}", seconds as u64))
-            .args(["/usr/bin/python3", "-c", ROSPY])
-            .env("ROS_MASTER_URI", &master_uri)
-            .env("ROS_IP", "127.0.0.1")
-            .output()
+    // rospy listens beside ours while the RSU's CPU is measured.
+    let uri = master_uri.clone();
+    let rospy_run = rospy.then(|| {
+        std::thread::spawn(move || {
+            Command::new("timeout")
+                .arg(format!("{}", seconds as u64))
+                .args(["/usr/bin/python3", "-c", ROSPY])
+                .env("ROS_MASTER_URI", &uri)
+                .env("ROS_IP", "127.0.0.1")
+                .output()
+        })
     });
-    std::thread::sleep(Duration::from_secs_f64(seconds).saturating_sub(t0.elapsed()));
-    let (c1, t1) = (cpu_ticks(rsu.id()), t0.elapsed().as_secs_f64());
-    let both: Latencies = receivers
+    let (cpu_pct, t1) = cpu_over(rsu.id(), seconds);
+    let rospy_out = rospy_run.map(|t| {
+        t.join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("rospy")))
+    });
+    let latencies: Latencies = receivers
         .into_iter()
         .flat_map(|r| r.join().unwrap_or_default())
         .collect();
     let _ = rsu.kill();
     let _ = rsu.wait();
-    let clk = 100.0; // USER_HZ on Linux
-    let cpu_pct = 100.0 * (c1 - c0) / clk / t1;
-    print_table(n, &both, rospy_out);
-    println!("RSU CPU: {cpu_pct:.1} % of one core over {t1:.1} s");
+    let row = Row {
+        transport: "tcpros",
+        receivers: n,
+        latencies,
+        cpu_pct,
+        seconds: t1,
+    };
+    (row, rospy_out)
+}
+
+/// What one broadcast receiver heard: (envelope seq, its stamp, kernel
+/// arrival, read), and the datagram of each seq it saw first.
+type Heard = (
+    Vec<(u64, f64, f64, f64)>,
+    std::collections::HashMap<u64, Vec<u8>>,
+);
+
+/// `n` members of `group`, on one thread, each noting every datagram's
+/// envelope until `stop_at` (the cheap part: the message is decoded once
+/// per seq afterwards).
+fn broadcast_receivers(
+    n: usize,
+    group: std::net::SocketAddrV4,
+    stop_at: Instant,
+) -> std::thread::JoinHandle<Heard> {
+    let sockets: Vec<std::net::UdpSocket> = (0..n)
+        .map(|_| {
+            let r = v2x::net::Receiver::join(group, std::net::Ipv4Addr::LOCALHOST)
+                .expect("join the group");
+            let s = r.socket().try_clone().expect("socket");
+            s.set_nonblocking(true).expect("non-blocking");
+            s
+        })
+        .collect();
+    std::thread::spawn(move || -> Heard {
+        let Ok(rt) = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+        else {
+            return Heard::default();
+        };
+        rt.block_on(async move {
+            let mut tasks = Vec::new();
+            for (k, s) in sockets.into_iter().enumerate() {
+                tasks.push(tokio::spawn(async move { hear(k == 0, s, stop_at).await }));
+            }
+            let mut all = Heard::default();
+            for t in tasks {
+                if let Ok((v, m)) = t.await {
+                    all.0.extend(v);
+                    all.1.extend(m);
+                }
+            }
+            all
+        })
+    })
+}
+
+async fn hear(keep: bool, s: std::net::UdpSocket, stop_at: Instant) -> Heard {
+    use std::os::fd::AsRawFd;
+    let stamps = stamp_arrivals(&s);
+    let Ok(s) = tokio::net::UdpSocket::from_std(s) else {
+        return Heard::default();
+    };
+    let fd = s.as_raw_fd();
+    let mut out = Heard::default();
+    let mut buf = vec![0u8; 2048];
+    while Instant::now() < stop_at {
+        let Ok(Ok(())) = tokio::time::timeout(Duration::from_millis(500), s.readable()).await
+        else {
+            continue;
+        };
+        let Ok((n, arrived)) =
+            s.try_io(tokio::io::Interest::READABLE, || recv_stamped(fd, &mut buf))
+        else {
+            continue;
+        };
+        let read_at = now_s();
+        let Ok((_, Some(env))) = v2x::wire::split(&buf[..n]) else {
+            continue;
+        };
+        out.0.push((
+            env.seq,
+            env.stamp_s(),
+            if stamps {
+                arrived.unwrap_or(read_at)
+            } else {
+                read_at
+            },
+            read_at,
+        ));
+        if keep {
+            out.1.insert(env.seq, buf[..n].to_vec());
+        }
+    }
+    out
+}
+
+fn run_v2x(n: usize, seconds: f64) -> Row {
+    let (master_uri, _master) = embedded_master();
+    let keys = std::env::temp_dir().join(format!("spat-fanout-keys-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&keys);
+    let made = rsu_command(&master_uri).arg("keygen").arg(&keys).status();
+    assert!(made.is_ok_and(|s| s.success()), "rsu keygen");
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .map_or(47_999, |a| a.port());
+    let group = std::net::SocketAddrV4::new(std::net::Ipv4Addr::new(239, 23, 9, 9), port);
+    let stop_at = Instant::now() + Duration::from_secs_f64(seconds + 2.0);
+    let receivers = broadcast_receivers(n, group, stop_at);
+    let mut rsu = rsu_command(&master_uri)
+        .args([
+            "--embedded-master",
+            "--v2x",
+            &group.to_string(),
+            "--spat-key",
+        ])
+        .arg(keys.join("spat.key"))
+        .spawn()
+        .expect("rsu starts (build it: cargo build --release --workspace)");
+    std::thread::sleep(Duration::from_secs(2));
+    let (cpu_pct, t1) = cpu_over(rsu.id(), seconds);
+    let (heard, first) = receivers.join().unwrap_or_default();
+    let _ = rsu.kill();
+    let _ = rsu.wait();
+    let _ = std::fs::remove_dir_all(&keys);
+    // The seqs whose SPATEM begins a phase: its revision differs from the
+    // SPATEM before it.
+    let mut seqs: Vec<&u64> = first.keys().collect();
+    seqs.sort();
+    let mut changes = std::collections::HashSet::new();
+    let mut last = None;
+    for seq in seqs {
+        let Ok(r) = v2x::wire::open(&first[seq]) else {
+            continue;
+        };
+        let v2x::Message::Spatem(m) = r.message else {
+            continue;
+        };
+        let rev = m.spat.intersections.0.first().map(|i| i.revision.0);
+        if last.is_some() && rev != last {
+            changes.insert(*seq);
+        }
+        last = rev;
+    }
+    let latencies = heard
+        .into_iter()
+        .filter(|h| changes.contains(&h.0))
+        .map(|(_, stamp, arrived, read)| (arrived - stamp, read - stamp))
+        .collect();
+    Row {
+        transport: "v2x",
+        receivers: n,
+        latencies,
+        cpu_pct,
+        seconds: t1,
+    }
+}
+
+fn main() {
+    let n = system_tests::bench_arg("--connections", 1000.0) as usize;
+    let seconds = system_tests::bench_arg("--seconds", 20.0);
+    let rospy = std::env::args().any(|a| a == "--rospy");
+    let threads = (system_tests::bench_arg("--receiver-threads", 1.0) as usize).clamp(1, 64);
+    let args: Vec<String> = std::env::args().collect();
+    let transport = args
+        .iter()
+        .position(|a| a == "--transport")
+        .and_then(|i| args.get(i + 1))
+        .map_or("both", String::as_str);
+    let mut rows = Vec::new();
+    let mut rospy_out = None;
+    if matches!(transport, "tcpros" | "both") {
+        let (row, py) = run_tcpros(n, threads, seconds, rospy);
+        rows.push(row);
+        rospy_out = py;
+    }
+    if matches!(transport, "v2x" | "both") {
+        rows.push(run_v2x(n, seconds));
+    }
+    if rows.is_empty() {
+        eprintln!("--transport {transport}: expected tcpros or v2x");
+        std::process::exit(2);
+    }
+    print_table(&rows, rospy_out);
 }
 
 /// Latencies of one subscription: (kernel receipt, this thread's read), s.

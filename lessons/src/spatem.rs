@@ -1,0 +1,104 @@
+//! The lesson on reading a SPATEM: the message's types (`c-its-parser`'s,
+//! as the standard's ASN.1 names them) and a capture of the lot's
+//! broadcast, made by the RSU's own code, with the light it showed.
+
+pub use c_its_parser::standards::dsrc_2_2_1::etsi_its_dsrc::{
+    MovementEvent, MovementPhaseState, MovementState, TimeChangeDetails,
+};
+pub use c_its_parser::standards::spatem_2_2_1::spatem_pdu_descriptions::SPATEM;
+
+use std::time::Duration;
+
+/// One SPATEM of the capture, with what the light was when it was made.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub msg: SPATEM,
+    /// Per approach: green or not, and the time left, s.
+    pub light: Vec<(String, bool, f64)>,
+}
+
+/// 2026-12-18 14:59:52.35 UTC: the capture starts 7.65 s before the top of
+/// the hour, so it crosses it (time marks wrap there).
+pub const START_S: f64 = 1_797_605_992.35;
+
+/// The capture: a pcap file of the lot's broadcast (the four-way light,
+/// 25 s green, 5 s clearance), one SPATEM every 1.3 s for a minute and a
+/// MAPEM, as `station v2x capture` writes them.
+#[must_use]
+pub fn capture_file() -> Vec<u8> {
+    let (course, layout, station) = lot();
+    let route = waypoints::Route::new(&course).ok();
+    let mut light = controller(&layout);
+    let mut file = v2x::pcap::file_header().to_vec();
+    for k in 0..46 {
+        let t = f64::from(k) * 1.3;
+        let spat = light.snapshot(Duration::from_secs_f64(t));
+        let Ok(m) = v2x::spatem::from_snapshot(&spat.v2x(), START_S + t, &layout) else {
+            continue;
+        };
+        if let Ok(p) = v2x::wire::packet(&v2x::Message::Spatem(Box::new(m)), &station, START_S + t)
+        {
+            file.extend(v2x::pcap::record(START_S + t, station.mac(), &p));
+        }
+        if k == 3 {
+            let maps = route
+                .as_ref()
+                .and_then(|r| v2x::mapem::from_course(&course, r, &layout, 1).ok());
+            for m in maps.unwrap_or_default() {
+                if let Ok(p) =
+                    v2x::wire::packet(&v2x::Message::Mapem(Box::new(m)), &station, START_S + t)
+                {
+                    file.extend(v2x::pcap::record(START_S + t, station.mac(), &p));
+                }
+            }
+        }
+    }
+    file
+}
+
+fn lot() -> (waypoints::Course, v2x::spatem::Layout, v2x::Station) {
+    let course = waypoints::builtin::campus_lot();
+    let layout = v2x::spatem::Layout::of(&course, 1);
+    let station = v2x::Station {
+        station_id: 1,
+        position: course.origin_deg,
+    };
+    (course, layout, station)
+}
+
+fn controller(layout: &v2x::spatem::Layout) -> rsu::Controller {
+    let names: Vec<&str> = layout.groups.iter().map(String::as_str).collect();
+    let plan = rsu::SignalPlan::fixed(&names, rsu::Mode::FourWay, 25.0, 5.0)
+        .unwrap_or_else(|e| unreachable!("the lesson's plan: {e}"));
+    rsu::Controller::new(plan, Duration::ZERO)
+}
+
+/// The capture's SPATEMs, decoded (MAPEMs skipped), each with the light
+/// the RSU showed when it made it.
+#[must_use]
+pub fn spatems() -> Vec<Frame> {
+    let (_, layout, _) = lot();
+    let mut light = controller(&layout);
+    let file = capture_file();
+    let Ok(frames) = v2x::pcap::frames(&file) else {
+        return Vec::new();
+    };
+    frames
+        .iter()
+        .filter_map(|f| match v2x::wire::open(f.payload).ok()?.message {
+            v2x::Message::Spatem(m) => {
+                let spat = light.snapshot(Duration::from_secs_f64(f.t_s - START_S));
+                let light = spat
+                    .groups
+                    .iter()
+                    .map(|g| {
+                        let left = g.time_left.map_or(f64::NAN, |d| d.as_secs_f64());
+                        (g.name.clone(), g.state.is_green(), left)
+                    })
+                    .collect();
+                Some(Frame { msg: *m, light })
+            }
+            v2x::Message::Mapem(_) => None,
+        })
+        .collect()
+}
