@@ -536,3 +536,60 @@ fn a_lot_launch_signs_by_default_with_a_pair_made_on_first_start() {
     assert_eq!(builtin("sim-crosswalk").keys_to_make, None);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_broadcast_and_the_cars_that_take_it_reach_their_nodes() {
+    let l = builtin("sim-v2x");
+    let procs = l.processes(&Programs::BinDir("/bin".into()), &SessionFiles::default());
+    let rsu = procs.iter().find(|p| p.name == "rsu").expect("an rsu");
+    assert!(
+        rsu.args
+            .windows(2)
+            .any(|w| w == ["--v2x", "239.20.20.20:5004"]),
+        "{:?}",
+        rsu.args
+    );
+    for car in procs.iter().filter(|p| p.name.starts_with("car")) {
+        assert!(
+            car.args
+                .windows(2)
+                .any(|w| w == ["--spat-source", "v2x:239.20.20.20:5004"]),
+            "{:?}",
+            car.args
+        );
+    }
+    // A car of the default scenario hears /spat.
+    let plain = builtin("sim-crosswalk")
+        .processes(&Programs::BinDir("/bin".into()), &SessionFiles::default());
+    assert!(plain
+        .iter()
+        .all(|p| !p.args.iter().any(|a| a == "--spat-source" || a == "--v2x")));
+}
+
+#[test]
+fn a_broadcast_field_that_is_wrong_is_named_at_load() {
+    let err = broken(
+        "light: { mode: crosswalk, green_s: 25, red_s: 25 }",
+        "light: { mode: crosswalk, green_s: 25, red_s: 25, v2x: \"10.0.0.1:5004\" }",
+    );
+    assert!(
+        err.contains("light.v2x") && err.contains("not a multicast group"),
+        "{err}"
+    );
+    let err = broken(
+        "driver: glide }\n  - { name: car2",
+        "driver: glide, spat_source: v2x }\n  - { name: car2",
+    );
+    assert!(
+        err.contains("car1: spat_source v2x, but light.v2x names no group"),
+        "{err}"
+    );
+    let err = broken(
+        "driver: glide }\n  - { name: car2",
+        "driver: glide, spat_source: radio }\n  - { name: car2",
+    );
+    assert!(
+        err.contains("car1: spat_source: \"radio\": expected ros or v2x:GROUP:PORT"),
+        "{err}"
+    );
+}
