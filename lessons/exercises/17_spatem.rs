@@ -153,5 +153,21 @@ mod tests {
         }
         let (name, _, _) = &f.light[0];
         assert_eq!(read_approach(&untimed, name), None, "a state with no timing holds: None");
+        // A leap second (36000) or an unknown end (36001) is no time.
+        for mark in [36_000, 36_001] {
+            let mut leap = f.msg.clone();
+            for m in &mut leap.spat.intersections.0[0].states.0 {
+                if let Some(t) = &mut m.state_time_speed.0[0].timing {
+                    t.min_end_time.0 = mark;
+                    if let Some(max) = &mut t.max_end_time {
+                        max.0 = mark;
+                    }
+                }
+            }
+            for (name, _, _) in &f.light {
+                let got = read_approach(&leap, name);
+                assert_eq!(got, None, "{name} ends at mark {mark}, which is not a time: expected None, got {got:?}");
+            }
+        }
     }
 }

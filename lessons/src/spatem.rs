@@ -87,7 +87,8 @@ pub fn spatems() -> Vec<Frame> {
         .iter()
         .filter_map(|f| match v2x::wire::open(f.payload).ok()?.message {
             v2x::Message::Spatem(m) => {
-                let spat = light.snapshot(Duration::from_secs_f64(f.t_s - START_S));
+                // The capture keeps microseconds (cut down): not before the start.
+                let spat = light.snapshot(Duration::from_secs_f64((f.t_s - START_S).max(0.0)));
                 let light = spat
                     .groups
                     .iter()

@@ -375,4 +375,47 @@ mod tests {
         let again = ob.control(lane, 10.4, 0.05).expect("localised");
         assert_ne!(again.command.advisory, Advisory::Stop);
     }
+
+    #[test]
+    fn a_spatem_is_kept_as_the_ros_spat_is() {
+        let layout = v2x::spatem::Layout::of(&waypoints::builtin::campus_lot(), 1);
+        let names: Vec<&str> = layout.groups.iter().map(String::as_str).collect();
+        let plan = rsu::SignalPlan::fixed(&names, rsu::Mode::FourWay, 25.0, 5.0).expect("plan");
+        let at = 1_797_604_927.25;
+        let spat = rsu::Controller::new(plan, std::time::Duration::ZERO)
+            .snapshot(std::time::Duration::from_secs(7));
+        let mut snapshot = spat.v2x();
+        let read = |s: &v2x::spatem::Snapshot| {
+            let m = v2x::spatem::from_snapshot(s, at, &layout).expect("spatem");
+            v2x::spatem::read(&m, at).expect("read")
+        };
+        // Arrived 0.2 s later: the light is aged from its stamp.
+        let heard = HeardSpat::from_spatem(&read(&snapshot), at + 0.2);
+        assert!((heard.stamp_s - at).abs() < 1e-3);
+        assert!(!heard.plan_pending);
+        assert_eq!(heard.phase_count, spat.seq % 128);
+        for g in &spat.groups {
+            let (_, s) = heard
+                .groups
+                .iter()
+                .find(|(n, _)| *n == g.name)
+                .expect("the group");
+            assert_eq!(s.state, g.state);
+            let left = g.time_left.expect("timed").as_secs_f64();
+            assert!((s.time_left_s.expect("timed") - left).abs() <= 0.1 + 1e-9);
+            assert!((s.cycle_s.expect("a cycle") - 60.0).abs() < 0.11);
+        }
+        // An edit waiting for the boundary: the standard's fixed-time bit
+        // is cleared, and the car must not predict past it.
+        snapshot.plan_pending = true;
+        assert!(HeardSpat::from_spatem(&read(&snapshot), at).plan_pending);
+        // Manual control holds: nothing pending, nothing timed.
+        snapshot.manual = true;
+        assert!(!HeardSpat::from_spatem(&read(&snapshot), at).plan_pending);
+        // Stamped after its arrival (another clock): taken at its arrival.
+        assert_eq!(
+            HeardSpat::from_spatem(&read(&snapshot), at - 1.0).stamp_s,
+            at - 1.0
+        );
+    }
 }
