@@ -572,12 +572,38 @@ fn checked_plan(a: &Args) -> Result<SignalPlan> {
     Ok(plan)
 }
 
+/// Where each SPaT goes: `/spat` (signed when the RSU signs) and the
+/// standard's broadcast when `--v2x` asks for it.
+struct SpatOut {
+    ros: rosrust::Publisher<SpatMsg>,
+    signer: Option<crate::auth::Signer>,
+    v2x: Option<crate::broadcast::Broadcast>,
+    /// ROS time of the controller's start.
+    epoch: rosrust::Time,
+}
+
+impl SpatOut {
+    fn send(&mut self, spat: &crate::Spat, now: Duration) {
+        let mut msg = spat_msg(spat, "intersection", self.epoch);
+        if let Some(s) = &mut self.signer {
+            sign(&mut msg, s);
+        }
+        if self.ros.send(msg).is_err() {
+            tracing::warn!("could not publish /spat");
+        }
+        if let Some(b) = &mut self.v2x {
+            let at_s = self.epoch.seconds() + spat.timestamp.as_secs_f64();
+            b.tick(spat, at_s, now, self.signer.as_mut());
+        }
+    }
+}
+
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
     if let Some(Command::Keygen { dir }) = &a.command {
         return keygen(dir);
     }
-    let mut signer = signer(a)?;
+    let signer = signer(a)?;
     let plan = checked_plan(a)?;
     let transports = Boards::transports(a)?;
     let operators = ros_glue::access::Operators::with(&a.operators).context("--operator")?;
@@ -592,7 +618,7 @@ pub fn run(a: &Args) -> Result<()> {
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
     let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
-    let mut v2x = a
+    let v2x = a
         .v2x
         .map(|g| {
             crate::broadcast::Broadcast::start(&a.course, g, a.v2x_interface, a.v2x_station_id)
@@ -601,7 +627,6 @@ pub fn run(a: &Args) -> Result<()> {
     let Some(node) = start_light(a, plan)? else {
         return ros_glue::node::check_not_displaced();
     };
-    let epoch = node.epoch;
     let cfg = node.light.latest().clone();
     let state = Arc::new(Mutex::new(node));
     let mut boards = Boards::start(transports, &groups)?;
@@ -616,6 +641,12 @@ pub fn run(a: &Args) -> Result<()> {
         spat = signer.as_ref().map_or("unsigned", |_| "signed"),
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
+    let mut out = SpatOut {
+        ros: spat_pub,
+        signer,
+        v2x,
+        epoch: lock(&state)?.epoch,
+    };
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
@@ -625,17 +656,7 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        let mut msg = spat_msg(&spat, "intersection", epoch);
-        if let Some(s) = &mut signer {
-            sign(&mut msg, s);
-        }
-        if spat_pub.send(msg).is_err() {
-            tracing::warn!("could not publish /spat");
-        }
-        if let Some(b) = &mut v2x {
-            let at_s = epoch.seconds() + spat.timestamp.as_secs_f64();
-            b.tick(&spat, at_s, now, signer.as_mut());
-        }
+        out.send(&spat, now);
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);
