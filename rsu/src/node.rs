@@ -583,6 +583,27 @@ struct SpatOut {
 }
 
 impl SpatOut {
+    /// The ways out the arguments ask for (`--v2x` starts the broadcast).
+    fn new(
+        a: &Args,
+        ros: rosrust::Publisher<SpatMsg>,
+        signer: Option<crate::auth::Signer>,
+        epoch: rosrust::Time,
+    ) -> Result<Self> {
+        let v2x = a
+            .v2x
+            .map(|g| {
+                crate::broadcast::Broadcast::start(&a.course, g, a.v2x_interface, a.v2x_station_id)
+            })
+            .transpose()?;
+        Ok(Self {
+            ros,
+            signer,
+            v2x,
+            epoch,
+        })
+    }
+
     fn send(&mut self, spat: &crate::Spat, now: Duration) {
         let mut msg = spat_msg(spat, "intersection", self.epoch);
         if let Some(s) = &mut self.signer {
@@ -618,12 +639,6 @@ pub fn run(a: &Args) -> Result<()> {
     // the last SPaT when it connects, however late that is.
     let spat_pub = publish_latched::<SpatMsg>("/spat", 10)?;
     let status_pub = publish_latched::<RsuStatus>("~status", 2)?;
-    let v2x = a
-        .v2x
-        .map(|g| {
-            crate::broadcast::Broadcast::start(&a.course, g, a.v2x_interface, a.v2x_station_id)
-        })
-        .transpose()?;
     let Some(node) = start_light(a, plan)? else {
         return ros_glue::node::check_not_displaced();
     };
@@ -641,12 +656,7 @@ pub fn run(a: &Args) -> Result<()> {
         spat = signer.as_ref().map_or("unsigned", |_| "signed"),
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
-    let mut out = SpatOut {
-        ros: spat_pub,
-        signer,
-        v2x,
-        epoch: lock(&state)?.epoch,
-    };
+    let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
