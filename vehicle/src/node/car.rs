@@ -203,13 +203,13 @@ fn listen_to_broadcast(
     interface: Option<std::net::Ipv4Addr>,
     gate: &Arc<Mutex<Gate>>,
     onboard: &Arc<Mutex<Onboard>>,
-) -> Result<std::thread::JoinHandle<()>> {
+) -> Result<()> {
     let interface = interface.unwrap_or_else(v2x::net::default_interface);
     let rx = v2x::net::Receiver::join(group, interface)
         .map_err(|e| anyhow!("--spat-source v2x:{group}: joining on {interface}: {e}"))?;
     tracing::info!(%group, %interface, "hearing the SPATEM broadcast");
     let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
-    Ok(std::thread::spawn(move || {
+    std::thread::spawn(move || {
         let mut buf = vec![0u8; v2x::wire::MAX_DATAGRAM + 1];
         let mut unreadable = 0u64;
         while rosrust::is_ok() {
@@ -233,7 +233,8 @@ fn listen_to_broadcast(
                 }
             }
         }
-    }))
+    });
+    Ok(())
 }
 
 /// The SPATEM in a GeoNetworking packet, read at `now_s`; `None` for a
@@ -270,6 +271,33 @@ fn hear(
         return Ok(None);
     };
     Ok((verified || admit(reading.stamp_s)).then_some(reading))
+}
+
+/// How the car hears the light, as `--spat-source` says: the `/spat`
+/// subscription, or the broadcast's thread.
+enum Hearing {
+    Ros(ros_glue::node::Watched),
+    /// On its own thread until ROS shuts down.
+    V2x,
+}
+
+impl Hearing {
+    fn start(a: &Args, gate: &Arc<Mutex<Gate>>, onboard: &Arc<Mutex<Onboard>>) -> Result<Self> {
+        Ok(match a.spat_source {
+            SpatSource::Ros => Self::Ros(listen_to_spat(gate, onboard)?),
+            SpatSource::V2x(group) => {
+                listen_to_broadcast(group, a.v2x_interface, gate, onboard)?;
+                Self::V2x
+            }
+        })
+    }
+
+    /// A quiet `/spat` is subscribed again; the broadcast needs nothing.
+    fn check(&mut self) {
+        if let Self::Ros(w) = self {
+            w.check();
+        }
+    }
 }
 
 /// The status fields that come from one control step.
@@ -385,19 +413,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         course.speed_limit_mps,
     )));
     let _odom = listen_to_odometry(&a.name, &onboard, &route, lane_index)?;
-    let mut spat = match a.spat_source {
-        SpatSource::Ros => Some(listen_to_spat(&gate, &onboard)?),
-        SpatSource::V2x(_) => None,
-    };
-    let _broadcast = match a.spat_source {
-        SpatSource::V2x(group) => Some(listen_to_broadcast(
-            group,
-            a.v2x_interface,
-            &gate,
-            &onboard,
-        )?),
-        SpatSource::Ros => None,
-    };
+    let mut spat = Hearing::start(a, &gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
     let cmd_pub = publish::<geometry_msgs::Twist>(&cmd_topic, 2)?;
@@ -407,9 +423,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     let dt = 1.0 / a.rate_hz;
     let mut say = Narrator::default();
     while rosrust::is_ok() {
-        if let Some(s) = &mut spat {
-            s.check();
-        }
+        spat.check();
         let now = rosrust::now();
         let (control, odometry_age_s) = {
             let mut ob = onboard
