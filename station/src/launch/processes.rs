@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use super::keys::KeyPair;
-use super::{DriverChoice, Launch, MasterMode, Sim};
+use super::{DriverChoice, Launch, MasterMode, Sim, VehicleEntry};
 use crate::supervisor::{Restart, Spec};
 
 impl Launch {
@@ -93,6 +93,32 @@ impl Launch {
         rsu
     }
 
+    /// A car's node's arguments.
+    fn vehicle_args(&self, v: &VehicleEntry, keys: Option<&KeyPair>) -> Vec<String> {
+        let mut args = vec![
+            "--name".into(),
+            v.name.clone(),
+            "--lane".into(),
+            v.lane.clone(),
+            "--course".into(),
+            self.course_arg.clone(),
+        ];
+        if let DriverChoice::Kind(k) = v.driver {
+            args.extend(["--driver".into(), k.to_string()]);
+        }
+        if self.sim_time() {
+            args.push("--sim-time".into());
+        }
+        if let Some((_, public)) = keys {
+            args.extend(["--spat-pubkey".into(), public.display().to_string()]);
+        }
+        // Checked at load.
+        if let Ok(Some(source)) = v.spat_source(&self.file.light) {
+            args.extend(["--spat-source".into(), source]);
+        }
+        args
+    }
+
     /// The processes, in start order (the one that may host the master
     /// first), writing the session's files to `files`.
     #[must_use]
@@ -116,7 +142,6 @@ impl Launch {
                 remote: None,
             }
         };
-        let sim_time = self.sim_time();
         let mut out = Vec::new();
         if let Some(sim) = &f.sim {
             // The sim's run ends the session: it is not restarted when done.
@@ -128,27 +153,7 @@ impl Launch {
         let rsu = self.rsu_args(files, keys.as_ref());
         out.push(spec("rsu", Node::Rsu, rsu));
         for v in f.vehicles.iter().filter(|v| v.start) {
-            let mut args = vec![
-                "--name".into(),
-                v.name.clone(),
-                "--lane".into(),
-                v.lane.clone(),
-                "--course".into(),
-                self.course_arg.clone(),
-            ];
-            if let DriverChoice::Kind(k) = v.driver {
-                args.extend(["--driver".into(), k.to_string()]);
-            }
-            if sim_time {
-                args.push("--sim-time".into());
-            }
-            if let Some((_, public)) = &keys {
-                args.extend(["--spat-pubkey".into(), public.display().to_string()]);
-            }
-            // Checked at load.
-            if let Ok(Some(source)) = v.spat_source(&f.light) {
-                args.extend(["--spat-source".into(), source]);
-            }
+            let args = self.vehicle_args(v, keys.as_ref());
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
             if let DriverChoice::Lesson(n) = v.driver {
                 // The student's binary is the car's node.
