@@ -30,6 +30,10 @@ pub struct Arterials {
     /// The course's speed limit, m/s (50 km/h).
     pub speed_limit_mps: f64,
     pub driver: DriverKind,
+    /// Open lanes ("corridors"): each a straight road from its first
+    /// waypoint to its last, its cars packed at its start, every car's run
+    /// to the end (ours only: the SUMO files are of the loops).
+    pub open: bool,
 }
 
 impl Default for Arterials {
@@ -45,9 +49,13 @@ impl Default for Arterials {
             red_s: 25.0,
             speed_limit_mps: 13.89,
             driver: DriverKind::NonAdaptive,
+            open: false,
         }
     }
 }
+
+/// Gap between neighbouring cars' fronts at the start of a corridor, m.
+const CORRIDOR_START_GAP_M: f64 = 20.0;
 
 /// Waypoint spacing of the loops, m (as recorded in the lot).
 const SPACING_M: f64 = 3.0;
@@ -62,6 +70,22 @@ const ORIGIN: LatLon = LatLon {
 };
 
 impl Arterials {
+    /// Open corridors: `lanes` straight 6 km lanes, five lights each
+    /// (25/25 s), `cars` per lane packed at the start, at most 11.1 m/s
+    /// (40 km/h), every car to the end of its lane.
+    #[must_use]
+    pub fn corridors(lanes: usize, cars: usize, driver: DriverKind) -> Self {
+        Self {
+            loops: lanes,
+            lights_per_loop: 5,
+            cars_per_loop: cars,
+            speed_limit_mps: 11.1,
+            driver,
+            open: true,
+            ..Self::default()
+        }
+    }
+
     fn radius_m(&self) -> f64 {
         self.length_m / std::f64::consts::TAU
     }
@@ -72,16 +96,23 @@ impl Arterials {
         Enu::new(x, 0.0)
     }
 
-    /// The point `s_m` along loop `k` (counter-clockwise from the east).
+    /// The point `s_m` along loop `k` (counter-clockwise from the east),
+    /// or along corridor `k` (northwards).
     fn at(&self, k: usize, s_m: f64) -> Enu {
+        let c = self.centre(k);
+        if self.open {
+            return Enu::new(c.east_m, c.north_m - self.length_m / 2.0 + s_m);
+        }
         let r = self.radius_m();
         let a = s_m / r;
-        let c = self.centre(k);
         Enu::new(c.east_m + r * a.cos(), c.north_m + r * a.sin())
     }
 
+    /// Where light `j` is along a lane, m: evenly round a loop from its
+    /// start; a corridor's in the middle of each of its stretches.
     fn light_s(&self, j: usize) -> f64 {
-        self.length_m * j as f64 / self.lights_per_loop as f64
+        let j = if self.open { j as f64 + 0.5 } else { j as f64 };
+        self.length_m * j / self.lights_per_loop as f64
     }
 
     /// Our course: one closed lane per loop, its lights as intersections of
@@ -90,11 +121,13 @@ impl Arterials {
     pub fn course(&self) -> Course {
         let frame = LocalFrame::new(ORIGIN);
         let n = (self.length_m / SPACING_M).round().max(3.0) as usize;
+        // A corridor's last waypoint is at its far end.
+        let points = if self.open { n + 1 } else { n };
         let lanes = (0..self.loops)
             .map(|k| Lane {
                 name: format!("loop{k}"),
-                closed: true,
-                points_deg: (0..n)
+                closed: !self.open,
+                points_deg: (0..points)
                     .map(|i| frame.to_geo(self.at(k, self.length_m * i as f64 / n as f64)))
                     .collect(),
             })
@@ -134,8 +167,14 @@ impl Arterials {
     }
 
     /// Where the cars of a loop start, m along it: evenly spread, clear of
-    /// the lights' zones.
+    /// the lights' zones (a corridor's: packed at its start).
     fn starts(&self) -> Vec<f64> {
+        if self.open {
+            // Packed from the start, the first car farthest along.
+            return (0..self.cars_per_loop)
+                .map(|i| (self.cars_per_loop - 1 - i) as f64 * CORRIDOR_START_GAP_M)
+                .collect();
+        }
         let gap = self.length_m / self.cars_per_loop.max(1) as f64;
         (0..self.cars_per_loop)
             .map(|i| (i as f64 * gap + gap / 2.0) % self.length_m)
@@ -143,7 +182,7 @@ impl Arterials {
     }
 
     /// The cars: `cars_per_loop` on each loop, at rest, driving on for
-    /// ever.
+    /// ever (on a corridor, to its end).
     #[must_use]
     pub fn vehicles(&self) -> Vec<VehicleSpec> {
         (0..self.loops)
@@ -371,5 +410,109 @@ mod tests {
             "{first}"
         );
         assert!(routes.contains(r#"carFollowModel="IDM""#));
+    }
+
+    /// Run `a`'s world to its end (or `t_max_s`): (every car done,
+    /// collisions, red-light entries, the farthest any car got past the
+    /// end of its lane, m).
+    fn run_to_end(a: &Arterials, t_max_s: f64) -> (bool, u32, u32, f64) {
+        let mut w = a.world(std::time::Duration::from_millis(100)).expect("world");
+        while !w.done() && w.t_s() < t_max_s {
+            w.step();
+        }
+        let route = w.route().clone();
+        let past = w
+            .vehicles
+            .iter()
+            .map(|v| {
+                let lane = &route.lanes()[v.lane_index()];
+                let end = lane.line.pose_at(lane.length_m()).0;
+                let dir = lane.line.pose_at(lane.length_m() - 1.0).0;
+                // Along the lane's last metre, how far beyond its end.
+                let (ux, uy) = (end.east_m - dir.east_m, end.north_m - dir.north_m);
+                (v.pose.x_m - end.east_m) * ux + (v.pose.y_m - end.north_m) * uy
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        let red = w.vehicles.iter().map(|v| v.red_light_violations()).sum();
+        let done = w.vehicles.iter().all(|v| v.end_fair_s().is_some());
+        (done && w.done(), w.collisions(), red, past)
+    }
+
+    #[test]
+    fn on_open_corridors_every_car_finishes_at_the_end_and_none_collides() {
+        for driver in [DriverKind::NonAdaptive, DriverKind::Glide] {
+            let a = Arterials {
+                length_m: 1500.0,
+                lights_per_loop: 3,
+                ..Arterials::corridors(2, 30, driver)
+            };
+            let c = a.course();
+            assert!(waypoints::validate::validate(&c).is_empty());
+            let (done, collisions, red, past) = run_to_end(&a, 1500.0);
+            assert!(done, "{driver}: every car reaches the end of its lane");
+            assert_eq!(collisions, 0, "{driver}");
+            assert_eq!(red, 0, "{driver}");
+            assert!(past <= 1e-6, "{driver}: never past the last waypoint: {past} m");
+        }
+    }
+
+    #[test]
+    fn full_corridors_of_a_hundred_cars_at_11_m_s_end_without_collision() {
+        // The issue's corridors: 6 km, five lights, 100 cars per lane.
+        for driver in [DriverKind::NonAdaptive, DriverKind::Glide] {
+            let a = Arterials::corridors(2, 100, driver);
+            let (done, collisions, red, past) = run_to_end(&a, 3000.0);
+            assert!(done, "{driver}: every car finishes");
+            assert_eq!((collisions, red), (0, 0), "{driver}");
+            assert!(past <= 1e-6, "{driver}: {past} m past the end");
+        }
+    }
+
+    #[test]
+    fn a_course_of_a_loop_and_an_open_lane_runs_both_to_their_ends() {
+        let a = Arterials {
+            loops: 2,
+            length_m: 1200.0,
+            lights_per_loop: 3,
+            cars_per_loop: 10,
+            ..Arterials::default()
+        };
+        let mut course = a.course();
+        // The second loop cut open a few waypoints short of its start.
+        let lane = &mut course.lanes[1];
+        lane.closed = false;
+        let n = lane.points_deg.len();
+        lane.points_deg.truncate(n - 5);
+        let plan = a.plan().expect("plan");
+        let mut specs = a.vehicles();
+        for s in &mut specs {
+            s.laps = 1.0;
+        }
+        let cfg = SimConfig {
+            record: false,
+            t_max_s: 2000.0,
+            max_speed_mps: Some(a.speed_limit_mps),
+            ..SimConfig::default()
+        };
+        let mut w = World::new(&course, plan, &specs, cfg).expect("world");
+        w.run();
+        assert!(w.done(), "every car's run ended by {} s", w.t_s());
+        assert_eq!(w.collisions(), 0);
+        let route = w.route().clone();
+        for v in &w.vehicles {
+            let d = v.distance_m(&route);
+            let lane = &route.lanes()[v.lane_index()];
+            if lane.line.closed() {
+                assert!(d >= lane.length_m(), "{}: a lap, {d} m", v.spec.name);
+            } else {
+                let start = v.spec.start_m;
+                assert!(
+                    (d - (lane.length_m() - start)).abs() < 1e-6,
+                    "{}: from {start} m to the end of {} m: {d} m",
+                    v.spec.name,
+                    lane.length_m()
+                );
+            }
+        }
     }
 }

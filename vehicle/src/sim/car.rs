@@ -315,7 +315,8 @@ impl Vehicle {
 
     /// One step of motion under acceleration `a`: speed, steering by pure
     /// pursuit, pose, its place on `lane`, and since when it has been
-    /// moving. Returns the odometer before.
+    /// moving; on an open lane, never past its last waypoint. Returns the
+    /// odometer before.
     pub(super) fn drive(
         &mut self,
         lane: &LaneRoute,
@@ -335,10 +336,21 @@ impl Vehicle {
             v,
             k_max,
         );
+        let step = v * dt;
+        if !lane.line.closed() && self.tracker.progress_m() + step >= lane.length_m() {
+            // It reaches the open lane's last waypoint in this step: it
+            // stops being driven there (the judge ends its run, the world
+            // lets it go), never past it.
+            let end = lane.length_m();
+            let (p, dir) = lane.line.pose_at(end);
+            self.pose = Pose::new(p, dir);
+            self.tracker = Tracker::at(lane, end);
+            self.moving_since_s.get_or_insert(t + dt);
+            return before;
+        }
         self.pose.step(v, kappa, dt);
         // It went v·dt at most: the segments it can have reached, and one
         // more (the window keeps the nearest of them).
-        let step = v * dt;
         let ahead = if step <= 0.0 {
             1
         } else if step <= lane.line.shortest_segment_m() {

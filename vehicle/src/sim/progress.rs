@@ -14,8 +14,12 @@ pub struct Progress {
     start_odometer_m: f64,
     /// The next stop ahead (stop index, distance m) at the end of the last step.
     to_stop: Option<(usize, f64)>,
-    /// Laps to drive (0: never done).
+    /// Laps to drive on a loop (0: never done); an open lane's run is to
+    /// its end, whatever the count.
     laps: f64,
+    /// The lane is open: the run ends at its last waypoint, where the car
+    /// leaves the world.
+    open: bool,
     /// When it finished its laps, s (the paper's end of run: at the stop
     /// line, before any wait there).
     pub finished_at_s: Option<f64>,
@@ -34,6 +38,9 @@ pub struct Progress {
 /// rule's horizon, which takes in every car of a platoon queued at it.
 pub const FAIR_END_REACH_M: f64 = 60.0;
 
+/// A car this close to an open lane's last waypoint has reached it, m.
+pub const END_REACHED_M: f64 = 1e-6;
+
 /// What one step did, as [`Progress::judge`] saw it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Judged {
@@ -51,6 +58,7 @@ impl Progress {
             start_odometer_m: tracker.odometer_m(lane),
             to_stop: lane.next_stop_index(tracker.progress_m()),
             laps,
+            open: !lane.line.closed(),
             finished_at_s: None,
             clear_odometer_m: None,
             cleared_at_s: None,
@@ -76,10 +84,23 @@ impl Progress {
         self.finished_at_s.is_some()
     }
 
-    /// Its run is over: laps driven and the crossing after them cleared.
+    /// Its run is over: laps driven and the crossing after them cleared
+    /// (on an open lane: its end reached).
     #[must_use]
     pub fn done(&self) -> bool {
         self.cleared_at_s.is_some()
+    }
+
+    /// Its run has an end: laps to drive, or an open lane's end.
+    #[must_use]
+    pub fn has_end(&self) -> bool {
+        self.open || self.laps > 0.0
+    }
+
+    /// On an open lane, a car whose front is at `s_m` has reached its end.
+    #[must_use]
+    pub fn at_lane_end(lane: &LaneRoute, s_m: f64) -> bool {
+        !lane.line.closed() && s_m >= lane.length_m() - END_REACHED_M
     }
 
     /// Judge a step that moved the car from odometer `before_m` to where
@@ -122,14 +143,21 @@ impl Progress {
                 }
             }
         };
-        if self.finished_at_s.is_none()
-            && self.laps > 0.0
-            && after - self.start_odometer_m >= self.laps * lane.length_m()
-        {
+        let laps_driven = if self.open {
+            // Laps on an open lane mean "to the end".
+            Self::at_lane_end(lane, tracker.progress_m())
+        } else {
+            self.laps > 0.0 && after - self.start_odometer_m >= self.laps * lane.length_m()
+        };
+        if self.finished_at_s.is_none() && laps_driven {
             self.finished_at_s = Some(t_end_s);
             out.finished = true;
-            self.clear_odometer_m =
-                Self::zone_end(lane, tracker.progress_m(), length_m).map(|d| after + d);
+            // At an open lane's end the car leaves the world: nothing to clear.
+            self.clear_odometer_m = if self.open {
+                None
+            } else {
+                Self::zone_end(lane, tracker.progress_m(), length_m).map(|d| after + d)
+            };
         }
         if self.finished_at_s.is_some() && self.cleared_at_s.is_none() {
             let cleared = self.clear_odometer_m.is_none_or(|end| after >= end);
@@ -142,7 +170,7 @@ impl Progress {
 
     /// The odometer at which the run of a car on `lane`, `length_m` long,
     /// tracked by `tracker` at its start, ends: its laps and the crossing
-    /// after them (`None` without laps).
+    /// after them (`None` without laps); on an open lane, its end.
     #[must_use]
     pub fn end_odometer_m(
         &self,
@@ -150,6 +178,9 @@ impl Progress {
         tracker: &Tracker,
         length_m: f64,
     ) -> Option<f64> {
+        if self.open {
+            return Some(self.start_odometer_m + lane.length_m() - tracker.progress_m());
+        }
         if self.laps <= 0.0 {
             return None;
         }
@@ -307,5 +338,36 @@ mod tests {
         drive(&lane, &mut tr, &mut p, (0.5, 600), 0.0, &|_| true);
         assert!(!p.finished() && !p.done());
         assert_eq!(p.red_light_violations, 0);
+    }
+
+    #[test]
+    fn on_an_open_lane_the_run_is_to_its_end_whatever_the_laps() {
+        // A straight 150 m lane, one light half way.
+        let course = crate::arterial::Arterials {
+            length_m: 150.0,
+            lights_per_loop: 1,
+            ..crate::arterial::Arterials::corridors(1, 1, crate::driver::DriverKind::Glide)
+        }
+        .course();
+        let route = Route::new(&course).expect("a corridor");
+        let lane = &route.lanes()[0];
+        let len = lane.length_m();
+        for laps in [0.0, 1.0, 3.0] {
+            let mut tr = Tracker::at(lane, 10.0);
+            let mut p = Progress::new(lane, &tr, laps);
+            assert!(p.has_end(), "laps {laps}");
+            let end = p.end_odometer_m(lane, &tr, CAR_M).expect("the lane's end");
+            assert!((end - len).abs() < 1e-6, "to the end: {end} of {len}");
+            let steps = drive(lane, &mut tr, &mut p, (0.5, 400), 0.0, &|_| true);
+            let at: Vec<f64> = steps
+                .iter()
+                .filter(|(_, j)| j.finished)
+                .map(|(t, _)| *t)
+                .collect();
+            assert_eq!(at.len(), 1, "laps {laps}: finished once, at the end");
+            assert_eq!(p.cleared_at_s, Some(at[0]), "it leaves the world there");
+            let want = ((len - 10.0) / 0.5).ceil() * 0.1;
+            assert!((at[0] - want).abs() < 0.1 + 1e-9, "{} vs {want}", at[0]);
+        }
     }
 }

@@ -231,12 +231,13 @@ impl World {
         self.vehicles.get(i).is_some_and(|v| v.zone.is_some())
     }
 
-    /// Whether every vehicle with a lap count has ended its run.
+    /// Whether every vehicle whose run has an end (a lap count, or an open
+    /// lane) has ended it.
     #[must_use]
     pub fn done(&self) -> bool {
         self.vehicles
             .iter()
-            .all(|v| v.spec.laps <= 0.0 || v.progress.done())
+            .all(|v| !v.progress.has_end() || v.progress.done())
     }
 
     /// The car ahead of car `i` on its lane at the last step's start.
