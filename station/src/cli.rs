@@ -111,6 +111,17 @@ pub enum Command {
         runs: u32,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Course file (default: the built-in campus lot); loops, open
+        /// lanes or both.
+        #[arg(long)]
+        course: Option<PathBuf>,
+        /// The light's mode (default: the paper's three crosswalk configs
+        /// and the four-way plan, drawn at random).
+        #[arg(long, value_enum)]
+        mode: Option<SweepMode>,
+        /// Cars queued on every lane.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=200))]
+        cars_per_lane: u32,
         #[command(subcommand)]
         tool: Option<FaultTool>,
     },
@@ -496,6 +507,16 @@ pub enum RecordCmd {
         #[arg(long)]
         closed: bool,
     },
+}
+
+/// The light of `station faults --mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SweepMode {
+    /// All approaches change together (the paper's 40/10, 25/25, 10/40).
+    Crosswalk,
+    /// Approaches alternate with an all-red clearance (25 s green, 5 s
+    /// all-red).
+    FourWay,
 }
 
 #[derive(Debug, clap::Args)]

@@ -6,19 +6,55 @@ use std::path::PathBuf;
 
 use crate::cli::FaultTool;
 
-/// `station faults`: the sweep's table and the loss target's; false
-/// (exit 1) on any red-light crossing or collision.
-fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
+/// What `station faults` sweeps: runs per kind, the seed, the course, the
+/// light's mode and cars per lane.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub runs: u32,
+    pub seed: u64,
+    pub course: Option<PathBuf>,
+    pub mode: Option<crate::cli::SweepMode>,
+    pub cars_per_lane: u32,
+}
+
+/// `station faults`: the sweep's table and, on the built-in lot with one
+/// car per lane, the loss target's; false (exit 1) on any red-light
+/// crossing or collision.
+fn faults(sw: &Sweep) -> anyhow::Result<bool> {
+    use crate::cli::SweepMode;
     use vehicle::faults;
-    let course = waypoints::builtin::campus_lot();
+    let course = match &sw.course {
+        Some(p) => crate::course_cmd::load(p)?.1,
+        None => waypoints::builtin::campus_lot(),
+    };
+    let opts = faults::SweepOptions {
+        mode: sw.mode.map(|m| match m {
+            SweepMode::Crosswalk => rsu::Mode::Crosswalk,
+            SweepMode::FourWay => rsu::Mode::FourWay,
+        }),
+        cars_per_lane: sw.cars_per_lane as usize,
+    };
     let started = std::time::Instant::now();
-    let rows = faults::sweep(&course, runs, seed)?;
-    crate::emit(&faults::table(&rows));
-    let loss = faults::loss_target(&course, 0.3, 10)?;
+    let rows = faults::sweep_with(&course, sw.runs, sw.seed, opts)?;
     crate::emit(&format!(
-        "\n{}({} runs and their clean twins in {:.1} s)\n",
-        faults::loss_table(0.3, &loss),
-        runs as usize * rows.len(),
+        "course {:?}, {} car(s) per lane, {}\n{}",
+        course.name,
+        opts.cars_per_lane,
+        sw.mode
+            .map_or("crosswalk and four-way at random", |m| match m {
+                SweepMode::Crosswalk => "crosswalk",
+                SweepMode::FourWay => "four-way",
+            }),
+        faults::table(&rows)
+    ));
+    if sw.course.is_none() && sw.mode.is_none() && sw.cars_per_lane == 1 {
+        // The loss target is the paper's: its lot, its one car per lane.
+        let loss = faults::loss_target(&course, 0.3, 10)?;
+        crate::emit(&format!("\n{}", faults::loss_table(0.3, &loss)));
+    }
+    crate::emit(&format!(
+        "({} runs and their clean twins in {:.1} s)\n",
+        sw.runs as usize * rows.len(),
         started.elapsed().as_secs_f64()
     ));
     let unsafe_runs = faults::unsafe_runs(&rows);
@@ -32,7 +68,7 @@ fn faults(runs: u32, seed: u64) -> anyhow::Result<bool> {
 ///
 /// # Errors
 /// The sweep's, the proxy's, or a session's.
-pub fn from_cli(runs: u32, seed: u64, tool: Option<FaultTool>) -> anyhow::Result<bool> {
+pub fn from_cli(sweep: Sweep, tool: Option<FaultTool>) -> anyhow::Result<bool> {
     match tool {
         Some(FaultTool::Proxy {
             listen,
@@ -54,8 +90,15 @@ pub fn from_cli(runs: u32, seed: u64, tool: Option<FaultTool>) -> anyhow::Result
             cars,
             bin_dir,
             log,
-        }) => restart_sweep(&scenarios, restarts, cars, bin_dir, seed, log.as_deref()),
-        None => faults(runs, seed),
+        }) => restart_sweep(
+            &scenarios,
+            restarts,
+            cars,
+            bin_dir,
+            sweep.seed,
+            log.as_deref(),
+        ),
+        None => faults(&sweep),
     }
 }
 

@@ -156,7 +156,7 @@ pub enum ExperimentError {
     },
     #[error("the course has no intersection: nothing to start the cars at")]
     NoIntersection,
-    #[error("--cars-per-lane {cars}: a platoon of {cars} ({slot_m:.2} m a car) does not fit on lane {lane:?} ({length_m:.1} m); at most {max}")]
+    #[error("--cars-per-lane {cars}: a platoon of {cars} ({slot_m:.2} m a car) does not fit on lane {lane:?} ({length_m:.1} m of room: the loop, or an open lane before its first stop line); at most {max}")]
     PlatoonTooLong {
         cars: usize,
         lane: String,
@@ -251,14 +251,23 @@ pub fn run_traffic(
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
     let n = traffic.cars_per_lane.max(1);
     let slot_m = cfg.limits.length_m + PLATOON_GAP_M;
-    for lane in route.lanes().iter().filter(|l| !l.stops().is_empty()) {
-        // Room for the platoon, and the standstill gap behind its last car.
-        let max = (lane.length_m() / slot_m).floor() as usize;
+    for lane in route.lanes().iter() {
+        let Some(stop) = lane.stops().first() else {
+            continue;
+        };
+        // Room for the platoon, and the standstill gap behind its last car;
+        // on an open lane, between its start and its first stop line.
+        let room = if lane.line.closed() {
+            lane.length_m()
+        } else {
+            stop.stop_m - 2.0 * STOP_MARGIN_M + slot_m
+        };
+        let max = (room / slot_m).floor() as usize;
         if n > max {
             return Err(ExperimentError::PlatoonTooLong {
                 cars: n,
                 lane: lane.name.clone(),
-                length_m: lane.length_m(),
+                length_m: room,
                 slot_m,
                 max,
             });

@@ -134,9 +134,24 @@ pub fn run_one(
     driver: DriverKind,
     cfg: SimConfig,
 ) -> Result<RunFigures, SimError> {
+    run_platoons(course, plan, driver, cfg, 1)
+}
+
+/// As [`run_one`], with `n` cars queued on every lane
+/// ([`crate::experiment::platoons`]). Collisions are the judge's own
+/// (running cars closer than a car length, whatever their lanes, and cars
+/// of conflicting approaches in a zone together); a car whose run has
+/// ended has left the world and collides with nothing.
+pub fn run_platoons(
+    course: &Course,
+    plan: SignalPlan,
+    driver: DriverKind,
+    cfg: SimConfig,
+    n: usize,
+) -> Result<RunFigures, SimError> {
     let route = waypoints::Route::new(course)
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
-    let specs = crate::experiment::one_per_lane(&route, driver);
+    let specs = crate::experiment::platoons(&route, driver, n, cfg.limits.length_m);
     let conflicting = plan.mode() == Mode::FourWay;
     let mut world = World::new(course, plan, &specs, cfg)?;
     let length_m = world.config().limits.length_m;
@@ -145,13 +160,20 @@ pub fn run_one(
         world.step();
         let vs = &world.vehicles;
         for i in 0..vs.len() {
+            if vs[i].progress.done() {
+                continue;
+            }
             for j in (i + 1)..vs.len() {
                 let (a, b) = (&vs[i], &vs[j]);
+                if b.progress.done() {
+                    continue;
+                }
                 let close = (a.pose.x_m - b.pose.x_m).hypot(a.pose.y_m - b.pose.y_m) < length_m;
                 let both_in_zone = conflicting
                     && a.spec.lane != b.spec.lane
-                    && world.in_zone(i)
-                    && world.in_zone(j);
+                    && world
+                        .zone_intersection(i)
+                        .is_some_and(|x| world.zone_intersection(j) == Some(x));
                 if close || both_in_zone {
                     collisions += 1;
                 }
@@ -202,29 +224,103 @@ pub const FOUR_WAY: LightConfig = LightConfig {
     red_s: 5.0,
 };
 
-/// A random light: one of the paper's three crosswalk configs, or a
-/// four-way plan, at a random point of its cycle.
-fn random_light(rng: &mut Xoshiro256PlusPlus, course: &Course) -> (SignalPlan, f64) {
+/// What a sweep runs beyond its faults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SweepOptions {
+    /// The light's mode: `None`, one of the paper's three crosswalk
+    /// configs or the four-way plan at random; crosswalk, one of the
+    /// three; four-way, [`FOUR_WAY`].
+    pub mode: Option<Mode>,
+    /// Cars queued on every lane (1: the experiment's one car).
+    pub cars_per_lane: usize,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self {
+            mode: None,
+            cars_per_lane: 1,
+        }
+    }
+}
+
+/// A random light of `mode` (see [`SweepOptions::mode`]), at a random
+/// point of its cycle.
+fn random_light(
+    rng: &mut Xoshiro256PlusPlus,
+    course: &Course,
+    mode: Option<Mode>,
+) -> Result<(SignalPlan, f64), SimError> {
     let groups = course.signal_groups();
     let groups: Vec<&str> = groups.iter().map(String::as_str).collect();
-    let k = rng.random_range(0..=PAPER_CONFIGS.len());
+    let k = match mode {
+        None => rng.random_range(0..=PAPER_CONFIGS.len()),
+        Some(Mode::Crosswalk) => rng.random_range(0..PAPER_CONFIGS.len()),
+        Some(Mode::FourWay) => PAPER_CONFIGS.len(),
+        Some(other) => {
+            return Err(SimError::Bad {
+                field: "mode",
+                value: format!("{other:?}"),
+                why: "a sweep runs fixed-time plans: crosswalk or four-way",
+            })
+        }
+    };
     let (mode, LightConfig { green_s, red_s }) = match PAPER_CONFIGS.get(k) {
         Some(c) => (Mode::Crosswalk, *c),
         None => (Mode::FourWay, FOUR_WAY),
     };
-    let plan = SignalPlan::fixed(&groups, mode, green_s, red_s)
-        .unwrap_or_else(|_| unreachable!("the paper's plans are valid"));
+    let plan = SignalPlan::fixed(&groups, mode, green_s, red_s).map_err(|e| SimError::Bad {
+        field: "mode",
+        value: format!("{mode:?} on signal groups {groups:?} ({e})"),
+        why: "the light's mode cannot run on the course's signal groups",
+    })?;
     let cycle = plan
         .phases()
         .iter()
         .filter_map(|p| p.duration)
         .sum::<std::time::Duration>();
     let offset = rng.random::<f64>() * cycle.as_secs_f64();
-    (plan, offset)
+    Ok((plan, offset))
 }
 
 /// `runs` randomized runs of each fault kind, seeded.
 pub fn sweep(course: &Course, runs: u32, seed: u64) -> Result<Vec<Row>, SimError> {
+    sweep_with(course, runs, seed, SweepOptions::default())
+}
+
+/// How long a run of `cars_per_lane` cars on every lane of `course` takes
+/// (the faults are drawn within it), s: the longest route (two laps of a
+/// loop, or an open lane) at the speed limit, half a minute of waiting at
+/// each of its lights and two seconds for each car of the queue; at least
+/// the lot's 150 s.
+fn horizon_s(course: &Course, cars_per_lane: usize) -> Result<f64, SimError> {
+    let route = waypoints::Route::new(course)
+        .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
+    let v = course.speed_limit_mps.max(0.5);
+    let longest = route
+        .lanes()
+        .iter()
+        .map(|l| {
+            let laps = if l.line.closed() {
+                crate::experiment::LAPS
+            } else {
+                1.0
+            };
+            laps * (l.length_m() / v + 30.0 * l.stops().len() as f64)
+        })
+        .fold(0.0, f64::max);
+    Ok((longest + 2.0 * cars_per_lane as f64).max(150.0))
+}
+
+/// As [`sweep`], under `opts`: the light's mode and cars per lane.
+pub fn sweep_with(
+    course: &Course,
+    runs: u32,
+    seed: u64,
+    opts: SweepOptions,
+) -> Result<Vec<Row>, SimError> {
+    let n = opts.cars_per_lane.max(1);
+    let horizon = horizon_s(course, n)?;
     let mut rows = Vec::new();
     for (ki, kind) in FaultKind::ALL.into_iter().enumerate() {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ ((ki as u64 + 1) * 0x9E37_79B9));
@@ -242,19 +338,22 @@ pub fn sweep(course: &Course, runs: u32, seed: u64) -> Result<Vec<Row>, SimError
         };
         let mut cars = 0u32;
         for _ in 0..runs {
-            let (plan, offset) = random_light(&mut rng, course);
+            let (plan, offset) = random_light(&mut rng, course, opts.mode)?;
             let driver = DRIVERS[rng.random_range(0..DRIVERS.len())];
             let clean = SimConfig {
                 seed: rng.random(),
                 light_offset_s: offset,
                 record: true,
-                t_max_s: 400.0,
+                // The lot's 400 s for its 150 s horizon, and five minutes
+                // more for each car queued behind the first (the paper's
+                // driver crawls behind a queue).
+                t_max_s: horizon * 8.0 / 3.0 + 300.0 * (n - 1) as f64,
                 ..SimConfig::default()
             };
             let mut faulty = clean.clone();
-            kind.apply(&mut rng, &mut faulty, 150.0);
-            let c = run_one(course, plan.clone(), driver, clean)?;
-            let f = run_one(course, plan, driver, faulty)?;
+            kind.apply(&mut rng, &mut faulty, horizon);
+            let c = run_platoons(course, plan.clone(), driver, clean, n)?;
+            let f = run_platoons(course, plan, driver, faulty, n)?;
             cars += f.cars;
             row.red_light_crossings += f.red_light_crossings;
             row.collisions += f.collisions;

@@ -56,3 +56,53 @@ fn under_thirty_percent_loss_glide_keeps_its_reduction_and_adds_no_stop() {
         assert!(r.stops_loss <= r.stops_clean, "{}:\n{shown}", r.config);
     }
 }
+
+/// The sweep on a course of loops and an open lane, with platoons, in
+/// each mode: the lot's two loops (four-way: conflicting approaches) and a
+/// 300 m corridor with two lights, four cars queued on every lane.
+#[test]
+fn platoons_on_loops_and_an_open_lane_in_both_modes_cross_no_red_and_collide_never() {
+    use vehicle::faults::{sweep_with, SweepOptions};
+    let course =
+        vehicle::arterial::with_corridor(&waypoints::builtin::campus_lot(), 200.0, 300.0, 2);
+    assert!(waypoints::validate::validate(&course).is_empty());
+    for mode in [rsu::Mode::Crosswalk, rsu::Mode::FourWay] {
+        let opts = SweepOptions {
+            mode: Some(mode),
+            cars_per_lane: 4,
+        };
+        let rows = sweep_with(&course, 20, 3, opts).expect("sweep");
+        let shown = table(&rows);
+        eprintln!("{mode:?}\n{shown}");
+        for r in &rows {
+            assert_eq!(r.red_light_crossings, 0, "{mode:?} {}:\n{shown}", r.kind);
+            assert_eq!(r.collisions, 0, "{mode:?} {}:\n{shown}", r.kind);
+            assert_eq!(r.clean_crossings, 0, "{mode:?} {}:\n{shown}", r.kind);
+            assert_eq!(r.unfinished, 0, "{mode:?} {}:\n{shown}", r.kind);
+        }
+    }
+}
+
+/// The sweep on open corridors at 11.1 m/s: two 1.5 km lanes, three
+/// lights each, ten cars queued on each, in both modes.
+#[test]
+fn platoons_on_fast_open_corridors_cross_no_red_and_collide_never() {
+    use vehicle::faults::{sweep_with, SweepOptions};
+    let course = vehicle::arterial::Arterials {
+        length_m: 1500.0,
+        lights_per_loop: 3,
+        ..vehicle::arterial::Arterials::corridors(2, 1, vehicle::DriverKind::Glide)
+    }
+    .course();
+    for mode in [rsu::Mode::Crosswalk, rsu::Mode::FourWay] {
+        let opts = SweepOptions {
+            mode: Some(mode),
+            cars_per_lane: 10,
+        };
+        let rows = sweep_with(&course, 4, 5, opts).expect("sweep");
+        let shown = table(&rows);
+        eprintln!("{mode:?}\n{shown}");
+        assert_eq!(vehicle::faults::unsafe_runs(&rows), 0, "{mode:?}:\n{shown}");
+        assert!(rows.iter().all(|r| r.unfinished == 0), "{mode:?}:\n{shown}");
+    }
+}

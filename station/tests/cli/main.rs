@@ -4,6 +4,7 @@
 mod console;
 mod course;
 mod experiment;
+mod faults;
 mod help;
 mod lesson;
 mod light;

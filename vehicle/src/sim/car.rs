@@ -180,7 +180,17 @@ pub struct Estimate {
     pub s_m: f64,
     /// Fixes the filter refused.
     pub rejected: u32,
+    /// The stop it last found just ahead (within [`LATCH_M`]): (stop
+    /// index, distance m, the wheel odometer then, m). Near the line the
+    /// car trusts its wheels over a fix: a stop the estimate jumps past
+    /// while the car stands (or has not yet driven that far) is still
+    /// ahead, so GPS noise never carries a car standing at a red line
+    /// over it.
+    near: Option<(usize, f64, f64)>,
 }
+
+/// How close ahead a stop is latched by the wheels, m.
+const LATCH_M: f64 = 5.0;
 
 impl Estimate {
     /// A filter for fixes of `noise_sd_m`, its lane window where the car
@@ -194,11 +204,13 @@ impl Estimate {
             tracker,
             s_m: tracker.progress_m(),
             rejected: 0,
+            near: None,
         }
     }
 
-    /// A GPS fix `z` (the local plane) at `t_s`.
-    pub(super) fn fix(&mut self, lane: &LaneRoute, t_s: f64, z: Enu) {
+    /// A GPS fix `z` (the local plane) at `t_s`, the wheel odometer at
+    /// `odometer_m`.
+    pub(super) fn fix(&mut self, lane: &LaneRoute, t_s: f64, z: Enu, odometer_m: f64) {
         use waypoints::kalman::Gated;
         let gated = self.kalman.update(t_s, z);
         if let Gated::Rejected { .. } = gated {
@@ -207,6 +219,13 @@ impl Estimate {
         let restarted = matches!(gated, Gated::Started | Gated::Reset);
         if let Some(p) = self.kalman.position(t_s) {
             self.follow(lane, p, restarted);
+        }
+        match self.gps_to_stop(lane, t_s).0 {
+            Some((i, d)) if d <= LATCH_M => self.near = Some((i, d, odometer_m)),
+            // The estimate went past the latched stop: the wheels decide.
+            Some((i, _)) if self.near.is_some_and(|(k, _, _)| k != i) => {}
+            None if self.near.is_some() => {}
+            _ => self.near = None,
         }
     }
 
@@ -230,8 +249,27 @@ impl Estimate {
 
     /// The next stop ahead as the car believes it (stop index, distance m),
     /// and the estimate's uncertainty (1σ, m): unbounded until the filter
-    /// has settled, so the car keeps to the line until it knows.
-    pub(super) fn to_stop(&self, lane: &LaneRoute, t_s: f64) -> (Option<(usize, f64)>, f64) {
+    /// has settled, so the car keeps to the line until it knows. A stop
+    /// latched near the line stays ahead until the wheels (the odometer at
+    /// `odometer_m`) have carried the car past it.
+    pub(super) fn to_stop(
+        &self,
+        lane: &LaneRoute,
+        t_s: f64,
+        odometer_m: f64,
+    ) -> (Option<(usize, f64)>, f64) {
+        let (next, sd) = self.gps_to_stop(lane, t_s);
+        if let Some((i, d0, o0)) = self.near {
+            let driven = odometer_m - o0;
+            if next.is_none_or(|(k, _)| k != i) && driven <= d0 {
+                return (Some((i, d0 - driven)), sd);
+            }
+        }
+        (next, sd)
+    }
+
+    /// The next stop ahead by the estimate alone, and its uncertainty.
+    fn gps_to_stop(&self, lane: &LaneRoute, t_s: f64) -> (Option<(usize, f64)>, f64) {
         if !self.kalman.settled() {
             // The best guess for planners; for the stop-line rule the line
             // may be right here.

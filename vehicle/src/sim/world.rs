@@ -231,6 +231,15 @@ impl World {
         self.vehicles.get(i).is_some_and(|v| v.zone.is_some())
     }
 
+    /// The intersection (index in the route) whose crossing zone vehicle
+    /// `i` is in now (true motion).
+    #[must_use]
+    pub fn zone_intersection(&self, i: usize) -> Option<usize> {
+        let v = self.vehicles.get(i)?;
+        let k = v.zone?;
+        Some(self.route.lanes()[v.lane].stops()[k].intersection)
+    }
+
     /// Whether every vehicle whose run has an end (a lap count, or an open
     /// lane) has ended it.
     #[must_use]
@@ -276,7 +285,7 @@ impl World {
         let veh = &self.vehicles[i];
         let lane = &self.route.lanes()[veh.lane];
         let (next, position_sd_m) = match &veh.estimate {
-            Some(e) if self.cfg.gps.localise => e.to_stop(lane, t),
+            Some(e) if self.cfg.gps.localise => e.to_stop(lane, t, veh.tracker.odometer_m(lane)),
             _ => (veh.progress.to_stop(), 0.0),
         };
         let group = next.map(|(i, _)| veh.groups[i]);
@@ -343,7 +352,12 @@ impl World {
                 let e = veh
                     .estimate
                     .get_or_insert_with(|| Box::new(Estimate::new(veh.tracker, noise)));
-                e.fix(lane, t_end, frame.to_local(fix.position));
+                e.fix(
+                    lane,
+                    t_end,
+                    frame.to_local(fix.position),
+                    veh.tracker.odometer_m(lane),
+                );
             }
             if record {
                 veh.gps.push(fix);
