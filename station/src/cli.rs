@@ -106,22 +106,8 @@ pub enum Command {
     /// collision.
     #[command(after_help = "Example: station faults --runs 200")]
     Faults {
-        /// Runs per fault kind.
-        #[arg(long, default_value_t = 200)]
-        runs: u32,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Course file (default: the built-in campus lot); loops, open
-        /// lanes or both.
-        #[arg(long)]
-        course: Option<PathBuf>,
-        /// The light's mode (default: the paper's three crosswalk configs
-        /// and the four-way plan, drawn at random).
-        #[arg(long, value_enum)]
-        mode: Option<SweepMode>,
-        /// Cars queued on every lane.
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=200))]
-        cars_per_lane: u32,
+        #[command(flatten)]
+        sweep: SweepArgs,
         #[command(subcommand)]
         tool: Option<FaultTool>,
     },
@@ -507,6 +493,28 @@ pub enum RecordCmd {
         #[arg(long)]
         closed: bool,
     },
+}
+
+/// What `station faults` sweeps: runs per kind, the seed, the course, the
+/// light's mode and cars per lane.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    /// Runs per fault kind.
+    #[arg(long, default_value_t = 200)]
+    pub runs: u32,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Course file (default: the built-in campus lot); loops, open
+    /// lanes or both.
+    #[arg(long)]
+    pub course: Option<PathBuf>,
+    /// The light's mode (default: the paper's three crosswalk configs
+    /// and the four-way plan, drawn at random).
+    #[arg(long, value_enum)]
+    pub mode: Option<SweepMode>,
+    /// Cars queued on every lane.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=200))]
+    pub cars_per_lane: u32,
 }
 
 /// The light of `station faults --mode`.

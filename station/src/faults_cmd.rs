@@ -6,16 +6,7 @@ use std::path::PathBuf;
 
 use crate::cli::FaultTool;
 
-/// What `station faults` sweeps: runs per kind, the seed, the course, the
-/// light's mode and cars per lane.
-#[derive(Debug, Clone)]
-pub struct Sweep {
-    pub runs: u32,
-    pub seed: u64,
-    pub course: Option<PathBuf>,
-    pub mode: Option<crate::cli::SweepMode>,
-    pub cars_per_lane: u32,
-}
+pub use crate::cli::SweepArgs as Sweep;
 
 /// `station faults`: the sweep's table and, on the built-in lot with one
 /// car per lane, the loss target's; false (exit 1) on any red-light
@@ -68,7 +59,7 @@ fn faults(sw: &Sweep) -> anyhow::Result<bool> {
 ///
 /// # Errors
 /// The sweep's, the proxy's, or a session's.
-pub fn from_cli(sweep: Sweep, tool: Option<FaultTool>) -> anyhow::Result<bool> {
+pub fn from_cli(sweep: &Sweep, tool: Option<FaultTool>) -> anyhow::Result<bool> {
     match tool {
         Some(FaultTool::Proxy {
             listen,
@@ -98,7 +89,7 @@ pub fn from_cli(sweep: Sweep, tool: Option<FaultTool>) -> anyhow::Result<bool> {
             sweep.seed,
             log.as_deref(),
         ),
-        None => faults(&sweep),
+        None => faults(sweep),
     }
 }
 

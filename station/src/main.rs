@@ -80,23 +80,7 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
             for_s,
         ),
         Command::V2x(cmd) => station::v2x_cmd::from_cli(cmd),
-        Command::Faults {
-            runs,
-            seed,
-            course,
-            mode,
-            cars_per_lane,
-            tool,
-        } => station::faults_cmd::from_cli(
-            station::faults_cmd::Sweep {
-                runs,
-                seed,
-                course,
-                mode,
-                cars_per_lane,
-            },
-            tool,
-        ),
+        Command::Faults { sweep, tool } => station::faults_cmd::from_cli(&sweep, tool),
         Command::Analyze { files, plots } => {
             station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {
                 station::emit(&s);

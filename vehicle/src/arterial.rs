@@ -469,7 +469,11 @@ mod tests {
                 (v.pose.x_m - end.east_m) * ux + (v.pose.y_m - end.north_m) * uy
             })
             .fold(f64::NEG_INFINITY, f64::max);
-        let red = w.vehicles.iter().map(|v| v.red_light_violations()).sum();
+        let red = w
+            .vehicles
+            .iter()
+            .map(crate::sim::Vehicle::red_light_violations)
+            .sum();
         let done = w.vehicles.iter().all(|v| v.end_fair_s().is_some());
         (done && w.done(), w.collisions(), red, past)
     }

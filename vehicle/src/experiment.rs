@@ -251,7 +251,7 @@ pub fn run_traffic(
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
     let n = traffic.cars_per_lane.max(1);
     let slot_m = cfg.limits.length_m + PLATOON_GAP_M;
-    for lane in route.lanes().iter() {
+    for lane in route.lanes() {
         let Some(stop) = lane.stops().first() else {
             continue;
         };

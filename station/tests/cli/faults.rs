@@ -8,7 +8,8 @@ fn mixed_course() -> std::path::PathBuf {
     let course =
         vehicle::arterial::with_corridor(&waypoints::builtin::campus_lot(), 200.0, 300.0, 2);
     let path = scratch("faults-course").join("mixed.yaml");
-    std::fs::write(&path, waypoints::yaml::to_string(&course).unwrap()).unwrap();
+    let text = waypoints::yaml::to_string(&course).expect("the course as YAML");
+    std::fs::write(&path, text).expect("the course file");
     path
 }
 
