@@ -71,7 +71,7 @@ fn arterial_world(cars_per_loop: usize) -> World {
         ..Arterials::default()
     };
     let mut w = a
-        .world(std::time::Duration::from_millis(100))
+        .world(std::time::Duration::from_millis(100), 0)
         .expect("world");
     for _ in 0..300 {
         w.step();

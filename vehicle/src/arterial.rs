@@ -203,10 +203,12 @@ impl Arterials {
     }
 
     /// The world for it: step `dt`, the course limit as every car's cap,
-    /// no GPS, no trajectories kept, no end.
-    pub fn world(&self, dt: std::time::Duration) -> Result<World, SimError> {
+    /// no GPS, no trajectories kept, no end (a corridor's at its end),
+    /// stepped on `threads` (0: one per core).
+    pub fn world(&self, dt: std::time::Duration, threads: usize) -> Result<World, SimError> {
         let cfg = SimConfig {
             dt,
+            threads,
             record: false,
             t_max_s: f64::INFINITY,
             max_speed_mps: Some(self.speed_limit_mps),
@@ -451,7 +453,7 @@ mod tests {
     /// end of its lane, m).
     fn run_to_end(a: &Arterials, t_max_s: f64) -> (bool, u32, u32, f64) {
         let mut w = a
-            .world(std::time::Duration::from_millis(100))
+            .world(std::time::Duration::from_millis(100), 0)
             .expect("world");
         while !w.done() && w.t_s() < t_max_s {
             w.step();
@@ -556,6 +558,58 @@ mod tests {
                     lane.length_m()
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_world_steps_the_same_on_any_number_of_threads() {
+        let a = Arterials {
+            loops: 2,
+            length_m: 1500.0,
+            lights_per_loop: 3,
+            cars_per_loop: 100,
+            driver: DriverKind::Glide,
+            ..Arterials::default()
+        };
+        // Noisy GPS the cars localise from: every car draws from a stream.
+        let state = |threads: usize| {
+            let cfg = SimConfig {
+                threads,
+                record: true,
+                max_speed_mps: Some(a.speed_limit_mps),
+                gps: GpsConfig {
+                    noise_sd_m: 0.3,
+                    outlier_prob: 0.02,
+                    localise: true,
+                    ..GpsConfig::default()
+                },
+                ..SimConfig::default()
+            };
+            let plan = a.plan().expect("plan");
+            let mut w = World::new(&a.course(), plan, &a.vehicles(), cfg).expect("world");
+            for _ in 0..600 {
+                w.step();
+            }
+            let cars: Vec<String> = w
+                .vehicles
+                .iter()
+                .map(|v| {
+                    format!(
+                        "{:?} {:?} {:?} {:?} {}",
+                        v.pose,
+                        v.lon,
+                        v.trajectory.last(),
+                        v.gps.last(),
+                        v.collisions
+                    )
+                })
+                .collect();
+            cars
+        };
+        let one = state(1);
+        assert_eq!(one.len(), 200);
+        for threads in [2, 3] {
+            assert!(state(threads) == one, "{threads} threads differ from one");
         }
     }
 }

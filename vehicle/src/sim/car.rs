@@ -2,7 +2,7 @@
 //! judge's progress; its GPS and, when it localises, its Kalman estimate of
 //! where it is; and what the traffic phase reads of it ([`Kin`]).
 
-use rand::RngExt;
+use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rsu::{LightState, SignalPlan};
@@ -88,7 +88,13 @@ pub struct Vehicle {
     /// The stop whose crossing zone it is in (front or rear), as of the
     /// last step.
     pub(super) zone: Option<usize>,
+    /// Its GPS's noise: a stream of its own, so cars can step in any
+    /// order, on any thread, and draw the same.
+    pub(super) rng: Xoshiro256PlusPlus,
 }
+
+/// Salt of a car's GPS stream (its driver's seed is the other use).
+const GPS_SALT: u64 = 0x6E55_5EED_0F0C_A4B1;
 
 /// What car following and the collision count read of a car, kept apart
 /// from the car (a few cache lines for a thousand cars, where the cars
@@ -348,6 +354,7 @@ impl Vehicle {
             moving_since_s: (spec.start_speed_mps > MOVING_MPS).then_some(0.0),
             collisions: 0,
             zone: zone_of(lr, tracker.progress_m(), cfg.limits.length_m),
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ GPS_SALT),
         })
     }
 

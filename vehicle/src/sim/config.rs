@@ -99,7 +99,16 @@ pub struct SimConfig {
     /// Glide's comfort/speed weight ([`crate::glide::GlideParams::weight`]);
     /// `None`: its default.
     pub glide_weight: Option<f64>,
+    /// Threads that step the cars (0: one per core). Each car's step reads
+    /// only the state at the step's start and draws from its own random
+    /// stream, so the result is the same for any count; a world of fewer
+    /// than [`PARALLEL_MIN_CARS`] cars steps on one thread.
+    pub threads: usize,
 }
+
+/// Fewer cars than this step on one thread: handing them out costs more
+/// than it saves.
+pub const PARALLEL_MIN_CARS: usize = 128;
 
 impl SimConfig {
     /// Refuse a configuration no world can run, naming the field.
@@ -157,6 +166,7 @@ impl Default for SimConfig {
             limits: Limits::default(),
             max_speed_mps: None,
             glide_weight: None,
+            threads: 0,
         }
     }
 }

@@ -14,13 +14,12 @@
 
 use std::time::Duration;
 
-use rand::SeedableRng;
-use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
 use rsu::{Controller, LightState, SignalPlan};
-use waypoints::{Course, LaneRoute, Route};
+use waypoints::{Course, LaneRoute, LocalFrame, Route};
 
 use super::car::{gps_fix, zone_behind, Estimate, Sample, Vehicle};
-use super::config::{ns, SimConfig, SimError, VehicleSpec};
+use super::config::{ns, SimConfig, SimError, VehicleSpec, PARALLEL_MIN_CARS};
 use super::radio::{Message, Radio};
 use super::traffic::{check_overlaps, follow, Traffic};
 use crate::driver::Driver;
@@ -47,8 +46,8 @@ pub struct World {
     snap_lamps: Vec<Signal>,
     snap_t_s: f64,
     snap_seq: u64,
-    /// GPS noise.
-    rng: Xoshiro256PlusPlus,
+    /// The threads that step the cars (`None`: this one).
+    pool: Option<rayon::ThreadPool>,
     speed_limit_mps: f64,
     spat_every: u64,
     gps_every: u64,
@@ -105,7 +104,7 @@ impl World {
             (1_000_000_000 / u64::from(cfg.gps.rate_hz) / dt_ns).max(1)
         };
         let mut world = Self {
-            rng: Xoshiro256PlusPlus::seed_from_u64(cfg.seed),
+            pool: pool(cfg.threads, vehicles.len()),
             radio: Radio::new(cfg.seed ^ 0x5EED_FA17),
             speed_limit_mps: course.speed_limit_mps,
             cfg,
@@ -281,8 +280,141 @@ impl World {
 
     /// Phase 2, **perceive**: what car `i` knows at `t`, and the true lamp
     /// of its next stop's approach.
+    #[cfg(test)]
     fn perceive(&self, i: usize, t: f64, heard: &Heard) -> (Perception, Signal) {
-        let veh = &self.vehicles[i];
+        self.context(t, heard, false).perceive(i, &self.vehicles[i])
+    }
+
+    /// What every car's step reads: the world at the step's start.
+    #[cfg(test)]
+    fn context<'a>(&'a self, t: f64, heard: &'a Heard, gps_due: bool) -> StepCtx<'a> {
+        step_ctx(
+            (&self.cfg, &self.route, &self.traffic, &self.lamps),
+            heard,
+            (t, self.speed_limit_mps),
+            gps_due,
+        )
+    }
+
+    /// One fixed step of every vehicle: the five phases of the module's
+    /// head, car by car (on every thread of the pool, each car reading
+    /// only the step's start), then what the others read of each, the
+    /// collision count and the next broadcast.
+    pub fn step(&mut self) {
+        let t = self.t_s();
+        let heard = self.hear(t);
+        let gps_due = (self.cfg.record || self.cfg.gps.localise)
+            && self.gps_every > 0
+            && self.step.is_multiple_of(self.gps_every);
+        let lim = self.cfg.limits;
+        self.traffic.find_leaders(&self.route, lim.length_m);
+        let ctx = step_ctx(
+            (&self.cfg, &self.route, &self.traffic, &self.lamps),
+            &heard,
+            (t, self.speed_limit_mps),
+            gps_due,
+        );
+        let cars = &mut self.vehicles;
+        let run = |base: usize, chunk: &mut [Vehicle]| {
+            for (j, veh) in chunk.iter_mut().enumerate() {
+                if !veh.progress.done() {
+                    ctx.step_car(base + j, veh);
+                }
+            }
+        };
+        match &self.pool {
+            Some(pool) => {
+                let per = cars.len().div_ceil(pool.current_num_threads() * 4).max(1);
+                pool.install(|| {
+                    cars.par_chunks_mut(per)
+                        .enumerate()
+                        .for_each(|(c, chunk)| run(c * per, chunk));
+                });
+            }
+            None => run(0, cars),
+        }
+        for (i, veh) in self.vehicles.iter().enumerate() {
+            self.traffic.moved(i, veh, &self.route);
+        }
+        let groups = self.controller.plan().groups().len();
+        self.traffic
+            .count_collisions(&self.route, lim.length_m, groups, &mut self.vehicles);
+        self.step += 1;
+        self.broadcast(false);
+    }
+}
+
+/// The pool for `threads` (0: one per core) stepping `cars`, if more than
+/// one thread is worth it.
+fn pool(threads: usize, cars: usize) -> Option<rayon::ThreadPool> {
+    let n = match threads {
+        0 => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+        n => n,
+    };
+    if n < 2 || cars < PARALLEL_MIN_CARS {
+        return None;
+    }
+    // A pool that cannot start (no threads left) steps on this thread.
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .thread_name(|i| format!("world-{i}"))
+        .build()
+        .ok()
+}
+
+/// What every car's step reads, borrowed from the world at the step's
+/// start (shared by the threads; nothing in it changes during the step).
+struct StepCtx<'a> {
+    cfg: &'a SimConfig,
+    route: &'a Route,
+    traffic: &'a Traffic,
+    lamps: &'a [Signal],
+    heard: &'a Heard,
+    t: f64,
+    dt: f64,
+    speed_limit_mps: f64,
+    gps_due: bool,
+    frame: LocalFrame,
+}
+
+fn step_ctx<'a>(
+    (cfg, route, traffic, lamps): (&'a SimConfig, &'a Route, &'a Traffic, &'a [Signal]),
+    heard: &'a Heard,
+    (t, speed_limit_mps): (f64, f64),
+    gps_due: bool,
+) -> StepCtx<'a> {
+    StepCtx {
+        cfg,
+        route,
+        traffic,
+        lamps,
+        heard,
+        t,
+        dt: cfg.dt.as_secs_f64(),
+        speed_limit_mps,
+        gps_due,
+        frame: *route.frame(),
+    }
+}
+
+impl StepCtx<'_> {
+    /// Phases 2 to 5 for car `i`, then its senses.
+    fn step_car(&self, i: usize, veh: &mut Vehicle) {
+        let (t, dt) = (self.t, self.dt);
+        let lim = &self.cfg.limits;
+        let (perception, lamp) = self.perceive(i, veh);
+        let leader = self.traffic.leader(i);
+        let lane = &self.route.lanes()[veh.lane];
+        let cmd = veh.decide(&perception, leader, dt, lim);
+        let before = veh.drive(lane, cmd.a_mps2, (t, dt), lim, lim.max_curvature());
+        veh.judge(lane, before, t + dt, lim.length_m, self.lamps);
+        self.sense(veh, t + dt, lamp, &cmd);
+    }
+
+    /// Phase 2, **perceive**: what car `i` knows now, and the true lamp of
+    /// its next stop's approach.
+    fn perceive(&self, i: usize, veh: &Vehicle) -> (Perception, Signal) {
+        let (t, heard) = (self.t, self.heard);
         let lane = &self.route.lanes()[veh.lane];
         let (next, position_sd_m) = match &veh.estimate {
             Some(e) if self.cfg.gps.localise => e.to_stop(lane, t, veh.tracker.odometer_m(lane)),
@@ -318,11 +450,10 @@ impl World {
         (perception, lamp)
     }
 
-    /// After the judge: what car `i` leaves behind at `t_end` (its
+    /// After the judge: what the car leaves behind at `t_end` (its
     /// trajectory's sample) and senses (a GPS fix when one is due, into
     /// its estimate when it localises).
-    fn sense(&mut self, i: usize, t_end: f64, lamp: Signal, cmd: &Command, gps_due: bool) {
-        let veh = &mut self.vehicles[i];
+    fn sense(&self, veh: &mut Vehicle, t_end: f64, lamp: Signal, cmd: &Command) {
         let lane = &self.route.lanes()[veh.lane];
         let record = self.cfg.record;
         if record {
@@ -338,64 +469,26 @@ impl World {
                 target_mps: cmd.target_mps,
             });
         }
-        if gps_due {
-            let frame = *self.route.frame();
+        if self.gps_due {
             let fix = gps_fix(
-                &mut self.rng,
+                &mut veh.rng,
                 &self.cfg.gps,
-                &frame,
+                &self.frame,
                 veh.pose.position(),
                 t_end,
             );
             if self.cfg.gps.localise {
                 let noise = self.cfg.gps.noise_sd_m;
+                let odometer = veh.tracker.odometer_m(lane);
                 let e = veh
                     .estimate
                     .get_or_insert_with(|| Box::new(Estimate::new(veh.tracker, noise)));
-                e.fix(
-                    lane,
-                    t_end,
-                    frame.to_local(fix.position),
-                    veh.tracker.odometer_m(lane),
-                );
+                e.fix(lane, t_end, self.frame.to_local(fix.position), odometer);
             }
             if record {
                 veh.gps.push(fix);
             }
         }
-    }
-
-    /// One fixed step of every vehicle: the five phases of the module's
-    /// head, car by car, then the collision count and the next broadcast.
-    pub fn step(&mut self) {
-        let dt = self.cfg.dt.as_secs_f64();
-        let t = self.t_s();
-        let lim = self.cfg.limits;
-        let k_max = lim.max_curvature();
-        let heard = self.hear(t);
-        let gps_due = (self.cfg.record || self.cfg.gps.localise)
-            && self.gps_every > 0
-            && self.step.is_multiple_of(self.gps_every);
-        self.traffic.find_leaders(&self.route, lim.length_m);
-        for i in 0..self.vehicles.len() {
-            if self.vehicles[i].progress.done() {
-                continue;
-            }
-            let (perception, lamp) = self.perceive(i, t, &heard);
-            let leader = self.traffic.leader(i);
-            let veh = &mut self.vehicles[i];
-            let lane = &self.route.lanes()[veh.lane];
-            let cmd = veh.decide(&perception, leader, dt, &lim);
-            let before = veh.drive(lane, cmd.a_mps2, (t, dt), &lim, k_max);
-            veh.judge(lane, before, t + dt, lim.length_m, &self.lamps);
-            self.traffic.moved(i, veh, &self.route);
-            self.sense(i, t + dt, lamp, &cmd, gps_due);
-        }
-        let groups = self.controller.plan().groups().len();
-        self.traffic
-            .count_collisions(&self.route, lim.length_m, groups, &mut self.vehicles);
-        self.step += 1;
-        self.broadcast(false);
     }
 }
 
