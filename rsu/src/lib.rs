@@ -18,6 +18,7 @@ pub mod auth;
 pub mod controller;
 pub mod light;
 pub mod plan;
+pub mod queue;
 pub mod rosserial;
 pub mod spat;
 pub mod timing;

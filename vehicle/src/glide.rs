@@ -161,6 +161,37 @@ pub const LAUNCH_MARGIN_S: f64 = 0.6;
 /// Closer to the stop point than this, a car is crossing now, m.
 const AT_LINE_M: f64 = 1.5;
 
+/// In a platoon, a car moving slower than this to keep its slot holds
+/// this crawl instead (it arrives a little early, and the queue's car
+/// following keeps it back), m/s.
+pub const CREEP_MPS: f64 = 0.3;
+
+/// A car standing in a platoon pulls away once its slot is so near that
+/// holding this share of its top speed from here would reach the line
+/// then: it waits where it stands and reaches the line at speed.
+pub const LAUNCH_SHARE: f64 = 0.8;
+
+/// A held speed may bring a car to the line this much before its slot, s
+/// (the car ahead's following keeps it back if need be).
+pub const SLOT_EARLY_S: f64 = 0.5;
+
+/// ... or this much after it, s (the queue behind waits that much more).
+pub const SLOT_LATE_S: f64 = 1.0;
+
+/// When the green open at (or next after) `at_s` from now closes, s.
+fn window_close(sig: &crate::signal::Signal, at_s: f64) -> Option<f64> {
+    let mut windows = [Window {
+        open_s: 0.0,
+        close_s: 0.0,
+    }; MAX_WINDOWS];
+    let n = sig.green_windows(&mut windows);
+    windows[..n]
+        .iter()
+        .find(|w| w.close_s > at_s.max(0.0))
+        .map(|w| w.close_s)
+        .filter(|c| c.is_finite())
+}
+
 /// Speed intervals `[lo, hi]`, one per reachable green window.
 type Intervals = ([(f64, f64); MAX_WINDOWS], usize);
 
@@ -406,6 +437,121 @@ impl Glide {
         (open_ok && close_ok).then_some(vmax)
     }
 
+    /// With the RSU's slot for it at the next line (`p.line_slot_s`): the
+    /// speed that brings it there at its slot, at speed. Standing, it waits
+    /// (speed 0) until holding [`LAUNCH_SHARE`] of its top speed would
+    /// arrive just then; moving, it glides (no slower than [`CREEP_MPS`])
+    /// but never slower than enters (or, before a conflicting green, clears)
+    /// the zone before the slot's green ends;
+    /// due or late, its top speed. `None`: no slot to keep (no fresh or
+    /// predicted light, no stop, or its route ends before it).
+    fn slot_speed(
+        &self,
+        p: &Perception,
+        sig: &crate::signal::Signal,
+        vmax: f64,
+        lim: &Limits,
+    ) -> Option<f64> {
+        let slot = p.line_slot_s?;
+        if !matches!(p.light_mode, LightMode::Fresh | LightMode::Predicted) {
+            return None;
+        }
+        let stop = p.stop?;
+        let d = stop.distance_m;
+        if d > p.route_left_m.unwrap_or(f64::INFINITY) {
+            return None;
+        }
+        let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
+        let left = slot - p.t_s;
+        // Behind a car standing in the queue: at its place no sooner than
+        // it leaves.
+        let cap = Self::behind_standing(p, left, vmax, lim);
+        let late = left <= arrival_s(d, p.v_mps, vmax, up, down) + 1e-9;
+        // The green the slot is in: out of the zone before it closes.
+        let mut windows = [Window {
+            open_s: 0.0,
+            close_s: 0.0,
+        }; MAX_WINDOWS];
+        let n = sig.green_windows(&mut windows);
+        // Out of the zone before the green ends where a conflicting green
+        // follows; else in it before then.
+        let clear_m = if p.conflict_green_s.is_some() {
+            stop.zone_m + lim.length_m
+        } else {
+            0.0
+        };
+        let lo = windows[..n]
+            .iter()
+            .find(|w| w.close_s > left.max(0.0))
+            .filter(|w| w.close_s.is_finite())
+            .and_then(|w| {
+                let latest = w.close_s - self.params.close_margin_s;
+                speed_for(d + clear_m, p.v_mps, latest, up, down)
+            })
+            .unwrap_or(0.0);
+        let standing = p.v_mps < 0.1;
+        // Smoothness first: a speed it holds (its plan, or the speed it
+        // has) that still enters no earlier than the slot and inside the
+        // slot's green is kept (every change of speed costs ∫|a|dt).
+        let latest = window_close(sig, left).map_or(f64::INFINITY, |c| c - self.params.close_margin_s);
+        let keeps = |v: f64| {
+            v >= CREEP_MPS && v >= lo && v <= cap && {
+                let at = arrival_s(d, p.v_mps, v, up, down);
+                at >= left - SLOT_EARLY_S
+                    && at <= left + SLOT_LATE_S
+                    && at + arrival_s(clear_m, v, v, up, down) <= latest
+            }
+        };
+        let held = match self.plan {
+            Some(Plan::Speed(cur)) if cur > 0.0 => Some(cur),
+            _ => None,
+        };
+        if let Some(v) = held.into_iter().chain([p.v_mps]).find(|&v| !standing && keeps(v)) {
+            return Some(v.min(vmax));
+        }
+        if late {
+            return Some(vmax.min(cap.max(CREEP_MPS)));
+        }
+        let v = match speed_for(d, p.v_mps, left, up, down) {
+            Some(v) if standing && v < LAUNCH_SHARE * vmax => 0.0,
+            Some(v) => v.max(CREEP_MPS),
+            // Only a stop would arrive that late: wait, or crawl.
+            None if standing => 0.0,
+            None => CREEP_MPS,
+        };
+        Some(if v > 0.0 {
+            v.max(lo).min(vmax).min(cap.max(CREEP_MPS))
+        } else {
+            0.0
+        })
+    }
+
+    /// Behind a car standing between it and the line (one waiting for its
+    /// own slot, a headway before this car's at `slot_left_s` from now):
+    /// the fastest this car may go now and reach the standing car's place
+    /// only once that car has pulled away (it launches as
+    /// [`Self::slot_speed`] does), m/s; unbounded if no car stands ahead.
+    fn behind_standing(p: &Perception, slot_left_s: f64, vmax: f64, lim: &Limits) -> f64 {
+        let (Some(l), Some(stop)) = (p.leader.filter(|l| l.standing), p.stop) else {
+            return f64::INFINITY;
+        };
+        let ahead_d = stop.distance_m - l.gap_m - lim.length_m;
+        if ahead_d < 0.0 {
+            return f64::INFINITY;
+        }
+        let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
+        let headway = crate::following::TIME_GAP_S
+            + (lim.length_m + crate::following::MIN_GAP_M) / vmax.max(0.1);
+        let its_launch = slot_left_s
+            - headway
+            - arrival_s(ahead_d, 0.0, LAUNCH_SHARE * vmax, up, down)
+            + crate::following::AUTOMATED_STARTUP_S;
+        if its_launch <= 0.0 {
+            return f64::INFINITY;
+        }
+        (l.gap_m - crate::following::MIN_GAP_M).max(0.0) / its_launch
+    }
+
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
         let vmax = self
             .params
@@ -427,14 +573,24 @@ impl Glide {
             LightMode::Fresh => p.updated || due,
             _ => p.updated || (due && self.plan == Some(Plan::StopAtLine)),
         };
-        if self.plan.is_none() || replan {
+        if let Some(v) = self.slot_speed(p, &sig, vmax, lim) {
+            // The platoon's plan, from the queue's slot: every step.
+            self.plan = Some(Plan::Speed(v));
+            self.held_back = false;
+            self.planned_at_s = p.t_s;
+        } else if self.plan.is_none() || replan {
             let (plan, held_back) = self.decide(p, &sig, lim);
             self.held_back = held_back;
             self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
+        let slotted = p.line_slot_s.is_some();
         let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
-            let v = self.launch(p, &sig, planned, vmax, lim).unwrap_or(planned);
+            let v = if slotted {
+                planned
+            } else {
+                self.launch(p, &sig, planned, vmax, lim).unwrap_or(planned)
+            };
             let adv = if (v - vmax).abs() < 1e-9 {
                 Advisory::Cruise
             } else {

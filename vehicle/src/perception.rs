@@ -67,6 +67,10 @@ pub struct Perception {
     /// How far the car still has to go on its route (its laps and the
     /// crossing after the last), m; `None`: no end (the car drives on).
     pub route_left_m: Option<f64>,
+    /// When the RSU expects the car at its next stop line (its slot in the
+    /// approach's queue, [`rsu::queue`]), s on the light's clock (the same
+    /// as `t_s`); `None`: the RSU sent no queue, or has no slot for it.
+    pub line_slot_s: Option<f64>,
 }
 
 /// What a driver advises itself at a step (shown by the console).

@@ -15,6 +15,7 @@
 pub mod car;
 pub mod config;
 pub mod progress;
+mod queue;
 pub mod radio;
 pub mod traffic;
 pub mod world;

@@ -6,6 +6,7 @@
 //! world's seed.
 
 use std::collections::VecDeque;
+use std::sync::Arc;
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -23,6 +24,9 @@ pub(super) struct Message {
     /// Phase count, plan revision and RSU restarts at sending.
     pub(super) key: (u64, u64, u64),
     pub(super) plan_pending: bool,
+    /// Each car's slot at its next stop line, s on the light's clock
+    /// (`None`: the RSU sends no queue).
+    pub(super) slots: Option<Arc<[Option<f64>]>>,
 }
 
 /// What the cars last heard from the RSU.
@@ -32,6 +36,7 @@ pub(super) struct Heard {
     pub(super) t_s: f64,
     pub(super) signals: Vec<Signal>,
     pub(super) plan_pending: bool,
+    pub(super) slots: Option<Arc<[Option<f64>]>>,
 }
 
 /// The air between the RSU and the cars, and what the cars last heard.
@@ -124,6 +129,7 @@ impl Radio {
                 t_s: m.sent_s,
                 signals: m.signals,
                 plan_pending: m.plan_pending,
+                slots: m.slots,
             });
         }
     }
@@ -144,6 +150,11 @@ impl Radio {
                 })
                 .collect()
         })
+    }
+
+    /// The queue's slots the cars heard last, if the RSU sent any.
+    pub(super) fn slots(&self) -> Option<Arc<[Option<f64>]>> {
+        self.heard.as_ref().and_then(|h| h.slots.clone())
     }
 
     /// The age at `t` of what the cars heard last, s.

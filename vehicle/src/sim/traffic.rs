@@ -194,6 +194,11 @@ impl Traffic {
         }
     }
 
+    /// Some signal groups conflict (never green together).
+    pub(super) fn any_conflict(&self) -> bool {
+        self.conflicts.iter().any(|&c| c)
+    }
+
     /// Car `i` has moved: what the others read of it now.
     pub(super) fn moved(&mut self, i: usize, v: &Vehicle, route: &Route) {
         self.kin[i] = Kin::of(v, route);

@@ -53,6 +53,11 @@ pub struct World {
     gps_every: u64,
     /// Leaders, conflicts and collisions.
     traffic: Traffic,
+    /// How the RSU spaces the queue's slots (`None`: it sends none: no
+    /// car here reads them).
+    queue: Option<rsu::queue::QueueParams>,
+    /// The RSU's queues: slots, and the greens it gave.
+    queues: super::queue::Queues,
 }
 
 /// What the radio says at a step, read once for every car.
@@ -66,6 +71,8 @@ pub(super) struct Heard {
     age_s: Option<f64>,
     /// The last delivery changed what the light says.
     updated: bool,
+    /// Each car's slot at its next stop line, as last heard.
+    slots: Option<std::sync::Arc<[Option<f64>]>>,
 }
 
 impl World {
@@ -103,7 +110,17 @@ impl World {
         } else {
             (1_000_000_000 / u64::from(cfg.gps.rate_hz) / dt_ns).max(1)
         };
+        let vmax = cfg
+            .max_speed_mps
+            .unwrap_or(course.speed_limit_mps)
+            .min(cfg.limits.max_speed_mps);
+        let queue = vehicles
+            .iter()
+            .any(|v| matches!(v.driver, Driver::Glide(_)))
+            .then(|| super::queue::params(vmax, &cfg.limits));
         let mut world = Self {
+            queue,
+            queues: super::queue::Queues::default(),
             pool: pool(cfg.threads, vehicles.len()),
             radio: Radio::new(cfg.seed ^ 0x5EED_FA17),
             speed_limit_mps: course.speed_limit_mps,
@@ -211,12 +228,23 @@ impl World {
             .iter()
             .any(|&(at, down)| (at..at + down).contains(&t));
         if due && link_up && rsu_up {
+            let conflicting = self.traffic.any_conflict();
+            let slots = self.queue.as_ref().map(|p| {
+                std::sync::Arc::from(self.queues.update(
+                    &self.route,
+                    &self.vehicles,
+                    &self.lamps,
+                    (p, self.cfg.limits.length_m, conflicting),
+                    t,
+                ))
+            });
             let msg = Message {
                 sent_s: t,
                 arrive_s: t,
                 signals: self.lamps.clone(),
                 key: (self.snap_seq, self.revision, restarts),
                 plan_pending: self.controller.pending().is_some(),
+                slots,
             };
             self.radio
                 .transmit(msg, faults, self.cfg.spat_period.as_secs_f64());
@@ -275,6 +303,7 @@ impl World {
             views,
             age_s: self.radio.age_s(t),
             updated: self.radio.changed(),
+            slots: self.radio.slots(),
         }
     }
 
@@ -446,6 +475,7 @@ impl StepCtx<'_> {
                 .end_odometer_m
                 .map(|end| (end - veh.tracker.odometer_m(lane)).max(0.0)),
             conflict_green_s: group.and_then(|g| heard.conflicts.get(g).copied().flatten()),
+            line_slot_s: heard.slots.as_ref().and_then(|s| s.get(i).copied().flatten()),
         };
         (perception, lamp)
     }

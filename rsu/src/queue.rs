@@ -1,0 +1,276 @@
+//! The queue at an approach, as the RSU sees it from the cars' odometry:
+//! the cars heading for one stop line in arrival order, and the time each
+//! is expected at the line. The RSU gives each a slot: the earliest time it
+//! can reach the line (accelerating to the approach's speed and holding
+//! it), no sooner than a following headway after the car ahead's slot, and
+//! inside a green it can clear before the green ends; a car that cannot
+//! clear this green gets a slot in the next. A car that knows its slot can
+//! wait or creep and reach the line at speed just then: the platoon
+//! crosses on green with no stop. Pure: positions and windows in, slots out.
+
+/// A car heading for the stop line: how far it has to go and how fast it
+/// goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approaching {
+    /// Along its lane to the stop line, m (0 at the line).
+    pub distance_m: f64,
+    pub v_mps: f64,
+    /// When the green it was given before closes, s from now: the RSU
+    /// keeps a car in its green while it can still make it by the car's own
+    /// margin ([`QueueParams::hold_margin_s`]), so a car that lags a little
+    /// is not sent to the next green when it is already near the line.
+    pub held_close_s: Option<f64>,
+}
+
+/// A car's slot: when it is expected at the line, and when that green
+/// closes, s from now.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slot {
+    pub at_s: f64,
+    pub green_close_s: f64,
+}
+
+/// How the slots are spaced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QueueParams {
+    /// The approach's speed: the most a car drives, m/s.
+    pub vmax_mps: f64,
+    /// A car's comfortable acceleration, m/s².
+    pub accel_mps2: f64,
+    /// From one car's slot to the next one's, s: the car-following time gap
+    /// plus the time a car length and the standstill gap take at speed.
+    pub headway_s: f64,
+    /// A standing car pulls away this long after the car ahead of it has:
+    /// its slot is that much later again, s.
+    pub startup_s: f64,
+    /// A slot is at least this long after its green opens, s.
+    pub open_margin_s: f64,
+    /// A car newly given a green enters it (or is out of the crossing
+    /// zone, see `clear_m`) at least this long before it ends, s.
+    pub close_margin_s: f64,
+    /// ... and a car kept in the green it was given, this long, s.
+    pub hold_margin_s: f64,
+    /// What a car must cover past the line before its green ends, m: the
+    /// zone and its length where a conflicting approach turns green next
+    /// (four-way); 0 where none does (crosswalk: entering on green is
+    /// enough).
+    pub clear_m: f64,
+}
+
+/// A green window, s from now: it opens at `open_s` (≤ 0: open now) and
+/// closes at `close_s` (may be infinite).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Green {
+    pub open_s: f64,
+    pub close_s: f64,
+}
+
+/// Slower than this a car stands, m/s.
+const STANDING_MPS: f64 = 0.1;
+
+/// How long a car `d` metres from a point, at `v0`, takes to get there
+/// accelerating at `a` to `vmax` and holding it, s.
+#[must_use]
+pub fn earliest_s(d: f64, v0: f64, vmax: f64, a: f64) -> f64 {
+    if d <= 0.0 {
+        return 0.0;
+    }
+    let v0 = v0.clamp(0.0, vmax);
+    let d_up = (vmax * vmax - v0 * v0) / (2.0 * a);
+    if d_up >= d {
+        return (-v0 + (v0 * v0 + 2.0 * a * d).sqrt()) / a;
+    }
+    (vmax - v0) / a + (d - d_up) / vmax
+}
+
+/// The slot of each car of `cars` (nearest the line first) in the first
+/// of `greens` it can make; `None` for a car no green of them takes (and
+/// every car behind it).
+#[must_use]
+pub fn slots(cars: &[Approaching], greens: &[Green], p: &QueueParams) -> Vec<Option<Slot>> {
+    let mut out = Vec::with_capacity(cars.len());
+    let mut prev: Option<f64> = None;
+    let mut first_green = 0;
+    for car in cars {
+        let (d, v) = (car.distance_m.max(0.0), car.v_mps);
+        let free = earliest_s(d, v, p.vmax_mps, p.accel_mps2);
+        // Time from the line to out of the zone, going from here now.
+        let clear = earliest_s(d + p.clear_m, v, p.vmax_mps, p.accel_mps2) - free;
+        let gap = if v < STANDING_MPS {
+            p.headway_s + p.startup_s
+        } else {
+            p.headway_s
+        };
+        let not_before = prev.map_or(free, |t| free.max(t + gap));
+        let held = |g: &Green| {
+            car.held_close_s.is_some_and(|c| {
+                (c - g.close_s).abs() < HELD_MATCH_S || (c.is_infinite() && g.close_s.is_infinite())
+            })
+        };
+        let slot = greens
+            .iter()
+            .enumerate()
+            .skip(first_green)
+            .find_map(|(k, g)| {
+                let opens = if g.open_s <= 0.0 {
+                    0.0
+                } else {
+                    g.open_s + p.open_margin_s
+                };
+                let t = not_before.max(opens);
+                let margin = if held(g) {
+                    p.hold_margin_s
+                } else {
+                    p.close_margin_s
+                };
+                (t + clear <= g.close_s - margin).then_some((k, t, g.close_s))
+            });
+        match (slot, prev.is_some() || out.is_empty()) {
+            (Some((k, t, close)), true) => {
+                first_green = k;
+                prev = Some(t);
+                out.push(Some(Slot {
+                    at_s: t,
+                    green_close_s: close,
+                }));
+            }
+            _ => {
+                prev = None;
+                out.push(None);
+            }
+        }
+    }
+    out
+}
+
+/// A green whose end is within this of a car's held one is that green, s.
+const HELD_MATCH_S: f64 = 0.5;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lot's approach: 2.64 m/s, 0.8 m/s², a 3 s headway, an 8.4 m
+    /// zone and a 2.63 m car.
+    fn lot() -> QueueParams {
+        QueueParams {
+            vmax_mps: 2.64,
+            accel_mps2: 0.8,
+            headway_s: 3.0,
+            startup_s: 0.0,
+            open_margin_s: 1.0,
+            close_margin_s: 0.5,
+            hold_margin_s: 0.5,
+            clear_m: 8.4 + 2.63,
+        }
+    }
+
+    fn queue(n: usize) -> Vec<Approaching> {
+        (0..n)
+            .map(|k| Approaching {
+                distance_m: 1.0 + 6.6 * k as f64,
+                v_mps: 0.0,
+                held_close_s: None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_standing_queue_fills_a_short_green_then_the_next() {
+        // Red for 30 s more, then 10 s green every 50 s.
+        let greens = [
+            Green {
+                open_s: 30.0,
+                close_s: 40.0,
+            },
+            Green {
+                open_s: 80.0,
+                close_s: 90.0,
+            },
+        ];
+        let s = slots(&queue(4), &greens, &lot());
+        let s: Vec<f64> = s.into_iter().map(|x| x.expect("a slot").at_s).collect();
+        assert!((s[0] - 31.0).abs() < 1e-9, "{s:?}");
+        assert!((s[1] - 34.0).abs() < 1e-9, "a headway behind: {s:?}");
+        // The third cannot clear the zone by 39.5 s: the next green.
+        assert!((s[2] - 81.0).abs() < 1e-9, "{s:?}");
+        assert!((s[3] - 84.0).abs() < 1e-9, "{s:?}");
+    }
+
+    #[test]
+    fn slots_keep_arrival_order_and_a_headway_and_never_precede_a_free_arrival() {
+        let greens = [Green {
+            open_s: -5.0,
+            close_s: f64::INFINITY,
+        }];
+        let cars = [
+            Approaching {
+                distance_m: 30.0,
+                v_mps: 2.6,
+                held_close_s: None,
+            },
+            Approaching {
+                distance_m: 32.0,
+                v_mps: 2.6,
+                held_close_s: None,
+            },
+            Approaching {
+                distance_m: 90.0,
+                v_mps: 2.0,
+                held_close_s: None,
+            },
+        ];
+        let p = lot();
+        let s: Vec<f64> = slots(&cars, &greens, &p)
+            .into_iter()
+            .map(|x| x.expect("a slot").at_s)
+            .collect();
+        for (k, c) in cars.iter().enumerate() {
+            assert!(s[k] >= earliest_s(c.distance_m, c.v_mps, p.vmax_mps, p.accel_mps2) - 1e-9);
+        }
+        assert!(s[1] - s[0] >= p.headway_s - 1e-9, "{s:?}");
+        assert!(s[2] > s[1], "{s:?}");
+    }
+
+    #[test]
+    fn a_car_no_green_takes_has_no_slot_nor_does_any_behind_it() {
+        let greens = [Green {
+            open_s: 10.0,
+            close_s: 17.0,
+        }];
+        let s = slots(&queue(3), &greens, &lot());
+        assert!(s[0].is_some());
+        assert_eq!(&s[1..], &[None, None], "{s:?}");
+    }
+
+    #[test]
+    fn a_car_kept_in_its_green_keeps_it_by_the_lax_margin() {
+        let greens = [
+            Green {
+                open_s: -5.0,
+                close_s: 5.0,
+            },
+            Green {
+                open_s: 45.0,
+                close_s: 55.0,
+            },
+        ];
+        // Crosswalk: entering on green is enough.
+        let p = QueueParams {
+            close_margin_s: 2.0,
+            clear_m: 0.0,
+            ..lot()
+        };
+        // 8 m out at 2.3 m/s: at the line in 3.5 s, 1.5 s before the end.
+        let mut car = Approaching {
+            distance_m: 8.0,
+            v_mps: 2.3,
+            held_close_s: None,
+        };
+        let new = slots(&[car], &greens, &p)[0].expect("a slot");
+        assert!(new.at_s > 45.0, "new: the next green ({new:?})");
+        car.held_close_s = Some(5.0);
+        let held = slots(&[car], &greens, &p)[0].expect("a slot");
+        assert!(held.at_s < 5.0, "held: this one ({held:?})");
+    }
+}
