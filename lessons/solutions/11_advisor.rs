@@ -94,7 +94,7 @@ mod tests {
             leader: None,
             route_left_m: None,
             conflict_green_s: None,
-            line_slot_s: None,
+            line_slot: None,
         }
     }
 

@@ -297,6 +297,6 @@ pub fn sample_perception(
         leader: None,
         route_left_m: None,
         conflict_green_s: None,
-        line_slot_s: None,
+        line_slot: None,
     }
 }

@@ -20,14 +20,21 @@ pub struct Approaching {
     /// margin ([`QueueParams::hold_margin_s`]), so a car that lags a little
     /// is not sent to the next green when it is already near the line.
     pub held_close_s: Option<f64>,
+    /// The slot it was given before, s from now: kept while it still works
+    /// (a reservation, as at an autonomous intersection), so that what a
+    /// car plans on does not move under it.
+    pub held_at_s: Option<f64>,
 }
 
 /// A car's slot: when it is expected at the line, and when that green
-/// closes, s from now.
+/// closes, s from now; and whether it must cross at speed
+/// ([`QueueParams::launch_mps`]): the car behind it (or this one behind the
+/// car ahead) makes the same green only packed that tight.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Slot {
     pub at_s: f64,
     pub green_close_s: f64,
+    pub at_speed: bool,
 }
 
 /// How the slots are spaced.
@@ -37,9 +44,15 @@ pub struct QueueParams {
     pub vmax_mps: f64,
     /// A car's comfortable acceleration, m/s².
     pub accel_mps2: f64,
-    /// From one car's slot to the next one's, s: the car-following time gap
-    /// plus the time a car length and the standstill gap take at speed.
+    /// From one car's slot to the next one's: the car-following time gap,
+    /// s, plus the time a car length and the standstill gap (`spacing_m`)
+    /// take at the speed the car will cross at (as it goes now, but no
+    /// slower than [`QueueParams::launch_mps`]: a car gliding to its slot
+    /// speeds up to cross).
     pub headway_s: f64,
+    pub spacing_m: f64,
+    /// The speed a standing car launches to, m/s.
+    pub launch_mps: f64,
     /// A standing car pulls away this long after the car ahead of it has:
     /// its slot is that much later again, s.
     pub startup_s: f64,
@@ -85,63 +98,106 @@ pub fn earliest_s(d: f64, v0: f64, vmax: f64, a: f64) -> f64 {
 
 /// The slot of each car of `cars` (nearest the line first) in the first
 /// of `greens` it can make; `None` for a car no green of them takes (and
-/// every car behind it).
+/// every car behind it). A car goes a following headway at its own speed
+/// behind the one ahead; where that misses the green but a headway at
+/// [`QueueParams::launch_mps`] makes it, both cross at that speed
+/// ([`Slot::at_speed`]).
 #[must_use]
 pub fn slots(cars: &[Approaching], greens: &[Green], p: &QueueParams) -> Vec<Option<Slot>> {
-    let mut out = Vec::with_capacity(cars.len());
-    let mut prev: Option<f64> = None;
+    let mut out: Vec<Option<Slot>> = Vec::with_capacity(cars.len());
     let mut first_green = 0;
     for car in cars {
-        let (d, v) = (car.distance_m.max(0.0), car.v_mps);
-        let free = earliest_s(d, v, p.vmax_mps, p.accel_mps2);
-        // Time from the line to out of the zone, going from here now.
-        let clear = earliest_s(d + p.clear_m, v, p.vmax_mps, p.accel_mps2) - free;
-        let gap = if v < STANDING_MPS {
-            p.headway_s + p.startup_s
-        } else {
-            p.headway_s
-        };
-        let not_before = prev.map_or(free, |t| free.max(t + gap));
-        let held = |g: &Green| {
-            car.held_close_s.is_some_and(|c| {
-                (c - g.close_s).abs() < HELD_MATCH_S || (c.is_infinite() && g.close_s.is_infinite())
-            })
-        };
-        let slot = greens
-            .iter()
-            .enumerate()
-            .skip(first_green)
-            .find_map(|(k, g)| {
-                let opens = if g.open_s <= 0.0 {
-                    0.0
-                } else {
-                    g.open_s + p.open_margin_s
-                };
-                let t = not_before.max(opens);
-                let margin = if held(g) {
-                    p.hold_margin_s
-                } else {
-                    p.close_margin_s
-                };
-                (t + clear <= g.close_s - margin).then_some((k, t, g.close_s))
-            });
-        match (slot, prev.is_some() || out.is_empty()) {
-            (Some((k, t, close)), true) => {
-                first_green = k;
-                prev = Some(t);
-                out.push(Some(Slot {
-                    at_s: t,
-                    green_close_s: close,
-                }));
-            }
-            _ => {
-                prev = None;
+        let ahead = match out.last() {
+            Some(None) => {
                 out.push(None);
+                continue;
+            }
+            Some(Some(s)) => Some(s.at_s),
+            None => None,
+        };
+        let Some((k, slot)) = slot_of(car, ahead, &greens[first_green.min(greens.len())..], p)
+        else {
+            out.push(None);
+            continue;
+        };
+        let k = first_green + k;
+        if slot.at_speed {
+            if let Some(Some(a)) = out.last_mut() {
+                a.at_speed = true;
             }
         }
+        first_green = k;
+        out.push(Some(slot));
     }
     out
 }
+
+/// One car's slot in the first of `greens` it can make behind a car
+/// whose slot is `ahead` (s from now), and that green's index.
+fn slot_of(
+    car: &Approaching,
+    ahead: Option<f64>,
+    greens: &[Green],
+    p: &QueueParams,
+) -> Option<(usize, Slot)> {
+    let (d, v) = (car.distance_m.max(0.0), car.v_mps);
+    let free = earliest_s(d, v, p.vmax_mps, p.accel_mps2);
+    // Time from the line to out of the zone, going from here now.
+    let clear = earliest_s(d + p.clear_m, v, p.vmax_mps, p.accel_mps2) - free;
+    let launch = p.launch_mps.max(0.1);
+    let (own, fast) = if v < STANDING_MPS {
+        // A standing car launches to speed in any case.
+        let g = p.headway_s + p.spacing_m / launch + p.startup_s;
+        (g, g)
+    } else {
+        (
+            p.headway_s + p.spacing_m / v.clamp(MIN_CROSSING_MPS, p.vmax_mps.max(MIN_CROSSING_MPS)),
+            p.headway_s + p.spacing_m / v.clamp(launch, p.vmax_mps.max(launch)),
+        )
+    };
+    let held = |g: &Green| {
+        car.held_close_s.is_some_and(|c| {
+            (c - g.close_s).abs() < HELD_MATCH_S || (c.is_infinite() && g.close_s.is_infinite())
+        })
+    };
+    greens.iter().enumerate().find_map(|(k, g)| {
+        let opens = if g.open_s <= 0.0 {
+            0.0
+        } else {
+            g.open_s + p.open_margin_s
+        };
+        let margin = if held(g) {
+            p.hold_margin_s
+        } else {
+            p.close_margin_s
+        };
+        let fits = |t: f64| t + clear <= g.close_s - margin;
+        let at = |gap: f64| ahead.map_or(free, |a| free.max(a + gap)).max(opens);
+        let slot = |at_s: f64, at_speed: bool| Slot {
+            at_s,
+            green_close_s: g.close_s,
+            at_speed,
+        };
+        let (slow, quick) = (at(own), at(fast));
+        // Its reservation, if it still works in this green.
+        if let Some(h) = car.held_at_s.filter(|_| held(g)) {
+            if h >= free - 1e-9 && h >= quick - 1e-9 && h >= opens - 1e-9 && fits(h) {
+                return Some((k, slot(h, h < slow - 1e-9)));
+            }
+        }
+        if fits(slow) {
+            Some((k, slot(slow, false)))
+        } else if fits(quick) {
+            Some((k, slot(quick, quick < slow)))
+        } else {
+            None
+        }
+    })
+}
+
+/// A moving car's headway is reckoned at no less than this speed, m/s (a
+/// crawl speeds up before its line).
+const MIN_CROSSING_MPS: f64 = 0.5;
 
 /// A green whose end is within this of a car's held one is that green, s.
 const HELD_MATCH_S: f64 = 0.5;
@@ -156,7 +212,9 @@ mod tests {
         QueueParams {
             vmax_mps: 2.64,
             accel_mps2: 0.8,
-            headway_s: 3.0,
+            headway_s: 1.25,
+            spacing_m: 2.63 + 2.0,
+            launch_mps: 2.64,
             startup_s: 0.0,
             open_margin_s: 1.0,
             close_margin_s: 0.5,
@@ -171,6 +229,7 @@ mod tests {
                 distance_m: 1.0 + 6.6 * k as f64,
                 v_mps: 0.0,
                 held_close_s: None,
+                held_at_s: None,
             })
             .collect()
     }
@@ -189,12 +248,15 @@ mod tests {
             },
         ];
         let s = slots(&queue(4), &greens, &lot());
+        // Standing cars launch to speed: each is at speed.
+        let fast: Vec<bool> = s.iter().map(|x| x.is_some_and(|x| !x.at_speed)).collect();
+        assert_eq!(fast, [true; 4], "standing: no packing needed");
         let s: Vec<f64> = s.into_iter().map(|x| x.expect("a slot").at_s).collect();
         assert!((s[0] - 31.0).abs() < 1e-9, "{s:?}");
-        assert!((s[1] - 34.0).abs() < 1e-9, "a headway behind: {s:?}");
+        assert!((s[1] - 34.0).abs() < 0.01, "a headway behind: {s:?}");
         // The third cannot clear the zone by 39.5 s: the next green.
         assert!((s[2] - 81.0).abs() < 1e-9, "{s:?}");
-        assert!((s[3] - 84.0).abs() < 1e-9, "{s:?}");
+        assert!((s[3] - 84.0).abs() < 0.01, "{s:?}");
     }
 
     #[test]
@@ -208,16 +270,19 @@ mod tests {
                 distance_m: 30.0,
                 v_mps: 2.6,
                 held_close_s: None,
+                held_at_s: None,
             },
             Approaching {
                 distance_m: 32.0,
                 v_mps: 2.6,
                 held_close_s: None,
+                held_at_s: None,
             },
             Approaching {
                 distance_m: 90.0,
                 v_mps: 2.0,
                 held_close_s: None,
+                held_at_s: None,
             },
         ];
         let p = lot();
@@ -266,6 +331,7 @@ mod tests {
             distance_m: 8.0,
             v_mps: 2.3,
             held_close_s: None,
+            held_at_s: None,
         };
         let new = slots(&[car], &greens, &p)[0].expect("a slot");
         assert!(new.at_s > 45.0, "new: the next green ({new:?})");

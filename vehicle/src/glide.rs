@@ -113,6 +113,21 @@ pub fn arrival_s(d: f64, v0: f64, v: f64, up: f64, down: f64) -> f64 {
 
 // ANCHOR_END: arrival
 
+/// Time to cover `d` metres from `v0` holding `v1`, then speeding up at
+/// `up` so as to reach the end at `vx` (when `v1` is slower): a glide that
+/// crosses at speed.
+#[must_use]
+pub fn at_speed_s(d: f64, v0: f64, v1: f64, vx: f64, up: f64, down: f64) -> f64 {
+    if v1 >= vx {
+        return arrival_s(d, v0, v1, up, down);
+    }
+    let d_up = (vx * vx - v1 * v1) / (2.0 * up);
+    if d_up >= d {
+        return arrival_s(d, v0, vx, up, down);
+    }
+    arrival_s(d - d_up, v0, v1, up, down) + (vx - v1) / up
+}
+
 /// The held speed whose [`arrival_s`] is `t` (the closed-form inverse of
 /// the two quadratics); `None` if no speed arrives exactly then (too
 /// early even accelerating all the way, or later than a stop allows).
@@ -164,7 +179,11 @@ const AT_LINE_M: f64 = 1.5;
 /// In a platoon, a car moving slower than this to keep its slot holds
 /// this crawl instead (it arrives a little early, and the queue's car
 /// following keeps it back), m/s.
-pub const CREEP_MPS: f64 = 0.3;
+pub const CREEP_MPS: f64 = 0.15;
+
+/// A crawl reaches its stop point this much short of it, m (the rule
+/// that holds it there counts the stop point as the line).
+const CRAWL_SHORT_M: f64 = 0.15;
 
 /// A car standing in a platoon pulls away once its slot is so near that
 /// holding this share of its top speed from here would reach the line
@@ -437,14 +456,15 @@ impl Glide {
         (open_ok && close_ok).then_some(vmax)
     }
 
-    /// With the RSU's slot for it at the next line (`p.line_slot_s`): the
-    /// speed that brings it there at its slot, at speed. Standing, it waits
-    /// (speed 0) until holding [`LAUNCH_SHARE`] of its top speed would
-    /// arrive just then; moving, it glides (no slower than [`CREEP_MPS`])
-    /// but never slower than enters (or, before a conflicting green, clears)
-    /// the zone before the slot's green ends;
-    /// due or late, its top speed. `None`: no slot to keep (no fresh or
-    /// predicted light, no stop, or its route ends before it).
+    /// With the RSU's slot for it at the next line (`p.line_slot`): the
+    /// speed to drive now so that it reaches the line at its slot, no
+    /// slower than the slot asks (a car following in the same green): it
+    /// glides at a lower speed and speeds up just before the line, in time. Standing,
+    /// it waits (speed 0) until pulling away now arrives just then; too
+    /// early even at a crawl, it crawls to its stop point, where the
+    /// stop-line rule holds it until the green; due or late, its top speed.
+    /// `None`: no slot to keep (no fresh or predicted light, no stop, or
+    /// its route ends before it).
     fn slot_speed(
         &self,
         p: &Perception,
@@ -452,7 +472,7 @@ impl Glide {
         vmax: f64,
         lim: &Limits,
     ) -> Option<f64> {
-        let slot = p.line_slot_s?;
+        let slot = p.line_slot?;
         if !matches!(p.light_mode, LightMode::Fresh | LightMode::Predicted) {
             return None;
         }
@@ -462,68 +482,57 @@ impl Glide {
             return None;
         }
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
-        let left = slot - p.t_s;
+        let (v0, left) = (p.v_mps, slot.at_s - p.t_s);
+        // Cross at speed where a car follows in the same green; a standing
+        // car launches to that speed in any case.
+        let vx = if v0 < 0.1 {
+            LAUNCH_SHARE * vmax
+        } else {
+            slot.min_speed_mps.min(vmax)
+        };
         // Behind a car standing in the queue: at its place no sooner than
         // it leaves.
-        let cap = Self::behind_standing(p, left, vmax, lim);
-        let late = left <= arrival_s(d, p.v_mps, vmax, up, down) + 1e-9;
-        // The green the slot is in: out of the zone before it closes.
-        let mut windows = [Window {
-            open_s: 0.0,
-            close_s: 0.0,
-        }; MAX_WINDOWS];
-        let n = sig.green_windows(&mut windows);
-        // Out of the zone before the green ends where a conflicting green
-        // follows; else in it before then.
-        let clear_m = if p.conflict_green_s.is_some() {
-            stop.zone_m + lim.length_m
-        } else {
-            0.0
-        };
-        let lo = windows[..n]
-            .iter()
-            .find(|w| w.close_s > left.max(0.0))
-            .filter(|w| w.close_s.is_finite())
-            .and_then(|w| {
-                let latest = w.close_s - self.params.close_margin_s;
-                speed_for(d + clear_m, p.v_mps, latest, up, down)
-            })
-            .unwrap_or(0.0);
-        let standing = p.v_mps < 0.1;
-        // Smoothness first: a speed it holds (its plan, or the speed it
-        // has) that still enters no earlier than the slot and inside the
-        // slot's green is kept (every change of speed costs ∫|a|dt).
-        let latest = window_close(sig, left).map_or(f64::INFINITY, |c| c - self.params.close_margin_s);
-        let keeps = |v: f64| {
-            v >= CREEP_MPS && v >= lo && v <= cap && {
-                let at = arrival_s(d, p.v_mps, v, up, down);
-                at >= left - SLOT_EARLY_S
-                    && at <= left + SLOT_LATE_S
-                    && at + arrival_s(clear_m, v, v, up, down) <= latest
+        let cap = Self::behind_standing(p, left, vmax, lim).max(CREEP_MPS);
+        let latest =
+            window_close(sig, left).map_or(f64::INFINITY, |c| c - self.params.close_margin_s);
+        let on_time = |at: f64| at >= left - SLOT_EARLY_S && at <= (left + SLOT_LATE_S).min(latest);
+        if arrival_s(d, v0, vmax, up, down) >= left - 1e-9 {
+            // Due or late.
+            return Some(vmax.min(cap));
+        }
+        // Speeding up to cross now arrives no earlier than the slot: now.
+        if arrival_s(d, v0, vx.max(v0), up, down) >= left - SLOT_EARLY_S {
+            return Some(vx.max(v0).min(vmax).min(cap));
+        }
+        if v0 < 0.1 {
+            // Standing: it waits where it is.
+            return Some(0.0);
+        }
+        let at = |v1: f64| at_speed_s(d, v0, v1, vx, up, down);
+        // Smoothness first: the speed it holds, if it still arrives on time.
+        if let Some(Plan::Speed(cur)) = self.plan {
+            if (CREEP_MPS..=cap).contains(&cur) && on_time(at(cur)) {
+                return Some(cur);
             }
-        };
-        let held = match self.plan {
-            Some(Plan::Speed(cur)) if cur > 0.0 => Some(cur),
-            _ => None,
-        };
-        if let Some(v) = held.into_iter().chain([p.v_mps]).find(|&v| !standing && keeps(v)) {
-            return Some(v.min(vmax));
         }
-        if late {
-            return Some(vmax.min(cap.max(CREEP_MPS)));
+        if at(CREEP_MPS) >= left {
+            // The glide: bisect for the cruise that arrives at the slot.
+            let (mut lo, mut hi) = (CREEP_MPS, vmax);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if at(mid) > left {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Some(hi.min(cap));
         }
-        let v = match speed_for(d, p.v_mps, left, up, down) {
-            Some(v) if standing && v < LAUNCH_SHARE * vmax => 0.0,
-            Some(v) => v.max(CREEP_MPS),
-            // Only a stop would arrive that late: wait, or crawl.
-            None if standing => 0.0,
-            None => CREEP_MPS,
-        };
-        Some(if v > 0.0 {
-            v.max(lo).min(vmax).min(cap.max(CREEP_MPS))
-        } else {
-            0.0
-        })
+        // Too early even at a crawl: crawl to the stop point, there by the
+        // slot (the stop-line rule holds a crawl there until the green).
+        let crawl_d = (d - crate::dynamics::STOP_MARGIN_M - CRAWL_SHORT_M).max(0.0);
+        let v = speed_for(crawl_d, v0, left, up, down).unwrap_or(CREEP_MPS);
+        Some(v.clamp(CREEP_MPS, cap.max(CREEP_MPS)))
     }
 
     /// Behind a car standing between it and the line (one waiting for its
@@ -542,10 +551,9 @@ impl Glide {
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let headway = crate::following::TIME_GAP_S
             + (lim.length_m + crate::following::MIN_GAP_M) / vmax.max(0.1);
-        let its_launch = slot_left_s
-            - headway
-            - arrival_s(ahead_d, 0.0, LAUNCH_SHARE * vmax, up, down)
-            + crate::following::AUTOMATED_STARTUP_S;
+        let its_launch =
+            slot_left_s - headway - arrival_s(ahead_d, 0.0, LAUNCH_SHARE * vmax, up, down)
+                + crate::following::AUTOMATED_STARTUP_S;
         if its_launch <= 0.0 {
             return f64::INFINITY;
         }
@@ -584,7 +592,7 @@ impl Glide {
             self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
-        let slotted = p.line_slot_s.is_some();
+        let slotted = p.line_slot.is_some();
         let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
             let v = if slotted {
                 planned

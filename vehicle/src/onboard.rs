@@ -219,7 +219,7 @@ impl Onboard {
             route_left_m: None,
             conflict_green_s,
             // The rsu node's SPaT carries no queue yet.
-            line_slot_s: None,
+            line_slot: None,
         };
         let command = self.driver.command(&perception, dt_s, &self.limits);
         // Integrate the acceleration into the commanded speed (commanding

@@ -67,10 +67,20 @@ pub struct Perception {
     /// How far the car still has to go on its route (its laps and the
     /// crossing after the last), m; `None`: no end (the car drives on).
     pub route_left_m: Option<f64>,
-    /// When the RSU expects the car at its next stop line (its slot in the
-    /// approach's queue, [`rsu::queue`]), s on the light's clock (the same
-    /// as `t_s`); `None`: the RSU sent no queue, or has no slot for it.
-    pub line_slot_s: Option<f64>,
+    /// When the RSU expects the car at its next stop line, and how fast
+    /// (its slot in the approach's queue, [`rsu::queue`]); `None`: the RSU
+    /// sent no queue, or has no slot for it.
+    pub line_slot: Option<LineSlot>,
+}
+
+/// The RSU's slot for a car at its next stop line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineSlot {
+    /// When, s on the light's clock (the same as [`Perception::t_s`]).
+    pub at_s: f64,
+    /// Cross no slower than this, m/s: another car has a slot right behind
+    /// in the same green (0: none).
+    pub min_speed_mps: f64,
 }
 
 /// What a driver advises itself at a step (shown by the console).
@@ -223,6 +233,10 @@ const BRAKE_ONSET: f64 = 0.9;
 /// Below this speed a car's arrival is judged from rest, m/s.
 const MOVING: f64 = 0.5;
 
+/// ... except before a green, where only a car slower than this is judged
+/// from rest (a crawling car arrives at its crawl), m/s.
+const CRAWL_MPS: f64 = 0.1;
+
 /// A moving car goes on into a green only if it reaches the line this long
 /// before the green ends, s; otherwise it stops while it still can. Without
 /// it a car whose arrival and the green's end fall in the same 50 ms step
@@ -311,7 +325,14 @@ pub fn stop_line_guard(
                 !wait_for_green || arrive_s < left + red + 0.5
             }
         }
-        _ => !wait_for_green || time_to_green(sig).is_none_or(|g| arrive_s < g + 0.5),
+        _ => {
+            // Before a green: a car crawling towards it (a platoon's car
+            // keeping its slot) arrives at its crawl; only one standing
+            // could pull away sooner. Slow as it is, it can stop within
+            // centimetres whenever it speeds up.
+            let arrive_s = if v < CRAWL_MPS { arrive_s } else { d / v };
+            !wait_for_green || time_to_green(sig).is_none_or(|g| arrive_s < g + 0.5)
+        }
     };
     if !red_at_arrival {
         return None;

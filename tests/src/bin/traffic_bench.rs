@@ -75,7 +75,11 @@ fn ours(
         if to_end && w.done() {
             break;
         }
-        updates += w.vehicles.iter().filter(|v| v.end_fair_s().is_none()).count() as u64;
+        updates += w
+            .vehicles
+            .iter()
+            .filter(|v| v.end_fair_s().is_none())
+            .count() as u64;
         w.step();
     }
     let wall = t0.elapsed().as_secs_f64();
@@ -84,7 +88,11 @@ fn ours(
     // only). Several threads: the wall clock.
     let cpu = thread_cpu_s() - cpu0;
     let single = threads == 1 || n < vehicle::sim::PARALLEL_MIN_CARS as u64;
-    let wall = if single && cpu > 0.5 { cpu.min(wall) } else { wall };
+    let wall = if single && cpu > 0.5 {
+        cpu.min(wall)
+    } else {
+        wall
+    };
     let mean_v = w
         .vehicles
         .iter()
@@ -96,7 +104,11 @@ fn ours(
         .iter()
         .map(vehicle::sim::Vehicle::red_light_violations)
         .sum();
-    let ended = w.vehicles.iter().filter(|v| v.end_fair_s().is_some()).count();
+    let ended = w
+        .vehicles
+        .iter()
+        .filter(|v| v.end_fair_s().is_some())
+        .count();
     (updates, wall, mean_v, w.collisions(), red, ended)
 }
 

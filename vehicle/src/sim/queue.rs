@@ -10,6 +10,7 @@ use super::car::Vehicle;
 use crate::following::{MIN_GAP_M, TIME_GAP_S};
 use crate::glide::GlideParams;
 use crate::params::Limits;
+use crate::perception::LineSlot;
 use crate::signal::{Signal, Window, MAX_WINDOWS};
 
 /// Slack on the following headway between slots, s: a car behind settles
@@ -31,7 +32,9 @@ pub(super) fn params(vmax_mps: f64, lim: &Limits) -> QueueParams {
     QueueParams {
         vmax_mps,
         accel_mps2: lim.comfort_accel_mps2,
-        headway_s: TIME_GAP_S + (lim.length_m + MIN_GAP_M) / vmax_mps + HEADWAY_SLACK_S,
+        headway_s: TIME_GAP_S + HEADWAY_SLACK_S,
+        spacing_m: lim.length_m + MIN_GAP_M,
+        launch_mps: crate::glide::LAUNCH_SHARE * vmax_mps,
         startup_s: crate::following::AUTOMATED_STARTUP_S,
         open_margin_s: g.open_margin_s,
         close_margin_s: g.close_margin_s + SCHEDULE_SLACK_S,
@@ -44,8 +47,9 @@ pub(super) fn params(vmax_mps: f64, lim: &Limits) -> QueueParams {
 /// given closes (absolute s), kept between broadcasts.
 #[derive(Debug, Default)]
 pub(super) struct Queues {
-    slots: Vec<Option<f64>>,
+    slots: Vec<Option<LineSlot>>,
     held_close_s: Vec<Option<f64>>,
+    held_at_s: Vec<Option<f64>>,
     /// Scratch: (lane, stop, distance, car) of every running car.
     order: Vec<(usize, usize, f64, usize)>,
     cars: Vec<rsu::queue::Approaching>,
@@ -63,10 +67,11 @@ impl Queues {
         lamps: &[Signal],
         (p, length_m, conflicting): (&QueueParams, f64, bool),
         t_s: f64,
-    ) -> &[Option<f64>] {
+    ) -> &[Option<LineSlot>] {
         self.slots.clear();
         self.slots.resize(vehicles.len(), None);
         self.held_close_s.resize(vehicles.len(), None);
+        self.held_at_s.resize(vehicles.len(), None);
         self.order.clear();
         self.order
             .extend(vehicles.iter().enumerate().filter_map(|(i, v)| {
@@ -86,7 +91,14 @@ impl Queues {
                     .iter()
                     .take_while(|a| (a.0, a.1) == key)
                     .count();
-            self.approach(route, vehicles, lamps, (p, length_m, conflicting), t_s, start..end);
+            self.approach(
+                route,
+                vehicles,
+                lamps,
+                (p, length_m, conflicting),
+                t_s,
+                start..end,
+            );
             start = end;
         }
         &self.slots
@@ -131,12 +143,17 @@ impl Queues {
                 distance_m: d,
                 v_mps: vehicles[i].lon.v_mps,
                 held_close_s: self.held_close_s[i].map(|c| c - t_s),
+                held_at_s: self.held_at_s[i].map(|c| c - t_s),
             });
         }
         let given = rsu::queue::slots(&self.cars, &greens, &p);
         for (&(_, _, _, i), s) in self.order[range].iter().zip(given) {
-            self.slots[i] = s.map(|s| t_s + s.at_s);
+            self.slots[i] = s.map(|s| LineSlot {
+                at_s: t_s + s.at_s,
+                min_speed_mps: if s.at_speed { p.launch_mps } else { 0.0 },
+            });
             self.held_close_s[i] = s.map(|s| t_s + s.green_close_s);
+            self.held_at_s[i] = s.map(|s| t_s + s.at_s);
         }
     }
 }

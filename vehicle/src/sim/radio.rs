@@ -12,6 +12,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::config::LinkFaults;
+use crate::perception::LineSlot;
 use crate::signal::{LightInput, LightView, Signal};
 
 /// A SPaT on the air: sent at `sent_s` (its stamp), arriving at
@@ -26,7 +27,7 @@ pub(super) struct Message {
     pub(super) plan_pending: bool,
     /// Each car's slot at its next stop line, s on the light's clock
     /// (`None`: the RSU sends no queue).
-    pub(super) slots: Option<Arc<[Option<f64>]>>,
+    pub(super) slots: Option<Arc<[Option<LineSlot>]>>,
 }
 
 /// What the cars last heard from the RSU.
@@ -36,7 +37,7 @@ pub(super) struct Heard {
     pub(super) t_s: f64,
     pub(super) signals: Vec<Signal>,
     pub(super) plan_pending: bool,
-    pub(super) slots: Option<Arc<[Option<f64>]>>,
+    pub(super) slots: Option<Arc<[Option<LineSlot>]>>,
 }
 
 /// The air between the RSU and the cars, and what the cars last heard.
@@ -153,7 +154,7 @@ impl Radio {
     }
 
     /// The queue's slots the cars heard last, if the RSU sent any.
-    pub(super) fn slots(&self) -> Option<Arc<[Option<f64>]>> {
+    pub(super) fn slots(&self) -> Option<Arc<[Option<LineSlot>]>> {
         self.heard.as_ref().and_then(|h| h.slots.clone())
     }
 

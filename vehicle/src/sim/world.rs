@@ -72,7 +72,7 @@ pub(super) struct Heard {
     /// The last delivery changed what the light says.
     updated: bool,
     /// Each car's slot at its next stop line, as last heard.
-    slots: Option<std::sync::Arc<[Option<f64>]>>,
+    slots: Option<std::sync::Arc<[Option<crate::perception::LineSlot>]>>,
 }
 
 impl World {
@@ -475,7 +475,10 @@ impl StepCtx<'_> {
                 .end_odometer_m
                 .map(|end| (end - veh.tracker.odometer_m(lane)).max(0.0)),
             conflict_green_s: group.and_then(|g| heard.conflicts.get(g).copied().flatten()),
-            line_slot_s: heard.slots.as_ref().and_then(|s| s.get(i).copied().flatten()),
+            line_slot: heard
+                .slots
+                .as_ref()
+                .and_then(|s| s.get(i).copied().flatten()),
         };
         (perception, lamp)
     }
