@@ -472,7 +472,8 @@ impl Glide {
         vmax: f64,
         lim: &Limits,
     ) -> Option<f64> {
-        let slot = p.line_slot?;
+        // Alone on its approach, its own plan over the next greens is better.
+        let slot = p.line_slot.filter(crate::perception::LineSlot::shared)?;
         if !matches!(p.light_mode, LightMode::Fresh | LightMode::Predicted) {
             return None;
         }
@@ -592,7 +593,7 @@ impl Glide {
             self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
-        let slotted = p.line_slot.is_some();
+        let slotted = p.line_slot.is_some_and(|s| s.shared());
         let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
             let v = if slotted {
                 planned

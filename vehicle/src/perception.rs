@@ -81,6 +81,18 @@ pub struct LineSlot {
     /// Cross no slower than this, m/s: another car has a slot right behind
     /// in the same green (0: none).
     pub min_speed_mps: f64,
+    /// Cars ahead of it in the approach's queue (0: it leads), and behind.
+    pub ahead: u32,
+    pub behind: u32,
+}
+
+impl LineSlot {
+    /// It shares its approach with another car: a slot to keep (alone, a
+    /// car's own plan over its next greens does better).
+    #[must_use]
+    pub fn shared(&self) -> bool {
+        self.ahead > 0 || self.behind > 0
+    }
 }
 
 /// What a driver advises itself at a step (shown by the console).

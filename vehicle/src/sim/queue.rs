@@ -147,10 +147,13 @@ impl Queues {
             });
         }
         let given = rsu::queue::slots(&self.cars, &greens, &p);
-        for (&(_, _, _, i), s) in self.order[range].iter().zip(given) {
+        let n = range.len();
+        for (k, (&(_, _, _, i), s)) in self.order[range].iter().zip(given).enumerate() {
             self.slots[i] = s.map(|s| LineSlot {
                 at_s: t_s + s.at_s,
                 min_speed_mps: if s.at_speed { p.launch_mps } else { 0.0 },
+                ahead: u32::try_from(k).unwrap_or(u32::MAX),
+                behind: u32::try_from(n - 1 - k).unwrap_or(u32::MAX),
             });
             self.held_close_s[i] = s.map(|s| t_s + s.green_close_s);
             self.held_at_s[i] = s.map(|s| t_s + s.at_s);
