@@ -404,6 +404,8 @@ struct StepCtx<'a> {
     speed_limit_mps: f64,
     gps_due: bool,
     frame: LocalFrame,
+    /// The tightest curvature a car can steer, 1/m.
+    k_max: f64,
 }
 
 fn step_ctx<'a>(
@@ -423,6 +425,7 @@ fn step_ctx<'a>(
         speed_limit_mps,
         gps_due,
         frame: *route.frame(),
+        k_max: cfg.limits.max_curvature(),
     }
 }
 
@@ -435,7 +438,7 @@ impl StepCtx<'_> {
         let leader = self.traffic.leader(i);
         let lane = &self.route.lanes()[veh.lane];
         let cmd = veh.decide(&perception, leader, dt, lim);
-        let before = veh.drive(lane, cmd.a_mps2, (t, dt), lim, lim.max_curvature());
+        let before = veh.drive(lane, cmd.a_mps2, (t, dt), lim, self.k_max);
         veh.judge(lane, before, t + dt, lim.length_m, self.lamps);
         self.sense(veh, t + dt, lamp, &cmd);
     }
