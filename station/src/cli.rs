@@ -104,7 +104,9 @@ pub enum Command {
     /// collisions, and what the faults cost in stops and ∫|a|dt, then glide
     /// under 30 % loss against the human. Exits non-zero on any crossing or
     /// collision.
-    #[command(after_help = "Example: station faults --runs 200")]
+    #[command(
+        after_help = "Examples:\n  station faults --runs 200\n  station faults --course builtin:lot-and-corridor --mode four-way --cars-per-lane 4"
+    )]
     Faults {
         #[command(flatten)]
         sweep: SweepArgs,
@@ -504,8 +506,8 @@ pub struct SweepArgs {
     pub runs: u32,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Course file (default: the built-in campus lot); loops, open
-    /// lanes or both.
+    /// Course file, loops, open lanes or both (default: the built-in
+    /// campus lot; `builtin:lot-and-corridor` adds an open lane to it).
     #[arg(long)]
     pub course: Option<PathBuf>,
     /// The light's mode (default: the paper's three crosswalk configs

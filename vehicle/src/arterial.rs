@@ -353,40 +353,6 @@ impl Arterials {
     }
 }
 
-/// `course` with an open lane added: a straight road `length_m` long
-/// running north, `east_m` east of the course's origin, with `lights`
-/// lights evenly along it (each its own intersection, all in signal group
-/// `corridor`): a course of loops and an open lane together, for the
-/// sweep and the tests.
-#[must_use]
-pub fn with_corridor(course: &Course, east_m: f64, length_m: f64, lights: usize) -> Course {
-    let frame = LocalFrame::new(course.origin_deg);
-    let at = |s: f64| frame.to_geo(Enu::new(east_m, s - length_m / 2.0));
-    let n = (length_m / SPACING_M).round().max(2.0) as usize;
-    let mut out = course.clone();
-    out.name = format!("{}+corridor", course.name);
-    out.lanes.push(Lane {
-        name: "corridor".into(),
-        closed: false,
-        points_deg: (0..=n)
-            .map(|i| at(length_m * i as f64 / n as f64))
-            .collect(),
-    });
-    for j in 0..lights {
-        let s = length_m * (j as f64 + 0.5) / lights as f64 + 1.0;
-        out.intersections.push(Intersection {
-            id: format!("corridor-{}", j + 1),
-            approaches: vec![Approach {
-                lane: "corridor".into(),
-                stop_deg: at(s),
-                end_deg: at(s + ZONE_M),
-                signal_group: "corridor".into(),
-            }],
-        });
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -484,9 +484,10 @@ impl Glide {
         }
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let (v0, left) = (p.v_mps, slot.at_s - p.t_s);
-        // Cross at speed where a car follows in the same green; a standing
-        // car launches to that speed in any case.
-        let vx = if v0 < 0.1 {
+        // Cross at speed where a car follows in the same green, and before
+        // a conflicting approach's green (a slow crossing would still be in
+        // the zone); a standing car launches to that speed in any case.
+        let vx = if v0 < 0.1 || p.conflict_green_s.is_some() {
             LAUNCH_SHARE * vmax
         } else {
             slot.min_speed_mps.min(vmax)
@@ -509,16 +510,26 @@ impl Glide {
             // Standing: it waits where it is.
             return Some(0.0);
         }
+        // Just past a crossing (a loop's last line is a lap less this
+        // stop ahead), it leaves the zone behind at the clearing speed at
+        // least: the car behind may still be in it.
+        let floor = match p.lap_m {
+            Some(lap) if lap - d < stop.zone_m + 3.0 * lim.length_m => {
+                crate::perception::CLEARING_MPS.min(vmax)
+            }
+            _ => CREEP_MPS,
+        };
+        let cap = cap.max(floor);
         let at = |v1: f64| at_speed_s(d, v0, v1, vx, up, down);
         // Smoothness first: the speed it holds, if it still arrives on time.
         if let Some(Plan::Speed(cur)) = self.plan {
-            if (CREEP_MPS..=cap).contains(&cur) && on_time(at(cur)) {
+            if (floor..=cap).contains(&cur) && on_time(at(cur)) {
                 return Some(cur);
             }
         }
-        if at(CREEP_MPS) >= left {
+        if at(floor) >= left {
             // The glide: bisect for the cruise that arrives at the slot.
-            let (mut lo, mut hi) = (CREEP_MPS, vmax);
+            let (mut lo, mut hi) = (floor, vmax);
             for _ in 0..40 {
                 let mid = 0.5 * (lo + hi);
                 if at(mid) > left {

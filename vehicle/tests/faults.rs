@@ -63,8 +63,7 @@ fn under_thirty_percent_loss_glide_keeps_its_reduction_and_adds_no_stop() {
 #[test]
 fn platoons_on_loops_and_an_open_lane_in_both_modes_cross_no_red_and_collide_never() {
     use vehicle::faults::{sweep_with, SweepOptions};
-    let course =
-        vehicle::arterial::with_corridor(&waypoints::builtin::campus_lot(), 200.0, 300.0, 2);
+    let course = waypoints::builtin::lot_and_corridor();
     assert!(waypoints::validate::validate(&course).is_empty());
     for mode in [rsu::Mode::Crosswalk, rsu::Mode::FourWay] {
         let opts = SweepOptions {

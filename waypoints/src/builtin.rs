@@ -21,6 +21,55 @@ pub fn campus_lot() -> Course {
     crate::yaml::from_str(CAMPUS_LOT_YAML, CAMPUS_LOT).expect("the built-in course parses (tested)")
 }
 
+/// Name of the built-in lot with an open lane beside it.
+pub const LOT_AND_CORRIDOR: &str = "builtin:lot-and-corridor";
+
+/// The built-in lot and, 200 m east of it, a 300 m open lane with two
+/// lights ([`with_corridor`]): loops and an open lane in one course, for
+/// the fault sweep and the tests (`station faults --course
+/// builtin:lot-and-corridor`).
+#[must_use]
+pub fn lot_and_corridor() -> Course {
+    with_corridor(&campus_lot(), 200.0, 300.0, 2)
+}
+
+/// `course` with an open lane added: a straight road `length_m` long
+/// running north, `east_m` east of the course's origin, waypoints every
+/// 3 m, with `lights` lights evenly along it (each its own intersection,
+/// a 10 m zone, all in signal group `corridor`).
+#[must_use]
+pub fn with_corridor(course: &Course, east_m: f64, length_m: f64, lights: usize) -> Course {
+    use crate::course::{Approach, Intersection, Lane};
+    use crate::geodesy::{Enu, LocalFrame};
+    const SPACING_M: f64 = 3.0;
+    const ZONE_M: f64 = 10.0;
+    let frame = LocalFrame::new(course.origin_deg);
+    let at = |s: f64| frame.to_geo(Enu::new(east_m, s - length_m / 2.0));
+    let n = (length_m / SPACING_M).round().max(2.0) as usize;
+    let mut out = course.clone();
+    out.name = format!("{}+corridor", course.name);
+    out.lanes.push(Lane {
+        name: "corridor".into(),
+        closed: false,
+        points_deg: (0..=n)
+            .map(|i| at(length_m * i as f64 / n as f64))
+            .collect(),
+    });
+    for j in 0..lights {
+        let s = length_m * (j as f64 + 0.5) / lights.max(1) as f64 + 1.0;
+        out.intersections.push(Intersection {
+            id: format!("corridor-{}", j + 1),
+            approaches: vec![Approach {
+                lane: "corridor".into(),
+                stop_deg: at(s),
+                end_deg: at(s + ZONE_M),
+                signal_group: "corridor".into(),
+            }],
+        });
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,5 +274,21 @@ mod tests {
             // Each lap starts as the car leaves the crosswalk.
             assert!((stop.stop_m - (lane.length_m() - 2.0 * HALF_ZONE_M)).abs() < 0.05);
         }
+    }
+
+    #[test]
+    fn the_lot_and_corridor_is_valid_with_an_open_lane_of_two_lights() {
+        let c = lot_and_corridor();
+        assert!(
+            crate::validate::validate(&c).is_empty(),
+            "{:?}",
+            crate::validate::validate(&c)
+        );
+        let route = Route::new(&c).expect("a route");
+        let lane = route.lane("corridor").expect("the corridor");
+        assert!(!lane.line.closed());
+        assert!((lane.length_m() - 300.0).abs() < 0.5, "{}", lane.length_m());
+        assert_eq!(lane.stops().len(), 2);
+        assert_eq!(route.lanes().len(), 3);
     }
 }

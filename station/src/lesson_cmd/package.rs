@@ -107,15 +107,17 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
          {profiles}\n\
          [profile.release.package.{name}]\nopt-level = 0\ndebug = \"line-tables-only\"\ndebug-assertions = true\noverflow-checks = true\n\n\
          {rebuilt}\
-         [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\n",
+         [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\nrosrust = {{ path = \"{}\" }}\n",
         path("waypoints"),
         path("rsu"),
         path("vehicle"),
         path("lessons"),
         path("rsu/ros"),
         path("station"),
-        // The project's patched XML-RPC server (rsu/ros/vendor/xml-rpc/PATCHED.md).
+        // The project's patched XML-RPC server and rosrust (their PATCHED.md):
+        // the crates the project itself builds, never the registry's.
         path("rsu/ros/vendor/xml-rpc"),
+        path("rsu/ros/vendor/rosrust"),
     );
     for (bin, file) in bins {
         let _ = write!(

@@ -5,8 +5,7 @@ use crate::{scratch, station};
 
 /// The built-in lot with a 300 m open corridor beside it, as a file.
 fn mixed_course() -> std::path::PathBuf {
-    let course =
-        vehicle::arterial::with_corridor(&waypoints::builtin::campus_lot(), 200.0, 300.0, 2);
+    let course = waypoints::builtin::lot_and_corridor();
     let path = scratch("faults-course").join("mixed.yaml");
     let text = waypoints::yaml::to_string(&course).expect("the course as YAML");
     std::fs::write(&path, text).expect("the course file");

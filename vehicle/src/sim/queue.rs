@@ -133,8 +133,14 @@ impl Queues {
         let zone = route.lanes()[lane].stops()[stop].zone_m;
         // Out of the zone before the green ends only where a conflicting
         // approach's green follows; else entering on green is enough.
+        // There a car kept in its green keeps the full margin too.
         let p = QueueParams {
             clear_m: if conflicting { zone + length_m } else { 0.0 },
+            hold_margin_s: if conflicting {
+                p.close_margin_s
+            } else {
+                p.hold_margin_s
+            },
             ..*p
         };
         self.cars.clear();

@@ -180,6 +180,7 @@ mod tests {
             signals: Vec::new(),
             key: (key, 0, 0),
             plan_pending: false,
+            slots: None,
         }
     }
 

@@ -80,8 +80,15 @@ pub(super) fn follow(
     // stands (or crawls) too close beyond the line to leave room past it.
     if let Some(stop) = p.stop {
         let room = l.gap_m - stop.distance_m;
+        // Before a conflicting approach's green, a leader slower than the
+        // clearing speed blocks it too: behind it this car could not clear.
+        let slow = if p.conflict_green_s.is_some() {
+            crate::perception::CLEARING_MPS
+        } else {
+            BOX_BLOCKED_MPS
+        };
         let blocked = room < stop.zone_m + lim.length_m + veh.idm.min_gap_m
-            && l.v_mps < BOX_BLOCKED_MPS
+            && l.v_mps < slow
             && !p.clearing
             && stop.distance_m > 0.0;
         let can_stop = braking_needed(v, stop.distance_m) <= lim.max_brake_mps2;

@@ -643,7 +643,10 @@ mod tests {
         let t = w.t_s();
         let heard = w.hear(t);
         w.traffic.find_leaders(&w.route, w.cfg.limits.length_m);
-        let (p, _) = w.perceive(0, t, &heard);
+        let (mut p, _) = w.perceive(0, t, &heard);
+        // Without the queue's slot (which would hold it: it is second in
+        // its queue), so that alone on green it would go.
+        p.line_slot = None;
         let leader = w.traffic.leader(0);
         let lim = w.cfg.limits;
         let alone = w.vehicles[0].driver.clone().command(&p, 0.05, &lim);
