@@ -181,6 +181,16 @@ const AT_LINE_M: f64 = 1.5;
 /// following keeps it back), m/s.
 pub const CREEP_MPS: f64 = 0.15;
 
+/// A car keeping a slot reaches the line at least this long before its
+/// green ends, s: the stop-line rule's spare for a moving car (0.5 s) and
+/// as much again for a lag behind its slot.
+pub const SLOT_CLOSE_MARGIN_S: f64 = 1.0;
+
+/// A car moving towards a green that closes before its slot takes that
+/// green if it makes it this much before the end at its top speed, s (the
+/// stop-line rule's spare and a half).
+const TAKE_GREEN_SPARE_S: f64 = 1.0;
+
 /// A crawl reaches its stop point this much short of it, m (the rule
 /// that holds it there counts the stop point as the line).
 const CRAWL_SHORT_M: f64 = 0.15;
@@ -494,16 +504,42 @@ impl Glide {
         };
         // Behind a car standing in the queue: at its place no sooner than
         // it leaves.
-        let cap = Self::behind_standing(p, left, vmax, lim).max(CREEP_MPS);
-        let latest =
-            window_close(sig, left).map_or(f64::INFINITY, |c| c - self.params.close_margin_s);
+        let cap = Self::behind_standing(p, sig, left, vmax, lim).max(CREEP_MPS);
+        let latest = window_close(sig, left).map_or(f64::INFINITY, |c| c - SLOT_CLOSE_MARGIN_S);
         let on_time = |at: f64| at >= left - SLOT_EARLY_S && at <= (left + SLOT_LATE_S).min(latest);
         if arrival_s(d, v0, vmax, up, down) >= left - 1e-9 {
             // Due or late.
             return Some(vmax.min(cap));
         }
-        // Speeding up to cross now arrives no earlier than the slot: now.
-        if arrival_s(d, v0, vx.max(v0), up, down) >= left - SLOT_EARLY_S {
+        // Moving, its slot beyond the green that is open now, which it can
+        // still make at its top speed (into it with the stop-line rule's
+        // spare; out of the zone too before a conflicting green): it takes
+        // this green rather than crawl to the next (the RSU re-plans the
+        // queue behind from where it is).
+        if let (LightState::Green, Some(green_left), false) = (sig.state, sig.time_left_s, v0 < 0.1)
+        {
+            let clear = if p.conflict_green_s.is_some() {
+                stop.zone_m + lim.length_m
+            } else {
+                0.0
+            };
+            let makes = arrival_s(d + clear, v0, vmax, up, down) + TAKE_GREEN_SPARE_S < green_left;
+            if left > green_left && makes && cap >= vmax {
+                return Some(vmax);
+            }
+        }
+        // Speeding up to cross (or holding its speed) now arrives at the
+        // slot: now. (Later than that, it needs more: the glide below.)
+        let t_cross = arrival_s(d, v0, vx.max(v0), up, down);
+        let go = if v0 < 0.1 {
+            // Standing: it pulls away once that no longer arrives early.
+            t_cross >= left - SLOT_EARLY_S
+        } else {
+            // Moving: holding (or crossing speed) no earlier than the slot,
+            // and still inside the slot's green (later, it must hurry).
+            t_cross >= left - SLOT_EARLY_S && t_cross <= latest
+        };
+        if go {
             return Some(vx.max(v0).min(vmax).min(cap));
         }
         if v0 < 0.1 {
@@ -552,7 +588,13 @@ impl Glide {
     /// the fastest this car may go now and reach the standing car's place
     /// only once that car has pulled away (it launches as
     /// [`Self::slot_speed`] does), m/s; unbounded if no car stands ahead.
-    fn behind_standing(p: &Perception, slot_left_s: f64, vmax: f64, lim: &Limits) -> f64 {
+    fn behind_standing(
+        p: &Perception,
+        sig: &crate::signal::Signal,
+        slot_left_s: f64,
+        vmax: f64,
+        lim: &Limits,
+    ) -> f64 {
         let (Some(l), Some(stop)) = (p.leader.filter(|l| l.standing), p.stop) else {
             return f64::INFINITY;
         };
@@ -563,8 +605,21 @@ impl Glide {
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let headway = crate::following::TIME_GAP_S
             + (lim.length_m + crate::following::MIN_GAP_M) / vmax.max(0.1);
+        // It leaves no sooner than its slot says, nor than a queue standing
+        // at the line can let it: the green's start, and a discharge
+        // headway for each car standing between it and the line.
+        let queued = (ahead_d / (lim.length_m + crate::following::QUEUE_GAP_M)).floor();
+        let mut windows = [Window {
+            open_s: 0.0,
+            close_s: 0.0,
+        }; MAX_WINDOWS];
+        let n = sig.green_windows(&mut windows);
+        let green_s = windows[..n]
+            .first()
+            .map_or(f64::INFINITY, |w| w.open_s.max(0.0));
         let its_launch =
-            slot_left_s - headway - arrival_s(ahead_d, 0.0, LAUNCH_SHARE * vmax, up, down)
+            (slot_left_s - headway - arrival_s(ahead_d, 0.0, LAUNCH_SHARE * vmax, up, down))
+                .max(green_s + queued * DISCHARGE_HEADWAY_S)
                 + crate::following::AUTOMATED_STARTUP_S;
         if its_launch <= 0.0 {
             return f64::INFINITY;

@@ -38,7 +38,7 @@ pub(super) fn params(vmax_mps: f64, lim: &Limits) -> QueueParams {
         startup_s: crate::following::AUTOMATED_STARTUP_S,
         open_margin_s: g.open_margin_s,
         close_margin_s: g.close_margin_s + SCHEDULE_SLACK_S,
-        hold_margin_s: g.close_margin_s,
+        hold_margin_s: crate::glide::SLOT_CLOSE_MARGIN_S,
         clear_m: 0.0,
     }
 }
