@@ -96,6 +96,7 @@ pub fn earliest_s(d: f64, v0: f64, vmax: f64, a: f64) -> f64 {
     (vmax - v0) / a + (d - d_up) / vmax
 }
 
+// ANCHOR: slots
 /// The slot of each car of `cars` (nearest the line first) in the first
 /// of `greens` it can make; `None` for a car no green of them takes (and
 /// every car behind it). A car goes a following headway at its own speed
@@ -131,6 +132,7 @@ pub fn slots(cars: &[Approaching], greens: &[Green], p: &QueueParams) -> Vec<Opt
     }
     out
 }
+// ANCHOR_END: slots
 
 /// One car's slot in the first of `greens` it can make behind a car
 /// whose slot is `ahead` (s from now), and that green's index.
