@@ -251,28 +251,7 @@ pub fn run_traffic(
         .map_err(|p| SimError::Course(waypoints::validate::describe(&p)))?;
     let n = traffic.cars_per_lane.max(1);
     let slot_m = cfg.limits.length_m + PLATOON_GAP_M;
-    for lane in route.lanes() {
-        let Some(stop) = lane.stops().first() else {
-            continue;
-        };
-        // Room for the platoon, and the standstill gap behind its last car;
-        // on an open lane, between its start and its first stop line.
-        let room = if lane.line.closed() {
-            lane.length_m()
-        } else {
-            stop.stop_m - 2.0 * STOP_MARGIN_M + slot_m
-        };
-        let max = (room / slot_m).floor() as usize;
-        if n > max {
-            return Err(ExperimentError::PlatoonTooLong {
-                cars: n,
-                lane: lane.name.clone(),
-                length_m: room,
-                slot_m,
-                max,
-            });
-        }
-    }
+    platoon_fits(&route, n, slot_m)?;
     let specs = platoons(&route, driver, n, cfg.limits.length_m);
     if specs.is_empty() {
         return Err(ExperimentError::NoIntersection);
@@ -321,6 +300,34 @@ pub fn run_traffic(
         })
         .collect();
     Ok((runs, queues))
+}
+
+/// `n` cars queued `slot_m` apart fit on every lane with a stop: round a
+/// loop, or on an open lane before its first stop line.
+fn platoon_fits(route: &waypoints::Route, n: usize, slot_m: f64) -> Result<(), ExperimentError> {
+    for lane in route.lanes() {
+        let Some(stop) = lane.stops().first() else {
+            continue;
+        };
+        // Room for the platoon, and the standstill gap behind its last car;
+        // on an open lane, between its start and its first stop line.
+        let room = if lane.line.closed() {
+            lane.length_m()
+        } else {
+            stop.stop_m - 2.0 * STOP_MARGIN_M + slot_m
+        };
+        let max = (room / slot_m).floor() as usize;
+        if n > max {
+            return Err(ExperimentError::PlatoonTooLong {
+                cars: n,
+                lane: lane.name.clone(),
+                length_m: room,
+                slot_m,
+                max,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Each lane's queue: cars standing before its stop line, and how the

@@ -261,6 +261,16 @@ const ARRIVE_SPARE_S: f64 = 0.5;
 /// standing car loses nothing by waiting for the next green.
 const START_SPARE_S: f64 = 1.0;
 
+/// Whether a car `d` m from the line at `v` (from rest: `from_rest_s`)
+/// reaches it before the green that is to come, or none is coming. A car
+/// crawling towards it (a platoon's car keeping its slot) arrives at its
+/// crawl; only one standing could pull away sooner. Slow as it is, it can
+/// stop within centimetres whenever it speeds up.
+fn before_green(sig: &Signal, from_rest_s: f64, d: f64, v: f64) -> bool {
+    let arrive_s = if v < CRAWL_MPS { from_rest_s } else { d / v };
+    time_to_green(sig).is_none_or(|g| arrive_s < g + 0.5)
+}
+
 /// The stop-line rule every automated driver shares: if the car would reach
 /// the stop point while the light is not green, or could not be out of the
 /// crossing zone before the green ends (the conflicting approach's green
@@ -337,14 +347,7 @@ pub fn stop_line_guard(
                 !wait_for_green || arrive_s < left + red + 0.5
             }
         }
-        _ => {
-            // Before a green: a car crawling towards it (a platoon's car
-            // keeping its slot) arrives at its crawl; only one standing
-            // could pull away sooner. Slow as it is, it can stop within
-            // centimetres whenever it speeds up.
-            let arrive_s = if v < CRAWL_MPS { arrive_s } else { d / v };
-            !wait_for_green || time_to_green(sig).is_none_or(|g| arrive_s < g + 0.5)
-        }
+        _ => !wait_for_green || before_green(sig, arrive_s, d, v),
     };
     if !red_at_arrival {
         return None;
