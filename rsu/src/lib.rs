@@ -22,6 +22,7 @@ pub mod queue;
 pub mod rosserial;
 pub mod spat;
 pub mod timing;
+pub mod watch;
 
 pub use controller::Controller;
 pub use light::{Edit, Light, ParamValue, Params, Reconciled, Refused};
@@ -33,6 +34,8 @@ pub use spat::{GroupTiming, PaperLight, Spat};
 
 #[cfg(feature = "ros")]
 pub mod broadcast;
+#[cfg(feature = "ros")]
+pub mod cars;
 #[cfg(feature = "ros")]
 pub mod light_link;
 #[cfg(feature = "ros")]

@@ -604,8 +604,8 @@ impl SpatOut {
         })
     }
 
-    fn send(&mut self, spat: &crate::Spat, now: Duration) {
-        let mut msg = spat_msg(spat, "intersection", self.epoch);
+    fn send(&mut self, spat: &crate::Spat, now: Duration, queues: &[crate::watch::Queue]) {
+        let mut msg = spat_msg(spat, "intersection", self.epoch, queues);
         if let Some(s) = &mut self.signer {
             sign(&mut msg, s);
         }
@@ -617,6 +617,18 @@ impl SpatOut {
             b.tick(spat, at_s, now, self.signer.as_mut());
         }
     }
+}
+
+/// Follow the cars of `course` on the bus, for the queues in the SPaT.
+fn follow_cars(course: &str) -> Result<crate::cars::Cars> {
+    let (_, course) = waypoints::load_course_or_builtin(course)?;
+    let route = waypoints::Route::new(&course).map_err(|p| {
+        anyhow!(
+            "--course: {}",
+            p.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+        )
+    })?;
+    Ok(crate::cars::Cars::start(route, course.speed_limit_mps))
 }
 
 /// Run the node until ROS shuts down (or `--run-for-s`).
@@ -657,6 +669,7 @@ pub fn run(a: &Args) -> Result<()> {
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
     let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
+    let cars = follow_cars(&a.course)?;
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
@@ -666,7 +679,9 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        out.send(&spat, now);
+        let conflicting = lock(&state)?.light.controller().plan().any_conflict();
+        let queues = cars.queues(&spat, conflicting, rosrust::now().seconds());
+        out.send(&spat, now, &queues);
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);

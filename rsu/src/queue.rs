@@ -78,8 +78,126 @@ pub struct Green {
     pub close_s: f64,
 }
 
+/// At most this many greens are looked at (a planner's horizon).
+pub const MAX_GREENS: usize = 8;
+
+// ANCHOR: greens
+/// The green windows of a light from now on, earliest first, into `out`;
+/// how many. The light is `state` for `time_left_s` more, then the other
+/// state for `next_s`, and the two alternate with period `cycle_s`. A held
+/// green (no time left) is one endless window, a held red none; without a
+/// cycle only what was announced is known.
+pub fn greens(
+    state: crate::LightState,
+    time_left_s: Option<f64>,
+    next_s: Option<f64>,
+    cycle_s: Option<f64>,
+    out: &mut [Green; MAX_GREENS],
+) -> usize {
+    use crate::LightState::{Green as G, Red as R};
+    match (state, time_left_s, next_s, cycle_s) {
+        (G, None, _, _) => {
+            out[0] = Green {
+                open_s: 0.0,
+                close_s: f64::INFINITY,
+            };
+            1
+        }
+        (G, Some(left), Some(red), Some(cycle)) => {
+            out[0] = Green {
+                open_s: 0.0,
+                close_s: left,
+            };
+            for (k, w) in out.iter_mut().enumerate().skip(1) {
+                let open = left + red + (k - 1) as f64 * cycle;
+                *w = Green {
+                    open_s: open,
+                    close_s: open + (cycle - red),
+                };
+            }
+            MAX_GREENS
+        }
+        (R, Some(left), Some(green), Some(cycle)) => {
+            for (k, w) in out.iter_mut().enumerate() {
+                let open = left + k as f64 * cycle;
+                *w = Green {
+                    open_s: open,
+                    close_s: open + green,
+                };
+            }
+            MAX_GREENS
+        }
+        (G, Some(left), _, _) => {
+            out[0] = Green {
+                open_s: 0.0,
+                close_s: left,
+            };
+            1
+        }
+        // The one green announced, with nothing known after it (a
+        // prediction kept within what the last message said).
+        (R, Some(left), Some(green), None) => {
+            out[0] = Green {
+                open_s: left,
+                close_s: left + green,
+            };
+            1
+        }
+        _ => 0,
+    }
+}
+// ANCHOR_END: greens
+
 /// Slower than this a car stands, m/s.
 const STANDING_MPS: f64 = 0.1;
+
+impl QueueParams {
+    /// How an RSU spaces automated cars whose top speed is `vmax_mps`:
+    /// the cars' following gap (1 s and 2 m at a standstill, plus 0.25 s
+    /// of slack: a car behind settles on its gap from above), their 2.63 m
+    /// and 0.8 m/s², a launch to 80 % of the top speed 0.3 s after the car
+    /// ahead; a slot 1 s into its green, and 2 s before its end (glide's
+    /// 0.5 s and 1.5 s of schedule slack: a car that lags its slot still
+    /// makes it), 1 s for a car kept in its green. The simulator's RSU and
+    /// the rsu node both use it (the vehicle crate checks that these are
+    /// its cars' figures).
+    #[must_use]
+    pub fn automated(vmax_mps: f64) -> Self {
+        Self {
+            vmax_mps,
+            accel_mps2: 0.8,
+            headway_s: 1.0 + 0.25,
+            spacing_m: CAR_LENGTH_M + 2.0,
+            launch_mps: 0.8 * vmax_mps,
+            startup_s: 0.3,
+            open_margin_s: 1.0,
+            close_margin_s: 0.5 + 1.5,
+            hold_margin_s: 1.0,
+            clear_m: 0.0,
+        }
+    }
+
+    /// The same for an approach of an intersection whose zone is
+    /// `zone_m` long: where a conflicting approach's green follows
+    /// (`conflicting`), a car must be out of the zone before its green
+    /// ends, and one kept in its green keeps the full margin too; else
+    /// entering on green is enough.
+    #[must_use]
+    pub fn at_zone(&self, zone_m: f64, car_length_m: f64, conflicting: bool) -> Self {
+        Self {
+            clear_m: if conflicting { zone_m + car_length_m } else { 0.0 },
+            hold_margin_s: if conflicting {
+                self.close_margin_s
+            } else {
+                self.hold_margin_s
+            },
+            ..*self
+        }
+    }
+}
+
+/// The lot's cars' length, m.
+pub const CAR_LENGTH_M: f64 = 2.63;
 
 /// How long a car `d` metres from a point, at `v0`, takes to get there
 /// accelerating at `a` to `vmax` and holding it, s.

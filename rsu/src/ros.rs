@@ -1,6 +1,6 @@
 //! The RSU on ROS1: SPaT and the paper's three topics as messages.
 
-use ros_glue::msg::intersection_msgs::{SignalGroup, Spat as SpatMsg};
+use ros_glue::msg::intersection_msgs::{QueuedVehicle, SignalGroup, Spat as SpatMsg};
 use ros_glue::msg::std_msgs;
 
 use crate::plan::LightState;
@@ -21,10 +21,41 @@ fn ros_time(base: rosrust::Time, d: std::time::Duration) -> rosrust::Time {
     rosrust::Time::from_nanos(base.nanos() + i64::try_from(d.as_nanos()).unwrap_or(i64::MAX))
 }
 
-/// The SPaT message; controller times are offsets from `epoch` (ROS time
-/// of the controller's start).
+/// A time in seconds of ROS time as a `time` (zero for none).
+fn ros_time_s(s: f64) -> rosrust::Time {
+    if s.is_finite() && s > 0.0 {
+        rosrust::Time::from_nanos((s * 1e9).round() as i64)
+    } else {
+        rosrust::Time::new()
+    }
+}
+
+/// One group's queue as the message carries it (slots in ROS seconds).
 #[must_use]
-pub fn spat_msg(spat: &Spat, intersection: &str, epoch: rosrust::Time) -> SpatMsg {
+pub fn queue_msg(q: &crate::watch::Queue) -> Vec<QueuedVehicle> {
+    q.cars
+        .iter()
+        .map(|c| QueuedVehicle {
+            vehicle: c.vehicle.clone(),
+            lane: c.lane.clone(),
+            distance_m: c.distance_m,
+            speed_mps: c.v_mps,
+            at: c.slot.map_or_else(rosrust::Time::new, |(at, _)| ros_time_s(at)),
+            min_speed_mps: c.slot.map_or(0.0, |(_, v)| v),
+        })
+        .collect()
+}
+
+/// The SPaT message; controller times are offsets from `epoch` (ROS time
+/// of the controller's start). `queues`: each group's queue, where the RSU
+/// sees cars ([`crate::watch`]).
+#[must_use]
+pub fn spat_msg(
+    spat: &Spat,
+    intersection: &str,
+    epoch: rosrust::Time,
+    queues: &[crate::watch::Queue],
+) -> SpatMsg {
     SpatMsg {
         header: std_msgs::Header {
             stamp: ros_time(epoch, spat.timestamp),
@@ -49,6 +80,11 @@ pub fn spat_msg(spat: &Spat, intersection: &str, epoch: rosrust::Time) -> SpatMs
                 max_end: g
                     .max_end
                     .map_or_else(rosrust::Time::new, |d| ros_time(epoch, d)),
+                queue: queues
+                    .iter()
+                    .find(|q| q.group == g.name)
+                    .map(queue_msg)
+                    .unwrap_or_default(),
             })
             .collect(),
         plan_pending: spat.plan_pending,
@@ -103,7 +139,7 @@ mod tests {
         let spat = Controller::new(plan, std::time::Duration::ZERO)
             .snapshot(std::time::Duration::from_secs(3));
         let epoch = rosrust::Time::from_nanos(1_000_000_000);
-        let mut msg = spat_msg(&spat, "intersection", epoch);
+        let mut msg = spat_msg(&spat, "intersection", epoch, &[]);
         sign(&mut msg, &mut signer);
         // rosrust (and rospy) write their own header.seq as they send.
         msg.header.seq = 41;

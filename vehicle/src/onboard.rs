@@ -20,6 +20,74 @@ pub struct HeardSpat {
     pub phase_count: u64,
     /// The RSU had an edit waiting for the next phase boundary.
     pub plan_pending: bool,
+    /// The car's slot in its approach's queue, if the RSU gave one.
+    pub slot: Option<HeardSlot>,
+}
+
+/// A car's place in its approach's queue as a SPaT carried it: before
+/// the stop line of `group`, where the RSU saw it `distance_m` before the
+/// line (at the SPaT's stamp); its slot, and where the cars about it were.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeardSlot {
+    pub group: String,
+    pub distance_m: f64,
+    pub slot: Option<crate::perception::LineSlot>,
+    /// The car just ahead of it in the queue: its distance to the line
+    /// and speed (m, m/s).
+    pub ahead: Option<(f64, f64)>,
+    /// For the queue's first car: the queue's last one (on a loop with one
+    /// line, the car that crossed last: the one ahead of it, a lap on).
+    pub last: Option<(f64, f64)>,
+}
+
+/// A place is the car's for the line it approaches only if the RSU saw it
+/// within this of where the car is (reckoned to now), m: one given as the
+/// car crossed is not for the next lap's line.
+pub const SLOT_MATCH_M: f64 = 10.0;
+
+impl HeardSpat {
+    /// The car's place for group `group`'s line `to_stop_m` ahead at `t_s`,
+    /// going `v_mps`: the RSU's distance at the stamp, less what the car
+    /// went since, within [`SLOT_MATCH_M`].
+    #[must_use]
+    pub fn place_for(
+        &self,
+        group: &str,
+        to_stop_m: f64,
+        v_mps: f64,
+        t_s: f64,
+    ) -> Option<&HeardSlot> {
+        let h = self.slot.as_ref().filter(|h| h.group == group)?;
+        let since = (t_s - self.stamp_s).max(0.0) * v_mps.max(0.0);
+        ((h.distance_m - since - to_stop_m).abs() <= SLOT_MATCH_M).then_some(h)
+    }
+}
+
+impl HeardSlot {
+    /// The car ahead as the queue shows it, for a car `to_stop_m` before
+    /// the line now and `length_m` long; `wrap_m`: the lap's length, on a
+    /// loop whose one line this is. The leader is where the RSU saw it,
+    /// not reckoned on: the gap is never larger than it was.
+    #[must_use]
+    pub fn leader(
+        &self,
+        to_stop_m: f64,
+        length_m: f64,
+        wrap_m: Option<f64>,
+    ) -> Option<crate::following::Leader> {
+        let (d, v) = match (self.ahead, self.last, wrap_m) {
+            (Some(a), _, _) => a,
+            (None, Some((d, v)), Some(lap)) => (d - lap, v),
+            _ => return None,
+        };
+        let gap = to_stop_m - d - length_m;
+        // Behind this car (a stale place): no leader.
+        (gap > -length_m).then_some(crate::following::Leader {
+            gap_m: gap.max(0.0),
+            v_mps: v,
+            standing: v < 0.1,
+        })
+    }
 }
 
 fn light_state(s: v2x::spatem::LightState) -> rsu::LightState {
@@ -58,6 +126,8 @@ impl HeardSpat {
                 })
                 .collect(),
             stamp_s: r.stamp_s.min(arrived_s),
+            // The standard's SPATEM carries no per-car queue.
+            slot: None,
             phase_count: r.intersections.first().map_or(0, |i| u64::from(i.revision)),
             plan_pending: !manual && !fixed,
         }
@@ -197,6 +267,16 @@ impl Onboard {
         // A car has no lamp of its own to look at: it sees what it heard
         // (a human in the real lot would look at the lamp).
         let lamp = view.map_or(HELD_RED, |v| v.predicted);
+        // Its place in the RSU's queue: its slot, and the car ahead (the
+        // node has no sensor of its own for it).
+        let place = match (&self.spat, group, next) {
+            (Some(h), Some(g), Some((_, d))) => h.place_for(g, d, self.speed_mps, t_s),
+            _ => None,
+        };
+        let wrap_m = (lane.line.closed() && lane.stops().len() == 1).then(|| lane.length_m());
+        let leader = place.and_then(|p| {
+            p.leader(next.map_or(0.0, |(_, d)| d), self.limits.length_m, wrap_m)
+        });
         let light_mode = view.map_or(LightMode::Unheard, |v| v.mode);
         let perception = Perception {
             t_s,
@@ -215,13 +295,19 @@ impl Onboard {
             lap_m: lane.line.closed().then(|| lane.length_m()),
             lamp,
             speed_limit_mps: self.speed_limit_mps,
-            leader: None,
+            leader,
             route_left_m: None,
             conflict_green_s,
-            // The rsu node's SPaT carries no queue yet.
-            line_slot: None,
+            line_slot: place.and_then(|p| p.slot),
         };
-        let command = self.driver.command(&perception, dt_s, &self.limits);
+        let mut command = self.driver.command(&perception, dt_s, &self.limits);
+        // Behind the car ahead in the queue, whatever the driver wants.
+        if let Some(l) = &leader {
+            let idm = crate::following::Idm::automated(&self.limits);
+            command.a_mps2 = command
+                .a_mps2
+                .min(idm.following(self.speed_mps, l, self.limits.max_brake_mps2));
+        }
         // Integrate the acceleration into the commanded speed (commanding
         // "measured + a·dt" would brake only dt/τ as hard as asked).
         let base = self.commanded_mps.unwrap_or(self.speed_mps);

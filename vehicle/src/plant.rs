@@ -75,6 +75,9 @@ pub struct FleetCar {
     /// (time since the start s, speed m/s) of every step, for the figures.
     trace_t: Vec<f64>,
     trace_v: Vec<f64>,
+    /// Times it ran into the car ahead, and whether it touches it now.
+    collisions: u32,
+    touching: bool,
 }
 
 /// The simulator node's world: car bodies on a route that follow the
@@ -153,6 +156,8 @@ impl Fleet {
                     .collect(),
                 trace_t: Vec::new(),
                 trace_v: Vec::new(),
+                collisions: 0,
+                touching: false,
             });
         }
         for c in &cars {
@@ -236,7 +241,10 @@ impl Fleet {
             .cars
             .iter_mut()
             .map(|c| {
-                if c.progress.done() {
+                // The figures end with the run (a car held at rest after
+                // it is not stopping at a light).
+                let running = !c.progress.done();
+                if !running {
                     c.plant.command = (0.0, 0.0);
                 }
                 let lane = &self.route.lanes()[c.lane];
@@ -255,13 +263,48 @@ impl Fleet {
                             .any(|(g, s)| *g == groups[stop] && *s == LightState::Green)
                     },
                 );
-                c.trace_t.push(t_end);
-                c.trace_v.push(c.plant.lon.v_mps);
+                if running {
+                    c.trace_t.push(t_end);
+                    c.trace_v.push(c.plant.lon.v_mps);
+                }
                 judged
             })
             .collect();
         self.t_s = t_end;
+        self.judge_contact();
         out
+    }
+
+    /// Count each car that runs into the car ahead on its lane (bumper to
+    /// bumper below zero; on a loop the first car's is the last one, a lap
+    /// on). A car whose run has ended has left the lot.
+    fn judge_contact(&mut self) {
+        let length = self.limits.length_m;
+        for (k, lane) in self.route.lanes().iter().enumerate() {
+            let mut on: Vec<(f64, usize)> = self
+                .cars
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.lane == k && !c.progress.done())
+                .map(|(i, c)| (c.plant.tracker.progress_m(), i))
+                .collect();
+            on.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let n = on.len();
+            for j in 0..n {
+                let (s, i) = on[j];
+                let ahead = match (j + 1 < n, lane.line.closed() && n > 1) {
+                    (true, _) => Some(on[j + 1].0),
+                    (false, true) => Some(on[0].0 + lane.length_m()),
+                    (false, false) => None,
+                };
+                let touching = ahead.is_some_and(|a| a - s < length);
+                let c = &mut self.cars[i];
+                if touching && !c.touching {
+                    c.collisions += 1;
+                }
+                c.touching = touching;
+            }
+        }
     }
 
     /// The run's summary, one entry per car.
@@ -287,6 +330,7 @@ impl Fleet {
                         avg_velocity_mps: f.avg_velocity_mps,
                         abs_accel_run: f.abs_accel_run,
                         abs_accel_window: f.abs_accel_window,
+                        collisions: c.collisions,
                     }
                 })
                 .collect(),
@@ -315,6 +359,9 @@ pub struct CarSummary {
     /// ∫|a|dt over the run and in the paper's window, m/s.
     pub abs_accel_run: f64,
     pub abs_accel_window: f64,
+    /// Times it ran into the car ahead on its lane.
+    #[serde(default)]
+    pub collisions: u32,
 }
 
 /// The simulator node's end-of-run summary: written by the node (JSON, to

@@ -6,7 +6,7 @@ use rsu::LightState;
 use waypoints::{LatLon, LocalFrame};
 
 use crate::dynamics::Pose;
-use crate::onboard::HeardSpat;
+use crate::onboard::{HeardSlot, HeardSpat};
 use crate::signal::Signal;
 
 /// A light state from its `intersection_msgs/SignalGroup` code.
@@ -39,7 +39,15 @@ pub fn sent_at(msg: &intersection_msgs::Spat, arrived_s: f64) -> f64 {
 /// A SPaT message as a car keeps it, arrived at `t_s`.
 #[must_use]
 pub fn heard(msg: &intersection_msgs::Spat, t_s: f64) -> HeardSpat {
+    heard_by(msg, t_s, ("", ""))
+}
+
+/// The same, heard by the car `name` on lane `lane`: with its slot, if
+/// the RSU has it in a group's queue ([`slot_of`]).
+#[must_use]
+pub fn heard_by(msg: &intersection_msgs::Spat, t_s: f64, (name, lane): (&str, &str)) -> HeardSpat {
     HeardSpat {
+        slot: slot_of(msg, name, lane),
         groups: msg
             .groups
             .iter()
@@ -59,6 +67,45 @@ pub fn heard(msg: &intersection_msgs::Spat, t_s: f64) -> HeardSpat {
         phase_count: msg.phase_count,
         plan_pending: msg.plan_pending,
     }
+}
+
+/// Car `name`'s place in the SPaT's queues: the group whose queue has it
+/// on lane `lane`, its slot, and the cars about it there. `None`: the RSU
+/// sends no queue or does not see the car.
+#[must_use]
+pub fn slot_of(msg: &intersection_msgs::Spat, name: &str, lane: &str) -> Option<HeardSlot> {
+    if name.is_empty() {
+        return None;
+    }
+    let known = |x: f64| x.is_finite().then_some(x);
+    let seen = |q: &intersection_msgs::QueuedVehicle| {
+        Some((known(q.distance_m)?, known(q.speed_mps)?.max(0.0)))
+    };
+    msg.groups.iter().find_map(|g| {
+        let mine: Vec<&intersection_msgs::QueuedVehicle> =
+            g.queue.iter().filter(|q| q.lane == lane).collect();
+        let k = mine.iter().position(|q| q.vehicle == name)?;
+        let q = mine[k];
+        let at_s = q.at.seconds();
+        let speed = q.min_speed_mps;
+        let slot = (at_s > 0.0 && at_s.is_finite() && speed.is_finite()).then(|| {
+            crate::perception::LineSlot {
+                at_s,
+                min_speed_mps: speed.max(0.0),
+                ahead: u32::try_from(k).unwrap_or(u32::MAX),
+                behind: u32::try_from(mine.len() - 1 - k).unwrap_or(u32::MAX),
+            }
+        });
+        Some(HeardSlot {
+            group: g.name.clone(),
+            distance_m: known(q.distance_m)?,
+            slot,
+            ahead: k.checked_sub(1).and_then(|a| seen(mine[a])),
+            last: (k == 0 && mine.len() > 1)
+                .then(|| mine.last().and_then(|l| seen(l)))
+                .flatten(),
+        })
+    })
 }
 
 /// Odometry of a pose (local east/north plane, frame "map") and speed.

@@ -16,14 +16,10 @@ pub struct Signal {
 }
 
 /// A green window, seconds from now: the light is green on `[open, close)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Window {
-    pub open_s: f64,
-    pub close_s: f64,
-}
+pub use rsu::queue::Green as Window;
 
 /// At most this many windows are looked at (a planner's horizon).
-pub const MAX_WINDOWS: usize = 8;
+pub const MAX_WINDOWS: usize = rsu::queue::MAX_GREENS;
 
 impl Signal {
     #[must_use]
@@ -84,61 +80,13 @@ impl Signal {
     /// Green windows from now on, earliest first, into `out`; returns how
     /// many. A held green is one endless window, a held red none.
     pub fn green_windows(&self, out: &mut [Window; MAX_WINDOWS]) -> usize {
-        match (
+        rsu::queue::greens(
             self.state,
             self.time_left_s,
             self.next_duration_s,
             self.cycle_s,
-        ) {
-            (LightState::Green, None, _, _) => {
-                out[0] = Window {
-                    open_s: 0.0,
-                    close_s: f64::INFINITY,
-                };
-                1
-            }
-            (LightState::Green, Some(left), Some(red), Some(cycle)) => {
-                out[0] = Window {
-                    open_s: 0.0,
-                    close_s: left,
-                };
-                for (k, w) in out.iter_mut().enumerate().skip(1) {
-                    let open = left + red + (k - 1) as f64 * cycle;
-                    *w = Window {
-                        open_s: open,
-                        close_s: open + (cycle - red),
-                    };
-                }
-                MAX_WINDOWS
-            }
-            (LightState::Red, Some(left), Some(green), Some(cycle)) => {
-                for (k, w) in out.iter_mut().enumerate() {
-                    let open = left + k as f64 * cycle;
-                    *w = Window {
-                        open_s: open,
-                        close_s: open + green,
-                    };
-                }
-                MAX_WINDOWS
-            }
-            (LightState::Green, Some(left), _, _) => {
-                out[0] = Window {
-                    open_s: 0.0,
-                    close_s: left,
-                };
-                1
-            }
-            // The one green announced, with nothing known after it (a
-            // prediction kept within what the last message said).
-            (LightState::Red, Some(left), Some(green), None) => {
-                out[0] = Window {
-                    open_s: left,
-                    close_s: left + green,
-                };
-                1
-            }
-            _ => 0,
-        }
+            out,
+        )
     }
 }
 

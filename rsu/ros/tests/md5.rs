@@ -16,7 +16,7 @@ fn md5<T: Message>() -> String {
 type Row = (&'static str, fn() -> String, &'static str);
 
 /// Each type we use.
-const TABLE: [Row; 17] = [
+const TABLE: [Row; 18] = [
     (
         "rosgraph_msgs/Clock",
         md5::<msg::rosgraph_msgs::Clock>,
@@ -78,14 +78,19 @@ const TABLE: [Row; 17] = [
         "cd5e73d190d741a2f92e81eda573aca7",
     ),
     (
+        "intersection_msgs/QueuedVehicle",
+        md5::<msg::intersection_msgs::QueuedVehicle>,
+        "44fa850552767bbefe5b2103c21585ab",
+    ),
+    (
         "intersection_msgs/SignalGroup",
         md5::<msg::intersection_msgs::SignalGroup>,
-        "ae6a223b5069a72497017e83de04abac",
+        "9ba3c2334ac4673d81f4f2b26108f32b",
     ),
     (
         "intersection_msgs/Spat",
         md5::<msg::intersection_msgs::Spat>,
-        "4788646a1e8e1b35f24ff8e591115a17",
+        "d65c96b8b8987e5bdeabc5e84ea55560",
     ),
     (
         "intersection_msgs/VehicleStatus",

@@ -179,16 +179,18 @@ impl Gate {
 /// [`SPAT_QUIET`] without one, so a link that dropped and came back is
 /// reconnected (rosrust would not).
 fn listen_to_spat(
+    a: &Args,
     gate: &Arc<Mutex<Gate>>,
     onboard: &Arc<Mutex<Onboard>>,
 ) -> Result<ros_glue::node::Watched> {
     let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
+    let (name, lane) = (a.name.clone(), a.lane.clone());
     ros_glue::node::subscribe_watched("/spat", 2, SPAT_QUIET, move |s: intersection_msgs::Spat| {
         let t = rosrust::now().seconds();
         let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
         if admitted {
             if let Ok(mut ob) = ob.lock() {
-                ob.on_spat(crate::ros::heard(&s, t));
+                ob.on_spat(crate::ros::heard_by(&s, t, (&name, &lane)));
             }
         }
     })
@@ -284,7 +286,7 @@ enum Hearing {
 impl Hearing {
     fn start(a: &Args, gate: &Arc<Mutex<Gate>>, onboard: &Arc<Mutex<Onboard>>) -> Result<Self> {
         Ok(match a.spat_source {
-            SpatSource::Ros => Self::Ros(listen_to_spat(gate, onboard)?),
+            SpatSource::Ros => Self::Ros(listen_to_spat(a, gate, onboard)?),
             SpatSource::V2x(group) => {
                 listen_to_broadcast(group, a.v2x_interface, gate, onboard)?;
                 Self::V2x

@@ -353,10 +353,16 @@ fn apply_commands(wires: &[Wire], commands: &Commands, fleet: &mut Fleet) {
     }
 }
 
-/// Each car's odometry and GPS fix at simulated `t`.
+/// Each car's odometry and GPS fix at simulated `t`. A car whose run has
+/// ended has left the lot, as in the simulator's world: it sends nothing
+/// more (the RSU drops it from its queue, and the cars behind it, which
+/// know it only from there, no longer stop for it).
 fn publish_sensors(fleet: &Fleet, wires: &[Wire], t: f64) {
     let frame = *fleet.route().frame();
     for (c, w) in fleet.cars().iter().zip(wires) {
+        if c.progress.done() {
+            continue;
+        }
         let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
         let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
         let fix = crate::ros::nav_sat_fix(&frame, c.plant.pose.position(), stamp(t), &c.name);

@@ -131,18 +131,7 @@ impl Queues {
             })
             .collect();
         let zone = route.lanes()[lane].stops()[stop].zone_m;
-        // Out of the zone before the green ends only where a conflicting
-        // approach's green follows; else entering on green is enough.
-        // There a car kept in its green keeps the full margin too.
-        let p = QueueParams {
-            clear_m: if conflicting { zone + length_m } else { 0.0 },
-            hold_margin_s: if conflicting {
-                p.close_margin_s
-            } else {
-                p.hold_margin_s
-            },
-            ..*p
-        };
+        let p = p.at_zone(zone, length_m, conflicting);
         self.cars.clear();
         for &(_, _, d, i) in &self.order[range.clone()] {
             self.cars.push(rsu::queue::Approaching {
@@ -164,5 +153,24 @@ impl Queues {
             self.held_close_s[i] = s.map(|s| t_s + s.green_close_s);
             self.held_at_s[i] = s.map(|s| t_s + s.at_s);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_rsu_node_spaces_slots_as_the_simulated_rsu_does() {
+        // The rsu node knows no vehicle crate: its figures are its own,
+        // held here to the cars'.
+        for vmax in [2.64, 11.1] {
+            assert_eq!(
+                super::params(vmax, &crate::params::Limits::default()),
+                rsu::queue::QueueParams::automated(vmax)
+            );
+        }
+        assert_eq!(
+            crate::params::Limits::default().length_m,
+            rsu::queue::CAR_LENGTH_M
+        );
     }
 }

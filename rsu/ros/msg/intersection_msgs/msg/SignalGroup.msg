@@ -13,3 +13,6 @@ float64 next_duration_s
 # Earliest and latest end of the state (equal for fixed time); zero if none.
 time min_end
 time max_end
+# The cars heading for this group's stop lines, lane by lane, each lane
+# nearest the line first (empty when the RSU sees none).
+QueuedVehicle[] queue
