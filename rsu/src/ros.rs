@@ -154,11 +154,44 @@ mod tests {
             v.check(&claim, &ros_glue::spat_unsigned_bytes(m), now)
         };
         assert_eq!(check(&mut verifier, &msg), Ok(()));
+        // The queue is signed too: a car added to it is a forgery.
+        let mut queued = msg.clone();
+        queued.auth_seq += 1;
+        queued.groups[0].queue.push(QueuedVehicle::default());
+        assert_eq!(check(&mut verifier, &queued), Err(Rejection::Forged));
         let mut green = msg.clone();
         green.auth_seq += 1;
         green.groups[0].state = SignalGroup::GREEN;
         green.groups[0].time_left_s = 99.0;
         assert_eq!(check(&mut verifier, &green), Err(Rejection::Forged));
         assert_eq!(check(&mut verifier, &msg), Err(Rejection::Replayed));
+    }
+
+    #[test]
+    fn each_group_carries_its_queue_with_slots_as_ros_times() {
+        let plan =
+            SignalPlan::fixed(&["northbound", "southbound"], Mode::Crosswalk, 25.0, 25.0).unwrap();
+        let spat = Controller::new(plan, std::time::Duration::ZERO)
+            .snapshot(std::time::Duration::from_secs(3));
+        let car = |vehicle: &str, slot| crate::watch::Queued {
+            vehicle: vehicle.into(),
+            lane: "northbound".into(),
+            distance_m: 12.5,
+            v_mps: 1.5,
+            slot,
+        };
+        let queues = [crate::watch::Queue {
+            group: "southbound".into(),
+            cars: vec![car("car1", Some((1003.25, 2.1))), car("car2", None)],
+        }];
+        let msg = spat_msg(&spat, "i", rosrust::Time::from_nanos(1_000_000_000), &queues);
+        assert!(msg.groups[0].queue.is_empty());
+        let q = &msg.groups[1].queue;
+        assert_eq!(q.len(), 2);
+        assert_eq!((q[0].vehicle.as_str(), q[0].lane.as_str()), ("car1", "northbound"));
+        assert_eq!(q[0].at.nanos(), 1_003_250_000_000);
+        assert!((q[0].min_speed_mps - 2.1).abs() < 1e-12);
+        assert!((q[0].distance_m - 12.5).abs() < 1e-12 && (q[0].speed_mps - 1.5).abs() < 1e-12);
+        assert_eq!((q[1].at.nanos(), q[1].min_speed_mps), (0, 0.0), "no slot");
     }
 }

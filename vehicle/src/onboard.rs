@@ -465,6 +465,52 @@ mod tests {
     }
 
     #[test]
+    fn a_car_keeps_to_its_place_in_the_queue_behind_the_car_ahead() {
+        let (route, mut ob) = car();
+        let lane = &route.lanes()[0];
+        let stop_m = lane.stops()[0].stop_m;
+        let group = lane.stops()[0].signal_group.clone();
+        let green = |stamp_s: f64, slot: Option<HeardSlot>| HeardSpat {
+            groups: vec![(
+                group.clone(),
+                Signal {
+                    state: rsu::LightState::Green,
+                    time_left_s: Some(20.0),
+                    next_duration_s: Some(20.0),
+                    cycle_s: Some(40.0),
+                },
+            )],
+            stamp_s,
+            phase_count: 1,
+            plan_pending: false,
+            slot,
+        };
+        let place = |d: f64| HeardSlot {
+            group: group.clone(),
+            distance_m: d,
+            slot: None,
+            // A car standing 14 m before the line.
+            ahead: Some((14.0, 0.0)),
+            last: None,
+        };
+        // 20 m before the line at 2 m/s, on a long green: alone, it goes.
+        odometry(&route, &mut ob, stop_m - 20.0, 10.0);
+        assert!(ob.on_spat(green(10.0, None)));
+        let free = ob.control(lane, 10.0, 0.05).expect("localised");
+        assert!(free.command.a_mps2 >= 0.0, "{free:?}");
+        // The RSU's queue has a car standing 3.4 m ahead of its bumper.
+        ob.on_spat(green(10.01, Some(place(20.0))));
+        let held = ob.control(lane, 10.02, 0.05).expect("localised");
+        assert!(held.command.a_mps2 < -1.0, "{held:?}");
+        assert!(held.speed_mps < free.speed_mps);
+        // A place the RSU saw 30 m from where the car is was another
+        // line's (the car crossed since): not its own.
+        ob.on_spat(green(10.03, Some(place(50.0))));
+        let other = ob.control(lane, 10.04, 0.05).expect("localised");
+        assert!(other.command.a_mps2 >= 0.0, "{other:?}");
+    }
+
+    #[test]
     fn a_spatem_is_kept_as_the_ros_spat_is() {
         let layout = v2x::spatem::Layout::of(&waypoints::builtin::campus_lot(), 1);
         let names: Vec<&str> = layout.groups.iter().map(String::as_str).collect();

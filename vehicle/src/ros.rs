@@ -188,3 +188,68 @@ pub fn header(stamp: rosrust::Time) -> std_msgs::Header {
         ..Default::default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use intersection_msgs::{QueuedVehicle, SignalGroup, Spat};
+
+    fn queued(vehicle: &str, lane: &str, d: f64, at_s: f64) -> QueuedVehicle {
+        QueuedVehicle {
+            vehicle: vehicle.into(),
+            lane: lane.into(),
+            distance_m: d,
+            speed_mps: 1.0,
+            at: if at_s > 0.0 {
+                rosrust::Time::from_nanos((at_s * 1e9) as i64)
+            } else {
+                rosrust::Time::new()
+            },
+            min_speed_mps: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_car_finds_its_place_among_its_lanes_cars_in_the_queue() {
+        let spat = Spat {
+            groups: vec![
+                SignalGroup {
+                    name: "other".into(),
+                    ..SignalGroup::default()
+                },
+                SignalGroup {
+                    name: "north".into(),
+                    queue: vec![
+                        queued("a", "n1", 3.0, 20.0),
+                        queued("b", "n1", 9.0, 22.0),
+                        queued("c", "n1", 15.0, 0.0),
+                        // Another lane of the same group: not in n1's line.
+                        queued("x", "n2", 5.0, 21.0),
+                    ],
+                    ..SignalGroup::default()
+                },
+            ],
+            ..Spat::default()
+        };
+        let b = slot_of(&spat, "b", "n1").expect("b is queued");
+        assert_eq!(b.group, "north");
+        let s = b.slot.expect("a slot");
+        assert!((s.at_s - 22.0).abs() < 1e-6);
+        assert_eq!((s.ahead, s.behind), (1, 1));
+        assert_eq!(b.ahead, Some((3.0, 1.0)));
+        assert_eq!(b.last, None);
+        let a = slot_of(&spat, "a", "n1").expect("a is queued");
+        assert_eq!((a.ahead, a.last), (None, Some((15.0, 1.0))));
+        // No green takes c: no slot, but its place and the car ahead.
+        let c = slot_of(&spat, "c", "n1").expect("c is queued");
+        assert_eq!((c.slot, c.ahead), (None, Some((9.0, 1.0))));
+        assert_eq!(slot_of(&spat, "x", "n2").and_then(|x| x.slot).map(|s| s.ahead), Some(0));
+        // Not queued, on another lane, or unnamed: nothing.
+        assert_eq!(slot_of(&spat, "z", "n1"), None);
+        assert_eq!(slot_of(&spat, "a", "n2"), None);
+        assert_eq!(heard(&spat, 1.0).slot, None);
+        let mut bad = spat.clone();
+        bad.groups[1].queue[1].distance_m = f64::NAN;
+        assert_eq!(slot_of(&bad, "b", "n1"), None, "a distance that is no number");
+    }
+}

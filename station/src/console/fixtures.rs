@@ -68,6 +68,7 @@ pub fn crosswalk_at(t: f64) -> Vec<Approach> {
             state,
             time_left_s: Some(left),
             next: Some((next, Some(25.0))),
+            queue: Vec::new(),
         })
         .collect()
 }

@@ -24,6 +24,20 @@ pub struct Approach {
     pub time_left_s: Option<f64>,
     /// The next state and how long it lasts, when the SPaT says.
     pub next: Option<(LightState, Option<f64>)>,
+    /// The cars the RSU has in this approach's queue, in its order.
+    pub queue: Vec<Queued>,
+}
+
+/// A car in an approach's queue, as the SPaT tells it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Queued {
+    pub vehicle: String,
+    pub lane: String,
+    /// To the line, m, when the SPaT was sent.
+    pub distance_m: f64,
+    /// Its slot at the line, s after the SPaT was sent; `None`: no green
+    /// in the RSU's horizon takes it.
+    pub slot_in_s: Option<f64>,
 }
 
 /// The RSU's link to a physical light board, as it reports it.

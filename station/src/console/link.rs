@@ -123,6 +123,18 @@ fn spat(topics: &mut Topics, tx: &Sender<Action>, tap: Option<&Tap>) {
                         (g.next_duration_s >= 0.0).then_some(g.next_duration_s),
                     )
                 }),
+                queue: g
+                    .queue
+                    .iter()
+                    .map(|q| super::Queued {
+                        vehicle: q.vehicle.clone(),
+                        lane: q.lane.clone(),
+                        distance_m: q.distance_m,
+                        slot_in_s: (q.at.nanos() > 0)
+                            .then(|| q.at.seconds() - s.header.stamp.seconds())
+                            .filter(|x| x.is_finite()),
+                    })
+                    .collect(),
             })
             .collect();
         let _ = t.send(Action::from(super::LightAction::Lights(lights)));

@@ -188,6 +188,7 @@ impl Map {
         let step_s = (t1 - t0) / (f64::from(inner.width.max(1)) * 2.0);
         for (&g, strip) in shown.iter().zip(strips.iter()) {
             let bands = s.light.band_segments(g, (t0, t1), step_s, s.now_s);
+            let (queue, slots) = queue_marks(s, g, d_max, t1);
             let canvas = Canvas::default()
                 .marker(Marker::Braille)
                 .x_bounds([t0, t1])
@@ -210,12 +211,26 @@ impl Map {
                         let label = chosen.then_some(name);
                         track(ctx, c, g, d_max, (step_s, stride(c)), colour, label);
                     }
+                    // The RSU's queue: each car's slot at the line, and
+                    // the way there from where it is.
+                    for m in &slots {
+                        if let Some((t, d)) = m.from {
+                            ctx.draw(&CanvasLine::new(t, d, m.at_t, 0.0, m.colour));
+                        }
+                    }
                     ctx.layer();
+                    for m in &slots {
+                        ctx.print(
+                            m.at_t,
+                            0.0,
+                            Span::styled(format!("◆{}", m.order), Style::new().fg(m.colour)),
+                        );
+                    }
                     ctx.print(
                         t0,
                         d_max,
                         Span::styled(
-                            format!("{} {:.0} m", groups[g], d_max),
+                            format!("{} {:.0} m{queue}", groups[g], d_max),
                             Style::new().fg(Color::Gray),
                         ),
                     );
@@ -228,6 +243,57 @@ impl Map {
             frame.render_widget(canvas, *strip);
         }
     }
+}
+
+/// A queued car's slot in a time-space strip: when it is due at the
+/// line (console time), its place in the queue (1: first), its colour,
+/// and where it is now (console time, m to the line).
+struct SlotMark {
+    at_t: f64,
+    order: usize,
+    colour: Color,
+    from: Option<(f64, f64)>,
+}
+
+/// Group `g`'s queue as the last SPaT told it: the strip's caption
+/// (" · queue car2 car3 …", empty without one) and each slot before `t1`.
+fn queue_marks(s: Scene<'_>, g: usize, d_max: f64, t1: f64) -> (String, Vec<SlotMark>) {
+    let Some(a) = s.light.groups.get(g).and_then(|n| s.light.approach(n)) else {
+        return (String::new(), Vec::new());
+    };
+    if a.queue.is_empty() {
+        return (String::new(), Vec::new());
+    }
+    let names: Vec<&str> = a.queue.iter().map(|q| q.vehicle.as_str()).collect();
+    let caption = format!(" · queue {}", names.join(" "));
+    let mut order: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    let marks = a
+        .queue
+        .iter()
+        .filter_map(|q| {
+            // Its place among its own lane's cars.
+            let k = order.entry(q.lane.as_str()).or_insert(0);
+            *k += 1;
+            let at_t = s.light.heard_at_s + q.slot_in_s?;
+            if !(s.now_s - 1.0..=t1).contains(&at_t) {
+                return None;
+            }
+            let i = s.cars.keys().position(|n| *n == q.vehicle);
+            let colour = i.map_or(Color::Gray, |i| CAR_COLOURS[i % CAR_COLOURS.len()]);
+            let here = s.cars.get(&q.vehicle).and_then(|c| c.history.back());
+            let from = here
+                .filter(|p| p.group == Some(g))
+                .and_then(|p| p.to_stop_m.map(|d| (p.t_s, d.min(d_max))))
+                .filter(|&(t, _)| t < at_t);
+            Some(SlotMark {
+                at_t,
+                order: *k,
+                colour,
+                from,
+            })
+        })
+        .collect();
+    (caption, marks)
 }
 
 /// A stop's marks: its line across the lane (two ends), its zone along
@@ -363,6 +429,31 @@ mod tests {
         })
         .expect("draw");
         insta::assert_snapshot!(fixtures::text(t.backend()));
+    }
+
+    #[test]
+    fn the_time_space_diagram_shows_the_rsus_queue() {
+        let mut app = fixtures::with_telemetry();
+        // The last tick was at 39.5 s: red for 10.5 s more. The RSU has
+        // car1 first (due 1 s into the green) and a car the console does
+        // not follow behind it.
+        let mut lights = fixtures::crosswalk_at(39.5);
+        let queued = |vehicle: &str, distance_m: f64, slot_in_s: f64| super::super::Queued {
+            vehicle: vehicle.into(),
+            lane: "northbound".into(),
+            distance_m,
+            slot_in_s: Some(slot_in_s),
+        };
+        lights[0].queue = vec![queued("car1", 12.0, 11.5), queued("car9", 30.0, 15.0)];
+        app.update(super::super::LightAction::Lights(lights).into());
+        let backend = ratatui::backend::TestBackend::new(60, 16);
+        let mut t = ratatui::Terminal::new(backend).expect("terminal");
+        t.draw(|f| Map::draw_time_space(f, f.area(), app.scene()))
+            .expect("draw");
+        let text = fixtures::text(t.backend());
+        assert!(text.contains("queue car1 car9"), "{text}");
+        assert!(text.contains("◆1") && text.contains("◆2"), "{text}");
+        insta::assert_snapshot!(text);
     }
 
     #[test]

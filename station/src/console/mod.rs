@@ -34,7 +34,7 @@ use waypoints::LatLon;
 
 pub use cars::{Car, Lot, Point, HISTORY_S, USB_GPS};
 pub use lessons::{LessonAction, LessonRow, LessonsView};
-pub use light::{Approach, Board, Field, Light, LightAction, LightEdit, LIGHT_HISTORY_S};
+pub use light::{Approach, Board, Field, Light, LightAction, LightEdit, Queued, LIGHT_HISTORY_S};
 pub use map::{MainView, Map, AHEAD_S};
 pub use processes::{LogView, Process, ProcessAction, Processes, LOG_LINES};
 pub use recording::{LanePrompt, Record, RecordAction, Recording};

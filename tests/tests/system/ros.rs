@@ -51,6 +51,21 @@ enum Order {
 /// lot, against the master on `port` (hosted by the sim when `embedded`);
 /// the sim's summary.
 fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) -> RunSummary {
+    run_cars(
+        port,
+        (embedded, order),
+        light,
+        &["car1:northbound", "car2:southbound"],
+    )
+}
+
+/// The recipe with the cars `NAME:LANE[:START_M]` (the sim's `--cars`).
+fn run_cars(
+    port: u16,
+    (embedded, order): (bool, Order),
+    light: (&str, f64, f64),
+    cars: &[&str],
+) -> RunSummary {
     let (mode, green, red) = light;
     let rsu = || {
         quiet(
@@ -62,14 +77,7 @@ fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) 
     let sim = || {
         let mut cmd = Command::new(bin("sim"));
         ros_env(&mut cmd, port)
-            .args([
-                "--speed-factor",
-                "10",
-                "--cars",
-                "car1:northbound,car2:southbound",
-                "--mode",
-                mode,
-            ])
+            .args(["--speed-factor", "10", "--cars", &cars.join(","), "--mode", mode])
             .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()])
             .stdout(Stdio::piped())
             .stderr(Stdio::null());
@@ -79,9 +87,10 @@ fn run_recipe(port: u16, embedded: bool, order: Order, light: (&str, f64, f64)) 
         Child::spawn(&mut cmd)
     };
     let cars = || -> Vec<Child> {
-        [("car1", "northbound"), ("car2", "southbound")]
-            .iter()
-            .map(|(name, lane)| {
+        cars.iter()
+            .map(|spec| {
+                let mut parts = spec.split(':');
+                let (name, lane) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
                 quiet(ros_env(&mut Command::new(bin("vehicle")), port).args([
                     "--name",
                     name,
@@ -170,6 +179,32 @@ fn embedded_master_crosswalk_two_laps_match_the_in_process_run() {
             (v - want).abs() / want < 0.1,
             "{lane}: {v} m/s on ROS against {want} in process"
         );
+    }
+}
+
+#[test]
+fn on_ros_a_platoon_keeps_to_the_rsus_queue_without_a_stop_or_a_collision() {
+    let _serial = serial();
+    // Three glide cars a lane on the lot's short loop, a 10 s green in
+    // 50: the nodes know one another only from the queue the RSU builds
+    // from their odometry, and the cars that miss the first green wait
+    // for the next where they stand.
+    let cars = [
+        "car1:northbound:60",
+        "car2:northbound:53",
+        "car3:northbound:46",
+        "car4:southbound:85",
+        "car5:southbound:78",
+    ];
+    for light in [("crosswalk", 10.0, 40.0), ("four-way", 25.0, 5.0)] {
+        let summary = run_cars(free_port(), (true, Order::SimFirst), light, &cars);
+        assert_eq!(summary.cars.len(), cars.len());
+        for car in &summary.cars {
+            assert!(car.finished, "{light:?}: {car:?}");
+            assert_eq!(car.red_light_violations, 0, "{light:?}: {car:?}");
+            assert_eq!(car.collisions, 0, "{light:?}: {car:?}");
+            assert_eq!(car.stops, 0, "{light:?}: {car:?}");
+        }
     }
 }
 
@@ -345,6 +380,30 @@ fn real_ros_tools_decode_the_rsu_topics() {
         spat.contains("mode: \"crosswalk\"") && spat.contains("name: \"northbound\""),
         "{spat}"
     );
+    // A car rospy drives (its odometry from `rostopic pub`) is in the
+    // queue of its approach: the RSU follows any `/<car>/odom`.
+    let route = waypoints::Route::new(&waypoints::builtin::campus_lot()).expect("the lot");
+    let lane = route.lane("northbound").expect("the lane");
+    let (p, d) = lane.line.pose_at(lane.stops()[0].stop_m - 12.0);
+    let yaw = d.north_m.atan2(d.east_m);
+    let odom = format!(
+        "{{pose: {{pose: {{position: {{x: {}, y: {}}}, orientation: {{z: {}, w: {}}}}}}}, twist: {{twist: {{linear: {{x: 1.5}}}}}}}}",
+        p.east_m,
+        p.north_m,
+        (yaw / 2.0).sin(),
+        (yaw / 2.0).cos()
+    );
+    let _pub = quiet(
+        ros_env(&mut Command::new("rostopic"), port)
+            .args(["pub", "-r", "10", "/rospy_car/odom", "nav_msgs/Odometry"])
+            .arg(odom),
+    );
+    let queued = (0..20).find_map(|_| {
+        let spat = rostopic(&["echo", "-n", "1", "/spat"]);
+        spat.contains("vehicle: \"rospy_car\"").then_some(spat)
+    });
+    let spat = queued.expect("the RSU queues the car rospy drives");
+    assert!(spat.contains("lane: \"northbound\""), "{spat}");
     // A wrongly typed or deleted parameter is refused and put back.
     let rosparam = |args: &[&str]| {
         let out = ros_env(&mut Command::new("rosparam"), port)
