@@ -35,16 +35,16 @@ pub fn vehicle_of(topic: &str) -> Option<&str> {
 
 impl Cars {
     /// Start looking for cars on `route`, whose top speed is the course's
-    /// limit.
+    /// limit: those named in `only`, or (empty) any.
     #[must_use]
-    pub fn start(route: Route, speed_limit_mps: f64) -> Self {
+    pub fn start(route: Route, speed_limit_mps: f64, only: Vec<String>) -> Self {
         let cars = Self {
             route: Arc::new(route),
             watch: Arc::default(),
             params: QueueParams::automated(speed_limit_mps),
         };
         let (route, watch) = (Arc::clone(&cars.route), Arc::clone(&cars.watch));
-        std::thread::spawn(move || find(&route, &watch));
+        std::thread::spawn(move || find(&route, &watch, &only));
         cars
     }
 
@@ -60,30 +60,38 @@ impl Cars {
     }
 }
 
-/// Ask the master for odometry topics and subscribe each new one, until
-/// ROS shuts down.
-fn find(route: &Arc<Route>, watch: &Arc<Mutex<Watch>>) {
+/// Ask the master for odometry topics and subscribe each new one (of
+/// `only`, if it names any), until ROS shuts down. A topic no longer on
+/// the master's list is let go: its room is another car's.
+fn find(route: &Arc<Route>, watch: &Arc<Mutex<Watch>>, only: &[String]) {
     let mut subs: BTreeMap<String, rosrust::Subscriber> = BTreeMap::new();
     let refused: Arc<Mutex<BTreeSet<String>>> = Arc::default();
     while rosrust::is_ok() {
-        let topics = rosrust::topics().unwrap_or_default();
-        for t in topics.iter().filter(|t| t.datatype == "nav_msgs/Odometry") {
-            let Some(name) = vehicle_of(&t.name) else {
-                continue;
-            };
-            if subs.contains_key(&t.name) || subs.len() >= MAX_CARS {
+        let Ok(topics) = rosrust::topics() else {
+            std::thread::sleep(FIND_EVERY);
+            continue;
+        };
+        let odometry: Vec<(&str, &str)> = topics
+            .iter()
+            .filter(|t| t.datatype == "nav_msgs/Odometry")
+            .filter_map(|t| Some((t.name.as_str(), vehicle_of(&t.name)?)))
+            .filter(|(_, car)| only.is_empty() || only.iter().any(|o| o == car))
+            .collect();
+        subs.retain(|topic, _| odometry.iter().any(|(t, _)| t == topic));
+        for &(topic, name) in &odometry {
+            if subs.contains_key(topic) || subs.len() >= MAX_CARS {
                 continue;
             }
             let (route, watch, refused) =
                 (Arc::clone(route), Arc::clone(watch), Arc::clone(&refused));
             let vehicle = name.to_owned();
-            let sub = ros_glue::node::subscribe(&t.name, 2, move |o: Odometry| {
+            let sub = ros_glue::node::subscribe(topic, 2, move |o: Odometry| {
                 on_odometry(&route, &watch, &refused, &vehicle, &o);
             });
             match sub {
                 Ok(s) => {
                     tracing::info!(car = name, "following its odometry for the queue");
-                    subs.insert(t.name.clone(), s);
+                    subs.insert(topic.to_owned(), s);
                 }
                 Err(e) => tracing::warn!("{e:#}"),
             }

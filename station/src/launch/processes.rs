@@ -86,6 +86,10 @@ impl Launch {
         for h in &f.operators {
             rsu.push(format!("--operator={h}"));
         }
+        // Its queues hold the session's cars only.
+        for v in &f.vehicles {
+            rsu.push(format!("--car={}", v.name));
+        }
         if f.sim.is_none() {
             // On the lot, only the station's `~set_plan` edits the light.
             rsu.push("--params-show-only".into());

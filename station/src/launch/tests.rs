@@ -103,6 +103,14 @@ fn nodes_run_as_station_subcommands_unless_a_bin_dir_is_given() {
         !rsu.args.iter().any(|a| a == "--params-show-only"),
         "a simulated lot's parameters may edit its light"
     );
+    let followed: Vec<&str> = rsu
+        .args
+        .iter()
+        .filter_map(|a| a.strip_prefix("--car="))
+        .collect();
+    let cars: Vec<&str> = l.file.vehicles.iter().map(|v| v.name.as_str()).collect();
+    assert!(!cars.is_empty());
+    assert_eq!(followed, cars, "the RSU queues the session's cars only");
     assert_eq!(own[0].program, Path::new("/opt/station"));
     assert_eq!(own[0].args[..2], ["node", "sim"]);
     assert!(own[0]
