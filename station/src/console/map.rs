@@ -211,21 +211,7 @@ impl Map {
                         let label = chosen.then_some(name);
                         track(ctx, c, g, d_max, (step_s, stride(c)), colour, label);
                     }
-                    // The RSU's queue: each car's slot at the line, and
-                    // the way there from where it is.
-                    for m in &slots {
-                        if let Some((t, d)) = m.from {
-                            ctx.draw(&CanvasLine::new(t, d, m.at_t, 0.0, m.colour));
-                        }
-                    }
-                    ctx.layer();
-                    for m in &slots {
-                        ctx.print(
-                            m.at_t,
-                            0.0,
-                            Span::styled(format!("◆{}", m.order), Style::new().fg(m.colour)),
-                        );
-                    }
+                    paint_slots(ctx, &slots);
                     ctx.print(
                         t0,
                         d_max,
@@ -253,6 +239,24 @@ struct SlotMark {
     order: usize,
     colour: Color,
     from: Option<(f64, f64)>,
+}
+
+/// The RSU's queue in a strip: each car's way from where it is to its
+/// slot, then (on a layer above) its mark at the line.
+fn paint_slots(ctx: &mut Context<'_>, slots: &[SlotMark]) {
+    for m in slots {
+        if let Some((t, d)) = m.from {
+            ctx.draw(&CanvasLine::new(t, d, m.at_t, 0.0, m.colour));
+        }
+    }
+    ctx.layer();
+    for m in slots {
+        ctx.print(
+            m.at_t,
+            0.0,
+            Span::styled(format!("◆{}", m.order), Style::new().fg(m.colour)),
+        );
+    }
 }
 
 /// Group `g`'s queue as the last SPaT told it: the strip's caption
