@@ -34,6 +34,19 @@ pub fn vehicle_of(topic: &str) -> Option<&str> {
 }
 
 impl Cars {
+    /// Follow the cars of the course `--course` names (`course`): those
+    /// named in `only` (`--car`), or (empty) any.
+    pub fn follow(course: &str, only: &[String]) -> anyhow::Result<Self> {
+        if let Some(bad) = only
+            .iter()
+            .find(|n| vehicle_of(&format!("/{n}/odom")).is_none())
+        {
+            anyhow::bail!("--car {bad:?}: a car's name is one ROS name, without '/'");
+        }
+        let (course, route) = ros_glue::node::course(course)?;
+        Ok(Self::start(route, course.speed_limit_mps, only.to_vec()))
+    }
+
     /// Start looking for cars on `route`, whose top speed is the course's
     /// limit: those named in `only`, or (empty) any.
     #[must_use]
@@ -49,10 +62,13 @@ impl Cars {
     }
 
     /// Each group's queue at ROS time `now_s` for the light as `spat`
-    /// shows it (`conflicting`: the plan's greens exclude each other).
+    /// shows it. In four-way mode the approaches' greens exclude each
+    /// other: a car must clear the zone in its green. (A light held in
+    /// manual mode has no green that ends.)
     #[must_use]
-    pub fn queues(&self, spat: &crate::Spat, conflicting: bool, now_s: f64) -> Vec<Queue> {
+    pub fn queues(&self, spat: &crate::Spat, now_s: f64) -> Vec<Queue> {
         let greens = crate::watch::greens_of(spat);
+        let conflicting = spat.mode == crate::Mode::FourWay;
         self.watch.lock().map_or_else(
             |_| Vec::new(),
             |mut w| w.queues(&self.route, &greens, (&self.params, conflicting), now_s),

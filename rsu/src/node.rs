@@ -97,10 +97,8 @@ pub struct Args {
     /// takes, besides this machine's; repeat for more.
     #[arg(long = "operator", value_name = "HOST")]
     pub operators: Vec<String>,
-    /// Put only this car in the queues the SPaT carries (its odometry,
-    /// `/<NAME>/odom`); repeat for more. Without it the RSU follows every
-    /// `/<car>/odom` on the bus, up to 128. The station names its
-    /// session's cars.
+    /// Queue only this car (its `/<NAME>/odom`); repeat for more. Without
+    /// it, every `/<car>/odom` on the bus (128 at most).
     #[arg(long = "car", value_name = "NAME")]
     pub cars: Vec<String>,
     /// The `~green_s`, `~red_s` and `~mode` parameters only show the plan:
@@ -625,22 +623,6 @@ impl SpatOut {
     }
 }
 
-/// Follow the cars of `course` on the bus (only `only`, if any are
-/// named), for the queues in the SPaT.
-fn follow_cars(course: &str, only: &[String]) -> Result<crate::cars::Cars> {
-    if let Some(bad) = only.iter().find(|n| crate::cars::vehicle_of(&format!("/{n}/odom")).is_none()) {
-        return Err(anyhow!("--car {bad:?}: a car's name is one ROS name, without '/'"));
-    }
-    let (_, course) = waypoints::load_course_or_builtin(course)?;
-    let route = waypoints::Route::new(&course).map_err(|p| {
-        anyhow!(
-            "--course: {}",
-            p.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
-        )
-    })?;
-    Ok(crate::cars::Cars::start(route, course.speed_limit_mps, only.to_vec()))
-}
-
 /// Run the node until ROS shuts down (or `--run-for-s`).
 pub fn run(a: &Args) -> Result<()> {
     if let Some(Command::Keygen { dir }) = &a.command {
@@ -679,7 +661,7 @@ pub fn run(a: &Args) -> Result<()> {
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
     let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
-    let cars = follow_cars(&a.course, &a.cars)?;
+    let cars = crate::cars::Cars::follow(&a.course, &a.cars)?;
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
@@ -689,9 +671,7 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        let conflicting = lock(&state)?.light.controller().plan().any_conflict();
-        let queues = cars.queues(&spat, conflicting, rosrust::now().seconds());
-        out.send(&spat, now, &queues);
+        out.send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);

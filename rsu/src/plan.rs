@@ -322,13 +322,6 @@ impl SignalPlan {
             .any(|&(x, y)| (x, y) == (a, b) || (x, y) == (b, a))
     }
 
-    /// Whether some approaches' greens exclude others': declared
-    /// conflicts, or four-way mode (its approaches alternate).
-    #[must_use]
-    pub fn any_conflict(&self) -> bool {
-        self.config.mode == Mode::FourWay || !self.conflicts.is_empty()
-    }
-
     /// The cycle's phases, in order.
     #[must_use]
     pub fn phases(&self) -> Vec<Phase> {

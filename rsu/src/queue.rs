@@ -185,7 +185,11 @@ impl QueueParams {
     #[must_use]
     pub fn at_zone(&self, zone_m: f64, car_length_m: f64, conflicting: bool) -> Self {
         Self {
-            clear_m: if conflicting { zone_m + car_length_m } else { 0.0 },
+            clear_m: if conflicting {
+                zone_m + car_length_m
+            } else {
+                0.0
+            },
             hold_margin_s: if conflicting {
                 self.close_margin_s
             } else {

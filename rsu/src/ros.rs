@@ -40,7 +40,9 @@ pub fn queue_msg(q: &crate::watch::Queue) -> Vec<QueuedVehicle> {
             lane: c.lane.clone(),
             distance_m: c.distance_m,
             speed_mps: c.v_mps,
-            at: c.slot.map_or_else(rosrust::Time::new, |(at, _)| ros_time_s(at)),
+            at: c
+                .slot
+                .map_or_else(rosrust::Time::new, |(at, _)| ros_time_s(at)),
             min_speed_mps: c.slot.map_or(0.0, |(_, v)| v),
         })
         .collect()
@@ -184,11 +186,19 @@ mod tests {
             group: "southbound".into(),
             cars: vec![car("car1", Some((1003.25, 2.1))), car("car2", None)],
         }];
-        let msg = spat_msg(&spat, "i", rosrust::Time::from_nanos(1_000_000_000), &queues);
+        let msg = spat_msg(
+            &spat,
+            "i",
+            rosrust::Time::from_nanos(1_000_000_000),
+            &queues,
+        );
         assert!(msg.groups[0].queue.is_empty());
         let q = &msg.groups[1].queue;
         assert_eq!(q.len(), 2);
-        assert_eq!((q[0].vehicle.as_str(), q[0].lane.as_str()), ("car1", "northbound"));
+        assert_eq!(
+            (q[0].vehicle.as_str(), q[0].lane.as_str()),
+            ("car1", "northbound")
+        );
         assert_eq!(q[0].at.nanos(), 1_003_250_000_000);
         assert!((q[0].min_speed_mps - 2.1).abs() < 1e-12);
         assert!((q[0].distance_m - 12.5).abs() < 1e-12 && (q[0].speed_mps - 1.5).abs() < 1e-12);

@@ -184,7 +184,11 @@ impl Watch {
                 order.push((g, s.lane, stop, d, name));
             }
         }
-        order.sort_by(|a, b| (a.0, a.1, a.2).cmp(&(b.0, b.1, b.2)).then(a.3.total_cmp(&b.3)));
+        order.sort_by(|a, b| {
+            (a.0, a.1, a.2)
+                .cmp(&(b.0, b.1, b.2))
+                .then(a.3.total_cmp(&b.3))
+        });
         let mut out: Vec<Queue> = greens
             .iter()
             .map(|(g, _)| Queue {
@@ -196,7 +200,11 @@ impl Watch {
         for run in order.chunk_by(|a, b| (a.0, a.1, a.2) == (b.0, b.1, b.2)) {
             let (g, lane_i, stop, _, _) = run[0];
             let lane = &route.lanes()[lane_i];
-            let pz = p.at_zone(lane.stops()[stop].zone_m, crate::queue::CAR_LENGTH_M, conflicting);
+            let pz = p.at_zone(
+                lane.stops()[stop].zone_m,
+                crate::queue::CAR_LENGTH_M,
+                conflicting,
+            );
             let cars: Vec<Approaching> = run
                 .iter()
                 .map(|&(_, _, _, d, name)| {
@@ -216,12 +224,8 @@ impl Watch {
                     lane: lane.name.clone(),
                     distance_m: d,
                     v_mps: self.cars[name].v_mps,
-                    slot: slot.map(|s| {
-                        (
-                            t_s + s.at_s,
-                            if s.at_speed { pz.launch_mps } else { 0.0 },
-                        )
-                    }),
+                    slot: slot
+                        .map(|s| (t_s + s.at_s, if s.at_speed { pz.launch_mps } else { 0.0 })),
                 });
                 updates.push((
                     name.to_owned(),

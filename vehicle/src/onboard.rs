@@ -7,7 +7,7 @@ use waypoints::{Enu, LaneRoute, Tracker};
 use crate::driver::Driver;
 use crate::dynamics::{pure_pursuit, Pose};
 use crate::params::Limits;
-use crate::perception::{Command, Perception, StopAhead};
+use crate::perception::{Command, LineSlot, Perception, StopAhead};
 use crate::signal::{LightInput, LightMode, Signal, HELD_RED};
 
 /// The last SPaT a car received: each group's light, and when it was
@@ -31,7 +31,7 @@ pub struct HeardSpat {
 pub struct HeardSlot {
     pub group: String,
     pub distance_m: f64,
-    pub slot: Option<crate::perception::LineSlot>,
+    pub slot: Option<LineSlot>,
     /// The car just ahead of it in the queue: its distance to the line
     /// and speed (m, m/s).
     pub ahead: Option<(f64, f64)>,
@@ -267,16 +267,7 @@ impl Onboard {
         // A car has no lamp of its own to look at: it sees what it heard
         // (a human in the real lot would look at the lamp).
         let lamp = view.map_or(HELD_RED, |v| v.predicted);
-        // Its place in the RSU's queue: its slot, and the car ahead (the
-        // node has no sensor of its own for it).
-        let place = match (&self.spat, group, next) {
-            (Some(h), Some(g), Some((_, d))) => h.place_for(g, d, self.speed_mps, t_s),
-            _ => None,
-        };
-        let wrap_m = (lane.line.closed() && lane.stops().len() == 1).then(|| lane.length_m());
-        let leader = place.and_then(|p| {
-            p.leader(next.map_or(0.0, |(_, d)| d), self.limits.length_m, wrap_m)
-        });
+        let (line_slot, leader) = self.in_queue(lane, next, t_s);
         let light_mode = view.map_or(LightMode::Unheard, |v| v.mode);
         let perception = Perception {
             t_s,
@@ -298,15 +289,14 @@ impl Onboard {
             leader,
             route_left_m: None,
             conflict_green_s,
-            line_slot: place.and_then(|p| p.slot),
+            line_slot,
         };
         let mut command = self.driver.command(&perception, dt_s, &self.limits);
         // Behind the car ahead in the queue, whatever the driver wants.
         if let Some(l) = &leader {
             let idm = crate::following::Idm::automated(&self.limits);
-            command.a_mps2 = command
-                .a_mps2
-                .min(idm.following(self.speed_mps, l, self.limits.max_brake_mps2));
+            let follow = idm.following(self.speed_mps, l, self.limits.max_brake_mps2);
+            command.a_mps2 = command.a_mps2.min(follow);
         }
         // Integrate the acceleration into the commanded speed (commanding
         // "measured + a·dt" would brake only dt/τ as hard as asked).
@@ -341,6 +331,26 @@ impl Onboard {
 }
 
 impl Onboard {
+    /// Its place in the RSU's queue for the stop `next` (index, distance)
+    /// of `lane` at `t_s`: its slot, and the car ahead (the node has no
+    /// sensor of its own for it).
+    fn in_queue(
+        &self,
+        lane: &LaneRoute,
+        next: Option<(usize, f64)>,
+        t_s: f64,
+    ) -> (Option<LineSlot>, Option<crate::following::Leader>) {
+        let (Some(h), Some((i, d))) = (&self.spat, next) else {
+            return (None, None);
+        };
+        let group = &lane.stops()[i].signal_group;
+        let Some(place) = h.place_for(group, d, self.speed_mps, t_s) else {
+            return (None, None);
+        };
+        let wrap_m = (lane.line.closed() && lane.stops().len() == 1).then(|| lane.length_m());
+        (place.slot, place.leader(d, self.limits.length_m, wrap_m))
+    }
+
     /// The light of `group` as heard, at `t_s`, and how long until a
     /// crossing approach turns green (one RSU, one intersection: the
     /// SPaT's other groups are the other approaches of the car's crossing).

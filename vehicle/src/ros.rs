@@ -243,13 +243,22 @@ mod tests {
         // No green takes c: no slot, but its place and the car ahead.
         let c = slot_of(&spat, "c", "n1").expect("c is queued");
         assert_eq!((c.slot, c.ahead), (None, Some((9.0, 1.0))));
-        assert_eq!(slot_of(&spat, "x", "n2").and_then(|x| x.slot).map(|s| s.ahead), Some(0));
+        assert_eq!(
+            slot_of(&spat, "x", "n2")
+                .and_then(|x| x.slot)
+                .map(|s| s.ahead),
+            Some(0)
+        );
         // Not queued, on another lane, or unnamed: nothing.
         assert_eq!(slot_of(&spat, "z", "n1"), None);
         assert_eq!(slot_of(&spat, "a", "n2"), None);
         assert_eq!(heard(&spat, 1.0).slot, None);
         let mut bad = spat.clone();
         bad.groups[1].queue[1].distance_m = f64::NAN;
-        assert_eq!(slot_of(&bad, "b", "n1"), None, "a distance that is no number");
+        assert_eq!(
+            slot_of(&bad, "b", "n1"),
+            None,
+            "a distance that is no number"
+        );
     }
 }

@@ -77,7 +77,14 @@ fn run_cars(
     let sim = || {
         let mut cmd = Command::new(bin("sim"));
         ros_env(&mut cmd, port)
-            .args(["--speed-factor", "10", "--cars", &cars.join(","), "--mode", mode])
+            .args([
+                "--speed-factor",
+                "10",
+                "--cars",
+                &cars.join(","),
+                "--mode",
+                mode,
+            ])
             .args(["--green-s", &green.to_string(), "--red-s", &red.to_string()])
             .stdout(Stdio::piped())
             .stderr(Stdio::null());
