@@ -31,9 +31,10 @@ struct Args {
     /// Cars in all, spread evenly over the lanes.
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     cars: u32,
-    /// Simulated time of each run, s (with `--open`: the most it may take).
-    #[arg(long, default_value_t = 300.0, value_parser = positive_seconds)]
-    seconds: f64,
+    /// Simulated time of each run, s (default 300; with `--open`: the most
+    /// it may take, default 3600, time for every car to reach the end).
+    #[arg(long, value_parser = positive_seconds)]
+    seconds: Option<f64>,
     /// Threads stepping our world (0: one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -54,6 +55,12 @@ struct Args {
     #[arg(long, default_value = "non-adaptive")]
     driver: vehicle::DriverKind,
 }
+
+/// A run's simulated time, s, by default.
+const RUN_S: f64 = 300.0;
+/// The most an open-corridor run may take by default, s: the last car of a
+/// 6 km lane behind 99 others and five lights needs about 1,000.
+const OPEN_LIMIT_S: f64 = 3600.0;
 
 /// One run of ours on `threads`: (vehicle updates, seconds, mean speed
 /// m/s, collisions, red-light entries, cars that ended their run). With
@@ -222,7 +229,10 @@ fn main() {
             ..Arterials::default()
         }
     };
-    let (seconds, dt) = (args.seconds, Duration::from_millis(args.dt_ms));
+    let seconds = args
+        .seconds
+        .unwrap_or(if args.open { OPEN_LIMIT_S } else { RUN_S });
+    let dt = Duration::from_millis(args.dt_ms);
     let cars = a.loops * a.cars_per_loop;
     println!(
         "scenario: {} {} × {:.0} m, {} fixed-time lights each ({}/{} s), {cars} cars ({} per lane, {}), car following (IDM), step {} ms, {seconds} s simulated{}, {} thread(s)",

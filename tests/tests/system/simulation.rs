@@ -253,3 +253,36 @@ fn glide_is_stop_free_over_the_light_phase_sweep() {
         savings.len()
     );
 }
+
+#[test]
+fn traffic_bench_parses_its_arguments_and_runs_a_small_world() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(system_tests::bin("traffic_bench"))
+            .args(args)
+            .output()
+            .expect("traffic_bench runs")
+    };
+    let help = run(&["--help"]);
+    let text = String::from_utf8_lossy(&help.stdout);
+    assert!(help.status.success(), "{text}");
+    for flag in ["--cars", "--seconds", "--threads", "--open", "--no-sumo"] {
+        assert!(text.contains(flag), "--help names {flag}: {text}");
+    }
+    let bad = run(&["--cars", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--cars"));
+    let small = run(&[
+        "--no-sumo",
+        "--loops",
+        "2",
+        "--cars",
+        "20",
+        "--seconds",
+        "5",
+        "--repeat",
+        "1",
+    ]);
+    let out = String::from_utf8_lossy(&small.stdout);
+    assert!(small.status.success(), "{out}");
+    assert!(out.contains("ours") && out.contains("20 cars"), "{out}");
+}
