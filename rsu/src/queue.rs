@@ -256,6 +256,50 @@ pub fn slots(cars: &[Approaching], greens: &[Green], p: &QueueParams) -> Vec<Opt
 }
 // ANCHOR_END: slots
 
+/// A car's reservation between broadcasts: its slot and when that green
+/// closes, s on the RSU's clock (`None`: none given).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Held {
+    pub at_s: Option<f64>,
+    pub close_s: Option<f64>,
+}
+
+/// One approach's cars at `t_s`, nearest the line first (each: distance
+/// to the line, speed, the reservation it holds): their slots and their
+/// reservations from now on, times on the RSU's clock. [`slots`] at `t_s`.
+#[must_use]
+pub fn schedule(
+    cars: &[(f64, f64, Held)],
+    greens: &[Green],
+    p: &QueueParams,
+    t_s: f64,
+) -> Vec<(Option<Slot>, Held)> {
+    let now: Vec<Approaching> = cars
+        .iter()
+        .map(|&(distance_m, v_mps, h)| Approaching {
+            distance_m,
+            v_mps,
+            held_close_s: h.close_s.map(|c| c - t_s),
+            held_at_s: h.at_s.map(|a| a - t_s),
+        })
+        .collect();
+    slots(&now, greens, p)
+        .into_iter()
+        .map(|s| {
+            let s = s.map(|s| Slot {
+                at_s: t_s + s.at_s,
+                green_close_s: t_s + s.green_close_s,
+                ..s
+            });
+            let held = Held {
+                at_s: s.map(|s| s.at_s),
+                close_s: s.map(|s| s.green_close_s),
+            };
+            (s, held)
+        })
+        .collect()
+}
+
 /// One car's slot in the first of `greens` it can make behind a car
 /// whose slot is `ahead` (s from now), and that green's index.
 fn slot_of(

@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 
 use waypoints::{Enu, Route, Tracker};
 
-use crate::queue::{Approaching, Green, QueueParams, MAX_GREENS};
+use crate::queue::{Green, Held, QueueParams, MAX_GREENS};
 
 /// The most cars the RSU follows at once.
 pub const MAX_CARS: usize = 128;
@@ -50,10 +50,8 @@ struct Seen {
     tracker: Tracker,
     v_mps: f64,
     at_s: f64,
-    /// The slot it was given last and when that green closes (absolute
-    /// s): kept while they still work ([`Approaching::held_at_s`]).
-    held_at_s: Option<f64>,
-    held_close_s: Option<f64>,
+    /// The slot it was given last, kept while it still works.
+    held: Held,
 }
 
 /// A car in an approach's queue.
@@ -151,8 +149,7 @@ impl Watch {
             tracker,
             v_mps: v_mps.max(0.0),
             at_s,
-            held_at_s: old.and_then(|s| s.held_at_s),
-            held_close_s: old.and_then(|s| s.held_close_s),
+            held: old.map_or_else(Held::default, |s| s.held),
         };
         self.cars.insert(vehicle.to_owned(), seen);
         Ok(())
@@ -196,7 +193,7 @@ impl Watch {
                 cars: Vec::new(),
             })
             .collect();
-        let mut updates: Vec<(String, Option<(f64, f64)>)> = Vec::new();
+        let mut updates: Vec<(String, Held)> = Vec::new();
         for run in order.chunk_by(|a, b| (a.0, a.1, a.2) == (b.0, b.1, b.2)) {
             let (g, lane_i, stop, _, _) = run[0];
             let lane = &route.lanes()[lane_i];
@@ -205,38 +202,28 @@ impl Watch {
                 crate::queue::CAR_LENGTH_M,
                 conflicting,
             );
-            let cars: Vec<Approaching> = run
+            let cars: Vec<(f64, f64, Held)> = run
                 .iter()
                 .map(|&(_, _, _, d, name)| {
                     let s = &self.cars[name];
-                    Approaching {
-                        distance_m: d,
-                        v_mps: s.v_mps,
-                        held_close_s: s.held_close_s.map(|c| c - t_s),
-                        held_at_s: s.held_at_s.map(|c| c - t_s),
-                    }
+                    (d, s.v_mps, s.held)
                 })
                 .collect();
-            let given = crate::queue::slots(&cars, &greens[g].1, &pz);
-            for (&(_, _, _, d, name), slot) in run.iter().zip(given) {
+            let given = crate::queue::schedule(&cars, &greens[g].1, &pz, t_s);
+            for (&(_, _, _, d, name), (slot, held)) in run.iter().zip(given) {
                 out[g].cars.push(Queued {
                     vehicle: name.to_owned(),
                     lane: lane.name.clone(),
                     distance_m: d,
                     v_mps: self.cars[name].v_mps,
-                    slot: slot
-                        .map(|s| (t_s + s.at_s, if s.at_speed { pz.launch_mps } else { 0.0 })),
+                    slot: slot.map(|s| (s.at_s, if s.at_speed { pz.launch_mps } else { 0.0 })),
                 });
-                updates.push((
-                    name.to_owned(),
-                    slot.map(|s| (t_s + s.at_s, t_s + s.green_close_s)),
-                ));
+                updates.push((name.to_owned(), held));
             }
         }
         for (name, held) in updates {
             if let Some(s) = self.cars.get_mut(&name) {
-                s.held_at_s = held.map(|h| h.0);
-                s.held_close_s = held.map(|h| h.1);
+                s.held = held;
             }
         }
         out

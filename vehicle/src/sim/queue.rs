@@ -3,7 +3,7 @@
 //! them from the cars' odometry), and the slot [`rsu::queue::slots`] gives
 //! each, sent with the SPaT.
 
-use rsu::queue::{Green, QueueParams};
+use rsu::queue::{Green, Held, QueueParams};
 use waypoints::Route;
 
 use super::car::Vehicle;
@@ -48,11 +48,10 @@ pub(super) fn params(vmax_mps: f64, lim: &Limits) -> QueueParams {
 #[derive(Debug, Default)]
 pub(super) struct Queues {
     slots: Vec<Option<LineSlot>>,
-    held_close_s: Vec<Option<f64>>,
-    held_at_s: Vec<Option<f64>>,
+    held: Vec<Held>,
     /// Scratch: (lane, stop, distance, car) of every running car.
     order: Vec<(usize, usize, f64, usize)>,
-    cars: Vec<rsu::queue::Approaching>,
+    cars: Vec<(f64, f64, Held)>,
 }
 
 impl Queues {
@@ -70,8 +69,7 @@ impl Queues {
     ) -> &[Option<LineSlot>] {
         self.slots.clear();
         self.slots.resize(vehicles.len(), None);
-        self.held_close_s.resize(vehicles.len(), None);
-        self.held_at_s.resize(vehicles.len(), None);
+        self.held.resize(vehicles.len(), Held::default());
         self.order.clear();
         self.order
             .extend(vehicles.iter().enumerate().filter_map(|(i, v)| {
@@ -133,25 +131,21 @@ impl Queues {
         let zone = route.lanes()[lane].stops()[stop].zone_m;
         let p = p.at_zone(zone, length_m, conflicting);
         self.cars.clear();
-        for &(_, _, d, i) in &self.order[range.clone()] {
-            self.cars.push(rsu::queue::Approaching {
-                distance_m: d,
-                v_mps: vehicles[i].lon.v_mps,
-                held_close_s: self.held_close_s[i].map(|c| c - t_s),
-                held_at_s: self.held_at_s[i].map(|c| c - t_s),
-            });
-        }
-        let given = rsu::queue::slots(&self.cars, &greens, &p);
+        self.cars.extend(
+            self.order[range.clone()]
+                .iter()
+                .map(|&(_, _, d, i)| (d, vehicles[i].lon.v_mps, self.held[i])),
+        );
+        let given = rsu::queue::schedule(&self.cars, &greens, &p, t_s);
         let n = range.len();
-        for (k, (&(_, _, _, i), s)) in self.order[range].iter().zip(given).enumerate() {
+        for (k, (&(_, _, _, i), (s, held))) in self.order[range].iter().zip(given).enumerate() {
             self.slots[i] = s.map(|s| LineSlot {
-                at_s: t_s + s.at_s,
+                at_s: s.at_s,
                 min_speed_mps: if s.at_speed { p.launch_mps } else { 0.0 },
                 ahead: u32::try_from(k).unwrap_or(u32::MAX),
                 behind: u32::try_from(n - 1 - k).unwrap_or(u32::MAX),
             });
-            self.held_close_s[i] = s.map(|s| t_s + s.green_close_s);
-            self.held_at_s[i] = s.map(|s| t_s + s.at_s);
+            self.held[i] = held;
         }
     }
 }
