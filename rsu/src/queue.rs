@@ -466,6 +466,39 @@ mod tests {
     }
 
     #[test]
+    fn a_schedule_keeps_each_reservation_on_the_rsus_clock() {
+        let cars: Vec<(f64, f64, Held)> = queue(2)
+            .iter()
+            .map(|c| (c.distance_m, c.v_mps, Held::default()))
+            .collect();
+        let green = |open_s: f64| Green {
+            open_s,
+            close_s: open_s + 10.0,
+        };
+        let first = schedule(&cars, &[green(30.0)], &lot(), 100.0);
+        let at = first[0].0.expect("a slot").at_s;
+        assert!((at - 131.0).abs() < 1e-9, "{first:?}");
+        assert_eq!(
+            first[0].1,
+            Held {
+                at_s: Some(at),
+                close_s: Some(140.0)
+            }
+        );
+        // A second on, with what they hold: the same slots.
+        let held: Vec<_> = cars
+            .iter()
+            .zip(&first)
+            .map(|(c, (_, h))| (c.0, c.1, *h))
+            .collect();
+        let second = schedule(&held, &[green(29.0)], &lot(), 101.0);
+        for (a, b) in first.iter().zip(&second) {
+            let (a, b) = (a.0.expect("a slot").at_s, b.0.expect("a slot").at_s);
+            assert!((a - b).abs() < 1e-9, "{a} then {b}");
+        }
+    }
+
+    #[test]
     fn a_car_no_green_takes_has_no_slot_nor_does_any_behind_it() {
         let greens = [Green {
             open_s: 10.0,
