@@ -36,16 +36,11 @@ pub fn sent_at(msg: &intersection_msgs::Spat, arrived_s: f64) -> f64 {
     msg.header.stamp.seconds().min(arrived_s)
 }
 
-/// A SPaT message as a car keeps it, arrived at `t_s`.
+/// A SPaT message as the car `name` on lane `lane` keeps it, arrived at
+/// `t_s`: with its place in a group's queue, if the RSU has it there
+/// ([`slot_of`]).
 #[must_use]
-pub fn heard(msg: &intersection_msgs::Spat, t_s: f64) -> HeardSpat {
-    heard_by(msg, t_s, ("", ""))
-}
-
-/// The same, heard by the car `name` on lane `lane`: with its slot, if
-/// the RSU has it in a group's queue ([`slot_of`]).
-#[must_use]
-pub fn heard_by(msg: &intersection_msgs::Spat, t_s: f64, (name, lane): (&str, &str)) -> HeardSpat {
+pub fn heard(msg: &intersection_msgs::Spat, t_s: f64, (name, lane): (&str, &str)) -> HeardSpat {
     HeardSpat {
         slot: slot_of(msg, name, lane),
         groups: msg
@@ -252,7 +247,7 @@ mod tests {
         // Not queued, on another lane, or unnamed: nothing.
         assert_eq!(slot_of(&spat, "z", "n1"), None);
         assert_eq!(slot_of(&spat, "a", "n2"), None);
-        assert_eq!(heard(&spat, 1.0).slot, None);
+        assert_eq!(heard(&spat, 1.0, ("", "n1")).slot, None);
         let mut bad = spat.clone();
         bad.groups[1].queue[1].distance_m = f64::NAN;
         assert_eq!(

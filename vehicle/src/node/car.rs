@@ -190,7 +190,7 @@ fn listen_to_spat(
         let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
         if admitted {
             if let Ok(mut ob) = ob.lock() {
-                ob.on_spat(crate::ros::heard_by(&s, t, (&name, &lane)));
+                ob.on_spat(crate::ros::heard(&s, t, (&name, &lane)));
             }
         }
     })
