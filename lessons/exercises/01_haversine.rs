@@ -28,7 +28,14 @@ pub fn bearing_deg(a: LatLon, b: LatLon) -> f64 {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "haversine_m" => call.answer(|(a, b)| haversine_m(a, b)),
+        "bearing_deg" => call.answer(|(a, b)| bearing_deg(a, b)),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -22,7 +22,13 @@ pub fn to_local(origin: LatLon, p: LatLon) -> Enu {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls this; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "to_local" => call.answer(|(origin, p)| to_local(origin, p)),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -19,7 +19,13 @@ pub fn crosswalk(green_s: f64, red_s: f64, t_s: f64) -> (LightState, f64) {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls this; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "crosswalk" => call.answer(|(green_s, red_s, t_s)| crosswalk(green_s, red_s, t_s)),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -21,7 +21,15 @@ pub fn four_way(groups: usize, green_s: f64, clearance_s: f64, t_s: f64) -> Vec<
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls this; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "four_way" => call.answer(|(groups, green_s, clearance_s, t_s)| {
+            four_way(groups, green_s, clearance_s, t_s)
+        }),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

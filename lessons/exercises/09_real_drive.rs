@@ -53,7 +53,16 @@ pub fn average_speed(t: &[f64], v: &[f64]) -> f64 {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "drop_spikes" => call.answer(|(t, v): (Vec<f64>, Vec<f64>)| drop_spikes(&t, &v)),
+        "abs_accel" => call.answer(|(v,): (Vec<f64>,)| abs_accel(&v)),
+        "stops" => call.answer(|(v,): (Vec<f64>,)| stops(&v)),
+        "average_speed" => call.answer(|(t, v): (Vec<f64>, Vec<f64>)| average_speed(&t, &v)),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -33,10 +33,13 @@ pub fn paper_speed(dx_m: f64, v_mps: f64, target_mps: f64, light: &Signal) -> f6
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(
-        || lessons::drive::score_paper(paper_speed),
-        || lessons::drive::paper_lesson(paper_speed),
-    );
+    // The station's judge calls this, and drives its scenarios with it.
+    lessons::subject::serve(|name, call| match name {
+        "paper_speed" => call.answer(|(dx_m, v_mps, target_mps, light): (_, _, _, Signal)| {
+            paper_speed(dx_m, v_mps, target_mps, &light)
+        }),
+        _ => call.unknown(),
+    });
 }
 
 #[cfg(test)]

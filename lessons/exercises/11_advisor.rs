@@ -41,10 +41,15 @@ impl Advisor for MyAdvisor {
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(
-        || lessons::drive::score_advisor(&MyAdvisor::default()),
-        || lessons::drive::advised(MyAdvisor::default()),
-    );
+    // The station's simulator makes advisors and asks them at every step.
+    let mut advisors = lessons::subject::Objects::<MyAdvisor>::default();
+    lessons::subject::serve(|name, call| match name {
+        "new" => call.answer(|()| advisors.add(MyAdvisor::default())),
+        "clone" => call.answer(|(h,)| advisors.clone_of(h)),
+        "drop" => call.answer(|(h,)| advisors.drop_handle(h)),
+        "advise" => call.answer(|(h, p): (u64, Perception)| advisors.get(h).advise(&p)),
+        _ => call.unknown(),
+    });
 }
 
 #[cfg(test)]

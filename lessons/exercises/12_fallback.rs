@@ -25,10 +25,13 @@ pub fn trusted_light(predicted: Option<Signal>, age_s: Option<f64>, timeout_s: f
 // ANCHOR_END: exercise
 
 fn main() {
-    lessons::drive::main(
-        || lessons::drive::score_fallback(trusted_light),
-        || lessons::drive::fallback_lesson(trusted_light),
-    );
+    // The station's judge calls this, and drives its scenarios with it.
+    lessons::subject::serve(|name, call| match name {
+        "trusted_light" => call.answer(|(predicted, age_s, timeout_s)| {
+            trusted_light(predicted, age_s, timeout_s)
+        }),
+        _ => call.unknown(),
+    });
 }
 
 #[cfg(test)]

@@ -50,7 +50,24 @@ pub fn check_plan(mode: Mode, green_s: f64, red_s: f64, clearance_needed_s: f64)
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these; nothing else of the program is read.
+    // A problem travels as its variant's name, its field and its numbers.
+    let problem = |p: Problem| match p {
+        Problem::NotADuration { field, value } => ("NotADuration", Some(field), vec![value]),
+        Problem::ShortGreen { green_s } => ("ShortGreen", None, vec![green_s]),
+        Problem::ShortRed { red_s, floor_s } => ("ShortRed", None, vec![red_s, floor_s]),
+    };
+    lessons::subject::serve(|name, call| match name {
+        "clearance_s" => call.answer(|(zone_m, car_length_m, speed_mps)| {
+            clearance_s(zone_m, car_length_m, speed_mps)
+        }),
+        "check_plan" => call.answer(|(mode, green_s, red_s, needed_s)| {
+            check_plan(mode, green_s, red_s, needed_s).into_iter().map(problem).collect::<Vec<_>>()
+        }),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -94,10 +94,23 @@ fn parts() -> Parts<MyLocalise, MyTrust, MyAdvisor, MyFollow> {
 }
 
 fn main() {
-    lessons::drive::main(
-        || lessons::capstone::score(&parts()),
-        || lessons::capstone::driver(parts()),
-    );
+    // The station's simulator makes cars of your parts and asks each part
+    // at every step.
+    let mut cars = lessons::subject::Objects::default();
+    lessons::subject::serve(|name, call| match name {
+        "new" => call.answer(|()| cars.add(parts())),
+        "clone" => call.answer(|(h,)| cars.clone_of(h)),
+        "drop" => call.answer(|(h,)| cars.drop_handle(h)),
+        "distance_m" => call.answer(|(h, measured_m, t_s)| {
+            cars.get(h).localise.distance_m(measured_m, t_s)
+        }),
+        "trusted" => call.answer(|(h, predicted, age_s)| cars.get(h).trust.trusted(predicted, age_s)),
+        "advise" => call.answer(|(h, p): (u64, vehicle::Perception)| cars.get(h).advisor.advise(&p)),
+        "follow" => call.answer(|(h, v_mps, gap_m, leader_mps)| {
+            cars.get(h).follow.accel(v_mps, gap_m, leader_mps)
+        }),
+        _ => call.unknown(),
+    });
 }
 
 #[cfg(test)]

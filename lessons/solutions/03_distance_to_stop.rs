@@ -41,7 +41,16 @@ pub fn distance_to_stop_m(points: &[Enu], car: Enu, stop: usize) -> Option<f64> 
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these; nothing else of the program is read.
+    lessons::subject::serve(|name, call| match name {
+        "project" => call.answer(|(a, b, p)| project(a, b, p)),
+        "distance_to_stop_m" => {
+            call.answer(|(points, car, stop): (Vec<Enu>, _, _)| distance_to_stop_m(&points, car, stop))
+        }
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -57,7 +57,17 @@ pub fn take(last: Option<Fix>, kept: Option<Enu>, fix: Fix, spacing_m: f64) -> T
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls this; nothing else of the program is read.
+    // A fix travels as (t_s, at); the answer as the variant's name.
+    let fix = |(t_s, at): (f64, Enu)| Fix { t_s, at };
+    lessons::subject::serve(|name, call| match name {
+        "take" => call.answer(|(last, kept, now, spacing_m): (Option<(f64, Enu)>, _, _, _)| {
+            format!("{:?}", take(last.map(fix), kept, fix(now), spacing_m))
+        }),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

@@ -66,7 +66,22 @@ pub fn timing(plan: &SignalPlan, t_s: f64, group: usize) -> Timing {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls this; nothing else of the program is read.
+    // The plan travels as its groups, mode and durations.
+    lessons::subject::serve(|name, call| match name {
+        "timing" => call.answer(
+            |((groups, mode, green_s, red_s), t_s, group): ((Vec<String>, rsu::Mode, f64, f64), f64, usize)| {
+                let names: Vec<&str> = groups.iter().map(String::as_str).collect();
+                SignalPlan::fixed(&names, mode, green_s, red_s).ok().map(|plan| {
+                    let t = timing(&plan, t_s, group);
+                    (t.state, t.time_left_s, t.next_state, t.next_duration_s)
+                })
+            },
+        ),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

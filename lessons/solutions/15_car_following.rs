@@ -61,7 +61,25 @@ impl Idm {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these; nothing else of the program is read.
+    // The model travels as (v0, a, b, time gap, s0), the car ahead as (gap, v).
+    type Params = (f64, f64, f64, f64, f64);
+    let idm = |(v0_mps, a_mps2, b_mps2, time_gap_s, s0_m): Params| Idm {
+        v0_mps,
+        a_mps2,
+        b_mps2,
+        time_gap_s,
+        s0_m,
+    };
+    lessons::subject::serve(|name, call| match name {
+        "desired_gap_m" => call.answer(|(m, v, dv): (Params, _, _)| idm(m).desired_gap_m(v, dv)),
+        "accel" => call.answer(|(m, v, ahead): (Params, _, Option<(f64, f64)>)| {
+            idm(m).accel(v, ahead.map(|(gap_m, v_mps)| Ahead { gap_m, v_mps }))
+        }),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

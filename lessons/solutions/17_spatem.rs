@@ -97,7 +97,19 @@ pub fn read_approach(msg: &SPATEM, approach: &str) -> Option<(Light, f64)> {
 }
 // ANCHOR_END: exercise
 
-fn main() {}
+fn main() {
+    // The station's judge calls these with a SPATEM's UPER bytes.
+    lessons::subject::serve(|name, call| match name {
+        "made_at_ms" => call.answer(|(msg,): (Vec<u8>,)| {
+            lessons::spatem::decode(&msg).map(|m| made_at_ms(&m))
+        }),
+        "read_approach" => call.answer(|(msg, approach): (Vec<u8>, String)| {
+            lessons::spatem::decode(&msg)
+                .map(|m| read_approach(&m, &approach).map(|(l, s)| (format!("{l:?}"), s)))
+        }),
+        _ => call.unknown(),
+    });
+}
 
 #[cfg(test)]
 mod tests {

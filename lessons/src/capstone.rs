@@ -16,7 +16,7 @@ use vehicle::signal::Signal;
 use vehicle::{Custom, Driver, DriverKind, DriverLogic};
 
 use crate::drive::{
-    drive, hidden_seed, Advisor, Draw, LessonScore, RunScore, Scenario, ScenarioScore,
+    drive, Advisor, Draw, LessonScore, RunScore, Scenario, ScenarioScore,
 };
 
 /// Where the car is: the distance to the stop line from what the car
@@ -195,8 +195,9 @@ pub const PAPER_SLACK: f64 = 0.05;
 #[must_use]
 pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
     parts: &Parts<L, T, A, F>,
+    hidden: Option<u64>,
 ) -> LessonScore {
-    let set = hidden_seed().map_or_else(scenarios, hidden_scenarios);
+    let set = hidden.map_or_else(scenarios, hidden_scenarios);
     let scores: Vec<ScenarioScore> = set
         .iter()
         .enumerate()
@@ -252,7 +253,6 @@ pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
         passed: findings.is_empty(),
         findings,
         scenarios: scores,
-        nonce: String::new(),
         composite: Some(crate::drive::Composite {
             yours,
             paper,

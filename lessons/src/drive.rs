@@ -8,11 +8,12 @@
 //! The same scenario always gives the same numbers (fixed step, seeded).
 
 use std::fmt;
+use std::sync::Arc;
 
 use rsu::{LightState, Mode, PlanConfig, SignalPlan};
 use serde::{Deserialize, Serialize};
 use vehicle::driver::NonAdaptive;
-use vehicle::paper::{PaperRule, SpeedRule};
+use vehicle::paper::PaperRule;
 use vehicle::params::Limits;
 use vehicle::perception::{hold_and_guard, lost_light, Advisory, Command, Perception};
 use vehicle::signal::Signal;
@@ -176,26 +177,23 @@ pub fn hidden_outage_scenarios(seed: u64) -> Vec<Scenario> {
     vec![edited, plain]
 }
 
-/// The seed the station gave this run for its hidden scenarios (`main`
-/// reads it; nothing else can set it).
-static HIDDEN_SEED: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
-
-/// The hidden scenarios' seed of this run, if the grader gave one.
-pub(crate) fn hidden_seed() -> Option<u64> {
-    HIDDEN_SEED.get().copied()
+/// The advisor lessons' scenarios: the published ones, or the hidden ones
+/// of the grader's seed.
+fn advisor_set(hidden: Option<u64>) -> Vec<Scenario> {
+    hidden.map_or_else(advisor_scenarios, hidden_advisor_scenarios)
 }
 
-fn advisor_set() -> Vec<Scenario> {
-    HIDDEN_SEED
-        .get()
-        .map_or_else(advisor_scenarios, |s| hidden_advisor_scenarios(*s))
+fn outage_set(hidden: Option<u64>) -> Vec<Scenario> {
+    hidden.map_or_else(outage_scenarios, hidden_outage_scenarios)
 }
 
-fn outage_set() -> Vec<Scenario> {
-    HIDDEN_SEED
-        .get()
-        .map_or_else(outage_scenarios, |s| hidden_outage_scenarios(*s))
-}
+/// A student's `v = Δx/Δt` as the harness calls it (Δx m, v m/s, target
+/// m/s, the light): in the station, a call across to the student's program.
+pub type SpeedFn = Arc<dyn Fn(f64, f64, f64, &Signal) -> f64 + Send + Sync>;
+
+/// A student's trust in the last SPaT (prediction, its age s, the timeout
+/// s) as the harness calls it.
+pub type TrustFn = Arc<dyn Fn(Option<Signal>, Option<f64>, f64) -> Option<Signal> + Send + Sync>;
 
 /// A trajectory sample for the plots.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -255,10 +253,6 @@ pub struct LessonScore {
     /// and the figure.
     pub findings: Vec<String>,
     pub scenarios: Vec<ScenarioScore>,
-    /// The word the station gave this run on stdin, said back once every
-    /// scenario was scored: only a complete report carries it.
-    #[serde(default)]
-    pub nonce: String,
     /// The capstone's composite scores (lower is better; `None` where a
     /// run failed): the student's, the paper rule's and glide's.
     #[serde(default)]
@@ -416,7 +410,7 @@ pub fn compare(scenarios: &[Scenario], student: MakeDriver<'_>) -> Vec<ScenarioS
 #[derive(Clone)]
 pub struct PaperLesson {
     rule: PaperRule,
-    speed: SpeedRule,
+    speed: SpeedFn,
 }
 // ANCHOR_END: paper_driver
 
@@ -428,7 +422,7 @@ impl fmt::Debug for PaperLesson {
 
 impl DriverLogic for PaperLesson {
     fn command(&mut self, p: &Perception, _dt_s: f64, lim: &Limits) -> Command {
-        self.rule.command_with(p, lim, self.speed)
+        self.rule.command_with(p, lim, &*self.speed)
     }
 
     fn clone_box(&self) -> Box<dyn DriverLogic> {
@@ -438,7 +432,7 @@ impl DriverLogic for PaperLesson {
 
 /// The driver of lesson 10 from the student's speed function.
 #[must_use]
-pub fn paper_lesson(speed: SpeedRule) -> Driver {
+pub fn paper_lesson(speed: SpeedFn) -> Driver {
     Driver::Custom(Custom(Box::new(PaperLesson {
         rule: PaperRule::new(TARGET_MPS),
         speed,
@@ -494,7 +488,7 @@ pub fn advised<A: Advisor>(a: A) -> Driver {
 /// trust. No light to trust means red: it cannot know the light is green.
 #[derive(Clone)]
 pub struct FallbackLesson {
-    trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
+    trusted: TrustFn,
 }
 // ANCHOR_END: fallback_driver
 
@@ -527,7 +521,7 @@ impl DriverLogic for FallbackLesson {
 
 /// The driver of lesson 12 from the student's trust function.
 #[must_use]
-pub fn fallback_lesson(trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>) -> Driver {
+pub fn fallback_lesson(trusted: TrustFn) -> Driver {
     Driver::Custom(Custom(Box::new(FallbackLesson { trusted })))
 }
 
@@ -554,10 +548,11 @@ fn crossed_or_unfinished(s: &ScenarioScore, red: &str, unfinished: &str, out: &m
 /// average speed within this share of the paper rule's.
 pub const SAME_AS_PAPER: f64 = 0.02;
 
-/// Score lesson 10: the student's rule must drive as the published one.
+/// Score lesson 10: the student's rule must drive as the published one
+/// (on the hidden scenarios of seed `hidden`, if given).
 #[must_use]
-pub fn score_paper(speed: SpeedRule) -> LessonScore {
-    let scenarios = compare(&advisor_set(), &|| paper_lesson(speed));
+pub fn score_paper(speed: &SpeedFn, hidden: Option<u64>) -> LessonScore {
+    let scenarios = compare(&advisor_set(hidden), &|| paper_lesson(speed.clone()));
     let mut findings = Vec::new();
     for s in &scenarios {
         let (yours, paper) = (&s.runs[0], &s.runs[1]);
@@ -583,7 +578,6 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
         passed: findings.is_empty(),
         findings,
         scenarios,
-        nonce: String::new(),
         composite: None,
     }
 }
@@ -591,8 +585,8 @@ pub fn score_paper(speed: SpeedRule) -> LessonScore {
 /// Score lesson 11: no red crossing, no stop, and ∫|a|dt at most the paper
 /// rule's over all scenarios.
 #[must_use]
-pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
-    let scenarios = compare(&advisor_set(), &|| advised(a.clone()));
+pub fn score_advisor<A: Advisor>(a: &A, hidden: Option<u64>) -> LessonScore {
+    let scenarios = compare(&advisor_set(hidden), &|| advised(a.clone()));
     let mut findings = Vec::new();
     let (mut yours, mut paper) = (0.0, 0.0);
     for s in &scenarios {
@@ -617,7 +611,6 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
         passed: findings.is_empty(),
         findings,
         scenarios,
-        nonce: String::new(),
         composite: None,
     }
 }
@@ -625,10 +618,8 @@ pub fn score_advisor<A: Advisor>(a: &A) -> LessonScore {
 /// Score lesson 12: no red crossing while the radio is out, and every lap
 /// driven.
 #[must_use]
-pub fn score_fallback(
-    trusted: fn(Option<Signal>, Option<f64>, f64) -> Option<Signal>,
-) -> LessonScore {
-    let scenarios = compare(&outage_set(), &|| fallback_lesson(trusted));
+pub fn score_fallback(trusted: &TrustFn, hidden: Option<u64>) -> LessonScore {
+    let scenarios = compare(&outage_set(hidden), &|| fallback_lesson(trusted.clone()));
     let mut findings = Vec::new();
     for s in &scenarios {
         crossed_or_unfinished(
@@ -643,53 +634,7 @@ pub fn score_fallback(
         passed: findings.is_empty(),
         findings,
         scenarios,
-        nonce: String::new(),
         composite: None,
-    }
-}
-
-/// An exercise's `main`. `score`: print the score as JSON (for `station
-/// lesson run`). `node ARGS`: be a car's ROS node (the `vehicle` node's
-/// arguments) driven by this lesson's driver, for a launch file's
-/// `driver: lesson-N`. Anything else: say how to run it.
-pub fn main(score: impl FnOnce() -> LessonScore, driver: impl FnOnce() -> Driver) {
-    let mut args = std::env::args();
-    let program = args.next().unwrap_or_default();
-    match args.next().as_deref() {
-        Some("score") => match serde_json::to_string(&{
-            // The station's word for this run, read before any of the
-            // student's code runs, and said back only after all of it;
-            // then, from the grader, the seed of the hidden scenarios.
-            let mut nonce = String::new();
-            let _ = std::io::stdin().read_line(&mut nonce);
-            let mut hidden = String::new();
-            let _ = std::io::stdin().read_line(&mut hidden);
-            if let Some(seed) = hidden
-                .trim()
-                .strip_prefix("hidden ")
-                .and_then(|s| s.parse().ok())
-            {
-                let _ = HIDDEN_SEED.set(seed);
-            }
-            let mut s = score();
-            nonce.trim().clone_into(&mut s.nonce);
-            s
-        }) {
-            Ok(json) => println!("{json}"),
-            Err(e) => {
-                eprintln!("encoding the score: {e}");
-                std::process::exit(2);
-            }
-        },
-        Some("node") => {
-            use clap::Parser;
-            let node_args = vehicle::node::car::Args::parse_from(
-                std::iter::once(format!("{program} node")).chain(args),
-            );
-            let code = ros_glue::node::main(|| vehicle::node::car::run_with(&node_args, driver()));
-            std::process::exit(i32::from(code != std::process::ExitCode::SUCCESS));
-        }
-        _ => println!("run this exercise with `station lesson run`"),
     }
 }
 
@@ -699,7 +644,7 @@ mod tests {
 
     #[test]
     fn the_published_rule_through_the_lesson_harness_is_the_paper_driver() {
-        let score = score_paper(PaperRule::speed);
+        let score = score_paper(&(Arc::new(PaperRule::speed) as SpeedFn), None);
         assert!(score.passed, "{:?}", score.findings);
         for s in &score.scenarios {
             assert_eq!(
@@ -712,18 +657,18 @@ mod tests {
 
     #[test]
     fn keeping_a_stale_green_crosses_on_red_and_fails() {
-        let stale = |predicted: Option<Signal>, _age: Option<f64>, _timeout: f64| predicted;
-        let score = score_fallback(stale);
+        let stale: TrustFn = Arc::new(|predicted, _age, _timeout| predicted);
+        let score = score_fallback(&stale, None);
         assert!(!score.passed);
         assert!(
             score.findings[0].contains("outage, plan edited meanwhile"),
             "{:?}",
             score.findings
         );
-        let fresh_only = |predicted: Option<Signal>, age: Option<f64>, timeout: f64| {
+        let fresh_only: TrustFn = Arc::new(|predicted, age, timeout| {
             predicted.filter(|_| age.is_some_and(|a| (0.0..=timeout).contains(&a)))
-        };
-        let score = score_fallback(fresh_only);
+        });
+        let score = score_fallback(&fresh_only, None);
         assert!(score.passed, "{:?}", score.findings);
     }
 
@@ -749,7 +694,7 @@ mod tests {
 
     #[test]
     fn scores_read_back_as_written() {
-        let score = score_fallback(|p, _, _| p);
+        let score = score_fallback(&(Arc::new(|p, _, _| p) as TrustFn), None);
         let json = serde_json::to_string(&score).unwrap();
         let back: LessonScore = serde_json::from_str(&json).unwrap();
         assert_eq!((back.lesson, back.passed), (12, false));

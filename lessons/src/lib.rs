@@ -30,6 +30,7 @@ pub mod data;
 pub mod drive;
 pub mod signing;
 pub mod spatem;
+pub mod subject;
 pub mod verdict;
 
 pub use catalogue::{Kind, Lesson, LESSONS};

@@ -33,6 +33,21 @@ impl KeyPair {
     }
 }
 
+impl PublicKey {
+    /// The key's 32 bytes (as the judge sends it to a lesson).
+    #[must_use]
+    pub fn to_bytes(&self) -> [u8; 32] {
+        self.0.to_bytes()
+    }
+
+    /// The key of these 32 bytes, if they are one.
+    #[must_use]
+    pub fn from_slice(bytes: &[u8]) -> Option<Self> {
+        let b = <[u8; 32]>::try_from(bytes).ok()?;
+        VerifyingKey::from_bytes(&b).ok().map(Self)
+    }
+}
+
 /// Whether `signature` is `key`'s over `bytes`.
 #[must_use]
 pub fn verifies(key: &PublicKey, bytes: &[u8], signature: &[u8; 64]) -> bool {

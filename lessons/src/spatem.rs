@@ -103,3 +103,15 @@ pub fn spatems() -> Vec<Frame> {
         })
         .collect()
 }
+
+/// A SPATEM's UPER bytes (as the judge sends one to a lesson).
+#[must_use]
+pub fn encode(msg: &SPATEM) -> Option<Vec<u8>> {
+    c_its_parser::en::encode_to_uper(msg).ok()
+}
+
+/// The SPATEM of these UPER bytes, if they are one.
+#[must_use]
+pub fn decode(bytes: &[u8]) -> Option<SPATEM> {
+    c_its_parser::de::decode_from_uper(bytes).ok()
+}

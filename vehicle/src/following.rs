@@ -21,7 +21,7 @@
 use crate::params::Limits;
 
 /// The car ahead on the same lane, as the car behind it sees it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Leader {
     /// Bumper to bumper: from this car's front to the leader's rear, m.
     pub gap_m: f64,

@@ -26,7 +26,7 @@ pub const ZONE_M: f64 = 8.3;
 
 /// A speed rule as [`PaperRule::speed`]: (Δx m, v m/s, target m/s, light)
 /// to the speed to drive.
-pub type SpeedRule = fn(f64, f64, f64, &Signal) -> f64;
+pub type SpeedRule<'a> = &'a dyn Fn(f64, f64, f64, &Signal) -> f64;
 
 /// The paper's rule with its state: the last light state it acted on, and
 /// the speed it set then.
@@ -85,7 +85,7 @@ impl PaperRule {
     }
 
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
-        self.command_with(p, lim, Self::speed)
+        self.command_with(p, lim, &Self::speed)
     }
 
     /// [`command`](Self::command) with another rule for the speed set at a

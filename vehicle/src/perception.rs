@@ -13,7 +13,7 @@ use crate::params::Limits;
 use crate::signal::{LightMode, Signal, HELD_RED};
 
 /// The next stop point ahead on the car's lane.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StopAhead {
     /// Distance along the lane to the stop point, m.
     pub distance_m: f64,
@@ -22,7 +22,7 @@ pub struct StopAhead {
 }
 
 /// Everything a driver may use at one step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Perception {
     pub t_s: f64,
     pub v_mps: f64,
@@ -74,7 +74,7 @@ pub struct Perception {
 }
 
 /// The RSU's slot for a car at its next stop line.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LineSlot {
     /// When, s on the light's clock (the same as [`Perception::t_s`]).
     pub at_s: f64,

@@ -4,7 +4,7 @@
 use rsu::{GroupTiming, LightState};
 
 /// One approach's light as a car sees it, times in seconds from "now".
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Signal {
     pub state: LightState,
     /// Time until the state changes; `None` when it holds (manual mode).
@@ -107,7 +107,7 @@ pub const HELD_GREEN: Signal = Signal {
 };
 
 /// How a car reads its light at a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum LightMode {
     /// No light message yet.
     Unheard,

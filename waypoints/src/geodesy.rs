@@ -83,7 +83,7 @@ pub fn initial_bearing_deg(a: LatLon, b: LatLon) -> f64 {
 }
 
 /// A point in a local tangent plane: metres east and north of the origin.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Enu {
     pub east_m: f64,
     pub north_m: f64,

@@ -6,47 +6,42 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::{Context, Result};
 use lessons::catalogue::{Kind, Lesson, LESSONS};
 
-use super::exec::indent;
-use super::exec::{listed_tests, run_tests, run_tests_within};
+use super::decide::{decide, reference_exe};
+use super::grade::fresh_seed;
 use super::jail::Jail;
 use super::mutants::{mutants, Mutant};
 use super::node_run::node;
-use super::package::{build, build_bins, cargo_sub, write_package, Built};
-use super::run::drive;
+use super::package::{build, build_bins, cargo_sub, write_package};
 use super::work::write_if_changed;
 
-/// Whether harness `bin` passes (`want_pass`) or fails as it should: the
-/// verdict, and whether it held.
-fn verdict(built: &mut Built, bin: &str, want_pass: bool) -> Result<(String, bool)> {
-    Ok(match built.take(bin) {
-        Err(e) => (
-            format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
-            false,
-        ),
-        Ok(exe) => {
-            let t = run_tests(&Jail::none(), &exe)?;
-            let passes = t.failed == 0 && t.passed > 0;
-            let said = match (want_pass, passes) {
-                (true, true) => "passes",
-                (false, false) => "fails as shipped",
-                (true, false) => "FAILS",
-                (false, true) => "PASSES AS SHIPPED",
-            };
-            (
-                format!(
-                    "{bin} {said} ({} of {} tests pass)",
-                    t.passed,
-                    t.passed + t.failed
-                ),
-                passes == want_pass,
-            )
+/// The station's verdict on program `exe` of lesson `l` (its node, for
+/// the ROS lesson, as package `dir`'s binary `bin`): whether it passes,
+/// and what it said.
+fn verdict_of(
+    dir: &Path,
+    bin: &str,
+    l: &Lesson,
+    exe: &Path,
+    reference: &Path,
+) -> Result<(bool, String)> {
+    let mut said = String::new();
+    let jail = Jail::none();
+    let passed = match l.kind {
+        Kind::Node => node(&jail, dir, bin, &mut said)?,
+        _ => {
+            let d = decide(&jail, l, exe, reference, fresh_seed(), None, &mut said)?;
+            if !d.reason.is_empty() {
+                said = d.reason;
+            }
+            d.passed
         }
-    })
+    };
+    Ok((passed, said))
 }
 
 /// The checker's report and whether all held. `mutate`: also the
@@ -64,47 +59,64 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
             root.join("solutions").join(l.file),
         ));
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    std::fs::create_dir_all(dir.join("mistakes"))
+        .with_context(|| format!("creating {}", dir.display()))?;
+    let mistakes = super::mistakes::write_all(&dir.join("mistakes"))?;
+    for (bin, file, _) in &mistakes {
+        bins.push((bin.clone(), file.clone()));
+    }
     write_package(dir, "lesson-check", &bins)?;
-    // One build of every harness; then each is judged alone.
+    // One build of every program; then each is judged alone.
     let jail = Jail::none();
-    let mut built = build_bins(&jail, dir, &[], true)?;
+    let mut built = build_bins(&jail, dir, &[], false)?;
     let mut s = String::new();
     let mut ok = true;
     for l in &LESSONS {
-        let mut line = format!("{:>2} {:<50}", l.number, l.title);
+        let reference = reference_exe(l, None)?;
+        let mut line = format!("{:>2} {:<44}", l.number, l.title);
         for (bin, want_pass) in [
             (format!("e{:02}", l.number), false),
             (format!("s{:02}", l.number), true),
         ] {
-            let (verdict, held) = verdict(&mut built, &bin, want_pass)?;
+            let (said, held) = match built.take(&bin) {
+                Err(e) => (
+                    format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
+                    false,
+                ),
+                Ok(exe) => {
+                    let (passed, why) = verdict_of(dir, &bin, l, &exe, &reference)?;
+                    let said = match (want_pass, passed) {
+                        (true, true) => "passes".to_owned(),
+                        (false, false) => "fails as shipped".to_owned(),
+                        (true, false) => format!("FAILS: {why}"),
+                        (false, true) => "PASSES AS SHIPPED".to_owned(),
+                    };
+                    (format!("{bin} {said}"), passed == want_pass)
+                }
+            };
             ok &= held;
-            let _ = write!(line, "  {verdict}");
+            let _ = write!(line, "  {said}");
         }
-        // The verdict is built from the exercise's tests around a region:
-        // the solution must be judged by the same ones.
+        // The verdict is built from the exercise around a region: the
+        // solution must be judged by the same main.
         if let Some(why) = differ_outside_region(&root, l)? {
             ok = false;
             let _ = write!(line, "  FAILS: {why}");
         }
-        // A solution must pass what `station lesson run` asks beyond tests.
-        let bin = format!("s{:02}", l.number);
-        let mut said = String::new();
-        let beyond = match l.kind {
-            Kind::Unit => None,
-            Kind::Driving => {
-                Some(drive(&jail, dir, &bin, l, None, None, &mut said)?.is_some_and(|s| s.passed))
-            }
-            Kind::Node => Some(node(&jail, dir, &bin, &mut said)?),
-        };
-        match beyond {
-            Some(true) => line.push_str(" and its run"),
-            Some(false) => {
+        let mut caught = 0;
+        for (bin, _, m) in mistakes.iter().filter(|(_, _, m)| m.lesson == l.number) {
+            let passed = match built.take(bin) {
+                Err(_) => false,
+                Ok(exe) => verdict_of(dir, bin, l, &exe, &reference)?.0,
+            };
+            if passed {
                 ok = false;
-                let _ = write!(line, "; its run FAILS:\n{}", indent(&said, "    "));
+                let _ = write!(line, "\n    MISTAKE PASSES: {}", m.what);
+            } else {
+                caught += 1;
             }
-            None => {}
         }
+        let _ = write!(line, "  mistakes caught: {caught}");
         let _ = writeln!(s, "{line}");
     }
     let clean = solutions_lint_clean(&jail, dir)?;
@@ -170,18 +182,12 @@ struct Tally {
     mutants: usize,
     /// Do not compile (a type the swap does not fit): no verdict.
     unviable: usize,
-    /// Failed by the tests.
-    by_tests: usize,
-    /// Passed the tests, failed by the scenarios or the node's run.
+    /// Failed by the station's verdict.
     by_run: usize,
     survivors: Vec<Mutant>,
     seconds: f64,
 }
 
-/// How long a mutant's tests may run: a mutant can turn a loop into one
-/// that never ends (`+=` into `-=`); every solution's tests take well
-/// under a second here.
-const MUTANT_LIMIT: Duration = Duration::from_secs(10);
 
 /// Every solution's mutants judged as the station judges a student's
 /// copy: a table, and whether none survived.
@@ -199,8 +205,8 @@ fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
         .collect();
     write_package(dir, "lesson-mutants", &bins)?;
     let mut s = format!(
-        "\nmutants of the solutions' exercise regions (each must fail the lesson's tests or its run):\n{:>2} {:<36} {:>7} {:>8} {:>8} {:>6} {:>9} {:>6}\n",
-        "", "lesson", "mutants", "unviable", "by tests", "by run", "survivors", "s"
+        "\nmutants of the solutions' exercise regions (each must fail the station's verdict):\n{:>2} {:<36} {:>7} {:>8} {:>8} {:>9} {:>6}\n",
+        "", "lesson", "mutants", "unviable", "by judge", "survivors", "s"
     );
     let mut total = Tally::default();
     let mut survivors = String::new();
@@ -222,12 +228,11 @@ fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
         );
         let _ = writeln!(
             s,
-            "{:>2} {:<36} {:>7} {:>8} {:>8} {:>6} {:>9} {:>6.0}",
+            "{:>2} {:<36} {:>7} {:>8} {:>8} {:>9} {:>6.0}",
             l.number,
             truncate(l.title, 36),
             t.mutants,
             t.unviable,
-            t.by_tests,
             t.by_run,
             t.survivors.len(),
             t.seconds
@@ -235,25 +240,23 @@ fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
         for m in &t.survivors {
             let _ = writeln!(
                 survivors,
-                "SURVIVED: lessons/solutions/{} {m}: the lesson's tests and run pass with it",
+                "SURVIVED: lessons/solutions/{} {m}: the station's verdict passes it",
                 l.file
             );
         }
         total.mutants += t.mutants;
         total.unviable += t.unviable;
-        total.by_tests += t.by_tests;
         total.by_run += t.by_run;
         total.survivors.extend(t.survivors);
         total.seconds += t.seconds;
     }
     let _ = writeln!(
         s,
-        "{:>2} {:<36} {:>7} {:>8} {:>8} {:>6} {:>9} {:>6.0}\n{survivors}",
+        "{:>2} {:<36} {:>7} {:>8} {:>8} {:>9} {:>6.0}\n{survivors}",
         "",
         "all",
         total.mutants,
         total.unviable,
-        total.by_tests,
         total.by_run,
         total.survivors.len(),
         total.seconds
@@ -274,32 +277,20 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
     // The solution itself first: what a mutant's run is held to.
     write_if_changed(&file, source)?;
     let jail = Jail::none();
-    let exe = build(&jail, dir, &bin, true)?
+    let reference = reference_exe(l, None)?;
+    build(&jail, dir, &bin, false)?
         .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
-    let shipped = listed_tests(&jail, &exe)?;
     let mut t = Tally {
         mutants: all.len(),
         ..Tally::default()
     };
     for m in all {
         write_if_changed(&file, &m.apply(source))?;
-        let Ok(exe) = build(&jail, dir, &bin, true)? else {
+        let Ok(exe) = build(&jail, dir, &bin, false)? else {
             t.unviable += 1;
             continue;
         };
-        let run = run_tests_within(&jail, &exe, MUTANT_LIMIT)?;
-        if run.failed > 0 || run.passed != shipped {
-            t.by_tests += 1;
-            continue;
-        }
-        let mut said = String::new();
-        let passes = match l.kind {
-            Kind::Unit => true,
-            Kind::Driving => {
-                drive(&jail, dir, &bin, l, None, None, &mut said)?.is_some_and(|s| s.passed)
-            }
-            Kind::Node => node(&jail, dir, &bin, &mut said)?,
-        };
+        let (passes, _) = verdict_of(dir, &bin, l, &exe, &reference)?;
         if passes {
             t.survivors.push(m);
         } else {

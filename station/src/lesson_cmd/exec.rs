@@ -124,17 +124,6 @@ pub(super) fn output_with_input(
     }))
 }
 
-/// How many tests the harness holds (its `--list`: no test runs).
-pub(super) fn listed_tests(jail: &Jail, exe: &Path) -> Result<u32> {
-    let out = output_within(jail.command(exe).args(["--list"]), RUN_LIMIT)
-        .with_context(|| format!("listing the tests of {}", exe.display()))?
-        .ok_or_else(|| anyhow!("listing the tests of {} did not end", exe.display()))?;
-    Ok(String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter(|l| l.ends_with(": test"))
-        .count() as u32)
-}
-
 pub(super) fn run_tests(jail: &Jail, exe: &Path) -> Result<TestRun> {
     run_tests_within(jail, exe, RUN_LIMIT)
 }

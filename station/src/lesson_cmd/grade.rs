@@ -14,11 +14,11 @@ use anyhow::{Context, Result};
 use lessons::catalogue::{Kind, Lesson, LESSONS};
 use serde::{Deserialize, Serialize};
 
-use super::exec::{listed_tests, run_tests};
+use super::decide::{decide, reference_exe};
+use super::exec::run_tests;
 use super::jail::Jail;
 use super::node_run::node;
 use super::package::{build, write_package};
-use super::run::drive;
 use super::work::{write_if_changed, VERDICT_DIR};
 
 /// One student's verdict on one lesson.
@@ -360,7 +360,7 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
     for l in judged {
         let mut r = row(name, l, "");
         let mut report = String::new();
-        judge(&jail, pkg, l, opts.seed, &mut r, &mut report)?;
+        judge(&jail, pkg, l, opts, &mut r, &mut report)?;
         if !r.passed && r.reason.is_empty() {
             r.reason = report
                 .trim()
@@ -375,17 +375,18 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
     Ok(rows)
 }
 
-/// Judge lesson `l` of the package into `r`.
+/// Judge lesson `l` of the package into `r`: the station's verdict
+/// ([`decide`]); the shipped tests only fill in the row's test counts.
 fn judge(
     jail: &Jail,
     pkg: &Path,
     l: &Lesson,
-    seed: u64,
+    opts: &GradeOptions,
     r: &mut GradeRow,
     report: &mut String,
 ) -> Result<()> {
     let bin = l.bin();
-    let exe = match build(jail, pkg, &bin, true)? {
+    let exe = match build(jail, pkg, &bin, false)? {
         Ok(exe) => exe,
         Err(errors) => {
             let first = errors
@@ -398,58 +399,34 @@ fn judge(
             return Ok(());
         }
     };
-    let t = run_tests(jail, &exe)?;
-    let shipped = listed_tests(jail, &exe)?;
-    r.tests_passed = t.passed;
-    r.tests_total = shipped;
-    if t.failed > 0 || t.passed != shipped || shipped == 0 {
-        r.reason = match t.failures.first() {
-            Some((test, said)) => format!(
-                "{} of {shipped} shipped tests pass; {test}: {}",
-                t.passed,
-                said.lines().next().unwrap_or("")
-            ),
-            None => format!(
-                "{} of {shipped} shipped tests reported: did the code end the run early?",
-                t.passed
-            ),
-        };
+    if let Ok(tests) = build(jail, pkg, &bin, true)? {
+        let t = run_tests(jail, &tests)?;
+        (r.tests_passed, r.tests_total) = (t.passed, t.passed + t.failed);
+    }
+    if l.kind == Kind::Node {
+        r.passed = node(jail, pkg, &bin, report)?;
+        if !r.passed {
+            r.reason = report.trim().lines().take(4).collect::<Vec<_>>().join(" | ");
+        }
         return Ok(());
     }
-    r.passed = match l.kind {
-        Kind::Unit => true,
-        Kind::Driving => {
-            let score = drive(jail, pkg, &bin, l, None, Some(seed), report)?;
-            if let Some(s) = &score {
-                r.scenarios = s.scenarios.len();
-                let runs = s.scenarios.iter().map(|s| &s.runs[0]);
-                r.red_crossings = runs.clone().map(|x| x.red_light_crossings).sum();
-                r.stops = runs.clone().map(|x| x.stops).sum();
-                r.abs_accel_mps = Some(runs.clone().map(|x| x.abs_accel).sum());
-                r.time_lost_s = runs.map(|x| x.time_lost_s).sum();
-                if let Some(c) = s.composite {
-                    (r.composite, r.paper_composite, r.glide_composite) =
-                        (c.yours, c.paper, c.glide);
-                }
-                if !s.passed {
-                    r.reason = s.findings.join("; ");
-                }
-            }
-            score.is_some_and(|s| s.passed)
+    let reference = reference_exe(l, Some(&opts.target))?;
+    let d = decide(jail, l, &exe, &reference, opts.seed, Some(opts.seed), report)?;
+    if let Some(s) = &d.score {
+        r.scenarios = s.scenarios.len();
+        let runs = s.scenarios.iter().filter_map(|s| s.runs.first());
+        r.red_crossings = runs.clone().map(|x| x.red_light_crossings).sum();
+        r.stops = runs.clone().map(|x| x.stops).sum();
+        r.abs_accel_mps = Some(runs.clone().map(|x| x.abs_accel).sum());
+        r.time_lost_s = runs.map(|x| x.time_lost_s).sum();
+        if let Some(c) = s.composite {
+            (r.composite, r.paper_composite, r.glide_composite) = (c.yours, c.paper, c.glide);
         }
-        Kind::Node => {
-            let ok = node(jail, pkg, &bin, report)?;
-            if !ok {
-                r.reason = report
-                    .trim()
-                    .lines()
-                    .take(4)
-                    .collect::<Vec<_>>()
-                    .join(" | ");
-            }
-            ok
-        }
-    };
+    }
+    r.passed = d.passed;
+    if !d.passed {
+        r.reason = d.reason;
+    }
     Ok(())
 }
 

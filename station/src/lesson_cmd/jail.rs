@@ -119,6 +119,76 @@ impl Jail {
     }
 }
 
+/// What a subject may use: CPU seconds, address space, the largest file
+/// it may write, and processes (itself alone: it may not fork).
+pub const SUBJECT_CPU_S: u64 = 120;
+pub const SUBJECT_MEMORY: u64 = 1 << 30;
+pub const SUBJECT_FILE: u64 = 1 << 20;
+
+impl Jail {
+    /// A subject (a lesson's program that only answers) to run: with no
+    /// environment, in a scratch folder, under its limits
+    /// ([`SUBJECT_CPU_S`], [`SUBJECT_MEMORY`], [`SUBJECT_FILE`], no second
+    /// process), and, in a sandbox, with nothing of the machine but the
+    /// system and `exe` itself, no network, and (run by root) as a user
+    /// of its own.
+    #[must_use]
+    pub fn subject(&self, exe: &Path) -> Command {
+        let exe = std::path::absolute(exe).unwrap_or_else(|_| exe.to_path_buf());
+        let mut limits: Vec<OsString> = vec![
+            "prlimit".into(),
+            format!("--cpu={SUBJECT_CPU_S}").into(),
+            format!("--as={SUBJECT_MEMORY}").into(),
+            format!("--fsize={SUBJECT_FILE}").into(),
+            "--nproc=1".into(),
+            "--core=0".into(),
+            "--".into(),
+        ];
+        let root = std::fs::metadata("/proc/self")
+            .is_ok_and(|m| std::os::unix::fs::MetadataExt::uid(&m) == 0);
+        if root {
+            // Root's processes are not counted against a process limit: a
+            // user of its own is (a uid no one else runs as).
+            let uid = subject_uid();
+            limits.extend(
+                [
+                    "setpriv".to_owned(),
+                    format!("--reuid={uid}"),
+                    format!("--regid={uid}"),
+                    "--clear-groups".to_owned(),
+                    "--".to_owned(),
+                ]
+                .map(OsString::from),
+            );
+        }
+        let mut c = if self.is_sandbox() {
+            let mut c = Command::new("bwrap");
+            c.args(system_binds());
+            if let Some(dir) = exe.parent() {
+                c.args(bind("--ro-bind", dir));
+            }
+            c.args(["--clearenv", "--chdir", "/tmp", "--"]);
+            c.args(&limits);
+            c
+        } else {
+            let mut c = Command::new(&limits[0]);
+            c.args(&limits[1..]).env_clear().current_dir(std::env::temp_dir());
+            c
+        };
+        c.arg(exe);
+        c
+    }
+}
+
+/// A uid for one subject: no account's, and another for each subject this
+/// process starts (so one subject's process count is its own).
+fn subject_uid() -> u32 {
+    use std::sync::atomic::{AtomicU32, Ordering};
+    static NEXT: AtomicU32 = AtomicU32::new(0);
+    let k = NEXT.fetch_add(1, Ordering::Relaxed);
+    200_000 + (std::process::id().wrapping_mul(4096).wrapping_add(k)) % 1_000_000
+}
+
 fn wrapped(prefix: Option<&[OsString]>, program: impl AsRef<std::ffi::OsStr>) -> Command {
     match prefix {
         Some([first, rest @ ..]) => {

@@ -24,16 +24,22 @@
 //! - [`check`]: the maintainer's checker (with [`mutants`]);
 //! - [`grade`]: the instructor's verdict, in the sandbox of [`jail`].
 
+pub mod cases;
 pub mod check;
+pub mod decide;
+pub mod differential;
 pub mod exec;
 pub mod grade;
 pub mod jail;
+pub mod mistakes;
 pub mod judge;
 pub mod mutants;
 pub mod node_run;
 pub mod package;
+pub mod remote;
 pub mod run;
 pub mod student;
+pub mod subject;
 pub mod watch;
 pub mod work;
 

@@ -12,10 +12,15 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-/// The student's built binary of lesson `n` (what `run` last built).
+/// The student's built program of lesson `n` in the default work folder
+/// (what `run` last built there).
 #[must_use]
 pub fn lesson_exe(n: u8) -> PathBuf {
-    target_dir().join(PROFILE_DIR).join(format!("l{n:02}"))
+    let name = lessons::catalogue::lesson_by_number(n).map_or_else(
+        || format!("l{n:02}"),
+        |l| super::work::bin_of(&super::work::default_dir(), l),
+    );
+    target_dir().join(PROFILE_DIR).join(name)
 }
 
 /// The target folder the lesson builds share: the checkout's own, so a

@@ -1,7 +1,9 @@
 //! `station lesson run N`: the copy judged (the shipped exercise with the
 //! student's region put in), its tests, then a driving lesson's scenarios.
 
-use super::exec::{indent, listed_tests, nonce, output_with_input, run_tests, RUN_LIMIT};
+use super::decide::{decide, reference_exe};
+use super::exec::{indent, run_tests};
+use super::grade::fresh_seed;
 use super::jail::Jail;
 use super::node_run::node;
 use super::package::build;
@@ -77,6 +79,17 @@ pub fn run(work: &Work, n: u8, out_dir: Option<&Path>) -> Result<Outcome> {
     Ok(Outcome { passed, report })
 }
 
+/// The jail a student's own run uses: the sandbox where this machine can
+/// make one (a pass unlocks a real car), else limits alone.
+fn own_jail() -> Jail {
+    if Jail::available() {
+        // Nothing of the machine is bound for a subject but its own exe.
+        Jail::sandbox(&[], &[]).unwrap_or_else(|_| Jail::none())
+    } else {
+        Jail::none()
+    }
+}
+
 pub(super) fn check_copy(
     work: &Work,
     l: &Lesson,
@@ -84,7 +97,7 @@ pub(super) fn check_copy(
     progress: &mut Progress,
     report: &mut String,
 ) -> Result<bool> {
-    let bin = l.bin();
+    let bin = work.bin(l);
     let copy = work.file(l);
     let text =
         std::fs::read_to_string(&copy).with_context(|| format!("reading {}", copy.display()))?;
@@ -95,8 +108,14 @@ pub(super) fn check_copy(
             return Ok(false);
         }
     }
-    let jail = Jail::none();
-    let exe = match build(&jail, &work.dir, &bin, true)? {
+    let builder = Jail::none();
+    // The project's answers build (once) while the student's program does.
+    let reference = std::thread::scope(|s| {
+        let reference = s.spawn(|| reference_exe(l, None));
+        let exe = build(&builder, &work.dir, &bin, false);
+        (reference.join(), exe)
+    });
+    let exe = match reference.1? {
         Ok(exe) => exe,
         Err(errors) => {
             // The judged source keeps the copy's lines: name the copy.
@@ -105,108 +124,63 @@ pub(super) fn check_copy(
             return Ok(false);
         }
     };
-    let t = run_tests(&jail, &exe)?;
-    let shipped = listed_tests(&jail, &exe)?;
+    let reference = reference
+        .0
+        .map_err(|_| anyhow::anyhow!("building the project's answers panicked"))??;
+    let jail = own_jail();
+    let seed = fresh_seed();
+    let passed = match l.kind {
+        Kind::Node => node(&jail, &work.dir, &bin, report)?,
+        _ => {
+            let d = decide(&jail, l, &exe, &reference, seed, None, report)?;
+            if let Some(score) = &d.score {
+                let plots =
+                    out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
+                tell(score, l, Some(&plots), report)?;
+                if d.passed {
+                    let total = total_abs_accel(score);
+                    if progress.best_abs_accel.is_none_or(|b| total < b) {
+                        progress.best_abs_accel = Some(total);
+                    }
+                }
+            }
+            d.passed
+        }
+    };
+    your_tests(&builder, work, &bin, progress, report)?;
+    Ok(passed)
+}
+
+/// The shipped tests in the student's build: feedback, never the verdict.
+fn your_tests(
+    jail: &Jail,
+    work: &Work,
+    bin: &str,
+    progress: &mut Progress,
+    report: &mut String,
+) -> Result<()> {
+    let exe = match build(jail, &work.dir, bin, true)? {
+        Ok(exe) => exe,
+        Err(_) => return Ok(()),
+    };
+    let t = run_tests(jail, &exe)?;
     let total = t.passed + t.failed;
     if progress.best_tests.is_none_or(|(p, _)| t.passed > p) {
         progress.best_tests = Some((t.passed, total));
     }
-    let _ = writeln!(report, "tests: {} of {total} pass", t.passed);
-    for (name, said) in &t.failures {
+    let _ = writeln!(
+        report,
+        "your tests (the lesson's, as feedback; the verdict is the station's): {} of {total} pass",
+        t.passed
+    );
+    for (name, said) in t.failures.iter().take(3) {
         let _ = writeln!(
             report,
             "  {name} failed:\n{}",
             indent(said.trim_end(), "    ")
         );
     }
-    if t.failed > 0 || total == 0 {
-        return Ok(false);
-    }
-    if t.passed != shipped {
-        let _ = writeln!(
-            report,
-            "the run reported {} of the {shipped} shipped tests: did the code end the run early?",
-            t.passed
-        );
-        return Ok(false);
-    }
-    let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
-    match l.kind {
-        Kind::Unit => Ok(true),
-        Kind::Driving => {
-            let score = drive(&jail, &work.dir, &l.bin(), l, Some(&plots), None, report)?
-                .filter(|s| s.passed)
-                .map(|s| total_abs_accel(&s));
-            if let Some(total) = score {
-                if progress.best_abs_accel.is_none_or(|b| total < b) {
-                    progress.best_abs_accel = Some(total);
-                }
-            }
-            Ok(score.is_some())
-        }
-        Kind::Node => node(&jail, &work.dir, &l.bin(), report),
-    }
-}
-
-/// Drive binary `bin`'s scenarios (the hidden ones of seed `hidden`, if
-/// given) and plot them into `plots`; the harness's score, if it gave a
-/// complete one.
-pub(super) fn drive(
-    jail: &Jail,
-    dir: &Path,
-    bin: &str,
-    l: &Lesson,
-    plots: Option<&Path>,
-    hidden: Option<u64>,
-    report: &mut String,
-) -> Result<Option<LessonScore>> {
-    let exe = match build(jail, dir, bin, false)? {
-        Ok(exe) => exe,
-        Err(errors) => {
-            let _ = writeln!(report, "does not build:\n{errors}");
-            return Ok(None);
-        }
-    };
-    // The run's own word: only the harness's complete report says it back.
-    let nonce = nonce();
-    let input = match hidden {
-        Some(seed) => format!("{nonce}\nhidden {seed}\n"),
-        None => format!("{nonce}\n"),
-    };
-    let out = output_with_input(
-        jail.command(&exe).arg("score"),
-        RUN_LIMIT,
-        Some(input.as_bytes()),
-    )
-    .with_context(|| format!("running {}", exe.display()))?;
-    let Some(out) = out else {
-        let _ = writeln!(
-            report,
-            "the scenarios did not finish within {} s: does your driver loop for ever?",
-            RUN_LIMIT.as_secs()
-        );
-        return Ok(None);
-    };
-    if !out.status.success() {
-        let _ = writeln!(
-            report,
-            "the scenarios did not run:\n{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        return Ok(None);
-    }
-    let score = serde_json::from_slice::<LessonScore>(&out.stdout)
-        .ok()
-        .filter(|s| s.nonce == nonce && s.lesson == l.number && !s.scenarios.is_empty());
-    let Some(score) = score else {
-        let _ = writeln!(
-            report,
-            "the scenarios did not report: the station's harness scores a run and says so itself (did the code end the run early or print to stdout?)"
-        );
-        return Ok(None);
-    };
-    tell(&score, l, plots, report)?;
-    Ok(Some(score))
+    Ok(())
 }
 
 /// The score's table, its composite, each scenario's plots (into

@@ -123,6 +123,19 @@ pub struct Work {
     pub dir: PathBuf,
 }
 
+/// The name of lesson `l`'s program in the work folder `dir`: a name of
+/// its own (from the folder's path), so two work folders on one checkout
+/// never build, run or launch each other's.
+#[must_use]
+pub fn bin_of(dir: &Path, l: &Lesson) -> String {
+    use std::hash::{Hash as _, Hasher as _};
+    let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+    let dir = dir.canonicalize().unwrap_or(dir);
+    let mut h = std::hash::DefaultHasher::new();
+    dir.hash(&mut h);
+    format!("{}-{:08x}", l.bin(), h.finish() as u32)
+}
+
 /// The folder (in the work folder) of the sources the station judges.
 pub(super) const VERDICT_DIR: &str = ".verdict";
 
@@ -188,7 +201,7 @@ impl Work {
         }
         let bins: Vec<(String, PathBuf)> = LESSONS
             .iter()
-            .map(|l| (l.bin(), Path::new(VERDICT_DIR).join(l.file)))
+            .map(|l| (bin_of(dir, l), Path::new(VERDICT_DIR).join(l.file)))
             .collect();
         write_package(dir, "lesson-work", &bins)?;
         Ok(Self {
@@ -227,6 +240,12 @@ impl Work {
             .iter()
             .map(|l| (l, state.lessons.remove(&l.number).unwrap_or_default()))
             .collect())
+    }
+
+    /// Lesson `l`'s program in this folder.
+    #[must_use]
+    pub fn bin(&self, l: &Lesson) -> String {
+        bin_of(&self.dir, l)
     }
 
     /// The student's copy of lesson `l`.

@@ -1,0 +1,145 @@
+//! One lesson's verdict, as `run` and `grade` both make it: the student's
+//! subject is started beside the project's (the lesson's solution, built
+//! by the station), and the station decides: a unit lesson by the
+//! differential cases, a driving lesson by the station's simulator
+//! calling the student's code at every step (with the differential
+//! cases first where the lesson has a function), the ROS lesson by what
+//! its node publishes. The shipped tests are the student's feedback only.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::{Context, Result};
+use lessons::catalogue::{Kind, Lesson};
+use lessons::drive::LessonScore;
+
+use super::differential::{self, Differential};
+use super::jail::Jail;
+use super::package::{build_bins, write_package};
+use super::remote::{self, Remote, RemoteAdvisor};
+use super::subject::Subject;
+
+/// How long one call of a driving lesson may take (the in-car deadline
+/// is far shorter: `STEP_DEADLINE` of the car).
+pub const CALL_DEADLINE: Duration = Duration::from_secs(2);
+
+/// What the station decided.
+#[derive(Debug, Default)]
+pub struct Decision {
+    pub passed: bool,
+    pub differential: Option<Differential>,
+    pub score: Option<LessonScore>,
+    /// Why it did not pass, in a line.
+    pub reason: String,
+}
+
+/// The project's answers to lesson `l`: its solution built as a subject
+/// (once per checkout, in a package of the station's own, never in a
+/// student's folder).
+///
+/// # Errors
+/// If it does not build: a fault of the station's.
+pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
+    let root = lessons::checkout();
+    let dir = target
+        .map_or_else(super::package::target_dir, Path::to_path_buf)
+        .join("lesson-reference");
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let bins: Vec<(String, PathBuf)> = lessons::LESSONS
+        .iter()
+        .map(|l| {
+            (
+                format!("r{:02}", l.number),
+                root.join("lessons/solutions").join(l.file),
+            )
+        })
+        .collect();
+    write_package(&dir, "lesson-reference", &bins)?;
+    let mut jail = Jail::none();
+    jail.target = target.map(Path::to_path_buf);
+    let bin = format!("r{:02}", l.number);
+    build_bins(&jail, &dir, &[bin.as_str()], false)?
+        .take(&bin)
+        .map_err(|e| anyhow::anyhow!("the project's answers to lesson {} do not build:\n{e}", l.number))
+}
+
+/// Decide lesson `l` for the student's built subject `exe`: the cases of
+/// `seed`, the hidden scenarios of `hidden` (if given).
+///
+/// # Errors
+/// The station's own faults (its reference, starting a process).
+pub fn decide(
+    jail: &Jail,
+    l: &Lesson,
+    exe: &Path,
+    reference: &Path,
+    seed: u64,
+    hidden: Option<u64>,
+    report: &mut String,
+) -> Result<Decision> {
+    let mut d = Decision::default();
+    if let Some((cases, tol)) = super::cases::for_lesson(l.number, seed) {
+        let mut student = Subject::start(jail, exe)?;
+        let mut project = Subject::start(&Jail::none(), reference)?;
+        let diff = differential::run(&mut student, &mut project, cases, tol)?;
+        report.push_str(&diff.report(seed));
+        let passed = diff.passed();
+        if !passed {
+            d.reason = diff.smallest.as_ref().map_or_else(
+                || {
+                    diff.fault
+                        .as_ref()
+                        .map_or_else(|| "no case judged".to_owned(), ToString::to_string)
+                },
+                |m| {
+                    format!(
+                        "{}: expected {}, yours {}",
+                        m.calls.last().map_or("", String::as_str),
+                        m.expected,
+                        m.yours
+                    )
+                },
+            );
+        }
+        d.differential = Some(diff);
+        if !passed {
+            return Ok(d);
+        }
+    }
+    if l.kind == Kind::Driving {
+        let remote = Remote::new(Subject::start(jail, exe)?, CALL_DEADLINE);
+        let score = drive(l, &remote, hidden);
+        if let Some(f) = remote.failure() {
+            let _ = writeln!(report, "your code failed while driving: {f}");
+            d.reason = format!("while driving: {f}");
+            d.score = Some(score);
+            return Ok(d);
+        }
+        if !score.passed {
+            d.reason = score.findings.join("; ");
+        }
+        d.passed = score.passed;
+        d.score = Some(score);
+        return Ok(d);
+    }
+    d.passed = d.differential.as_ref().is_some_and(Differential::passed);
+    Ok(d)
+}
+
+/// A driving lesson's scenarios, every figure the station's, the
+/// student's part called across to the subject.
+fn drive(l: &Lesson, remote: &Remote, hidden: Option<u64>) -> LessonScore {
+    match l.number {
+        10 => lessons::drive::score_paper(&remote::speed_rule(remote), hidden),
+        12 => lessons::drive::score_fallback(&remote::trust_rule(remote), hidden),
+        16 => lessons::capstone::score(&remote::capstone_parts(remote), hidden),
+        _ => {
+            let advisor = RemoteAdvisor {
+                remote: remote.clone(),
+                handle: remote.make(),
+            };
+            lessons::drive::score_advisor(&advisor, hidden)
+        }
+    }
+}
