@@ -12,7 +12,7 @@
 //! lesson's own types.
 
 use std::collections::BTreeMap;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufReader, Read, Write};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub use ciborium::Value;
@@ -220,9 +220,6 @@ pub fn serve(mut handle: impl FnMut(&str, Call) -> Answer) {
         );
         if write_frame(&mut output, &Reply { id: req.id, answer }).is_err() {
             return;
-        }
-        if input.fill_buf().is_err() {
-            break;
         }
     }
     let _ = output.flush();

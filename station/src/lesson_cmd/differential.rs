@@ -279,7 +279,7 @@ fn answers(s: &mut Subject, cases: &[Case]) -> Result<Vec<Vec<Answer>>, Fault> {
     let news: Vec<(String, Value)> = cases
         .iter()
         .filter(|c| c.object)
-        .map(|_| ("new".to_owned(), Value::Array(Vec::new())))
+        .map(|_| ("new".to_owned(), Value::Null))
         .collect();
     let handles = s.call_many(news, CASES_DEADLINE)?;
     let mut handles = handles.into_iter();

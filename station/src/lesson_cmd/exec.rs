@@ -2,7 +2,7 @@
 //! prints.
 
 use super::jail::Jail;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader};
 use std::path::Path;

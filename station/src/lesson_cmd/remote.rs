@@ -64,7 +64,15 @@ impl Remote {
             return None;
         }
         let answer = match self.subject.lock() {
-            Ok(mut s) => s.call(name, Value::Array(args), self.deadline),
+            // No arguments: `()`, as serde reads a unit.
+            Ok(mut s) => {
+                let args = if args.is_empty() {
+                    Value::Null
+                } else {
+                    Value::Array(args)
+                };
+                s.call(name, args, self.deadline)
+            }
             Err(_) => return None,
         };
         match answer {

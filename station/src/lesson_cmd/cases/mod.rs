@@ -26,6 +26,15 @@ pub const AT_LEAST: usize = 1000;
 #[must_use]
 pub fn for_lesson(n: u8, seed: u64) -> Option<(Vec<Case>, Tolerance)> {
     let d = &mut Draw::new(seed ^ u64::from(n).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    let (mut cases, tol) = draw(n, d)?;
+    // Past the floor with more random draws (the edges come again too).
+    while cases.len() < AT_LEAST + 100 {
+        cases.extend(draw(n, d)?.0);
+    }
+    Some((cases, tol))
+}
+
+fn draw(n: u8, d: &mut Draw) -> Option<(Vec<Case>, Tolerance)> {
     let (cases, tol) = match n {
         1 => (geo::haversine(d), geo::TOL),
         2 => (geo::local_plane(d), geo::TOL),
