@@ -336,7 +336,12 @@ pub enum NodeCmd {
     #[command(
         after_help = "Example: station node vehicle --name car1 --lane northbound --driver glide"
     )]
-    Vehicle(vehicle::node::car::Args),
+    Vehicle {
+        #[command(flatten)]
+        car: vehicle::node::car::Args,
+        #[command(flatten)]
+        lesson: crate::lesson_cmd::car::LessonDriver,
+    },
     /// The ROS lesson's judge: prints what `/spat` and `/advised_speed`
     /// carry (the station reads it, never the student's node).
     #[command(hide = true)]

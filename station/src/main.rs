@@ -11,7 +11,9 @@ fn node(node: NodeCmd) -> ExitCode {
     match node {
         NodeCmd::Rsu(a) => ros_glue::node::main(|| rsu::node::run(&a)),
         NodeCmd::Sim(a) => ros_glue::node::main(|| vehicle::node::sim::run(&a)),
-        NodeCmd::Vehicle(a) => ros_glue::node::main(|| vehicle::node::car::run(&a)),
+        NodeCmd::Vehicle { car, lesson } => {
+            ros_glue::node::main(|| station::lesson_cmd::car::run(&car, &lesson))
+        }
         NodeCmd::Judge => ros_glue::node::main(station::lesson_cmd::judge::run),
     }
 }

@@ -160,11 +160,14 @@ impl Launch {
             let args = self.vehicle_args(v, keys.as_ref());
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
             if let DriverChoice::Lesson(n) = v.driver {
-                // The student's binary is the car's node.
-                s.program = crate::lesson_cmd::lesson_exe(n);
-                s.args = std::iter::once("node".to_owned())
-                    .chain(args.clone())
-                    .collect();
+                // The car's node is the station's; the student's program
+                // answers beside it (`lesson_cmd::car`).
+                s.args.extend([
+                    "--lesson".to_owned(),
+                    n.to_string(),
+                    "--subject".to_owned(),
+                    crate::lesson_cmd::lesson_exe(n).display().to_string(),
+                ]);
             }
             if let Some(host) = &v.host {
                 s.remote = Some(crate::supervisor::Remote {

@@ -24,6 +24,7 @@
 //! - [`check`]: the maintainer's checker (with [`mutants`]);
 //! - [`grade`]: the instructor's verdict, in the sandbox of [`jail`].
 
+pub mod car;
 pub mod cases;
 pub mod check;
 pub mod decide;
