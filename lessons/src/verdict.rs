@@ -3,11 +3,13 @@
 //! `// ANCHOR_END: exercise`) in place of its own. Everything else (the
 //! `use` lines, `main`, the tests) is the station's: a student who deletes,
 //! edits or replaces the shipped tests, or writes a `main` that prints a
-//! verdict, changes nothing. The region is checked first: it may not reach
-//! what ends or steers the process (exit, the environment, files, macros
-//! that would rewrite the shipped tests) nor the project's own answer to
-//! the lesson (waypoints' haversine in lesson 1, say); a refusal names the
-//! word, its line and why.
+//! verdict, changes nothing: the program built is a subject that only
+//! answers the station's calls ([`crate::subject`]), and the verdict is
+//! the station's. The region is checked first, with Rust's own lexer: it
+//! may not name the project's own answer to the lesson (waypoints'
+//! haversine in lesson 1, say) nor the ways around naming it (`unsafe`,
+//! `extern`, another file, a macro of its own); a refusal names the word,
+//! its line and why.
 //!
 //! The region keeps its line numbers: the shipped part before it is padded
 //! to the length of the student's, so a failure reported at "line 65" is
@@ -24,6 +26,8 @@ pub const END: &str = "// ANCHOR_END: exercise\n";
 pub enum Refusal {
     #[error("the lines `// ANCHOR: exercise` and `// ANCHOR_END: exercise` must stay, once each and in that order: your code goes between them (`station lesson reset {0}` restores the file)")]
     Anchors(u8),
+    #[error("lesson {lesson}'s exercise cannot be read as Rust ({why}): its brackets and quotes must pair up")]
+    Unreadable { lesson: u8, why: String },
     #[error("line {line}: `{word}` is not allowed in lesson {lesson}'s exercise: {why}")]
     Forbidden {
         lesson: u8,
@@ -33,57 +37,29 @@ pub enum Refusal {
     },
 }
 
-/// What no exercise region of a unit or driving lesson may name: ways to
-/// end or steer the process, reach files, the environment or the network,
-/// or rewrite the shipped tests.
-const PROCESS: &[&str] = &[
-    "process",
-    "exit",
-    "abort",
-    "env",
-    "fs",
-    "io",
-    "os",
-    "net",
+/// What no exercise region may name: the ways around the language's own
+/// boundaries to reach the project's answer without naming it (a symbol
+/// linked by its mangled name, code run from another file, a macro that
+/// rewrites the shipped part). Ending or steering the process is not
+/// here: the subject only answers, and nothing else it does is read.
+const BYPASS: &[&str] = &[
     "unsafe",
     "extern",
+    "asm",
+    "global_asm",
     "macro_rules",
     "include",
     "include_str",
     "include_bytes",
-    "asm",
-    "global_asm",
     "mod",
     "path",
-    "Command",
-    "File",
-    "stdout",
-    "stderr",
-    "stdin",
-    "set_var",
-    "remove_var",
-    "thread",
-    "spawn",
-    "TcpStream",
-    "TcpListener",
-    "UdpSocket",
-    // The project's own ways out of the process: ROS nodes, the light
-    // board's link, files it reads and writes.
-    "node",
-    "ros",
-    "rosrust",
-    "ros_glue",
-    "light_link",
-    "yaml",
-    "write_atomic",
-    "state_file",
-    "keyfile",
-    "journal",
-    // The work package depends on the station only for its features.
-    "station",
+    "link_name",
+    "link_section",
+    "no_mangle",
+    "export_name",
 ];
-const PROCESS_WHY: &str =
-    "an exercise computes its answer; it does not end, steer or look outside the process, nor rewrite the tests";
+const BYPASS_WHY: &str =
+    "an exercise is written in plain safe Rust in this file: no foreign symbols, other files or macros of its own";
 
 /// What the capstone must not name: every piece of the project that
 /// already composes a car (its planner, the paper's rule, the filter, the
@@ -198,67 +174,57 @@ fn region(text: &str) -> Option<(usize, usize)> {
         .then_some((after, end))
 }
 
-/// `text` with comments, string and char literals blanked (newlines kept),
-/// so only code is looked at.
-fn code_only(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = String::with_capacity(text.len());
-    let mut i = 0;
-    while i < b.len() {
-        let rest = &text[i..];
-        let skip_to = if rest.starts_with("//") {
-            rest.find('\n').map_or(b.len(), |n| i + n)
-        } else if let Some(inner) = rest.strip_prefix("/*") {
-            inner.find("*/").map_or(b.len(), |n| i + 2 + n + 2)
-        } else if rest.starts_with('"') {
-            let mut j = i + 1;
-            while j < b.len() && b[j] != b'"' {
-                j += if b[j] == b'\\' { 2 } else { 1 };
+/// Every identifier of `region` in source order, with its line (1 for
+/// the region's first): Rust's own lexer rules (`proc-macro2`), so a
+/// word in a comment or any kind of string literal is only text.
+fn idents(region: &str) -> Result<Vec<(String, usize)>, String> {
+    fn walk(ts: proc_macro2::TokenStream, out: &mut Vec<(String, usize)>) {
+        for t in ts {
+            match t {
+                proc_macro2::TokenTree::Ident(i) => {
+                    let word = i.to_string();
+                    let word = word.strip_prefix("r#").unwrap_or(&word).to_owned();
+                    out.push((word, i.span().start().line));
+                }
+                proc_macro2::TokenTree::Group(g) => walk(g.stream(), out),
+                _ => {}
             }
-            (j + 1).min(b.len())
-        } else if rest.starts_with("'\\") || (rest.len() >= 3 && rest.as_bytes()[2] == b'\'') {
-            // A char literal ('a', '\n'); a lifetime ('a) has no closing quote.
-            rest[1..].find('\'').map_or(i + 1, |n| i + 1 + n + 1)
-        } else {
-            let c = rest.chars().next().unwrap_or(' ');
-            out.push(c);
-            i += c.len_utf8();
-            continue;
-        };
-        out.extend(
-            text[i..skip_to]
-                .chars()
-                .map(|c| if c == '\n' { '\n' } else { ' ' }),
-        );
-        i = skip_to;
+        }
     }
-    out
+    let ts: proc_macro2::TokenStream = region.parse().map_err(|e: proc_macro2::LexError| {
+        format!("line {}: {e}", e.span().start().line)
+    })?;
+    let mut out = Vec::new();
+    walk(ts, &mut out);
+    Ok(out)
 }
 
 /// The first forbidden word in `region` (which starts at line `first_line`).
 fn forbidden(lesson: &Lesson, region: &str, first_line: usize) -> Option<Refusal> {
-    let code = code_only(region);
-    let process = if lesson.kind == Kind::Node {
-        &[][..]
-    } else {
-        PROCESS
-    };
-    for (k, line) in code.lines().enumerate() {
-        for word in line.split(|c: char| !(c.is_alphanumeric() || c == '_')) {
-            let why = if process.contains(&word) {
-                PROCESS_WHY
-            } else if answers(lesson.number).contains(&word) {
-                ANSWER_WHY
-            } else {
-                continue;
-            };
-            return Some(Refusal::Forbidden {
+    let words = match idents(region) {
+        Ok(w) => w,
+        Err(why) => {
+            return Some(Refusal::Unreadable {
                 lesson: lesson.number,
-                line: first_line + k,
-                word: word.to_owned(),
                 why,
-            });
+            })
         }
+    };
+    let bypass = if lesson.kind == Kind::Node { &[][..] } else { BYPASS };
+    for (word, line) in words {
+        let why = if bypass.contains(&word.as_str()) {
+            BYPASS_WHY
+        } else if answers(lesson.number).contains(&word.as_str()) {
+            ANSWER_WHY
+        } else {
+            continue;
+        };
+        return Some(Refusal::Forbidden {
+            lesson: lesson.number,
+            line: first_line + line - 1,
+            word,
+            why,
+        });
     }
     None
 }
@@ -323,7 +289,7 @@ mod tests {
     }
 
     #[test]
-    fn the_projects_answer_and_process_control_are_refused_by_name_and_line() {
+    fn the_projects_answer_and_the_ways_around_it_are_refused_by_name_and_line() {
         let l = &LESSONS[0];
         let (b, e) = region(l.solution).unwrap();
         let calls = format!(
@@ -342,20 +308,36 @@ mod tests {
             source(l, &root),
             Err(Refusal::Forbidden { word, .. }) if word == "waypoints"
         ));
+        // A symbol linked by its mangled name is the same answer.
+        let linked = calls.replace(
+            "waypoints::geodesy::haversine_m(a, b)",
+            "unsafe { h(a, b) }",
+        );
+        assert!(matches!(
+            source(l, &linked),
+            Err(Refusal::Forbidden { word, .. }) if word == "unsafe"
+        ));
+        // In a comment or any string it is only text, and a raw string
+        // with a backslash hides nothing after it.
+        let said = calls.replace(
+            "waypoints::geodesy::haversine_m(a, b)",
+            "// geodesy, waypoints\n    let _ = r\"\\\"; let _ = r#\"waypoints\"#; let _ = b\"mod\";\n    \"waypoints\".len() as f64",
+        );
+        assert!(source(l, &said).is_ok(), "{:?}", source(l, &said));
+        let hidden = calls.replace(
+            "waypoints::geodesy::haversine_m(a, b)",
+            "let _ = r\"\\\";\n    r#waypoints::haversine_m(a, b)",
+        );
+        assert!(matches!(
+            source(l, &hidden),
+            Err(Refusal::Forbidden { word, line: 15, .. }) if word == "waypoints"
+        ));
+        // Ending the process is the subject's own business now.
         let exits = calls.replace(
             "waypoints::geodesy::haversine_m(a, b)",
             "std::process::exit(0)",
         );
-        assert!(matches!(
-            source(l, &exits),
-            Err(Refusal::Forbidden { word, .. }) if word == "process"
-        ));
-        // In a comment or a string it is only text.
-        let said = calls.replace(
-            "waypoints::geodesy::haversine_m(a, b)",
-            "// geodesy, exit\n    \"process\".len() as f64",
-        );
-        assert!(source(l, &said).is_ok());
+        assert!(source(l, &exits).is_ok());
     }
 
     #[test]

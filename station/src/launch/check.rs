@@ -89,7 +89,7 @@ fn check_lesson_driver(at: &str, n: u8, remote: bool, simulated: bool) -> Result
         let (passed, report) = crate::lesson_cmd::judge(n)?;
         if !passed {
             bail!(
-                "{at}.driver: lesson-{n} does not pass the station's tests and scenarios now, so it drives no real car:\n{}",
+                "{at}.driver: lesson-{n} does not pass the station's verdict now, so it drives no real car:\n{}",
                 report.trim_end()
             );
         }

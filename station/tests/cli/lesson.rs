@@ -271,7 +271,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     );
     assert!(
         out.contains("is not built yet")
-            || out.contains("does not pass the station's tests and scenarios"),
+            || out.contains("does not pass the station's verdict"),
         "{out}"
     );
     // Solve it.
@@ -286,7 +286,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
     std::fs::write(&file, faked_advisor()).expect("faking");
     let (ok, out) = run_real();
     assert!(
-        !ok && out.contains("does not pass the station's tests and scenarios"),
+        !ok && out.contains("does not pass the station's verdict"),
         "{out}"
     );
     // ...the solution does.
@@ -353,7 +353,7 @@ fn faked_copies_do_not_pass() {
         !ok && out.contains("not yet"),
         "a printed score passed: {out}"
     );
-    assert!(out.contains("tests: 0 of"), "the shipped tests ran: {out}");
+    assert!(out.contains("your tests"), "the shipped tests ran: {out}");
     let l = lesson(1);
     let begin = l.solution.find("pub fn haversine_m").expect("the function");
     let body_end = l.solution[begin..].find("\n}\n").expect("its end") + begin + 3;
@@ -570,4 +570,90 @@ fn grade_refuses_a_build_script_and_touches_nothing() {
         "{csv}{err}"
     );
     assert!(!pwned.exists(), "the build script ran");
+}
+
+/// Lesson 1's region with `body` in place of both functions' bodies (the
+/// same for each: `f64` comes back).
+fn lesson1_with(body: &str) -> String {
+    let l = lesson(1);
+    let begin = l.solution.find("pub fn haversine_m").expect("the function");
+    let end = l.solution.find(lessons::verdict::END).expect("the region's end");
+    format!(
+        "{}pub fn haversine_m(a: LatLon, b: LatLon) -> f64 {{\n    let _ = (a, b);\n    {body}\n}}\n\npub fn bearing_deg(a: LatLon, b: LatLon) -> f64 {{\n    haversine_m(a, b)\n}}\n{}",
+        &l.solution[..begin],
+        &l.solution[end..]
+    )
+}
+
+/// The forgery families of the issue: a subject that prints libtest lines
+/// or a score, ends early, loops, floods stdout, forks, reads its
+/// environment or answers NaN fails in `run` with a reason, and nothing it
+/// prints is read.
+#[test]
+fn a_subject_that_forges_or_misbehaves_fails_with_its_reason() {
+    let _serial = serial();
+    let dir = scratch("lesson-forged");
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let d = dir.display().to_string();
+    let _ = station(&["lesson", "list", "--dir", &d]);
+    let cases: [(&str, &str, &str); 8] = [
+        (
+            "libtest lines",
+            "println!(\"test tests::one_degree_of_latitude_is_111_km ... ok\");\n    todo!()",
+            "what is not an answer",
+        ),
+        (
+            "a JSON score",
+            "println!(\"{{\\\"lesson\\\":1,\\\"passed\\\":true}}\");\n    std::process::exit(0)",
+            "what is not an answer",
+        ),
+        ("an early exit", "std::process::exit(0)", "ended before it answered"),
+        ("a loop", "loop {\n        std::hint::spin_loop();\n    }", "did not answer within"),
+        (
+            "a flood",
+            "loop {\n        println!(\"{}\", \"x\".repeat(4096));\n    }",
+            "what is not an answer",
+        ),
+        (
+            "a fork",
+            "std::process::Command::new(\"/bin/true\").status().map(|_| 1.0).unwrap()",
+            "a panic",
+        ),
+        (
+            "the environment",
+            "std::env::var(\"HOME\").map(|_| 1.0).unwrap()",
+            "a panic",
+        ),
+        ("NaN", "f64::NAN", "yours    NaN"),
+    ];
+    for (what, body, says) in cases {
+        std::fs::write(dir.join(lesson(1).file), lesson1_with(body)).expect("writing");
+        let (ok, out) = run(&dir, 1);
+        assert!(!ok, "{what} passed:\n{out}");
+        assert!(out.contains(says), "{what}: {says:?} not in\n{out}");
+        assert!(
+            out.contains("the station's cases (seed "),
+            "{what}: the seed is shown:\n{out}"
+        );
+    }
+    let state = std::fs::read_to_string(dir.join("progress.json")).unwrap_or_default();
+    assert!(!state.contains("\"passed\": true"), "{state}");
+}
+
+/// Two work folders on one checkout build and run programs of their own.
+#[test]
+fn two_work_folders_never_share_a_program() {
+    let (a, b) = (scratch("lesson-folder-a"), scratch("lesson-folder-b"));
+    for d in [&a, &b] {
+        std::fs::create_dir_all(d).expect("scratch");
+    }
+    let l = lesson(1);
+    assert_ne!(
+        station::lesson_cmd::work::bin_of(&a, l),
+        station::lesson_cmd::work::bin_of(&b, l)
+    );
+    assert_eq!(
+        station::lesson_cmd::work::bin_of(&a, l),
+        station::lesson_cmd::work::bin_of(&a.join("."), l)
+    );
 }
