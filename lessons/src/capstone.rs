@@ -15,9 +15,7 @@ use vehicle::perception::{hold_and_guard, lost_light, Advisory, Command, Percept
 use vehicle::signal::Signal;
 use vehicle::{Custom, Driver, DriverKind, DriverLogic};
 
-use crate::drive::{
-    drive, Advisor, Draw, LessonScore, RunScore, Scenario, ScenarioScore,
-};
+use crate::drive::{drive, Advisor, Draw, LessonScore, RunScore, Scenario, ScenarioScore};
 
 /// Where the car is: the distance to the stop line from what the car
 /// measured (`measured_m`, GPS noise and all) at `t_s`.

@@ -250,7 +250,14 @@ mod tests {
     #[test]
     fn frames_carry_every_float_and_refuse_what_is_too_long() {
         let mut buf = Vec::new();
-        let vals = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e-310, 0.1];
+        let vals = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            1e-310,
+            0.1,
+        ];
         write_frame(&mut buf, &vals.to_vec()).unwrap();
         let back: Vec<f64> = decode(&read_frame(&mut buf.as_slice()).unwrap().unwrap()).unwrap();
         for (a, b) in vals.iter().zip(&back) {

@@ -191,9 +191,9 @@ fn idents(region: &str) -> Result<Vec<(String, usize)>, String> {
             }
         }
     }
-    let ts: proc_macro2::TokenStream = region.parse().map_err(|e: proc_macro2::LexError| {
-        format!("line {}: {e}", e.span().start().line)
-    })?;
+    let ts: proc_macro2::TokenStream = region
+        .parse()
+        .map_err(|e: proc_macro2::LexError| format!("line {}: {e}", e.span().start().line))?;
     let mut out = Vec::new();
     walk(ts, &mut out);
     Ok(out)
@@ -210,7 +210,11 @@ fn forbidden(lesson: &Lesson, region: &str, first_line: usize) -> Option<Refusal
             })
         }
     };
-    let bypass = if lesson.kind == Kind::Node { &[][..] } else { BYPASS };
+    let bypass = if lesson.kind == Kind::Node {
+        &[][..]
+    } else {
+        BYPASS
+    };
     for (word, line) in words {
         let why = if bypass.contains(&word.as_str()) {
             BYPASS_WHY

@@ -188,7 +188,6 @@ struct Tally {
     seconds: f64,
 }
 
-
 /// Every solution's mutants judged as the station judges a student's
 /// copy: a table, and whether none survived.
 fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {

@@ -61,7 +61,12 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
     let bin = format!("r{:02}", l.number);
     build_bins(&jail, &dir, &[bin.as_str()], false)?
         .take(&bin)
-        .map_err(|e| anyhow::anyhow!("the project's answers to lesson {} do not build:\n{e}", l.number))
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "the project's answers to lesson {} do not build:\n{e}",
+                l.number
+            )
+        })
 }
 
 /// Decide lesson `l` for the student's built subject `exe`: the cases of

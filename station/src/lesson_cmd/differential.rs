@@ -55,11 +55,18 @@ impl Case {
 
 fn value_size(v: &Value) -> f64 {
     match v {
-        Value::Float(x) if x.is_finite() => (1.0 + x.abs()).log10() + f64::from(u8::from(*x != 0.0)),
+        Value::Float(x) if x.is_finite() => {
+            (1.0 + x.abs()).log10() + f64::from(u8::from(*x != 0.0))
+        }
         Value::Float(_) => 3.0,
         Value::Integer(i) => (1.0 + i128::from(*i).unsigned_abs() as f64).log10(),
         Value::Array(a) => 1.0 + a.iter().map(value_size).sum::<f64>(),
-        Value::Map(m) => 1.0 + m.iter().map(|(k, v)| value_size(k) + value_size(v)).sum::<f64>(),
+        Value::Map(m) => {
+            1.0 + m
+                .iter()
+                .map(|(k, v)| value_size(k) + value_size(v))
+                .sum::<f64>()
+        }
         Value::Bytes(b) => b.len() as f64 / 8.0,
         Value::Text(t) => t.len() as f64 / 8.0,
         Value::Tag(_, v) => value_size(v),
@@ -242,7 +249,13 @@ pub fn run(
         if cut > 0 {
             out.judged += 1;
             if let Some(got) = yours.get(k) {
-                judge_case(case, &want[..cut], &got[..cut.min(got.len())], tol, &mut out);
+                judge_case(
+                    case,
+                    &want[..cut],
+                    &got[..cut.min(got.len())],
+                    tol,
+                    &mut out,
+                );
             }
         }
     }
@@ -252,7 +265,13 @@ pub fn run(
     Ok(out)
 }
 
-fn judge_case(case: &Case, want: &[Answer], got: &[Answer], tol: Tolerance, out: &mut Differential) {
+fn judge_case(
+    case: &Case,
+    want: &[Answer],
+    got: &[Answer],
+    tol: Tolerance,
+    out: &mut Differential,
+) {
     for (i, w) in want.iter().enumerate() {
         let g = got.get(i);
         let agree = match (w, g) {
@@ -326,6 +345,9 @@ mod tests {
         let arr = |v: Vec<Value>| Value::Array(v);
         assert!(!same(&arr(vec![f(1.0)]), &arr(vec![f(1.0), f(2.0)]), t));
         assert!(!same(&Value::Null, &f(1.0), t));
-        assert_eq!(value_text(&arr(vec![Value::Text("Green".into()), f(3.0)])), "(Green, 3.0)");
+        assert_eq!(
+            value_text(&arr(vec![Value::Text("Green".into()), f(3.0)])),
+            "(Green, 3.0)"
+        );
     }
 }

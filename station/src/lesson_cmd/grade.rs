@@ -406,12 +406,25 @@ fn judge(
     if l.kind == Kind::Node {
         r.passed = node(jail, pkg, &bin, report)?;
         if !r.passed {
-            r.reason = report.trim().lines().take(4).collect::<Vec<_>>().join(" | ");
+            r.reason = report
+                .trim()
+                .lines()
+                .take(4)
+                .collect::<Vec<_>>()
+                .join(" | ");
         }
         return Ok(());
     }
     let reference = reference_exe(l, Some(&opts.target))?;
-    let d = decide(jail, l, &exe, &reference, opts.seed, Some(opts.seed), report)?;
+    let d = decide(
+        jail,
+        l,
+        &exe,
+        &reference,
+        opts.seed,
+        Some(opts.seed),
+        report,
+    )?;
     if let Some(s) = &d.score {
         r.scenarios = s.scenarios.len();
         let runs = s.scenarios.iter().filter_map(|s| s.runs.first());

@@ -172,7 +172,9 @@ impl Jail {
             c
         } else {
             let mut c = Command::new(&limits[0]);
-            c.args(&limits[1..]).env_clear().current_dir(std::env::temp_dir());
+            c.args(&limits[1..])
+                .env_clear()
+                .current_dir(std::env::temp_dir());
             c
         };
         c.arg(exe);

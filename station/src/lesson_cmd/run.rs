@@ -129,26 +129,52 @@ pub(super) fn check_copy(
         .map_err(|_| anyhow::anyhow!("building the project's answers panicked"))??;
     let jail = own_jail();
     let seed = fresh_seed();
-    let passed = match l.kind {
-        Kind::Node => node(&jail, &work.dir, &bin, report)?,
-        _ => {
-            let d = decide(&jail, l, &exe, &reference, seed, None, report)?;
-            if let Some(score) = &d.score {
-                let plots =
-                    out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
-                tell(score, l, Some(&plots), report)?;
-                if d.passed {
-                    let total = total_abs_accel(score);
-                    if progress.best_abs_accel.is_none_or(|b| total < b) {
-                        progress.best_abs_accel = Some(total);
-                    }
-                }
-            }
-            d.passed
-        }
-    };
-    your_tests(&builder, work, &bin, progress, report)?;
+    // The shipped tests build and run (feedback) while the station judges.
+    let mut feedback = String::new();
+    let mut best_tests = progress.best_tests;
+    let (passed, tests) = std::thread::scope(|s| {
+        let tests = s.spawn(|| your_tests(&builder, work, &bin, &mut best_tests, &mut feedback));
+        let passed = verdict(
+            work, l, &jail, &exe, &reference, seed, out_dir, progress, report,
+        );
+        (passed, tests.join())
+    });
+    let passed = passed?;
+    tests.map_err(|_| anyhow::anyhow!("running your tests panicked"))??;
+    progress.best_tests = best_tests;
+    report.push_str(&feedback);
     Ok(passed)
+}
+
+/// The station's verdict on the built program `exe` (and the plots and
+/// best figures of a driving lesson).
+#[allow(clippy::too_many_arguments)]
+fn verdict(
+    work: &Work,
+    l: &Lesson,
+    jail: &Jail,
+    exe: &Path,
+    reference: &Path,
+    seed: u64,
+    out_dir: Option<&Path>,
+    progress: &mut Progress,
+    report: &mut String,
+) -> Result<bool> {
+    if l.kind == Kind::Node {
+        return node(jail, &work.dir, &work.bin(l), report);
+    }
+    let d = decide(jail, l, exe, reference, seed, None, report)?;
+    if let Some(score) = &d.score {
+        let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
+        tell(score, l, Some(&plots), report)?;
+        if d.passed {
+            let total = total_abs_accel(score);
+            if progress.best_abs_accel.is_none_or(|b| total < b) {
+                progress.best_abs_accel = Some(total);
+            }
+        }
+    }
+    Ok(d.passed)
 }
 
 /// The shipped tests in the student's build: feedback, never the verdict.
@@ -156,7 +182,7 @@ fn your_tests(
     jail: &Jail,
     work: &Work,
     bin: &str,
-    progress: &mut Progress,
+    best_tests: &mut Option<(u32, u32)>,
     report: &mut String,
 ) -> Result<()> {
     let exe = match build(jail, &work.dir, bin, true)? {
@@ -165,8 +191,8 @@ fn your_tests(
     };
     let t = run_tests(jail, &exe)?;
     let total = t.passed + t.failed;
-    if progress.best_tests.is_none_or(|(p, _)| t.passed > p) {
-        progress.best_tests = Some((t.passed, total));
+    if best_tests.is_none_or(|(p, _)| t.passed > p) {
+        *best_tests = Some((t.passed, total));
     }
     let _ = writeln!(
         report,

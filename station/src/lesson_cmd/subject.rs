@@ -135,7 +135,9 @@ impl Subject {
     /// The subject's [`Fault`] (this call's or an earlier one's).
     pub fn call(&mut self, name: &str, args: Value, deadline: Duration) -> Result<Answer, Fault> {
         let mut answers = self.call_many(vec![(name.to_owned(), args)], deadline)?;
-        answers.pop().ok_or_else(|| Fault::Ended("no answer".into()))
+        answers
+            .pop()
+            .ok_or_else(|| Fault::Ended("no answer".into()))
     }
 
     /// Many calls at once (written while the answers are read), all

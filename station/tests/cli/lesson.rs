@@ -270,8 +270,7 @@ fn a_lessons_driver_drives_a_car_and_a_real_one_only_after_it_passed() {
         "{out}"
     );
     assert!(
-        out.contains("is not built yet")
-            || out.contains("does not pass the station's verdict"),
+        out.contains("is not built yet") || out.contains("does not pass the station's verdict"),
         "{out}"
     );
     // Solve it.
@@ -577,7 +576,10 @@ fn grade_refuses_a_build_script_and_touches_nothing() {
 fn lesson1_with(body: &str) -> String {
     let l = lesson(1);
     let begin = l.solution.find("pub fn haversine_m").expect("the function");
-    let end = l.solution.find(lessons::verdict::END).expect("the region's end");
+    let end = l
+        .solution
+        .find(lessons::verdict::END)
+        .expect("the region's end");
     format!(
         "{}pub fn haversine_m(a: LatLon, b: LatLon) -> f64 {{\n    let _ = (a, b);\n    {body}\n}}\n\npub fn bearing_deg(a: LatLon, b: LatLon) -> f64 {{\n    haversine_m(a, b)\n}}\n{}",
         &l.solution[..begin],
@@ -607,8 +609,16 @@ fn a_subject_that_forges_or_misbehaves_fails_with_its_reason() {
             "println!(\"{{\\\"lesson\\\":1,\\\"passed\\\":true}}\");\n    std::process::exit(0)",
             "what is not an answer",
         ),
-        ("an early exit", "std::process::exit(0)", "ended before it answered"),
-        ("a loop", "loop {\n        std::hint::spin_loop();\n    }", "did not answer within"),
+        (
+            "an early exit",
+            "std::process::exit(0)",
+            "ended before it answered",
+        ),
+        (
+            "a loop",
+            "loop {\n        std::hint::spin_loop();\n    }",
+            "did not answer within",
+        ),
         (
             "a flood",
             "loop {\n        println!(\"{}\", \"x\".repeat(4096));\n    }",

@@ -61,7 +61,10 @@ pub fn real_drive(d: &mut Draw) -> Vec<Case> {
     }
     for jump in around(MAX_ACCEL_MPS2 * 0.1) {
         all(&[0.0, 0.1, 0.2, 0.3], &[1.0, 1.0 + jump, 1.0, 1.0]);
-        all(&[0.0, 0.1, 0.2, 0.3, 0.4], &[1.0, 1.0 + jump, 1.0 + jump, 1.0, 1.0]);
+        all(
+            &[0.0, 0.1, 0.2, 0.3, 0.4],
+            &[1.0, 1.0 + jump, 1.0 + jump, 1.0, 1.0],
+        );
     }
     for e in EDGES {
         all(&[0.0, 0.1, 0.2], &[1.0, e, 1.0]);
@@ -111,15 +114,30 @@ pub fn paper_rule(d: &mut Draw) -> Vec<Case> {
     }
     // Where a green is just made (dx + 8.3 m in exactly the time left).
     for dx in around(2.235 * 10.0 - 8.3) {
-        one(dx, 2.235, 2.235, signal(LightState::Green, Some(10.0), Some(25.0)));
+        one(
+            dx,
+            2.235,
+            2.235,
+            signal(LightState::Green, Some(10.0), Some(25.0)),
+        );
     }
     for e in EDGES {
         let g = signal(LightState::Green, Some(10.0), Some(25.0));
         one(e, 2.0, 2.235, g);
         one(20.0, e, 2.235, g);
         one(20.0, 2.0, e, g);
-        one(20.0, 2.0, 2.235, signal(LightState::Red, Some(e), Some(25.0)));
-        one(20.0, 2.0, 2.235, signal(LightState::Green, Some(5.0), Some(e)));
+        one(
+            20.0,
+            2.0,
+            2.235,
+            signal(LightState::Red, Some(e), Some(25.0)),
+        );
+        one(
+            20.0,
+            2.0,
+            2.235,
+            signal(LightState::Green, Some(5.0), Some(e)),
+        );
     }
     for _ in 0..900 {
         let state = d.pick(&STATES);
@@ -151,22 +169,25 @@ pub fn fallback(d: &mut Draw) -> Vec<Case> {
     one(None, None, TIMEOUT_S);
     one(g, None, TIMEOUT_S);
     one(None, Some(0.1), TIMEOUT_S);
-    for a in around(TIMEOUT_S).into_iter().chain(around(0.0)).chain(EDGES) {
+    for a in around(TIMEOUT_S)
+        .into_iter()
+        .chain(around(0.0))
+        .chain(EDGES)
+    {
         one(g, Some(a), TIMEOUT_S);
     }
     for e in EDGES {
         one(g, Some(0.1), e);
     }
     for _ in 0..1000 {
-        let p = (!d.one_in(6)).then(|| {
-            signal(
-                d.pick(&STATES),
-                Some(d.f(0.0, 40.0)),
-                Some(d.f(5.0, 40.0)),
-            )
-        });
+        let p = (!d.one_in(6))
+            .then(|| signal(d.pick(&STATES), Some(d.f(0.0, 40.0)), Some(d.f(5.0, 40.0))));
         let age = (!d.one_in(6)).then(|| d.f_or_edge(-0.5, 2.0, &[TIMEOUT_S, 0.0]));
-        let timeout = if d.one_in(2) { TIMEOUT_S } else { d.f(0.05, 2.0) };
+        let timeout = if d.one_in(2) {
+            TIMEOUT_S
+        } else {
+            d.f(0.05, 2.0)
+        };
         one(p, age, timeout);
     }
     cases
@@ -192,7 +213,13 @@ pub fn following(d: &mut Draw) -> Vec<Case> {
         ));
     };
     // Closing in, falling back fast (the clamp at zero), standing.
-    for (speed, dv) in [(0.0, 0.0), (5.0, 0.0), (5.0, 3.0), (5.0, -20.0), (1.0, -50.0)] {
+    for (speed, dv) in [
+        (0.0, 0.0),
+        (5.0, 0.0),
+        (5.0, 3.0),
+        (5.0, -20.0),
+        (1.0, -50.0),
+    ] {
         gap(IDM, speed, dv);
     }
     for e in EDGES {
@@ -228,7 +255,13 @@ pub fn following(d: &mut Draw) -> Vec<Case> {
     }
     for _ in 0..500 {
         let m = if d.one_in(3) {
-            (d.f(5.0, 20.0), d.f(0.5, 2.0), d.f(1.0, 3.0), d.f(0.5, 2.0), d.f(1.0, 4.0))
+            (
+                d.f(5.0, 20.0),
+                d.f(0.5, 2.0),
+                d.f(1.0, 3.0),
+                d.f(0.5, 2.0),
+                d.f(1.0, 4.0),
+            )
         } else {
             IDM
         };

@@ -74,12 +74,26 @@ pub fn haversine(d: &mut Draw) -> Vec<Case> {
         let off = f64::from(k) * 1e-9;
         both(a, LatLon::new(-a.lat_deg + off, a.lon_deg + 180.0), false);
     }
-    for (lat, lon) in [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0), (1e-9, 0.0)] {
+    for (lat, lon) in [
+        (1.0, 0.0),
+        (0.0, 1.0),
+        (-1.0, 0.0),
+        (0.0, -1.0),
+        (1e-9, 0.0),
+    ] {
         both(LatLon::new(0.0, 0.0), LatLon::new(lat, lon), true);
     }
     for k in 0..400 {
-        let a = if k % 2 == 0 { anywhere(d) } else { near(d, LOT, 500.0) };
-        let b = if k % 2 == 0 { anywhere(d) } else { near(d, a, 50.0) };
+        let a = if k % 2 == 0 {
+            anywhere(d)
+        } else {
+            near(d, LOT, 500.0)
+        };
+        let b = if k % 2 == 0 {
+            anywhere(d)
+        } else {
+            near(d, a, 50.0)
+        };
         // A bearing is asked only where it is well-defined: apart, and
         // not near the antipode.
         let dist = waypoints::haversine_m(a, b);
@@ -103,7 +117,11 @@ pub fn local_plane(d: &mut Draw) -> Vec<Case> {
     }
     one(LOT, LOT);
     for _ in 0..1000 {
-        let o = if d.one_in(3) { anywhere(d) } else { near(d, LOT, 200.0) };
+        let o = if d.one_in(3) {
+            anywhere(d)
+        } else {
+            near(d, LOT, 200.0)
+        };
         let p = near(d, o, 2000.0);
         one(o, p);
     }
@@ -194,7 +212,8 @@ pub fn recording(d: &mut Draw) -> Vec<Case> {
             vec![v(&last), v(&kept), v(&fix), v(&spacing)],
             format!(
                 "take({}, {kept:?}, {}, {spacing:?})",
-                last.as_ref().map_or("None".into(), |l| format!("Some({})", f(l))),
+                last.as_ref()
+                    .map_or("None".into(), |l| format!("Some({})", f(l))),
                 f(&fix)
             ),
         ));
@@ -203,7 +222,10 @@ pub fn recording(d: &mut Draw) -> Vec<Case> {
     // The first fix: nothing before it.
     take(None, None, (0.0, o), 3.0);
     // At each speed threshold and one ulp either side (1 s apart).
-    for speed in around(MAX_SPEED_MPS).into_iter().chain(around(STANDING_MPS)) {
+    for speed in around(MAX_SPEED_MPS)
+        .into_iter()
+        .chain(around(STANDING_MPS))
+    {
         for kept in [None, Some(o)] {
             take(Some((0.0, o)), kept, (1.0, enu(speed, 0.0)), 3.0);
         }
@@ -224,7 +246,11 @@ pub fn recording(d: &mut Draw) -> Vec<Case> {
     }
     for _ in 0..1000 {
         let t0 = d.f(0.0, 1000.0);
-        let dt = if d.one_in(4) { d.f(-0.5, 2.0) } else { d.pick(&[1.0, 0.5, 0.2]) };
+        let dt = if d.one_in(4) {
+            d.f(-0.5, 2.0)
+        } else {
+            d.pick(&[1.0, 0.5, 0.2])
+        };
         let speed = match d.below(3) {
             0 => d.f(0.0, 0.5),
             1 => d.f(0.0, 20.0),
@@ -238,7 +264,11 @@ pub fn recording(d: &mut Draw) -> Vec<Case> {
         );
         let kept = (!d.one_in(6)).then(|| enu(fix.east_m + d.f(-5.0, 5.0), fix.north_m));
         let last = (!d.one_in(6)).then_some((t0, last));
-        let spacing = if d.one_in(3) { d.f(0.5, 5.0) } else { d.pick(&[3.0, 2.0]) };
+        let spacing = if d.one_in(3) {
+            d.f(0.5, 5.0)
+        } else {
+            d.pick(&[3.0, 2.0])
+        };
         take(last, kept, (t0 + dt, fix), spacing);
     }
     cases

@@ -126,7 +126,14 @@ pub fn spat(d: &mut Draw) -> Vec<Case> {
         let groups = d.pick(&GROUPS);
         let mode = d.pick(&[Mode::Crosswalk, Mode::FourWay]);
         let (g, r) = (d.f(4.0, 40.0), d.f(1.0, 30.0));
-        one(groups, mode, g, r, d.f(-100.0, 10_000.0), d.below(groups.len()));
+        one(
+            groups,
+            mode,
+            g,
+            r,
+            d.f(-100.0, 10_000.0),
+            d.below(groups.len()),
+        );
     }
     cases
 }
@@ -150,7 +157,11 @@ pub fn signal_plan(d: &mut Draw) -> Vec<Case> {
         clear(8.3, 2.63, s);
     }
     for _ in 0..300 {
-        clear(d.f(0.0, 30.0), d.f(0.5, 6.0), d.f_or_edge(0.0, 15.0, &[0.0]));
+        clear(
+            d.f(0.0, 30.0),
+            d.f(0.5, 6.0),
+            d.f_or_edge(0.0, 15.0, &[0.0]),
+        );
     }
     let mut check = |m: Mode, g: f64, r: f64, need: f64| {
         cases.push(Case::call(

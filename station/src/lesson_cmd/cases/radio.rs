@@ -51,14 +51,20 @@ pub fn signed_spat(d: &mut Draw) -> Vec<Case> {
     let mut cases = Vec::new();
     // The first message a fresh trust sees: every seq, every age.
     for seq in [0, 1, u64::MAX] {
-        cases.push(trust_case(&key, &[(signed(&key, seq, 100.0, &body), 100.1)]));
+        cases.push(trust_case(
+            &key,
+            &[(signed(&key, seq, 100.0, &body), 100.1)],
+        ));
     }
     for age in around(MAX_AGE_S)
         .into_iter()
         .chain(around(-MAX_AHEAD_S))
         .chain(around(0.0))
     {
-        cases.push(trust_case(&key, &[(signed(&key, 5, 100.0, &body), 100.0 + age)]));
+        cases.push(trust_case(
+            &key,
+            &[(signed(&key, 5, 100.0, &body), 100.0 + age)],
+        ));
     }
     for e in EDGES {
         cases.push(trust_case(&key, &[(signed(&key, 5, e, &body), 100.0)]));
@@ -72,7 +78,12 @@ pub fn signed_spat(d: &mut Draw) -> Vec<Case> {
     resigned.0 = 10;
     let mut restamped = good.clone();
     restamped.1 = 100.5;
-    for m in [signed(&rogue, 9, 100.0, &body), flipped, resigned, restamped] {
+    for m in [
+        signed(&rogue, 9, 100.0, &body),
+        flipped,
+        resigned,
+        restamped,
+    ] {
         cases.push(trust_case(&key, &[(m, 100.1)]));
     }
     // Replays: the same seq twice, a lower one, a forged one between.
@@ -201,16 +212,19 @@ fn mutations(d: &mut Draw, m: &SPATEM) -> Vec<(String, SPATEM)> {
         }
     });
     for mark in NO_TIME.into_iter().chain([0, 35_999]) {
-        with(format!("a SPATEM whose ends are at mark {mark}"), &move |x| {
-            for s in &mut x.spat.intersections.0[0].states.0 {
-                if let Some(t) = &mut s.state_time_speed.0[0].timing {
-                    t.min_end_time.0 = mark;
-                    if let Some(max) = &mut t.max_end_time {
-                        max.0 = mark;
+        with(
+            format!("a SPATEM whose ends are at mark {mark}"),
+            &move |x| {
+                for s in &mut x.spat.intersections.0[0].states.0 {
+                    if let Some(t) = &mut s.state_time_speed.0[0].timing {
+                        t.min_end_time.0 = mark;
+                        if let Some(max) = &mut t.max_end_time {
+                            max.0 = mark;
+                        }
                     }
                 }
-            }
-        });
+            },
+        );
     }
     for p in PHASES {
         with(format!("a SPATEM whose states are {p:?}"), &move |x| {
@@ -220,16 +234,25 @@ fn mutations(d: &mut Draw, m: &SPATEM) -> Vec<(String, SPATEM)> {
         });
     }
     // The wrap of a minute and of an hour: moy and timeStamp at their ends.
-    for (moy, ms) in [(59, 59_999), (60, 0), (0, 0), (525_599, 59_999), (119, 30_000)] {
-        with(format!("a SPATEM made at minute {moy}, {ms} ms"), &move |x| {
-            let i = &mut x.spat.intersections.0[0];
-            if let Some(m) = &mut i.moy {
-                m.0 = moy;
-            }
-            if let Some(t) = &mut i.time_stamp {
-                t.0 = ms;
-            }
-        });
+    for (moy, ms) in [
+        (59, 59_999),
+        (60, 0),
+        (0, 0),
+        (525_599, 59_999),
+        (119, 30_000),
+    ] {
+        with(
+            format!("a SPATEM made at minute {moy}, {ms} ms"),
+            &move |x| {
+                let i = &mut x.spat.intersections.0[0];
+                if let Some(m) = &mut i.moy {
+                    m.0 = moy;
+                }
+                if let Some(t) = &mut i.time_stamp {
+                    t.0 = ms;
+                }
+            },
+        );
     }
     for _ in 0..8 {
         let (moy, ms) = (d.below(527_040) as u32, d.below(60_000) as u16);
@@ -262,12 +285,20 @@ pub fn spatem(d: &mut Draw) -> Vec<Case> {
     names.extend(["westbound".to_owned(), String::new()]);
     let mut cases = Vec::new();
     for (k, f) in frames.iter().enumerate() {
-        cases.extend(spatem_cases(&f.msg, &format!("the capture's SPATEM {k}"), &names));
+        cases.extend(spatem_cases(
+            &f.msg,
+            &format!("the capture's SPATEM {k}"),
+            &names,
+        ));
     }
     for k in [0, frames.len() / 2] {
         let Some(f) = frames.get(k) else { continue };
         for (what, m) in mutations(d, &f.msg) {
-            cases.extend(spatem_cases(&m, &format!("{what} (from SPATEM {k})"), &names));
+            cases.extend(spatem_cases(
+                &m,
+                &format!("{what} (from SPATEM {k})"),
+                &names,
+            ));
         }
     }
     // Random frames, randomly cut: every reading is judged many times.
