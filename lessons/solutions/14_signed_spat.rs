@@ -92,11 +92,12 @@ fn main() {
     // The station's judge makes trusts and hands each its messages in turn.
     // A message travels as (seq, stamp_s, body, signature), the key as its
     // 32 bytes, a refusal as its variant's name.
+    type Message = (u64, f64, Vec<u8>, Vec<u8>);
     let mut trusts = lessons::subject::Objects::<Trust>::default();
     lessons::subject::serve(|name, call| match name {
         "new" => call.answer(|()| trusts.add(Trust::default())),
         "check" => call.answer(
-            |(h, key, (seq, stamp_s, body, signature), now_s): (u64, Vec<u8>, (u64, f64, Vec<u8>, Vec<u8>), f64)| {
+            |(h, key, (seq, stamp_s, body, signature), now_s): (u64, Vec<u8>, Message, f64)| {
                 let key = lessons::signing::PublicKey::from_slice(&key)?;
                 let signature = <[u8; 64]>::try_from(signature.as_slice()).ok()?;
                 let m = Received { seq, stamp_s, body, signature };

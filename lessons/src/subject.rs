@@ -231,10 +231,12 @@ mod tests {
 
     #[test]
     fn a_call_answers_its_value_a_panic_or_a_refusal() {
-        let call = |name: &str, args: &impl Serialize| Call {
-            name: name.to_owned(),
-            args: Value::serialized(args).unwrap(),
-        };
+        fn call(name: &str, args: &impl Serialize) -> Call {
+            Call {
+                name: name.to_owned(),
+                args: Value::serialized(args).unwrap(),
+            }
+        }
         let a = call("half", &(3.0_f64,)).answer(|(x,): (f64,)| x / 2.0);
         assert_eq!(a, Answer::Value(Value::Float(1.5)));
         let a = call("nan", &(f64::NAN,)).answer(|(x,): (f64,)| x);
