@@ -204,9 +204,8 @@ pub fn serve(mut handle: impl FnMut(&str, Call) -> Answer) {
         if input.buffer().is_empty() && output.flush().is_err() {
             return;
         }
-        let bytes = match read_frame(&mut input) {
-            Ok(Some(b)) => b,
-            Ok(None) | Err(_) => break,
+        let Ok(Some(bytes)) = read_frame(&mut input) else {
+            break;
         };
         let Ok(req) = decode::<Request>(&bytes) else {
             break;
