@@ -46,6 +46,7 @@ fn verdict_of(
 
 /// The checker's report and whether all held. `mutate`: also the
 /// mutation pass, of the lessons `only` (empty: all).
+#[allow(clippy::too_many_lines)]
 pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
     let root = lessons::checkout().join("lessons");
     let mut bins = Vec::new();

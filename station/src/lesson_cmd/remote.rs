@@ -58,6 +58,7 @@ impl Remote {
     }
 
     /// `name(args)` answered as `R`; `None` (and the failure kept) if not.
+    #[must_use]
     pub fn call<R: DeserializeOwned>(&self, name: &str, args: Vec<Value>) -> Option<R> {
         // After a failure, nothing more is asked: the run is decided.
         if self.failure().is_some() {

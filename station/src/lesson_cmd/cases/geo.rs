@@ -133,7 +133,11 @@ fn enu(e: f64, n: f64) -> Enu {
 }
 
 fn lane(d: &mut Draw, n: usize) -> Vec<Enu> {
-    let (mut e, mut no, mut heading) = (d.f(-50.0, 50.0), d.f(-50.0, 50.0), d.f(0.0, 6.28));
+    let (mut e, mut no, mut heading) = (
+        d.f(-50.0, 50.0),
+        d.f(-50.0, 50.0),
+        d.f(0.0, std::f64::consts::TAU),
+    );
     (0..n)
         .map(|_| {
             let p = enu(e, no);
@@ -256,7 +260,7 @@ pub fn recording(d: &mut Draw) -> Vec<Case> {
             1 => d.f(0.0, 20.0),
             _ => d.f(10.0, 40.0),
         };
-        let h = d.f(0.0, 6.28);
+        let h = d.f(0.0, std::f64::consts::TAU);
         let last = enu(d.f(-100.0, 100.0), d.f(-100.0, 100.0));
         let fix = enu(
             last.east_m + speed * dt.abs() * h.cos(),

@@ -44,6 +44,7 @@ fn trust_case(key: &KeyPair, msgs: &[(Msg, f64)]) -> Case {
     }
 }
 
+#[allow(clippy::too_many_lines)]
 pub fn signed_spat(d: &mut Draw) -> Vec<Case> {
     let key = KeyPair::from_seed(7);
     let rogue = KeyPair::from_seed(8);
@@ -182,6 +183,7 @@ fn serde_bytes(b: &[u8]) -> Vec<u8> {
 }
 
 /// Each mutation of a message: what it is and the message.
+#[allow(clippy::too_many_lines)]
 fn mutations(d: &mut Draw, m: &SPATEM) -> Vec<(String, SPATEM)> {
     let mut out = Vec::new();
     let mut with = |what: String, f: &dyn Fn(&mut SPATEM)| {
