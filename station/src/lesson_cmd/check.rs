@@ -9,44 +9,25 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lessons::catalogue::{Kind, Lesson, LESSONS};
+use lessons::catalogue::{Lesson, LESSONS};
 
 use super::decide::{decide, reference_exe};
 use super::grade::fresh_seed;
 use super::jail::Jail;
 use super::mutants::{mutants, Mutant};
-use super::node_run::node;
-use super::package::{build, build_bins, cargo_sub, write_package};
+use super::package::{build, build_bins, cargo_sub, write_package, Built};
 use super::work::write_if_changed;
 
-/// The station's verdict on program `exe` of lesson `l` (its node, for
-/// the ROS lesson, as package `dir`'s binary `bin`): whether it passes,
-/// and what it said.
-fn verdict_of(
-    dir: &Path,
-    bin: &str,
-    l: &Lesson,
-    exe: &Path,
-    reference: &Path,
-) -> Result<(bool, String)> {
+/// The station's verdict on program `exe` of lesson `l`: whether it
+/// passes, and why not.
+fn verdict_of(l: &Lesson, exe: &Path, reference: &Path) -> Result<(bool, String)> {
     let mut said = String::new();
-    let jail = Jail::none();
-    let passed = match l.kind {
-        Kind::Node => node(&jail, dir, bin, &mut said)?,
-        _ => {
-            let d = decide(&jail, l, exe, reference, fresh_seed(), None, &mut said)?;
-            if !d.reason.is_empty() {
-                said = d.reason;
-            }
-            d.passed
-        }
-    };
-    Ok((passed, said))
+    let d = decide(&Jail::none(), l, exe, reference, fresh_seed(), None, &mut said)?;
+    Ok((d.passed, if d.reason.is_empty() { said } else { d.reason }))
 }
 
 /// The checker's report and whether all held. `mutate`: also the
 /// mutation pass, of the lessons `only` (empty: all).
-#[allow(clippy::too_many_lines)]
 pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
     let root = lessons::checkout().join("lessons");
     let mut bins = Vec::new();
@@ -73,51 +54,8 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
     let mut s = String::new();
     let mut ok = true;
     for l in &LESSONS {
-        let reference = reference_exe(l, None)?;
-        let mut line = format!("{:>2} {:<44}", l.number, l.title);
-        for (bin, want_pass) in [
-            (format!("e{:02}", l.number), false),
-            (format!("s{:02}", l.number), true),
-        ] {
-            let (said, held) = match built.take(&bin) {
-                Err(e) => (
-                    format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
-                    false,
-                ),
-                Ok(exe) => {
-                    let (passed, why) = verdict_of(dir, &bin, l, &exe, &reference)?;
-                    let said = match (want_pass, passed) {
-                        (true, true) => "passes".to_owned(),
-                        (false, false) => "fails as shipped".to_owned(),
-                        (true, false) => format!("FAILS: {why}"),
-                        (false, true) => "PASSES AS SHIPPED".to_owned(),
-                    };
-                    (format!("{bin} {said}"), passed == want_pass)
-                }
-            };
-            ok &= held;
-            let _ = write!(line, "  {said}");
-        }
-        // The verdict is built from the exercise around a region: the
-        // solution must be judged by the same main.
-        if let Some(why) = differ_outside_region(&root, l)? {
-            ok = false;
-            let _ = write!(line, "  FAILS: {why}");
-        }
-        let mut caught = 0;
-        for (bin, _, m) in mistakes.iter().filter(|(_, _, m)| m.lesson == l.number) {
-            let passed = match built.take(bin) {
-                Err(_) => false,
-                Ok(exe) => verdict_of(dir, bin, l, &exe, &reference)?.0,
-            };
-            if passed {
-                ok = false;
-                let _ = write!(line, "\n    MISTAKE PASSES: {}", m.what);
-            } else {
-                caught += 1;
-            }
-        }
-        let _ = write!(line, "  mistakes caught: {caught}");
+        let (line, held) = check_lesson(l, &root, &mut built, &mistakes)?;
+        ok &= held;
         let _ = writeln!(s, "{line}");
     }
     let clean = solutions_lint_clean(&jail, dir)?;
@@ -137,6 +75,71 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         ok &= held;
     }
     Ok((s, ok))
+}
+
+/// Each lesson needs this many typical mistakes, every one caught.
+pub const MISTAKES_PER_LESSON: usize = 3;
+
+/// Lesson `l`'s line of the checker: its exercise fails the station's
+/// verdict, its solution passes it, its main is the exercise's, and each
+/// of its typical mistakes fails it (at least [`MISTAKES_PER_LESSON`]).
+fn check_lesson(
+    l: &Lesson,
+    root: &Path,
+    built: &mut Built,
+    mistakes: &[(String, std::path::PathBuf, super::mistakes::Mistake)],
+) -> Result<(String, bool)> {
+    let reference = reference_exe(l, None)?;
+    let mut ok = true;
+    let mut line = format!("{:>2} {:<44}", l.number, l.title);
+    for (bin, want_pass) in [
+        (format!("e{:02}", l.number), false),
+        (format!("s{:02}", l.number), true),
+    ] {
+        let (said, held) = match built.take(&bin) {
+            Err(e) => (
+                format!("{bin} does not compile: {}", e.lines().next().unwrap_or("")),
+                false,
+            ),
+            Ok(exe) => {
+                let (passed, why) = verdict_of(l, &exe, &reference)?;
+                let said = match (want_pass, passed) {
+                    (true, true) => "passes".to_owned(),
+                    (false, false) => "fails as shipped".to_owned(),
+                    (true, false) => format!("FAILS: {why}"),
+                    (false, true) => "PASSES AS SHIPPED".to_owned(),
+                };
+                (format!("{bin} {said}"), passed == want_pass)
+            }
+        };
+        ok &= held;
+        let _ = write!(line, "  {said}");
+    }
+    // The verdict is built from the exercise around a region: the
+    // solution must be judged by the same main.
+    if let Some(why) = differ_outside_region(root, l)? {
+        ok = false;
+        let _ = write!(line, "  FAILS: {why}");
+    }
+    let mut caught = 0;
+    for (bin, _, m) in mistakes.iter().filter(|(_, _, m)| m.lesson == l.number) {
+        let passed = match built.take(bin) {
+            Err(_) => false,
+            Ok(exe) => verdict_of(l, &exe, &reference)?.0,
+        };
+        if passed {
+            ok = false;
+            let _ = write!(line, "\n    MISTAKE PASSES: {}", m.what);
+        } else {
+            caught += 1;
+        }
+    }
+    let _ = write!(line, "  mistakes caught: {caught}");
+    if caught < MISTAKES_PER_LESSON {
+        ok = false;
+        let _ = write!(line, " (FEWER THAN {MISTAKES_PER_LESSON})");
+    }
+    Ok((line, ok))
 }
 
 /// Whether clippy finds nothing in any solution (`-D warnings`).
@@ -290,7 +293,7 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
             t.unviable += 1;
             continue;
         };
-        let (passes, _) = verdict_of(dir, &bin, l, &exe, &reference)?;
+        let (passes, _) = verdict_of(l, &exe, &reference)?;
         if passes {
             t.survivors.push(m);
         } else {

@@ -4,9 +4,11 @@
 //! differential cases, a driving lesson by the station's simulator
 //! calling the student's code at every step (with the differential
 //! cases first where the lesson has a function), the ROS lesson by what
-//! its node publishes. The shipped tests are the student's feedback only.
+//! its node publishes, heard by the station's listener. The shipped tests are the student's feedback only.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::sync::Mutex;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -35,38 +37,51 @@ pub struct Decision {
 }
 
 /// The project's answers to lesson `l`: its solution built as a subject
-/// (once per checkout, in a package of the station's own, never in a
-/// student's folder).
+/// in a package of the station's own (never in a student's folder). The
+/// first call of a process builds every lesson's in one cargo run; the
+/// others find them built.
 ///
 /// # Errors
 /// If it does not build: a fault of the station's.
 pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
+    static BUILT: Mutex<BTreeMap<(Option<PathBuf>, u8), PathBuf>> = Mutex::new(BTreeMap::new());
+    let key = |n: u8| (target.map(Path::to_path_buf), n);
+    let mut built = BUILT
+        .lock()
+        .map_err(|_| anyhow::anyhow!("the project's answers: a build panicked"))?;
+    if let Some(exe) = built.get(&key(l.number)) {
+        return Ok(exe.clone());
+    }
     let root = lessons::checkout();
     let dir = target
         .map_or_else(super::package::target_dir, Path::to_path_buf)
         .join("lesson-reference");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let bin = |n: u8| format!("r{n:02}");
     let bins: Vec<(String, PathBuf)> = lessons::LESSONS
         .iter()
-        .map(|l| {
-            (
-                format!("r{:02}", l.number),
-                root.join("lessons/solutions").join(l.file),
-            )
-        })
+        .map(|l| (bin(l.number), root.join("lessons/solutions").join(l.file)))
         .collect();
     write_package(&dir, "lesson-reference", &bins)?;
     let mut jail = Jail::none();
     jail.target = target.map(Path::to_path_buf);
-    let bin = format!("r{:02}", l.number);
-    build_bins(&jail, &dir, &[bin.as_str()], false)?
-        .take(&bin)
-        .map_err(|e| {
-            anyhow::anyhow!(
-                "the project's answers to lesson {} do not build:\n{e}",
-                l.number
-            )
-        })
+    let mut all = build_bins(&jail, &dir, &[], false)?;
+    let mut why = String::new();
+    for other in &lessons::LESSONS {
+        match all.take(&bin(other.number)) {
+            Ok(exe) => {
+                built.insert(key(other.number), exe);
+            }
+            Err(e) if other.number == l.number => why = e,
+            Err(_) => {}
+        }
+    }
+    built.get(&key(l.number)).cloned().ok_or_else(|| {
+        anyhow::anyhow!(
+            "the project's answers to lesson {} do not build:\n{why}",
+            l.number
+        )
+    })
 }
 
 /// Decide lesson `l` for the student's built subject `exe`: the cases of
@@ -84,6 +99,14 @@ pub fn decide(
     report: &mut String,
 ) -> Result<Decision> {
     let mut d = Decision::default();
+    if l.kind == Kind::Node {
+        let dir = exe.parent().unwrap_or(Path::new("."));
+        d.passed = super::node_run::node(jail, dir, exe, report)?;
+        if !d.passed {
+            d.reason = report.trim().lines().take(4).collect::<Vec<_>>().join(" | ");
+        }
+        return Ok(d);
+    }
     if let Some((cases, tol)) = super::cases::for_lesson(l.number, seed) {
         let mut student = Subject::start(jail, exe)?;
         let mut project = Subject::start(&Jail::none(), reference)?;

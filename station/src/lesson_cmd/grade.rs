@@ -11,13 +11,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use lessons::catalogue::{Kind, Lesson, LESSONS};
+use lessons::catalogue::{Lesson, LESSONS};
 use serde::{Deserialize, Serialize};
 
 use super::decide::{decide, reference_exe};
 use super::exec::run_tests;
 use super::jail::Jail;
-use super::node_run::node;
 use super::package::{build, write_package};
 use super::work::{write_if_changed, VERDICT_DIR};
 
@@ -402,18 +401,6 @@ fn judge(
     if let Ok(tests) = build(jail, pkg, &bin, true)? {
         let t = run_tests(jail, &tests)?;
         (r.tests_passed, r.tests_total) = (t.passed, t.passed + t.failed);
-    }
-    if l.kind == Kind::Node {
-        r.passed = node(jail, pkg, &bin, report)?;
-        if !r.passed {
-            r.reason = report
-                .trim()
-                .lines()
-                .take(4)
-                .collect::<Vec<_>>()
-                .join(" | ");
-        }
-        return Ok(());
     }
     let reference = reference_exe(l, Some(&opts.target))?;
     let d = decide(

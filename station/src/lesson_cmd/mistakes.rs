@@ -82,7 +82,6 @@ pub const MISTAKES: &[Mistake] = &[
     m(16, "an advice of NaN at the line (0/0)", "(dx / (opens_in + 1.0)).min(limit)", "(dx / (opens_in - opens_in)).min(limit) * 0.0"),
     m(16, "a localisation that reports the raw distance past the line", "            None => (measured_m, 0.0),\n        };", "            None => (measured_m, 0.0),\n        };\n        let estimate = (estimate.0 - 30.0, estimate.1);"),
     m(16, "the margin's sign", "estimate.0 - MARGIN_M", "estimate.0 + 3.0 * MARGIN_M"),
-    m(16, "following that never brakes for the car ahead", "        a * (1.0 - ratio * ratio)", "        let _ = ratio;\n        a"),
     m(17, "a missing timeStamp read as 0", "let ms = u64::from(i.time_stamp.as_ref()?.0);", "let ms = i.time_stamp.as_ref().map_or(0, |t| u64::from(t.0));"),
     m(17, "only the protected green is green", "        MovementPhaseState::protected_Movement_Allowed\n        | MovementPhaseState::permissive_Movement_Allowed => Light::Green,", "        MovementPhaseState::protected_Movement_Allowed => Light::Green,"),
     m(17, "`%` of a negative time left", "let left_ms = (u64::from(end) * 100 + HOUR_MS - made) % HOUR_MS;", "let left_ms = (u64::from(end) * 100).abs_diff(made) % HOUR_MS;"),

@@ -4,7 +4,6 @@
 use super::exec::{indent, nonce};
 use super::exec::{read_lines, Killed};
 use super::jail::Jail;
-use super::package::build;
 use anyhow::{Context, Result};
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader};
@@ -247,15 +246,9 @@ pub(super) fn drain(rx: &std::sync::mpsc::Receiver<String>, wait: Duration) -> V
 /// The ROS lesson: an RSU on an embedded master, the student's node
 /// against it; its countdown lines must arrive and count down, and what it
 /// publishes on `/advised_speed` (heard by the station's judge) must be
-/// the lesson's advice for each SPaT.
-pub(super) fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> Result<bool> {
-    let exe = match build(jail, dir, bin, false)? {
-        Ok(exe) => exe,
-        Err(errors) => {
-            let _ = writeln!(report, "does not build:\n{errors}");
-            return Ok(false);
-        }
-    };
+/// the lesson's advice for each SPaT. `exe` is the built program, `dir`
+/// where its ROS home goes.
+pub(super) fn node(jail: &Jail, dir: &Path, exe: &Path, report: &mut String) -> Result<bool> {
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|s| s.local_addr())
         .map(|a| a.port())
@@ -275,7 +268,7 @@ pub(super) fn node(jail: &Jail, dir: &Path, bin: &str, report: &mut String) -> R
     let mut run = start_with_rsu(
         jail,
         dir,
-        &exe,
+        exe,
         &uri,
         (green_s, red_s),
         (distance_m, limit_mps),

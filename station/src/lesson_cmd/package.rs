@@ -23,6 +23,14 @@ pub fn lesson_exe(n: u8) -> PathBuf {
     target_dir().join(PROFILE_DIR).join(name)
 }
 
+/// The built program of lesson `l` in the work folder `dir`.
+#[must_use]
+pub fn exe_of(dir: &Path, l: &lessons::Lesson) -> PathBuf {
+    target_dir()
+        .join(PROFILE_DIR)
+        .join(super::work::bin_of(dir, l))
+}
+
 /// The target folder the lesson builds share: the checkout's own, so a
 /// lesson build reuses every dependency the station's build compiled (the
 /// work package's features and profiles are the station's: see

@@ -5,13 +5,12 @@ use super::decide::{decide, reference_exe};
 use super::exec::{indent, run_tests};
 use super::grade::fresh_seed;
 use super::jail::Jail;
-use super::node_run::node;
 use super::package::build;
 use super::work::{
     default_dir, lesson, now_unix, text_hash, write_if_changed, Progress, Work, VERDICT_DIR,
 };
 use anyhow::{Context, Result};
-use lessons::catalogue::{Kind, Lesson, LESSONS};
+use lessons::catalogue::{Lesson, LESSONS};
 use lessons::drive::LessonScore;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -160,9 +159,6 @@ fn verdict(
     progress: &mut Progress,
     report: &mut String,
 ) -> Result<bool> {
-    if l.kind == Kind::Node {
-        return node(jail, &work.dir, &work.bin(l), report);
-    }
     let d = decide(jail, l, exe, reference, seed, None, report)?;
     if let Some(score) = &d.score {
         let plots = out_dir.map_or_else(|| work.dir.join("out").join(l.bin()), Path::to_path_buf);
@@ -185,9 +181,9 @@ fn your_tests(
     best_tests: &mut Option<(u32, u32)>,
     report: &mut String,
 ) -> Result<()> {
-    let exe = match build(jail, &work.dir, bin, true)? {
-        Ok(exe) => exe,
-        Err(_) => return Ok(()),
+    // A copy that does not compile says so in the verdict's build.
+    let Ok(exe) = build(jail, &work.dir, bin, true)? else {
+        return Ok(());
     };
     let t = run_tests(jail, &exe)?;
     let total = t.passed + t.failed;

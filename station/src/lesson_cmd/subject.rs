@@ -6,6 +6,7 @@
 //! not the protocol or breaks a limit is a [`Fault`], and stays one.
 
 use std::io::{BufReader, Write as _};
+use std::os::unix::process::ExitStatusExt as _;
 use std::path::Path;
 use std::process::{ChildStdin, Stdio};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
@@ -188,7 +189,7 @@ impl Subject {
         result
     }
 
-    fn receive(&self, first: u64, n: usize, deadline: Duration) -> Result<Vec<Answer>, Fault> {
+    fn receive(&mut self, first: u64, n: usize, deadline: Duration) -> Result<Vec<Answer>, Fault> {
         let end = Instant::now() + deadline;
         let mut answers = Vec::with_capacity(n);
         for k in 0..n as u64 {
@@ -211,24 +212,14 @@ impl Subject {
     }
 
     /// How it ended, from its exit status and the end of its stderr.
-    fn why_ended(&self) -> String {
+    fn why_ended(&mut self) -> String {
         // The reader saw the end of stdout: the process is ending.
         let started = Instant::now();
         let mut status = None;
-        while started.elapsed() < Duration::from_millis(500) {
-            // `try_wait` on a shared child: Killed owns it mutably only
-            // on drop, so ask the OS about the pid directly.
-            match nix::sys::wait::waitpid(
-                nix::unistd::Pid::from_raw(i32::try_from(self.child.0.id()).unwrap_or(0)),
-                Some(nix::sys::wait::WaitPidFlag::WNOHANG),
-            ) {
-                Ok(nix::sys::wait::WaitStatus::StillAlive) => {
-                    std::thread::sleep(Duration::from_millis(5));
-                }
-                Ok(s) => {
-                    status = Some(s);
-                    break;
-                }
+        while status.is_none() && started.elapsed() < Duration::from_millis(500) {
+            match self.child.0.try_wait() {
+                Ok(Some(s)) => status = Some(s),
+                Ok(None) => std::thread::sleep(Duration::from_millis(5)),
                 Err(_) => break,
             }
         }
@@ -239,11 +230,12 @@ impl Subject {
             .find(|l| !l.trim().is_empty())
             .unwrap_or("")
             .trim();
-        let how = match status {
-            Some(nix::sys::wait::WaitStatus::Exited(_, code)) => format!("exit status {code}"),
-            Some(nix::sys::wait::WaitStatus::Signaled(_, sig, _)) => {
-                format!("killed by {sig}{}", limit_hint(sig))
-            }
+        let how = match status.map(|s| (s.code(), s.signal())) {
+            Some((Some(code), _)) => format!("exit status {code}"),
+            Some((_, Some(sig))) => match nix::sys::signal::Signal::try_from(sig) {
+                Ok(sig) => format!("killed by {sig}{}", limit_hint(sig)),
+                Err(_) => format!("killed by signal {sig}"),
+            },
             _ => "its output closed".to_owned(),
         };
         if last.is_empty() {

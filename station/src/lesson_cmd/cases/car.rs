@@ -153,8 +153,7 @@ pub fn paper_rule(d: &mut Draw) -> Vec<Case> {
     cases
 }
 
-/// The vehicle node's timeout for a SPaT, s (the lesson's).
-const TIMEOUT_S: f64 = 0.3;
+use lessons::drive::TIMEOUT_S;
 
 pub fn fallback(d: &mut Draw) -> Vec<Case> {
     let mut cases = Vec::new();

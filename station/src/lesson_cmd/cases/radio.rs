@@ -44,77 +44,12 @@ fn trust_case(key: &KeyPair, msgs: &[(Msg, f64)]) -> Case {
     }
 }
 
-#[allow(clippy::too_many_lines)]
 pub fn signed_spat(d: &mut Draw) -> Vec<Case> {
     let key = KeyPair::from_seed(7);
     let rogue = KeyPair::from_seed(8);
     let body = b"northbound green 12.0".to_vec();
-    let mut cases = Vec::new();
-    // The first message a fresh trust sees: every seq, every age.
-    for seq in [0, 1, u64::MAX] {
-        cases.push(trust_case(
-            &key,
-            &[(signed(&key, seq, 100.0, &body), 100.1)],
-        ));
-    }
-    for age in around(MAX_AGE_S)
-        .into_iter()
-        .chain(around(-MAX_AHEAD_S))
-        .chain(around(0.0))
-    {
-        cases.push(trust_case(
-            &key,
-            &[(signed(&key, 5, 100.0, &body), 100.0 + age)],
-        ));
-    }
-    for e in EDGES {
-        cases.push(trust_case(&key, &[(signed(&key, 5, e, &body), 100.0)]));
-        cases.push(trust_case(&key, &[(signed(&key, 5, 100.0, &body), e)]));
-    }
-    // Forged: another key, a flipped bit, a changed seq or stamp.
-    let good = signed(&key, 9, 100.0, &body);
-    let mut flipped = good.clone();
-    flipped.2[0] ^= 1;
-    let mut resigned = good.clone();
-    resigned.0 = 10;
-    let mut restamped = good.clone();
-    restamped.1 = 100.5;
-    for m in [
-        signed(&rogue, 9, 100.0, &body),
-        flipped,
-        resigned,
-        restamped,
-    ] {
-        cases.push(trust_case(&key, &[(m, 100.1)]));
-    }
-    // Replays: the same seq twice, a lower one, a forged one between.
-    let a = signed(&key, 3, 100.0, &body);
-    let b = signed(&key, 4, 100.2, &body);
-    cases.push(trust_case(&key, &[(a.clone(), 100.1), (a.clone(), 100.15)]));
-    cases.push(trust_case(&key, &[(b.clone(), 100.3), (a.clone(), 100.3)]));
-    cases.push(trust_case(
-        &key,
-        &[
-            (signed(&key, 0, 100.0, &body), 100.1),
-            (signed(&key, 0, 100.2, &body), 100.3),
-        ],
-    ));
-    cases.push(trust_case(
-        &key,
-        &[
-            (a.clone(), 100.1),
-            (signed(&rogue, 50, 100.2, &body), 100.3),
-            (b, 100.3),
-        ],
-    ));
-    // A stale message does not move the sequence on.
-    cases.push(trust_case(
-        &key,
-        &[
-            (signed(&key, 20, 90.0, &body), 100.0),
-            (signed(&key, 10, 100.0, &body), 100.1),
-        ],
-    ));
+    let mut cases = first_messages(&key, &body);
+    cases.extend(forged_and_replayed(&key, &rogue, &body));
     for _ in 0..150 {
         let n = 1 + d.below(8);
         let mut t = d.f(0.0, 1e6);
@@ -132,6 +67,68 @@ pub fn signed_spat(d: &mut Draw) -> Vec<Case> {
             msgs.push((signed(k, seq, stamp, &body), t));
         }
         cases.push(trust_case(&key, &msgs));
+    }
+    cases
+}
+
+/// The first message a fresh trust sees: every seq, every age, each
+/// limit and one ulp either side, every edge of the stamp and the clock.
+fn first_messages(key: &KeyPair, body: &[u8]) -> Vec<Case> {
+    let mut cases = Vec::new();
+    for seq in [0, 1, u64::MAX] {
+        cases.push(trust_case(key, &[(signed(key, seq, 100.0, body), 100.1)]));
+    }
+    for age in around(MAX_AGE_S)
+        .into_iter()
+        .chain(around(-MAX_AHEAD_S))
+        .chain(around(0.0))
+    {
+        cases.push(trust_case(key, &[(signed(key, 5, 100.0, body), 100.0 + age)]));
+    }
+    for e in EDGES {
+        cases.push(trust_case(key, &[(signed(key, 5, e, body), 100.0)]));
+        cases.push(trust_case(key, &[(signed(key, 5, 100.0, body), e)]));
+    }
+    cases
+}
+
+/// Forgeries (another key, a flipped bit, a changed seq or stamp) and
+/// replays (the same seq twice, a lower one, one after a forgery or a
+/// stale message).
+fn forged_and_replayed(key: &KeyPair, rogue: &KeyPair, body: &[u8]) -> Vec<Case> {
+    let mut cases = Vec::new();
+    let good = signed(key, 9, 100.0, body);
+    let mut flipped = good.clone();
+    flipped.2[0] ^= 1;
+    let mut resigned = good.clone();
+    resigned.0 = 10;
+    let mut restamped = good;
+    restamped.1 = 100.5;
+    for m in [signed(rogue, 9, 100.0, body), flipped, resigned, restamped] {
+        cases.push(trust_case(key, &[(m, 100.1)]));
+    }
+    let a = signed(key, 3, 100.0, body);
+    let b = signed(key, 4, 100.2, body);
+    let sequences = [
+        vec![(a.clone(), 100.1), (a.clone(), 100.15)],
+        vec![(b.clone(), 100.3), (a.clone(), 100.3)],
+        vec![
+            (signed(key, 0, 100.0, body), 100.1),
+            (signed(key, 0, 100.2, body), 100.3),
+        ],
+        vec![
+            (a, 100.1),
+            (signed(rogue, 50, 100.2, body), 100.3),
+            (b, 100.3),
+        ],
+        // A stale message does not move the sequence on.
+        vec![
+            (signed(key, 20, 90.0, body), 100.0),
+            (signed(key, 10, 100.0, body), 100.1),
+        ],
+    ];
+    for msgs in sequences {
+        cases.push(trust_case(key, &msgs));
     }
     cases
 }
@@ -164,118 +161,107 @@ fn spatem_cases(msg: &SPATEM, what: &str, names: &[String]) -> Vec<Case> {
     };
     let mut out = vec![Case::call(
         "made_at_ms",
-        vec![v(&serde_bytes(&bytes))],
+        vec![v(&bytes)],
         format!("made_at_ms(&{what})"),
     )];
     for n in names {
         out.push(Case::call(
             "read_approach",
-            vec![v(&serde_bytes(&bytes)), v(n)],
+            vec![v(&bytes), v(n)],
             format!("read_approach(&{what}, {n:?})"),
         ));
     }
     out
 }
 
-/// Bytes as a list of numbers (what a `Vec<u8>` argument decodes from).
-fn serde_bytes(b: &[u8]) -> Vec<u8> {
-    b.to_vec()
+/// The message made at `moy`, `ms` (where it has both).
+fn made_at(x: &mut SPATEM, moy: u32, ms: u16) {
+    let i = &mut x.spat.intersections.0[0];
+    if let Some(m) = &mut i.moy {
+        m.0 = moy;
+    }
+    if let Some(t) = &mut i.time_stamp {
+        t.0 = ms;
+    }
+}
+
+/// Every state's end at `mark`.
+fn ends_at(x: &mut SPATEM, mark: u16) {
+    for s in &mut x.spat.intersections.0[0].states.0 {
+        if let Some(t) = &mut s.state_time_speed.0[0].timing {
+            t.min_end_time.0 = mark;
+            if let Some(max) = &mut t.max_end_time {
+                max.0 = mark;
+            }
+        }
+    }
+}
+
+/// `m` changed by `f`, said as `what`.
+fn changed(m: &SPATEM, what: String, f: impl Fn(&mut SPATEM)) -> (String, SPATEM) {
+    let mut x = m.clone();
+    f(&mut x);
+    (what, x)
 }
 
 /// Each mutation of a message: what it is and the message.
-#[allow(clippy::too_many_lines)]
 fn mutations(d: &mut Draw, m: &SPATEM) -> Vec<(String, SPATEM)> {
-    let mut out = Vec::new();
-    let mut with = |what: String, f: &dyn Fn(&mut SPATEM)| {
-        let mut x = m.clone();
-        f(&mut x);
-        out.push((what, x));
-    };
-    with("a SPATEM without moy".into(), &|x| {
-        x.spat.intersections.0[0].moy = None;
-    });
-    with("a SPATEM without timeStamp".into(), &|x| {
-        x.spat.intersections.0[0].time_stamp = None;
-    });
-    with("a SPATEM whose states have no timing".into(), &|x| {
-        for s in &mut x.spat.intersections.0[0].states.0 {
-            for e in &mut s.state_time_speed.0 {
-                e.timing = None;
-            }
-        }
-    });
-    with("a SPATEM without maxEndTime".into(), &|x| {
-        for s in &mut x.spat.intersections.0[0].states.0 {
-            for e in &mut s.state_time_speed.0 {
-                if let Some(t) = &mut e.timing {
-                    t.max_end_time = None;
-                }
-            }
-        }
-    });
+    let mut out = missing_fields(m);
     for mark in NO_TIME.into_iter().chain([0, 35_999]) {
-        with(
-            format!("a SPATEM whose ends are at mark {mark}"),
-            &move |x| {
-                for s in &mut x.spat.intersections.0[0].states.0 {
-                    if let Some(t) = &mut s.state_time_speed.0[0].timing {
-                        t.min_end_time.0 = mark;
-                        if let Some(max) = &mut t.max_end_time {
-                            max.0 = mark;
-                        }
-                    }
-                }
-            },
-        );
+        out.push(changed(m, format!("a SPATEM whose ends are at mark {mark}"), |x| {
+            ends_at(x, mark);
+        }));
     }
     for p in PHASES {
-        with(format!("a SPATEM whose states are {p:?}"), &move |x| {
+        out.push(changed(m, format!("a SPATEM whose states are {p:?}"), |x| {
             for s in &mut x.spat.intersections.0[0].states.0 {
                 s.state_time_speed.0[0].event_state = p;
             }
-        });
+        }));
     }
     // The wrap of a minute and of an hour: moy and timeStamp at their ends.
-    for (moy, ms) in [
-        (59, 59_999),
-        (60, 0),
-        (0, 0),
-        (525_599, 59_999),
-        (119, 30_000),
-    ] {
-        with(
-            format!("a SPATEM made at minute {moy}, {ms} ms"),
-            &move |x| {
-                let i = &mut x.spat.intersections.0[0];
-                if let Some(m) = &mut i.moy {
-                    m.0 = moy;
-                }
-                if let Some(t) = &mut i.time_stamp {
-                    t.0 = ms;
-                }
-            },
-        );
+    for (moy, ms) in [(59, 59_999), (60, 0), (0, 0), (525_599, 59_999), (119, 30_000)] {
+        out.push(changed(m, format!("a SPATEM made at minute {moy}, {ms} ms"), |x| {
+            made_at(x, moy, ms);
+        }));
     }
     for _ in 0..8 {
         let (moy, ms) = (d.below(527_040) as u32, d.below(60_000) as u16);
         let mark = d.below(36_000) as u16;
-        with(
-            format!("a SPATEM made at minute {moy}, {ms} ms, ending at mark {mark}"),
-            &move |x| {
-                let i = &mut x.spat.intersections.0[0];
-                if let Some(m) = &mut i.moy {
-                    m.0 = moy;
-                }
-                if let Some(t) = &mut i.time_stamp {
-                    t.0 = ms;
-                }
-                if let Some(t) = &mut i.states.0[0].state_time_speed.0[0].timing {
-                    t.min_end_time.0 = mark;
-                }
-            },
-        );
+        let what = format!("a SPATEM made at minute {moy}, {ms} ms, ending at mark {mark}");
+        out.push(changed(m, what, |x| {
+            made_at(x, moy, ms);
+            ends_at(x, mark);
+        }));
     }
     out
+}
+
+/// The message without each of its optional fields.
+fn missing_fields(m: &SPATEM) -> Vec<(String, SPATEM)> {
+    let states = |x: &mut SPATEM, f: &dyn Fn(&mut lessons::spatem::MovementEvent)| {
+        for s in &mut x.spat.intersections.0[0].states.0 {
+            s.state_time_speed.0.iter_mut().for_each(f);
+        }
+    };
+    vec![
+        changed(m, "a SPATEM without moy".into(), |x| {
+            x.spat.intersections.0[0].moy = None;
+        }),
+        changed(m, "a SPATEM without timeStamp".into(), |x| {
+            x.spat.intersections.0[0].time_stamp = None;
+        }),
+        changed(m, "a SPATEM whose states have no timing".into(), |x| {
+            states(x, &|e| e.timing = None);
+        }),
+        changed(m, "a SPATEM without maxEndTime".into(), |x| {
+            states(x, &|e| {
+                if let Some(t) = &mut e.timing {
+                    t.max_end_time = None;
+                }
+            });
+        }),
+    ]
 }
 
 pub fn spatem(d: &mut Draw) -> Vec<Case> {
