@@ -22,7 +22,15 @@ use super::work::write_if_changed;
 /// passes, and why not.
 fn verdict_of(l: &Lesson, exe: &Path, reference: &Path) -> Result<(bool, String)> {
     let mut said = String::new();
-    let d = decide(&Jail::none(), l, exe, reference, fresh_seed(), None, &mut said)?;
+    let d = decide(
+        &Jail::none(),
+        l,
+        exe,
+        reference,
+        fresh_seed(),
+        None,
+        &mut said,
+    )?;
     Ok((d.passed, if d.reason.is_empty() { said } else { d.reason }))
 }
 

@@ -8,8 +8,8 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::sync::Mutex;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::Duration;
 
 use anyhow::{Context, Result};
@@ -103,7 +103,12 @@ pub fn decide(
         let dir = exe.parent().unwrap_or(Path::new("."));
         d.passed = super::node_run::node(jail, dir, exe, report)?;
         if !d.passed {
-            d.reason = report.trim().lines().take(4).collect::<Vec<_>>().join(" | ");
+            d.reason = report
+                .trim()
+                .lines()
+                .take(4)
+                .collect::<Vec<_>>()
+                .join(" | ");
         }
         return Ok(d);
     }

@@ -2,7 +2,8 @@
 //! proxy here is a driver part (`Advisor`, a speed rule, a trust, the
 //! capstone's parts) whose every call crosses to the subject process.
 //! A call that fails (a panic, a late or garbled answer, a subject that
-//! ended) is kept as the run's [`Remote::failure`] and answered with
+//! ended, a number that is not finite) is kept as the run's
+//! [`Remote::failure`] and answered with
 //! what makes the car safest (NaN: the harness holds the car; no light:
 //! red), so the scenario still ends and the verdict names the failure.
 
@@ -99,6 +100,22 @@ impl Remote {
         }
     }
 
+    /// `name(args)` answered as a finite number; NaN (and the failure
+    /// kept) if not: a car cannot drive a speed or an acceleration of NaN.
+    #[must_use]
+    pub fn number(&self, name: &str, args: Vec<Value>) -> f64 {
+        match self.call::<f64>(name, args) {
+            Some(x) if x.is_finite() => x,
+            Some(x) => {
+                self.fail(format!(
+                    "`{name}` answered {x}, not a number a car can drive"
+                ));
+                f64::NAN
+            }
+            None => f64::NAN,
+        }
+    }
+
     /// A new object (an advisor, a car's parts) in the subject: its handle.
     #[must_use]
     pub fn make(&self) -> u64 {
@@ -129,8 +146,7 @@ impl Clone for RemoteAdvisor {
 impl lessons::drive::Advisor for RemoteAdvisor {
     fn advise(&mut self, p: &Perception) -> f64 {
         self.remote
-            .call("advise", vec![arg(&self.handle), arg(p)])
-            .unwrap_or(f64::NAN)
+            .number("advise", vec![arg(&self.handle), arg(p)])
     }
 }
 
@@ -179,12 +195,10 @@ impl Clone for RemotePart {
 
 impl lessons::capstone::Localise for RemotePart {
     fn distance_m(&mut self, measured_m: f64, t_s: f64) -> f64 {
-        self.remote
-            .call(
-                "distance_m",
-                vec![arg(&self.handle), arg(&measured_m), arg(&t_s)],
-            )
-            .unwrap_or(f64::NAN)
+        self.remote.number(
+            "distance_m",
+            vec![arg(&self.handle), arg(&measured_m), arg(&t_s)],
+        )
     }
 }
 
@@ -202,24 +216,21 @@ impl lessons::capstone::Trust for RemotePart {
 impl lessons::drive::Advisor for RemotePart {
     fn advise(&mut self, p: &Perception) -> f64 {
         self.remote
-            .call("advise", vec![arg(&self.handle), arg(p)])
-            .unwrap_or(f64::NAN)
+            .number("advise", vec![arg(&self.handle), arg(p)])
     }
 }
 
 impl lessons::capstone::Follow for RemotePart {
     fn accel(&mut self, v_mps: f64, gap_m: f64, leader_mps: f64) -> f64 {
-        self.remote
-            .call(
-                "follow",
-                vec![
-                    arg(&self.handle),
-                    arg(&v_mps),
-                    arg(&gap_m),
-                    arg(&leader_mps),
-                ],
-            )
-            .unwrap_or(f64::NAN)
+        self.remote.number(
+            "follow",
+            vec![
+                arg(&self.handle),
+                arg(&v_mps),
+                arg(&gap_m),
+                arg(&leader_mps),
+            ],
+        )
     }
 }
 

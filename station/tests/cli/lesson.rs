@@ -667,3 +667,49 @@ fn two_work_folders_never_share_a_program() {
         station::lesson_cmd::work::bin_of(&a.join("."), l)
     );
 }
+
+/// In the simulator, a car on `driver: lesson-11` whose program hangs,
+/// panics or answers NaN mid-run is handed to the node's safe driver and
+/// stops safely: no red crossing, no collision.
+#[test]
+fn a_lesson_driver_that_fails_mid_run_hands_the_car_to_its_safe_driver() {
+    let _serial = serial();
+    let dir = scratch("lesson-in-car");
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let l = lesson(11);
+    let head = "    fn advise(&mut self, p: &Perception) -> f64 {\n";
+    assert!(l.solution.contains(head));
+    for (what, fault) in [
+        (
+            "hangs",
+            "loop {\n                std::hint::spin_loop();\n            }",
+        ),
+        ("panics", "panic!(\"mid-run\")"),
+        ("answers NaN", "return f64::NAN;"),
+    ] {
+        // The solution, failing from its 300th call on (15 s into a run).
+        let failing = format!(
+            "{head}        static CALLS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);\n        if CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) >= 300 {{\n            {fault}\n        }}\n"
+        );
+        std::fs::write(dir.join(l.file), l.solution.replacen(head, &failing, 1)).expect("writing");
+        // `run` builds it; its verdict fails with the reason.
+        let (ok, out) = run(&dir, 11);
+        assert!(!ok && out.contains("failed while driving"), "{what}: {out}");
+        let exe = station::lesson_cmd::package::exe_of(&dir, l);
+        for s in lessons::drive::advisor_scenarios() {
+            let driver = station::lesson_cmd::car::driver(l, &exe).expect("the program starts");
+            let r = lessons::drive::drive(&s, "yours", driver);
+            assert_eq!(
+                (r.red_light_crossings, r.collisions),
+                (0, 0),
+                "{what}, {}: {r:?}",
+                s.name
+            );
+            assert!(
+                r.time_lost_s.is_some(),
+                "{what}, {}: the safe driver finishes the laps",
+                s.name
+            );
+        }
+    }
+}

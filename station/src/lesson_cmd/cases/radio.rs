@@ -83,7 +83,10 @@ fn first_messages(key: &KeyPair, body: &[u8]) -> Vec<Case> {
         .chain(around(-MAX_AHEAD_S))
         .chain(around(0.0))
     {
-        cases.push(trust_case(key, &[(signed(key, 5, 100.0, body), 100.0 + age)]));
+        cases.push(trust_case(
+            key,
+            &[(signed(key, 5, 100.0, body), 100.0 + age)],
+        ));
     }
     for e in EDGES {
         cases.push(trust_case(key, &[(signed(key, 5, e, body), 100.0)]));
@@ -208,22 +211,40 @@ fn changed(m: &SPATEM, what: String, f: impl Fn(&mut SPATEM)) -> (String, SPATEM
 fn mutations(d: &mut Draw, m: &SPATEM) -> Vec<(String, SPATEM)> {
     let mut out = missing_fields(m);
     for mark in NO_TIME.into_iter().chain([0, 35_999]) {
-        out.push(changed(m, format!("a SPATEM whose ends are at mark {mark}"), |x| {
-            ends_at(x, mark);
-        }));
+        out.push(changed(
+            m,
+            format!("a SPATEM whose ends are at mark {mark}"),
+            |x| {
+                ends_at(x, mark);
+            },
+        ));
     }
     for p in PHASES {
-        out.push(changed(m, format!("a SPATEM whose states are {p:?}"), |x| {
-            for s in &mut x.spat.intersections.0[0].states.0 {
-                s.state_time_speed.0[0].event_state = p;
-            }
-        }));
+        out.push(changed(
+            m,
+            format!("a SPATEM whose states are {p:?}"),
+            |x| {
+                for s in &mut x.spat.intersections.0[0].states.0 {
+                    s.state_time_speed.0[0].event_state = p;
+                }
+            },
+        ));
     }
     // The wrap of a minute and of an hour: moy and timeStamp at their ends.
-    for (moy, ms) in [(59, 59_999), (60, 0), (0, 0), (525_599, 59_999), (119, 30_000)] {
-        out.push(changed(m, format!("a SPATEM made at minute {moy}, {ms} ms"), |x| {
-            made_at(x, moy, ms);
-        }));
+    for (moy, ms) in [
+        (59, 59_999),
+        (60, 0),
+        (0, 0),
+        (525_599, 59_999),
+        (119, 30_000),
+    ] {
+        out.push(changed(
+            m,
+            format!("a SPATEM made at minute {moy}, {ms} ms"),
+            |x| {
+                made_at(x, moy, ms);
+            },
+        ));
     }
     for _ in 0..8 {
         let (moy, ms) = (d.below(527_040) as u32, d.below(60_000) as u16);
