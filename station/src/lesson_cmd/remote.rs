@@ -155,11 +155,10 @@ impl lessons::drive::Advisor for RemoteAdvisor {
 pub fn speed_rule(remote: &Remote) -> lessons::drive::SpeedFn {
     let r = remote.clone();
     Arc::new(move |dx, v, target, light: &Signal| {
-        r.call(
+        r.number(
             "paper_speed",
             vec![arg(&dx), arg(&v), arg(&target), arg(light)],
         )
-        .unwrap_or(f64::NAN)
     })
 }
 
