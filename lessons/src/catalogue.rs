@@ -2,14 +2,15 @@
 //! minutes; `station lesson hint N` shows the hints one at a time (a nudge,
 //! then the key idea).
 
-/// How a lesson is checked.
+/// How the station judges a lesson (its tests are the student's feedback).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    /// Its tests.
+    /// Drawn cases, answers compared with the project's.
     Unit,
-    /// Its tests, then its driver in the simulator's scenarios, scored.
+    /// The station's simulator driving the student's code in the
+    /// scenarios, scored (after the cases, where it has a function).
     Driving,
-    /// Its tests, then its node against an RSU on an embedded master.
+    /// Its node against an RSU on an embedded master, heard by the station.
     Node,
 }
 

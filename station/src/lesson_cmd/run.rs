@@ -10,7 +10,7 @@ use super::work::{
     default_dir, lesson, now_unix, text_hash, write_if_changed, Progress, Work, VERDICT_DIR,
 };
 use anyhow::{Context, Result};
-use lessons::catalogue::{Lesson, LESSONS};
+use lessons::catalogue::{Kind, Lesson, LESSONS};
 use lessons::drive::LessonScore;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -126,7 +126,14 @@ pub(super) fn check_copy(
     let reference = reference
         .0
         .map_err(|_| anyhow::anyhow!("building the project's answers panicked"))??;
-    let jail = own_jail();
+    // The ROS lesson's node needs the network its RSU is on: on the
+    // student's own account, as the node it is (`grade` sandboxes it
+    // with its RSU and master inside).
+    let jail = if l.kind == Kind::Node {
+        Jail::none()
+    } else {
+        own_jail()
+    };
     let seed = fresh_seed();
     // The shipped tests build and run (feedback) while the station judges.
     let mut feedback = String::new();

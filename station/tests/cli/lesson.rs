@@ -462,10 +462,22 @@ fn grade_reports_exactly_the_honest_passes() {
     let _serial = serial();
     let dir = scratch("lesson-grade");
     let (honest, faker) = (dir.join("honest"), dir.join("faker"));
-    for d in [&honest, &faker] {
+    let crasher = dir.join("crasher");
+    for d in [&honest, &faker, &crasher] {
         std::fs::create_dir_all(d).expect("scratch");
     }
     hand_in(&honest, &faker);
+    // A program that ends at its first call, and an advisor that hangs:
+    // each fails its row with the reason, and grading goes on.
+    std::fs::write(crasher.join(lesson(1).file), lesson1_with("std::process::exit(3)"))
+        .expect("writing");
+    let l = lesson(11);
+    let head = "    fn advise(&mut self, p: &Perception) -> f64 {\n";
+    std::fs::write(
+        crasher.join(l.file),
+        l.solution.replacen(head, &format!("{head}        loop {{}}\n"), 1),
+    )
+    .expect("writing");
     // The honest folder as the archive a student hands in.
     let archive = dir.join("honest.tar.gz");
     assert!(Command::new("tar")
@@ -484,6 +496,7 @@ fn grade_reports_exactly_the_honest_passes() {
             "1,11",
             archive.to_str().unwrap(),
             faker.to_str().unwrap(),
+            crasher.to_str().unwrap(),
         ],
         &work,
     );
@@ -491,7 +504,7 @@ fn grade_reports_exactly_the_honest_passes() {
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(
         rows.len(),
-        5,
+        7,
         "a header and a row per student and lesson:\n{csv}{err}"
     );
     assert!(rows[0].starts_with("student,lesson,title,passed,tests_passed,tests_total,scenarios"));
@@ -510,9 +523,12 @@ fn grade_reports_exactly_the_honest_passes() {
         .find(|r| r.starts_with("faker,11,"))
         .expect("faker's 11");
     assert!(
-        advisor_row.contains("shipped tests pass"),
-        "the shipped tests judged it: {advisor_row}"
+        advisor_row.contains("while driving") && advisor_row.contains("panicked"),
+        "the station drove it: {advisor_row}"
     );
+    let row_of = |who: &str| rows.iter().find(|r| r.starts_with(who)).copied().unwrap_or("");
+    assert!(row_of("crasher,1,").contains("ended before it answered"), "{csv}");
+    assert!(row_of("crasher,11,").contains("did not answer within"), "{csv}");
     // The honest advisor drove the four hidden scenarios.
     let honest_advisor = rows
         .iter()
