@@ -244,6 +244,15 @@ pub fn source(lesson: &Lesson, student: &str) -> Result<String, Refusal> {
     if let Some(r) = forbidden(lesson, body, student_before + 1) {
         return Err(r);
     }
+    // The ROS lesson's node is the student's `main`: renamed on its own
+    // line, it is what the station's `main` runs as the node.
+    let renamed;
+    let body = if lesson.kind == Kind::Node {
+        renamed = body.replacen("fn main()", "fn node_main()", 1);
+        &renamed
+    } else {
+        body
+    };
     let mut out = String::with_capacity(lesson.exercise.len() + body.len());
     out.push_str(&lesson.exercise[..x_begin - BEGIN.len()]);
     // Pad so the region starts on the student's line.
@@ -253,7 +262,54 @@ pub fn source(lesson: &Lesson, student: &str) -> Result<String, Refusal> {
     out.push_str(BEGIN);
     out.push_str(body);
     out.push_str(&lesson.exercise[x_end..]);
+    if lesson.kind == Kind::Node {
+        out.push_str(NODE_MAIN);
+    }
     Ok(out)
+}
+
+/// The ROS lesson's `main`, the station's: the student's node, or, with
+/// `--answer`, the lesson's functions answering the station's calls (a
+/// SPaT travels as its groups' name, state code and time left).
+const NODE_MAIN: &str = r#"
+/// The station's: your node (`node_main`), or (`--answer`) your functions
+/// answering the station's calls.
+fn main() {
+    if std::env::args().nth(1).as_deref() != Some("--answer") {
+        return node_main();
+    }
+    type Groups = Vec<(String, u8, f64)>;
+    let spat = |groups: Groups| Spat {
+        groups: groups
+            .into_iter()
+            .map(|(name, state, time_left_s)| SignalGroup {
+                name,
+                state,
+                time_left_s,
+                ..SignalGroup::default()
+            })
+            .collect(),
+        ..Spat::default()
+    };
+    lessons::subject::serve(|name, call| match name {
+        "countdown" => call.answer(|(groups, group): (Groups, String)| countdown(&spat(groups), &group)),
+        "advised_speed" => call.answer(|(groups, group, distance_m, limit_mps): (Groups, String, f64, f64)| {
+            advised_speed(&spat(groups), &group, distance_m, limit_mps)
+        }),
+        _ => call.unknown(),
+    });
+}
+"#;
+
+/// The program's arguments that make a lesson's program answer calls
+/// (the ROS lesson's is a node without them).
+#[must_use]
+pub fn answer_args(lesson: &Lesson) -> &'static [&'static str] {
+    if lesson.kind == Kind::Node {
+        &["--answer"]
+    } else {
+        &[]
+    }
 }
 
 #[cfg(test)]
@@ -264,15 +320,26 @@ mod tests {
     #[test]
     fn every_solution_is_its_own_verdict_and_every_exercise_too() {
         for l in &LESSONS {
+            // The ROS lesson's: its node renamed, the station's main after.
+            let judged = |t: &str| {
+                if l.kind == Kind::Node {
+                    format!(
+                        "{}{NODE_MAIN}",
+                        t.replacen("fn main()", "fn node_main()", 1)
+                    )
+                } else {
+                    t.to_owned()
+                }
+            };
             assert_eq!(
-                source(l, l.solution).as_deref(),
-                Ok(l.solution),
+                source(l, l.solution),
+                Ok(judged(l.solution)),
                 "lesson {}",
                 l.number
             );
             assert_eq!(
-                source(l, l.exercise).as_deref(),
-                Ok(l.exercise),
+                source(l, l.exercise),
+                Ok(judged(l.exercise)),
                 "lesson {}",
                 l.number
             );

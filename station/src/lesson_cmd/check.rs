@@ -38,16 +38,19 @@ fn verdict_of(l: &Lesson, exe: &Path, reference: &Path) -> Result<(bool, String)
 /// mutation pass, of the lessons `only` (empty: all).
 pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
     let root = lessons::checkout().join("lessons");
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).with_context(|| format!("creating {}", src.display()))?;
+    // Each as the station builds a student's copy.
     let mut bins = Vec::new();
     for l in &LESSONS {
-        bins.push((
-            format!("e{:02}", l.number),
-            root.join("exercises").join(l.file),
-        ));
-        bins.push((
-            format!("s{:02}", l.number),
-            root.join("solutions").join(l.file),
-        ));
+        for (bin, text) in [
+            (format!("e{:02}", l.number), l.exercise),
+            (format!("s{:02}", l.number), l.solution),
+        ] {
+            let file = src.join(format!("{bin}.rs"));
+            write_if_changed(&file, &judged(l, text))?;
+            bins.push((bin, file));
+        }
     }
     std::fs::create_dir_all(dir.join("mistakes"))
         .with_context(|| format!("creating {}", dir.display()))?;
@@ -83,6 +86,12 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         ok &= held;
     }
     Ok((s, ok))
+}
+
+/// `text` as the station builds a student's copy of `l` (as it is, if the
+/// station would refuse it: then the build or the verdict says why).
+pub(super) fn judged(l: &Lesson, text: &str) -> String {
+    lessons::verdict::source(l, text).unwrap_or_else(|_| text.to_owned())
 }
 
 /// Each lesson needs this many typical mistakes, every one caught.
@@ -286,7 +295,7 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
     let file = dir.join("src").join(format!("{bin}.rs"));
     let all = mutants(source).map_err(anyhow::Error::msg)?;
     // The solution itself first: what a mutant's run is held to.
-    write_if_changed(&file, source)?;
+    write_if_changed(&file, &judged(l, source))?;
     let jail = Jail::none();
     let reference = reference_exe(l, None)?;
     build(&jail, dir, &bin, false)?
@@ -296,7 +305,7 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
         ..Tally::default()
     };
     for m in all {
-        write_if_changed(&file, &m.apply(source))?;
+        write_if_changed(&file, &judged(l, &m.apply(source)))?;
         let Ok(exe) = build(&jail, dir, &bin, false)? else {
             t.unviable += 1;
             continue;
@@ -309,7 +318,7 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
         }
     }
     // Leave the solution in place: the next check starts from it.
-    write_if_changed(&file, source)?;
+    write_if_changed(&file, &judged(l, source))?;
     t.seconds = start.elapsed().as_secs_f64();
     Ok(t)
 }

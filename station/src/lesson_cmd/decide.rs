@@ -37,9 +37,10 @@ pub struct Decision {
 }
 
 /// The project's answers to lesson `l`: its solution built as a subject
-/// in a package of the station's own (never in a student's folder). The
-/// first call of a process builds every lesson's in one cargo run; the
-/// others find them built.
+/// in a package of the station's own (never in a student's folder), in
+/// `lesson-reference/` of the build folder `target` (default: the
+/// lessons'). The first call of a process builds every lesson's in one
+/// cargo run; the others find them built.
 ///
 /// # Errors
 /// If it does not build: a fault of the station's.
@@ -52,19 +53,29 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
     if let Some(exe) = built.get(&key(l.number)) {
         return Ok(exe.clone());
     }
-    let root = lessons::checkout();
     let dir = target
         .map_or_else(super::package::target_dir, Path::to_path_buf)
         .join("lesson-reference");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let bin = |n: u8| format!("r{n:02}");
-    let bins: Vec<(String, PathBuf)> = lessons::LESSONS
-        .iter()
-        .map(|l| (bin(l.number), root.join("lessons/solutions").join(l.file)))
-        .collect();
+    // Each solution as the station builds a student's copy (the ROS
+    // lesson's with the station's main around its node).
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).with_context(|| format!("creating {}", src.display()))?;
+    let mut bins = Vec::new();
+    for l in &lessons::LESSONS {
+        let text = lessons::verdict::source(l, l.solution)
+            .map_err(|e| anyhow::anyhow!("the solution of lesson {}: {e}", l.number))?;
+        let file = src.join(l.file);
+        super::work::write_if_changed(&file, &text)?;
+        bins.push((bin(l.number), file));
+    }
     write_package(&dir, "lesson-reference", &bins)?;
+    // A build folder of its own: cargo hashes the project's crates by the
+    // package that builds them, so sharing the students' would rebuild
+    // them at every switch between the two.
     let mut jail = Jail::none();
-    jail.target = target.map(Path::to_path_buf);
+    jail.target = Some(dir.join("target"));
     let mut all = build_bins(&jail, &dir, &[], false)?;
     let mut why = String::new();
     for other in &lessons::LESSONS {
@@ -99,22 +110,10 @@ pub fn decide(
     report: &mut String,
 ) -> Result<Decision> {
     let mut d = Decision::default();
-    if l.kind == Kind::Node {
-        let dir = exe.parent().unwrap_or(Path::new("."));
-        d.passed = super::node_run::node(jail, dir, exe, report)?;
-        if !d.passed {
-            d.reason = report
-                .trim()
-                .lines()
-                .take(4)
-                .collect::<Vec<_>>()
-                .join(" | ");
-        }
-        return Ok(d);
-    }
     if let Some((cases, tol)) = super::cases::for_lesson(l.number, seed) {
-        let mut student = Subject::start(jail, exe)?;
-        let mut project = Subject::start(&Jail::none(), reference)?;
+        let args = lessons::verdict::answer_args(l);
+        let mut student = Subject::start_with(jail, exe, args)?;
+        let mut project = Subject::start_with(&Jail::none(), reference, args)?;
         let diff = differential::run(&mut student, &mut project, cases, tol)?;
         report.push_str(&diff.report(seed));
         let passed = diff.passed();
@@ -139,6 +138,19 @@ pub fn decide(
         if !passed {
             return Ok(d);
         }
+    }
+    if l.kind == Kind::Node {
+        let dir = exe.parent().unwrap_or(Path::new("."));
+        d.passed = super::node_run::node(jail, dir, exe, report)?;
+        if !d.passed {
+            d.reason = report
+                .trim()
+                .lines()
+                .take(4)
+                .collect::<Vec<_>>()
+                .join(" | ");
+        }
+        return Ok(d);
     }
     if l.kind == Kind::Driving {
         let remote = Remote::new(Subject::start(jail, exe)?, CALL_DEADLINE);

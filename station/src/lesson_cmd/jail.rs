@@ -133,7 +133,7 @@ impl Jail {
     /// system and `exe` itself, no network, and (run by root) as a user
     /// of its own.
     #[must_use]
-    pub fn subject(&self, exe: &Path) -> Command {
+    pub fn subject(&self, exe: &Path, args: &[&str]) -> Command {
         let exe = std::path::absolute(exe).unwrap_or_else(|_| exe.to_path_buf());
         let mut limits: Vec<OsString> = vec![
             "prlimit".into(),
@@ -177,7 +177,7 @@ impl Jail {
                 .current_dir(std::env::temp_dir());
             c
         };
-        c.arg(exe);
+        c.arg(exe).args(args);
         c
     }
 }

@@ -58,9 +58,17 @@ impl Subject {
     /// # Errors
     /// If it cannot be started.
     pub fn start(jail: &Jail, exe: &Path) -> Result<Self> {
+        Self::start_with(jail, exe, &[])
+    }
+
+    /// [`Subject::start`] with `args` (the ROS lesson's `--answer`).
+    ///
+    /// # Errors
+    /// If it cannot be started.
+    pub fn start_with(jail: &Jail, exe: &Path, args: &[&str]) -> Result<Self> {
         use std::os::unix::process::CommandExt as _;
         let mut child = jail
-            .subject(exe)
+            .subject(exe, args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())

@@ -469,13 +469,17 @@ fn grade_reports_exactly_the_honest_passes() {
     hand_in(&honest, &faker);
     // A program that ends at its first call, and an advisor that hangs:
     // each fails its row with the reason, and grading goes on.
-    std::fs::write(crasher.join(lesson(1).file), lesson1_with("std::process::exit(3)"))
-        .expect("writing");
+    std::fs::write(
+        crasher.join(lesson(1).file),
+        lesson1_with("std::process::exit(3)"),
+    )
+    .expect("writing");
     let l = lesson(11);
     let head = "    fn advise(&mut self, p: &Perception) -> f64 {\n";
     std::fs::write(
         crasher.join(l.file),
-        l.solution.replacen(head, &format!("{head}        loop {{}}\n"), 1),
+        l.solution
+            .replacen(head, &format!("{head}        loop {{}}\n"), 1),
     )
     .expect("writing");
     // The honest folder as the archive a student hands in.
@@ -526,9 +530,20 @@ fn grade_reports_exactly_the_honest_passes() {
         advisor_row.contains("while driving") && advisor_row.contains("panicked"),
         "the station drove it: {advisor_row}"
     );
-    let row_of = |who: &str| rows.iter().find(|r| r.starts_with(who)).copied().unwrap_or("");
-    assert!(row_of("crasher,1,").contains("ended before it answered"), "{csv}");
-    assert!(row_of("crasher,11,").contains("did not answer within"), "{csv}");
+    let row_of = |who: &str| {
+        rows.iter()
+            .find(|r| r.starts_with(who))
+            .copied()
+            .unwrap_or("")
+    };
+    assert!(
+        row_of("crasher,1,").contains("ended before it answered"),
+        "{csv}"
+    );
+    assert!(
+        row_of("crasher,11,").contains("did not answer within"),
+        "{csv}"
+    );
     // The honest advisor drove the four hidden scenarios.
     let honest_advisor = rows
         .iter()

@@ -200,3 +200,58 @@ pub fn signal_plan(d: &mut Draw) -> Vec<Case> {
     }
     cases
 }
+
+/// A SPaT as lesson 8's calls take it: each group's name, state code
+/// (0 red, 1 green, 2 yellow, 3 dark; others unknown) and time left.
+type Groups = Vec<(String, u8, f64)>;
+
+pub fn ros_node(d: &mut Draw) -> Vec<Case> {
+    let mut cases = Vec::new();
+    let mut both = |groups: &Groups, group: &str, distance: f64, limit: f64| {
+        let shown = format!("Spat {{ groups: {groups:?}, .. }}");
+        cases.push(Case::call(
+            "countdown",
+            vec![v(groups), v(&group)],
+            format!("countdown(&{shown}, {group:?})"),
+        ));
+        cases.push(Case::call(
+            "advised_speed",
+            vec![v(groups), v(&group), v(&distance), v(&limit)],
+            format!("advised_speed(&{shown}, {group:?}, {distance:?}, {limit:?})"),
+        ));
+    };
+    let lot = |state: u8, left: f64| -> Groups {
+        vec![
+            ("northbound".into(), state, left),
+            ("eastbound".into(), if state == 1 { 0 } else { 1 }, left),
+        ]
+    };
+    // Every state code (and unknown ones), each time left's edges.
+    for state in 0..=5_u8 {
+        for left in EDGES.into_iter().chain([12.25, 0.05, 0.04999]) {
+            both(&lot(state, left), "northbound", 40.0, 5.0);
+        }
+    }
+    // No groups, another approach, a name not there.
+    both(&Vec::new(), "northbound", 40.0, 5.0);
+    both(&lot(0, 10.0), "eastbound", 40.0, 5.0);
+    both(&lot(0, 10.0), "westbound", 40.0, 5.0);
+    for e in EDGES {
+        both(&lot(0, 10.0), "northbound", e, 5.0);
+        both(&lot(0, 10.0), "northbound", 40.0, e);
+    }
+    // Where the advice reaches the limit, and one ulp either side.
+    for dist in around(50.0) {
+        both(&lot(0, 10.0), "northbound", dist, 5.0);
+    }
+    for _ in 0..500 {
+        let state = if d.one_in(5) {
+            d.pick(&[2, 3, 7])
+        } else {
+            d.pick(&[0, 1])
+        };
+        let groups = lot(state, d.f(0.0, 45.0));
+        both(&groups, "northbound", d.f(0.0, 80.0), d.f(1.0, 9.0));
+    }
+    cases
+}

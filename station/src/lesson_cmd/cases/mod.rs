@@ -22,7 +22,7 @@ use super::differential::{Case, Tolerance};
 pub const AT_LEAST: usize = 1000;
 
 /// A lesson's cases and how close its numbers must be; `None` for a
-/// lesson judged otherwise (driving, the ROS node).
+/// lesson judged by driving alone (the advisor, the capstone).
 #[must_use]
 pub fn for_lesson(n: u8, seed: u64) -> Option<(Vec<Case>, Tolerance)> {
     let d = &mut Draw::new(seed ^ u64::from(n).wrapping_mul(0x9e37_79b9_7f4a_7c15));
@@ -43,6 +43,7 @@ fn draw(n: u8, d: &mut Draw) -> Option<(Vec<Case>, Tolerance)> {
         5 => (light::crosswalk(d), Tolerance::TIGHT),
         6 => (light::four_way(d), Tolerance::TIGHT),
         7 => (light::spat(d), light::SPAT_TOL),
+        8 => (light::ros_node(d), Tolerance::TIGHT),
         9 => (car::real_drive(d), Tolerance::TIGHT),
         10 => (car::paper_rule(d), Tolerance::TIGHT),
         12 => (car::fallback(d), Tolerance::TIGHT),
