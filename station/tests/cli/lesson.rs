@@ -449,6 +449,52 @@ fn hand_in(honest: &std::path::Path, faker: &std::path::Path) {
     .expect("writing");
 }
 
+/// The failing rows of the grading say why: the faker's advisor was
+/// driven by the station, the crasher's programs ended or hung.
+fn rows_say_why(rows: &[&str], csv: &str) {
+    let advisor_row = rows
+        .iter()
+        .find(|r| r.starts_with("faker,11,"))
+        .expect("faker's 11");
+    assert!(
+        advisor_row.contains("while driving") && advisor_row.contains("panicked"),
+        "the station drove it: {advisor_row}"
+    );
+    let row_of = |who: &str| {
+        rows.iter()
+            .find(|r| r.starts_with(who))
+            .copied()
+            .unwrap_or("")
+    };
+    assert!(
+        row_of("crasher,1,").contains("ended before it answered"),
+        "{csv}"
+    );
+    assert!(
+        row_of("crasher,11,").contains("did not answer within"),
+        "{csv}"
+    );
+}
+
+/// A program that ends at its first call (lesson 1), and an advisor that
+/// hangs (lesson 11): each fails its row with the reason, and grading
+/// goes on with the others.
+fn hand_in_crashing(dir: &Path) {
+    std::fs::write(
+        dir.join(lesson(1).file),
+        lesson1_with("std::process::exit(3)"),
+    )
+    .expect("writing");
+    let l = lesson(11);
+    let head = "    fn advise(&mut self, p: &Perception) -> f64 {\n";
+    std::fs::write(
+        dir.join(l.file),
+        l.solution
+            .replacen(head, &format!("{head}        loop {{}}\n"), 1),
+    )
+    .expect("writing");
+}
+
 /// The grading: an honest pass and a faked one (a printed score
 /// with the tests deleted, the project's own function called, a
 /// progress.json that claims every pass) in a folder and an archive:
@@ -467,21 +513,7 @@ fn grade_reports_exactly_the_honest_passes() {
         std::fs::create_dir_all(d).expect("scratch");
     }
     hand_in(&honest, &faker);
-    // A program that ends at its first call, and an advisor that hangs:
-    // each fails its row with the reason, and grading goes on.
-    std::fs::write(
-        crasher.join(lesson(1).file),
-        lesson1_with("std::process::exit(3)"),
-    )
-    .expect("writing");
-    let l = lesson(11);
-    let head = "    fn advise(&mut self, p: &Perception) -> f64 {\n";
-    std::fs::write(
-        crasher.join(l.file),
-        l.solution
-            .replacen(head, &format!("{head}        loop {{}}\n"), 1),
-    )
-    .expect("writing");
+    hand_in_crashing(&crasher);
     // The honest folder as the archive a student hands in.
     let archive = dir.join("honest.tar.gz");
     assert!(Command::new("tar")
@@ -522,28 +554,7 @@ fn grade_reports_exactly_the_honest_passes() {
         csv.contains("faker,1,") && csv.contains("`waypoints` is not allowed"),
         "{csv}"
     );
-    let advisor_row = rows
-        .iter()
-        .find(|r| r.starts_with("faker,11,"))
-        .expect("faker's 11");
-    assert!(
-        advisor_row.contains("while driving") && advisor_row.contains("panicked"),
-        "the station drove it: {advisor_row}"
-    );
-    let row_of = |who: &str| {
-        rows.iter()
-            .find(|r| r.starts_with(who))
-            .copied()
-            .unwrap_or("")
-    };
-    assert!(
-        row_of("crasher,1,").contains("ended before it answered"),
-        "{csv}"
-    );
-    assert!(
-        row_of("crasher,11,").contains("did not answer within"),
-        "{csv}"
-    );
+    rows_say_why(&rows, &csv);
     // The honest advisor drove the four hidden scenarios.
     let honest_advisor = rows
         .iter()

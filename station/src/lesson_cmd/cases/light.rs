@@ -223,7 +223,7 @@ pub fn ros_node(d: &mut Draw) -> Vec<Case> {
     let lot = |state: u8, left: f64| -> Groups {
         vec![
             ("northbound".into(), state, left),
-            ("eastbound".into(), if state == 1 { 0 } else { 1 }, left),
+            ("eastbound".into(), u8::from(state != 1), left),
         ]
     };
     // Every state code (and unknown ones), each time left's edges.
