@@ -1,9 +1,10 @@
 //! The driving lessons' harness. A student's code becomes a car's driver
 //! (a [`vehicle::DriverLogic`]), drives seeded scenarios of the simulator
 //! beside the paper rule and glide, and is scored: red-light crossings,
-//! stops, ∫|a|dt, average speed and time lost. An exercise's `main` calls
-//! [`main`] with its driver; `station lesson run` reads the JSON it prints
-//! and draws the plots.
+//! stops, ∫|a|dt, average speed and time lost. It runs in the station's
+//! process: the student's part is a proxy that calls across to the
+//! student's program ([`crate::subject`]), so every figure is the
+//! station's; `station lesson run` draws the plots.
 //!
 //! The same scenario always gives the same numbers (fixed step, seeded).
 

@@ -7,7 +7,8 @@
 //! - [`drive`]: the driving lessons' harness: the student's code as a car's
 //!   driver in seeded simulator scenarios, scored (red-light crossings,
 //!   stops, ∫|a|dt, time lost) beside the paper rule and glide, with the
-//!   trajectories for the plots. An exercise's `main` calls it.
+//!   trajectories for the plots. The station runs it, calling the
+//!   student's code across the process boundary.
 //! - [`capstone`]: the last lesson's harness: the student's localisation,
 //!   trust, advisor and following composed behind traits, scored with a
 //!   composite against the paper rule and glide.
@@ -16,6 +17,9 @@
 //!   on signed SPaT.
 //! - [`spatem`]: the standard's SPATEM types and a capture of the lot's
 //!   broadcast, for the lesson on reading one.
+//! - [`subject`]: the protocol a lesson's program answers the station on
+//!   (its shipped `main` serves the student's functions and objects).
+//! - [`verdict`]: the source the station builds from a student's copy.
 //!
 //! The exercises themselves (`exercises/NN_*.rs`) and the solutions
 //! (`solutions/NN_*.rs`, the instructor's folder) are not part of this

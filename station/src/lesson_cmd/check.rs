@@ -11,7 +11,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use lessons::catalogue::{Lesson, LESSONS};
 
-use super::decide::{decide, reference_exe};
+use super::decide::{decide, judged, reference_exe};
 use super::grade::fresh_seed;
 use super::jail::Jail;
 use super::mutants::{mutants, Mutant};
@@ -86,12 +86,6 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
         ok &= held;
     }
     Ok((s, ok))
-}
-
-/// `text` as the station builds a student's copy of `l` (as it is, if the
-/// station would refuse it: then the build or the verdict says why).
-pub(super) fn judged(l: &Lesson, text: &str) -> String {
-    lessons::verdict::source(l, text).unwrap_or_else(|_| text.to_owned())
 }
 
 /// Each lesson needs this many typical mistakes, every one caught.

@@ -32,8 +32,14 @@ pub struct Decision {
     pub passed: bool,
     pub differential: Option<Differential>,
     pub score: Option<LessonScore>,
-    /// Why it did not pass, in a line.
+    /// Why it did not pass, in a line (empty: the report says).
     pub reason: String,
+}
+
+/// `text` as the station builds a student's copy of `l` (as it is, if the
+/// station would refuse it: then the build or the verdict says why).
+pub fn judged(l: &Lesson, text: &str) -> String {
+    lessons::verdict::source(l, text).unwrap_or_else(|_| text.to_owned())
 }
 
 /// The project's answers to lesson `l`: its solution built as a subject
@@ -141,15 +147,8 @@ pub fn decide(
     }
     if l.kind == Kind::Node {
         let dir = exe.parent().unwrap_or(Path::new("."));
+        // Its reason is the report's (what the node printed and sent).
         d.passed = super::node_run::node(jail, dir, exe, report)?;
-        if !d.passed {
-            d.reason = report
-                .trim()
-                .lines()
-                .take(4)
-                .collect::<Vec<_>>()
-                .join(" | ");
-        }
         return Ok(d);
     }
     if l.kind == Kind::Driving {

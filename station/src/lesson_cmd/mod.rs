@@ -47,11 +47,10 @@ pub mod work;
 pub use check::check;
 pub use jail::Jail;
 pub use node_run::{NODE_FIRST_LINE, NODE_LISTEN_EXTRA};
-pub use package::lesson_exe;
 pub use run::{judge, run};
 pub use student::{default_student, hint, list, report, reset, solution};
 pub use watch::{watch, WATCH_POLL};
-pub use work::{default_dir, Work};
+pub use work::{default_dir, lesson_exe, Work};
 
 /// `station lesson ...`: the command line's subcommand run in the work
 /// folder `dir` (default: the checkout's), its text printed; whether it

@@ -12,25 +12,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-/// The student's built program of lesson `n` in the default work folder
-/// (what `run` last built there).
-#[must_use]
-pub fn lesson_exe(n: u8) -> PathBuf {
-    let name = lessons::catalogue::lesson_by_number(n).map_or_else(
-        || format!("l{n:02}"),
-        |l| super::work::bin_of(&super::work::default_dir(), l),
-    );
-    target_dir().join(PROFILE_DIR).join(name)
-}
-
-/// The built program of lesson `l` in the work folder `dir`.
-#[must_use]
-pub fn exe_of(dir: &Path, l: &lessons::Lesson) -> PathBuf {
-    target_dir()
-        .join(PROFILE_DIR)
-        .join(super::work::bin_of(dir, l))
-}
-
 /// The target folder the lesson builds share: the checkout's own, so a
 /// lesson build reuses every dependency the station's build compiled (the
 /// work package's features and profiles are the station's: see

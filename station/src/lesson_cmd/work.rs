@@ -136,6 +136,25 @@ pub fn bin_of(dir: &Path, l: &Lesson) -> String {
     format!("{}-{:08x}", l.bin(), h.finish() as u32)
 }
 
+/// The student's built program of lesson `n` in the default work folder
+/// (what `run` last built there).
+#[must_use]
+pub fn lesson_exe(n: u8) -> PathBuf {
+    let name = lessons::catalogue::lesson_by_number(n)
+        .map_or_else(|| format!("l{n:02}"), |l| bin_of(&default_dir(), l));
+    super::package::target_dir()
+        .join(super::package::PROFILE_DIR)
+        .join(name)
+}
+
+/// The built program of lesson `l` in the work folder `dir`.
+#[must_use]
+pub fn exe_of(dir: &Path, l: &lessons::Lesson) -> PathBuf {
+    super::package::target_dir()
+        .join(super::package::PROFILE_DIR)
+        .join(bin_of(dir, l))
+}
+
 /// The folder (in the work folder) of the sources the station judges.
 pub(super) const VERDICT_DIR: &str = ".verdict";
 

@@ -737,7 +737,7 @@ fn a_lesson_driver_that_fails_mid_run_hands_the_car_to_its_safe_driver() {
         // `run` builds it; its verdict fails with the reason.
         let (ok, out) = run(&dir, 11);
         assert!(!ok && out.contains("failed while driving"), "{what}: {out}");
-        let exe = station::lesson_cmd::package::exe_of(&dir, l);
+        let exe = station::lesson_cmd::work::exe_of(&dir, l);
         for s in lessons::drive::advisor_scenarios() {
             let driver = station::lesson_cmd::car::driver(l, &exe).expect("the program starts");
             let r = lessons::drive::drive(&s, "yours", driver);
