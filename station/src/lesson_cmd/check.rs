@@ -37,6 +37,8 @@ fn verdict_of(l: &Lesson, exe: &Path, reference: &Path) -> Result<(bool, String)
 /// The checker's report and whether all held. `mutate`: also the
 /// mutation pass, of the lessons `only` (empty: all).
 pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
+    // The package names its programs by absolute paths.
+    let dir = &std::path::absolute(dir).with_context(|| format!("{}", dir.display()))?;
     let root = lessons::checkout().join("lessons");
     let src = dir.join("src");
     std::fs::create_dir_all(&src).with_context(|| format!("creating {}", src.display()))?;
