@@ -210,8 +210,9 @@ impl Differential {
     }
 }
 
-/// How long all of a lesson's cases may take a subject to answer.
-pub const CASES_DEADLINE: Duration = Duration::from_secs(30);
+/// How long all of a lesson's cases may take a subject to answer: the
+/// project's answer them in milliseconds, so only a loop meets it.
+pub const CASES_DEADLINE: Duration = Duration::from_secs(10);
 
 /// Run `cases` on both subjects and compare, numbers within `tol`.
 ///
