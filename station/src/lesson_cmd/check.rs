@@ -306,7 +306,16 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
             t.unviable += 1;
             continue;
         };
-        let (passes, _) = verdict_of(l, &exe, &reference)?;
+        let (mut passes, _) = verdict_of(l, &exe, &reference)?;
+        // A lesson of the student's own design (the advisor, the
+        // capstone) has no answer to compare with: a mutant that still
+        // drives as well is an advisor too, unless the lesson's tests
+        // (its stated rules) tell it apart.
+        if passes && super::cases::for_lesson(l.number, 0).is_none() {
+            if let Ok(tests) = build(&jail, dir, &bin, true)? {
+                passes = super::exec::run_tests(&jail, &tests)?.failed == 0;
+            }
+        }
         if passes {
             t.survivors.push(m);
         } else {
