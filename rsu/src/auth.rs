@@ -67,9 +67,9 @@ pub fn unhex(text: &str) -> Option<Vec<u8>> {
         .collect()
 }
 
-fn signed_bytes(unsigned: &[u8]) -> Vec<u8> {
-    let mut m = Vec::with_capacity(DOMAIN.len() + unsigned.len());
-    m.extend_from_slice(DOMAIN);
+fn signed_bytes(domain: &[u8], unsigned: &[u8]) -> Vec<u8> {
+    let mut m = Vec::with_capacity(domain.len() + unsigned.len());
+    m.extend_from_slice(domain);
     m.extend_from_slice(unsigned);
     m
 }
@@ -79,6 +79,8 @@ pub struct Signer {
     key: SigningKey,
     id: String,
     next_seq: u64,
+    /// What kind of message it signs ([`DOMAIN`] for SPaT).
+    domain: &'static [u8],
 }
 
 impl fmt::Debug for Signer {
@@ -102,12 +104,28 @@ impl Signer {
             key,
             id,
             next_seq: first_seq,
+            domain: DOMAIN,
         }
+    }
+
+    /// The same key signing another kind of message, whose tag is
+    /// `domain` (the operator's all-stop, [`crate::all_stop::DOMAIN`]):
+    /// a signature over one kind never verifies as the other.
+    #[must_use]
+    pub fn for_domain(mut self, domain: &'static [u8]) -> Self {
+        self.domain = domain;
+        self
     }
 
     #[must_use]
     pub fn key_id(&self) -> &str {
         &self.id
+    }
+
+    /// Its public key (what a receiver checks it with).
+    #[must_use]
+    pub fn verifying_key(&self) -> VerifyingKey {
+        self.key.verifying_key()
     }
 
     /// The sequence number for the next message (each call a new one).
@@ -132,7 +150,9 @@ impl Signer {
     /// `unsigned`.
     #[must_use]
     pub fn sign(&self, unsigned: &[u8]) -> [u8; 64] {
-        self.key.sign(&signed_bytes(unsigned)).to_bytes()
+        self.key
+            .sign(&signed_bytes(self.domain, unsigned))
+            .to_bytes()
     }
 }
 
@@ -230,6 +250,7 @@ pub struct Verifier {
     /// Sequence number and arrival (receiver's clock) of the last accepted.
     last: Option<(u64, f64)>,
     counts: Counts,
+    domain: &'static [u8],
 }
 
 impl Verifier {
@@ -240,7 +261,16 @@ impl Verifier {
             key,
             last: None,
             counts: Counts::default(),
+            domain: DOMAIN,
         }
+    }
+
+    /// The same key checking another kind of message (see
+    /// [`Signer::for_domain`]).
+    #[must_use]
+    pub fn for_domain(mut self, domain: &'static [u8]) -> Self {
+        self.domain = domain;
+        self
     }
 
     #[must_use]
@@ -281,7 +311,10 @@ impl Verifier {
         let sig = <[u8; 64]>::try_from(claim.signature).map_err(|_| Rejection::Malformed)?;
         timely(claim.stamp_s, now_s)?;
         self.key
-            .verify_strict(&signed_bytes(unsigned), &Signature::from_bytes(&sig))
+            .verify_strict(
+                &signed_bytes(self.domain, unsigned),
+                &Signature::from_bytes(&sig),
+            )
             .map_err(|_| Rejection::Forged)?;
         if let Some((seq, at)) = self.last {
             if claim.seq <= seq && now_s - at < RESYNC_AFTER_S {

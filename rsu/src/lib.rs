@@ -10,10 +10,13 @@
 //! - [`light`]: the light as the node serves it: edits from the service or
 //!   the parameters, their validation, and what a refusal restores.
 //! - [`timing`]: when the node sends what, told the time.
+//! - [`auth`]: signed SPaT; [`all_stop`]: the operator's order that every
+//!   car holds and the light shows all-red, signed the same way.
 //! - `ros` and `node` (feature `ros`): SPaT and the paper's topics as ROS
 //!   messages, and the `rsu` node, a thin shell around [`light`];
 //!   `broadcast`, its SPATEM and MAPEM on a multicast group.
 
+pub mod all_stop;
 pub mod auth;
 pub mod controller;
 pub mod light;

@@ -558,6 +558,36 @@ fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
 }
 
 /// A phase change in the log: its number and each group's state.
+/// The operator's all-stop ([`crate::all_stop::TOPIC`]) into `hold`,
+/// checked with the RSU's own key when it signs (the lot key signs both),
+/// its stamp against this machine's wall clock.
+fn listen_to_all_stop(hold: &Arc<Mutex<crate::all_stop::Hold>>) -> Result<rosrust::Subscriber> {
+    let h = Arc::clone(hold);
+    ros_glue::node::subscribe(
+        crate::all_stop::TOPIC,
+        4,
+        move |m: ros_glue::msg::intersection_msgs::AllStop| {
+            let order = crate::all_stop::Order {
+                set: m.set,
+                seq: m.auth_seq,
+                stamp_ns: m.header.stamp.nanos(),
+                operator: m.operator.clone(),
+            };
+            let now_s = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0.0, |d| d.as_secs_f64());
+            if let Ok(mut h) = h.lock() {
+                if let Err(why) = h.hear(&order, &m.key_id, &m.signature, now_s) {
+                    let n = h.counts().refused_total();
+                    if n == 1 || n % 50 == 0 {
+                        tracing::warn!(%why, refused = n, "all-stop order refused");
+                    }
+                }
+            }
+        },
+    )
+}
+
 fn log_phase(spat: &crate::Spat) {
     let states: Vec<String> = spat
         .groups
@@ -660,6 +690,11 @@ pub fn run(a: &Args) -> Result<()> {
         spat = signer.as_ref().map_or("unsigned", |_| "signed"),
         key_id = signer.as_ref().map_or("", |s| s.key_id()),
         operators = %operators.describe(), "RSU running");
+    let hold = Arc::new(Mutex::new(crate::all_stop::Hold::new(
+        signer.as_ref().map(crate::auth::Signer::verifying_key),
+    )));
+    let _all_stop = listen_to_all_stop(&hold)?;
+    let mut held = false;
     let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
     let cars = crate::cars::Cars::follow(&a.course, &a.cars)?;
     let mut timing = Timing::new();
@@ -671,7 +706,20 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
+        // The operator's all-stop: all-red on the air and on the lamps
+        // while it holds; the plan runs on underneath.
+        let holds = hold.lock().is_ok_and(|h| h.holding());
+        let spat = if holds { spat.all_red() } else { spat };
         out.send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
+        if holds != held {
+            held = holds;
+            boards.set_lights(&spat);
+            if holds {
+                tracing::warn!("ALL-STOP: every approach red until the operator releases it");
+            } else {
+                tracing::info!("all-stop released: the plan's lights again");
+            }
+        }
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);

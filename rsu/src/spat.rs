@@ -64,6 +64,23 @@ pub struct Spat {
 }
 
 impl Spat {
+    /// The snapshot with every group red and holding (no timing): what the
+    /// RSU sends and its lamps show while the operator's all-stop is set.
+    /// The plan runs on underneath and is sent again on release.
+    #[must_use]
+    pub fn all_red(mut self) -> Self {
+        for g in &mut self.groups {
+            g.state = LightState::Red;
+            g.time_left = None;
+            g.next_state = None;
+            g.next_duration = None;
+            g.min_end = None;
+            g.max_end = None;
+        }
+        self.plan_pending = false;
+        self
+    }
+
     #[must_use]
     pub fn group(&self, name: &str) -> Option<&GroupTiming> {
         self.groups.iter().find(|g| g.name == name)

@@ -143,6 +143,10 @@ pub fn console(
         .and_then(|b| b.as_ref().ok())
         .map(SessionBag::tap);
     let link = joined.and_then(|()| console::link::connect(&tx, &cars, tap.as_ref()));
+    let (all_stop, all_stop_said) = match &link {
+        Ok(_) => all_stop_sender(&launch),
+        Err(_) => (None, None),
+    };
     on_sigterm(&rt, &tx);
 
     if let Some(port) = gps {
@@ -156,7 +160,9 @@ pub fn console(
         let found = found.display().to_string();
         let _ = tx.send(console::RecordAction::JournalFound(found).into());
     }
-    app.message = keys_made.or_else(|| first_words(&link, bag.as_ref()));
+    app.message = keys_made
+        .or(all_stop_said)
+        .or_else(|| first_words(&link, bag.as_ref()));
 
     let mut terminal = match ratatui::try_init() {
         Ok(t) => t,
@@ -168,6 +174,7 @@ pub fn console(
         }
     };
     let mut requests = Requests::new(&tx, journal_dir);
+    requests.all_stop = all_stop;
     let result = console::run::run_loop(&mut terminal, &mut app, &rx, |req| requests.handle(req));
     ratatui::restore();
     let _ = stop_tx.send(());
@@ -297,12 +304,39 @@ fn find_journal(dir: &Path) -> Option<std::path::PathBuf> {
     found.into_iter().next()
 }
 
+/// The operator's all-stop sender, signing with the lot's key where this
+/// machine holds it; what the console says of it when it cannot sign.
+fn all_stop_sender(launch: &Launch) -> (Option<console::link::AllStopSender>, Option<String>) {
+    let operator = std::env::var("USER").unwrap_or_else(|_| "console".to_owned());
+    let (signer, said) = match launch.spat_keys() {
+        None => (None, None),
+        Some((secret, _)) => match rsu::auth::keyfile::load_secret(&secret) {
+            Ok(k) => (
+                Some(rsu::auth::Signer::new(k, 0).for_domain(rsu::all_stop::DOMAIN)),
+                None,
+            ),
+            Err(e) => (
+                None,
+                Some(format!(
+                    "the all-stop cannot be signed ({e}): the cars will refuse it; run the console where the lot's key is"
+                )),
+            ),
+        },
+    };
+    match console::link::AllStopSender::start(signer, &operator) {
+        Ok(s) => (Some(s), said),
+        Err(e) => (None, Some(format!("no all-stop: {e:#}"))),
+    }
+}
+
 /// Carries the console's requests out: to the RSU, or to the recording's
 /// journal and course file (every waypoint synced as it is recorded).
 struct Requests {
     tx: mpsc::Sender<Action>,
     dir: std::path::PathBuf,
     journal: Option<crate::journal::Journal>,
+    /// The operator's all-stop, when the console has a ROS link.
+    all_stop: Option<console::link::AllStopSender>,
 }
 
 impl Requests {
@@ -311,6 +345,7 @@ impl Requests {
             tx: tx.clone(),
             dir: dir.to_owned(),
             journal: None,
+            all_stop: None,
         }
     }
 
@@ -325,6 +360,15 @@ impl Requests {
                 console::link::set_plan(&self.tx, mode, green_s, red_s);
                 Ok(())
             }
+            R::AllStop(set) => match &self.all_stop {
+                Some(s) => {
+                    s.order(set);
+                    Ok(())
+                }
+                None => Err(anyhow!(
+                    "no ROS link: the all-stop cannot reach the cars (stop them by hand)"
+                )),
+            },
             R::StartJournal { lane } => {
                 crate::journal::Journal::create(&self.dir.join(format!("{lane}.journal")), &lane)
                     .map(|j| self.journal = Some(j))

@@ -171,6 +171,9 @@ pub struct Onboard {
     /// The speed commanded last: the driver's acceleration is integrated
     /// into it, so the car's speed loop follows a ramp of that slope.
     commanded_mps: Option<f64>,
+    /// The operator's all-stop holds ([`rsu::all_stop::Hold`]): brake at
+    /// the car's hardest to rest and stay there, whatever the driver says.
+    pub all_stop: bool,
 }
 
 /// The commanded speed stays within this of the measured speed, m/s: it
@@ -201,6 +204,7 @@ impl Onboard {
             kappa: 0.0,
             light_mode: LightMode::Unheard,
             commanded_mps: None,
+            all_stop: false,
         }
     }
 
@@ -252,11 +256,12 @@ impl Onboard {
     }
 
     /// The command for now; `None` until the first odometry. With no
-    /// odometry for [`ODOMETRY_TIMEOUT_S`], a stop.
+    /// odometry for [`ODOMETRY_TIMEOUT_S`], or under the operator's
+    /// all-stop, a stop at the car's hardest braking.
     pub fn control(&mut self, lane: &LaneRoute, t_s: f64, dt_s: f64) -> Option<Control> {
         let (pose, tracker) = (self.pose?, self.tracker?);
         let age = self.odometry_age_s(t_s)?;
-        if age > ODOMETRY_TIMEOUT_S {
+        if age > ODOMETRY_TIMEOUT_S || self.all_stop {
             return Some(self.stop_blind(lane, tracker.progress_m(), t_s, dt_s));
         }
         // Where the car is now: on from its last odometry at its speed.
@@ -472,6 +477,39 @@ mod tests {
         odometry(&route, &mut ob, stop_m - 29.0, 10.4);
         let again = ob.control(lane, 10.4, 0.05).expect("localised");
         assert_ne!(again.command.advisory, Advisory::Stop);
+    }
+
+    #[test]
+    fn under_all_stop_a_car_brakes_to_rest_within_its_braking_distance_and_holds() {
+        let (route, mut ob) = car();
+        let lane = &route.lanes()[0];
+        let stop_m = lane.stops()[0].stop_m;
+        let (dt, mut t, mut s) = (0.05, 10.0, stop_m - 60.0);
+        odometry(&route, &mut ob, s, t);
+        let driving = ob.control(lane, t, dt).expect("localised");
+        assert_ne!(driving.command.advisory, Advisory::Stop);
+        ob.all_stop = true;
+        let v0 = 2.0_f64;
+        let (mut v, start) = (v0, s);
+        for _ in 0..200 {
+            let c = ob.control(lane, t, dt).expect("localised");
+            assert_eq!(c.command.advisory, Advisory::Stop);
+            // The car follows its command (a perfect speed loop).
+            v = c.speed_mps;
+            s += v * dt;
+            t += dt;
+            let lane0 = &route.lanes()[0];
+            let (p, d) = lane0.line.pose_at(s);
+            ob.on_odometry(lane0, pose(p.east_m, p.north_m, d.east_m, d.north_m), v, t);
+        }
+        assert_eq!(v, 0.0, "at rest and holding");
+        let braking = v0 * v0 / (2.0 * Limits::default().max_brake_mps2) + v0 * dt;
+        assert!(s - start <= braking, "{:.2} m > {braking:.2} m", s - start);
+        // Released: it drives on.
+        ob.all_stop = false;
+        let again = ob.control(lane, t, dt).expect("localised");
+        assert_ne!(again.command.advisory, Advisory::Stop);
+        assert!(again.speed_mps > 0.0, "{again:?}");
     }
 
     #[test]

@@ -57,6 +57,7 @@ pub mod msg {
         sensor_msgs / NavSatFix,
         sensor_msgs / NavSatStatus,
         nav_msgs / Odometry,
+        intersection_msgs / AllStop,
         intersection_msgs / QueuedVehicle,
         intersection_msgs / SignalGroup,
         intersection_msgs / Spat,

@@ -330,7 +330,7 @@ where
 #[cfg(test)]
 mod tests {
     use crate::msg::intersection_msgs::{
-        LightLink, SetPlan, SetPlanReq, SetPlanRes, SignalGroup, Spat, VehicleStatus,
+        AllStop, LightLink, SetPlan, SetPlanReq, SetPlanRes, SignalGroup, Spat, VehicleStatus,
     };
     use crate::msg::nav_msgs::Odometry;
     use crate::msg::sensor_msgs::NavSatFix;
@@ -368,6 +368,14 @@ mod tests {
         round(&VehicleStatus {
             vehicle: "car1".into(),
             ..VehicleStatus::default()
+        });
+        round(&AllStop {
+            set: true,
+            operator: "instructor".into(),
+            key_id: "0011223344556677".into(),
+            auth_seq: 9,
+            signature: vec![1; 64],
+            ..AllStop::default()
         });
         round(&Odometry::default());
         round(&NavSatFix::default());

@@ -16,7 +16,7 @@ fn md5<T: Message>() -> String {
 type Row = (&'static str, fn() -> String, &'static str);
 
 /// Each type we use.
-const TABLE: [Row; 18] = [
+const TABLE: [Row; 19] = [
     (
         "rosgraph_msgs/Clock",
         md5::<msg::rosgraph_msgs::Clock>,
@@ -95,7 +95,12 @@ const TABLE: [Row; 18] = [
     (
         "intersection_msgs/VehicleStatus",
         md5::<msg::intersection_msgs::VehicleStatus>,
-        "8a5eda566e4247d5c4f46eb90ce39988",
+        "ce552170f1ab0285580c4fee43ec4cc9",
+    ),
+    (
+        "intersection_msgs/AllStop",
+        md5::<msg::intersection_msgs::AllStop>,
+        "fd9e331736bfa6d73d477c974051e7c7",
     ),
     (
         "intersection_msgs/RsuStatus",

@@ -57,6 +57,11 @@ pub struct Car {
     pub clock_offset_s: Option<f64>,
     /// SPaT messages it refused (signature, replay, stale or future stamp).
     pub spat_refused: u64,
+    /// Whether it holds to the operator's all-stop, as its status says
+    /// (its acknowledgement); `None` before its first status.
+    pub all_stop: Option<bool>,
+    /// Its GPS fix's HDOP and satellites in use, when it has a receiver.
+    pub gps: Option<(f64, i32)>,
 }
 
 /// A car's sample as the console keeps it.
@@ -150,12 +155,19 @@ pub fn draw_table(
     cars: &BTreeMap<String, Car>,
     selected: Option<&String>,
     real_lot: bool,
+    ordered: bool,
 ) {
     let wide = area.width >= 100;
-    // The real lot's cars say their clocks (what signed SPaT needs).
-    let clocks = real_lot && cars.values().any(|c| c.clock_offset_s.is_some());
+    let shown = Columns {
+        wide,
+        // The real lot's cars say their clocks (what signed SPaT needs).
+        clocks: real_lot && cars.values().any(|c| c.clock_offset_s.is_some()),
+        // While the operator's all-stop is ordered, or a car still holds.
+        hold: (ordered || cars.values().any(|c| c.all_stop == Some(true))).then_some(ordered),
+        gps: cars.values().any(|c| c.gps.is_some()),
+    };
     let rows = cars.iter().enumerate().map(|(i, (name, c))| {
-        let row = Row::new(cells(i, name, c, wide, clocks));
+        let row = Row::new(cells(i, name, c, shown));
         if selected == Some(name) {
             row.style(Style::new().add_modifier(Modifier::BOLD))
         } else {
@@ -172,9 +184,17 @@ pub fn draw_table(
     header.extend([
         "m/s", "target", "stop m", "advice", "∫|a|", "stops", "red", "SPaT",
     ]);
-    if clocks {
+    if shown.clocks {
         widths.push(Constraint::Length(6));
         header.push("clock");
+    }
+    if shown.gps {
+        widths.push(Constraint::Length(7));
+        header.push("GPS");
+    }
+    if shown.hold.is_some() {
+        widths.push(Constraint::Length(7));
+        header.push("hold");
     }
     let table = Table::new(rows, widths)
         .header(Row::new(header).style(Style::new().add_modifier(Modifier::BOLD)))
@@ -185,8 +205,18 @@ pub fn draw_table(
     frame.render_widget(table, area);
 }
 
+/// The table's columns that are there only sometimes.
+#[derive(Debug, Clone, Copy)]
+struct Columns {
+    wide: bool,
+    clocks: bool,
+    /// The all-stop column, with whether it is ordered.
+    hold: Option<bool>,
+    gps: bool,
+}
+
 /// One car's cells in the table.
-fn cells(i: usize, name: &str, c: &Car, wide: bool, clocks: bool) -> Vec<Span<'static>> {
+fn cells(i: usize, name: &str, c: &Car, shown: Columns) -> Vec<Span<'static>> {
     let alarm = |bad: bool| {
         if bad {
             Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
@@ -198,7 +228,7 @@ fn cells(i: usize, name: &str, c: &Car, wide: bool, clocks: bool) -> Vec<Span<'s
         name.to_owned(),
         Style::new().fg(CAR_COLOURS[i % CAR_COLOURS.len()]),
     )];
-    if wide {
+    if shown.wide {
         cells.push(Span::raw(c.driver.clone()));
     }
     cells.extend([
@@ -217,12 +247,34 @@ fn cells(i: usize, name: &str, c: &Car, wide: bool, clocks: bool) -> Vec<Span<'s
                 .map_or_else(|| "-".into(), |a| format!("{:.0}", a * 1000.0)),
         ),
     ]);
-    if clocks {
+    if shown.clocks {
         let off = c.clock_offset_s;
         cells.push(Span::styled(
             off.map_or_else(|| "-".into(), |o| format!("{o:+.1}")),
             alarm(off.is_some_and(crate::clocks::off)),
         ));
+    }
+    if shown.gps {
+        // HDOP/satellites: what the go/no-go reads (waypoints' NMEA gate).
+        let gate = waypoints::nmea::GateConfig::default();
+        cells.push(match c.gps {
+            Some((hdop, sats)) => Span::styled(
+                format!("{hdop:.1}/{sats}"),
+                alarm(
+                    hdop > gate.max_hdop || sats < i32::try_from(gate.min_satellites).unwrap_or(4),
+                ),
+            ),
+            None => Span::raw("-"),
+        });
+    }
+    if let Some(ordered) = shown.hold {
+        let (text, bad) = match (ordered, c.all_stop) {
+            (true, Some(true)) => ("held", false),
+            (true, _) => ("NO ACK", true),
+            (false, Some(true)) => ("HOLDS", true),
+            (false, _) => ("free", false),
+        };
+        cells.push(Span::styled(text, alarm(bad)));
     }
     cells
 }
@@ -344,7 +396,7 @@ mod tests {
             let [table, chart] =
                 ratatui::layout::Layout::vertical([Constraint::Length(5), Constraint::Min(8)])
                     .areas(f.area());
-            draw_table(f, table, &app.cars, picked, true);
+            draw_table(f, table, &app.cars, picked, true, app.all_stop);
             draw_chart(f, chart, &app.cars, picked, app.now_s);
         })
         .expect("draw");

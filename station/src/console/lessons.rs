@@ -163,7 +163,8 @@ impl LessonsView {
             (Some(n), _) => format!("running lesson {n} ..."),
             (None, Some(last)) => last.clone(),
             (None, None) => {
-                "↑/↓ pick, enter runs it (a sim lesson: its scenarios), L closes".to_owned()
+                "↑/↓ pick, enter runs it (a sim lesson: its scenarios), L closes, space ALL-STOP"
+                    .to_owned()
             }
         }));
         frame.render_widget(Clear, popup);

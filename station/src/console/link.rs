@@ -8,7 +8,9 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use anyhow::{anyhow, Result};
-use ros_glue::msg::intersection_msgs::{LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus};
+use ros_glue::msg::intersection_msgs::{
+    AllStop, LightLink, SetPlan, SetPlanReq, Spat, VehicleStatus,
+};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
 use ros_glue::msg_check::{Checked, CheckedService};
@@ -92,7 +94,11 @@ impl Topics {
 /// from the link).
 #[must_use]
 pub fn topics(cars: &[(String, String, String)]) -> Vec<String> {
-    let mut t = vec!["/spat".to_owned(), "/rsu/light_link".to_owned()];
+    let mut t = vec![
+        "/spat".to_owned(),
+        "/rsu/light_link".to_owned(),
+        rsu::all_stop::TOPIC.to_owned(),
+    ];
     for (name, _, _) in cars {
         t.extend(["gps", "odom", "status"].map(|leaf| format!("/{name}/{leaf}")));
     }
@@ -172,6 +178,9 @@ pub fn connect(
     let mut topics = Topics::default();
     spat(&mut topics, tx, tap);
     light_link(&mut topics, tx, tap);
+    // Bagged with the session (who ordered what, when); the console knows
+    // its own orders.
+    topics.add(rsu::all_stop::TOPIC, tap, |_: AllStop| {});
     // Position and heading (odometry), for the status that follows.
     let positions: Poses = Arc::default();
     let start = std::time::Instant::now();
@@ -227,6 +236,8 @@ pub fn connect(
                 heading_rad: position.map(|(_, h)| h),
                 clock_offset_s: clock_offset(&s.header),
                 spat_refused: s.spat_refused,
+                all_stop: Some(s.all_stop),
+                gps: (s.gps_hdop >= 0.0).then_some((s.gps_hdop, s.gps_satellites)),
                 ..Car::default()
             };
             let _ = t.send(Action::Status {
@@ -248,6 +259,102 @@ fn clock_offset(h: &ros_glue::msg::std_msgs::Header) -> Option<f64> {
         .ok()?
         .as_secs_f64();
     (stamp > 0.0).then_some(stamp - now)
+}
+
+/// The operator's all-stop as the console sends it: the order, set or
+/// not, every [`rsu::all_stop::PERIOD_S`] on [`rsu::all_stop::TOPIC`],
+/// straight to every car and the RSU, signed with the lot's key when the
+/// console can read it. Dropping it stops the sending (a car that holds
+/// keeps holding).
+pub struct AllStopSender {
+    set: Arc<std::sync::atomic::AtomicBool>,
+    running: Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl std::fmt::Debug for AllStopSender {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "AllStopSender(set: {})", self.is_set())
+    }
+}
+
+impl AllStopSender {
+    /// Start sending (the node has joined ROS), signed by `signer` if
+    /// given, as `operator`.
+    ///
+    /// # Errors
+    /// If the topic cannot be advertised.
+    pub fn start(signer: Option<rsu::auth::Signer>, operator: &str) -> Result<Self> {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let publisher = ros_glue::node::publish::<AllStop>(rsu::all_stop::TOPIC, 4)?;
+        let set = Arc::new(AtomicBool::new(false));
+        let running = Arc::new(AtomicBool::new(true));
+        let (s, r, operator) = (Arc::clone(&set), Arc::clone(&running), operator.to_owned());
+        let mut signer = signer;
+        std::thread::spawn(move || {
+            // Above any earlier console's: sequence numbers start at the
+            // wall clock in microseconds.
+            let mut seq = wall_ns() / 1000;
+            while r.load(Ordering::Relaxed) {
+                seq += 1;
+                let order = rsu::all_stop::Order {
+                    set: s.load(Ordering::Relaxed),
+                    seq: u64::try_from(seq).unwrap_or(0),
+                    stamp_ns: wall_ns(),
+                    operator: operator.clone(),
+                };
+                let _ = publisher.send(all_stop_message(&order, signer.as_mut()));
+                std::thread::sleep(Duration::from_secs_f64(rsu::all_stop::PERIOD_S));
+            }
+        });
+        Ok(Self { set, running })
+    }
+
+    /// Set or release the order (sent from the next period on, within
+    /// [`rsu::all_stop::PERIOD_S`]).
+    pub fn order(&self, set: bool) {
+        self.set.store(set, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    #[must_use]
+    pub fn is_set(&self) -> bool {
+        self.set.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl Drop for AllStopSender {
+    fn drop(&mut self) {
+        self.running
+            .store(false, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+/// The wall clock in ns since the epoch (what orders are stamped on).
+fn wall_ns() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| i64::try_from(d.as_nanos()).unwrap_or(i64::MAX))
+}
+
+/// An order as its ROS message, signed if `signer` is given.
+#[must_use]
+pub fn all_stop_message(
+    order: &rsu::all_stop::Order,
+    signer: Option<&mut rsu::auth::Signer>,
+) -> AllStop {
+    let (key_id, signature) = signer.map_or_else(
+        || (String::new(), Vec::new()),
+        |s| (s.key_id().to_owned(), s.sign(&order.bytes()).to_vec()),
+    );
+    let mut header = ros_glue::msg::std_msgs::Header::default();
+    header.stamp = rosrust::Time::from_nanos(order.stamp_ns);
+    AllStop {
+        header,
+        set: order.set,
+        operator: order.operator.clone(),
+        key_id,
+        auth_seq: order.seq,
+        signature,
+    }
 }
 
 /// Ask the RSU for a plan on a worker thread; the answer comes back as an

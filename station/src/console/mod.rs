@@ -47,8 +47,20 @@ pub enum Action {
     /// A key as the terminal reports it: [`App::update`] turns it into the
     /// action it means now (a typed lane name takes every character).
     Key(KeyCode),
+    /// End the console now (its loop's end; a key asks first, see
+    /// [`Action::AskQuit`]).
     Quit,
+    /// `q`: quit, but with real cars on the lot only once the operator
+    /// has confirmed and read what stops with the console.
+    AskQuit,
+    /// `Esc` on the main screen: close the help, clear the message. It
+    /// never ends the console (in the lot that would stop the light and
+    /// the cars mid-drive).
+    Dismiss,
     ToggleHelp,
+    /// Order every car to brake to rest and hold, and the light to
+    /// all-red (`space`, on every screen), or release the order (`G`).
+    AllStop(bool),
     /// Time passes (the chart's clock), s.
     Tick(f64),
     Status {
@@ -153,6 +165,9 @@ pub enum Request {
     LoadLessons,
     /// Run lesson N (`station lesson run N`).
     RunLesson(u8),
+    /// Set (`true`) or release the all-stop: the link signs and sends
+    /// the order to every car and the RSU until it changes.
+    AllStop(bool),
 }
 
 /// The console's whole state: its components, and what the screen as a
@@ -174,6 +189,11 @@ pub struct App {
     /// The last answer or refusal, shown under the light panel.
     pub message: Option<String>,
     pub show_help: bool,
+    /// `q` was pressed with real cars on the lot: what quitting stops,
+    /// shown until `y` confirms or another key keeps the console.
+    pub confirm_quit: Option<String>,
+    /// The all-stop is set: the console orders every car to hold.
+    pub all_stop: bool,
     pub quit: bool,
     pub now_s: f64,
     /// A simulated lot's speed factor (the header shows it).
@@ -198,6 +218,8 @@ impl App {
             v2x: V2xView::default(),
             message: None,
             show_help: false,
+            confirm_quit: None,
+            all_stop: false,
             quit: false,
             now_s: 0.0,
             speed_factor: None,
@@ -236,7 +258,27 @@ impl App {
         match action {
             Action::Key(code) => return self.key(code),
             Action::Quit => self.quit = true,
+            Action::AskQuit => match self.what_quitting_stops() {
+                Some(what) => self.confirm_quit = Some(what),
+                None => self.quit = true,
+            },
+            Action::Dismiss => {
+                self.show_help = false;
+                self.message = None;
+            }
             Action::ToggleHelp => self.show_help = !self.show_help,
+            Action::AllStop(set) => {
+                if set == self.all_stop {
+                    return None;
+                }
+                self.all_stop = set;
+                self.message = Some(if set {
+                    "ALL-STOP sent: every car brakes to rest and holds, the light goes all-red (G releases)".to_owned()
+                } else {
+                    "all-stop released: the cars drive on, the light resumes its plan".to_owned()
+                });
+                return Some(Request::AllStop(set));
+            }
             Action::Tick(t) => self.now_s = t,
             Action::Status { car, car_state } => {
                 self.record.heard(&car, &car_state.lane);
@@ -258,6 +300,22 @@ impl App {
     /// What a key means now: the component that has the keys says (a lane
     /// name being typed takes every character), else the screen's keys.
     fn key(&mut self, code: KeyCode) -> Option<Request> {
+        // The all-stop before anything else, whatever screen is open.
+        if code == KeyCode::Char(' ') {
+            self.confirm_quit = None;
+            return self.update(Action::AllStop(true));
+        }
+        if self.confirm_quit.take().is_some() {
+            if code == KeyCode::Char('y') {
+                self.quit = true;
+            } else {
+                self.message = Some("not quitting: everything runs on".to_owned());
+            }
+            return None;
+        }
+        if code == KeyCode::Char('G') && self.all_stop && self.record.prompt.is_none() {
+            return self.update(Action::AllStop(false));
+        }
         let keyed = if self.record.prompt.is_some() {
             match code {
                 KeyCode::Char(c) => Keyed::Act(RecordAction::PromptChar(c).into()),
@@ -289,9 +347,39 @@ impl App {
         };
         match keyed {
             Keyed::Act(action) => self.update(action),
-            Keyed::Quit => self.update(Action::Quit),
+            Keyed::Quit => self.update(Action::AskQuit),
             Keyed::Done | Keyed::Ignored => None,
         }
+    }
+
+    /// With real cars on the lot (cars heard, no simulator's clock), what
+    /// ending the console stops, for the operator to confirm; `None` when
+    /// it can simply end (a simulated lot, or no car heard).
+    #[must_use]
+    pub fn what_quitting_stops(&self) -> Option<String> {
+        if self.speed_factor.is_some() || self.cars.is_empty() {
+            return None;
+        }
+        let running: Vec<&str> = self
+            .processes
+            .list
+            .iter()
+            .filter(|p| !p.ended())
+            .map(|p| p.name.as_str())
+            .collect();
+        let stops = if running.is_empty() {
+            "only the console stops (it started no node)".to_owned()
+        } else {
+            format!(
+                "quitting stops {} (the nodes this console started: a car without its node has no driver)",
+                running.join(", ")
+            )
+        };
+        let cars: Vec<&str> = self.cars.keys().map(String::as_str).collect();
+        Some(format!(
+            "real cars on the lot ({}): {stops}. y quits, any other key keeps the console",
+            cars.join(", ")
+        ))
     }
 
     /// On the real lot, the cars whose clocks are near or past the window
@@ -339,7 +427,8 @@ impl App {
 #[must_use]
 pub fn key_action(code: KeyCode) -> Option<Action> {
     Some(match code {
-        KeyCode::Char('q') | KeyCode::Esc => Action::Quit,
+        KeyCode::Char('q') => Action::AskQuit,
+        KeyCode::Esc => Action::Dismiss,
         KeyCode::Char('?') => Action::ToggleHelp,
         KeyCode::Tab => LightAction::NextField.into(),
         KeyCode::Char('+' | '=') | KeyCode::Up | KeyCode::Right => LightAction::Increase.into(),

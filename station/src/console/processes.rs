@@ -243,7 +243,7 @@ impl Processes {
     /// cells that scroll with the picked one.
     pub fn draw(&self, frame: &mut Frame<'_>, area: Rect) {
         let title = if self.focus {
-            " processes (↑/↓ pick, enter opens the log, esc leaves) "
+            " processes (↑/↓ pick, enter opens the log, esc leaves, space ALL-STOP) "
         } else {
             " processes (p picks one, enter opens its log) "
         };
@@ -331,7 +331,7 @@ impl Processes {
             .find(|p| p.name == log.process)
             .map_or_else(String::new, |p| format!(", {}", p.state));
         let title = format!(
-            " log of {}{state}: lines {}-{} of {} (↑/↓ PgUp/PgDn scroll, esc closes) ",
+            " log of {}{state}: lines {}-{} of {} (↑/↓ PgUp/PgDn scroll, esc closes, space ALL-STOP) ",
             log.process,
             start + usize::from(end > start),
             end,

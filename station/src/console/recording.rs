@@ -265,7 +265,7 @@ impl Record {
         if let Some(p) = &self.prompt {
             return Some(Line::from(Span::styled(
                 format!(
-                    "lane name for {}: {}_ (enter records, esc cancels)",
+                    "lane name for {}: {}_ (enter records, esc cancels, space ALL-STOP)",
                     p.car, p.lane
                 ),
                 Style::new().fg(Color::Cyan),
@@ -347,7 +347,7 @@ mod tests {
         r.update(RecordAction::Toggle, &cars, &mut said);
         assert_eq!(
             line(&r, &cars),
-            "lane name for car2: southbound_ (enter records, esc cancels)"
+            "lane name for car2: southbound_ (enter records, esc cancels, space ALL-STOP)"
         );
         let sent = r.update(RecordAction::PromptConfirm, &cars, &mut said);
         assert_eq!(

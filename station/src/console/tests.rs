@@ -78,7 +78,8 @@ fn an_invalid_duration_is_refused_on_screen_and_nothing_is_sent() {
 
 #[test]
 fn keys_map_to_actions_and_mode_cycles() {
-    assert_eq!(key_action(KeyCode::Char('q')), Some(Action::Quit));
+    assert_eq!(key_action(KeyCode::Char('q')), Some(Action::AskQuit));
+    assert_eq!(key_action(KeyCode::Esc), Some(Action::Dismiss));
     assert_eq!(key_action(KeyCode::Char('?')), Some(Action::ToggleHelp));
     assert_eq!(key_action(KeyCode::Char('x')), None);
     let mut a = app();
@@ -89,6 +90,106 @@ fn keys_map_to_actions_and_mode_cycles() {
     a.update(Action::Light(LightAction::Decrease));
     a.update(Action::Light(LightAction::Decrease));
     assert_eq!(a.light.edit.mode, Mode::Manual);
+}
+
+#[test]
+fn escape_never_ends_the_console_on_any_screen() {
+    let mut a = with_telemetry();
+    let key = |a: &mut App, c: KeyCode| a.update(Action::Key(c));
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.quit);
+    // With the help open, Esc closes it.
+    key(&mut a, KeyCode::Char('?'));
+    assert!(a.show_help);
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.show_help && !a.quit);
+    // Each screen: Esc closes it, a second Esc does nothing more.
+    for open in ['L', 'v', 'p'] {
+        key(&mut a, KeyCode::Char(open));
+        key(&mut a, KeyCode::Esc);
+        key(&mut a, KeyCode::Esc);
+        assert!(!a.quit, "after {open}");
+    }
+    assert!(a.lessons.is_none() && !a.v2x.open && !a.processes.has_keys());
+}
+
+#[test]
+fn q_with_real_cars_asks_and_says_what_stops() {
+    let mut a = with_telemetry();
+    a.update(Action::Key(KeyCode::Char('q')));
+    assert!(!a.quit);
+    let asked = a.confirm_quit.clone().expect("asked");
+    assert!(asked.contains("car1, car2"), "{asked}");
+    assert!(asked.contains("stops sim, rsu"), "{asked}");
+    let shown = screen(&a, 80, 24);
+    assert!(shown.contains("quit the console?"), "{shown}");
+    // Any other key keeps the console (and is not taken as a command).
+    a.update(Action::Key(KeyCode::Char('t')));
+    assert!(!a.quit && a.confirm_quit.is_none());
+    assert_eq!(a.map.view, crate::console::MainView::Map);
+    // From the lessons screen too; `y` confirms.
+    a.update(Action::Key(KeyCode::Char('L')));
+    a.update(Action::Key(KeyCode::Char('q')));
+    assert!(a.confirm_quit.is_some() && !a.quit);
+    a.update(Action::Key(KeyCode::Char('y')));
+    assert!(a.quit);
+    // A simulated lot simply quits.
+    let mut sim = with_telemetry();
+    sim.speed_factor = Some(1.0);
+    sim.update(Action::Key(KeyCode::Char('q')));
+    assert!(sim.quit);
+}
+
+#[test]
+fn space_orders_the_all_stop_from_every_screen_and_g_releases_it() {
+    let mut a = with_telemetry();
+    let key = |a: &mut App, c: KeyCode| a.update(Action::Key(c));
+    assert_eq!(
+        key(&mut a, KeyCode::Char(' ')),
+        Some(Request::AllStop(true))
+    );
+    assert!(a.all_stop);
+    // Said on the key line, and the table asks each car for its word.
+    let shown = screen(&a, 120, 40);
+    assert!(shown.contains("ALL-STOP: every car holds"), "{shown}");
+    assert!(shown.contains("NO ACK"), "{shown}");
+    // Again: nothing new to send.
+    assert_eq!(key(&mut a, KeyCode::Char(' ')), None);
+    assert_eq!(
+        key(&mut a, KeyCode::Char('G')),
+        Some(Request::AllStop(false))
+    );
+    // From each screen, and while a lane name is typed (space is never
+    // a lane name's letter), and over the quit question.
+    for open in [
+        vec![KeyCode::Char('L')],
+        vec![KeyCode::Char('v')],
+        vec![KeyCode::Char('p'), KeyCode::Enter],
+        vec![KeyCode::Char('r')],
+        vec![KeyCode::Char('q')],
+    ] {
+        let mut b = with_telemetry();
+        for k in &open {
+            key(&mut b, *k);
+        }
+        assert_eq!(
+            key(&mut b, KeyCode::Char(' ')),
+            Some(Request::AllStop(true)),
+            "after {open:?}"
+        );
+        assert!(!b.quit && b.all_stop);
+    }
+    // A car that says it holds is acknowledged.
+    let route = a.lot.0.clone();
+    key(&mut a, KeyCode::Char(' '));
+    if let Action::Status { car, mut car_state } =
+        super::fixtures::status_on(&route, ("car1", "northbound"), 30.0, (0.0, 0.0), "stop")
+    {
+        car_state.all_stop = Some(true);
+        a.update(Action::Status { car, car_state });
+    }
+    let shown = screen(&a, 120, 40);
+    assert!(shown.contains("held"), "{shown}");
 }
 
 #[test]

@@ -103,14 +103,14 @@ impl V2xView {
         frame.render_widget(Clear, area);
         let head = match self.group {
             Some(g) => format!(
-                " V2X broadcast on {g}: {} heard, {} refused{} (v closes) ",
+                " V2X broadcast on {g}: {} heard, {} refused{} (v closes, space ALL-STOP) ",
                 self.heard,
                 self.refused,
                 self.last_refusal
                     .as_deref()
                     .map_or(String::new(), |w| format!(", last: {w}"))
             ),
-            None => " V2X: this scenario has no broadcast (light: { v2x: \"GROUP:PORT\" } in its launch file; v closes) ".to_owned(),
+            None => " V2X: this scenario has no broadcast (light: { v2x: \"GROUP:PORT\" } in its launch file; v closes, space ALL-STOP) ".to_owned(),
         };
         let outer = Block::bordered()
             .title(head)

@@ -12,7 +12,8 @@ use super::map::{MainView, Map};
 use super::{cars, App};
 
 /// The key bindings (shown in the footer and the help).
-pub const KEYS: [(&str, &str); 12] = [
+pub const KEYS: [(&str, &str); 13] = [
+    ("space", "ALL-STOP (G releases)"),
     ("q", "quit"),
     ("?", "help"),
     ("t", "map/time-space"),
@@ -77,7 +78,7 @@ impl App {
         }
         let selected = self.selected_car();
         let real_lot = self.speed_factor.is_none();
-        cars::draw_table(frame, cars, &self.cars, selected, real_lot);
+        cars::draw_table(frame, cars, &self.cars, selected, real_lot, self.all_stop);
         cars::draw_chart(frame, chart, &self.cars, selected, self.now_s);
         self.processes.draw(frame, procs);
         let keys: Vec<String> = KEYS.iter().map(|(k, what)| format!("{k} {what}")).collect();
@@ -93,6 +94,23 @@ impl App {
         }
         self.v2x.draw(frame, area, self.now_s);
         self.processes.draw_log(frame, area);
+        if let Some(what) = &self.confirm_quit {
+            draw_confirm(frame, area, what);
+        }
+        // Over every screen's last line while it holds.
+        if self.all_stop && area.height > 0 {
+            let last = Rect::new(area.x, area.y + area.height - 1, area.width, 1);
+            frame.render_widget(
+                Paragraph::new(" ALL-STOP: every car holds, the light is all-red · G releases")
+                    .style(
+                        Style::new()
+                            .fg(Color::White)
+                            .bg(Color::Red)
+                            .add_modifier(Modifier::BOLD),
+                    ),
+                last,
+            );
+        }
     }
 
     /// The header: the scenario, the console's clock, a simulated lot's
@@ -151,6 +169,26 @@ impl App {
             area,
         );
     }
+}
+
+/// The question `q` asks with real cars on the lot, over everything.
+fn draw_confirm(frame: &mut Frame<'_>, area: Rect, what: &str) {
+    let w = area.width.min(64);
+    let h = 7.min(area.height);
+    let popup = Rect::new(
+        area.x + (area.width - w) / 2,
+        area.y + (area.height - h) / 2,
+        w,
+        h,
+    );
+    frame.render_widget(Clear, popup);
+    frame.render_widget(
+        Paragraph::new(what.to_owned())
+            .wrap(ratatui::widgets::Wrap { trim: true })
+            .style(Style::new().fg(Color::Yellow))
+            .block(Block::bordered().title(" quit the console? ")),
+        popup,
+    );
 }
 
 fn draw_help(frame: &mut Frame<'_>, area: Rect) {

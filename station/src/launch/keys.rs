@@ -28,7 +28,7 @@ fn check_keys(secret: &Path, public: &Path, source: &str) -> Result<(PathBuf, Pa
 }
 
 /// A SPaT key pair's files: the secret and the public key.
-pub(super) type KeyPair = (PathBuf, PathBuf);
+pub type KeyPair = (PathBuf, PathBuf);
 
 /// A launch's SPaT keys: the pair it names (checked), or for the real lot
 /// the folder a pair is to be made in; neither in a simulated lot without
@@ -112,6 +112,13 @@ impl Launch {
     /// was not made yet names where it will be: its nodes refuse to start
     /// without it, never run unsigned.
     pub(super) fn signing_keys(&self) -> Option<KeyPair> {
+        self.spat_keys()
+    }
+
+    /// The lot key pair's files (secret, public), if the lot signs: the
+    /// console signs the operator's all-stop with the secret.
+    #[must_use]
+    pub fn spat_keys(&self) -> Option<KeyPair> {
         self.keys
             .clone()
             .or_else(|| self.keys_to_make.as_deref().map(key_files))

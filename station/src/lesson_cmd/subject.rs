@@ -180,6 +180,12 @@ impl Subject {
                 w.flush()
             });
             let answers = self.receive(first, n, deadline);
+            // A subject that failed is killed before the writer is waited
+            // for: one that loops reads no more, and the writer would wait
+            // on the full pipe for as long as it loops.
+            if answers.is_err() {
+                self.kill();
+            }
             // A subject that stopped reading is reported by its answers.
             let _ = writer.join();
             answers
@@ -187,14 +193,22 @@ impl Subject {
         self.stdin = stdin;
         if let Err(f) = &result {
             self.fault = Some(f.clone());
-            // Nothing more from it: a late one may still be writing.
+            // Nothing more from it.
             drop(self.stdin.take());
-            let _ = nix::sys::signal::killpg(
-                nix::unistd::Pid::from_raw(i32::try_from(self.child.0.id()).unwrap_or(0)),
-                nix::sys::signal::Signal::SIGKILL,
-            );
         }
         result
+    }
+
+    /// Kill it and its process group (a sandbox's shell leads one).
+    fn kill(&self) {
+        if let Ok(pid) = i32::try_from(self.child.0.id()) {
+            if pid > 1 {
+                let _ = nix::sys::signal::killpg(
+                    nix::unistd::Pid::from_raw(pid),
+                    nix::sys::signal::Signal::SIGKILL,
+                );
+            }
+        }
     }
 
     fn receive(&mut self, first: u64, n: usize, deadline: Duration) -> Result<Vec<Answer>, Fault> {

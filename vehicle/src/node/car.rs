@@ -42,7 +42,8 @@ pub struct Args {
     /// The RSU's public key (`spat.pub` from `rsu keygen`): accept only SPaT
     /// signed with it, newer than the last and stamped within a window of
     /// this node's clock. Without it every SPaT is taken at its word and
-    /// the status says "unauthenticated".
+    /// the status says "unauthenticated". The operator's all-stop is
+    /// checked with the same key (under its own domain tag).
     #[arg(long, value_name = "FILE")]
     pub spat_pubkey: Option<std::path::PathBuf>,
     /// Where the SPaT comes from: `ros` (the `/spat` topic) or
@@ -311,8 +312,66 @@ fn status_of(c: &crate::onboard::Control) -> intersection_msgs::VehicleStatus {
         advisory: c.command.advisory.to_string(),
         spat_age_s: c.spat_age_s.unwrap_or(-1.0),
         light_mode: c.light_mode.to_string(),
+        gps_hdop: -1.0,
         ..Default::default()
     }
+}
+
+/// The wall clock, s since the epoch: what the operator's all-stop is
+/// stamped on (the lot's machines keep it with chrony), whatever clock the
+/// simulation runs on.
+#[must_use]
+pub fn wall_now_s() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// The operator's all-stop ([`rsu::all_stop::TOPIC`]) into `hold`, checked
+/// with the lot's key as SPaT is (`--spat-pubkey`), and into the onboard
+/// logic: a car that holds brakes to rest and stays there until a release
+/// verifies, whether or not it still hears the operator.
+fn listen_to_all_stop(
+    a: &Args,
+    hold: &Arc<Mutex<rsu::all_stop::Hold>>,
+    onboard: &Arc<Mutex<Onboard>>,
+) -> Result<rosrust::Subscriber> {
+    let (h, ob, name) = (Arc::clone(hold), Arc::clone(onboard), a.name.clone());
+    subscribe(
+        rsu::all_stop::TOPIC,
+        4,
+        move |m: intersection_msgs::AllStop| {
+            let order = rsu::all_stop::Order {
+                set: m.set,
+                seq: m.auth_seq,
+                stamp_ns: m.header.stamp.nanos(),
+                operator: m.operator.clone(),
+            };
+            let Ok(mut h) = h.lock() else { return };
+            let was = h.holding();
+            match h.hear(&order, &m.key_id, &m.signature, wall_now_s()) {
+                Ok(()) if h.holding() != was => {
+                    if h.holding() {
+                        tracing::warn!(car = %name, operator = %m.operator, seq = m.auth_seq, "ALL-STOP: braking to rest, holding until released");
+                    } else {
+                        tracing::info!(car = %name, operator = %m.operator, seq = m.auth_seq, "all-stop released: driving on");
+                    }
+                }
+                Ok(()) => {}
+                Err(why) => {
+                    // Five a second from a console that cannot sign: said at
+                    // the first and then now and then.
+                    let n = h.counts().refused_total();
+                    if n == 1 || n % 50 == 0 {
+                        tracing::warn!(car = %name, %why, refused = n, "all-stop order refused");
+                    }
+                }
+            }
+            if let Ok(mut o) = ob.lock() {
+                o.all_stop = h.holding();
+            }
+        },
+    )
 }
 
 /// `/<name>/odom` into the onboard logic, localised on lane `lane_index`.
@@ -415,6 +474,13 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         course.speed_limit_mps,
     )));
     let _odom = listen_to_odometry(&a.name, &onboard, &route, lane_index)?;
+    let hold = Arc::new(Mutex::new(rsu::all_stop::Hold::new(match &a.spat_pubkey {
+        Some(p) => {
+            Some(rsu::auth::keyfile::load_public(p).map_err(|e| anyhow!("--spat-pubkey: {e}"))?)
+        }
+        None => None,
+    })));
+    let _all_stop = listen_to_all_stop(a, &hold, &onboard)?;
     let mut spat = Hearing::start(a, &gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
@@ -440,6 +506,10 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
                 .lock()
                 .map_err(|_| anyhow!("the SPaT gate's lock is poisoned"))?
                 .status();
+            let (all_stop, all_stop_seq) = hold
+                .lock()
+                .map(|h| (h.holding(), h.acknowledged().unwrap_or(0)))
+                .map_err(|_| anyhow!("the all-stop lock is poisoned"))?;
             let status = intersection_msgs::VehicleStatus {
                 header: crate::ros::header(now),
                 vehicle: a.name.clone(),
@@ -447,6 +517,8 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
                 driver: name.clone(),
                 spat_auth,
                 spat_refused,
+                all_stop,
+                all_stop_seq,
                 ..status_of(&c)
             };
             if cmd_pub

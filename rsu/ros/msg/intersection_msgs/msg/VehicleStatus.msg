@@ -18,3 +18,11 @@ string light_mode
 # counts, e.g. "verified 120, refused 5 (forged 2, replayed 3)".
 string spat_auth
 uint64 spat_refused
+# The operator's all-stop as the car takes it: whether it holds, and the
+# sequence number of the last order it accepted (0: none yet).
+bool all_stop
+uint64 all_stop_seq
+# The car's GPS fix, when it has a receiver: horizontal dilution of
+# precision (-1 without a fix or a receiver) and satellites in use.
+float64 gps_hdop
+int32 gps_satellites
