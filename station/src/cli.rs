@@ -125,6 +125,29 @@ pub enum Command {
     /// field.
     #[command(subcommand)]
     V2x(V2xCmd),
+    /// The operator's all-stop from any terminal: every car brakes to rest
+    /// and holds, and the light shows all-red, until `release` (the
+    /// console's `space` and `G`). Signed with the lot's key, sent straight
+    /// to the cars (it works with the RSU down).
+    #[command(
+        after_help = "Examples:\n  station all-stop set --key lot-keys/spat.key --car car1 --car car2\n  station all-stop release --key lot-keys/spat.key --car car1 --car car2"
+    )]
+    AllStop {
+        /// `set` (hold) or `release`.
+        #[arg(value_parser = ["set", "release"])]
+        order: String,
+        /// The lot's secret key (the launch's keys folder, `spat.key`);
+        /// without it the order is unsigned and a car with the key refuses
+        /// it.
+        #[arg(long, value_name = "FILE")]
+        key: Option<PathBuf>,
+        /// How long to send it, s (the cars hold to the last order taken).
+        #[arg(long, default_value_t = 2.0)]
+        for_s: f64,
+        /// A car whose acknowledgement to wait for and report (repeat).
+        #[arg(long = "car", value_name = "NAME")]
+        cars: Vec<String>,
+    },
     /// The lessons: exercises on the project's own code, run, scored and
     /// tracked offline (rustlings-style).
     Lesson {

@@ -14,6 +14,7 @@
 //! - [`experiment_cmd`], [`plot`]: the paper's experiment, its tables and
 //!   plots; [`analyze_cmd`]: the paper's real drives.
 
+pub mod all_stop_cmd;
 pub mod analyze_cmd;
 pub mod bag;
 pub mod cli;

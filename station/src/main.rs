@@ -82,6 +82,12 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
             for_s,
         ),
         Command::V2x(cmd) => station::v2x_cmd::from_cli(cmd),
+        Command::AllStop {
+            order,
+            key,
+            for_s,
+            cars,
+        } => station::all_stop_cmd::run(order == "set", key.as_deref(), for_s, &cars),
         Command::Faults { sweep, tool } => station::faults_cmd::from_cli(&sweep, tool),
         Command::Analyze { files, plots } => {
             station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {

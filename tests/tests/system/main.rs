@@ -1,5 +1,6 @@
 //! System tests, one module per topic.
 
+mod all_stop;
 mod book;
 mod modules;
 mod paper_courses;
