@@ -329,6 +329,11 @@ pub struct SessionArgs {
     /// Record no rosbag of the session.
     #[arg(long)]
     pub no_bag: bool,
+    /// Before starting a node over ssh, copy the files it reads (the
+    /// course, the lot's key) to the same paths on its machine where they
+    /// are missing (they are always checked, with the remote version).
+    #[arg(long)]
+    pub copy_to_remotes: bool,
 }
 
 impl SessionArgs {

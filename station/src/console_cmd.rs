@@ -108,6 +108,7 @@ pub fn console(
     spacing_m: f64,
     gps_serial: Option<&str>,
     bag_to: &BagTo,
+    copy_to_remotes: bool,
 ) -> Result<()> {
     let (launch, keys_made) = check_the_start(scenario, spacing_m)?;
     // Opened before any process starts: a wrong port stops nothing midway.
@@ -126,7 +127,10 @@ pub fn console(
         summary: None,
         ..session_dir.files()
     };
-    let (stop_tx, supervisor) = supervise(&rt, launch.processes(programs, &files), tx.clone());
+    // Every machine a node starts on over ssh, made ready first.
+    let specs = launch.processes(programs, &files);
+    crate::launch::ready::ready(&specs, copy_to_remotes)?;
+    let (stop_tx, supervisor) = supervise(&rt, specs, tx.clone());
 
     // Join ROS once the master is up.
     let cars = cars_of(&launch);

@@ -47,6 +47,7 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
                 options.spacing_m,
                 options.gps_serial.as_deref(),
                 &bag,
+                options.session.copy_to_remotes,
             )
             .map(|()| true)
         }
@@ -57,7 +58,8 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
         } => {
             let bag = session.bag();
             let programs = station::launch::Programs::new(session.bin_dir);
-            station::run_cmd::run(&scenario, &programs, duration_s, true, &bag).map(|s| {
+            let copy = session.copy_to_remotes;
+            station::run_cmd::run(&scenario, &programs, duration_s, true, &bag, copy).map(|s| {
                 station::emit(&s);
                 true
             })

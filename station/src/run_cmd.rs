@@ -27,6 +27,7 @@ pub fn run(
     duration_s: Option<f64>,
     progress: bool,
     bag_to: &BagTo,
+    copy_to_remotes: bool,
 ) -> Result<String> {
     if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
         return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
@@ -36,12 +37,14 @@ pub fn run(
     if let Some(said) = launch.ensure_keys()? {
         eprintln!("{said}");
     }
+    // The summary and the RSU's state file, removed when the session ends.
+    let dir = SessionDir::new()?;
+    // Every machine a node starts on over ssh, made ready first.
+    crate::launch::ready::ready(&launch.processes(programs, &dir.files()), copy_to_remotes)?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    // The summary and the RSU's state file, removed when the session ends.
-    let dir = SessionDir::new()?;
     let bag = bag_to.resolve(&launch.file.name);
     rt.block_on(session(
         &launch,

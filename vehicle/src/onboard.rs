@@ -412,6 +412,30 @@ impl Onboard {
     }
 }
 
+/// Stamps this far from the node's clock are on another clock, s: more
+/// than any link's latency or any simulator's hold.
+pub const CLOCKS_APART_S: f64 = 30.0;
+
+/// What to say when odometry stamped `stamp_s` arrives at `now_s` on a
+/// node that follows `/clock` (`sim_time`) or not: `None` when the two
+/// clocks agree (or the message has no stamp). A simulator stamps on its
+/// simulated clock, near 0; a car's own stack on the wall clock.
+#[must_use]
+pub fn clocks_disagree(stamp_s: f64, now_s: f64, sim_time: bool) -> Option<String> {
+    let apart = now_s - stamp_s;
+    if stamp_s <= 0.0 || !apart.is_finite() || apart.abs() <= CLOCKS_APART_S {
+        return None;
+    }
+    let wall = 1.0e9;
+    Some(if !sim_time && stamp_s < wall && now_s >= wall {
+        format!("odometry is stamped {stamp_s:.1} s, this node's clock reads {now_s:.1} s: the odometry runs on a simulator's /clock this node does not follow; start it with --sim-time")
+    } else if sim_time && stamp_s >= wall && now_s < wall {
+        format!("odometry is stamped on the wall clock ({stamp_s:.1} s) and this node follows /clock ({now_s:.1} s): leave out --sim-time on a real car")
+    } else {
+        format!("odometry is stamped {:.1} s {} this node's clock: the car's computer and this one keep different times; sync them (chrony: the lot chapter)", apart.abs(), if apart > 0.0 { "behind" } else { "ahead of" })
+    })
+}
+
 /// Where a car at (`x`, `y`) heading (`cos`, `sin`) is, as a pose.
 #[must_use]
 pub fn pose(x: f64, y: f64, cos: f64, sin: f64) -> Pose {
@@ -477,6 +501,24 @@ mod tests {
         odometry(&route, &mut ob, stop_m - 29.0, 10.4);
         let again = ob.control(lane, 10.4, 0.05).expect("localised");
         assert_ne!(again.command.advisory, Advisory::Stop);
+    }
+
+    #[test]
+    fn clocks_that_disagree_are_named_with_what_to_add() {
+        // A simulator's stamps on a wall-clock node: add --sim-time.
+        let sim = clocks_disagree(12.0, 1.798e9, false).expect("named");
+        assert!(sim.contains("--sim-time"), "{sim}");
+        // A real car's stamps on a node that follows /clock.
+        let real = clocks_disagree(1.798e9, 40.0, true).expect("named");
+        assert!(real.contains("leave out --sim-time"), "{real}");
+        // Two machines a minute apart: chrony.
+        let drift = clocks_disagree(1.798e9, 1.798e9 + 60.0, false).expect("named");
+        assert!(drift.contains("chrony") && drift.contains("60.0 s behind"), "{drift}");
+        // Agreeing clocks, a late message, no stamp: nothing to say.
+        assert_eq!(clocks_disagree(1.798e9, 1.798e9 + 0.2, false), None);
+        assert_eq!(clocks_disagree(50.0, 52.0, true), None);
+        assert_eq!(clocks_disagree(0.0, 1.798e9, false), None);
+        assert_eq!(clocks_disagree(f64::NAN, 1.0, false), None);
     }
 
     #[test]

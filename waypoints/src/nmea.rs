@@ -277,6 +277,17 @@ pub struct Gate {
     last_fix_s: Option<f64>,
     /// The latest RMC speed, m/s.
     pub speed_mps: Option<f64>,
+    /// The latest GGA's quality, fix or not: what a car's status reports.
+    pub quality: Option<FixQuality>,
+}
+
+/// What the latest GGA said of the fix's quality.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixQuality {
+    /// The receiver has a fix (GGA quality above 0, with a position).
+    pub fix: bool,
+    pub hdop: Option<f64>,
+    pub satellites: Option<u32>,
 }
 
 impl Gate {
@@ -314,6 +325,11 @@ impl Gate {
             Err(e) => Verdict::Bad(e),
             Ok(Sentence::Gga(g)) => {
                 self.seen_gga = true;
+                self.quality = Some(FixQuality {
+                    fix: g.quality > 0 && g.position.is_some(),
+                    hdop: g.hdop,
+                    satellites: g.satellites,
+                });
                 let (Some(p), Some(tod)) = (g.position.filter(|_| g.quality > 0), g.time_s) else {
                     return Verdict::NoFix;
                 };

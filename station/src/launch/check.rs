@@ -59,11 +59,22 @@ fn check_vehicles(file: &LaunchFile, course: &waypoints::Course, source: &str) -
             bail!("{at}: host: and start: false disagree (who starts the car's node?)");
         }
         if let Some(h) = &v.host {
-            // ssh would read a leading '-' as an option.
-            if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
-                bail!("{at}.host: {h:?} is not an ssh destination (user@host)");
-            }
+            ssh_destination(&format!("{at}.host"), h)?;
         }
+        if let Some(g) = &v.gps {
+            rsu::light_link::serial_spec(g, 9600, &format!("{at}.gps"))?;
+        }
+    }
+    if let Some(h) = &file.light.host {
+        ssh_destination(&format!("{source}: light.host"), h)?;
+    }
+    Ok(())
+}
+
+/// `h` as ssh takes a destination (a leading '-' would be an option).
+fn ssh_destination(at: &str, h: &str) -> Result<()> {
+    if h.is_empty() || h.starts_with('-') || h.chars().any(char::is_whitespace) {
+        bail!("{at}: {h:?} is not an ssh destination (user@host)");
     }
     Ok(())
 }

@@ -36,6 +36,10 @@ pub struct Light {
     /// multicast to `"GROUP:PORT"` (`rsu --v2x`).
     #[serde(default)]
     pub v2x: Option<String>,
+    /// Run the rsu on another machine over ssh (`user@host`: the Pi at the
+    /// intersection, with the board on its port), as the cars' `host:`.
+    #[serde(default)]
+    pub host: Option<String>,
 }
 
 impl Light {
@@ -160,6 +164,11 @@ pub struct VehicleEntry {
     /// (the light's broadcast, `light.v2x`) or `v2x:GROUP:PORT`.
     #[serde(default)]
     pub spat_source: Option<String>,
+    /// The car's GPS receiver on its own computer, `DEV[:BAUD]`
+    /// (`vehicle --gps-serial`): its fixes on `/<car>/gps`, its HDOP and
+    /// satellites in the car's status.
+    #[serde(default)]
+    pub gps: Option<String>,
 }
 
 impl VehicleEntry {

@@ -20,6 +20,7 @@
 mod check;
 pub mod file;
 mod keys;
+pub mod ready;
 mod processes;
 
 use std::path::{Path, PathBuf};

@@ -120,6 +120,9 @@ impl Launch {
         if let Ok(Some(source)) = v.spat_source(&self.file.light) {
             args.extend(["--spat-source".into(), source]);
         }
+        if let Some(gps) = &v.gps {
+            args.extend(["--gps-serial".into(), gps.clone()]);
+        }
         args
     }
 
@@ -154,8 +157,17 @@ impl Launch {
             out.push(s);
         }
         let keys = self.signing_keys();
-        let rsu = self.rsu_args(files, keys.as_ref());
-        out.push(spec("rsu", Node::Rsu, rsu));
+        let remote_rsu = f.light.host.as_ref().map(|_| SessionFiles {
+            // The laptop's session folder is not on the Pi: its own.
+            rsu_state: Some(PathBuf::from(format!("/tmp/{}-rsu-state.yaml", f.name))),
+            ..files.clone()
+        });
+        let rsu = self.rsu_args(remote_rsu.as_ref().unwrap_or(files), keys.as_ref());
+        let mut r = spec("rsu", Node::Rsu, rsu.clone());
+        if let Some(host) = &f.light.host {
+            self.remote(&mut r, host, Node::Rsu, rsu);
+        }
+        out.push(r);
         for v in f.vehicles.iter().filter(|v| v.start) {
             let args = self.vehicle_args(v, keys.as_ref());
             let mut s = spec(&v.name, Node::Vehicle, args.clone());
@@ -170,24 +182,30 @@ impl Launch {
                 ]);
             }
             if let Some(host) = &v.host {
-                s.remote = Some(crate::supervisor::Remote {
-                    destination: host.clone(),
-                    options: f.ssh_options.clone(),
-                });
-                // Without `remote_bin_dir`, the same program as here.
-                if let Some(dir) = &f.remote_bin_dir {
-                    s.program = dir.join(Node::Vehicle.binary());
-                    s.args = args;
-                }
-                // The car's node must find the master this session uses;
-                // its own ROS_IP is set on its machine.
-                s.env = std::env::var("ROS_MASTER_URI")
-                    .map(|v| vec![("ROS_MASTER_URI".to_owned(), v)])
-                    .unwrap_or_default();
+                self.remote(&mut s, host, Node::Vehicle, args);
             }
             out.push(s);
         }
         out
+    }
+
+    /// `s` run on `host` over ssh: with `remote_bin_dir`, that folder's
+    /// `node` binary with `args`; else the same program as here. Its node
+    /// must find the master this session uses; its own ROS_IP is set on
+    /// its machine.
+    fn remote(&self, s: &mut Spec, host: &str, node: Node, args: Vec<String>) {
+        let f = &self.file;
+        s.remote = Some(crate::supervisor::Remote {
+            destination: host.to_owned(),
+            options: f.ssh_options.clone(),
+        });
+        if let Some(dir) = &f.remote_bin_dir {
+            s.program = dir.join(node.binary());
+            s.args = args;
+        }
+        s.env = std::env::var("ROS_MASTER_URI")
+            .map(|v| vec![("ROS_MASTER_URI".to_owned(), v)])
+            .unwrap_or_default();
     }
 }
 

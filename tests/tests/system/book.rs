@@ -338,3 +338,39 @@ fn every_sentence_is_under_forty_words() {
         long.join("\n")
     );
 }
+
+/// Every lesson's chapter ends with its instructor's notes, folded: what to
+/// show, the typical mistakes (every one the lesson checker proves the
+/// verdict catches, none forgotten), the question to ask, the time.
+#[test]
+fn every_lesson_chapter_has_instructor_notes_with_its_typical_mistakes() {
+    use station::lesson_cmd::mistakes::MISTAKES;
+    for l in &lessons::catalogue::LESSONS {
+        let file = src().join(l.chapter);
+        let md = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let notes = md
+            .split_once("<summary>Instructor's notes</summary>")
+            .map(|(_, n)| n)
+            .unwrap_or_else(|| panic!("{}: no instructor's notes", file.display()));
+        let notes = &notes[..notes.find("</details>").expect("a closed block")];
+        // Folded words: the mistakes wrap across lines.
+        let flat = notes.split_whitespace().collect::<Vec<_>>().join(" ");
+        for part in ["**Show**", "**Typical mistakes**", "**Ask**", "**Time**"] {
+            assert!(flat.contains(part), "{}: no {part}", file.display());
+        }
+        assert!(
+            flat.contains(&format!("**Time**: {} minutes", l.minutes)),
+            "{}: the notes' time is not the lesson's {} minutes",
+            file.display(),
+            l.minutes
+        );
+        for m in MISTAKES.iter().filter(|m| m.lesson == l.number) {
+            assert!(
+                flat.contains(m.what),
+                "{}: the typical mistake {:?} is not in the notes",
+                file.display(),
+                m.what
+            );
+        }
+    }
+}

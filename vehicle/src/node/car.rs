@@ -55,6 +55,11 @@ pub struct Args {
     /// `ROS_IP` if it is an address, else the kernel's choice).
     #[arg(long, value_name = "ADDR")]
     pub v2x_interface: Option<std::net::Ipv4Addr>,
+    /// The car's GPS receiver, `DEV[:BAUD]` (9600 unless given): its fixes
+    /// are published on /<name>/gps, and its HDOP and satellites in the
+    /// status.
+    #[arg(long, value_name = "DEV[:BAUD]")]
+    pub gps_serial: Option<String>,
 }
 
 /// Where a car hears the light.
@@ -376,18 +381,28 @@ fn listen_to_all_stop(
 
 /// `/<name>/odom` into the onboard logic, localised on lane `lane_index`.
 fn listen_to_odometry(
-    name: &str,
+    a: &Args,
     onboard: &Arc<Mutex<Onboard>>,
     route: &Arc<waypoints::Route>,
     lane_index: usize,
 ) -> Result<rosrust::Subscriber> {
     let ob = Arc::clone(onboard);
     let rt = Arc::clone(route);
+    let (name, sim_time) = (a.name.clone(), a.sim_time);
+    // Said when the clocks first disagree, and again when they agree.
+    let apart = std::sync::atomic::AtomicBool::new(false);
     subscribe(&format!("/{name}/odom"), 2, move |o: nav_msgs::Odometry| {
         let (pose, speed) = crate::ros::from_odometry(&o);
         // Aged from its arrival on this node's clock: a stamp may be on
         // another clock (the simulator's at 1x, an unstamped driver's 0).
         let at_s = rosrust::now().seconds();
+        let said = crate::onboard::clocks_disagree(o.header.stamp.seconds(), at_s, sim_time);
+        if said.is_some() != apart.swap(said.is_some(), std::sync::atomic::Ordering::Relaxed) {
+            match said {
+                Some(why) => tracing::warn!(car = %name, "clocks disagree: {why}"),
+                None => tracing::info!(car = %name, "clocks agree again"),
+            }
+        }
         if let Ok(mut ob) = ob.lock() {
             ob.on_odometry(&rt.lanes()[lane_index], pose, speed, at_s);
         }
@@ -463,6 +478,9 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
             a.rate_hz
         ));
     }
+    if let Some(spec) = &a.gps_serial {
+        super::gps::check(spec)?;
+    }
     let gate = Arc::new(Mutex::new(Gate::new(a)?));
     let (course, route, lane_index) = course_and_lane(a)?;
     let route = Arc::new(route);
@@ -473,7 +491,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         crate::params::Limits::default(),
         course.speed_limit_mps,
     )));
-    let _odom = listen_to_odometry(&a.name, &onboard, &route, lane_index)?;
+    let _odom = listen_to_odometry(a, &onboard, &route, lane_index)?;
     let hold = Arc::new(Mutex::new(rsu::all_stop::Hold::new(match &a.spat_pubkey {
         Some(p) => {
             Some(rsu::auth::keyfile::load_public(p).map_err(|e| anyhow!("--spat-pubkey: {e}"))?)
@@ -481,6 +499,11 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         None => None,
     })));
     let _all_stop = listen_to_all_stop(a, &hold, &onboard)?;
+    let gps = a
+        .gps_serial
+        .as_deref()
+        .map(|spec| super::gps::start(spec, &a.name))
+        .transpose()?;
     let mut spat = Hearing::start(a, &gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
@@ -510,8 +533,13 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
                 .lock()
                 .map(|h| (h.holding(), h.acknowledged().unwrap_or(0)))
                 .map_err(|_| anyhow!("the all-stop lock is poisoned"))?;
+            let (gps_hdop, gps_satellites) = super::gps::status_fields(
+                gps.as_ref().and_then(|q| q.lock().ok().and_then(|q| *q)),
+            );
             let status = intersection_msgs::VehicleStatus {
                 header: crate::ros::header(now),
+                gps_hdop,
+                gps_satellites,
                 vehicle: a.name.clone(),
                 lane: a.lane.clone(),
                 driver: name.clone(),

@@ -5,4 +5,5 @@
 //! - [`sim`]: the simulator (the `sim` binary), around [`crate::plant`].
 
 pub mod car;
+pub mod gps;
 pub mod sim;

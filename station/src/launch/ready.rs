@@ -1,0 +1,195 @@
+//! A remote machine made ready before the launch starts a node there:
+//! the files the node will read (the course, the lot's key) at the paths
+//! it is given, and a build of the same version as this station. Checked
+//! over ssh for every remote process; with `copy`, a missing file is
+//! copied there first (scp). A machine that is not ready refuses the start,
+//! naming the host and what differs.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{bail, Context, Result};
+
+use crate::supervisor::{shell_quote, Remote, Spec};
+
+/// The files a node reads at start, from its arguments: the course (a
+/// file, not `builtin:`), the RSU's secret key, a car's public key.
+#[must_use]
+pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
+    spec.args
+        .windows(2)
+        .filter(|w| {
+            matches!(w[0].as_str(), "--course" | "--spat-key" | "--spat-pubkey")
+                && !w[1].starts_with("builtin:")
+        })
+        .map(|w| PathBuf::from(&w[1]))
+        .collect()
+}
+
+/// The shell line that says, on the remote machine, which of `files` it
+/// cannot read (`missing PATH`) and the program's version
+/// (`version: ...`).
+#[must_use]
+pub fn probe(program: &Path, files: &[PathBuf]) -> String {
+    let mut cmd = String::new();
+    for f in files {
+        let q = shell_quote(&f.to_string_lossy());
+        cmd.push_str(&format!("test -r {q} || echo missing {q}; "));
+    }
+    let p = shell_quote(&program.to_string_lossy());
+    cmd.push_str(&format!(
+        "echo \"version: $({p} --version 2>&1 | head -n 1)\""
+    ));
+    cmd
+}
+
+/// What the remote machine lacks, from the probe's output `said`, against
+/// this station's version `ours`; empty when it is ready.
+#[must_use]
+pub fn differences(said: &str, ours: &str) -> Vec<String> {
+    let mut out: Vec<String> = said
+        .lines()
+        .filter_map(|l| l.strip_prefix("missing "))
+        .map(|f| format!("{f} is not there (or not readable)"))
+        .collect();
+    match said.lines().find_map(|l| l.strip_prefix("version: ")) {
+        None => out.push("its program did not answer --version".to_owned()),
+        Some(v) => {
+            let theirs = v.split_whitespace().last().unwrap_or("");
+            if theirs != ours {
+                out.push(format!(
+                    "its program says {:?}, this station is {ours}",
+                    v.trim()
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Make every remote process of `specs` ready, or say why not. With
+/// `copy`, missing files are copied to their paths there first.
+///
+/// # Errors
+/// A host that cannot be reached, lacks a file, or runs another version.
+pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
+    let ours = env!("CARGO_PKG_VERSION");
+    for s in specs {
+        let Some(r) = &s.remote else { continue };
+        let files = files_read(s);
+        let mut said = run(r, &probe(&s.program, &files))?;
+        if copy && said.lines().any(|l| l.starts_with("missing ")) {
+            let missing: Vec<&str> = said.lines().filter_map(|l| l.strip_prefix("missing ")).collect();
+            for f in files
+                .iter()
+                .filter(|f| missing.contains(&f.to_string_lossy().as_ref()))
+            {
+                copy_to(r, f)?;
+            }
+            said = run(r, &probe(&s.program, &files))?;
+        }
+        let diff = differences(&said, ours);
+        if !diff.is_empty() {
+            bail!(
+                "{} ({}): not ready to start {}: {}{}",
+                r.destination,
+                s.name,
+                s.program.display(),
+                diff.join("; "),
+                if copy { "" } else { " (--copy-to-remotes copies the files)" }
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `cmd` on the remote machine; what it printed.
+fn run(r: &Remote, cmd: &str) -> Result<String> {
+    let out = Command::new("ssh")
+        .args(&r.options)
+        .args(["-o", "BatchMode=yes", &r.destination, "--", cmd])
+        .output()
+        .with_context(|| format!("running ssh to {}", r.destination))?;
+    if !out.status.success() && out.stdout.is_empty() {
+        bail!(
+            "{}: ssh failed: {}",
+            r.destination,
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// Copy local `f` to the same path on the remote machine (its folder made).
+fn copy_to(r: &Remote, f: &Path) -> Result<()> {
+    let abs = std::path::absolute(f).with_context(|| format!("{}", f.display()))?;
+    if let Some(dir) = abs.parent() {
+        run(r, &format!("mkdir -p {}", shell_quote(&dir.to_string_lossy())))?;
+    }
+    // scp takes ssh's options but spells the port -P.
+    let mut options = r.options.clone();
+    for w in options.iter_mut() {
+        if w == "-p" {
+            *w = "-P".to_owned();
+        }
+    }
+    let ok = Command::new("scp")
+        .args(&options)
+        .args(["-q", "-p", "-o", "BatchMode=yes"])
+        .arg(&abs)
+        .arg(format!("{}:{}", r.destination, abs.display()))
+        .status()
+        .with_context(|| format!("running scp to {}", r.destination))?;
+    if !ok.success() {
+        bail!("{}: copying {} failed", r.destination, abs.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_remote_node_reads_its_course_and_key_and_must_be_our_version() {
+        let spec = Spec {
+            name: "car1".into(),
+            program: "/opt/bin/vehicle".into(),
+            args: [
+                "--name", "car1", "--course", "/home/i/lot.yaml", "--spat-pubkey",
+                "/home/i/lot-day-keys/spat.pub",
+            ]
+            .map(String::from)
+            .to_vec(),
+            env: Vec::new(),
+            restart: crate::supervisor::Restart::default(),
+            remote: None,
+        };
+        assert_eq!(
+            files_read(&spec),
+            [
+                PathBuf::from("/home/i/lot.yaml"),
+                PathBuf::from("/home/i/lot-day-keys/spat.pub")
+            ]
+        );
+        let p = probe(&spec.program, &files_read(&spec));
+        assert!(p.contains("test -r '/home/i/lot.yaml' || echo missing '/home/i/lot.yaml'"), "{p}");
+        assert!(p.ends_with("echo \"version: $('/opt/bin/vehicle' --version 2>&1 | head -n 1)\""), "{p}");
+        assert!(differences("version: vehicle 0.1.0\n", "0.1.0").is_empty());
+        let d = differences("missing /home/i/lot.yaml\nversion: vehicle 0.0.9\n", "0.1.0");
+        assert_eq!(d.len(), 2, "{d:?}");
+        assert!(d[0].contains("/home/i/lot.yaml is not there"));
+        assert!(d[1].contains("\"vehicle 0.0.9\", this station is 0.1.0"), "{d:?}");
+        assert_eq!(
+            differences("version: sh: 1: /opt/bin/vehicle: not found\n", "0.1.0").len(),
+            1
+        );
+        assert_eq!(differences("", "0.1.0"), ["its program did not answer --version"]);
+        // A built-in course is in the program.
+        let builtin = Spec {
+            args: vec!["--course".into(), "builtin:campus-lot".into()],
+            ..spec
+        };
+        assert!(files_read(&builtin).is_empty());
+    }
+}
