@@ -23,7 +23,8 @@ vehicles:
 restart: { on_failure: true, max_restarts: 10 }
 ssh_options: ["-i", "/home/instructor/.ssh/lot"]
 remote_bin_dir: /opt/intersection-station/bin
-# The laptop may edit the light and stop the RSU; nobody else.
-operators: ["instructor-laptop.local"]
+# The laptop (its address on the lot's Wi-Fi) may edit the light and
+# stop the RSU; nobody else.
+operators: ["192.168.1.20"]
 # Made on the first start: spat.key (0600) signs SPaT and the all-stop.
 security: { keys_dir: lot-day-keys }

@@ -99,8 +99,8 @@ impl Hold {
         signature: &[u8],
         now_s: f64,
     ) -> Result<(), Rejection> {
-        let verdict = match &mut self.verifier {
-            Some(v) => v.check(
+        let verdict = if let Some(v) = &mut self.verifier {
+            v.check(
                 &Claim {
                     key_id,
                     seq: order.seq,
@@ -109,15 +109,15 @@ impl Hold {
                 },
                 &order.bytes(),
                 now_s,
-            ),
-            None => {
-                let v = timely(order.stamp_s(), now_s).and_then(|()| match self.last {
-                    Some((seq, _)) if order.seq <= seq => Err(Rejection::Replayed),
-                    _ => Ok(()),
-                });
-                self.counts.count(v);
-                v
-            }
+            )
+        } else {
+            let replayed = self.last.is_some_and(|(seq, _)| order.seq <= seq);
+            let v = match timely(order.stamp_s(), now_s) {
+                Ok(()) if replayed => Err(Rejection::Replayed),
+                other => other,
+            };
+            self.counts.count(v);
+            v
         };
         if verdict.is_ok() {
             self.holding = order.set;

@@ -99,6 +99,24 @@ fn check_the_start(scenario: &str, spacing_m: f64) -> Result<(Launch, Option<Str
     Ok(launch)
 }
 
+/// `station console SCENARIO` with its options.
+///
+/// # Errors
+/// As [`console`].
+pub fn from_cli(scenario: &str, options: crate::cli::ConsoleArgs) -> Result<()> {
+    let bag = options.session.bag();
+    let programs = crate::launch::Programs::new(options.session.bin_dir);
+    console(
+        scenario,
+        &programs,
+        &options.journal_dir,
+        options.spacing_m,
+        options.gps_serial.as_deref(),
+        &bag,
+        options.session.copy_to_remotes,
+    )
+}
+
 /// Run the console until the operator quits; everything started is
 /// stopped on the way out.
 pub fn console(

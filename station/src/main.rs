@@ -38,32 +38,16 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
         }
         Command::Experiment(a) => station::experiment_cmd::from_cli(a),
         Command::Console { scenario, options } => {
-            let bag = options.session.bag();
-            let programs = station::launch::Programs::new(options.session.bin_dir);
-            station::console_cmd::console(
-                &scenario,
-                &programs,
-                &options.journal_dir,
-                options.spacing_m,
-                options.gps_serial.as_deref(),
-                &bag,
-                options.session.copy_to_remotes,
-            )
-            .map(|()| true)
+            station::console_cmd::from_cli(&scenario, options).map(|()| true)
         }
         Command::Run {
             scenario,
             session,
             duration_s,
-        } => {
-            let bag = session.bag();
-            let programs = station::launch::Programs::new(session.bin_dir);
-            let copy = session.copy_to_remotes;
-            station::run_cmd::run(&scenario, &programs, duration_s, true, &bag, copy).map(|s| {
-                station::emit(&s);
-                true
-            })
-        }
+        } => station::run_cmd::from_cli(&scenario, session, duration_s).map(|s| {
+            station::emit(&s);
+            true
+        }),
         Command::Record(cmd) => station::record_cmd::from_cli(cmd),
         Command::Lesson { dir, command } => station::lesson_cmd::from_cli(dir, command),
         Command::Light(LightCmd::Emulate {

@@ -20,7 +20,31 @@ pub const DEFAULT_LIMIT: Duration = Duration::from_secs(3600);
 /// How often the spinner redraws.
 const SPINNER_TICK: Duration = Duration::from_millis(200);
 
-/// Run a scenario headless; returns the summary.
+/// `station run SCENARIO` with its options; the summary.
+///
+/// # Errors
+/// As [`run`].
+pub fn from_cli(
+    scenario: &str,
+    session: crate::cli::SessionArgs,
+    duration_s: Option<f64>,
+) -> Result<String> {
+    let bag = session.bag();
+    let programs = Programs::new(session.bin_dir);
+    run(
+        scenario,
+        &programs,
+        duration_s,
+        true,
+        &bag,
+        session.copy_to_remotes,
+    )
+}
+
+/// Run `scenario` headless (see `station run --help`); its report.
+///
+/// # Errors
+/// A launch that does not load, or a session that cannot start.
 pub fn run(
     scenario: &str,
     programs: &Programs,

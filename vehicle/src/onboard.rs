@@ -513,7 +513,10 @@ mod tests {
         assert!(real.contains("leave out --sim-time"), "{real}");
         // Two machines a minute apart: chrony.
         let drift = clocks_disagree(1.798e9, 1.798e9 + 60.0, false).expect("named");
-        assert!(drift.contains("chrony") && drift.contains("60.0 s behind"), "{drift}");
+        assert!(
+            drift.contains("chrony") && drift.contains("60.0 s behind"),
+            "{drift}"
+        );
         // Agreeing clocks, a late message, no stamp: nothing to say.
         assert_eq!(clocks_disagree(1.798e9, 1.798e9 + 0.2, false), None);
         assert_eq!(clocks_disagree(50.0, 52.0, true), None);

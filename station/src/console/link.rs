@@ -345,8 +345,10 @@ pub fn all_stop_message(
         || (String::new(), Vec::new()),
         |s| (s.key_id().to_owned(), s.sign(&order.bytes()).to_vec()),
     );
-    let mut header = ros_glue::msg::std_msgs::Header::default();
-    header.stamp = rosrust::Time::from_nanos(order.stamp_ns);
+    let header = ros_glue::msg::std_msgs::Header {
+        stamp: rosrust::Time::from_nanos(order.stamp_ns),
+        ..Default::default()
+    };
     AllStop {
         header,
         set: order.set,

@@ -20,8 +20,8 @@
 mod check;
 pub mod file;
 mod keys;
-pub mod ready;
 mod processes;
+pub mod ready;
 
 use std::path::{Path, PathBuf};
 

@@ -191,7 +191,7 @@ impl Launch {
 
     /// `s` run on `host` over ssh: with `remote_bin_dir`, that folder's
     /// `node` binary with `args`; else the same program as here. Its node
-    /// must find the master this session uses; its own ROS_IP is set on
+    /// must find the master this session uses; its own `ROS_IP` is set on
     /// its machine.
     fn remote(&self, s: &mut Spec, host: &str, node: Node, args: Vec<String>) {
         let f = &self.file;

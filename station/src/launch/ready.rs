@@ -31,15 +31,14 @@ pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
 /// (`version: ...`).
 #[must_use]
 pub fn probe(program: &Path, files: &[PathBuf]) -> String {
+    use std::fmt::Write as _;
     let mut cmd = String::new();
     for f in files {
         let q = shell_quote(&f.to_string_lossy());
-        cmd.push_str(&format!("test -r {q} || echo missing {q}; "));
+        let _ = write!(cmd, "test -r {q} || echo missing {q}; ");
     }
     let p = shell_quote(&program.to_string_lossy());
-    cmd.push_str(&format!(
-        "echo \"version: $({p} --version 2>&1 | head -n 1)\""
-    ));
+    let _ = write!(cmd, "echo \"version: $({p} --version 2>&1 | head -n 1)\"");
     cmd
 }
 
@@ -79,7 +78,10 @@ pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
         let files = files_read(s);
         let mut said = run(r, &probe(&s.program, &files))?;
         if copy && said.lines().any(|l| l.starts_with("missing ")) {
-            let missing: Vec<&str> = said.lines().filter_map(|l| l.strip_prefix("missing ")).collect();
+            let missing: Vec<&str> = said
+                .lines()
+                .filter_map(|l| l.strip_prefix("missing "))
+                .collect();
             for f in files
                 .iter()
                 .filter(|f| missing.contains(&f.to_string_lossy().as_ref()))
@@ -96,7 +98,11 @@ pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
                 s.name,
                 s.program.display(),
                 diff.join("; "),
-                if copy { "" } else { " (--copy-to-remotes copies the files)" }
+                if copy {
+                    ""
+                } else {
+                    " (--copy-to-remotes copies the files)"
+                }
             );
         }
     }
@@ -124,15 +130,17 @@ fn run(r: &Remote, cmd: &str) -> Result<String> {
 fn copy_to(r: &Remote, f: &Path) -> Result<()> {
     let abs = std::path::absolute(f).with_context(|| format!("{}", f.display()))?;
     if let Some(dir) = abs.parent() {
-        run(r, &format!("mkdir -p {}", shell_quote(&dir.to_string_lossy())))?;
+        run(
+            r,
+            &format!("mkdir -p {}", shell_quote(&dir.to_string_lossy())),
+        )?;
     }
     // scp takes ssh's options but spells the port -P.
-    let mut options = r.options.clone();
-    for w in options.iter_mut() {
-        if w == "-p" {
-            *w = "-P".to_owned();
-        }
-    }
+    let options: Vec<&str> = r
+        .options
+        .iter()
+        .map(|w| if w == "-p" { "-P" } else { w.as_str() })
+        .collect();
     let ok = Command::new("scp")
         .args(&options)
         .args(["-q", "-p", "-o", "BatchMode=yes"])
@@ -156,7 +164,11 @@ mod tests {
             name: "car1".into(),
             program: "/opt/bin/vehicle".into(),
             args: [
-                "--name", "car1", "--course", "/home/i/lot.yaml", "--spat-pubkey",
+                "--name",
+                "car1",
+                "--course",
+                "/home/i/lot.yaml",
+                "--spat-pubkey",
                 "/home/i/lot-day-keys/spat.pub",
             ]
             .map(String::from)
@@ -173,18 +185,33 @@ mod tests {
             ]
         );
         let p = probe(&spec.program, &files_read(&spec));
-        assert!(p.contains("test -r '/home/i/lot.yaml' || echo missing '/home/i/lot.yaml'"), "{p}");
-        assert!(p.ends_with("echo \"version: $('/opt/bin/vehicle' --version 2>&1 | head -n 1)\""), "{p}");
+        assert!(
+            p.contains("test -r '/home/i/lot.yaml' || echo missing '/home/i/lot.yaml'"),
+            "{p}"
+        );
+        assert!(
+            p.ends_with("echo \"version: $('/opt/bin/vehicle' --version 2>&1 | head -n 1)\""),
+            "{p}"
+        );
         assert!(differences("version: vehicle 0.1.0\n", "0.1.0").is_empty());
-        let d = differences("missing /home/i/lot.yaml\nversion: vehicle 0.0.9\n", "0.1.0");
+        let d = differences(
+            "missing /home/i/lot.yaml\nversion: vehicle 0.0.9\n",
+            "0.1.0",
+        );
         assert_eq!(d.len(), 2, "{d:?}");
         assert!(d[0].contains("/home/i/lot.yaml is not there"));
-        assert!(d[1].contains("\"vehicle 0.0.9\", this station is 0.1.0"), "{d:?}");
+        assert!(
+            d[1].contains("\"vehicle 0.0.9\", this station is 0.1.0"),
+            "{d:?}"
+        );
         assert_eq!(
             differences("version: sh: 1: /opt/bin/vehicle: not found\n", "0.1.0").len(),
             1
         );
-        assert_eq!(differences("", "0.1.0"), ["its program did not answer --version"]);
+        assert_eq!(
+            differences("", "0.1.0"),
+            ["its program did not answer --version"]
+        );
         // A built-in course is in the program.
         let builtin = Spec {
             args: vec!["--course".into(), "builtin:campus-lot".into()],

@@ -610,8 +610,7 @@ fn the_books_lot_day_starts_the_rsu_on_the_pi_and_three_cars_over_ssh() {
     // The page's file, beside the merged course it names.
     let book = Path::new(env!("CARGO_MANIFEST_DIR")).join("../book/src/lot-day.yaml");
     std::fs::copy(&book, dir.join("lot-day.yaml")).unwrap();
-    waypoints::yaml::save_course(&waypoints::builtin::campus_lot(), &dir.join("lot.yaml"))
-        .unwrap();
+    waypoints::yaml::save_course(&waypoints::builtin::campus_lot(), &dir.join("lot.yaml")).unwrap();
     let l = Launch::load(&dir.join("lot-day.yaml").display().to_string()).unwrap();
     assert!(l.file.sim.is_none(), "the real lot");
     let specs = l.processes(
@@ -626,18 +625,23 @@ fn the_books_lot_day_starts_the_rsu_on_the_pi_and_three_cars_over_ssh() {
     let rsu = &specs[0];
     let remote = rsu.remote.as_ref().expect("the rsu runs on the Pi");
     assert_eq!(remote.destination, "pi@rsu.local");
-    assert_eq!(
-        rsu.program,
-        Path::new("/opt/intersection-station/bin/rsu")
-    );
+    assert_eq!(rsu.program, Path::new("/opt/intersection-station/bin/rsu"));
     let has = |s: &crate::supervisor::Spec, pair: [&str; 2]| s.args.windows(2).any(|w| w == pair);
     // Its state on the Pi, not in the laptop's session folder.
-    assert!(has(rsu, ["--state", "/tmp/lot-day-rsu-state.yaml"]), "{:?}", rsu.args);
+    assert!(
+        has(rsu, ["--state", "/tmp/lot-day-rsu-state.yaml"]),
+        "{:?}",
+        rsu.args
+    );
     assert!(rsu.args.contains(&"--embedded-master".to_owned()));
-    assert!(rsu.args.contains(&"--operator=instructor-laptop.local".to_owned()));
+    assert!(rsu.args.contains(&"--operator=192.168.1.20".to_owned()));
     for car in &specs[1..] {
         assert!(car.remote.is_some(), "{} over ssh", car.name);
-        assert!(car.args.iter().any(|a| a == "--spat-pubkey"), "{:?}", car.args);
+        assert!(
+            car.args.iter().any(|a| a == "--spat-pubkey"),
+            "{:?}",
+            car.args
+        );
     }
     assert!(has(&specs[1], ["--gps-serial", "/dev/ttyACM0"]));
     assert!(!specs[2].args.contains(&"--gps-serial".to_owned()));
@@ -651,13 +655,20 @@ fn a_bad_rsu_host_or_gps_port_is_refused_with_its_field() {
     let dir = std::env::temp_dir().join(format!("launch-bad-host-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (extra, car, want) in [
-        (", host: \"-oProxyCommand=x\"", "", "light.host: \"-oProxyCommand=x\" is not an ssh destination"),
+        (
+            ", host: \"-oProxyCommand=x\"",
+            "",
+            "light.host: \"-oProxyCommand=x\" is not an ssh destination",
+        ),
         ("", ", gps: \"/dev/ttyACM0:fast\"", "vehicles[0].gps"),
     ] {
         let text = format!("name: bad\ncourse: builtin:campus-lot\nlight: {{ mode: crosswalk, green_s: 25, red_s: 25{extra} }}\nvehicles:\n  - {{ name: car1, lane: northbound, driver: glide{car} }}\nsecurity: {{ allow_unsigned: true }}\n");
         let file = dir.join("bad.yaml");
         std::fs::write(&file, text).unwrap();
-        let err = format!("{:#}", Launch::load(&file.display().to_string()).unwrap_err());
+        let err = format!(
+            "{:#}",
+            Launch::load(&file.display().to_string()).unwrap_err()
+        );
         assert!(err.contains(want), "{err}");
     }
 }

@@ -33,7 +33,9 @@ rospy.spin()
 "#;
 
 /// One status line: (car, wall s, speed, holds, simulated s).
-fn samples(out: &str) -> Vec<(String, f64, f64, bool, f64)> {
+type Sample = (String, f64, f64, bool, f64);
+
+fn samples(out: &str) -> Vec<Sample> {
     out.lines()
         .filter_map(|l| {
             let f: Vec<&str> = l.strip_prefix("S ")?.split(' ').collect();
@@ -59,12 +61,81 @@ fn all_stop(port: u16, order: &str, key: &std::path::Path) -> Output {
     c.output().expect("station all-stop")
 }
 
+/// The simulator (piped summary), the RSU and the three cars.
+fn fleet(port: u16, keys: &std::path::Path) -> (Child, Child, Vec<Child>) {
+    let sim = Child::spawn(
+        ros_env(&mut Command::new(bin("sim")), port)
+            .args(["--speed-factor", "4", "--laps", "2", "--max-s", "400"])
+            .arg("--cars")
+            .arg(CARS.map(|(c, l, at)| format!("{c}:{l}{at}")).join(","))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null()),
+    );
+    let the_rsu = rsu(port, &keys.join("spat.key"));
+    let cars = CARS
+        .iter()
+        .map(|(name, lane, _)| {
+            quiet(
+                ros_env(&mut Command::new(bin("vehicle")), port)
+                    .args(["--sim-time", "--name", name, "--lane", lane])
+                    .arg("--spat-pubkey")
+                    .arg(keys.join("spat.pub")),
+            )
+        })
+        .collect();
+    (sim, the_rsu, cars)
+}
+
 fn rsu(port: u16, key: &std::path::Path) -> Child {
     quiet(
         ros_env(&mut Command::new(bin("rsu")), port)
             .args(["--sim-time", "--epoch-s", "1", "--spat-key"])
             .arg(key),
     )
+}
+
+/// One car's statuses `mine` (in arrival order), the order set at wall
+/// time `t_order` and released after `t_held`: it came to rest within its
+/// braking distance, stayed there, and moved again after the release.
+fn held_and_released(car: &str, mine: &[&Sample], t_order: f64, t_held: f64) {
+    let max_brake = vehicle::params::Limits::default().max_brake_mps2;
+    let first_hold = mine
+        .iter()
+        .position(|x| x.3)
+        .unwrap_or_else(|| panic!("{car} never held"));
+    let v0 = mine[first_hold.saturating_sub(1)].2;
+    // From the first status that holds to rest: the distance it went.
+    let mut went = 0.0;
+    let mut rest = None;
+    for w in mine[first_hold..].windows(2) {
+        went += w[0].2 * (w[1].4 - w[0].4).max(0.0);
+        if w[1].2 < 1e-3 {
+            rest = Some(w[1].1);
+            break;
+        }
+    }
+    let rest = rest.unwrap_or_else(|| panic!("{car} never came to rest"));
+    // Its braking distance at its hardest from v0, with the drive's
+    // response and a control period of slack.
+    let braking = v0 * v0 / (2.0 * max_brake) + v0 * 0.5 + 0.2;
+    assert!(
+        went <= braking,
+        "{car}: {went:.2} m from {v0:.2} m/s > {braking:.2} m"
+    );
+    // At rest from then until the release, through the RSU's restart and
+    // the forged release.
+    for x in mine
+        .iter()
+        .filter(|x| x.1 > rest + 0.5 && x.1 < t_held + 2.0)
+    {
+        assert!(x.2 < 1e-3 && x.3, "{car} moved while held: {x:?}");
+    }
+    assert!(rest < t_order + 5.0, "{car} took too long to stop");
+    assert!(
+        mine.iter().any(|x| x.1 > t_held + 2.0 && x.2 > 0.3 && !x.3),
+        "{car} never moved after the release (released at {t_held:.1}):\n{:?}",
+        mine.iter().rev().take(20).collect::<Vec<_>>()
+    );
 }
 
 #[test]
@@ -77,26 +148,8 @@ fn all_stop_holds_every_car_with_the_rsu_down_until_a_signed_release() {
     let py = ros.python();
     let keys = dir.join("all-stop-keys");
     keygen(&keys);
-    let sim = Child::spawn(
-        ros_env(&mut Command::new(bin("sim")), port)
-            .args(["--speed-factor", "4", "--laps", "2", "--max-s", "400"])
-            .arg("--cars")
-            .arg(CARS.map(|(c, l, at)| format!("{c}:{l}{at}")).join(","))
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null()),
-    );
-    let mut the_rsu = Some(rsu(port, &keys.join("spat.key")));
-    let _cars: Vec<Child> = CARS
-        .iter()
-        .map(|(name, lane, _)| {
-            quiet(
-                ros_env(&mut Command::new(bin("vehicle")), port)
-                    .args(["--sim-time", "--name", name, "--lane", lane])
-                    .arg("--spat-pubkey")
-                    .arg(keys.join("spat.pub")),
-            )
-        })
-        .collect();
+    let (sim, rsu0, _cars) = fleet(port, &keys);
+    let mut the_rsu = Some(rsu0);
     let script = dir.join("watch_all_stop.py");
     std::fs::write(&script, WATCH_PY).expect("script");
     // To a file: a pipe read only at the end would fill and stall it.
@@ -141,7 +194,6 @@ fn all_stop_holds_every_car_with_the_rsu_down_until_a_signed_release() {
     let watched = std::fs::read_to_string(&log).expect("the watcher's log");
     let s = samples(&watched);
     let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("summary");
-    let max_brake = vehicle::params::Limits::default().max_brake_mps2;
     let since = |t: Instant| -> f64 { t.elapsed().as_secs_f64() };
     let now_wall = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -150,44 +202,7 @@ fn all_stop_holds_every_car_with_the_rsu_down_until_a_signed_release() {
     let (t_order, t_held) = (now_wall - since(ordered), now_wall - since(held_until));
     for (car, _, _) in CARS {
         let mine: Vec<_> = s.iter().filter(|x| x.0 == car).collect();
-        let first_hold = mine
-            .iter()
-            .position(|x| x.3)
-            .unwrap_or_else(|| panic!("{car} never held:\n{said}"));
-        let v0 = mine[first_hold.saturating_sub(1)].2;
-        // From the first status that holds to rest: the distance it went.
-        let mut went = 0.0;
-        let mut rest = None;
-        for w in mine[first_hold..].windows(2) {
-            went += w[0].2 * (w[1].4 - w[0].4).max(0.0);
-            if w[1].2 < 1e-3 {
-                rest = Some(w[1].1);
-                break;
-            }
-        }
-        let rest = rest.unwrap_or_else(|| panic!("{car} never came to rest"));
-        // Its braking distance at its hardest from v0, with the drive's
-        // response and a control period of slack.
-        let braking = v0 * v0 / (2.0 * max_brake) + v0 * 0.5 + 0.2;
-        assert!(
-            went <= braking,
-            "{car}: {went:.2} m from {v0:.2} m/s > {braking:.2} m"
-        );
-        // At rest from then until the release, through the RSU's restart
-        // and the forged release.
-        for x in mine
-            .iter()
-            .filter(|x| x.1 > rest + 0.5 && x.1 < t_held + 2.0)
-        {
-            assert!(x.2 < 1e-3 && x.3, "{car} moved while held: {x:?}");
-        }
-        assert!(rest < t_order + 5.0, "{car} took too long to stop");
-        // Moving again after the release.
-        assert!(
-            mine.iter().any(|x| x.1 > t_held + 2.0 && x.2 > 0.3 && !x.3),
-            "{car} never moved after the release (released at {t_held:.1}):\n{:?}\n{summary:?}",
-            mine.iter().rev().take(20).collect::<Vec<_>>()
-        );
+        held_and_released(car, &mine, t_order, t_held);
     }
     for car in &summary.cars {
         assert_eq!(car.red_light_violations, 0, "{car:?}");

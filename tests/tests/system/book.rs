@@ -347,11 +347,11 @@ fn every_lesson_chapter_has_instructor_notes_with_its_typical_mistakes() {
     use station::lesson_cmd::mistakes::MISTAKES;
     for l in &lessons::catalogue::LESSONS {
         let file = src().join(l.chapter);
-        let md = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        let notes = md
-            .split_once("<summary>Instructor's notes</summary>")
-            .map(|(_, n)| n)
-            .unwrap_or_else(|| panic!("{}: no instructor's notes", file.display()));
+        let md =
+            std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let Some((_, notes)) = md.split_once("<summary>Instructor's notes</summary>") else {
+            panic!("{}: no instructor's notes", file.display());
+        };
         let notes = &notes[..notes.find("</details>").expect("a closed block")];
         // Folded words: the mistakes wrap across lines.
         let flat = notes.split_whitespace().collect::<Vec<_>>().join(" ");

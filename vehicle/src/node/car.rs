@@ -398,9 +398,10 @@ fn listen_to_odometry(
         let at_s = rosrust::now().seconds();
         let said = crate::onboard::clocks_disagree(o.header.stamp.seconds(), at_s, sim_time);
         if said.is_some() != apart.swap(said.is_some(), std::sync::atomic::Ordering::Relaxed) {
-            match said {
-                Some(why) => tracing::warn!(car = %name, "clocks disagree: {why}"),
-                None => tracing::info!(car = %name, "clocks agree again"),
+            if let Some(why) = said {
+                tracing::warn!(car = %name, "clocks disagree: {why}");
+            } else {
+                tracing::info!(car = %name, "clocks agree again");
             }
         }
         if let Ok(mut ob) = ob.lock() {
@@ -462,6 +463,55 @@ fn course_and_lane(a: &Args) -> Result<(waypoints::Course, waypoints::Route, usi
     Ok((course, route, lane_index))
 }
 
+/// What the car's status tells besides its control step: who it is, what
+/// it made of the SPaT, the all-stop it holds to, its GPS fix's quality.
+struct Told {
+    gate: Arc<Mutex<Gate>>,
+    hold: Arc<Mutex<rsu::all_stop::Hold>>,
+    gps: Option<super::gps::Quality>,
+    vehicle: String,
+    lane: String,
+    driver: String,
+}
+
+impl Told {
+    /// The status for control step `c` at `now`.
+    fn status(
+        &self,
+        now: rosrust::Time,
+        c: &crate::onboard::Control,
+    ) -> Result<intersection_msgs::VehicleStatus> {
+        let (spat_auth, spat_refused) = self
+            .gate
+            .lock()
+            .map_err(|_| anyhow!("the SPaT gate's lock is poisoned"))?
+            .status();
+        let (all_stop, all_stop_seq) = self
+            .hold
+            .lock()
+            .map(|h| (h.holding(), h.acknowledged().unwrap_or(0)))
+            .map_err(|_| anyhow!("the all-stop lock is poisoned"))?;
+        let (gps_hdop, gps_satellites) = super::gps::status_fields(
+            self.gps
+                .as_ref()
+                .and_then(|q| q.lock().ok().and_then(|q| *q)),
+        );
+        Ok(intersection_msgs::VehicleStatus {
+            header: crate::ros::header(now),
+            vehicle: self.vehicle.clone(),
+            lane: self.lane.clone(),
+            driver: self.driver.clone(),
+            spat_auth,
+            spat_refused,
+            all_stop,
+            all_stop_seq,
+            gps_hdop,
+            gps_satellites,
+            ..status_of(c)
+        })
+    }
+}
+
 /// Run the node until ROS shuts down, with the driver `--driver` names.
 pub fn run(a: &Args) -> Result<()> {
     run_with(a, Driver::new(a.driver, a.seed))
@@ -499,11 +549,18 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         None => None,
     })));
     let _all_stop = listen_to_all_stop(a, &hold, &onboard)?;
-    let gps = a
-        .gps_serial
-        .as_deref()
-        .map(|spec| super::gps::start(spec, &a.name))
-        .transpose()?;
+    let told = Told {
+        gps: a
+            .gps_serial
+            .as_deref()
+            .map(|spec| super::gps::start(spec, &a.name))
+            .transpose()?,
+        gate: Arc::clone(&gate),
+        hold,
+        vehicle: a.name.clone(),
+        lane: a.lane.clone(),
+        driver: name.clone(),
+    };
     let mut spat = Hearing::start(a, &gate, &onboard)?;
     let cmd_topic = format!("/{}/cmd_vel", a.name);
     let status_topic = format!("/{}/status", a.name);
@@ -525,30 +582,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         };
         say.odometry(odometry_age_s, now.seconds());
         if let Some(c) = control {
-            let (spat_auth, spat_refused) = gate
-                .lock()
-                .map_err(|_| anyhow!("the SPaT gate's lock is poisoned"))?
-                .status();
-            let (all_stop, all_stop_seq) = hold
-                .lock()
-                .map(|h| (h.holding(), h.acknowledged().unwrap_or(0)))
-                .map_err(|_| anyhow!("the all-stop lock is poisoned"))?;
-            let (gps_hdop, gps_satellites) = super::gps::status_fields(
-                gps.as_ref().and_then(|q| q.lock().ok().and_then(|q| *q)),
-            );
-            let status = intersection_msgs::VehicleStatus {
-                header: crate::ros::header(now),
-                gps_hdop,
-                gps_satellites,
-                vehicle: a.name.clone(),
-                lane: a.lane.clone(),
-                driver: name.clone(),
-                spat_auth,
-                spat_refused,
-                all_stop,
-                all_stop_seq,
-                ..status_of(&c)
-            };
+            let status = told.status(now, &c)?;
             if cmd_pub
                 .send(crate::ros::twist(c.speed_mps, c.yaw_rate))
                 .is_err()
