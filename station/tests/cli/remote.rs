@@ -363,3 +363,97 @@ fn a_remote_cars_clock_is_checked_as_its_node_starts() {
         "{said}"
     );
 }
+
+/// A car's machine that runs another version of the programs, or lacks
+/// the course its node would read: the start is refused, naming the host,
+/// the versions and the file (one machine plays both ends here).
+#[test]
+fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
+    let Some((dir, _sshd, port, user_key, user)) = sshd_here("sshd-ready") else {
+        return;
+    };
+    let options: Vec<String> = [
+        "-p",
+        &port.to_string(),
+        "-i",
+        &user_key.to_string_lossy(),
+        "-o",
+        "StrictHostKeyChecking=no",
+        "-o",
+        "UserKnownHostsFile=/dev/null",
+        "-o",
+        "LogLevel=ERROR",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    // A remote bin folder whose vehicle says another version.
+    let bin = dir.join("old-bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let vehicle = bin.join("vehicle");
+    std::fs::write(&vehicle, "#!/bin/sh\necho 'vehicle 0.0.1'\n").unwrap();
+    std::fs::set_permissions(&vehicle, std::os::unix::fs::PermissionsExt::from_mode(0o755))
+        .unwrap();
+    let quoted: Vec<String> = options.iter().map(|o| format!("{o:?}")).collect();
+    let launch = dir.join("ready.yaml");
+    std::fs::write(
+        &launch,
+        format!(
+            "name: ready\ncourse: builtin:campus-lot\nlight: {{ mode: crosswalk, green_s: 25, red_s: 25 }}\n\
+             vehicles:\n  - {{ name: car1, lane: northbound, driver: glide, host: \"{user}@127.0.0.1\" }}\n\
+             remote_bin_dir: {}\nsecurity: {{ allow_unsigned: true }}\nssh_options: [{}]\n",
+            bin.display(),
+            quoted.join(", ")
+        ),
+    )
+    .unwrap();
+    let master = system_tests::free_port();
+    let out = Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(["run"])
+        .arg(&launch)
+        .args(["--no-bag", "--duration-s", "2"])
+        .current_dir(&dir)
+        .env("ROS_MASTER_URI", format!("http://127.0.0.1:{master}/"))
+        .env("ROS_IP", "127.0.0.1")
+        .env("ROS_HOME", &dir)
+        .output()
+        .expect("station run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("{user}@127.0.0.1 (car1): not ready to start"))
+            && err.contains("\"vehicle 0.0.1\", this station is"),
+        "{err}"
+    );
+    // The right version, and a course file the car's machine lacks.
+    std::fs::write(
+        &vehicle,
+        format!("#!/bin/sh\necho 'vehicle {}'\n", env!("CARGO_PKG_VERSION")),
+    )
+    .unwrap();
+    let course = dir.join("lot.yaml");
+    let _ = std::fs::remove_file(&course);
+    let spec = station::supervisor::Spec {
+        name: "car1".into(),
+        program: vehicle.clone(),
+        args: vec!["--course".into(), course.display().to_string()],
+        env: Vec::new(),
+        restart: station::supervisor::Restart::default(),
+        remote: Some(station::supervisor::Remote {
+            destination: format!("{user}@127.0.0.1"),
+            options,
+        }),
+    };
+    let why = format!(
+        "{:#}",
+        station::launch::ready::ready(std::slice::from_ref(&spec), false).unwrap_err()
+    );
+    assert!(
+        why.contains(&format!("{} is not there", course.display()))
+            && why.contains("--copy-to-remotes"),
+        "{why}"
+    );
+    // In place: ready.
+    waypoints::yaml::save_course(&waypoints::builtin::campus_lot(), &course).unwrap();
+    station::launch::ready::ready(&[spec], false).expect("ready");
+}
