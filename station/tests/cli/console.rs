@@ -563,6 +563,29 @@ fn at_80x24_every_child_shows_and_a_process_log_opens() {
         !s.contains("log of rsu")
     });
     tmux(&["send-keys", "-t", &session, "Escape"]);
+    // Esc on the main screen, and over the help, never ends the console.
+    for keys in [&["Escape"][..], &["?", "Escape", "Escape"]] {
+        for k in keys {
+            tmux(&["send-keys", "-t", &session, k]);
+        }
+        std::thread::sleep(Duration::from_millis(500));
+        wait_for(
+            &session,
+            "still running after Esc",
+            Duration::from_secs(10),
+            |s| s.contains("car1 running") && !s.contains("┌ help"),
+        );
+    }
+    // The all-stop: space holds both cars (each says so); G releases.
+    tmux(&["send-keys", "-t", &session, "Space"]);
+    let held = wait_for(&session, "every car held", Duration::from_secs(20), |s| {
+        s.contains("ALL-STOP: every car holds") && s.matches("held").count() >= 2
+    });
+    assert!(!held.contains("NO ACK"), "{held}");
+    tmux(&["send-keys", "-t", &session, "G"]);
+    wait_for(&session, "released", Duration::from_secs(20), |s| {
+        !s.contains("ALL-STOP: every car") && !s.contains("held")
+    });
     quit_and_wait(&session);
     let left = left_behind(&uri);
     assert!(left.is_empty(), "left running: {left:?}");

@@ -392,8 +392,11 @@ fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
     std::fs::create_dir_all(&bin).unwrap();
     let vehicle = bin.join("vehicle");
     std::fs::write(&vehicle, "#!/bin/sh\necho 'vehicle 0.0.1'\n").unwrap();
-    std::fs::set_permissions(&vehicle, std::os::unix::fs::PermissionsExt::from_mode(0o755))
-        .unwrap();
+    std::fs::set_permissions(
+        &vehicle,
+        std::os::unix::fs::PermissionsExt::from_mode(0o755),
+    )
+    .unwrap();
     let quoted: Vec<String> = options.iter().map(|o| format!("{o:?}")).collect();
     let launch = dir.join("ready.yaml");
     std::fs::write(
