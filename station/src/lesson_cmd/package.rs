@@ -125,12 +125,55 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
         std::fs::write(&manifest, toml)
             .with_context(|| format!("writing {}", manifest.display()))?;
     }
-    // The project's own lock, every time (cargo trims it to what the
-    // package uses): the same versions as the project, nothing to fetch.
+    // The project's own lock (cargo trims it to what the package uses):
+    // the same versions as the project, nothing to fetch. Copied again
+    // only when the package's is not the project's trimmed (copying every
+    // time made cargo resolve and trim it again at every build: 4-5 s of
+    // a one-line edit).
     let lock = dir.join("Cargo.lock");
-    std::fs::copy(root.join("Cargo.lock"), &lock)
-        .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
+    let project = std::fs::read_to_string(root.join("Cargo.lock"))
+        .with_context(|| format!("reading {}", root.join("Cargo.lock").display()))?;
+    let ours = std::fs::read_to_string(&lock).unwrap_or_default();
+    if !lock_is_projects(&ours, &project) {
+        std::fs::write(&lock, project)
+            .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
+    }
     Ok(())
+}
+
+/// Whether lock file `ours` is `project`'s, trimmed: the same header,
+/// and every registry package in it pinned as the project pins it (name,
+/// version, source and checksum; its list of dependencies may be
+/// trimmed). An entry changed by hand (another version, another source, no
+/// checksum) is not.
+#[must_use]
+pub fn lock_is_projects(ours: &str, project: &str) -> bool {
+    /// A lock's header and its registry packages' pins.
+    fn pins(lock: &str) -> (String, Vec<String>) {
+        let mut blocks = lock.split("\n[[package]]\n");
+        let head = blocks.next().unwrap_or("").trim_end().to_owned();
+        let pins = blocks
+            .filter(|b| b.lines().any(|l| l.starts_with("source = ")))
+            .map(|b| {
+                b.lines()
+                    .filter(|l| {
+                        ["name = ", "version = ", "source = ", "checksum = "]
+                            .iter()
+                            .any(|k| l.starts_with(k))
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .collect();
+        (head, pins)
+    }
+    let ((our_head, ours), (head, project)) = (pins(ours), pins(project));
+    let known: std::collections::BTreeSet<&String> = project.iter().collect();
+    our_head == head
+        && !ours.is_empty()
+        && ours
+            .iter()
+            .all(|p| p.contains("checksum = ") && known.contains(p))
 }
 
 pub(super) fn cargo(jail: &Jail, dir: &Path) -> Command {
@@ -306,4 +349,27 @@ pub(super) fn build(
     tests: bool,
 ) -> Result<std::result::Result<PathBuf, String>> {
     Ok(build_bins(jail, dir, &[bin], tests)?.take(bin))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lock_is_projects;
+
+    const PROJECT: &str = "# generated\nversion = 4\n\n[[package]]\nname = \"a\"\nversion = \"1.0.0\"\nsource = \"registry+x\"\nchecksum = \"aa\"\n\n[[package]]\nname = \"b\"\nversion = \"2.0.0\"\nsource = \"registry+x\"\nchecksum = \"bb\"\ndependencies = [\n \"a\",\n \"c\",\n]\n";
+
+    #[test]
+    fn a_trimmed_lock_is_kept_and_a_changed_one_is_not() {
+        assert!(lock_is_projects(PROJECT, PROJECT));
+        // b's dependencies trimmed, and the package itself (a path).
+        let trimmed = "# generated\nversion = 4\n\n[[package]]\nname = \"b\"\nversion = \"2.0.0\"\nsource = \"registry+x\"\nchecksum = \"bb\"\ndependencies = [\n \"a\",\n]\n\n[[package]]\nname = \"lesson-work\"\nversion = \"0.0.0\"\n";
+        assert!(lock_is_projects(trimmed, PROJECT));
+        let unchecked = trimmed.replace("checksum = \"bb\"\n", "");
+        assert!(!lock_is_projects(&unchecked, PROJECT));
+        let bumped = trimmed.replace("2.0.0", "2.0.1");
+        assert!(!lock_is_projects(&bumped, PROJECT));
+        let other_head = trimmed.replace("version = 4", "version = 3");
+        assert!(!lock_is_projects(&other_head, PROJECT));
+        assert!(!lock_is_projects("", PROJECT));
+        assert!(!lock_is_projects("# generated\nversion = 4\n", PROJECT));
+    }
 }
