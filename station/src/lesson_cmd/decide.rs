@@ -78,6 +78,16 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
         bins.push((bin(l.number), file));
     }
     write_package(&dir, "lesson-reference", &bins)?;
+    // Built by an earlier run of this same station: no cargo run (a no-op
+    // one costs a second of a one-line edit, beside the student's build).
+    if let Some(exes) = built_before(&dir, &bins) {
+        for (other, exe) in lessons::LESSONS.iter().zip(exes) {
+            built.insert(key(other.number), exe);
+        }
+        if let Some(exe) = built.get(&key(l.number)) {
+            return Ok(exe.clone());
+        }
+    }
     // A build folder of its own: cargo hashes the project's crates by the
     // package that builds them, so sharing the students' would rebuild
     // them at every switch between the two.
@@ -100,6 +110,26 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
             l.number
         )
     })
+}
+
+/// The reference package `dir`'s programs for `bins`, when each is newer
+/// than the station's own program (which holds the solutions and the
+/// project's code), its source and the package's manifest; else `None`
+/// (cargo decides).
+fn built_before(dir: &Path, bins: &[(String, PathBuf)]) -> Option<Vec<PathBuf>> {
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let station = modified(&std::env::current_exe().ok()?)?;
+    let manifest = modified(&dir.join("Cargo.toml"))?;
+    bins.iter()
+        .map(|(bin, src)| {
+            let exe = dir
+                .join("target")
+                .join(super::package::PROFILE_DIR)
+                .join(bin);
+            let at = modified(&exe)?;
+            (at > station && at > manifest && at > modified(src)?).then_some(exe)
+        })
+        .collect()
 }
 
 /// Decide lesson `l` for the student's built subject `exe`: the cases of

@@ -364,15 +364,9 @@ fn a_remote_cars_clock_is_checked_as_its_node_starts() {
     );
 }
 
-/// A car's machine that runs another version of the programs, or lacks
-/// the course its node would read: the start is refused, naming the host,
-/// the versions and the file (one machine plays both ends here).
-#[test]
-fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
-    let Some((dir, _sshd, port, user_key, user)) = sshd_here("sshd-ready") else {
-        return;
-    };
-    let options: Vec<String> = [
+/// ssh's options for the test's sshd on 127.0.0.1.
+fn loopback_options(port: u16, user_key: &std::path::Path) -> Vec<String> {
+    [
         "-p",
         &port.to_string(),
         "-i",
@@ -386,7 +380,37 @@ fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
     ]
     .iter()
     .map(|s| (*s).to_owned())
-    .collect();
+    .collect()
+}
+
+/// `station run LAUNCH` in `dir` for `seconds`, on a master of its own.
+fn station_run(
+    launch: &std::path::Path,
+    dir: &std::path::Path,
+    seconds: u32,
+) -> std::process::Output {
+    let master = system_tests::free_port();
+    Command::new(env!("CARGO_BIN_EXE_station"))
+        .args(["run"])
+        .arg(launch)
+        .args(["--no-bag", "--duration-s", &seconds.to_string()])
+        .current_dir(dir)
+        .env("ROS_MASTER_URI", format!("http://127.0.0.1:{master}/"))
+        .env("ROS_IP", "127.0.0.1")
+        .env("ROS_HOME", dir)
+        .output()
+        .expect("station run")
+}
+
+/// A car's machine that runs another version of the programs, or lacks
+/// the course its node would read: the start is refused, naming the host,
+/// the versions and the file (one machine plays both ends here).
+#[test]
+fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
+    let Some((dir, _sshd, port, user_key, user)) = sshd_here("sshd-ready") else {
+        return;
+    };
+    let options = loopback_options(port, &user_key);
     // A remote bin folder whose vehicle says another version.
     let bin = dir.join("old-bin");
     std::fs::create_dir_all(&bin).unwrap();
@@ -410,17 +434,7 @@ fn a_remote_machine_with_another_version_or_without_the_course_is_refused() {
         ),
     )
     .unwrap();
-    let master = system_tests::free_port();
-    let out = Command::new(env!("CARGO_BIN_EXE_station"))
-        .args(["run"])
-        .arg(&launch)
-        .args(["--no-bag", "--duration-s", "2"])
-        .current_dir(&dir)
-        .env("ROS_MASTER_URI", format!("http://127.0.0.1:{master}/"))
-        .env("ROS_IP", "127.0.0.1")
-        .env("ROS_HOME", &dir)
-        .output()
-        .expect("station run");
+    let out = station_run(&launch, &dir, 2);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{err}");
     assert!(
