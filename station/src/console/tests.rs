@@ -866,3 +866,18 @@ fn a_remote_cars_clock_told_at_its_start_is_warned_of_until_its_status_says() {
     });
     assert_eq!(a.clock_warning(), None, "fixed since (chrony caught up)");
 }
+
+#[test]
+fn quitting_on_the_real_lot_names_the_rsu_it_started() {
+    let mut a = with_telemetry();
+    a.update(
+        ProcessAction::Table(vec![Process {
+            name: "rsu".into(),
+            state: "running (pid 27383)".into(),
+            ..Process::default()
+        }])
+        .into(),
+    );
+    let said = a.what_quitting_stops().expect("real cars");
+    assert!(said.contains("quitting stops rsu"), "{said}");
+}

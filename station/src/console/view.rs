@@ -94,8 +94,10 @@ impl App {
         }
         self.v2x.draw(frame, area, self.now_s);
         self.processes.draw_log(frame, area);
-        if let Some(what) = &self.confirm_quit {
-            draw_confirm(frame, area, what);
+        if let Some(asked) = &self.confirm_quit {
+            // What stops now (the processes may have changed since `q`).
+            let what = self.what_quitting_stops();
+            draw_confirm(frame, area, what.as_deref().unwrap_or(asked));
         }
         // Over every screen's last line while it holds.
         if self.all_stop && area.height > 0 {

@@ -33,6 +33,13 @@ fn wait_for(session: &str, what: &str, limit: Duration, pred: impl Fn(&str) -> b
 /// Press `q` and wait for the console (and its tmux session) to end.
 fn quit_and_wait(session: &str) {
     tmux(&["send-keys", "-t", session, "q"]);
+    // With real cars on the lot, `q` asks first and says what stops.
+    std::thread::sleep(Duration::from_millis(300));
+    let screen = tmux(&["capture-pane", "-p", "-t", session]);
+    if screen.contains("quit the console?") {
+        assert!(screen.contains("quitting stops"), "{screen}");
+        tmux(&["send-keys", "-t", session, "y"]);
+    }
     let start = Instant::now();
     while Command::new("tmux")
         .args(["has-session", "-t", session])
@@ -788,6 +795,18 @@ fn a_car_whose_clock_is_behind_is_shown_with_its_refusals_and_the_cause() {
         let _ = p.kill();
         let _ = p.wait();
     }
+    // A real car was heard: `q` asks, any other key keeps the console.
+    tmux(&["send-keys", "-t", &session, "q"]);
+    wait_for(
+        &session,
+        "the quit question",
+        Duration::from_secs(10),
+        |s| s.contains("quit the console?") && s.contains("quitting stops rsu"),
+    );
+    tmux(&["send-keys", "-t", &session, "n"]);
+    wait_for(&session, "the console kept", Duration::from_secs(10), |s| {
+        s.contains("not quitting") && !s.contains("quit the console?")
+    });
     quit_and_wait(&session);
     let start = Instant::now();
     while !left_behind(&uri).is_empty() && start.elapsed() < Duration::from_secs(5) {
