@@ -558,6 +558,29 @@ fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
 }
 
 /// A phase change in the log: its number and each group's state.
+/// The snapshot as the operator's all-stop leaves it: all-red on the air
+/// and on the lamps while it holds (the plan runs on underneath); the
+/// lamps set and the change logged when it starts or ends.
+fn all_stop_applied(
+    spat: crate::Spat,
+    hold: &Mutex<crate::all_stop::Hold>,
+    held: &mut bool,
+    boards: &mut Boards,
+) -> crate::Spat {
+    let holds = hold.lock().is_ok_and(|h| h.holding());
+    let spat = if holds { spat.all_red() } else { spat };
+    if holds != *held {
+        *held = holds;
+        boards.set_lights(&spat);
+        if holds {
+            tracing::warn!("ALL-STOP: every approach red until the operator releases it");
+        } else {
+            tracing::info!("all-stop released: the plan's lights again");
+        }
+    }
+    spat
+}
+
 /// The operator's all-stop ([`crate::all_stop::TOPIC`]) into `hold`,
 /// checked with the RSU's own key when it signs (the lot key signs both),
 /// its stamp against this machine's wall clock.
@@ -706,20 +729,8 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        // The operator's all-stop: all-red on the air and on the lamps
-        // while it holds; the plan runs on underneath.
-        let holds = hold.lock().is_ok_and(|h| h.holding());
-        let spat = if holds { spat.all_red() } else { spat };
+        let spat = all_stop_applied(spat, &hold, &mut held, &mut boards);
         out.send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
-        if holds != held {
-            held = holds;
-            boards.set_lights(&spat);
-            if holds {
-                tracing::warn!("ALL-STOP: every approach red until the operator releases it");
-            } else {
-                tracing::info!("all-stop released: the plan's lights again");
-            }
-        }
         if due.phase_news() {
             // The board first: its heads change with the phase.
             boards.set_lights(&spat);

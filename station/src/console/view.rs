@@ -94,6 +94,11 @@ impl App {
         }
         self.v2x.draw(frame, area, self.now_s);
         self.processes.draw_log(frame, area);
+        self.draw_over_all(frame, area);
+    }
+
+    /// Over every screen: the quit question, and the all-stop's bar.
+    fn draw_over_all(&self, frame: &mut Frame<'_>, area: Rect) {
         if let Some(asked) = &self.confirm_quit {
             // What stops now (the processes may have changed since `q`).
             let what = self.what_quitting_stops();
