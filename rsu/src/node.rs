@@ -15,6 +15,8 @@
 //! this machine ([`ros_glue::access`]); `~status` shows the plan and what
 //! was refused.
 
+mod all_stop;
+
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
@@ -558,59 +560,6 @@ fn start_light(a: &Args, plan: SignalPlan) -> Result<Option<Node>> {
 }
 
 /// A phase change in the log: its number and each group's state.
-/// The snapshot as the operator's all-stop leaves it: all-red on the air
-/// and on the lamps while it holds (the plan runs on underneath); the
-/// lamps set and the change logged when it starts or ends.
-fn all_stop_applied(
-    spat: crate::Spat,
-    hold: &Mutex<crate::all_stop::Hold>,
-    held: &mut bool,
-    boards: &mut Boards,
-) -> crate::Spat {
-    let holds = hold.lock().is_ok_and(|h| h.holding());
-    let spat = if holds { spat.all_red() } else { spat };
-    if holds != *held {
-        *held = holds;
-        boards.set_lights(&spat);
-        if holds {
-            tracing::warn!("ALL-STOP: every approach red until the operator releases it");
-        } else {
-            tracing::info!("all-stop released: the plan's lights again");
-        }
-    }
-    spat
-}
-
-/// The operator's all-stop ([`crate::all_stop::TOPIC`]) into `hold`,
-/// checked with the RSU's own key when it signs (the lot key signs both),
-/// its stamp against this machine's wall clock.
-fn listen_to_all_stop(hold: &Arc<Mutex<crate::all_stop::Hold>>) -> Result<rosrust::Subscriber> {
-    let h = Arc::clone(hold);
-    ros_glue::node::subscribe(
-        crate::all_stop::TOPIC,
-        4,
-        move |m: ros_glue::msg::intersection_msgs::AllStop| {
-            let order = crate::all_stop::Order {
-                set: m.set,
-                seq: m.auth_seq,
-                stamp_ns: m.header.stamp.nanos(),
-                operator: m.operator.clone(),
-            };
-            let now_s = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0.0, |d| d.as_secs_f64());
-            if let Ok(mut h) = h.lock() {
-                if let Err(why) = h.hear(&order, &m.key_id, &m.signature, now_s) {
-                    let n = h.counts().refused_total();
-                    if n == 1 || n % 50 == 0 {
-                        tracing::warn!(%why, refused = n, "all-stop order refused");
-                    }
-                }
-            }
-        },
-    )
-}
-
 fn log_phase(spat: &crate::Spat) {
     let states: Vec<String> = spat
         .groups
@@ -716,7 +665,7 @@ pub fn run(a: &Args) -> Result<()> {
     let hold = Arc::new(Mutex::new(crate::all_stop::Hold::new(
         signer.as_ref().map(crate::auth::Signer::verifying_key),
     )));
-    let _all_stop = listen_to_all_stop(&hold)?;
+    let _all_stop = all_stop::listen_to_all_stop(&hold)?;
     let mut held = false;
     let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
     let cars = crate::cars::Cars::follow(&a.course, &a.cars)?;
@@ -729,7 +678,7 @@ pub fn run(a: &Args) -> Result<()> {
         }
         let due = timing.tick(now, spat.seq, to_boundary);
         publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        let spat = all_stop_applied(spat, &hold, &mut held, &mut boards);
+        let spat = all_stop::all_stop_applied(spat, &hold, &mut held, &mut boards);
         out.send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
         if due.phase_news() {
             // The board first: its heads change with the phase.

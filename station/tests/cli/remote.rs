@@ -137,21 +137,7 @@ fn a_remote_child_streams_restarts_and_stops_over_ssh() {
     };
     let remote = Remote {
         destination: format!("{user}@127.0.0.1"),
-        options: [
-            "-p",
-            &port.to_string(),
-            "-i",
-            &user_key.to_string_lossy(),
-            "-o",
-            "StrictHostKeyChecking=no",
-            "-o",
-            "UserKnownHostsFile=/dev/null",
-            "-o",
-            "LogLevel=ERROR",
-        ]
-        .iter()
-        .map(|s| (*s).to_owned())
-        .collect(),
+        options: loopback_options(port, &user_key),
     };
     // A unique sleep that ignores SIGINT: the stop must escalate.
     let marker = format!("sleep {}", 3000 + port % 1000);
