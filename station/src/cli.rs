@@ -334,9 +334,38 @@ pub struct SessionArgs {
     /// are missing (they are always checked, with the remote version).
     #[arg(long)]
     pub copy_to_remotes: bool,
+    /// Change the launch file for this start, `KEY=VALUE` (repeatable):
+    /// `course=FILE`, `CAR.lane=LANE`, `CAR.driver=DRIVER`, or
+    /// `sim=SPEED_FACTOR` (the same day simulated here: every node on this
+    /// machine, no board or receiver). The file itself is not touched.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Start only these cars of the launch file, comma separated.
+    #[arg(long, value_name = "CAR,...", value_delimiter = ',')]
+    pub cars: Vec<String>,
+}
+
+/// How a session starts, beside its launch file: the command line's
+/// changes to it, and whether remote machines get missing files copied.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Start {
+    pub changes: crate::launch::changes::Changes,
+    pub copy_to_remotes: bool,
 }
 
 impl SessionArgs {
+    /// The start's options.
+    #[must_use]
+    pub fn start(&self) -> Start {
+        Start {
+            changes: crate::launch::changes::Changes {
+                set: self.set.clone(),
+                cars: self.cars.clone(),
+            },
+            copy_to_remotes: self.copy_to_remotes,
+        }
+    }
+
     #[must_use]
     pub fn bag(&self) -> crate::session_bag::BagTo {
         use crate::session_bag::BagTo;

@@ -24,8 +24,11 @@ const TICK: Duration = Duration::from_millis(100);
 /// operator quits (a launch file says for itself how many laps).
 /// The real lot signs: its key pair is made on the first start (what was
 /// made is said on screen).
-fn for_the_console(scenario: &str) -> Result<(Launch, Option<String>)> {
-    let mut launch = Launch::load(scenario)?;
+fn for_the_console(
+    scenario: &str,
+    changes: &crate::launch::changes::Changes,
+) -> Result<(Launch, Option<String>)> {
+    let mut launch = Launch::load_changed(scenario, changes)?;
     if launch.source.starts_with("builtin:") {
         launch.endless();
     }
@@ -84,13 +87,17 @@ fn first_words<L>(link: &Result<L>, bag: Option<&Result<SessionBag>>) -> Option<
 
 /// What must hold before anything starts: the spacing, the launch, and
 /// a terminal to draw on.
-fn check_the_start(scenario: &str, spacing_m: f64) -> Result<(Launch, Option<String>)> {
+fn check_the_start(
+    scenario: &str,
+    spacing_m: f64,
+    start: &crate::cli::Start,
+) -> Result<(Launch, Option<String>)> {
     if !(spacing_m.is_finite() && spacing_m > 0.0 && spacing_m <= 50.0) {
         return Err(anyhow!(
             "--spacing-m {spacing_m}: expected metres in (0, 50]"
         ));
     }
-    let launch = for_the_console(scenario)?;
+    let launch = for_the_console(scenario, &start.changes)?;
     if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(anyhow!(
             "the console needs a terminal, and stdout is not one (for a session without a screen: station run {scenario})"
@@ -105,6 +112,7 @@ fn check_the_start(scenario: &str, spacing_m: f64) -> Result<(Launch, Option<Str
 /// As [`console`].
 pub fn from_cli(scenario: &str, options: crate::cli::ConsoleArgs) -> Result<()> {
     let bag = options.session.bag();
+    let start = options.session.start();
     let programs = crate::launch::Programs::new(options.session.bin_dir);
     console(
         scenario,
@@ -113,7 +121,7 @@ pub fn from_cli(scenario: &str, options: crate::cli::ConsoleArgs) -> Result<()> 
         options.spacing_m,
         options.gps_serial.as_deref(),
         &bag,
-        options.session.copy_to_remotes,
+        &start,
     )
 }
 
@@ -126,9 +134,9 @@ pub fn console(
     spacing_m: f64,
     gps_serial: Option<&str>,
     bag_to: &BagTo,
-    copy_to_remotes: bool,
+    start: &crate::cli::Start,
 ) -> Result<()> {
-    let (launch, keys_made) = check_the_start(scenario, spacing_m)?;
+    let (launch, keys_made) = check_the_start(scenario, spacing_m, start)?;
     // Opened before any process starts: a wrong port stops nothing midway.
     let gps = gps_serial.map(open_gps).transpose()?;
     let mut app = app_for(&launch, spacing_m);
@@ -147,7 +155,7 @@ pub fn console(
     };
     // Every machine a node starts on over ssh, made ready first.
     let specs = launch.processes(programs, &files);
-    crate::launch::ready::ready(&specs, copy_to_remotes)?;
+    crate::launch::ready::ready(&specs, start.copy_to_remotes)?;
     let (stop_tx, supervisor) = supervise(&rt, specs, tx.clone());
 
     // Join ROS once the master is up.

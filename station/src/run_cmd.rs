@@ -30,15 +30,9 @@ pub fn from_cli(
     duration_s: Option<f64>,
 ) -> Result<String> {
     let bag = session.bag();
+    let start = session.start();
     let programs = Programs::new(session.bin_dir);
-    run(
-        scenario,
-        &programs,
-        duration_s,
-        true,
-        &bag,
-        session.copy_to_remotes,
-    )
+    run(scenario, &programs, duration_s, true, &bag, &start)
 }
 
 /// Run `scenario` headless (see `station run --help`); its report.
@@ -51,12 +45,12 @@ pub fn run(
     duration_s: Option<f64>,
     progress: bool,
     bag_to: &BagTo,
-    copy_to_remotes: bool,
+    start: &crate::cli::Start,
 ) -> Result<String> {
     if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
         return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
     }
-    let mut launch = Launch::load(scenario)?;
+    let mut launch = Launch::load_changed(scenario, &start.changes)?;
     // The real lot signs: its key pair, made on the first start.
     if let Some(said) = launch.ensure_keys()? {
         eprintln!("{said}");
@@ -64,7 +58,10 @@ pub fn run(
     // The summary and the RSU's state file, removed when the session ends.
     let dir = SessionDir::new()?;
     // Every machine a node starts on over ssh, made ready first.
-    crate::launch::ready::ready(&launch.processes(programs, &dir.files()), copy_to_remotes)?;
+    crate::launch::ready::ready(
+        &launch.processes(programs, &dir.files()),
+        start.copy_to_remotes,
+    )?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

@@ -218,6 +218,29 @@ pub fn sentence(body: &str) -> String {
     format!("${body}*{sum:02X}")
 }
 
+/// A receiver's `GPGGA` line for `fix` at UTC time of day `tod_s`, with
+/// `satellites` and `hdop` (what a simulated receiver sends: the
+/// rehearsal's GPS on a pty). Minutes to 6 decimals: 2 mm.
+#[must_use]
+pub fn gga_line(fix: LatLon, tod_s: f64, satellites: u32, hdop: f64) -> String {
+    // To the hundredth the line carries, so 59.999 s is 00 s of the next minute.
+    let tod = ((tod_s.rem_euclid(86_400.0) * 100.0).round() / 100.0) % 86_400.0;
+    let (h, m) = ((tod / 3600.0).floor(), ((tod % 3600.0) / 60.0).floor());
+    let s = tod % 60.0;
+    let angle = |deg: f64, width: usize| {
+        let a = deg.abs();
+        let d = a.floor();
+        format!("{:0width$}{:09.6}", d as u32, (a - d) * 60.0)
+    };
+    sentence(&format!(
+        "GPGGA,{h:02}{m:02}{s:05.2},{},{},{},{},1,{satellites:02},{hdop:.1},0.0,M,0.0,M,,",
+        angle(fix.lat_deg, 2),
+        if fix.lat_deg < 0.0 { 'S' } else { 'N' },
+        angle(fix.lon_deg, 3),
+        if fix.lon_deg < 0.0 { 'W' } else { 'E' },
+    ))
+}
+
 /// Which fixes a recording may use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GateConfig {
@@ -376,6 +399,24 @@ impl Gate {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_simulated_receivers_line_reads_back_within_two_millimetres() {
+        let fix = LatLon::new(42.271_234_5, -83.737_654_3);
+        let line = gga_line(fix, 3600.0 * 13.0 + 61.25, 9, 0.9);
+        let Ok(Sentence::Gga(g)) = parse(&line) else {
+            panic!("{line}")
+        };
+        let p = g.position.unwrap();
+        assert!(crate::haversine_m(p, fix) < 0.002, "{line}");
+        assert_eq!((g.quality, g.satellites, g.hdop), (1, Some(9), Some(0.9)));
+        assert!((g.time_s.unwrap() - (13.0 * 3600.0 + 61.25)).abs() < 0.006);
+        let south = gga_line(LatLon::new(-33.5, 151.25), 59.999, 4, 2.5);
+        let Ok(Sentence::Gga(g)) = parse(&south) else {
+            panic!("{south}")
+        };
+        assert!(crate::haversine_m(g.position.unwrap(), LatLon::new(-33.5, 151.25)) < 0.002);
+    }
+
     use super::*;
 
     #[test]

@@ -17,6 +17,7 @@
 //! `keys` (the lot's SPaT key pair), `processes` (the session's specs,
 //! its files, the programs that run the nodes).
 
+pub mod changes;
 mod check;
 pub mod file;
 mod keys;
@@ -73,6 +74,12 @@ pub struct Launch {
 impl Launch {
     /// Read and check a launch file: a path, or `builtin:<name>`.
     pub fn load(arg: &str) -> Result<Self> {
+        Self::load_changed(arg, &changes::Changes::default())
+    }
+
+    /// [`Launch::load`], with the command line's changes applied to the
+    /// file before it is checked.
+    pub fn load_changed(arg: &str, changes: &changes::Changes) -> Result<Self> {
         let (text, dir) = if let Some(name) = arg.strip_prefix("builtin:") {
             let text = BUILTIN
                 .iter()
@@ -96,7 +103,9 @@ impl Launch {
                 path.parent().map(Path::to_path_buf),
             )
         };
-        Self::parse(&text, arg, dir.as_deref())
+        let file: LaunchFile = waypoints::yaml::from_str(&text, arg)?;
+        let file = changes.apply(file, arg)?;
+        Self::check(file, arg, dir.as_deref())
     }
 
     /// Check the text of a launch file; `source` names it in errors, `dir`

@@ -1,9 +1,11 @@
 //! A remote machine made ready before the launch starts a node there:
-//! the files the node will read (the course, the lot's key) at the paths
-//! it is given, and a build of the same version as this station. Checked
-//! over ssh for every remote process; with `copy`, a missing file is
-//! copied there first (scp). A machine that is not ready refuses the start,
-//! naming the host and what differs.
+//! the files the node will read (the course, the lot's key, a student's
+//! lesson program) at the paths it is given and with the same contents as
+//! here (SHA-256), and a build of the same version as this station.
+//! Checked over ssh for every remote process; with `copy`, a file missing
+//! or different there is copied first (scp): the next student's program
+//! replaces the last one's. A machine that is not ready refuses the
+//! start, naming the host and what differs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -13,43 +15,90 @@ use anyhow::{bail, Context, Result};
 use crate::supervisor::{shell_quote, Remote, Spec};
 
 /// The files a node reads at start, from its arguments: the course (a
-/// file, not `builtin:`), the RSU's secret key, a car's public key.
+/// file, not `builtin:`), the RSU's secret key, a car's public key, the
+/// student's program of a lesson driver.
 #[must_use]
 pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
     spec.args
         .windows(2)
         .filter(|w| {
-            matches!(w[0].as_str(), "--course" | "--spat-key" | "--spat-pubkey")
-                && !w[1].starts_with("builtin:")
+            matches!(
+                w[0].as_str(),
+                "--course" | "--spat-key" | "--spat-pubkey" | "--subject"
+            ) && !w[1].starts_with("builtin:")
         })
         .map(|w| PathBuf::from(&w[1]))
         .collect()
 }
 
 /// The shell line that says, on the remote machine, which of `files` it
-/// cannot read (`missing PATH`) and the program's version
-/// (`version: ...`).
+/// cannot read (`missing PATH`), the SHA-256 of the others (`sum HEX
+/// PATH`) and the program's version (`version: ...`).
 #[must_use]
 pub fn probe(program: &Path, files: &[PathBuf]) -> String {
     use std::fmt::Write as _;
     let mut cmd = String::new();
     for f in files {
         let q = shell_quote(&f.to_string_lossy());
-        let _ = write!(cmd, "test -r {q} || echo missing {q}; ");
+        let _ = write!(
+            cmd,
+            "if test -r {q}; then echo \"sum $(sha256sum < {q} | cut -c1-64) \"{q}; else echo missing {q}; fi; "
+        );
     }
     let p = shell_quote(&program.to_string_lossy());
     let _ = write!(cmd, "echo \"version: $({p} --version 2>&1 | head -n 1)\"");
     cmd
 }
 
-/// What the remote machine lacks, from the probe's output `said`, against
-/// this station's version `ours`; empty when it is ready.
+/// A file's SHA-256 here, in hex; `None` when it cannot be read.
 #[must_use]
-pub fn differences(said: &str, ours: &str) -> Vec<String> {
-    let mut out: Vec<String> = said
-        .lines()
-        .filter_map(|l| l.strip_prefix("missing "))
-        .map(|f| format!("{f} is not there (or not readable)"))
+pub fn local_sum(f: &Path) -> Option<String> {
+    use sha2::Digest as _;
+    use std::fmt::Write as _;
+    let bytes = std::fs::read(f).ok()?;
+    Some(
+        sha2::Sha256::digest(&bytes)
+            .iter()
+            .fold(String::new(), |mut hex, b| {
+                let _ = write!(hex, "{b:02x}");
+                hex
+            }),
+    )
+}
+
+/// The files the probe's output `said` names as missing there, or with
+/// contents other than `here` says (path, SHA-256 here).
+#[must_use]
+pub fn stale(said: &str, here: &[(PathBuf, Option<String>)]) -> Vec<(PathBuf, &'static str)> {
+    let mut out = Vec::new();
+    for (f, sum) in here {
+        let path = f.to_string_lossy();
+        if said
+            .lines()
+            .any(|l| l.strip_prefix("missing ") == Some(path.as_ref()))
+        {
+            out.push((f.clone(), "is not there (or not readable)"));
+            continue;
+        }
+        let theirs = said.lines().find_map(|l| {
+            let (hex, p) = l.strip_prefix("sum ")?.split_once(' ')?;
+            (p == path).then_some(hex)
+        });
+        if sum.is_some() && theirs.is_some() && theirs != sum.as_deref() {
+            out.push((f.clone(), "differs from this machine's copy"));
+        }
+    }
+    out
+}
+
+/// What the remote machine lacks, from the probe's output `said`, against
+/// this station's version `ours` and the files as they are here; empty
+/// when it is ready.
+#[must_use]
+pub fn differences(said: &str, ours: &str, here: &[(PathBuf, Option<String>)]) -> Vec<String> {
+    let mut out: Vec<String> = stale(said, here)
+        .into_iter()
+        .map(|(f, why)| format!("{} {why}", f.display()))
         .collect();
     match said.lines().find_map(|l| l.strip_prefix("version: ")) {
         None => out.push("its program did not answer --version".to_owned()),
@@ -76,21 +125,17 @@ pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
     for s in specs {
         let Some(r) = &s.remote else { continue };
         let files = files_read(s);
+        let here: Vec<(PathBuf, Option<String>)> =
+            files.iter().map(|f| (f.clone(), local_sum(f))).collect();
         let mut said = run(r, &probe(&s.program, &files))?;
-        if copy && said.lines().any(|l| l.starts_with("missing ")) {
-            let missing: Vec<&str> = said
-                .lines()
-                .filter_map(|l| l.strip_prefix("missing "))
-                .collect();
-            for f in files
-                .iter()
-                .filter(|f| missing.contains(&f.to_string_lossy().as_ref()))
-            {
+        let to_copy = stale(&said, &here);
+        if copy && !to_copy.is_empty() {
+            for (f, _) in &to_copy {
                 copy_to(r, f)?;
             }
             said = run(r, &probe(&s.program, &files))?;
         }
-        let diff = differences(&said, ours);
+        let diff = differences(&said, ours, &here);
         if !diff.is_empty() {
             bail!(
                 "{} ({}): not ready to start {}: {}{}",
@@ -186,17 +231,19 @@ mod tests {
         );
         let p = probe(&spec.program, &files_read(&spec));
         assert!(
-            p.contains("test -r '/home/i/lot.yaml' || echo missing '/home/i/lot.yaml'"),
+            p.contains("if test -r '/home/i/lot.yaml'; then echo \"sum $(sha256sum < '/home/i/lot.yaml' | cut -c1-64) \"'/home/i/lot.yaml'; else echo missing '/home/i/lot.yaml'; fi"),
             "{p}"
         );
         assert!(
             p.ends_with("echo \"version: $('/opt/bin/vehicle' --version 2>&1 | head -n 1)\""),
             "{p}"
         );
-        assert!(differences("version: vehicle 0.1.0\n", "0.1.0").is_empty());
+        assert!(differences("version: vehicle 0.1.0\n", "0.1.0", &[]).is_empty());
+        let here = [(PathBuf::from("/home/i/lot.yaml"), Some("aa".to_owned()))];
         let d = differences(
             "missing /home/i/lot.yaml\nversion: vehicle 0.0.9\n",
             "0.1.0",
+            &here,
         );
         assert_eq!(d.len(), 2, "{d:?}");
         assert!(d[0].contains("/home/i/lot.yaml is not there"));
@@ -205,11 +252,16 @@ mod tests {
             "{d:?}"
         );
         assert_eq!(
-            differences("version: sh: 1: /opt/bin/vehicle: not found\n", "0.1.0").len(),
+            differences(
+                "version: sh: 1: /opt/bin/vehicle: not found\n",
+                "0.1.0",
+                &[]
+            )
+            .len(),
             1
         );
         assert_eq!(
-            differences("", "0.1.0"),
+            differences("", "0.1.0", &[]),
             ["its program did not answer --version"]
         );
         // A built-in course is in the program.
@@ -218,5 +270,36 @@ mod tests {
             ..spec
         };
         assert!(files_read(&builtin).is_empty());
+    }
+
+    #[test]
+    fn a_file_that_differs_there_is_named_and_copied_again() {
+        let here = [
+            (PathBuf::from("/home/i/lot.yaml"), Some("aa".to_owned())),
+            (PathBuf::from("/home/i/l11"), Some("bb".to_owned())),
+        ];
+        let v = "version: vehicle 0.1.0\n";
+        let same = format!("sum aa /home/i/lot.yaml\nsum bb /home/i/l11\n{v}");
+        assert!(differences(&same, "0.1.0", &here).is_empty());
+        // Last week's student's program is still on the car.
+        let old = format!("sum aa /home/i/lot.yaml\nsum cc /home/i/l11\n{v}");
+        assert_eq!(
+            differences(&old, "0.1.0", &here),
+            ["/home/i/l11 differs from this machine's copy"]
+        );
+        assert_eq!(
+            stale(&old, &here),
+            [(
+                PathBuf::from("/home/i/l11"),
+                "differs from this machine's copy"
+            )]
+        );
+        let file = std::env::temp_dir().join(format!("ready-sum-{}", std::process::id()));
+        std::fs::write(&file, "abc").unwrap();
+        assert_eq!(
+            local_sum(&file).as_deref(),
+            Some("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad")
+        );
+        assert_eq!(local_sum(&file.join("nothing")), None);
     }
 }

@@ -6,4 +6,5 @@
 
 pub mod car;
 pub mod gps;
+pub mod nmea_pty;
 pub mod sim;

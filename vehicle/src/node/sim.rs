@@ -63,6 +63,12 @@ pub struct Args {
     /// Red (in four-way mode: the all-red clearance), seconds.
     #[arg(long, default_value_t = 25.0)]
     pub red_s: f64,
+    /// `CAR=LINK`: car CAR carries a GPS receiver. Its fixes go out as
+    /// NMEA (GGA, 5 Hz) on a pty whose device is linked at LINK (what the
+    /// car's node opens with `--gps-serial LINK`), not on `/CAR/gps`: the
+    /// world in the receiver's place (the rehearsal's GPS car).
+    #[arg(long, value_name = "CAR=LINK")]
+    pub gps_pty: Vec<String>,
 }
 
 /// Simulated time at the start: /clock at zero reads as "no time yet".
@@ -113,7 +119,13 @@ struct Wire {
     command: Arc<Mutex<(f64, f64, u64)>>,
     cmd_sub: rosrust::Subscriber,
     odom_pub: rosrust::Publisher<nav_msgs::Odometry>,
-    gps_pub: rosrust::Publisher<sensor_msgs::NavSatFix>,
+    gps: Gps,
+}
+
+/// Where a car's fixes go: its topic, or a receiver's pty.
+enum Gps {
+    Topic(rosrust::Publisher<sensor_msgs::NavSatFix>),
+    Receiver(super::nmea_pty::Receiver),
 }
 
 /// The lamps as the last SPaT says, per signal group (to see the RSU is
@@ -225,8 +237,8 @@ fn edit_service() -> Result<Edits> {
     })
 }
 
-/// Car `name`'s topics.
-fn wire(name: &str) -> Result<Wire> {
+/// Car `name`'s topics; its GPS on a pty linked at `receiver`.
+fn wire(name: &str, receiver: Option<&std::path::Path>) -> Result<Wire> {
     let command = Arc::new(Mutex::new((0.0, 0.0, 0)));
     let c2 = Arc::clone(&command);
     let cmd_sub = subscribe(
@@ -242,7 +254,10 @@ fn wire(name: &str) -> Result<Wire> {
         command,
         cmd_sub,
         odom_pub: publish(&format!("/{name}/odom"), 2)?,
-        gps_pub: publish(&format!("/{name}/gps"), 2)?,
+        gps: match receiver {
+            Some(link) => Gps::Receiver(super::nmea_pty::Receiver::open(link)?),
+            None => Gps::Topic(publish(&format!("/{name}/gps"), 2)?),
+        },
     })
 }
 
@@ -353,11 +368,12 @@ fn apply_commands(wires: &[Wire], commands: &Commands, fleet: &mut Fleet) {
     }
 }
 
-/// Each car's odometry and GPS fix at simulated `t`. A car whose run has
-/// ended has left the lot, as in the simulator's world: it sends nothing
-/// more (the RSU drops it from its queue, and the cars behind it, which
-/// know it only from there, no longer stop for it).
-fn publish_sensors(fleet: &Fleet, wires: &[Wire], t: f64) {
+/// Each car's odometry and GPS fix at simulated `t` (a receiver's at
+/// [`super::nmea_pty::RECEIVER_HZ`]). A car whose run has ended has left the lot, as in
+/// the simulator's world: it sends nothing more (the RSU drops it from its
+/// queue, and the cars behind it, which know it only from there, no
+/// longer stop for it).
+fn publish_sensors(fleet: &Fleet, wires: &mut [Wire], t: f64) {
     let frame = *fleet.route().frame();
     for (c, w) in fleet.cars().iter().zip(wires) {
         if c.progress.done() {
@@ -365,8 +381,21 @@ fn publish_sensors(fleet: &Fleet, wires: &[Wire], t: f64) {
         }
         let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
         let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
-        let fix = crate::ros::nav_sat_fix(&frame, c.plant.pose.position(), stamp(t), &c.name);
-        if w.odom_pub.send(odom).is_err() || w.gps_pub.send(fix).is_err() {
+        let sent = match &mut w.gps {
+            Gps::Topic(p) => p
+                .send(crate::ros::nav_sat_fix(
+                    &frame,
+                    c.plant.pose.position(),
+                    stamp(t),
+                    &c.name,
+                ))
+                .is_ok(),
+            Gps::Receiver(r) => {
+                r.fix(t, frame.to_geo(c.plant.pose.position()));
+                true
+            }
+        };
+        if w.odom_pub.send(odom).is_err() || !sent {
             tracing::warn!(car = %c.name, "could not publish odometry or GPS");
         }
     }
@@ -388,7 +417,10 @@ fn send_clock(clock: Option<&rosrust::Publisher<rosgraph_msgs::Clock>>, t: f64) 
 fn wait_for_the_others(
     a: &Args,
     fleet: &Fleet,
-    (wires, clock): (&[Wire], Option<&rosrust::Publisher<rosgraph_msgs::Clock>>),
+    (wires, clock): (
+        &mut [Wire],
+        Option<&rosrust::Publisher<rosgraph_msgs::Clock>>,
+    ),
     (spat_sub, lamps): (&rosrust::Subscriber, &Lamps),
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<()> {
@@ -443,13 +475,15 @@ pub fn run(a: &Args) -> Result<()> {
         .transpose()?;
     let (spat_sub, lamps) = listen_to_the_light()?;
     let edits = edit_service()?;
-    let wires = fleet
+    let names: Vec<&str> = fleet.cars().iter().map(|c| c.name.as_str()).collect();
+    let receivers = super::nmea_pty::links(&a.gps_pty, &names)?;
+    let mut wires = fleet
         .cars()
         .iter()
-        .map(|c| wire(&c.name))
+        .map(|c| wire(&c.name, receivers.get(&c.name).map(PathBuf::as_path)))
         .collect::<Result<Vec<_>>>()?;
     let clock = clock_pub.as_ref();
-    wait_for_the_others(a, &fleet, (&wires, clock), (&spat_sub, &lamps), &stop)?;
+    wait_for_the_others(a, &fleet, (&mut wires, clock), (&spat_sub, &lamps), &stop)?;
     tracing::info!(
         cars = wires.len(),
         speed_factor = a.speed_factor,
@@ -474,7 +508,7 @@ pub fn run(a: &Args) -> Result<()> {
         let t_next = T0_S + fleet.t_s();
         send_clock(clock, t_next);
         if k.is_multiple_of(sensor_every) {
-            publish_sensors(&fleet, &wires, t_next);
+            publish_sensors(&fleet, &mut wires, t_next);
         }
         if (a.laps > 0.0 && fleet.done())
             || fleet.t_s() >= a.max_s
