@@ -53,7 +53,7 @@ fn check_vehicles(file: &LaunchFile, course: &waypoints::Course, source: &str) -
             );
         }
         if let DriverChoice::Lesson(n) = v.driver {
-            check_lesson_driver(&at, n, v.host.is_some(), file.sim.is_some())?;
+            check_lesson_driver(&at, n, file.sim.is_some())?;
         }
         if v.host.is_some() && !v.start {
             bail!("{at}: host: and start: false disagree (who starts the car's node?)");
@@ -82,10 +82,9 @@ fn ssh_destination(at: &str, h: &str) -> Result<()> {
 /// A lesson's driver runs from the student's built copy, on this machine,
 /// and drives a real car (a launch with no simulator) only once the lesson
 /// has passed its simulator scenarios.
-fn check_lesson_driver(at: &str, n: u8, remote: bool, simulated: bool) -> Result<()> {
-    if remote {
-        bail!("{at}.driver: lesson-{n} runs from your copy on this machine: leave out `host`");
-    }
+fn check_lesson_driver(at: &str, n: u8, simulated: bool) -> Result<()> {
+    // On a car's own computer (`host:`) too: the student's program is
+    // checked there against this one (SHA-256) before the node starts.
     let exe = crate::lesson_cmd::lesson_exe(n);
     if !exe.is_file() {
         bail!(

@@ -169,20 +169,23 @@ impl Launch {
         }
         out.push(r);
         for v in f.vehicles.iter().filter(|v| v.start) {
-            let args = self.vehicle_args(v, keys.as_ref());
-            let mut s = spec(&v.name, Node::Vehicle, args.clone());
-            if let DriverChoice::Lesson(n) = v.driver {
+            let mut args = self.vehicle_args(v, keys.as_ref());
+            let node = if let DriverChoice::Lesson(n) = v.driver {
                 // The car's node is the station's; the student's program
                 // answers beside it (`lesson_cmd::car`).
-                s.args.extend([
+                args.extend([
                     "--lesson".to_owned(),
                     n.to_string(),
                     "--subject".to_owned(),
                     crate::lesson_cmd::lesson_exe(n).display().to_string(),
                 ]);
-            }
+                Node::LessonVehicle
+            } else {
+                Node::Vehicle
+            };
+            let mut s = spec(&v.name, node, args.clone());
             if let Some(host) = &v.host {
-                self.remote(&mut s, host, Node::Vehicle, args);
+                self.remote(&mut s, host, node, args);
             }
             out.push(s);
         }
@@ -201,7 +204,8 @@ impl Launch {
         });
         if let Some(dir) = &f.remote_bin_dir {
             s.program = dir.join(node.binary());
-            s.args = args;
+            s.args = node.prefix();
+            s.args.extend(args);
         }
         s.env = std::env::var("ROS_MASTER_URI")
             .map(|v| vec![("ROS_MASTER_URI".to_owned(), v)])
@@ -253,22 +257,45 @@ impl Drop for SessionDir {
     }
 }
 
-/// The three nodes a session runs.
+/// The three nodes a session runs (a car's in two kinds).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Node {
     Rsu,
     Sim,
     Vehicle,
+    /// A car driven by a student's lesson program: only the station's own
+    /// `station node vehicle` holds the in-car boundary, so it runs as
+    /// that wherever the others run from their own binaries.
+    LessonVehicle,
 }
 
 impl Node {
-    /// Its binary's name, and its `station node` subcommand.
+    /// Its binary's name.
     #[must_use]
     pub fn binary(self) -> &'static str {
         match self {
             Self::Rsu => "rsu",
             Self::Sim => "sim",
             Self::Vehicle => "vehicle",
+            Self::LessonVehicle => "station",
+        }
+    }
+
+    /// Its `station node` subcommand.
+    #[must_use]
+    pub fn subcommand(self) -> &'static str {
+        match self {
+            Self::LessonVehicle => "vehicle",
+            other => other.binary(),
+        }
+    }
+
+    /// The arguments its binary takes before the node's own.
+    #[must_use]
+    pub fn prefix(self) -> Vec<String> {
+        match self {
+            Self::LessonVehicle => vec!["node".into(), "vehicle".into()],
+            _ => Vec::new(),
         }
     }
 }
@@ -297,8 +324,8 @@ impl Programs {
     #[must_use]
     pub fn command(&self, node: Node) -> (PathBuf, Vec<String>) {
         match self {
-            Self::Station(exe) => (exe.clone(), vec!["node".into(), node.binary().into()]),
-            Self::BinDir(dir) => (dir.join(node.binary()), Vec::new()),
+            Self::Station(exe) => (exe.clone(), vec!["node".into(), node.subcommand().into()]),
+            Self::BinDir(dir) => (dir.join(node.binary()), node.prefix()),
         }
     }
 }

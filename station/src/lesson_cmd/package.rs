@@ -207,6 +207,9 @@ pub(super) fn cargo_sub(jail: &Jail, dir: &Path, sub: &str) -> Command {
 pub(super) struct Built {
     pub(super) exes: BTreeMap<String, PathBuf>,
     pub(super) errors: BTreeMap<String, String>,
+    /// Errors in a crate the package depends on (the project's own, say,
+    /// mid-edit): every binary's, since none of them can build.
+    pub(super) dependency_errors: String,
 }
 
 impl Built {
@@ -215,6 +218,10 @@ impl Built {
         match (self.exes.remove(bin), self.errors.remove(bin)) {
             (Some(exe), None) => Ok(exe),
             (_, Some(errors)) => Err(errors),
+            (None, None) if !self.dependency_errors.is_empty() => Err(format!(
+                "a crate it depends on does not build:\n{}",
+                self.dependency_errors
+            )),
             (None, None) => Err(format!("cargo did not build {bin}")),
         }
     }
@@ -260,12 +267,17 @@ pub(super) fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) ->
                 }
             }
             Some("compiler-message") if msg["message"]["level"] == "error" => {
-                if let Some(r) = msg["message"]["rendered"].as_str() {
+                let Some(r) = msg["message"]["rendered"].as_str() else {
+                    continue;
+                };
+                if is_ours(&msg, dir) {
                     built
                         .errors
                         .entry(target.to_owned())
                         .or_default()
                         .push_str(&strip_ansi(r));
+                } else {
+                    built.dependency_errors.push_str(&strip_ansi(r));
                 }
             }
             _ => {}
@@ -283,6 +295,17 @@ pub(super) fn build_bins(jail: &Jail, dir: &Path, bins: &[&str], tests: bool) ->
         }
     }
     Ok(built)
+}
+
+/// Whether cargo's message `msg` is about the package in `dir` (not one
+/// of its dependencies). Its id is `path+file:///DIR#...` (or, from older
+/// cargo, `NAME VERSION (path+file:///DIR)`).
+fn is_ours(msg: &serde_json::Value, dir: &Path) -> bool {
+    let id = msg["package_id"].as_str().unwrap_or("");
+    let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    let url = format!("file://{}", dir.display());
+    id.find(&url)
+        .is_some_and(|at| matches!(id[at + url.len()..].chars().next(), None | Some('#' | ')')))
 }
 
 /// How many crates a build compiles before it says how far it is (a
@@ -353,7 +376,35 @@ pub(super) fn build(
 
 #[cfg(test)]
 mod tests {
-    use super::lock_is_projects;
+    use super::{is_ours, lock_is_projects, Built};
+    use std::path::Path;
+
+    #[test]
+    fn an_error_in_a_dependency_is_told_apart_from_the_packages_own() {
+        let dir = Path::new("/nowhere/lesson-reference");
+        let msg = |id: &str| serde_json::json!({ "package_id": id });
+        assert!(is_ours(
+            &msg("path+file:///nowhere/lesson-reference#0.0.0"),
+            dir
+        ));
+        assert!(is_ours(
+            &msg("lesson-reference 0.0.0 (path+file:///nowhere/lesson-reference)"),
+            dir
+        ));
+        assert!(!is_ours(&msg("path+file:///work/main/vehicle#0.1.0"), dir));
+        assert!(!is_ours(
+            &msg("path+file:///nowhere/lesson-reference-2#0.0.0"),
+            dir
+        ));
+        let mut b = Built {
+            dependency_errors: "error[E0433]: cannot find macro `anyhow`".into(),
+            ..Built::default()
+        };
+        assert!(b
+            .take("r01")
+            .unwrap_err()
+            .contains("a crate it depends on does not build:\nerror[E0433]"));
+    }
 
     const PROJECT: &str = "# generated\nversion = 4\n\n[[package]]\nname = \"a\"\nversion = \"1.0.0\"\nsource = \"registry+x\"\nchecksum = \"aa\"\n\n[[package]]\nname = \"b\"\nversion = \"2.0.0\"\nsource = \"registry+x\"\nchecksum = \"bb\"\ndependencies = [\n \"a\",\n \"c\",\n]\n";
 

@@ -7,64 +7,94 @@
 use std::io::Read as _;
 use std::sync::{Arc, Mutex};
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use ros_glue::msg::sensor_msgs;
 use waypoints::nmea::{FixQuality, Gate, GateConfig, Verdict};
 
 /// The latest quality, shared with the node's loop.
 pub type Quality = Arc<Mutex<Option<FixQuality>>>;
 
-/// Open `spec` (`DEV[:BAUD]`, 9600 unless given) and read it until it
-/// closes, publishing on `/<name>/gps`.
+/// Read the receiver at `spec` (`DEV[:BAUD]`, 9600 unless given) on a
+/// thread, publishing on `/<name>/gps`. A port that is not there yet, or
+/// that goes away (a USB receiver plugged in late, or pulled), is opened
+/// again every [`REOPEN`]; the status says no fix meanwhile.
 ///
 /// # Errors
-/// The port cannot be opened, or the topic advertised.
+/// `spec` is not `DEV[:BAUD]`, or the topic cannot be advertised.
 pub fn start(spec: &str, name: &str) -> Result<Quality> {
     let (path, baud) = rsu::light_link::serial_spec(spec, 9600, "--gps-serial")?;
-    let mut port = serialport::new(&path, baud)
-        .timeout(std::time::Duration::from_millis(200))
-        .open()
-        .with_context(|| format!("--gps-serial {path}: cannot open the GPS receiver"))?;
     let topic = format!("/{name}/gps");
     let publisher = ros_glue::node::publish::<sensor_msgs::NavSatFix>(&topic, 10)?;
     let quality: Quality = Arc::default();
     let q = Arc::clone(&quality);
     let car = name.to_owned();
     std::thread::spawn(move || {
-        let mut gate = Gate::new(GateConfig::default());
-        let mut buf = Vec::new();
-        let mut chunk = [0_u8; 512];
+        let mut said = false;
         loop {
-            match port.read(&mut chunk) {
-                Ok(0) => break,
-                Ok(n) => buf.extend_from_slice(&chunk[..n]),
-                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => continue,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                Err(e) => {
-                    tracing::warn!(car = %car, error = %e, "the GPS receiver's port closed");
-                    break;
+            match serialport::new(&path, baud)
+                .timeout(std::time::Duration::from_millis(200))
+                .open()
+            {
+                Ok(port) => {
+                    tracing::info!(car = %car, port = %path, "the GPS receiver is open");
+                    said = false;
+                    read(port, &publisher, &q, &car);
                 }
-            }
-            while let Some(at) = buf.iter().position(|&b| b == b'\n') {
-                let line: Vec<u8> = buf.drain(..=at).collect();
-                let v = gate.line(&String::from_utf8_lossy(&line));
-                if let Ok(mut q) = q.lock() {
-                    *q = gate.quality;
+                Err(e) if !said => {
+                    tracing::warn!(car = %car, port = %path, error = %e,
+                        "--gps-serial: cannot open the GPS receiver; trying again every second");
+                    said = true;
                 }
-                if let Verdict::Fix { fix, .. } = v {
-                    let _ = publisher.send(nav_sat_fix(fix, rosrust::now()));
-                }
+                Err(_) => {}
             }
-            // A receiver that never sends a newline is not NMEA.
-            if buf.len() > 4096 {
-                buf.clear();
-            }
-        }
-        if let Ok(mut q) = q.lock() {
-            *q = None;
+            std::thread::sleep(REOPEN);
         }
     });
     Ok(quality)
+}
+
+/// How often a receiver that is not there is looked for again.
+const REOPEN: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Read `port` until it closes, publishing each accepted fix.
+fn read(
+    mut port: Box<dyn serialport::SerialPort>,
+    publisher: &rosrust::Publisher<sensor_msgs::NavSatFix>,
+    q: &Quality,
+    car: &str,
+) {
+    let mut gate = Gate::new(GateConfig::default());
+    let mut buf = Vec::new();
+    let mut chunk = [0_u8; 512];
+    loop {
+        match port.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(n) => buf.extend_from_slice(&chunk[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::TimedOut => continue,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => {
+                tracing::warn!(car = %car, error = %e, "the GPS receiver's port closed");
+                break;
+            }
+        }
+        while let Some(at) = buf.iter().position(|&b| b == b'\n') {
+            let line: Vec<u8> = buf.drain(..=at).collect();
+            let v = gate.line(&String::from_utf8_lossy(&line));
+            if let Ok(mut q) = q.lock() {
+                *q = gate.quality;
+            }
+            if let Verdict::Fix { fix, .. } = v {
+                let _ = publisher.send(nav_sat_fix(fix, rosrust::now()));
+            }
+        }
+        // A receiver that never sends a newline is not NMEA.
+        if buf.len() > 4096 {
+            buf.clear();
+        }
+    }
+    if let Ok(mut q) = q.lock() {
+        *q = None;
+    }
 }
 
 /// A fix as the ROS message, stamped `at`.
