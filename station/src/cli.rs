@@ -148,6 +148,15 @@ pub enum Command {
         #[arg(long = "car", value_name = "NAME")]
         cars: Vec<String>,
     },
+    /// The book's lot day rehearsed on this machine (as root): a network
+    /// namespace per machine of its launch file (the laptop, the RSU's Pi
+    /// with the light board on a pty, each car's computer with an sshd and
+    /// its own clock, the simulator as the world), every command of the
+    /// lot-day page run as written, each console in tmux with the page's
+    /// keys; each session's bag judged (red crossings, collisions, the
+    /// all-stop). Exits 1 if any check fails
+    #[command(after_help = "Example: sudo station rehearse --dir /tmp/lot-day")]
+    Rehearse(crate::rehearse::Args),
     /// The lessons: exercises on the project's own code, run, scored and
     /// tracked offline (rustlings-style).
     Lesson {
@@ -351,6 +360,21 @@ pub struct SessionArgs {
 pub struct Start {
     pub changes: crate::launch::changes::Changes,
     pub copy_to_remotes: bool,
+}
+
+impl Start {
+    /// A start that simulates the day here (`--set sim=...`) runs its own
+    /// master on this machine, whatever `ROS_MASTER_URI` names (the lot's
+    /// Pi, on the day): set before any thread starts.
+    pub fn use_a_master_here(&self) {
+        if self.changes.simulated_here() {
+            let here = "http://127.0.0.1:11311/";
+            if std::env::var("ROS_MASTER_URI").is_ok_and(|u| u != here) {
+                eprintln!("simulated here (--set sim): the session's master is {here}, not ROS_MASTER_URI's");
+            }
+            std::env::set_var("ROS_MASTER_URI", here);
+        }
+    }
 }
 
 impl SessionArgs {

@@ -97,6 +97,7 @@ fn check_the_start(
             "--spacing-m {spacing_m}: expected metres in (0, 50]"
         ));
     }
+    start.use_a_master_here();
     let launch = for_the_console(scenario, &start.changes)?;
     if !std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(anyhow!(

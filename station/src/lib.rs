@@ -13,6 +13,8 @@
 //! - [`course_cmd`]: course files (check, import).
 //! - [`experiment_cmd`], [`plot`]: the paper's experiment, its tables and
 //!   plots; [`analyze_cmd`]: the paper's real drives.
+//! - [`rehearse`]: the book's lot day run on one machine (a network
+//!   namespace per machine), its page's commands as the script.
 
 pub mod all_stop_cmd;
 pub mod analyze_cmd;
@@ -32,6 +34,7 @@ pub mod light_cmd;
 pub mod plot;
 pub mod proxy;
 pub mod record_cmd;
+pub mod rehearse;
 pub mod restart_sweep;
 pub mod run_cmd;
 pub mod session;

@@ -74,6 +74,10 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
             for_s,
             cars,
         } => station::all_stop_cmd::run(order == "set", key.as_deref(), for_s, &cars),
+        Command::Rehearse(a) => station::rehearse::run(&a).map(|(report, ok)| {
+            station::emit(&report);
+            ok
+        }),
         Command::Faults { sweep, tool } => station::faults_cmd::from_cli(&sweep, tool),
         Command::Analyze { files, plots } => {
             station::analyze_cmd::analyze(&files, plots.as_deref()).map(|s| {

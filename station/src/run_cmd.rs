@@ -50,6 +50,7 @@ pub fn run(
     if let Some(d) = duration_s.filter(|d| !(d.is_finite() && *d > 0.0)) {
         return Err(anyhow!("--duration-s {d}: expected seconds, more than 0"));
     }
+    start.use_a_master_here();
     let mut launch = Launch::load_changed(scenario, &start.changes)?;
     // The real lot signs: its key pair, made on the first start.
     if let Some(said) = launch.ensure_keys()? {

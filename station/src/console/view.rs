@@ -134,10 +134,13 @@ impl App {
             )),
         ];
         if let Some(k) = self.speed_factor {
-            header.push(Span::raw(match self.sim_t_s {
-                Some(t) => format!("  sim {t:.1} s at {k}×"),
-                None => format!("  sim at {k}×"),
-            }));
+            // At 1× the world stamps with the wall clock: no sim time.
+            header.push(Span::raw(
+                match self.sim_t_s.filter(|_| (k - 1.0).abs() > 1e-9) {
+                    Some(t) => format!("  sim {t:.1} s at {k}×"),
+                    None => format!("  sim at {k}×"),
+                },
+            ));
         }
         if let Some(e) = &self.processes.ended {
             header.push(Span::styled(

@@ -24,6 +24,15 @@ pub struct Changes {
 pub const KEYS: &str = "course=FILE, CAR.lane=LANE, CAR.driver=DRIVER, sim=SPEED_FACTOR";
 
 impl Changes {
+    /// Whether the start simulates the day here (`--set sim=...`): then its
+    /// master is this machine's too, whatever `ROS_MASTER_URI` names.
+    #[must_use]
+    pub fn simulated_here(&self) -> bool {
+        self.set
+            .iter()
+            .any(|p| p.split_once('=').is_some_and(|(k, _)| k.trim() == "sim"))
+    }
+
     /// Whether there is nothing to change.
     #[must_use]
     pub fn is_empty(&self) -> bool {

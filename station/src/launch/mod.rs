@@ -100,7 +100,16 @@ impl Launch {
             let path = Path::new(arg);
             (
                 waypoints::yaml::read(path)?,
-                path.parent().map(Path::to_path_buf),
+                // Absolute: a node on another machine reads the course
+                // and the keys at the same paths (`ready` checks them).
+                path.parent().map(|d| {
+                    let d = if d.as_os_str().is_empty() {
+                        Path::new(".")
+                    } else {
+                        d
+                    };
+                    std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf())
+                }),
             )
         };
         let file: LaunchFile = waypoints::yaml::from_str(&text, arg)?;

@@ -373,20 +373,24 @@ fn apply_commands(wires: &[Wire], commands: &Commands, fleet: &mut Fleet) {
 /// the simulator's world: it sends nothing more (the RSU drops it from its
 /// queue, and the cars behind it, which know it only from there, no
 /// longer stop for it).
-fn publish_sensors(fleet: &Fleet, wires: &mut [Wire], t: f64) {
+fn publish_sensors(fleet: &Fleet, wires: &mut [Wire], t: f64, sim_time: bool) {
     let frame = *fleet.route().frame();
+    // On simulated time, the simulated second; at the wall's pace, the
+    // wall clock, as a car's computer stamps its odometry (`rosrust::now`
+    // is the wall clock when /clock is not followed).
+    let at = if sim_time { stamp(t) } else { rosrust::now() };
     for (c, w) in fleet.cars().iter().zip(wires) {
         if c.progress.done() {
             continue;
         }
         let (v, yaw) = (c.plant.lon.v_mps, c.plant.command.1);
-        let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, stamp(t));
+        let odom = crate::ros::odometry(&c.name, &c.plant.pose, v, yaw, at);
         let sent = match &mut w.gps {
             Gps::Topic(p) => p
                 .send(crate::ros::nav_sat_fix(
                     &frame,
                     c.plant.pose.position(),
-                    stamp(t),
+                    at,
                     &c.name,
                 ))
                 .is_ok(),
@@ -427,7 +431,7 @@ fn wait_for_the_others(
     let waited = Instant::now();
     loop {
         send_clock(clock, T0_S);
-        publish_sensors(fleet, wires, T0_S);
+        publish_sensors(fleet, wires, T0_S, clock.is_some());
         let connected =
             spat_sub.publisher_count() > 0 && wires.iter().all(|w| w.cmd_sub.publisher_count() > 0);
         if connected && lamps.lock().is_ok_and(|l| !l.is_empty()) {
@@ -508,7 +512,7 @@ pub fn run(a: &Args) -> Result<()> {
         let t_next = T0_S + fleet.t_s();
         send_clock(clock, t_next);
         if k.is_multiple_of(sensor_every) {
-            publish_sensors(&fleet, &mut wires, t_next);
+            publish_sensors(&fleet, &mut wires, t_next, sim_time);
         }
         if (a.laps > 0.0 && fleet.done())
             || fleet.t_s() >= a.max_s
