@@ -1,8 +1,10 @@
 # The lot day: the RSU on the Pi at the intersection, three cars, each
 # started over ssh from the instructor's laptop:
-#   ROS_MASTER_URI=http://rsu.local:11311/ station console lot-day.yaml
+#   ROS_MASTER_URI=http://192.168.1.20:11311/ station console lot-day.yaml
+# (the laptop's address: its station hosts the ROS master).
 name: lot-day
-# The RSU, started first, hosts the ROS master on the Pi.
+# The station on the laptop hosts the ROS master (a restarted RSU keeps
+# the graph); the RSU is started first.
 master: embedded
 # The merged lanes of the morning (builtin:campus-lot to record them).
 course: lot.yaml

@@ -45,7 +45,7 @@ pub fn run(set: bool, key: Option<&Path>, for_s: f64, cars: &[String]) -> Result
         })
         .collect::<Result<Vec<_>>>()
         .context("listening to the cars' status")?;
-    let sender = AllStopSender::start(signer, &operator)?;
+    let sender = AllStopSender::start(signer, &operator, None)?;
     sender.order(set);
     let start = Instant::now();
     let everyone =

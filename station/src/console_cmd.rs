@@ -157,6 +157,12 @@ pub fn console(
     // Every machine a node starts on over ssh, made ready first.
     let specs = launch.processes(programs, &files);
     crate::launch::ready::ready(&specs, start.copy_to_remotes)?;
+    // The real lot's master, here: it outlives a restarted RSU.
+    let _master = if launch.station_hosts_master() {
+        ros_glue::master::start(true)?
+    } else {
+        None
+    };
     let (stop_tx, supervisor) = supervise(&rt, specs, tx.clone());
 
     // Join ROS once the master is up.
@@ -175,7 +181,7 @@ pub fn console(
         .map(SessionBag::tap);
     let link = joined.and_then(|()| console::link::connect(&tx, &cars, tap.as_ref()));
     let (all_stop, all_stop_said) = match &link {
-        Ok(_) => all_stop_sender(&launch),
+        Ok(_) => all_stop_sender(&launch, tap.as_ref()),
         Err(_) => (None, None),
     };
     on_sigterm(&rt, &tx);
@@ -337,7 +343,10 @@ fn find_journal(dir: &Path) -> Option<std::path::PathBuf> {
 
 /// The operator's all-stop sender, signing with the lot's key where this
 /// machine holds it; what the console says of it when it cannot sign.
-fn all_stop_sender(launch: &Launch) -> (Option<console::link::AllStopSender>, Option<String>) {
+fn all_stop_sender(
+    launch: &Launch,
+    tap: Option<&crate::session_bag::Tap>,
+) -> (Option<console::link::AllStopSender>, Option<String>) {
     let operator = std::env::var("USER").unwrap_or_else(|_| "console".to_owned());
     let (signer, said) = match launch.spat_keys() {
         None => (None, None),
@@ -354,7 +363,10 @@ fn all_stop_sender(launch: &Launch) -> (Option<console::link::AllStopSender>, Op
             ),
         },
     };
-    match console::link::AllStopSender::start(signer, &operator) {
+    // The session's bag keeps every order as it is sent (the link does
+    // not hear the console's own).
+    let to_bag = tap.and_then(|t| t.on(rsu::all_stop::TOPIC));
+    match console::link::AllStopSender::start(signer, &operator, to_bag) {
         Ok(s) => (Some(s), said),
         Err(e) => (None, Some(format!("no all-stop: {e:#}"))),
     }

@@ -63,6 +63,12 @@ pub fn run(
         &launch.processes(programs, &dir.files()),
         start.copy_to_remotes,
     )?;
+    // The real lot's master, here: it outlives a restarted RSU.
+    let _master = if launch.station_hosts_master() {
+        ros_glue::master::start(true)?
+    } else {
+        None
+    };
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

@@ -37,6 +37,8 @@ pub struct CarTrack {
     /// Entries into a crossing zone while its group was not green (by
     /// `/spat`; an entry before the first SPaT is not judged).
     pub red_crossings: u32,
+    /// Each of them: when (as the samples' times), and at what speed.
+    pub red_entries: Vec<(f64, f64)>,
     /// Odometry messages whose stamp did not move forward (dropped).
     pub dropped: usize,
 }
@@ -225,6 +227,9 @@ impl Session {
             for s in &mut c.samples {
                 s.t_s -= t0_s;
             }
+            for e in &mut c.red_entries {
+                e.0 -= t0_s;
+            }
         }
         Ok(Self {
             course,
@@ -307,6 +312,7 @@ impl Session {
         let mut samples = Vec::with_capacity(odom.len());
         let mut dropped = 0;
         let mut red_crossings = 0;
+        let mut red_entries = Vec::new();
         for (t, p, v) in odom {
             if samples.last().is_some_and(|s: &Sample| t <= s.t_s) {
                 dropped += 1;
@@ -317,6 +323,9 @@ impl Session {
                 light.state(g, t).is_none_or(|s| s == LightState::Green)
             });
             red_crossings += u32::from(step.entered_on_red);
+            if step.entered_on_red {
+                red_entries.push((t, v));
+            }
             samples.push(Sample {
                 t_s: t,
                 v_mps: v,
@@ -329,6 +338,7 @@ impl Session {
             lane: lane.name.clone(),
             samples,
             red_crossings,
+            red_entries,
             dropped,
         }))
     }

@@ -17,7 +17,7 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use ros_glue::msg::intersection_msgs::{LightLink, Spat, VehicleStatus};
+use ros_glue::msg::intersection_msgs::{AllStop, LightLink, Spat, VehicleStatus};
 use ros_glue::msg::nav_msgs::Odometry;
 use ros_glue::msg::sensor_msgs::NavSatFix;
 use ros_glue::msg::std_msgs;
@@ -38,6 +38,8 @@ pub fn topics(groups: &[String], cars: &[String]) -> Vec<Connection> {
         Connection::of::<std_msgs::String>(COURSE_TOPIC, true),
         Connection::of::<Spat>("/spat", true),
         Connection::of::<LightLink>("/rsu/light_link", false),
+        // Who ordered the all-stop, when (the console's own and others').
+        Connection::of::<AllStop>(rsu::all_stop::TOPIC, false),
     ];
     for g in groups {
         t.push(Connection::of::<std_msgs::Bool>(

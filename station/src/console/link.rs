@@ -279,11 +279,15 @@ impl std::fmt::Debug for AllStopSender {
 
 impl AllStopSender {
     /// Start sending (the node has joined ROS), signed by `signer` if
-    /// given, as `operator`.
+    /// given, as `operator`; each order sent recorded to `to_bag` too.
     ///
     /// # Errors
     /// If the topic cannot be advertised.
-    pub fn start(signer: Option<rsu::auth::Signer>, operator: &str) -> Result<Self> {
+    pub fn start(
+        signer: Option<rsu::auth::Signer>,
+        operator: &str,
+        to_bag: Option<crate::session_bag::TapOn>,
+    ) -> Result<Self> {
         use std::sync::atomic::{AtomicBool, Ordering};
         let publisher = ros_glue::node::publish::<AllStop>(rsu::all_stop::TOPIC, 4)?;
         let set = Arc::new(AtomicBool::new(false));
@@ -302,7 +306,12 @@ impl AllStopSender {
                     stamp_ns: wall_ns(),
                     operator: operator.clone(),
                 };
-                let _ = publisher.send(all_stop_message(&order, signer.as_mut()));
+                let msg = all_stop_message(&order, signer.as_mut());
+                // As a bag holds it: without encode_vec's length prefix.
+                if let (Some(b), Ok(bytes)) = (&to_bag, rosrust::RosMsg::encode_vec(&msg)) {
+                    b.record(bytes.get(4..).unwrap_or_default().to_vec());
+                }
+                let _ = publisher.send(msg);
                 std::thread::sleep(Duration::from_secs_f64(rsu::all_stop::PERIOD_S));
             }
         });

@@ -132,6 +132,16 @@ impl Launch {
         }
     }
 
+    /// Whether the station hosts the session's master itself: the real
+    /// lot with `master: embedded`. A simulated lot's master is the
+    /// simulator's, which ends the session when it ends; on the real lot
+    /// the RSU may crash and be started again (on the Pi, over ssh), and a
+    /// master inside it would take every registration with it.
+    #[must_use]
+    pub fn station_hosts_master(&self) -> bool {
+        self.file.master == MasterMode::Embedded && self.file.sim.is_none()
+    }
+
     /// Whether the nodes follow the simulator's `/clock`.
     #[must_use]
     pub fn sim_time(&self) -> bool {

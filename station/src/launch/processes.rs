@@ -49,7 +49,6 @@ impl Launch {
     /// The RSU's arguments.
     fn rsu_args(&self, files: &SessionFiles, keys: Option<&KeyPair>) -> Vec<String> {
         let f = &self.file;
-        let embed = f.master == MasterMode::Embedded;
         let sim_time = self.sim_time();
         let mut rsu = vec![
             "--course".into(),
@@ -63,9 +62,10 @@ impl Launch {
         if f.sim.is_some() {
             // The sim holds /clock at 1 s until every node is up.
             rsu.extend(["--epoch-s".into(), "1".into()]);
-        } else if embed {
-            rsu.push("--embedded-master".into());
         }
+        // On the real lot the station hosts the master itself
+        // ([`Launch::station_hosts_master`]): a crashed RSU, started again,
+        // must not take the ROS graph with it.
         if sim_time {
             rsu.push("--sim-time".into());
         }

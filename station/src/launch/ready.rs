@@ -122,6 +122,21 @@ pub fn differences(said: &str, ours: &str, here: &[(PathBuf, Option<String>)]) -
 /// A host that cannot be reached, lacks a file, or runs another version.
 pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
     let ours = env!("CARGO_PKG_VERSION");
+    let elsewhere = |s: &&Spec| {
+        s.remote.as_ref().is_some_and(|r| {
+            let host = r.destination.rsplit_once('@').map_or(r.destination.as_str(), |(_, h)| h);
+            host != "localhost" && !host.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback())
+        })
+    };
+    if let Some(s) = specs.iter().find(elsewhere) {
+        let uri = ros_glue::master::master_uri();
+        if ros_glue::master::socket_addr(&uri).is_ok_and(|a| a.ip().is_loopback()) {
+            bail!(
+                "{} starts on another machine, but the session's master is {uri}, this machine's loopback, which no other machine reaches: set ROS_MASTER_URI to this machine's address on the lot (ROS_MASTER_URI=http://192.168.1.20:11311/)",
+                s.name
+            );
+        }
+    }
     for s in specs {
         let Some(r) = &s.remote else { continue };
         let files = files_read(s);

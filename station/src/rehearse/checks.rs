@@ -86,6 +86,13 @@ pub fn orders(bag: &Bag) -> Vec<(f64, bool)> {
     all
 }
 
+/// Whether an all-stop order held at stamp `t` (the last order before
+/// it set one).
+#[must_use]
+pub fn under_all_stop(orders: &[(f64, bool)], t: f64) -> bool {
+    orders.iter().rev().find(|o| o.0 <= t).is_some_and(|o| o.1)
+}
+
 /// The closest two cars came (centre to centre, m), over every pair, with
 /// the pair: samples matched within 0.1 s.
 #[must_use]
@@ -260,6 +267,15 @@ mod tests {
             (d - 3.0).abs() < 1e-9 && x == "a" && y == "b",
             "{d} {x} {y}"
         );
+    }
+
+    #[test]
+    fn an_order_holds_from_its_set_to_its_release() {
+        let o = [(10.0, true), (20.0, false), (30.0, true)];
+        assert!(!under_all_stop(&o, 5.0));
+        assert!(under_all_stop(&o, 10.0) && under_all_stop(&o, 19.9));
+        assert!(!under_all_stop(&o, 25.0));
+        assert!(under_all_stop(&o, 31.0));
     }
 
     #[test]

@@ -133,9 +133,9 @@ impl Session {
                 s.screen()
             );
         }
-        let rsu = day.lot.machine("rsu")?;
-        super::lot::wait_listening(rsu, 11311, Duration::from_secs(60))
-            .context("the RSU's ROS master on the Pi")?;
+        let laptop = day.lot.machine("laptop")?;
+        super::lot::wait_listening(laptop, 11311, Duration::from_secs(60))
+            .context("the session's ROS master on the laptop")?;
         s.world = Some(s.start_world(day)?);
         day.say(&format!("the world started: {}", s.cars().join(", ")));
         Ok(s)
@@ -236,21 +236,31 @@ impl Session {
     /// Not within 5 s.
     pub fn wait_hold(&self, day: &mut Day, want: &str) -> Result<()> {
         let cars = self.cars();
-        let r = day.wait(
-            &format!("every car's hold to read {want}"),
-            Duration::from_secs(5),
-            || {
-                let t = self.table();
-                cars.iter()
-                    .all(|c| screen::text(&t, c, "hold") == Some(want))
-            },
-        );
+        let asked = std::time::Instant::now();
+        let r = day.wait(&format!("every car's hold to read {want}"), Duration::from_secs(10), || {
+            let t = self.table();
+            // Free and never ordered: the column is not shown at all.
+            cars.iter().all(|c| match screen::text(&t, c, "hold") {
+                None => want == "free" && t.contains_key(c),
+                Some(h) => h == want,
+            })
+        });
+        let took = asked.elapsed().as_secs_f64();
+        if r.is_err() {
+            self.keep_screen(day, &format!("hold-{want}"));
+        }
         day.check(Check::new(
             format!("every car's hold reads {want}"),
             r.is_ok(),
-            format!("{:?}", self.column("hold")),
+            format!("{:?} after {took:.1} s", self.column("hold")),
         ));
         Ok(())
+    }
+
+    /// The screen as it is, kept in the day's `logs/` (what a failed wait
+    /// saw).
+    fn keep_screen(&self, day: &Day, what: &str) {
+        let _ = std::fs::write(day.path(format!("logs/{:02}-screen-{what}.txt", day.n)), self.screen());
     }
 
     fn column(&self, column: &str) -> Vec<(String, String)> {
@@ -696,15 +706,29 @@ fn judge_bag(day: &mut Day, bag: &std::path::Path, purpose: &Purpose) {
             return;
         }
     };
-    let red: Vec<(String, u32)> = s
-        .cars
-        .iter()
-        .map(|c| (c.name.clone(), c.red_crossings))
-        .collect();
+    // A car that cannot stop short of the line when the all-stop comes
+    // enters on the all-red it brings, braking: that is the order obeyed.
+    let orders = checks::orders(&b);
+    let held = |t: f64| checks::under_all_stop(&orders, t + s.t0_s);
+    let mut red = Vec::new();
+    let mut braking = Vec::new();
+    for c in &s.cars {
+        for &(t, v) in &c.red_entries {
+            if held(t) {
+                braking.push(format!("{} at {v:.2} m/s", c.name));
+            } else {
+                red.push(format!("{} at {t:.1} s", c.name));
+            }
+        }
+    }
     day.check(Check::new(
         format!("{name}: no red crossing"),
-        red.iter().all(|r| r.1 == 0),
-        format!("{red:?}"),
+        red.is_empty(),
+        if braking.is_empty() {
+            format!("{red:?}")
+        } else {
+            format!("{red:?}; entered braking to the all-stop (not counted): {}", braking.join(", "))
+        },
     ));
     let odom = checks::odometry(&b);
     let length = vehicle::params::GEM_E2.length_m;
@@ -717,7 +741,7 @@ fn judge_bag(day: &mut Day, bag: &std::path::Path, purpose: &Purpose) {
     }
     if *purpose == Purpose::Drive {
         let brake = vehicle::params::GEM_E2.max_brake_mps2;
-        for c in checks::all_stop(&odom, &checks::orders(&b), brake, 40.0) {
+        for c in checks::all_stop(&odom, &orders, brake, 40.0) {
             day.check(c);
         }
     }

@@ -235,7 +235,8 @@ fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> R
         bin.display(),
         std::env::var("PATH").unwrap_or_default()
     );
-    let master = format!("http://{}:11311/", lot.machine("rsu")?.host);
+    // The laptop hosts the master (the launch's station does).
+    let master = format!("http://{}:11311/", lot.machine("laptop")?.host);
     let env = vec![
         ("PATH".to_owned(), path),
         ("ROS_MASTER_URI".to_owned(), master),
@@ -244,6 +245,9 @@ fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> R
             "ROS_HOME".to_owned(),
             dir.join("laptop/ros").display().to_string(),
         ),
+        // The lot has no internet: the lessons build from what the
+        // checkout's build fetched (the page says so).
+        ("CARGO_NET_OFFLINE".to_owned(), "true".to_owned()),
     ];
     Ok(Day {
         lot,
