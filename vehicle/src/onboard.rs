@@ -139,6 +139,9 @@ impl HeardSpat {
 pub struct Control {
     /// Forward speed to drive now, m/s.
     pub speed_mps: f64,
+    /// The speed the car last measured (its odometry), m/s: what its
+    /// status reports.
+    pub measured_mps: f64,
     /// Yaw rate, rad/s.
     pub yaw_rate: f64,
     pub command: Command,
@@ -326,6 +329,7 @@ impl Onboard {
         self.light_mode = light_mode;
         Some(Control {
             speed_mps: speed,
+            measured_mps: self.speed_mps,
             yaw_rate: speed * kappa,
             command,
             to_stop_m: next.map(|(_, d)| d),
@@ -399,6 +403,7 @@ impl Onboard {
         self.commanded_mps = Some(speed);
         Control {
             speed_mps: speed,
+            measured_mps: self.speed_mps,
             yaw_rate: speed * self.kappa,
             command: Command {
                 a_mps2: -brake,

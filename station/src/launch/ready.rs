@@ -124,8 +124,14 @@ pub fn ready(specs: &[Spec], copy: bool) -> Result<()> {
     let ours = env!("CARGO_PKG_VERSION");
     let elsewhere = |s: &&Spec| {
         s.remote.as_ref().is_some_and(|r| {
-            let host = r.destination.rsplit_once('@').map_or(r.destination.as_str(), |(_, h)| h);
-            host != "localhost" && !host.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback())
+            let host = r
+                .destination
+                .rsplit_once('@')
+                .map_or(r.destination.as_str(), |(_, h)| h);
+            host != "localhost"
+                && !host
+                    .parse::<std::net::IpAddr>()
+                    .is_ok_and(|ip| ip.is_loopback())
         })
     };
     if let Some(s) = specs.iter().find(elsewhere) {

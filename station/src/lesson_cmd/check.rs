@@ -284,36 +284,36 @@ fn truncate(s: &str, n: usize) -> String {
     s.chars().take(n).collect()
 }
 
-/// Build and judge every mutant of lesson `l`'s solution `source`.
-fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
-    let start = Instant::now();
-    let bin = format!("m{:02}", l.number);
-    let file = dir.join("src").join(format!("{bin}.rs"));
-    let all = mutants(source).map_err(anyhow::Error::msg)?;
-    // The solution itself first: what a mutant's run is held to.
-    write_if_changed(&file, &judged(l, source))?;
-    let jail = Jail::none();
-    let reference = reference_exe(l, None)?;
-    build(&jail, dir, &bin, false)?
-        .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
-    let mut t = Tally {
-        mutants: all.len(),
-        ..Tally::default()
-    };
-    for m in all {
-        write_if_changed(&file, &judged(l, &m.apply(source)))?;
-        let Ok(exe) = build(&jail, dir, &bin, false)? else {
-            t.unviable += 1;
-            continue;
-        };
-        let (mut passes, _) = verdict_of(l, &exe, &reference)?;
-        // A lesson of the student's own design (the advisor, the
-        // capstone) has no answer to compare with: a mutant that still
-        // drives as well is an advisor too, unless the lesson's tests
-        // (its stated rules) tell it apart.
-        if passes && super::cases::for_lesson(l.number, 0).is_none() {
-            if let Ok(tests) = build(&jail, dir, &bin, true)? {
-                passes = super::exec::run_tests(&jail, &tests)?.failed == 0;
+/// One lesson's mutation pass: its package, its solution, what it is
+/// held to.
+struct Mutating<'a> {
+    dir: &'a Path,
+    l: &'static Lesson,
+    source: &'a str,
+    file: std::path::PathBuf,
+    bin: String,
+    jail: Jail,
+    /// A lesson of the student's own design (the advisor, the capstone)
+    /// has no answer to compare with: a mutant that still drives as well
+    /// is an advisor too, unless the lesson's tests (its stated rules)
+    /// tell it apart.
+    by_tests: bool,
+}
+
+/// A mutant being judged on its own thread.
+type Judging = (Mutant, std::thread::JoinHandle<Result<bool>>);
+
+impl Mutating<'_> {
+    /// The verdict on `m` (judged on its thread), its tests asked where
+    /// the verdict has no answer to compare with; tallied.
+    fn settle(&self, t: &mut Tally, (m, verdict): Judging) -> Result<()> {
+        let mut passes = verdict
+            .join()
+            .map_err(|_| anyhow::anyhow!("a mutant's verdict panicked"))??;
+        if passes && self.by_tests {
+            write_if_changed(&self.file, &judged(self.l, &m.apply(self.source)))?;
+            if let Ok(tests) = build(&self.jail, self.dir, &self.bin, true)? {
+                passes = super::exec::run_tests(&self.jail, &tests)?.failed == 0;
             }
         }
         if passes {
@@ -321,9 +321,60 @@ fn mutate_lesson(dir: &Path, l: &Lesson, source: &str) -> Result<Tally> {
         } else {
             t.by_run += 1;
         }
+        Ok(())
+    }
+}
+
+/// Build and judge every mutant of lesson `l`'s solution `source`. Each
+/// mutant is built while the one before it is judged: the compiler on
+/// one core, the verdict's runs on the other.
+fn mutate_lesson(dir: &Path, l: &'static Lesson, source: &str) -> Result<Tally> {
+    let start = Instant::now();
+    let bin = format!("m{:02}", l.number);
+    let pass = Mutating {
+        dir,
+        l,
+        source,
+        file: dir.join("src").join(format!("{bin}.rs")),
+        bin,
+        jail: Jail::none(),
+        by_tests: super::cases::for_lesson(l.number, 0).is_none(),
+    };
+    let all = mutants(source).map_err(anyhow::Error::msg)?;
+    // The solution itself first: what a mutant's run is held to.
+    write_if_changed(&pass.file, &judged(l, source))?;
+    let reference = reference_exe(l, None)?;
+    build(&pass.jail, dir, &pass.bin, false)?
+        .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
+    let mut t = Tally {
+        mutants: all.len(),
+        ..Tally::default()
+    };
+    let mut judging: Option<Judging> = None;
+    for (k, m) in all.into_iter().enumerate() {
+        write_if_changed(&pass.file, &judged(l, &m.apply(source)))?;
+        let built = build(&pass.jail, dir, &pass.bin, false)?;
+        if let Some(j) = judging.take() {
+            pass.settle(&mut t, j)?;
+        }
+        let Ok(exe) = built else {
+            t.unviable += 1;
+            continue;
+        };
+        // Its own copy: the next build replaces the package's program.
+        let copy = dir.join(format!("{}-judged-{}", pass.bin, k % 2));
+        std::fs::copy(&exe, &copy).with_context(|| format!("copying {}", exe.display()))?;
+        let reference = reference.clone();
+        judging = Some((
+            m,
+            std::thread::spawn(move || verdict_of(l, &copy, &reference).map(|(p, _)| p)),
+        ));
+    }
+    if let Some(j) = judging.take() {
+        pass.settle(&mut t, j)?;
     }
     // Leave the solution in place: the next check starts from it.
-    write_if_changed(&file, &judged(l, source))?;
+    write_if_changed(&pass.file, &judged(l, source))?;
     t.seconds = start.elapsed().as_secs_f64();
     Ok(t)
 }

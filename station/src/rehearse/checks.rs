@@ -102,7 +102,7 @@ pub fn closest(odom: &BTreeMap<String, Vec<Pose>>) -> Option<(f64, String, Strin
     for (i, (a, pa)) in cars.iter().enumerate() {
         for (b, pb) in &cars[i + 1..] {
             let mut k = 0;
-            for &(t, x, y, _) in pa.iter() {
+            for &(t, x, y, _) in *pa {
                 while k + 1 < pb.len() && pb[k + 1].0 <= t {
                     k += 1;
                 }

@@ -4,6 +4,7 @@
 //! is ready for it: `b` when the recording car is in the crossing zone,
 //! `space` after the go/no-go, `q` when the student's car has crossed.
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
@@ -77,18 +78,30 @@ impl Session {
         let Some(crate::cli::Command::Console { scenario, options }) = cli.command else {
             bail!("not a console command");
         };
-        let launch = Launch::load_changed(
-            &day.path(&scenario).display().to_string(),
-            &options.session.start().changes,
-        )?;
-        let purpose = purpose(&launch)?;
+        // The world needs the lanes, not the drivers: a lesson driver is
+        // judged by the console itself, in the student's folder its
+        // command names (this process has no such folder).
+        let mut changes = options.session.start().changes;
+        let student = changes.set.iter().find_map(|kv| {
+            let (k, v) = kv.split_once('=')?;
+            (k.ends_with(".driver") && v.starts_with("lesson-"))
+                .then(|| k.trim_end_matches(".driver").to_owned())
+        });
+        changes.set.retain(|kv| {
+            !kv.split_once('=')
+                .is_some_and(|(k, _)| k.ends_with(".driver"))
+        });
+        let launch = Launch::load_changed(&day.path(&scenario).display().to_string(), &changes)?;
+        let purpose = match student {
+            Some(car) => Purpose::Student { car },
+            None => purpose(&launch)?,
+        };
         let name = format!("rehearsal-{}-{}", std::process::id(), day.n);
         let laptop = day.lot.machine("laptop")?;
-        let env: String = day
-            .env
-            .iter()
-            .map(|(k, v)| format!("{k}={} ", crate::supervisor::shell_quote(v)))
-            .collect();
+        let env = day.env.iter().fold(String::new(), |mut all, (k, v)| {
+            let _ = write!(all, "{k}={} ", crate::supervisor::shell_quote(v));
+            all
+        });
         let log = day.path(format!("logs/{:02}-console.log", day.n));
         let line = format!(
             "ip netns exec {} env {env}sh -c {}",
@@ -154,7 +167,8 @@ impl Session {
     /// plans it (a second car on a lane half a lap behind the first), the
     /// GPS car's receiver on a pty.
     fn start_world(&self, day: &Day) -> Result<Child> {
-        let mut on_lane: std::collections::BTreeMap<&str, usize> = Default::default();
+        let mut on_lane: std::collections::BTreeMap<&str, usize> =
+            std::collections::BTreeMap::default();
         let mut cars = Vec::new();
         for v in &self.launch.file.vehicles {
             let k = on_lane.entry(v.lane.as_str()).or_default();
@@ -230,21 +244,23 @@ impl Session {
         tmux(&["send-keys", "-t", &self.tmux, key]).map(|_| ())
     }
 
-    /// Wait until every car's `hold` cell reads `want`.
-    ///
-    /// # Errors
-    /// Not within 5 s.
-    pub fn wait_hold(&self, day: &mut Day, want: &str) -> Result<()> {
+    /// Wait (up to 10 s) until every car's `hold` cell reads `want`; the
+    /// check says whether it did.
+    pub fn wait_hold(&self, day: &mut Day, want: &str) {
         let cars = self.cars();
         let asked = std::time::Instant::now();
-        let r = day.wait(&format!("every car's hold to read {want}"), Duration::from_secs(10), || {
-            let t = self.table();
-            // Free and never ordered: the column is not shown at all.
-            cars.iter().all(|c| match screen::text(&t, c, "hold") {
-                None => want == "free" && t.contains_key(c),
-                Some(h) => h == want,
-            })
-        });
+        let r = day.wait(
+            &format!("every car's hold to read {want}"),
+            Duration::from_secs(10),
+            || {
+                let t = self.table();
+                // Free and never ordered: the column is not shown at all.
+                cars.iter().all(|c| match screen::text(&t, c, "hold") {
+                    None => want == "free" && t.contains_key(c),
+                    Some(h) => h == want,
+                })
+            },
+        );
         let took = asked.elapsed().as_secs_f64();
         if r.is_err() {
             self.keep_screen(day, &format!("hold-{want}"));
@@ -254,13 +270,15 @@ impl Session {
             r.is_ok(),
             format!("{:?} after {took:.1} s", self.column("hold")),
         ));
-        Ok(())
     }
 
     /// The screen as it is, kept in the day's `logs/` (what a failed wait
     /// saw).
     fn keep_screen(&self, day: &Day, what: &str) {
-        let _ = std::fs::write(day.path(format!("logs/{:02}-screen-{what}.txt", day.n)), self.screen());
+        let _ = std::fs::write(
+            day.path(format!("logs/{:02}-screen-{what}.txt", day.n)),
+            self.screen(),
+        );
     }
 
     fn column(&self, column: &str) -> Vec<(String, String)> {
@@ -470,7 +488,7 @@ impl Session {
     fn all_stop(&mut self, day: &mut Day) -> Result<()> {
         self.go_no_go(day)?;
         self.send("Space")?;
-        self.wait_hold(day, "held")?;
+        self.wait_hold(day, "held");
         let cars = self.cars();
         let r = day.wait("every car at rest", Duration::from_secs(15), || {
             let t = self.table();
@@ -531,7 +549,7 @@ impl Session {
 
     fn release(&mut self, day: &mut Day) -> Result<()> {
         self.send("G")?;
-        self.wait_hold(day, "free")?;
+        self.wait_hold(day, "free");
         let cars = self.cars();
         let r = day.wait("every car moving again", Duration::from_secs(40), || {
             let t = self.table();
@@ -727,7 +745,10 @@ fn judge_bag(day: &mut Day, bag: &std::path::Path, purpose: &Purpose) {
         if braking.is_empty() {
             format!("{red:?}")
         } else {
-            format!("{red:?}; entered braking to the all-stop (not counted): {}", braking.join(", "))
+            format!(
+                "{red:?}; entered braking to the all-stop (not counted): {}",
+                braking.join(", ")
+            )
         },
     ));
     let odom = checks::odometry(&b);

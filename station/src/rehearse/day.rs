@@ -85,12 +85,12 @@ pub fn words(cmd: &str) -> Vec<&str> {
 /// # Errors
 /// Not a `station` command, or not one the rehearsal can run.
 pub fn kind(cmd: &str) -> Result<Kind> {
+    use crate::cli::Command as C;
     let w = words(cmd);
     if w.first() != Some(&"station") {
         bail!("{cmd:?}: not a station command (the rehearsal runs only those)");
     }
     let cli = Cli::try_parse_from(&w).map_err(|e| anyhow!("{cmd:?}: {}", e.kind()))?;
-    use crate::cli::Command as C;
     Ok(match cli.command {
         Some(C::Console { .. }) => Kind::Console,
         Some(C::Run { .. }) => Kind::Run,
@@ -174,7 +174,7 @@ impl Day {
                 // holding an order it did not give.
                 let r = self
                     .tool(cmd)
-                    .and_then(|()| s.wait_hold(self, if set { "HOLDS" } else { "free" }));
+                    .map(|()| s.wait_hold(self, if set { "HOLDS" } else { "free" }));
                 self.session = Some(s);
                 r
             }

@@ -160,9 +160,10 @@ impl Lot {
 
     /// Every machine's `/etc/hosts`: the lot's names.
     fn write_hosts(&self) -> Result<()> {
+        use std::fmt::Write as _;
         let mut hosts = String::from("127.0.0.1 localhost\n");
         for m in &self.machines {
-            hosts.push_str(&format!("{} {}\n", m.ip, m.host));
+            let _ = writeln!(hosts, "{} {}", m.ip, m.host);
         }
         for m in &self.machines {
             let d = Path::new("/etc/netns").join(&m.ns);
@@ -231,11 +232,10 @@ impl Drop for Lot {
 }
 
 fn whoami() -> String {
-    Command::new("id")
-        .arg("-un")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
-        .unwrap_or_else(|_| "root".into())
+    Command::new("id").arg("-un").output().map_or_else(
+        |_| "root".into(),
+        |o| String::from_utf8_lossy(&o.stdout).trim().to_owned(),
+    )
 }
 
 fn keygen(path: &Path) -> Result<()> {

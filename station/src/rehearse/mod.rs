@@ -68,12 +68,7 @@ pub fn run(a: &Args) -> Result<(String, bool)> {
         .unwrap_or_else(|| lessons::checkout().join("book/src/lot-day.md"));
     let page = std::fs::read_to_string(&page_path)
         .with_context(|| format!("reading the page {}", page_path.display()))?;
-    let steps = page::steps(&page).map_err(|e| anyhow!("{}: {e}", page_path.display()))?;
-    for s in &steps {
-        if let page::Step::Command(c) = s {
-            day::kind(c).with_context(|| format!("{}", page_path.display()))?;
-        }
-    }
+    let steps = script(&page).with_context(|| format!("{}", page_path.display()))?;
     let launch_path = included_launch(&page, &page_path)?;
     let launch_text = std::fs::read_to_string(&launch_path)
         .with_context(|| format!("reading {}", launch_path.display()))?;
@@ -105,12 +100,69 @@ pub fn run(a: &Args) -> Result<(String, bool)> {
     Ok(report(&day, &page_path))
 }
 
+/// The keys the rehearsal knows when to press (`console::Session::press`).
+pub const KEYS: [&str; 8] = ["r", "Enter", "b", "e", "s", "space", "G", "q"];
+
+/// The page as a script the rehearsal can run: every command one of the
+/// kinds a lot day runs, every key one it knows when to press, keys only
+/// while a console is open, and every console quit (`q`, `y`) before the
+/// next one opens and before the page ends.
+///
+/// # Errors
+/// The first step that could not be run, named.
+pub fn script(page: &str) -> Result<Vec<page::Step>> {
+    use page::{Key, Step};
+    let steps = page::steps(page).map_err(anyhow::Error::msg)?;
+    let mut open = false;
+    for s in &steps {
+        match s {
+            Step::Command(c) => match day::kind(c)? {
+                day::Kind::Console if open => {
+                    bail!("{c:?}: a console is still open (quit it first: q, y)")
+                }
+                day::Kind::Console => open = true,
+                day::Kind::AllStop { .. } if !open => {
+                    bail!("{c:?}: the all-stop from a second terminal needs a console open")
+                }
+                _ => {}
+            },
+            Step::Keys(keys) => {
+                if !open {
+                    bail!("keys {keys:?} with no console open");
+                }
+                for (k, key) in keys.iter().enumerate() {
+                    match key {
+                        Key::Press(n) if n == "y" => {
+                            if k == 0 || keys[k - 1] != Key::Press("q".into()) {
+                                bail!("y only answers q's question");
+                            }
+                            open = false;
+                        }
+                        Key::Press(n) if !KEYS.contains(&n.as_str()) => {
+                            bail!("the key {n:?}: the rehearsal knows {KEYS:?} and y");
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    if open {
+        bail!("the page ends with a console open (q, y)");
+    }
+    Ok(steps)
+}
+
 /// The launch file the page includes (`{{#include lot-day.yaml}}`).
 fn included_launch(page: &str, page_path: &Path) -> Result<PathBuf> {
     let name = page
         .lines()
         .find_map(|l| l.trim().strip_prefix("{{#include ")?.strip_suffix("}}"))
-        .filter(|n| n.ends_with(".yaml"))
+        .filter(|n| {
+            Path::new(n.trim())
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("yaml"))
+        })
         .ok_or_else(|| {
             anyhow!(
                 "{}: includes no launch file ({{{{#include NAME.yaml}}}})",
@@ -177,39 +229,8 @@ fn plan(file: &LaunchFile) -> Result<Vec<lot::Plan>> {
 /// devices, keys and user.
 fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> Result<Day> {
     let station = std::env::current_exe().context("this station's own path")?;
-    let bin = dir.join("bin");
-    std::os::unix::fs::symlink(&station, bin.join("station")).context("the lot's bin folder")?;
-    for node in ["rsu", "sim", "vehicle"] {
-        let wrapper = bin.join(node);
-        std::fs::write(
-            &wrapper,
-            format!("#!/bin/sh\nexec {} node {node} \"$@\"\n", station.display()),
-        )?;
-        std::fs::set_permissions(
-            &wrapper,
-            std::os::unix::fs::PermissionsExt::from_mode(0o755),
-        )?;
-    }
-    let pi = lot.machine("rsu")?.clone();
-    let board_log = dir.join("logs/board.log");
-    let board = Lot::command(&pi, &station)
-        .args(["light", "emulate", "--pty", "--plain"])
-        .stdin(Stdio::null())
-        .stdout(std::fs::File::create(&board_log)?)
-        .stderr(Stdio::null())
-        .spawn()
-        .context("starting the board emulator on the Pi")?;
-    let started = Instant::now();
-    let pty = loop {
-        let said = std::fs::read_to_string(&board_log).unwrap_or_default();
-        if let Some(p) = said.lines().find_map(|l| l.strip_prefix("pty ")) {
-            break p.trim().to_owned();
-        }
-        if started.elapsed() > Duration::from_secs(10) {
-            bail!("the board emulator said no pty");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    let bin = write_bin(dir, &station)?;
+    let (board, board_log, pty) = start_board(&lot, &station, dir)?;
     let gps = file
         .vehicles
         .iter()
@@ -228,7 +249,7 @@ fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> R
     .with_context(|| format!("{}", source.display()))?;
     let name = source
         .file_name()
-        .map_or_else(|| "lot-day.yaml".into(), |n| n.to_owned());
+        .map_or_else(|| "lot-day.yaml".into(), ToOwned::to_owned);
     std::fs::write(dir.join(name), lot_text).context("the day's launch file")?;
     let path = format!(
         "{}:{}",
@@ -264,6 +285,53 @@ fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> R
         board,
         board_log,
     })
+}
+
+/// The build each machine runs: `station`, and `rsu`, `sim`, `vehicle` as
+/// `station node ...` (what `remote_bin_dir` names).
+fn write_bin(dir: &Path, station: &Path) -> Result<PathBuf> {
+    let bin = dir.join("bin");
+    std::os::unix::fs::symlink(station, bin.join("station")).context("the lot's bin folder")?;
+    for node in ["rsu", "sim", "vehicle"] {
+        let wrapper = bin.join(node);
+        std::fs::write(
+            &wrapper,
+            format!("#!/bin/sh\nexec {} node {node} \"$@\"\n", station.display()),
+        )?;
+        std::fs::set_permissions(
+            &wrapper,
+            std::os::unix::fs::PermissionsExt::from_mode(0o755),
+        )?;
+    }
+    Ok(bin)
+}
+
+/// The board emulator on the Pi, its log and the pty the RSU opens.
+fn start_board(
+    lot: &Lot,
+    station: &Path,
+    dir: &Path,
+) -> Result<(std::process::Child, PathBuf, String)> {
+    let pi = lot.machine("rsu")?;
+    let board_log = dir.join("logs/board.log");
+    let board = Lot::command(pi, station)
+        .args(["light", "emulate", "--pty", "--plain"])
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&board_log)?)
+        .stderr(Stdio::null())
+        .spawn()
+        .context("starting the board emulator on the Pi")?;
+    let started = Instant::now();
+    loop {
+        let said = std::fs::read_to_string(&board_log).unwrap_or_default();
+        if let Some(p) = said.lines().find_map(|l| l.strip_prefix("pty ")) {
+            return Ok((board, board_log, p.trim().to_owned()));
+        }
+        if started.elapsed() > Duration::from_secs(10) {
+            bail!("the board emulator said no pty");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
 }
 
 /// The page's launch file with the lot's own: the user that logs in, the
@@ -374,5 +442,35 @@ impl Drop for Day {
     fn drop(&mut self) {
         let _ = self.board.kill();
         let _ = self.board.wait();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_books_page_is_a_script_the_rehearsal_runs_whole() {
+        let page = include_str!("../../../book/src/lot-day.md");
+        let steps = script(page).unwrap();
+        let commands = steps
+            .iter()
+            .filter(|s| matches!(s, page::Step::Command(_)))
+            .count();
+        assert!(commands >= 10, "{commands} commands");
+    }
+
+    #[test]
+    fn a_page_that_cannot_be_run_says_where() {
+        let console = "```console\n$ station console lot-day.yaml\n```\n\n";
+        let err = |p: &str| script(p).unwrap_err().to_string();
+        assert!(err(&format!("{console}Keys: <kbd>x</kbd>\n")).contains("the key \"x\""));
+        assert!(err(console).contains("ends with a console open"));
+        assert!(err("Keys: <kbd>q</kbd>\n").contains("no console open"));
+        assert!(err(&format!("{console}{console}")).contains("still open"));
+        assert!(
+            err("```console\n$ station all-stop set --car car1\n```\n").contains("needs a console")
+        );
+        assert!(err(&format!("{console}Keys: <kbd>y</kbd>\n")).contains("y only answers"));
     }
 }

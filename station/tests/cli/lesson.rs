@@ -409,7 +409,12 @@ fn sandbox_here() -> bool {
 }
 
 fn grade(args: &[&str], scratch_dir: &Path) -> (bool, String, String) {
-    let target = lessons::checkout().join("target").join("lessons");
+    // The default build folder of `lesson grade` (its scratch's): the
+    // gate's rehearsal then grades on what these tests built.
+    let target = lessons::checkout()
+        .join("target")
+        .join("lessons-grade")
+        .join("target");
     let (s, t) = (
         scratch_dir.display().to_string(),
         target.display().to_string(),

@@ -311,7 +311,9 @@ impl Hearing {
 /// The status fields that come from one control step.
 fn status_of(c: &crate::onboard::Control) -> intersection_msgs::VehicleStatus {
     intersection_msgs::VehicleStatus {
-        speed_mps: c.speed_mps,
+        // Measured (odometry), not commanded: the console's m/s column is
+        // what the car does, and the go/no-go reads "at rest" there.
+        speed_mps: c.measured_mps,
         target_mps: c.command.target_mps,
         distance_to_stop_m: c.to_stop_m.unwrap_or(-1.0),
         advisory: c.command.advisory.to_string(),

@@ -3,6 +3,7 @@ Header header
 string vehicle
 string lane
 string driver
+# Measured (the odometry), m/s; target_mps is what it aims for.
 float64 speed_mps
 float64 target_mps
 # Along the lane to the next stop point; -1 if none ahead.
