@@ -93,14 +93,24 @@ pub fn under_all_stop(orders: &[(f64, bool)], t: f64) -> bool {
     orders.iter().rev().find(|o| o.0 <= t).is_some_and(|o| o.1)
 }
 
-/// The closest two cars came (centre to centre, m), over every pair, with
-/// the pair: samples matched within 0.1 s.
+/// The GEM e2's width, m (beside `Limits::length_m`): two cars on two
+/// lanes closer than this, centre to centre, touch.
+pub const CAR_WIDTH_M: f64 = 1.4;
+
+/// The closest two cars of the pairs `pair` admits came (centre to
+/// centre, m), with the pair: samples matched within 0.1 s.
 #[must_use]
-pub fn closest(odom: &BTreeMap<String, Vec<Pose>>) -> Option<(f64, String, String)> {
+pub fn closest(
+    odom: &BTreeMap<String, Vec<Pose>>,
+    pair: impl Fn(&str, &str) -> bool,
+) -> Option<(f64, String, String)> {
     let cars: Vec<(&String, &Vec<Pose>)> = odom.iter().collect();
     let mut best: Option<(f64, String, String)> = None;
     for (i, (a, pa)) in cars.iter().enumerate() {
         for (b, pb) in &cars[i + 1..] {
+            if !pair(a, b) {
+                continue;
+            }
             let mut k = 0;
             for &(t, x, y, _) in *pa {
                 while k + 1 < pb.len() && pb[k + 1].0 <= t {
@@ -262,7 +272,8 @@ mod tests {
             (5.0, 1.0, 0.0, 0.0),
         ];
         let odom = BTreeMap::from([("a".to_owned(), a), ("b".to_owned(), b)]);
-        let (d, x, y) = closest(&odom).unwrap();
+        let (d, x, y) = closest(&odom, |_, _| true).unwrap();
+        assert!(closest(&odom, |_, _| false).is_none());
         assert!(
             (d - 3.0).abs() < 1e-9 && x == "a" && y == "b",
             "{d} {x} {y}"

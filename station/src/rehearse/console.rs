@@ -682,7 +682,14 @@ impl Session {
             ));
             return;
         };
-        judge_bag(day, bag, &self.purpose);
+        let lanes: std::collections::BTreeMap<String, String> = self
+            .launch
+            .file
+            .vehicles
+            .iter()
+            .map(|v| (v.name.clone(), v.lane.clone()))
+            .collect();
+        judge_bag(day, bag, &self.purpose, &lanes);
     }
 }
 
@@ -700,7 +707,12 @@ impl Drop for Session {
 
 /// A session's bag: readable by `rosbag info`, no red crossing, no
 /// collision, and on the day, the all-stop kept.
-fn judge_bag(day: &mut Day, bag: &std::path::Path, purpose: &Purpose) {
+fn judge_bag(
+    day: &mut Day,
+    bag: &std::path::Path,
+    purpose: &Purpose,
+    lanes: &std::collections::BTreeMap<String, String>,
+) {
     let name = bag
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
@@ -753,12 +765,26 @@ fn judge_bag(day: &mut Day, bag: &std::path::Path, purpose: &Purpose) {
     ));
     let odom = checks::odometry(&b);
     let length = vehicle::params::GEM_E2.length_m;
-    if let Some((d, a, c)) = checks::closest(&odom) {
-        day.check(Check::new(
-            format!("{name}: no collision"),
-            d > length,
-            format!("closest {a} and {c}: {d:.1} m centre to centre (a car is {length} m)"),
-        ));
+    // One behind another on a lane: closer than a car's length is a
+    // collision; on two lanes (passing at the crossing), closer than its
+    // width.
+    let same = |a: &str, b: &str| lanes.get(a).is_some_and(|l| lanes.get(b) == Some(l));
+    for (on_one, limit, what) in [
+        (true, length, "length"),
+        (false, checks::CAR_WIDTH_M, "width"),
+    ] {
+        if let Some((d, a, c)) = checks::closest(&odom, |a, b| same(a, b) == on_one) {
+            day.check(Check::new(
+                format!(
+                    "{name}: no collision ({})",
+                    if on_one { "one lane" } else { "two lanes" }
+                ),
+                d > limit,
+                format!(
+                    "closest {a} and {c}: {d:.1} m centre to centre (a car is {limit} m in {what})"
+                ),
+            ));
+        }
     }
     if *purpose == Purpose::Drive {
         let brake = vehicle::params::GEM_E2.max_brake_mps2;
