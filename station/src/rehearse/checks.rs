@@ -132,12 +132,28 @@ pub fn closest(
     best
 }
 
-/// How far a car may roll after an all-stop order at `v0_mps`: its
-/// braking distance at `brake_mps2`, plus `v0` over the order's path (the
-/// console's 5 Hz, a control step, an odometry step: 0.5 s), plus 0.3 m.
+/// How long an order takes to reach the brakes, s: the console sends it
+/// five times a second, and the car's node acts at its next 20 Hz step.
+pub const ORDER_REACHES_S: f64 = rsu::all_stop::PERIOD_S + 0.05;
+
+/// How far a car may roll after an all-stop order at `v0_mps`: the
+/// order's way to the brakes ([`ORDER_REACHES_S`]), then its braking
+/// distance with `limits`' brake, the deceleration rising at its jerk
+/// limit, plus 0.3 m (an odometry sample's travel and the stop's last
+/// centimetres).
 #[must_use]
-pub fn braking_bound_m(v0_mps: f64, brake_mps2: f64) -> f64 {
-    v0_mps * v0_mps / (2.0 * brake_mps2) + v0_mps * 0.5 + 0.3
+pub fn braking_bound_m(v0_mps: f64, limits: &vehicle::params::Limits) -> f64 {
+    let (a, j) = (limits.max_brake_mps2, limits.max_jerk_mps3);
+    let ramp_s = a / j;
+    let braking = if v0_mps <= 0.5 * j * ramp_s * ramp_s {
+        // At rest before the full brake.
+        let t = (2.0 * v0_mps / j).sqrt();
+        v0_mps * t - j * t.powi(3) / 6.0
+    } else {
+        let v1 = v0_mps - 0.5 * j * ramp_s * ramp_s;
+        v0_mps * ramp_s - j * ramp_s.powi(3) / 6.0 + v1 * v1 / (2.0 * a)
+    };
+    v0_mps * ORDER_REACHES_S + braking + 0.3
 }
 
 /// Each car after the first set order of `orders`: the distance it rolled
@@ -147,7 +163,7 @@ pub fn braking_bound_m(v0_mps: f64, brake_mps2: f64) -> f64 {
 pub fn all_stop(
     odom: &BTreeMap<String, Vec<Pose>>,
     orders: &[(f64, bool)],
-    brake_mps2: f64,
+    limits: &vehicle::params::Limits,
     moving_within_s: f64,
 ) -> Vec<Check> {
     let Some(&(set_at, _)) = orders.iter().find(|o| o.1) else {
@@ -171,7 +187,7 @@ pub fn all_stop(
                 .sum(),
             None => f64::INFINITY,
         };
-        let bound = braking_bound_m(v0, brake_mps2);
+        let bound = braking_bound_m(v0, limits);
         let stopped_at = rest.map_or(f64::NAN, |r| after[r].0 - set_at);
         out.push(Check::new(
             format!("{car} stops on the all-stop"),
@@ -244,7 +260,12 @@ mod tests {
             v.push((t, s));
         }
         let odom = BTreeMap::from([("car1".to_owned(), track(&v))]);
-        let checks = all_stop(&odom, &[(2.0, true), (6.5, false)], 4.0, 30.0);
+        let checks = all_stop(
+            &odom,
+            &[(2.0, true), (6.5, false)],
+            &vehicle::params::GEM_E2,
+            30.0,
+        );
         assert_eq!(checks.len(), 3, "{checks:?}");
         assert!(checks.iter().all(|c| c.ok), "{checks:?}");
     }
@@ -258,7 +279,12 @@ mod tests {
             })
             .collect();
         let odom = BTreeMap::from([("car1".to_owned(), track(&v))]);
-        let checks = all_stop(&odom, &[(2.0, true), (9.0, false)], 4.0, 30.0);
+        let checks = all_stop(
+            &odom,
+            &[(2.0, true), (9.0, false)],
+            &vehicle::params::GEM_E2,
+            30.0,
+        );
         assert!(!checks[0].ok, "{checks:?}");
         assert!(!checks[2].ok, "never moved again: {checks:?}");
     }
@@ -290,8 +316,14 @@ mod tests {
     }
 
     #[test]
-    fn the_bound_is_the_braking_distance_and_half_a_second_more() {
-        assert!((braking_bound_m(0.0, 4.0) - 0.3).abs() < 1e-9);
-        assert!((braking_bound_m(2.0, 4.0) - 1.8).abs() < 1e-9);
+    fn the_bound_is_the_jerk_limited_braking_distance_after_the_order() {
+        let gem = vehicle::params::GEM_E2;
+        assert!((braking_bound_m(0.0, &gem) - 0.3).abs() < 1e-9);
+        // 2.24 m/s: at rest within the brake's ramp, after 1.22 s.
+        let d = braking_bound_m(2.24, &gem) - 0.3 - 2.24 * ORDER_REACHES_S;
+        assert!((d - 1.82).abs() < 0.01, "{d}");
+        // Faster: the full brake reached, then v²/2a.
+        let fast = braking_bound_m(8.0, &gem);
+        assert!(fast > 8.0 * 8.0 / (2.0 * gem.max_brake_mps2), "{fast}");
     }
 }

@@ -787,8 +787,7 @@ fn judge_bag(
         }
     }
     if *purpose == Purpose::Drive {
-        let brake = vehicle::params::GEM_E2.max_brake_mps2;
-        for c in checks::all_stop(&odom, &orders, brake, 40.0) {
+        for c in checks::all_stop(&odom, &orders, &vehicle::params::GEM_E2, 40.0) {
             day.check(c);
         }
     }
