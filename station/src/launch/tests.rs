@@ -46,7 +46,10 @@ fn shipped_scenarios_load_from_the_binary_and_from_their_files() {
     assert_eq!(builtin("sim-four-way").file.light.mode, Mode::FourWay);
     let real = builtin("real-lot").processes(&programs, &SessionFiles::default());
     assert_eq!(real.len(), 1);
-    assert!(real[0].args.contains(&"--embedded-master".to_owned()));
+    // The real lot's master is the station's own, not the RSU's.
+    assert!(!real[0].args.contains(&"--embedded-master".to_owned()));
+    assert!(builtin("real-lot").station_hosts_master());
+    assert!(!builtin("sim-crosswalk").station_hosts_master());
     for (name, _) in BUILTIN {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("scenarios")
@@ -633,7 +636,8 @@ fn the_books_lot_day_starts_the_rsu_on_the_pi_and_three_cars_over_ssh() {
         "{:?}",
         rsu.args
     );
-    assert!(rsu.args.contains(&"--embedded-master".to_owned()));
+    // A restarted RSU keeps the graph: the laptop's station hosts it.
+    assert!(!rsu.args.contains(&"--embedded-master".to_owned()));
     assert!(rsu.args.contains(&"--operator=192.168.1.20".to_owned()));
     for car in &specs[1..] {
         assert!(car.remote.is_some(), "{} over ssh", car.name);
