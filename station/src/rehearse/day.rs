@@ -13,9 +13,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::Parser as _;
 
 use super::checks::Check;
-use super::console::Session;
 use super::lot::Lot;
-use super::page::Step;
 use crate::cli::{Cli, LessonCmd};
 use crate::launch::file::LaunchFile;
 
@@ -36,7 +34,6 @@ pub struct Day {
     pub checks: Vec<Check>,
     /// Every command of the page, as run.
     pub ran: Vec<String>,
-    pub session: Option<Session>,
     pub n: usize,
     pub started: Instant,
     pub board: Child,
@@ -126,65 +123,21 @@ impl Day {
         self.checks.push(c);
     }
 
-    /// Do one step of the page.
+    /// A command of the page that needs no console: run, and what it
+    /// must leave behind checked.
     ///
     /// # Errors
-    /// A step that could not be done (a check that fails is recorded, not
-    /// an error, unless what follows cannot go on).
-    pub fn step(&mut self, step: &Step) -> Result<()> {
-        match step {
-            Step::Command(cmd) => {
-                self.n += 1;
-                self.say(&format!("$ {cmd}"));
-                self.command(cmd)
-                    .with_context(|| format!("the page's command {cmd:?}"))?;
-                self.ran.push(cmd.clone());
-                Ok(())
-            }
-            Step::Keys(keys) => {
-                let Some(mut s) = self.session.take() else {
-                    bail!("keys {keys:?}, but no console is open");
-                };
-                let r = keys.iter().try_for_each(|k| s.press(self, k));
-                if s.is_open() {
-                    self.session = Some(s);
-                } else {
-                    s.close(self);
-                }
-                r
-            }
-        }
-    }
-
-    fn command(&mut self, cmd: &str) -> Result<()> {
-        match kind(cmd)? {
-            Kind::Console => {
-                if self.session.is_some() {
-                    bail!("a console is open already: the page must quit it first (q, y)");
-                }
-                let s = Session::open(self, cmd)?;
-                self.session = Some(s);
-                Ok(())
-            }
-            Kind::AllStop { set } => {
-                let Some(s) = self.session.take() else {
-                    bail!("the all-stop from a second terminal needs a console running the day");
-                };
-                // Ordered from outside the console: it shows the cars
-                // holding an order it did not give.
-                let r = self
-                    .tool(cmd)
-                    .map(|()| s.wait_hold(self, if set { "HOLDS" } else { "free" }));
-                self.session = Some(s);
-                r
-            }
+    /// It failed, or it is a console's or needs one.
+    pub fn command(&mut self, cmd: &str, kind: &Kind) -> Result<()> {
+        match kind {
             Kind::Run => self.dry_run(cmd),
             Kind::LessonRun { n } => {
-                self.hand_in(cmd, n)?;
+                self.hand_in(cmd, *n)?;
                 self.tool(cmd)
             }
             Kind::Grade => self.grade(cmd),
-            Kind::Tool => self.tool(cmd),
+            Kind::Tool | Kind::AllStop { .. } => self.tool(cmd),
+            Kind::Console => bail!("a console is run by the script, in tmux"),
         }
     }
 

@@ -10,9 +10,10 @@
 //! The page's commands are the script, so the page cannot drift from what
 //! works.
 //!
-//! The parts: [`page`] (the page's steps), `lot` (the machines), `day`
-//! (the commands), `console` (a console and its world), [`screen`] (the
-//! cars table read off the screen), `checks` (a bag judged).
+//! The parts: [`page`] (the page's steps), `lot` (the machines), `steps`
+//! (the steps in order), `day` (the commands), `console` (a console and
+//! its world), [`screen`] (the cars table read off the screen), `checks`
+//! (a bag judged).
 
 mod checks;
 mod console;
@@ -20,6 +21,7 @@ pub mod day;
 mod lot;
 pub mod page;
 pub mod screen;
+mod steps;
 
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
@@ -77,16 +79,20 @@ pub fn run(a: &Args) -> Result<(String, bool)> {
     let dir = fresh_dir(a.dir.clone())?;
     eprintln!("rehearsal: the day's folder is {}", dir.display());
     let lot = Lot::build(&dir, a.net, &plan(&file)?)?;
-    let mut day = setup(lot, &dir, file, &launch_text, &launch_path)?;
+    let mut script = steps::Script {
+        day: setup(lot, &dir, file, &launch_text, &launch_path)?,
+        session: None,
+    };
     for s in &steps {
-        if let Err(e) = day.step(s) {
-            day.check(Check::new("the page's day", false, format!("{e:#}")));
+        if let Err(e) = script.step(s) {
+            script
+                .day
+                .check(Check::new("the page's day", false, format!("{e:#}")));
             break;
         }
     }
-    if let Some(s) = day.session.take() {
-        s.close(&mut day);
-    }
+    script.finish();
+    let mut day = script.day;
     day.check(board_followed(&day));
     let commands = steps
         .iter()
@@ -279,7 +285,6 @@ fn setup(lot: Lot, dir: &Path, file: LaunchFile, text: &str, source: &Path) -> R
         gps,
         checks: Vec::new(),
         ran: Vec::new(),
-        session: None,
         n: 0,
         started: Instant::now(),
         board,
