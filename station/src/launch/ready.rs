@@ -32,8 +32,9 @@ pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
 }
 
 /// The shell line that says, on the remote machine, which of `files` it
-/// cannot read (`missing PATH`), the SHA-256 of the others (`sum HEX
-/// PATH`) and the program's version (`version: ...`).
+/// cannot read (`missing PATH`), the SHA-256 of the others (as
+/// `sha256sum` prints it: `HEX  PATH`) and the program's version
+/// (`version: ...`).
 #[must_use]
 pub fn probe(program: &Path, files: &[PathBuf]) -> String {
     use std::fmt::Write as _;
@@ -42,7 +43,7 @@ pub fn probe(program: &Path, files: &[PathBuf]) -> String {
         let q = shell_quote(&f.to_string_lossy());
         let _ = write!(
             cmd,
-            "if test -r {q}; then echo \"sum $(sha256sum < {q} | cut -c1-64) \"{q}; else echo missing {q}; fi; "
+            "if test -r {q}; then sha256sum {q}; else echo missing {q}; fi; "
         );
     }
     let p = shell_quote(&program.to_string_lossy());
@@ -81,9 +82,13 @@ pub fn stale(said: &str, here: &[(PathBuf, Option<String>)]) -> Vec<(PathBuf, &'
             continue;
         }
         let theirs = said.lines().find_map(|l| {
-            let (hex, p) = l.strip_prefix("sum ")?.split_once(' ')?;
-            (p == path).then_some(hex)
+            let (hex, p) = l.split_once("  ")?;
+            (p == path && hex.len() == 64 && hex.bytes().all(|b| b.is_ascii_hexdigit()))
+                .then_some(hex)
         });
+        if sum.is_some() && theirs.is_none() {
+            tracing::warn!(file = %path, "the remote machine gave no SHA-256 of it: not compared");
+        }
         if sum.is_some() && theirs.is_some() && theirs != sum.as_deref() {
             out.push((f.clone(), "differs from this machine's copy"));
         }
@@ -252,7 +257,7 @@ mod tests {
         );
         let p = probe(&spec.program, &files_read(&spec));
         assert!(
-            p.contains("if test -r '/home/i/lot.yaml'; then echo \"sum $(sha256sum < '/home/i/lot.yaml' | cut -c1-64) \"'/home/i/lot.yaml'; else echo missing '/home/i/lot.yaml'; fi"),
+            p.contains("if test -r '/home/i/lot.yaml'; then sha256sum '/home/i/lot.yaml'; else echo missing '/home/i/lot.yaml'; fi"),
             "{p}"
         );
         assert!(
@@ -295,15 +300,18 @@ mod tests {
 
     #[test]
     fn a_file_that_differs_there_is_named_and_copied_again() {
+        const A: &str = "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad";
+        const B: &str = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855";
+        const C: &str = "0000000000000000000000000000000000000000000000000000000000000000";
         let here = [
-            (PathBuf::from("/home/i/lot.yaml"), Some("aa".to_owned())),
-            (PathBuf::from("/home/i/l11"), Some("bb".to_owned())),
+            (PathBuf::from("/home/i/lot.yaml"), Some(A.to_owned())),
+            (PathBuf::from("/home/i/l11"), Some(B.to_owned())),
         ];
         let v = "version: vehicle 0.1.0\n";
-        let same = format!("sum aa /home/i/lot.yaml\nsum bb /home/i/l11\n{v}");
+        let same = format!("{A}  /home/i/lot.yaml\n{B}  /home/i/l11\n{v}");
         assert!(differences(&same, "0.1.0", &here).is_empty());
         // Last week's student's program is still on the car.
-        let old = format!("sum aa /home/i/lot.yaml\nsum cc /home/i/l11\n{v}");
+        let old = format!("{A}  /home/i/lot.yaml\n{C}  /home/i/l11\n{v}");
         assert_eq!(
             differences(&old, "0.1.0", &here),
             ["/home/i/l11 differs from this machine's copy"]
@@ -315,6 +323,8 @@ mod tests {
                 "differs from this machine's copy"
             )]
         );
+        // A machine that gives no sum is not said to differ.
+        assert!(stale(&format!("  /home/i/l11\n{v}"), &here).is_empty());
         let file = std::env::temp_dir().join(format!("ready-sum-{}", std::process::id()));
         std::fs::write(&file, "abc").unwrap();
         assert_eq!(
