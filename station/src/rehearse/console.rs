@@ -11,14 +11,14 @@ use std::time::Duration;
 
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Parser as _;
-use waypoints::{LaneRoute, LocalFrame};
 
-use super::checks::{self, Check};
+use super::checks::Check;
 use super::day::{tail, Day};
 use super::lot::Lot;
 use super::page::Key;
 use super::screen;
 use crate::launch::{DriverChoice, Launch};
+use waypoints::{LaneRoute, LocalFrame};
 
 /// What a console is for.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -32,22 +32,22 @@ pub enum Purpose {
 }
 
 /// The recording car's lane, where its fixes are matched.
-struct Recorder {
-    lane: LaneRoute,
-    frame: LocalFrame,
-    journal: PathBuf,
+pub(super) struct Recorder {
+    pub(super) lane: LaneRoute,
+    pub(super) frame: LocalFrame,
+    pub(super) journal: PathBuf,
 }
 
 /// One open console.
 pub struct Session {
-    tmux: String,
-    launch: Launch,
-    world: Option<Child>,
-    purpose: Purpose,
-    recorder: Option<Recorder>,
-    bags_before: std::collections::BTreeSet<PathBuf>,
-    open: bool,
-    restarted_rsu: bool,
+    pub(super) tmux: String,
+    pub(super) launch: Launch,
+    pub(super) world: Option<Child>,
+    pub(super) purpose: Purpose,
+    pub(super) recorder: Option<Recorder>,
+    pub(super) bags_before: std::collections::BTreeSet<PathBuf>,
+    pub(super) open: bool,
+    pub(super) restarted_rsu: bool,
 }
 
 impl std::fmt::Debug for Session {
@@ -236,11 +236,11 @@ impl Session {
         tmux(&["capture-pane", "-p", "-t", &self.tmux]).unwrap_or_default()
     }
 
-    fn table(&self) -> screen::Table {
+    pub(super) fn table(&self) -> screen::Table {
         screen::cars(&self.screen())
     }
 
-    fn send(&self, key: &str) -> Result<()> {
+    pub(super) fn send(&self, key: &str) -> Result<()> {
         tmux(&["send-keys", "-t", &self.tmux, key]).map(|_| ())
     }
 
@@ -347,139 +347,6 @@ fn purpose(launch: &Launch) -> Result<Purpose> {
         };
     }
     Ok(Purpose::Drive)
-}
-
-impl Session {
-    fn recording_car(&self) -> Result<String> {
-        match &self.purpose {
-            Purpose::Record { car } => Ok(car.clone()),
-            _ => bail!("a recording key in a console that is not recording"),
-        }
-    }
-
-    fn start_recording(&mut self, day: &mut Day) -> Result<()> {
-        let car = self.recording_car()?;
-        day.wait(&format!("{car} moving"), Duration::from_secs(90), || {
-            screen::number(&self.table(), &car, "m/s").is_some_and(|v| v > 0.3)
-        })?;
-        self.send("r")?;
-        day.wait("the lane name asked", Duration::from_secs(5), || {
-            self.screen().contains(&format!("lane name for {car}"))
-        })
-    }
-
-    fn confirm_lane(&mut self, day: &mut Day) -> Result<()> {
-        let car = self.recording_car()?;
-        let v = self
-            .launch
-            .file
-            .vehicles
-            .iter()
-            .find(|v| v.name == car)
-            .ok_or_else(|| anyhow!("no car {car}"))?;
-        let lane = self
-            .launch
-            .route
-            .lane(&v.lane)
-            .ok_or_else(|| anyhow!("no lane {}", v.lane))?
-            .clone();
-        let journal = day.path(format!("{}.journal", v.lane));
-        self.send("Enter")?;
-        day.wait("the recording's journal", Duration::from_secs(10), || {
-            journal.exists()
-        })?;
-        self.recorder = Some(Recorder {
-            lane,
-            frame: *self.launch.route.frame(),
-            journal,
-        });
-        Ok(())
-    }
-
-    /// The recorded fixes so far, as distances along the built-in lane,
-    /// and the path's length.
-    fn recorded(&self) -> (Vec<f64>, f64) {
-        let Some(r) = &self.recorder else {
-            return (Vec::new(), 0.0);
-        };
-        let text = std::fs::read_to_string(&r.journal).unwrap_or_default();
-        let fixes: Vec<waypoints::LatLon> = text
-            .lines()
-            .filter_map(|l| {
-                let mut w = l.strip_prefix("P ")?.split_whitespace();
-                Some(waypoints::LatLon::new(
-                    w.next()?.parse().ok()?,
-                    w.next()?.parse().ok()?,
-                ))
-            })
-            .collect();
-        let along = fixes
-            .iter()
-            .map(|f| r.lane.line.project(r.frame.to_local(*f)).s_m)
-            .collect();
-        let path = fixes
-            .windows(2)
-            .map(|w| waypoints::haversine_m(w[0], w[1]))
-            .sum();
-        (along, path)
-    }
-
-    fn mark(&mut self, day: &mut Day, key: &str) -> Result<()> {
-        let (stop, zone, length) = {
-            let r = self
-                .recorder
-                .as_ref()
-                .ok_or_else(|| anyhow!("{key} before a recording started"))?;
-            let s = r
-                .lane
-                .stops()
-                .first()
-                .ok_or_else(|| anyhow!("the lane has no stop"))?;
-            (s.stop_m, s.zone_m, r.lane.length_m())
-        };
-        let ready = |s: &Self| {
-            let (along, path) = s.recorded();
-            // Past the stop point, along the loop (a zone may wrap its end).
-            let past = along
-                .last()
-                .map_or(f64::NAN, |s| (s - stop).rem_euclid(length));
-            match key {
-                "b" => past < zone,
-                "e" => (zone..zone + 12.0).contains(&past),
-                _ => path >= length - 4.0,
-            }
-        };
-        day.wait(
-            &format!("the recording car ready for {key}"),
-            Duration::from_secs(120),
-            || ready(self),
-        )?;
-        // What was recorded (the journal goes once the lane is saved).
-        let (along, path) = self.recorded();
-        self.send(key)?;
-        if key == "s" {
-            let lane = self
-                .recorder
-                .as_ref()
-                .map(|r| r.lane.name.clone())
-                .unwrap_or_default();
-            let file = day.path(format!("{lane}.yaml"));
-            day.wait(
-                &format!("{lane}.yaml saved"),
-                Duration::from_secs(10),
-                || file.exists(),
-            )?;
-            day.check(Check::new(
-                format!("lane {lane} recorded"),
-                true,
-                format!(
-                    "{} waypoints over {path:.1} m (the lane is {length:.1} m)",
-                    along.len()
-                ),
-            ));
-        }
-        Ok(())
-    }
 }
 
 impl Session {
@@ -689,7 +556,7 @@ impl Session {
             .iter()
             .map(|v| (v.name.clone(), v.lane.clone()))
             .collect();
-        judge_bag(day, bag, &self.purpose, &lanes);
+        super::bag_verdict::judge_bag(day, bag, self.purpose == Purpose::Drive, &lanes);
     }
 }
 
@@ -701,94 +568,6 @@ impl Drop for Session {
         if let Some(w) = &mut self.world {
             let _ = w.kill();
             let _ = w.wait();
-        }
-    }
-}
-
-/// A session's bag: readable by `rosbag info`, no red crossing, no
-/// collision, and on the day, the all-stop kept.
-fn judge_bag(
-    day: &mut Day,
-    bag: &std::path::Path,
-    purpose: &Purpose,
-    lanes: &std::collections::BTreeMap<String, String>,
-) {
-    let name = bag
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let info = Command::new("rosbag").arg("info").arg(bag).output();
-    day.check(Check::new(
-        format!("{name}: rosbag info reads it"),
-        info.as_ref().is_ok_and(|o| o.status.success()),
-        info.map_or_else(
-            |e| format!("rosbag: {e}"),
-            |o| tail(&String::from_utf8_lossy(&o.stdout), 1),
-        ),
-    ));
-    let read = checks::read(bag).and_then(|b| {
-        let s = crate::session::Session::from_bag(&b, &name)?;
-        Ok((b, s))
-    });
-    let (b, s) = match read {
-        Ok(x) => x,
-        Err(e) => {
-            day.check(Check::new(format!("{name}: read"), false, format!("{e:#}")));
-            return;
-        }
-    };
-    // A car that cannot stop short of the line when the all-stop comes
-    // enters on the all-red it brings, braking: that is the order obeyed.
-    let orders = checks::orders(&b);
-    let held = |t: f64| checks::under_all_stop(&orders, t + s.t0_s);
-    let mut red = Vec::new();
-    let mut braking = Vec::new();
-    for c in &s.cars {
-        for &(t, v) in &c.red_entries {
-            if held(t) {
-                braking.push(format!("{} at {v:.2} m/s", c.name));
-            } else {
-                red.push(format!("{} at {t:.1} s", c.name));
-            }
-        }
-    }
-    day.check(Check::new(
-        format!("{name}: no red crossing"),
-        red.is_empty(),
-        if braking.is_empty() {
-            format!("{red:?}")
-        } else {
-            format!(
-                "{red:?}; entered braking to the all-stop (not counted): {}",
-                braking.join(", ")
-            )
-        },
-    ));
-    let odom = checks::odometry(&b);
-    let length = vehicle::params::GEM_E2.length_m;
-    // One behind another on a lane: closer than a car's length is a
-    // collision; on two lanes (passing at the crossing), closer than its
-    // width.
-    let same = |a: &str, b: &str| lanes.get(a).is_some_and(|l| lanes.get(b) == Some(l));
-    for (on_one, limit, what) in [
-        (true, length, "length"),
-        (false, checks::CAR_WIDTH_M, "width"),
-    ] {
-        if let Some((d, a, c)) = checks::closest(&odom, |a, b| same(a, b) == on_one) {
-            day.check(Check::new(
-                format!(
-                    "{name}: no collision ({})",
-                    if on_one { "one lane" } else { "two lanes" }
-                ),
-                d > limit,
-                format!(
-                    "closest {a} and {c}: {d:.1} m centre to centre (a car is {limit} m in {what})"
-                ),
-            ));
-        }
-    }
-    if *purpose == Purpose::Drive {
-        for c in checks::all_stop(&odom, &orders, &vehicle::params::GEM_E2, 40.0) {
-            day.check(c);
         }
     }
 }

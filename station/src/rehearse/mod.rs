@@ -12,14 +12,16 @@
 //!
 //! The parts: [`page`] (the page's steps), `lot` (the machines), `steps`
 //! (the steps in order), `day` (the commands), `console` (a console and
-//! its world), [`screen`] (the cars table read off the screen), `checks`
-//! (a bag judged).
+//! its world), `record` (a lane recorded), [`screen`] (the cars table
+//! read off the screen), `checks` and `bag_verdict` (a bag judged).
 
+mod bag_verdict;
 mod checks;
 mod console;
 pub mod day;
 mod lot;
 pub mod page;
+mod record;
 pub mod screen;
 mod steps;
 
