@@ -134,7 +134,9 @@ impl Session {
         };
         // Its cars table, empty until the cars report (their world is not
         // there yet).
-        let up = day.wait("the console's cars table", Duration::from_secs(60), || {
+        // A lesson driver is judged again as the console starts: the
+        // first time, the project's answers are built then (minutes).
+        let up = day.wait("the console's cars table", Duration::from_secs(300), || {
             !s.alive() || s.screen().contains("┌ cars (")
         });
         if up.is_err() || !s.alive() {
