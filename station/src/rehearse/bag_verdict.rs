@@ -37,33 +37,8 @@ pub(super) fn judge_bag(
             return;
         }
     };
-    // A car that cannot stop short of the line when the all-stop comes
-    // enters on the all-red it brings, braking: that is the order obeyed.
     let orders = checks::orders(&b);
-    let held = |t: f64| checks::under_all_stop(&orders, t + s.t0_s);
-    let mut red = Vec::new();
-    let mut braking = Vec::new();
-    for c in &s.cars {
-        for &(t, v) in &c.red_entries {
-            if held(t) {
-                braking.push(format!("{} at {v:.2} m/s", c.name));
-            } else {
-                red.push(format!("{} at {t:.1} s", c.name));
-            }
-        }
-    }
-    day.check(Check::new(
-        format!("{name}: no red crossing"),
-        red.is_empty(),
-        if braking.is_empty() {
-            format!("{red:?}")
-        } else {
-            format!(
-                "{red:?}; entered braking to the all-stop (not counted): {}",
-                braking.join(", ")
-            )
-        },
-    ));
+    day.check(red_crossings(&name, &s, &orders));
     let odom = checks::odometry(&b);
     let length = vehicle::params::GEM_E2.length_m;
     // One behind another on a lane: closer than a car's length is a
@@ -92,4 +67,35 @@ pub(super) fn judge_bag(
             day.check(c);
         }
     }
+}
+
+/// The bag's red crossings; an entry braking to the all-stop is told
+/// apart, not counted.
+fn red_crossings(name: &str, s: &crate::session::Session, orders: &[(f64, bool)]) -> Check {
+    // A car that cannot stop short of the line when the all-stop comes
+    // enters on the all-red it brings, braking: that is the order obeyed.
+    let held = |t: f64| checks::under_all_stop(orders, t + s.t0_s);
+    let mut red = Vec::new();
+    let mut braking = Vec::new();
+    for c in &s.cars {
+        for &(t, v) in &c.red_entries {
+            if held(t) {
+                braking.push(format!("{} at {v:.2} m/s", c.name));
+            } else {
+                red.push(format!("{} at {t:.1} s", c.name));
+            }
+        }
+    }
+    Check::new(
+        format!("{name}: no red crossing"),
+        red.is_empty(),
+        if braking.is_empty() {
+            format!("{red:?}")
+        } else {
+            format!(
+                "{red:?}; entered braking to the all-stop (not counted): {}",
+                braking.join(", ")
+            )
+        },
+    )
 }
