@@ -81,16 +81,7 @@ impl Session {
         // The world needs the lanes, not the drivers: a lesson driver is
         // judged by the console itself, in the student's folder its
         // command names (this process has no such folder).
-        let mut changes = options.session.start().changes;
-        let student = changes.set.iter().find_map(|kv| {
-            let (k, v) = kv.split_once('=')?;
-            (k.ends_with(".driver") && v.starts_with("lesson-"))
-                .then(|| k.trim_end_matches(".driver").to_owned())
-        });
-        changes.set.retain(|kv| {
-            !kv.split_once('=')
-                .is_some_and(|(k, _)| k.ends_with(".driver"))
-        });
+        let (changes, student) = without_drivers(options.session.start().changes);
         let launch = Launch::load_changed(&day.path(&scenario).display().to_string(), &changes)?;
         let purpose = match student {
             Some(car) => Purpose::Student { car },
@@ -319,6 +310,22 @@ impl Session {
             }
         }
     }
+}
+
+/// The changes less any driver's, and the car a lesson driver drives.
+fn without_drivers(
+    mut changes: crate::launch::changes::Changes,
+) -> (crate::launch::changes::Changes, Option<String>) {
+    let student = changes.set.iter().find_map(|kv| {
+        let (k, v) = kv.split_once('=')?;
+        (k.ends_with(".driver") && v.starts_with("lesson-"))
+            .then(|| k.trim_end_matches(".driver").to_owned())
+    });
+    changes.set.retain(|kv| {
+        !kv.split_once('=')
+            .is_some_and(|(k, _)| k.ends_with(".driver"))
+    });
+    (changes, student)
 }
 
 /// What the console's launch is for: a course from the built-in lot with
