@@ -177,27 +177,11 @@ pub fn default_path(dir: &Path, scenario: &str) -> PathBuf {
     dir.join(format!("{name}-{}.bag", utc_stamp(secs)))
 }
 
-/// `YYYYmmdd-HHMMSS` of a UNIX time (UTC; the civil-from-days algorithm
-/// of H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
+/// `YYYYmmdd-HHMMSS` of a UNIX time (UTC).
 #[must_use]
 pub fn utc_stamp(secs: u64) -> String {
-    let days = i64::try_from(secs / 86_400).unwrap_or(i64::MAX / 2);
-    let rem = secs % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
+    let (y, m, d, h, mi, s) = v2x::time::civil(i64::try_from(secs).unwrap_or(i64::MAX / 2));
+    format!("{y:04}{m:02}{d:02}-{h:02}{mi:02}{s:02}")
 }
 
 impl SessionBag {

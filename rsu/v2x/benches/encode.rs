@@ -1,11 +1,13 @@
 //! How long the RSU takes to make its broadcast: a SPATEM for the
 //! built-in lot (the message, then with GeoNetworking and BTP headers,
-//! then sealed), and the lot's MAPEM. `cargo bench -p v2x --bench encode`.
+//! then secured and verified: IEEE 1609.2, ECDSA P-256), and the lot's
+//! MAPEM. `cargo bench -p v2x --bench encode`.
 
 use std::time::Duration;
 
 use rsu::{Controller, Mode, SignalPlan};
 use v2x::spatem::Layout;
+use v2x::security::seal::{seal, Naming};
 use v2x::{wire, Message, Station};
 
 fn main() {
@@ -47,16 +49,65 @@ fn spatem_packet(b: divan::Bencher) {
     });
 }
 
-#[divan::bench]
-fn spatem_sealed(b: divan::Bencher) {
+/// The lot's root and ticket (fixed keys), and the SPATEM's packet.
+fn secured_setup() -> (v2x::security::Credential, v2x::security::Credential, Vec<u8>) {
     let (spat, layout, station) = setup();
-    let mut signer = rsu::auth::Signer::new(ed25519_dalek::SigningKey::from_bytes(&[3; 32]), 1);
+    let key = |b| v2x::security::key_from_bytes(&[b; 32]).expect("key");
+    let root = v2x::security::Credential::root("lot-root.bench", key(1), AT - 86_400.0, 8760)
+        .expect("root");
+    let subject = v2x::security::Subject {
+        station_id: 1,
+        intersections: vec![1],
+        psids: vec![137, 138],
+    };
+    let ticket = root.issue(&subject, key(2), AT - 3600.0, 24).expect("ticket");
+    let m = v2x::spatem::from_snapshot(&spat.v2x(), AT, &layout).expect("spatem");
+    let p = wire::packet(&Message::Spatem(Box::new(m)), &station, AT).expect("packet");
+    (root, ticket, p)
+}
+
+/// Signing: a SPATEM's packet secured (ECDSA P-256, COER), named by digest.
+#[divan::bench(sample_count = 200, sample_size = 10)]
+fn spatem_sign(b: divan::Bencher) {
+    let (_, ticket, p) = secured_setup();
+    let mut g = v2x::security::time64(AT);
     b.bench_local(|| {
-        let m = v2x::spatem::from_snapshot(&divan::black_box(&spat).v2x(), AT, &layout)
-            .expect("spatem");
-        let p = wire::packet(&Message::Spatem(Box::new(m)), &station, AT).expect("packet");
-        let (id, seq) = (signer.key_id_bytes(), signer.next_seq());
-        wire::seal(p, id, seq, AT, |b| signer.sign(b))
+        g += 1;
+        seal(divan::black_box(&p), 137, g, &ticket, Naming::Digest).expect("sealed")
+    });
+}
+
+/// Verifying with the chain cached (the ticket checked once, as a car
+/// does after the first certificate): unseal, the header's checks, the
+/// signature, the message read and matched to the ticket.
+#[divan::bench(sample_count = 200, sample_size = 10)]
+fn spatem_verify_cached_chain(b: divan::Bencher) {
+    let (root, ticket, p) = secured_setup();
+    let window = v2x::security::Window {
+        max_age_s: 1e9,
+        max_ahead_s: 1e9,
+    };
+    let mut trust = v2x::security::Trust::new(root.coer(), &[137], window).expect("trust");
+    let g = v2x::security::time64(AT);
+    let first = seal(&p, 137, g, &ticket, Naming::Certificate).expect("sealed");
+    let read = |p: &[u8]| {
+        let r = wire::open(p)?;
+        let (stations, ids) = r.speaks_as();
+        Ok((r.message, stations, ids))
+    };
+    let (_, s) = wire::split(&first).expect("split");
+    trust.admit(&s.expect("secured"), AT, read).expect("the first").expect("admitted");
+    // Each a new generation time (a replay is refused before the signature).
+    let many: Vec<Vec<u8>> = (1..=20_000)
+        .map(|i| seal(&p, 137, g + i, &ticket, Naming::Digest).expect("sealed"))
+        .collect();
+    let mut next = many.iter().cycle();
+    b.bench_local(|| {
+        let d = next.next().expect("a datagram");
+        let (_, s) = wire::split(d).expect("split");
+        // Cycling past the end replays (refused cheaply); the first pass is
+        // what the median measures.
+        let _ = trust.admit(&s.expect("secured"), AT, read);
     });
 }
 

@@ -1,5 +1,6 @@
 //! Seeds for the `v2x_datagram` fuzz target, made by the code that sends
-//! the real thing: the lot's SPATEM (unsigned and sealed), its MAPEM, and
+//! the real thing: the lot's SPATEM (unsecured, and secured with the
+//! fuzz lot's ticket, named by certificate and by digest), its MAPEM, and
 //! a capture file of them. `cargo run -p v2x --example fuzz_seeds -- DIR`.
 
 use std::time::Duration;
@@ -28,12 +29,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &layout,
     )?));
     let unsigned = wire::packet(&spatem, &station, at)?;
-    let signer = rsu::auth::Signer::new(ed25519_dalek::SigningKey::from_bytes(&[5; 32]), 7);
-    let sealed = wire::seal(unsigned.clone(), signer.key_id_bytes(), 7, at, |b| {
-        signer.sign(b)
-    });
+    let (_, ticket) = v2x::security::cert::fuzz_lot();
+    let secure = |naming| {
+        v2x::security::seal::seal(&unsigned, 137, v2x::security::time64(at), &ticket, naming)
+    };
+    let with_cert = secure(v2x::security::seal::Naming::Certificate)?;
+    let with_digest = secure(v2x::security::seal::Naming::Digest)?;
     let mut capture = pcap::file_header().to_vec();
-    let mut seeds = vec![("spatem", unsigned), ("spatem-sealed", sealed)];
+    let mut seeds = vec![
+        ("spatem", unsigned.clone()),
+        ("spatem-secured-certificate", with_cert),
+        ("spatem-secured-digest", with_digest),
+    ];
     for (i, m) in v2x::mapem::from_course(&course, &route, &layout, 1)?
         .into_iter()
         .enumerate()

@@ -177,7 +177,7 @@ fn mapem_text(
 
 /// `r`, received when the reader's clock said `now_s`, field by field.
 #[must_use]
-pub fn describe(r: &Received<'_>, now_s: f64) -> String {
+pub fn describe(r: &Received, now_s: f64) -> String {
     let (header, kind) = match &r.message {
         Message::Spatem(m) => (&m.header, "SPATEM"),
         Message::Mapem(m) => (&m.header, "MAPEM"),
@@ -197,17 +197,16 @@ pub fn describe(r: &Received<'_>, now_s: f64) -> String {
         "  header: protocolVersion {}, messageId {}, stationId {}",
         header.protocol_version.0, header.message_id.0, header.station_id.0
     );
-    match &r.envelope {
-        Some(e) => {
-            let _ = writeln!(
-                out,
-                "  envelope (the project's, ed25519): key id {}, seq {}, stamp {:.3}",
-                e.key_id_hex(),
-                e.seq,
-                e.stamp_s()
-            );
+    match &r.security {
+        Some(sec) => {
+            let _ = writeln!(out, "  secured: {}", sec.summary());
+            if let crate::security::SignerId::Certificate { cert, coer, .. } = &sec.signer {
+                if let Ok(t) = crate::security::cert::read(cert, coer) {
+                    let _ = writeln!(out, "  certificate: {}", t.summary());
+                }
+            }
         }
-        None => out.push_str("  unsigned\n"),
+        None => out.push_str("  unsecured\n"),
     }
     match &r.message {
         Message::Spatem(m) => spatem_text(&mut out, m, now_s),

@@ -10,7 +10,9 @@
 //!   back along its waypoints) and an egress lane, signal groups and
 //!   connections.
 //! - [`wire`]: the GeoNetworking single-hop broadcast and BTP-B headers
-//!   around a message, and the project's signed envelope after them.
+//!   around a message, secured or not.
+//! - [`security`]: IEEE 1609.2 / ETSI TS 103 097: the lot's PKI (a root
+//!   and RSU tickets), signed packets, and what a car trusts.
 //! - [`pcap`]: capture files of Ethernet frames (GeoNetworking ethertype)
 //!   that Wireshark opens as they are.
 //! - [`describe`]: a decoded message, field by field, for people.
@@ -25,11 +27,12 @@ pub mod mapem;
 #[cfg(feature = "net")]
 pub mod net;
 pub mod pcap;
+pub mod security;
 pub mod spatem;
 pub mod time;
 pub mod wire;
 
-pub use wire::{Envelope, Message, Station};
+pub use wire::{Message, Received, Station};
 
 /// Why bytes or content were refused, or a message could not be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

@@ -125,9 +125,45 @@ pub fn instant(moy: u32, dsecond: u16, near_s: f64) -> Option<f64> {
         .min_by(|a, b| (a - near_s).abs().total_cmp(&(b - near_s).abs()))
 }
 
+/// The civil date and time (UTC) of `secs` Unix seconds: year, month,
+/// day, hour, minute, second (the civil-from-days algorithm of H. Hinnant,
+/// "chrono-Compatible Low-Level Date Algorithms").
+#[must_use]
+pub fn civil(secs: i64) -> (i64, u32, u32, u32, u32, u32) {
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    let rem = rem as u32;
+    (y, m, d, rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
+/// `2026-12-18 14:42:07 UTC` for Unix seconds `t_s` (cut to the second).
+#[must_use]
+pub fn utc(t_s: f64) -> String {
+    if !t_s.is_finite() {
+        return "no time".to_owned();
+    }
+    let (y, m, d, h, mi, s) = civil(t_s.floor() as i64);
+    format!("{y:04}-{m:02}-{d:02} {h:02}:{mi:02}:{s:02} UTC")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn civil_dates_are_utcs() {
+        assert_eq!(utc(1_797_604_927.25), "2026-12-18 14:42:07 UTC");
+        assert_eq!(utc(0.0), "1970-01-01 00:00:00 UTC");
+        assert_eq!(utc(951_782_400.0), "2000-02-29 00:00:00 UTC");
+    }
 
     /// 2026-12-18 14:42:07.25 UTC.
     const T: f64 = 1_797_604_927.25;

@@ -1,24 +1,9 @@
 //! What goes on the air: a message in a GeoNetworking single-hop
 //! broadcast (ETSI EN 302 636-4-1: basic, common and SHB headers) with a
 //! BTP-B header (EN 302 636-5-1; destination port 2004 for SPATEM, 2003
-//! for MAPEM, TS 103 248), then, when the RSU signs, the project's
-//! envelope.
-//!
-//! **The envelope is this project's, not the standard's.** The standard
-//! signs with IEEE 1609.2 / TS 103 097 (ECDSA P-256 under a certificate
-//! chain) in a secured GeoNetworking packet; no maintained crate here
-//! builds one (`geonetworking` decodes them only), so the RSU signs with
-//! the ed25519 key it signs `/spat` with (`rsu::auth`) and appends:
-//!
-//! ```text
-//! "ISE1" | key id (8 bytes) | sequence (u64, big-endian) |
-//! stamp (i64 ns of the RSU's clock, big-endian) | ed25519 signature (64)
-//! ```
-//!
-//! The signature covers a domain tag, the whole GeoNetworking packet and
-//! the envelope up to the signature. A GeoNetworking receiver that knows
-//! nothing of it reads the packet as usual: the packet's own length field
-//! ends it (Wireshark shows the 92 bytes as the frame's trailer).
+//! for MAPEM, TS 103 248); when the RSU signs, the same packet secured
+//! ([`crate::security`]): the basic header, then IEEE 1609.2 signed data
+//! whose payload is the rest of the packet.
 
 use c_its_parser::gn::en302636_4_1 as gn;
 use c_its_parser::gn::Decode as _;
@@ -34,13 +19,10 @@ pub const BTP_PORT_MAPEM: u16 = 2003;
 pub const BTP_PORT_SPATEM: u16 = 2004;
 /// The largest datagram sent or read: one Ethernet frame's payload.
 pub const MAX_DATAGRAM: usize = 1500;
-/// The envelope's first bytes.
-pub const ENVELOPE_MAGIC: [u8; 4] = *b"ISE1";
-/// The envelope's length.
-pub const ENVELOPE_LEN: usize = 4 + 8 + 8 + 8 + 64;
-/// Signed before the packet, so an envelope's signature is never taken
-/// for one over anything else the key signs.
-pub const ENVELOPE_DOMAIN: &[u8] = b"intersection-station/v2x-envelope/v1\0";
+/// Room kept in a datagram for the security around a packet: the signed
+/// data's header, the signature and a whole certificate (about 230 bytes
+/// for the lot's tickets).
+pub const SECURITY_ROOM: usize = 320;
 /// Milliseconds from the Unix epoch to the ITS epoch (2004-01-01 UTC),
 /// and the leap seconds TAI has gained on UTC since (the GeoNetworking
 /// timestamp counts TAI).
@@ -174,9 +156,9 @@ pub fn packet(msg: &Message, station: &Station, at_s: f64) -> Result<Vec<u8>, V2
             what: msg.kind(),
             why,
         })?;
-    if bytes.len() + ENVELOPE_LEN > MAX_DATAGRAM {
+    if bytes.len() + SECURITY_ROOM > MAX_DATAGRAM {
         return Err(V2xError::TooLarge(format!(
-            "a {} of {} bytes (a datagram holds {MAX_DATAGRAM} with the envelope's {ENVELOPE_LEN})",
+            "a {} of {} bytes (a datagram holds {MAX_DATAGRAM} with {SECURITY_ROOM} for its security)",
             msg.kind(),
             bytes.len()
         )));
@@ -184,135 +166,96 @@ pub fn packet(msg: &Message, station: &Station, at_s: f64) -> Result<Vec<u8>, V2
     Ok(bytes)
 }
 
-/// The project's signed envelope (see the module's notes).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Envelope {
-    pub key_id: [u8; 8],
-    pub seq: u64,
-    /// The RSU's clock when it sent the packet, ns.
-    pub stamp_ns: i64,
-    pub signature: [u8; 64],
+/// The secured packet of `msg` sent at `at_s`: [`packet`], signed by
+/// `ticket` under the message's PSID, generated at `generation_us`
+/// (Time64; strictly after the signer's last), the signer named as
+/// `naming` says.
+pub fn secured(
+    msg: &Message,
+    station: &Station,
+    at_s: f64,
+    generation_us: u64,
+    ticket: &crate::security::Credential,
+    naming: crate::security::seal::Naming,
+) -> Result<Vec<u8>, V2xError> {
+    let p = packet(msg, station, at_s)?;
+    let psid = crate::security::psid_of(msg.kind()).unwrap_or(0);
+    crate::security::seal::seal(&p, psid, generation_us, ticket, naming)
 }
 
-impl Envelope {
-    #[must_use]
-    pub fn stamp_s(&self) -> f64 {
-        self.stamp_ns as f64 / 1e9
-    }
-
-    /// The key id as `rsu::auth` writes it (hex).
-    #[must_use]
-    pub fn key_id_hex(&self) -> String {
-        use std::fmt::Write as _;
-        self.key_id.iter().fold(String::new(), |mut s, b| {
-            let _ = write!(s, "{b:02x}");
-            s
-        })
-    }
-
-    fn head(&self) -> [u8; ENVELOPE_LEN - 64] {
-        let mut h = [0; ENVELOPE_LEN - 64];
-        h[..4].copy_from_slice(&ENVELOPE_MAGIC);
-        h[4..12].copy_from_slice(&self.key_id);
-        h[12..20].copy_from_slice(&self.seq.to_be_bytes());
-        h[20..28].copy_from_slice(&self.stamp_ns.to_be_bytes());
-        h
-    }
-
-    fn parse(b: &[u8]) -> Result<Self, V2xError> {
-        if b.len() != ENVELOPE_LEN || b[..4] != ENVELOPE_MAGIC {
-            return Err(V2xError::Unsupported(format!(
-                "{} bytes after the GeoNetworking packet that are not an envelope (expected {ENVELOPE_LEN} starting \"ISE1\")",
-                b.len()
-            )));
-        }
-        let arr = |r: std::ops::Range<usize>| <[u8; 8]>::try_from(&b[r]).unwrap_or_default();
-        let mut signature = [0; 64];
-        signature.copy_from_slice(&b[28..]);
-        Ok(Self {
-            key_id: arr(4..12),
-            seq: u64::from_be_bytes(arr(12..20)),
-            stamp_ns: i64::from_be_bytes(arr(20..28)),
-            signature,
-        })
-    }
-}
-
-/// What the signature covers: the domain tag, the packet, the envelope's
-/// head.
-#[must_use]
-pub fn signed_bytes(packet: &[u8], envelope: &Envelope) -> Vec<u8> {
-    let mut m = Vec::with_capacity(ENVELOPE_DOMAIN.len() + packet.len() + ENVELOPE_LEN);
-    m.extend_from_slice(ENVELOPE_DOMAIN);
-    m.extend_from_slice(packet);
-    m.extend_from_slice(&envelope.head());
-    m
-}
-
-/// `packet` with a signed envelope after it: the signer's key id, the
-/// sequence number `seq`, the stamp `stamp_s` and `sign`'s signature over
-/// [`signed_bytes`].
-#[must_use]
-pub fn seal(
-    mut packet: Vec<u8>,
-    key_id: [u8; 8],
-    seq: u64,
-    stamp_s: f64,
-    sign: impl FnOnce(&[u8]) -> [u8; 64],
-) -> Vec<u8> {
-    let mut env = Envelope {
-        key_id,
-        seq,
-        stamp_ns: (stamp_s * 1e9).round() as i64,
-        signature: [0; 64],
-    };
-    env.signature = sign(&signed_bytes(&packet, &env));
-    packet.extend_from_slice(&env.head());
-    packet.extend_from_slice(&env.signature);
-    packet
-}
-
-/// A datagram taken apart: the GeoNetworking packet, its envelope if it
-/// has one, and the message.
+/// A datagram taken apart: the GeoNetworking packet (unsecured), the
+/// security around it if it was secured, and the message.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Received<'a> {
-    pub packet: &'a [u8],
-    pub envelope: Option<Envelope>,
+pub struct Received {
+    pub packet: Vec<u8>,
+    pub security: Option<crate::security::Sealed>,
     pub message: Message,
     /// The sender's station id and GeoNetworking timestamp.
     pub source: (u32, u32),
+}
+
+impl Received {
+    /// The station ids the message says it is from (GeoNetworking's and
+    /// the message's own, which a ticket must both match) and its
+    /// intersections.
+    #[must_use]
+    pub fn speaks_as(&self) -> (Vec<u32>, Vec<u16>) {
+        let (station, ids) = match &self.message {
+            Message::Spatem(m) => (
+                m.header.station_id.0,
+                m.spat.intersections.0.iter().map(|i| i.id.id.0).collect(),
+            ),
+            Message::Mapem(m) => (
+                m.header.station_id.0,
+                m.map
+                    .intersections
+                    .as_ref()
+                    .map(|l| l.0.iter().map(|i| i.id.id.0).collect())
+                    .unwrap_or_default(),
+            ),
+        };
+        (vec![self.source.0, station], ids)
+    }
 }
 
 fn asn(what: &'static str) -> impl Fn(String) -> V2xError {
     move |why| V2xError::Asn { what, why }
 }
 
-/// A datagram's GeoNetworking packet and its envelope, without decoding
-/// the message: what a receiver checks first (an envelope that does not
-/// verify costs no ASN.1 decoding). Refused with a reason as [`open`].
-pub fn split(datagram: &[u8]) -> Result<(&[u8], Option<Envelope>), V2xError> {
+/// A datagram's GeoNetworking packet (as an unsecured one) and, if it was
+/// secured, what its security says, without decoding the message: what a
+/// receiver checks first. Refused with a reason as [`open`].
+pub fn split(
+    datagram: &[u8],
+) -> Result<(std::borrow::Cow<'_, [u8]>, Option<crate::security::Sealed>), V2xError> {
     if datagram.len() > MAX_DATAGRAM {
         return Err(V2xError::TooLarge(format!(
             "{} bytes (at most {MAX_DATAGRAM})",
             datagram.len()
         )));
     }
+    if crate::security::unseal::is_secured(datagram) {
+        let sealed = crate::security::unseal::unseal(datagram)?;
+        check_gn(&sealed.packet)?;
+        return Ok((sealed.packet.clone().into(), Some(sealed)));
+    }
     check_gn(datagram)?;
     let d = c_its_parser::gn::Packet::decode(datagram)
         .map_err(|e| V2xError::Truncated(format!("GeoNetworking packet: {e:?}")))?;
     let (packet, rest) = datagram.split_at(d.bytes_consumed.min(datagram.len()));
-    let envelope = (!rest.is_empty())
-        .then(|| Envelope::parse(rest))
-        .transpose()?;
-    Ok((packet, envelope))
+    if !rest.is_empty() {
+        return Err(V2xError::Unsupported(format!(
+            "{} bytes after the GeoNetworking packet",
+            rest.len()
+        )));
+    }
+    Ok((packet.into(), None))
 }
 
-/// Take a datagram apart. Refused with a reason: too large, truncated, a
-/// GeoNetworking version or header type other than a version 1 single-hop
-/// broadcast with BTP-B, a message that is neither SPATEM nor MAPEM or not
-/// on its port, bytes after the packet that are not an envelope.
-pub fn open(datagram: &[u8]) -> Result<Received<'_>, V2xError> {
-    let (packet, envelope) = split(datagram)?;
+/// The message of an unsecured GeoNetworking packet (a datagram's, or the
+/// one a secured packet carries), and its sender's station id and
+/// timestamp.
+pub fn read(packet: &[u8]) -> Result<(Message, (u32, u32)), V2xError> {
     let its = c_its_parser::de::decode(packet, Headers::GnBtp)
         .map_err(asn("GeoNetworking/BTP payload"))?;
     let source = its
@@ -337,9 +280,21 @@ pub fn open(datagram: &[u8]) -> Result<Received<'_>, V2xError> {
             message.port()
         )));
     }
+    Ok((message, source))
+}
+
+/// Take a datagram apart. Refused with a reason: too large, truncated, a
+/// GeoNetworking version or header type other than a version 1 single-hop
+/// broadcast with BTP-B (secured or not), security that is not IEEE
+/// 1609.2 signed data, a message that is neither SPATEM nor MAPEM or not
+/// on its port, bytes after the packet. Nothing here is believed: a
+/// receiver judges the security with [`crate::security::Trust`].
+pub fn open(datagram: &[u8]) -> Result<Received, V2xError> {
+    let (packet, security) = split(datagram)?;
+    let (message, source) = read(&packet)?;
     Ok(Received {
-        packet,
-        envelope,
+        packet: packet.into_owned(),
+        security,
         message,
         source,
     })
@@ -362,7 +317,7 @@ fn check_gn(b: &[u8]) -> Result<(), V2xError> {
     }
     if b[0] & 0x0f != 1 {
         return Err(V2xError::Unsupported(format!(
-            "basic header's next header {} (a secured or unknown packet; this reads 1, the common header)",
+            "basic header's next header {} (this reads 1, the common header, or 2, a secured packet)",
             b[0] & 0x0f
         )));
     }

@@ -10,6 +10,7 @@ use std::process::Command;
 use common::{Lot, AT};
 use rsu::Mode;
 use v2x::pcap;
+use v2x::security::seal::Naming;
 
 fn tshark() -> bool {
     let ok = Command::new("tshark")
@@ -34,12 +35,14 @@ fn capture(mode: Mode, times: &[f64]) -> (Vec<u8>, Vec<rsu::Spat>) {
     let mut spats = Vec::new();
     for &t in times {
         let (_, p) = lot.spatem(t);
-        let sealed = lot.seal(p, AT + t);
+        let naming = if t == times[0] { Naming::Certificate } else { Naming::Digest };
+        let sealed = lot.seal(&p, "SPATEM", AT + t, naming);
         file.extend(pcap::record(AT + t, lot.station.mac(), &sealed));
         spats.push(lot.spat(t));
     }
     for (_, p) in lot.mapems() {
-        let sealed = lot.seal(p, AT + 1.0);
+        let last = times.last().copied().unwrap_or(0.0);
+        let sealed = lot.seal(&p, "MAPEM", AT + last, Naming::Certificate);
         file.extend(pcap::record(AT + 1.0, lot.station.mac(), &sealed));
     }
     (file, spats)
@@ -106,9 +109,60 @@ fn tshark_decodes_spatem_and_mapem_with_no_malformed_packet() {
     );
     assert_eq!(text.matches("messageID: spatem (4)").count(), 2, "{text}");
     assert_eq!(text.matches("messageID: mapem (5)").count(), 1, "{text}");
-    assert!(text.contains("Protocols in frame: eth:ethertype:gnw:btpb:its"));
+    assert_eq!(
+        text.matches("Protocols in frame: eth:ethertype:gnw:ieee1609dot2:btpb:its")
+            .count(),
+        3,
+        "{text}"
+    );
     assert!(text.contains("movementName: northbound"));
     assert!(text.contains("name: northbound in"));
+}
+
+/// The security's fields as Wireshark's IEEE 1609.2 dissector reads them
+/// are the ones sent: the PSID, the generation time (Time64), the signer
+/// (the whole ticket first and on the MAPEM, its digest after), the
+/// ticket's name and digest.
+#[test]
+fn tshark_reads_the_security_as_it_was_sent() {
+    if !tshark() {
+        return;
+    }
+    let times = [3.0, 10.0];
+    let (file, _) = capture(Mode::Crosswalk, &times);
+    let lot = Lot::new(Mode::Crosswalk, 25.0, 5.0);
+    let id = v2x::security::hex(&lot.ticket.facts().id);
+    let rows = fields(
+        &file,
+        "security",
+        &[
+            "ieee1609dot2.psid",
+            "ieee1609dot2.generationTime",
+            "ieee1609dot2.signer",
+            "ieee1609dot2.digest",
+            "ieee1609dot2.name",
+        ],
+    );
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    let sent = [
+        (137, AT + 3.0, "1"),
+        (137, AT + 10.0, "0"),
+        (138, AT + 10.0, "1"),
+    ];
+    for (row, (psid, at, signer)) in rows.iter().zip(sent) {
+        // The header's PSID first (a ticket's permissions follow it).
+        assert_eq!(row[0][0], psid.to_string(), "{row:?}");
+        let t: u64 = row[1][0].parse().expect("generationTime");
+        let want = v2x::security::time64(at);
+        // The MAPEM is generated a microsecond after the SPATEM before it.
+        assert!(t >= want && t <= want + 1, "{t} {want}");
+        assert_eq!(row[2][0], signer, "{row:?}");
+        if signer == "0" {
+            assert_eq!(row[3][0].replace(':', ""), id, "{row:?}");
+        } else {
+            assert_eq!(row[4][0], "station-1.intersection-1", "{row:?}");
+        }
+    }
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Any bytes as a broadcast datagram, and as a capture file: refused with
 //! a reason or read, never a panic. What opens also splits to the same
-//! packet and envelope; a SPATEM or MAPEM that opens also reads (or is
+//! packet and security; a SPATEM or MAPEM that opens also reads (or is
 //! refused) and describes itself; a capture's frames open or are refused.
 #![no_main]
 
@@ -8,9 +8,9 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(r) = v2x::wire::open(data) {
-        let (packet, envelope) = v2x::wire::split(data).expect("what opens splits");
-        assert_eq!(packet, r.packet);
-        assert_eq!(envelope, r.envelope);
+        let (packet, security) = v2x::wire::split(data).expect("what opens splits");
+        assert_eq!(&packet[..], &r.packet[..]);
+        assert_eq!(security, r.security);
         let now = 1_797_604_927.0;
         match &r.message {
             v2x::Message::Spatem(m) => {

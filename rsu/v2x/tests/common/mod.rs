@@ -6,6 +6,8 @@ use std::time::Duration;
 
 use rsu::{Controller, Mode, SignalPlan};
 use v2x::spatem::Layout;
+use v2x::security::seal::{seal, Naming};
+use v2x::security::{Credential, Subject};
 use v2x::{wire, Message, Station};
 
 /// 2026-12-18 14:42:07.25 UTC: the controller's time 0 on the RSU's clock.
@@ -17,8 +19,32 @@ pub struct Lot {
     pub layout: Layout,
     pub station: Station,
     pub controller: Controller,
-    pub signer: rsu::auth::Signer,
-    pub key: ed25519_dalek::SigningKey,
+    /// The lot's root, and the RSU's ticket (station 1, intersection 1,
+    /// SPATEM and MAPEM, valid a day from an hour before `AT`).
+    pub root: Credential,
+    pub ticket: Credential,
+    /// The last generation time signed (Time64).
+    pub generated_us: u64,
+}
+
+/// A P-256 key of the tests (never random: the tests are repeatable).
+pub fn key(seed: u8) -> p256::ecdsa::SigningKey {
+    v2x::security::key_from_bytes(&[seed; 32]).expect("a key")
+}
+
+/// A root named `name` of key `seed`, valid a year from a day before `AT`.
+pub fn root(name: &str, seed: u8) -> Credential {
+    Credential::root(name, key(seed), AT - 86_400.0, 24 * 365).expect("root")
+}
+
+/// A ticket of `root` for station 1, intersection 1, under `psids`.
+pub fn ticket(root: &Credential, seed: u8, psids: &[u64], start_s: f64, hours: u16) -> Credential {
+    let subject = Subject {
+        station_id: 1,
+        intersections: vec![1],
+        psids: psids.to_vec(),
+    };
+    root.issue(&subject, key(seed), start_s, hours).expect("ticket")
 }
 
 impl Lot {
@@ -28,7 +54,8 @@ impl Lot {
         let layout = Layout::of(&course, 1);
         let names: Vec<&str> = layout.groups.iter().map(String::as_str).collect();
         let plan = SignalPlan::fixed(&names, mode, green_s, red_s).expect("plan");
-        let key = ed25519_dalek::SigningKey::from_bytes(&[5; 32]);
+        let root = root("lot-root.test", 1);
+        let ticket = ticket(&root, 2, &[137, 138], AT - 3600.0, 24);
         Self {
             station: Station {
                 station_id: 1,
@@ -38,8 +65,9 @@ impl Lot {
             route,
             layout,
             controller: Controller::new(plan, Duration::ZERO),
-            signer: rsu::auth::Signer::new(key.clone(), 1),
-            key,
+            root,
+            ticket,
+            generated_us: 0,
         }
     }
 
@@ -68,9 +96,12 @@ impl Lot {
             .collect()
     }
 
-    pub fn seal(&mut self, packet: Vec<u8>, stamp_s: f64) -> Vec<u8> {
-        let (id, seq) = (self.signer.key_id_bytes(), self.signer.next_seq());
-        let signer = &self.signer;
-        wire::seal(packet, id, seq, stamp_s, |b| signer.sign(b))
+    /// `packet` (of a message of `kind`) secured with the ticket, generated
+    /// at `stamp_s`, the signer named as `naming` says.
+    pub fn seal(&mut self, packet: &[u8], kind: &str, stamp_s: f64, naming: Naming) -> Vec<u8> {
+        let g = v2x::security::time64(stamp_s).max(self.generated_us + 1);
+        self.generated_us = g;
+        let psid = v2x::security::psid_of(kind).expect("a PSID");
+        seal(packet, psid, g, &self.ticket, naming).expect("sealed")
     }
 }
