@@ -17,6 +17,7 @@ use std::fmt;
 use ed25519_dalek::{Signature, Signer as _, SigningKey, VerifyingKey};
 
 pub mod keyfile;
+pub mod pki;
 
 /// Prefixed to every signed message, so a signature over a SPaT can never
 /// be taken for a signature over anything else made with the same key.

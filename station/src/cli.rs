@@ -482,15 +482,24 @@ pub enum V2xCmd {
         /// an address, else the kernel's choice).
         #[arg(long, value_name = "ADDR")]
         interface: Option<std::net::Ipv4Addr>,
+        /// The lot's root certificate: judge each secured packet as a car
+        /// does, and count the verdicts.
+        #[arg(long, value_name = "lot-root.cert")]
+        root: Option<PathBuf>,
     },
     /// Decode a capture, frame by frame and field by field (our decoder;
-    /// a frame it refuses is named with the reason).
-    #[command(after_help = "Example: station v2x decode lot.pcap")]
+    /// a frame it refuses is named with the reason), with the security's
+    /// signer, PSID and generation time.
+    #[command(after_help = "Example: station v2x decode lot.pcap --root lot-day-keys/lot-root.cert")]
     Decode {
         file: PathBuf,
         /// Only the first N frames.
         #[arg(long)]
         frames: Option<usize>,
+        /// The lot's root certificate: judge each secured packet as a car
+        /// does (at the instant it was captured), and say the verdict.
+        #[arg(long, value_name = "lot-root.cert")]
+        root: Option<PathBuf>,
     },
 }
 

@@ -76,7 +76,9 @@ pub fn run(
     seed: u64,
     log: Option<&std::path::Path>,
 ) -> Result<Outcome> {
-    let launch = Launch::load(scenario)?;
+    let mut launch = Launch::load(scenario)?;
+    // A broadcast's PKI (the sim's own), made or renewed.
+    launch.ensure_keys()?;
     let Some(sim) = launch.file.sim.clone() else {
         return Err(anyhow!(
             "{scenario}: the restart sweep needs a simulated scenario (its simulator judges the crossings)"

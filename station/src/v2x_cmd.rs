@@ -1,6 +1,8 @@
 //! `station v2x`: the RSU's standard broadcast for people. `capture`
 //! joins its multicast group and writes a pcap file Wireshark opens as it
-//! is; `decode` reads one back with our own decoder, field by field.
+//! is; `decode` reads one back with our own decoder, field by field. With
+//! `--root` (the lot's root certificate), each secured packet is judged as
+//! a car judges it ([`v2x::security::Trust`]), and the verdict said.
 
 use std::fmt::Write as _;
 use std::net::{Ipv4Addr, SocketAddrV4};
@@ -25,11 +27,19 @@ fn wall_s() -> f64 {
 pub struct Heard {
     pub spatem: u64,
     pub mapem: u64,
-    pub signed: u64,
+    pub secured: u64,
     pub unreadable: u64,
 }
 
 impl Heard {
+    /// `12 SPATEM, 2 MAPEM (14 secured), 0 unreadable`.
+    fn summary(&self) -> String {
+        format!(
+            "{} SPATEM, {} MAPEM ({} secured), {} unreadable",
+            self.spatem, self.mapem, self.secured, self.unreadable
+        )
+    }
+
     /// Count `datagram`; the MAC its sender's station id gives (zeros for
     /// one that does not read).
     fn count(&mut self, datagram: &[u8]) -> [u8; 6] {
@@ -41,7 +51,7 @@ impl Heard {
             v2x::Message::Spatem(_) => self.spatem += 1,
             v2x::Message::Mapem(_) => self.mapem += 1,
         }
-        self.signed += u64::from(r.envelope.is_some());
+        self.secured += u64::from(r.security.is_some());
         v2x::Station {
             station_id: r.source.0,
             position: waypoints::LatLon {
@@ -53,13 +63,48 @@ impl Heard {
     }
 }
 
+/// A judge of the broadcast as a car judges it, with both PSIDs (a tool
+/// reads the MAPEM too), from the root certificate at `root`.
+pub fn trust(root: &Path) -> Result<v2x::security::Trust> {
+    let coer = rsu::auth::pki::load_certificate(root).context("--root")?;
+    let window = v2x::security::Window {
+        max_age_s: rsu::auth::MAX_AGE_S,
+        max_ahead_s: rsu::auth::MAX_AHEAD_S,
+    };
+    let wanted = [v2x::security::PSID_SPATEM, v2x::security::PSID_MAPEM];
+    v2x::security::Trust::new(&coer, &wanted, window)
+        .map_err(|e| anyhow!("--root {}: {e}", root.display()))
+}
+
+/// The verdict of `trust` on datagram `d` received at `at_s`, for people:
+/// `verified: signed by ticket ...` or `refused: why`.
+pub fn verdict(trust: &mut v2x::security::Trust, d: &[u8], at_s: f64) -> String {
+    let sealed = match v2x::wire::split(d) {
+        Ok((_, Some(s))) => s,
+        Ok((_, None)) => return format!("refused: {}", trust.refuse_unsecured()),
+        Err(e) => return format!("unreadable: {e}"),
+    };
+    let read = |p: &[u8]| {
+        let r = v2x::wire::open(p)?;
+        let (stations, ids) = r.speaks_as();
+        Ok(((), stations, ids))
+    };
+    match trust.admit(&sealed, at_s, read) {
+        Ok(Some(a)) => format!("verified: signed by {}", a.ticket.summary()),
+        Ok(None) => "passed over (a PSID not judged)".to_owned(),
+        Err(why) => format!("refused: {why}"),
+    }
+}
+
 /// Listen on `group` for `seconds` and write every datagram to `out`
-/// (written whole at the end, through a temporary file beside it).
+/// (written whole at the end, through a temporary file beside it); each
+/// judged by `trust` if there is one.
 pub fn capture(
     group: SocketAddrV4,
     interface: Ipv4Addr,
     seconds: f64,
     out: &Path,
+    mut trust: Option<&mut v2x::security::Trust>,
 ) -> Result<(Heard, u64)> {
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= MAX_SECONDS) {
         bail!("--seconds {seconds}: expected a time in (0, {MAX_SECONDS}] s");
@@ -76,7 +121,11 @@ pub fn capture(
             continue;
         };
         let mac = heard.count(&buf[..n]);
-        file.extend(v2x::pcap::record(wall_s(), mac, &buf[..n]));
+        let at = wall_s();
+        if let Some(t) = trust.as_deref_mut() {
+            verdict(t, &buf[..n], at);
+        }
+        file.extend(v2x::pcap::record(at, mac, &buf[..n]));
         frames += 1;
     }
     let tmp = out.with_extension("pcap.part");
@@ -86,8 +135,13 @@ pub fn capture(
 }
 
 /// A capture file frame by frame: each decoded field by field, or refused
-/// with its reason; then a count.
-pub fn decode(path: &Path, first: Option<usize>) -> Result<String> {
+/// with its reason, and judged by `trust` (at the instant it was
+/// captured) if there is one; then a count.
+pub fn decode(
+    path: &Path,
+    first: Option<usize>,
+    mut trust: Option<&mut v2x::security::Trust>,
+) -> Result<String> {
     let bytes = std::fs::read(path).with_context(|| format!("{}: reading", path.display()))?;
     let frames = v2x::pcap::frames(&bytes).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let mut out = String::new();
@@ -113,22 +167,29 @@ pub fn decode(path: &Path, first: Option<usize>) -> Result<String> {
         heard.count(f.payload);
         match v2x::wire::open(f.payload) {
             Ok(r) => {
-                let _ = writeln!(out, "{}", v2x::describe::describe(&r, f.t_s));
+                let text = v2x::describe::describe(&r, f.t_s);
+                let (head, rest) = text.split_once('\n').unwrap_or((&text, ""));
+                let _ = writeln!(out, "{head}");
+                if let Some(t) = trust.as_deref_mut() {
+                    let _ = writeln!(out, "  verdict: {}", verdict(t, f.payload, f.t_s));
+                }
+                let _ = writeln!(out, "{rest}");
             }
             Err(e) => {
                 let _ = writeln!(out, "refused: {e}\n");
             }
         }
     }
-    let _ = writeln!(
+    let _ = write!(
         out,
-        "{} frames: {} SPATEM, {} MAPEM ({} signed), {} refused",
+        "{} frames: {}",
         frames.len().min(first.unwrap_or(usize::MAX)),
-        heard.spatem,
-        heard.mapem,
-        heard.signed,
-        heard.unreadable
+        heard.summary()
     );
+    if let Some(t) = trust {
+        let _ = write!(out, "; against the root: {}", t.counts());
+    }
+    out.push('\n');
     Ok(out)
 }
 
@@ -140,21 +201,28 @@ pub fn from_cli(cmd: V2xCmd) -> Result<bool> {
             seconds,
             out,
             interface,
+            root,
         } => {
             let interface = interface.unwrap_or_else(v2x::net::default_interface);
-            let (h, frames) = capture(listen, interface, seconds, &out)?;
+            let mut trust = root.as_deref().map(trust).transpose()?;
+            let (h, frames) = capture(listen, interface, seconds, &out, trust.as_mut())?;
+            let judged = trust.map_or_else(String::new, |t| {
+                format!("; against the root: {}", t.counts())
+            });
             crate::emit(&format!(
-                "{frames} frames from {listen} in {seconds} s: {} SPATEM, {} MAPEM ({} signed), {} unreadable; written to {}\n",
-                h.spatem,
-                h.mapem,
-                h.signed,
-                h.unreadable,
+                "{frames} frames from {listen} in {seconds} s: {}{judged}; written to {}\n",
+                h.summary(),
                 out.display()
             ));
             Ok(true)
         }
-        V2xCmd::Decode { file, frames } => {
-            crate::emit(&decode(&file, frames)?);
+        V2xCmd::Decode {
+            file,
+            frames,
+            root,
+        } => {
+            let mut trust = root.as_deref().map(trust).transpose()?;
+            crate::emit(&decode(&file, frames, trust.as_mut())?);
             Ok(true)
         }
     }

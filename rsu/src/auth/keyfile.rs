@@ -36,9 +36,11 @@ pub enum KeyError {
     BadKey { path: PathBuf, what: &'static str },
     #[error("the operating system's random source failed: {0}")]
     Random(getrandom::Error),
+    #[error("{path}: not a usable IEEE 1609.2 certificate: {why}")]
+    Certificate { path: PathBuf, why: String },
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> KeyError + '_ {
+pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> KeyError + '_ {
     move |error| KeyError::Io {
         path: path.to_owned(),
         error,
@@ -55,8 +57,9 @@ fn read_32(path: &Path, what: &'static str) -> Result<[u8; 32], KeyError> {
         })
 }
 
-/// The RSU's signing key. Refused if group or others may read the file.
-pub fn load_secret(path: &Path) -> Result<SigningKey, KeyError> {
+/// A secret key file's 32 bytes (`what` names the key in errors).
+/// Refused if group or others may read the file.
+pub(crate) fn read_secret_32(path: &Path, what: &'static str) -> Result<[u8; 32], KeyError> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt as _;
@@ -68,7 +71,12 @@ pub fn load_secret(path: &Path) -> Result<SigningKey, KeyError> {
             });
         }
     }
-    let mut bytes = read_32(path, "the secret key")?;
+    read_32(path, what)
+}
+
+/// The RSU's signing key. Refused if group or others may read the file.
+pub fn load_secret(path: &Path) -> Result<SigningKey, KeyError> {
+    let mut bytes = read_secret_32(path, "the secret key")?;
     let key = SigningKey::from_bytes(&bytes);
     bytes.fill(0);
     Ok(key)
@@ -83,7 +91,12 @@ pub fn load_public(path: &Path) -> Result<VerifyingKey, KeyError> {
     })
 }
 
-fn write_new(path: &Path, text: &str, mode: u32) -> Result<(), KeyError> {
+pub(crate) fn write_new(path: &Path, text: &str, mode: u32) -> Result<(), KeyError> {
+    write_new_bytes(path, text.as_bytes(), mode)
+}
+
+/// A new file of `bytes` with `mode`; refused if it exists.
+pub(crate) fn write_new_bytes(path: &Path, bytes: &[u8], mode: u32) -> Result<(), KeyError> {
     let mut o = fs::OpenOptions::new();
     o.write(true).create_new(true);
     #[cfg(unix)]
@@ -102,7 +115,7 @@ fn write_new(path: &Path, text: &str, mode: u32) -> Result<(), KeyError> {
             io(path)(e)
         }
     })?;
-    f.write_all(text.as_bytes())
+    f.write_all(bytes)
         .and_then(|()| f.sync_all())
         .map_err(io(path))
 }

@@ -150,6 +150,7 @@ impl Launch {
         check_vehicles(&file, &course, source)?;
         let (keys, keys_to_make) = security(&file, dir, source)?;
         check_processes(&file, source)?;
+        let pki = super::keys::pki_folder(&file, keys.as_ref(), keys_to_make.as_deref());
         Ok(Self {
             file,
             source: source.to_owned(),
@@ -159,6 +160,7 @@ impl Launch {
             plan,
             keys,
             keys_to_make,
+            pki,
         })
     }
 }

@@ -1,5 +1,7 @@
 //! The lot's SPaT key pair: the pair a launch names, checked, or the one
-//! the station makes on a lot launch's first start.
+//! the station makes on a lot launch's first start. With a broadcast, the
+//! lot's PKI beside it (IEEE 1609.2: a root, and the RSU's ticket, renewed
+//! before it runs out).
 
 use std::path::{Path, PathBuf};
 
@@ -81,12 +83,118 @@ pub(super) fn key_files(folder: &Path) -> (PathBuf, PathBuf) {
     )
 }
 
+/// How long the station's tickets are valid, h (a week: renewed on the
+/// first start with less than [`RENEW_WITHIN_S`] left).
+pub const TICKET_HOURS: u16 = 24 * 7;
+/// A ticket with less than this left is renewed at start, s.
+pub const RENEW_WITHIN_S: f64 = 86_400.0;
+/// How long a root the station makes is valid, h (five years).
+pub const ROOT_HOURS: u16 = 24 * 365 * 5;
+
+/// Where a launch's PKI lives: with no broadcast, or an unsigned lot,
+/// nowhere; a lot's beside its SPaT keys; a simulation's in the temporary
+/// folder, one per user and scenario (made once, then taken from there).
+pub(super) fn pki_folder(
+    file: &LaunchFile,
+    keys: Option<&KeyPair>,
+    keys_to_make: Option<&Path>,
+) -> Option<PathBuf> {
+    if !matches!(file.light.v2x_group(), Ok(Some(_))) {
+        return None;
+    }
+    if let Some((secret, _)) = keys {
+        return Some(secret.parent().unwrap_or(Path::new(".")).to_owned());
+    }
+    if let Some(folder) = keys_to_make {
+        return Some(folder.to_owned());
+    }
+    if file.security.as_ref().is_some_and(|s| s.allow_unsigned) || file.sim.is_none() {
+        return None;
+    }
+    let user = std::env::var("USER").unwrap_or_else(|_| "user".to_owned());
+    Some(std::env::temp_dir().join(format!("station-{user}-{}-pki", file.name)))
+}
+
+fn wall_s() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
 impl Launch {
+    /// What the RSU's ticket must say: station 1 (the broadcast's), every
+    /// intersection of the course, SPATEM and MAPEM.
+    #[must_use]
+    pub fn ticket_subject(&self) -> v2x::security::Subject {
+        let n = u16::try_from(self.course.intersections.len()).unwrap_or(u16::MAX);
+        v2x::security::Subject {
+            station_id: 1,
+            intersections: (1..=n).collect(),
+            psids: vec![v2x::security::PSID_SPATEM, v2x::security::PSID_MAPEM],
+        }
+    }
+
+    /// The lot's PKI in `dir`: the root made if there is none; the ticket
+    /// issued if there is none, if it runs out within a day, or if it
+    /// speaks for another subject. What was made, for the operator.
+    fn ensure_pki(&self, dir: &Path) -> Result<Vec<String>> {
+        use rsu::auth::pki;
+        let mut said = Vec::new();
+        let now = wall_s();
+        let root = dir.join(pki::ROOT_CERT);
+        if !root.exists() {
+            let r = pki::make_root(dir, &format!("lot-root.{}", self.file.name), now - 60.0, ROOT_HOURS)
+                .map_err(|e| anyhow!("{}: making the lot's root: {e}", self.source))?;
+            said.push(format!(
+                "made the lot's root certificate {} ({}): each car of the broadcast needs it",
+                root.display(),
+                v2x::security::hex(&r.facts().id)
+            ));
+        }
+        let subject = self.ticket_subject();
+        let current = pki::load_credential(&dir.join(pki::TICKET_CERT), &dir.join(pki::TICKET_KEY)).ok();
+        let fit = current.as_ref().is_some_and(|t| {
+            let f = t.facts();
+            f.valid_at(now) && f.end_s - now > RENEW_WITHIN_S
+                && f.speaks_for() == Some((subject.station_id, subject.intersections.clone()))
+                && f.psids == subject.psids
+                && pki::load_certificate(&root).is_ok_and(|r| f.issuer == Some(v2x::security::hashed_id8(&r)))
+        });
+        if !fit {
+            let t = pki::issue_ticket(dir, &subject, now - 60.0, TICKET_HOURS)
+                .map_err(|e| anyhow!("{}: issuing the RSU's ticket: {e}", self.source))?;
+            said.push(format!("issued the RSU's ticket {}", t.facts().summary()));
+        }
+        Ok(said)
+    }
+
+    /// The RSU's ticket and the cars' root, when the broadcast is secured.
+    #[must_use]
+    pub fn pki_files(&self) -> Option<(PathBuf, PathBuf, PathBuf)> {
+        self.pki.as_ref().map(|d| {
+            (
+                d.join(rsu::auth::pki::TICKET_CERT),
+                d.join(rsu::auth::pki::TICKET_KEY),
+                d.join(rsu::auth::pki::ROOT_CERT),
+            )
+        })
+    }
+
     /// The key pair a lot launch signs with, made on its first start in
     /// the folder it names (the secret 0600) and taken from there after;
     /// what the operator should know about it (a new pair's key id and
     /// where the cars' key is), if anything.
     pub fn ensure_keys(&mut self) -> Result<Option<String>> {
+        let made = self.ensure_spat_keys()?;
+        let Some(dir) = self.pki.clone() else {
+            return Ok(made);
+        };
+        let mut said: Vec<String> = made.into_iter().collect();
+        said.extend(self.ensure_pki(&dir)?);
+        Ok((!said.is_empty()).then(|| said.join("; ")))
+    }
+
+    fn ensure_spat_keys(&mut self) -> Result<Option<String>> {
         let Some(folder) = self.keys_to_make.clone() else {
             return Ok(None);
         };

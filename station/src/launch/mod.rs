@@ -69,6 +69,9 @@ pub struct Launch {
     /// A lot launch with no key pair named: the folder its pair is made
     /// in ([`Launch::ensure_keys`]) before anything starts.
     pub keys_to_make: Option<PathBuf>,
+    /// With a broadcast: the folder of the lot's root and the RSU's
+    /// ticket (IEEE 1609.2), made or renewed by [`Launch::ensure_keys`].
+    pub pki: Option<PathBuf>,
 }
 
 impl Launch {

@@ -75,6 +75,14 @@ impl Launch {
         }
         if let Ok(Some(g)) = f.light.v2x_group() {
             rsu.extend(["--v2x".into(), g.to_string()]);
+            if let Some((ticket, key, _)) = self.pki_files() {
+                rsu.extend([
+                    "--v2x-ticket".into(),
+                    ticket.display().to_string(),
+                    "--v2x-ticket-key".into(),
+                    key.display().to_string(),
+                ]);
+            }
         }
         if let Some((secret, _)) = keys {
             rsu.extend(["--spat-key".into(), secret.display().to_string()]);
@@ -119,6 +127,9 @@ impl Launch {
         // Checked at load.
         if let Ok(Some(source)) = v.spat_source(&self.file.light) {
             args.extend(["--spat-source".into(), source]);
+            if let Some((_, _, root)) = self.pki_files() {
+                args.extend(["--v2x-root".into(), root.display().to_string()]);
+            }
         }
         if let Some(gps) = &v.gps {
             args.extend(["--gps-serial".into(), gps.clone()]);

@@ -15,8 +15,8 @@ use anyhow::{bail, Context, Result};
 use crate::supervisor::{shell_quote, Remote, Spec};
 
 /// The files a node reads at start, from its arguments: the course (a
-/// file, not `builtin:`), the RSU's secret key, a car's public key, the
-/// student's program of a lesson driver.
+/// file, not `builtin:`), the RSU's secret key and ticket, a car's public
+/// key and the lot's root, the student's program of a lesson driver.
 #[must_use]
 pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
     spec.args
@@ -24,7 +24,13 @@ pub fn files_read(spec: &Spec) -> Vec<PathBuf> {
         .filter(|w| {
             matches!(
                 w[0].as_str(),
-                "--course" | "--spat-key" | "--spat-pubkey" | "--subject"
+                "--course"
+                    | "--spat-key"
+                    | "--spat-pubkey"
+                    | "--subject"
+                    | "--v2x-ticket"
+                    | "--v2x-ticket-key"
+                    | "--v2x-root"
             ) && !w[1].starts_with("builtin:")
         })
         .map(|w| PathBuf::from(&w[1]))

@@ -13,7 +13,7 @@
 //! threads, each with its own event loop).
 //!
 //! `--transport tcpros|v2x` measures one transport; without it, both, a
-//! row each. `v2x` is the rsu's standard broadcast (`--v2x`, signed):
+//! row each. `v2x` is the rsu's standard broadcast (`--v2x`, secured):
 //! N sockets joined to its multicast group on loopback, each phase
 //! change timed from the envelope's stamp (ns) to each socket's kernel
 //! arrival stamp, and to this thread reading it.
@@ -327,7 +327,8 @@ fn run_tcpros(
     (row, rospy_out)
 }
 
-/// What one broadcast receiver heard: (envelope seq, its stamp, kernel
+/// What one broadcast receiver heard: (generation time, as Time64 and
+/// as Unix seconds, kernel
 /// arrival, read), and the datagram of each seq it saw first.
 type Heard = (
     Vec<(u64, f64, f64, f64)>,
@@ -335,7 +336,7 @@ type Heard = (
 );
 
 /// `n` members of `group`, on one thread, each noting every datagram's
-/// envelope until `stop_at` (the cheap part: the message is decoded once
+/// generation time until `stop_at` (the cheap part: the message is decoded once
 /// per seq afterwards).
 fn broadcast_receivers(
     n: usize,
@@ -395,12 +396,15 @@ async fn hear(keep: bool, s: std::net::UdpSocket, stop_at: Instant) -> Heard {
             continue;
         };
         let read_at = now_s();
-        let Ok((_, Some(env))) = v2x::wire::split(&buf[..n]) else {
+        let Ok((_, Some(sec))) = v2x::wire::split(&buf[..n]) else {
+            continue;
+        };
+        let (Some(seq), Some(stamp)) = (sec.generation_us, sec.generation_s()) else {
             continue;
         };
         out.0.push((
-            env.seq,
-            env.stamp_s(),
+            seq,
+            stamp,
             if stamps {
                 arrived.unwrap_or(read_at)
             } else {
@@ -409,7 +413,7 @@ async fn hear(keep: bool, s: std::net::UdpSocket, stop_at: Instant) -> Heard {
             read_at,
         ));
         if keep {
-            out.1.insert(env.seq, buf[..n].to_vec());
+            out.1.insert(seq, buf[..n].to_vec());
         }
     }
     out
@@ -419,8 +423,15 @@ fn run_v2x(n: usize, seconds: f64) -> Row {
     let (master_uri, _master) = embedded_master();
     let keys = std::env::temp_dir().join(format!("spat-fanout-keys-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&keys);
-    let made = rsu_command(&master_uri).arg("keygen").arg(&keys).status();
-    assert!(made.is_ok_and(|s| s.success()), "rsu keygen");
+    let lot = waypoints::builtin::campus_lot();
+    let subject = v2x::security::Subject {
+        station_id: 1,
+        intersections: (1..=lot.intersections.len() as u16).collect(),
+        psids: vec![v2x::security::PSID_SPATEM, v2x::security::PSID_MAPEM],
+    };
+    let now = now_s();
+    rsu::auth::pki::make_root(&keys, "lot-root.fanout", now - 60.0, 24).expect("the lot's root");
+    rsu::auth::pki::issue_ticket(&keys, &subject, now - 60.0, 2).expect("the RSU's ticket");
     let port = std::net::UdpSocket::bind("127.0.0.1:0")
         .and_then(|s| s.local_addr())
         .map_or(47_999, |a| a.port());
@@ -432,9 +443,9 @@ fn run_v2x(n: usize, seconds: f64) -> Row {
             "--embedded-master",
             "--v2x",
             &group.to_string(),
-            "--spat-key",
+            "--v2x-ticket",
         ])
-        .arg(keys.join("spat.key"))
+        .arg(keys.join(rsu::auth::pki::TICKET_CERT))
         .spawn()
         .expect("rsu starts (build it: cargo build --release --workspace)");
     std::thread::sleep(Duration::from_secs(2));

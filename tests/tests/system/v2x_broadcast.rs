@@ -1,6 +1,6 @@
-//! The standard's broadcast end to end: the rsu's SPATEM and MAPEM on a
-//! multicast group on loopback, cars driven by it alone, and an attacker
-//! on the same group.
+//! The standard's broadcast end to end: the rsu's SPATEM and MAPEM,
+//! secured as IEEE 1609.2, on a multicast group on loopback, cars driven
+//! by it alone, and an attacker on the same group.
 
 use std::net::Ipv4Addr;
 use std::process::{Command, Stdio};
@@ -11,7 +11,7 @@ use std::time::Duration;
 use system_tests::{bin, free_port, Child};
 use vehicle::plant::RunSummary;
 
-use crate::ros::{keygen, quiet, ros_env, serial};
+use crate::ros::{quiet, ros_env, serial};
 
 /// A group of its own for a test (its port is free for TCP too).
 fn group(port: u16) -> std::net::SocketAddrV4 {
@@ -25,6 +25,39 @@ struct Sent {
     replayed: u64,
     stale: u64,
     unsigned: u64,
+    rogue: u64,
+    flood: u64,
+}
+
+/// The lot's PKI for a test in `dir`: a root, and the RSU's ticket
+/// (station 1, the lot's one intersection); the ticket's digest.
+fn lot_pki(dir: &std::path::Path) -> [u8; 8] {
+    let _ = std::fs::remove_dir_all(dir);
+    let now = vehicle::node::car::wall_now_s();
+    rsu::auth::pki::make_root(dir, "lot-root.test", now - 60.0, 24).expect("root");
+    let subject = v2x::security::Subject {
+        station_id: 1,
+        intersections: vec![1],
+        psids: vec![v2x::security::PSID_SPATEM, v2x::security::PSID_MAPEM],
+    };
+    rsu::auth::pki::issue_ticket(dir, &subject, now - 60.0, 2)
+        .expect("ticket")
+        .facts()
+        .id
+}
+
+/// A rogue RSU's ticket: its own root, the lot's station and intersection.
+fn rogue_ticket() -> v2x::security::Credential {
+    let now = vehicle::node::car::wall_now_s();
+    let key = |b| v2x::security::key_from_bytes(&[b; 32]).expect("key");
+    let root = v2x::security::Credential::root("lot-root.test", key(66), now - 60.0, 24)
+        .expect("rogue root");
+    let subject = v2x::security::Subject {
+        station_id: 1,
+        intersections: vec![1],
+        psids: vec![v2x::security::PSID_SPATEM],
+    };
+    root.issue(&subject, key(67), now - 60.0, 2).expect("rogue ticket")
 }
 
 /// An all-green SPATEM for the lot, unsigned, stamped as `like` is.
@@ -58,12 +91,14 @@ fn all_green(like: &v2x::spatem::Reading) -> Vec<u8> {
 
 /// On the group until `stop`: for every fifth genuine SPATEM (the RSU's:
 /// not one this attacker sent), one forged (a byte of the message changed
-/// under its envelope), the same one again (a replay), one from 40
-/// messages before (stale), and an unsigned all-green one.
+/// under its signature), the same one again (a replay), one from 40
+/// messages before (stale), an unsecured all-green one, and one all-green
+/// from a rogue RSU with a root of its own.
 fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
     let lo = Ipv4Addr::LOCALHOST;
     let rx = v2x::net::Receiver::join(group, lo).expect("join");
     let tx = v2x::net::Sender::new(group, lo).expect("sender");
+    let rogue = rogue_ticket();
     let mut history: Vec<Vec<u8>> = Vec::new();
     let mut sent = Sent::default();
     let mut buf = vec![0u8; 2048];
@@ -78,7 +113,7 @@ fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
             continue;
         }
         let Ok(r) = v2x::wire::open(&d) else { continue };
-        let (v2x::Message::Spatem(m), Some(_)) = (&r.message, r.envelope) else {
+        let (v2x::Message::Spatem(m), Some(_)) = (&r.message, &r.security) else {
             continue;
         };
         let Ok(reading) = v2x::spatem::read(m, 0.0) else {
@@ -91,15 +126,12 @@ fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
         if !genuine.is_multiple_of(5) {
             continue;
         }
-        let mut forged = d.clone();
-        // The SPATEM's last byte, under the envelope.
-        forged[r.packet.len() - 1] ^= 0x40;
         let old = history.len().checked_sub(41).map(|i| history[i].clone());
         let mut send = |b: &[u8]| {
             own.insert(b.to_vec());
             tx.send(b).expect("send");
         };
-        send(&forged);
+        send(&flip_in_message(&d, &r.packet));
         sent.forged += 1;
         send(&d);
         sent.replayed += 1;
@@ -107,26 +139,75 @@ fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
             send(&old);
             sent.stale += 1;
         }
-        send(&all_green(&reading));
+        let green = all_green(&reading);
+        send(&green);
         sent.unsigned += 1;
+        let g = v2x::security::time64(vehicle::node::car::wall_now_s());
+        let naming = v2x::security::seal::Naming::Certificate;
+        send(&v2x::security::seal::seal(&green, 137, g, &rogue, naming).expect("rogue"));
+        sent.rogue += 1;
     }
     sent
 }
 
-/// Two glide cars hear the light only from the signed broadcast (no
+/// `datagram` with a bit of its message (`packet`'s last byte) flipped.
+fn flip_in_message(datagram: &[u8], packet: &[u8]) -> Vec<u8> {
+    let mut d = datagram.to_vec();
+    let tail = &packet[4..];
+    if let Some(at) = d.windows(tail.len()).position(|w| w == tail) {
+        d[at + tail.len() - 1] ^= 0x40;
+    }
+    d
+}
+
+/// 2,000 datagrams a second until `stop`, each all-green, generated now,
+/// named by the lot ticket's digest `lot` but signed by another key: each
+/// passes every cheap check and costs a car a signature check.
+fn flood(group: std::net::SocketAddrV4, lot: [u8; 8], stop: &AtomicBool) -> u64 {
+    let tx = v2x::net::Sender::new(group, Ipv4Addr::LOCALHOST).expect("sender");
+    let rogue = rogue_ticket();
+    let like = v2x::spatem::Reading {
+        station_id: 1,
+        stamp_s: vehicle::node::car::wall_now_s(),
+        intersections: vec![],
+    };
+    let green = all_green(&like);
+    let mut sent = 0u64;
+    let start = std::time::Instant::now();
+    while !stop.load(Ordering::Relaxed) {
+        let g = v2x::security::time64(vehicle::node::car::wall_now_s());
+        let naming = v2x::security::seal::Naming::Digest;
+        let mut d = v2x::security::seal::seal(&green, 137, g, &rogue, naming).expect("sealed");
+        let id = rogue.facts().id;
+        if let Some(at) = d.windows(8).position(|w| w == id) {
+            d[at..at + 8].copy_from_slice(&lot);
+        }
+        let _ = tx.send(&d);
+        sent += 1;
+        // Paced to 2,000 a second.
+        let due = start + Duration::from_micros(sent * 500);
+        if let Some(wait) = due.checked_duration_since(std::time::Instant::now()) {
+            std::thread::sleep(wait);
+        }
+    }
+    sent
+}
+
+/// Two glide cars hear the light only from the secured broadcast (no
 /// `/spat` subscriber), at ×5, while an attacker on the group forges,
-/// replays, resends old messages and sends an unsigned all-green light:
-/// both finish their laps with no red crossing (the simulator judges by
-/// its own light), drive as they do unattacked (the refusals cost them
-/// nothing: at most the one stop car2 makes anyway), and each kind of
-/// refusal is counted.
+/// replays, resends old messages, sends an unsecured all-green light and
+/// a rogue RSU's, and floods the group with 2,000 forgeries a second that
+/// pass every cheap check: both finish their laps with no red crossing
+/// (the simulator judges by its own light), drive as they do unattacked
+/// (at most the one stop car2 makes anyway), and each kind of refusal is
+/// counted.
 #[test]
-fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack() {
+fn cars_driven_by_the_secured_broadcast_finish_with_no_red_crossing_under_attack() {
     let _serial = serial();
     let port = free_port();
     let g = group(port);
-    let keys = std::env::temp_dir().join(format!("v2x-keys-{port}"));
-    let _key_id = keygen(&keys);
+    let keys = std::env::temp_dir().join(format!("v2x-pki-{port}"));
+    let lot = lot_pki(&keys);
     let sim = Child::spawn(
         ros_env(&mut Command::new(bin("sim")), port)
             .args(["--embedded-master", "--speed-factor", "5"])
@@ -137,15 +218,9 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
     std::thread::sleep(Duration::from_millis(800));
     let _rsu = quiet(
         ros_env(&mut Command::new(bin("rsu")), port)
-            .args([
-                "--sim-time",
-                "--epoch-s",
-                "1",
-                "--v2x",
-                &g.to_string(),
-                "--spat-key",
-            ])
-            .arg(keys.join("spat.key")),
+            .args(["--sim-time", "--epoch-s", "1", "--v2x", &g.to_string()])
+            .arg("--v2x-ticket")
+            .arg(keys.join(rsu::auth::pki::TICKET_CERT)),
     );
     let cars: Vec<Child> = [("car1", "northbound"), ("car2", "southbound")]
         .iter()
@@ -153,8 +228,10 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
             Child::spawn(
                 ros_env(&mut Command::new(bin("vehicle")), port)
                     .args(["--sim-time", "--name", name, "--lane", lane])
-                    .args(["--spat-source", &format!("v2x:{g}"), "--spat-pubkey"])
-                    .arg(keys.join("spat.pub"))
+                    .args(["--spat-source", &format!("v2x:{g}"), "--v2x-root"])
+                    .arg(keys.join(rsu::auth::pki::ROOT_CERT))
+                    .arg("--v2x-replay-state")
+                    .arg(keys.join(format!("replay-{name}.txt")))
                     .stdout(Stdio::null())
                     .stderr(Stdio::piped()),
             )
@@ -165,11 +242,16 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
         let stop = Arc::clone(&stop);
         std::thread::spawn(move || attack(g, &stop))
     };
+    let flooder = {
+        let stop = Arc::clone(&stop);
+        std::thread::spawn(move || flood(g, lot, &stop))
+    };
     let out = sim
         .wait_timeout(Duration::from_secs(180))
         .expect("the sim ends within 180 s");
     stop.store(true, Ordering::Relaxed);
-    let sent = attacker.join().expect("the attacker's thread");
+    let mut sent = attacker.join().expect("the attacker's thread");
+    sent.flood = flooder.join().expect("the flood's thread");
     let summary: RunSummary = serde_json::from_slice(&out.stdout).expect("the sim's summary");
     let logs: Vec<String> = cars
         .into_iter()
@@ -181,11 +263,13 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
         assert!(car.stops <= 1, "{car:?}");
     }
     assert!(sent.forged > 20 && sent.stale > 10, "{sent:?}");
+    assert!(sent.flood > 2_000 * 10, "{sent:?}");
     for (why, n) in [
-        ("signature does not verify", sent.forged),
-        ("sequence number not after the last accepted", sent.replayed),
-        ("stamped too long ago", sent.stale),
-        ("unsigned", sent.unsigned),
+        ("signature does not verify", sent.forged + sent.flood),
+        ("generation time not after the signer's last", sent.replayed),
+        ("generated too long ago", sent.stale),
+        ("not secured", sent.unsigned),
+        ("a certificate not issued by its root", sent.rogue),
     ] {
         for log in &logs {
             assert!(
@@ -194,6 +278,7 @@ fn cars_driven_by_the_signed_broadcast_finish_with_no_red_crossing_under_attack(
             );
         }
     }
+    let _ = std::fs::remove_dir_all(&keys);
 }
 
 /// Whether tshark is here; with `TSHARK_TESTS=require` (CI) it must be.

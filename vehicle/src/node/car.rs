@@ -10,6 +10,7 @@ use anyhow::{anyhow, Result};
 use ros_glue::msg::{geometry_msgs, intersection_msgs, nav_msgs};
 use ros_glue::node::{publish, subscribe};
 
+use super::hearing::{Gate, Hearing};
 use crate::onboard::Onboard;
 use crate::{Driver, DriverKind};
 
@@ -48,7 +49,7 @@ pub struct Args {
     pub spat_pubkey: Option<std::path::PathBuf>,
     /// Where the SPaT comes from: `ros` (the `/spat` topic) or
     /// `v2x:GROUP:PORT` (the RSU's SPATEM broadcast on that multicast
-    /// group; signed ones are checked with --spat-pubkey as on ROS).
+    /// group; checked against --v2x-root when given).
     #[arg(long, default_value = "ros", value_parser = SpatSource::parse)]
     pub spat_source: SpatSource,
     /// The address of the interface the broadcast is heard on (default:
@@ -60,6 +61,16 @@ pub struct Args {
     /// status.
     #[arg(long, value_name = "DEV[:BAUD]")]
     pub gps_serial: Option<String>,
+    /// The lot's root certificate (`lot-root.cert` from `station keys
+    /// root`): with `--spat-source v2x:...`, accept only broadcast secured
+    /// as IEEE 1609.2 by a ticket it issued.
+    #[arg(long, value_name = "FILE")]
+    pub v2x_root: Option<std::path::PathBuf>,
+    /// Where the last generation time of each broadcast signer is kept, so
+    /// a restarted car refuses a replay of what it took before (default:
+    /// `$ROS_HOME/v2x-replay-<name>.txt`).
+    #[arg(long, value_name = "FILE")]
+    pub v2x_replay_state: Option<std::path::PathBuf>,
 }
 
 /// Where a car hears the light.
@@ -76,234 +87,6 @@ impl SpatSource {
             None if s == "ros" => Ok(Self::Ros),
             Some(("v2x", group)) => v2x::net::parse_group(group).map(Self::V2x),
             _ => Err(format!("{s:?}: expected ros or v2x:GROUP:PORT")),
-        }
-    }
-}
-
-/// Without a SPaT for this long (wall time), the subscription starts again.
-const SPAT_QUIET: std::time::Duration = std::time::Duration::from_secs(1);
-
-/// The SPaT this car accepts: without a key, every message that is news
-/// (stamped within [`rsu::auth::timely`]'s window of this car's clock);
-/// with one, only what also verifies.
-#[derive(Debug)]
-enum Gate {
-    Open(rsu::auth::Counts),
-    Verified(Box<rsu::auth::Verifier>),
-}
-
-impl Gate {
-    fn new(a: &Args) -> Result<Self> {
-        match &a.spat_pubkey {
-            None => Ok(Self::Open(rsu::auth::Counts::default())),
-            Some(p) => {
-                let key = rsu::auth::keyfile::load_public(p)
-                    .map_err(|e| anyhow!("--spat-pubkey: {e}"))?;
-                Ok(Self::Verified(Box::new(rsu::auth::Verifier::new(key))))
-            }
-        }
-    }
-
-    /// Whether to act on `msg`, arrived at `now_s`.
-    fn admit(&mut self, msg: &intersection_msgs::Spat, now_s: f64) -> bool {
-        let claim = rsu::auth::Claim {
-            key_id: &msg.key_id,
-            seq: msg.auth_seq,
-            stamp_s: msg.header.stamp.seconds(),
-            signature: &msg.signature,
-        };
-        self.judge(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s)
-    }
-
-    /// Whether to act on a broadcast datagram whose GeoNetworking packet
-    /// is `packet`, with its envelope if it has one, stamped `stamp_s`
-    /// (the envelope's when there is one), arrived at `now_s`.
-    fn admit_broadcast(
-        &mut self,
-        packet: &[u8],
-        envelope: Option<&v2x::Envelope>,
-        stamp_s: f64,
-        now_s: f64,
-    ) -> bool {
-        let Some(env) = envelope.filter(|_| matches!(self, Self::Verified(_))) else {
-            let claim = rsu::auth::Claim {
-                key_id: "",
-                seq: 0,
-                stamp_s,
-                signature: &[],
-            };
-            return self.judge(&claim, packet, now_s);
-        };
-        let id = env.key_id_hex();
-        let claim = rsu::auth::Claim {
-            key_id: &id,
-            seq: env.seq,
-            stamp_s: env.stamp_s(),
-            signature: &env.signature,
-        };
-        self.judge(&claim, &v2x::wire::signed_bytes(packet, env), now_s)
-    }
-
-    /// The verdict on a message that claims `claim` over `unsigned`,
-    /// counted; a refusal is logged the 1st, 2nd, 4th, 8th... time of its
-    /// kind.
-    fn judge(&mut self, claim: &rsu::auth::Claim<'_>, unsigned: &[u8], now_s: f64) -> bool {
-        let (verdict, counts) = match self {
-            Self::Open(counts) => {
-                let v = rsu::auth::timely(claim.stamp_s, now_s);
-                counts.count(v);
-                (v, *counts)
-            }
-            Self::Verified(v) => (v.check(claim, unsigned, now_s), v.counts()),
-        };
-        match verdict {
-            Ok(()) => true,
-            Err(why) => {
-                let n = counts.refused(why);
-                if n.is_power_of_two() {
-                    tracing::warn!(%why, times = n, seq = claim.seq, "SPaT refused");
-                }
-                false
-            }
-        }
-    }
-
-    /// For the status: "unauthenticated", or the counts; and how many refused.
-    fn status(&self) -> (String, u64) {
-        match self {
-            Self::Open(c) if c.refused_total() == 0 => ("unauthenticated".to_owned(), 0),
-            Self::Open(c) => (
-                format!("unauthenticated, {}", c.refusals()),
-                c.refused_total(),
-            ),
-            Self::Verified(v) => (v.counts().to_string(), v.counts().refused_total()),
-        }
-    }
-}
-
-/// `/spat` through the gate into the onboard logic; re-subscribed after
-/// [`SPAT_QUIET`] without one, so a link that dropped and came back is
-/// reconnected (rosrust would not).
-fn listen_to_spat(
-    a: &Args,
-    gate: &Arc<Mutex<Gate>>,
-    onboard: &Arc<Mutex<Onboard>>,
-) -> Result<ros_glue::node::Watched> {
-    let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
-    let (name, lane) = (a.name.clone(), a.lane.clone());
-    ros_glue::node::subscribe_watched("/spat", 2, SPAT_QUIET, move |s: intersection_msgs::Spat| {
-        let t = rosrust::now().seconds();
-        let admitted = g.lock().is_ok_and(|mut g| g.admit(&s, t));
-        if admitted {
-            if let Ok(mut ob) = ob.lock() {
-                ob.on_spat(crate::ros::heard(&s, t, (&name, &lane)));
-            }
-        }
-    })
-}
-
-/// The broadcast's SPATEMs through the gate into the onboard logic, on a
-/// thread of their own until ROS shuts down. A datagram that is not one
-/// (a MAPEM, another sender's junk) is passed over, counted and logged
-/// the 1st, 2nd, 4th... time.
-fn listen_to_broadcast(
-    group: std::net::SocketAddrV4,
-    interface: Option<std::net::Ipv4Addr>,
-    gate: &Arc<Mutex<Gate>>,
-    onboard: &Arc<Mutex<Onboard>>,
-) -> Result<()> {
-    let interface = interface.unwrap_or_else(v2x::net::default_interface);
-    let rx = v2x::net::Receiver::join(group, interface)
-        .map_err(|e| anyhow!("--spat-source v2x:{group}: joining on {interface}: {e}"))?;
-    tracing::info!(%group, %interface, "hearing the SPATEM broadcast");
-    let (g, ob) = (Arc::clone(gate), Arc::clone(onboard));
-    std::thread::spawn(move || {
-        let mut buf = vec![0u8; v2x::wire::MAX_DATAGRAM + 1];
-        let mut unreadable = 0u64;
-        while rosrust::is_ok() {
-            let Ok(Some(n)) = rx.recv(&mut buf, std::time::Duration::from_millis(200)) else {
-                continue;
-            };
-            let t = rosrust::now().seconds();
-            let heard = hear(&g, &buf[..n], t);
-            match heard {
-                Ok(Some(reading)) => {
-                    if let Ok(mut ob) = ob.lock() {
-                        ob.on_spat(crate::onboard::HeardSpat::from_spatem(&reading, t));
-                    }
-                }
-                Ok(None) => {}
-                Err(why) => {
-                    unreadable += 1;
-                    if unreadable.is_power_of_two() {
-                        tracing::warn!(%why, times = unreadable, "broadcast datagram not read");
-                    }
-                }
-            }
-        }
-    });
-    Ok(())
-}
-
-/// The SPATEM in a GeoNetworking packet, read at `now_s`; `None` for a
-/// MAPEM.
-fn spatem_reading(
-    packet: &[u8],
-    now_s: f64,
-) -> Result<Option<v2x::spatem::Reading>, v2x::V2xError> {
-    match v2x::wire::open(packet)?.message {
-        v2x::Message::Spatem(m) => v2x::spatem::read(&m, now_s).map(Some),
-        v2x::Message::Mapem(_) => Ok(None),
-    }
-}
-
-/// A datagram through the gate: with a key, its envelope is judged before
-/// the message is decoded (a forgery costs no ASN.1); without one, the
-/// SPATEM's own stamp is. `None` for a MAPEM (read by people, not cars)
-/// and for what the gate refuses.
-fn hear(
-    gate: &Mutex<Gate>,
-    datagram: &[u8],
-    now_s: f64,
-) -> Result<Option<v2x::spatem::Reading>, v2x::V2xError> {
-    let (packet, env) = v2x::wire::split(datagram)?;
-    let verified = gate.lock().is_ok_and(|g| matches!(*g, Gate::Verified(_)));
-    let admit = |stamp_s: f64| {
-        gate.lock()
-            .is_ok_and(|mut g| g.admit_broadcast(packet, env.as_ref(), stamp_s, now_s))
-    };
-    if verified && !admit(env.map_or(f64::NAN, |e| e.stamp_s())) {
-        return Ok(None);
-    }
-    let Some(reading) = spatem_reading(packet, now_s)? else {
-        return Ok(None);
-    };
-    Ok((verified || admit(reading.stamp_s)).then_some(reading))
-}
-
-/// How the car hears the light, as `--spat-source` says: the `/spat`
-/// subscription, or the broadcast's thread.
-enum Hearing {
-    Ros(ros_glue::node::Watched),
-    /// On its own thread until ROS shuts down.
-    V2x,
-}
-
-impl Hearing {
-    fn start(a: &Args, gate: &Arc<Mutex<Gate>>, onboard: &Arc<Mutex<Onboard>>) -> Result<Self> {
-        Ok(match a.spat_source {
-            SpatSource::Ros => Self::Ros(listen_to_spat(a, gate, onboard)?),
-            SpatSource::V2x(group) => {
-                listen_to_broadcast(group, a.v2x_interface, gate, onboard)?;
-                Self::V2x
-            }
-        })
-    }
-
-    /// A quiet `/spat` is subscribed again; the broadcast needs nothing.
-    fn check(&mut self) {
-        if let Self::Ros(w) = self {
-            w.check();
         }
     }
 }

@@ -6,5 +6,6 @@
 
 pub mod car;
 pub mod gps;
+mod hearing;
 pub mod nmea_pty;
 pub mod sim;
