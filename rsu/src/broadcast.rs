@@ -74,17 +74,25 @@ impl Signing {
 fn check_ticket(ticket: &Credential, layout: &Layout, now_s: f64) -> Result<()> {
     let t = ticket.facts();
     let (station, intersections) = t.speaks_for().ok_or_else(|| {
-        anyhow!("--v2x-ticket: {} names no station (not a lot ticket: `station keys ticket` makes one)", t.name)
+        anyhow!(
+            "--v2x-ticket: {} names no station (not a lot ticket: `station keys ticket` makes one)",
+            t.name
+        )
     })?;
     if station != layout.station_id {
         bail!("--v2x-ticket: the ticket speaks as station {station}, the broadcast as {} (--v2x-station-id)", layout.station_id);
     }
     for (id, name, _) in &layout.intersections {
         if !intersections.contains(id) {
-            bail!("--v2x-ticket: the ticket does not cover intersection {id} ({name}) of the course");
+            bail!(
+                "--v2x-ticket: the ticket does not cover intersection {id} ({name}) of the course"
+            );
         }
     }
-    for (psid, kind) in [(v2x::security::PSID_SPATEM, "SPATEM"), (v2x::security::PSID_MAPEM, "MAPEM")] {
+    for (psid, kind) in [
+        (v2x::security::PSID_SPATEM, "SPATEM"),
+        (v2x::security::PSID_MAPEM, "MAPEM"),
+    ] {
         if !t.psids.contains(&psid) {
             bail!("--v2x-ticket: the ticket may not sign a {kind} (PSID {psid})");
         }
@@ -185,12 +193,7 @@ impl Broadcast {
 
     /// The SPATEM of `spat` (the light at `at_s` on the RSU's clock), and
     /// the maps when they are due at controller time `now`.
-    pub fn tick(
-        &mut self,
-        spat: &crate::Spat,
-        at_s: f64,
-        now: Duration,
-    ) {
+    pub fn tick(&mut self, spat: &crate::Spat, at_s: f64, now: Duration) {
         match v2x::spatem::from_snapshot(&spat.v2x(), at_s, &self.layout) {
             Ok(m) => self.send(&Message::Spatem(Box::new(m)), at_s),
             Err(e) => {

@@ -18,8 +18,8 @@
 mod all_stop;
 mod args;
 
-pub use args::{Args, Command};
 use args::{keygen, signer, ticket};
+pub use args::{Args, Command};
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};

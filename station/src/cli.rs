@@ -125,6 +125,11 @@ pub enum Command {
     /// field.
     #[command(subcommand)]
     V2x(V2xCmd),
+    /// The lot's PKI for the secured broadcast (IEEE 1609.2): a root, an
+    /// RSU's ticket, the root exported for the cars (a lot launch makes
+    /// and renews them itself).
+    #[command(subcommand)]
+    Keys(crate::keys_cmd::KeysCmd),
     /// The operator's all-stop from any terminal: every car brakes to rest
     /// and holds, and the light shows all-red, until `release` (the
     /// console's `space` and `G`). Signed with the lot's key, sent straight
@@ -490,7 +495,9 @@ pub enum V2xCmd {
     /// Decode a capture, frame by frame and field by field (our decoder;
     /// a frame it refuses is named with the reason), with the security's
     /// signer, PSID and generation time.
-    #[command(after_help = "Example: station v2x decode lot.pcap --root lot-day-keys/lot-root.cert")]
+    #[command(
+        after_help = "Example: station v2x decode lot.pcap --root lot-day-keys/lot-root.cert"
+    )]
     Decode {
         file: PathBuf,
         /// Only the first N frames.

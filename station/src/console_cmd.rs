@@ -191,7 +191,8 @@ pub fn console(
     }
     spawn_input(&tx);
     if let Some(group) = app.v2x.group {
-        console::link::listen_to_broadcast(group, &tx);
+        let root = launch.pki_files().map(|(_, _, root)| root);
+        console::link::listen_to_broadcast(group, root, &tx);
     }
     if let Some(found) = find_journal(journal_dir) {
         let found = found.display().to_string();

@@ -28,6 +28,7 @@ pub mod experiment_cmd;
 pub mod faults_cmd;
 pub mod gps;
 pub mod journal;
+pub mod keys_cmd;
 pub mod launch;
 pub mod lesson_cmd;
 pub mod light_cmd;

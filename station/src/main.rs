@@ -68,6 +68,7 @@ fn dispatch(command: Command) -> anyhow::Result<bool> {
             for_s,
         ),
         Command::V2x(cmd) => station::v2x_cmd::from_cli(cmd),
+        Command::Keys(cmd) => station::keys_cmd::from_cli(cmd),
         Command::AllStop {
             order,
             key,

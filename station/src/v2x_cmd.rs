@@ -96,6 +96,22 @@ pub fn verdict(trust: &mut v2x::security::Trust, d: &[u8], at_s: f64) -> String 
     }
 }
 
+/// `r` (datagram `d`, received at `at_s`) field by field, with the
+/// verdict of `trust` after its first line if there is one.
+pub fn describe_judged(
+    r: &v2x::Received,
+    d: &[u8],
+    at_s: f64,
+    trust: Option<&mut v2x::security::Trust>,
+) -> String {
+    let text = v2x::describe::describe(r, at_s);
+    let Some(t) = trust else {
+        return text;
+    };
+    let (head, rest) = text.split_once('\n').unwrap_or((&text, ""));
+    format!("{head}\n  verdict: {}\n{rest}", verdict(t, d, at_s))
+}
+
 /// Listen on `group` for `seconds` and write every datagram to `out`
 /// (written whole at the end, through a temporary file beside it); each
 /// judged by `trust` if there is one.
@@ -167,13 +183,8 @@ pub fn decode(
         heard.count(f.payload);
         match v2x::wire::open(f.payload) {
             Ok(r) => {
-                let text = v2x::describe::describe(&r, f.t_s);
-                let (head, rest) = text.split_once('\n').unwrap_or((&text, ""));
-                let _ = writeln!(out, "{head}");
-                if let Some(t) = trust.as_deref_mut() {
-                    let _ = writeln!(out, "  verdict: {}", verdict(t, f.payload, f.t_s));
-                }
-                let _ = writeln!(out, "{rest}");
+                let text = describe_judged(&r, f.payload, f.t_s, trust.as_deref_mut());
+                let _ = writeln!(out, "{text}");
             }
             Err(e) => {
                 let _ = writeln!(out, "refused: {e}\n");
@@ -216,11 +227,7 @@ pub fn from_cli(cmd: V2xCmd) -> Result<bool> {
             ));
             Ok(true)
         }
-        V2xCmd::Decode {
-            file,
-            frames,
-            root,
-        } => {
+        V2xCmd::Decode { file, frames, root } => {
             let mut trust = root.as_deref().map(trust).transpose()?;
             crate::emit(&decode(&file, frames, trust.as_mut())?);
             Ok(true)

@@ -65,7 +65,12 @@ pub fn load_credential(cert: &Path, key: &Path) -> Result<Credential, KeyError> 
     Credential::new(secret, parsed).map_err(|e| cert_error(cert, &e))
 }
 
-fn write_pair(dir: &Path, c: &Credential, key: &str, cert: &str) -> Result<(PathBuf, PathBuf), KeyError> {
+fn write_pair(
+    dir: &Path,
+    c: &Credential,
+    key: &str,
+    cert: &str,
+) -> Result<(PathBuf, PathBuf), KeyError> {
     let (k, p) = (dir.join(key), dir.join(cert));
     for f in [&k, &p] {
         if f.exists() {
@@ -134,7 +139,9 @@ mod tests {
     fn a_root_and_its_ticket_on_disk_load_as_made() {
         let d = tmp("made");
         let root = make_root(&d, "lot-root.test", NOW, 24 * 365).unwrap();
-        let again = make_root(&d, "lot-root.test", NOW, 24).unwrap_err().to_string();
+        let again = make_root(&d, "lot-root.test", NOW, 24)
+            .unwrap_err()
+            .to_string();
         assert!(again.contains("already exists"), "{again}");
         let ticket = issue_ticket(&d, &subject(), NOW, 24 * 7).unwrap();
         let back = load_credential(&d.join(TICKET_CERT), &d.join(TICKET_KEY)).unwrap();
@@ -143,7 +150,10 @@ mod tests {
         // Renewed: a new ticket replaces the old.
         let renewed = issue_ticket(&d, &subject(), NOW + 60.0, 24 * 7).unwrap();
         assert_ne!(renewed.coer(), ticket.coer());
-        assert_eq!(load_certificate(&d.join(TICKET_CERT)).unwrap(), renewed.coer());
+        assert_eq!(
+            load_certificate(&d.join(TICKET_CERT)).unwrap(),
+            renewed.coer()
+        );
         std::fs::remove_dir_all(&d).unwrap();
     }
 
@@ -157,11 +167,17 @@ mod tests {
         assert_eq!(mode(ROOT_KEY), 0o600);
         assert_eq!(mode(ROOT_CERT), 0o644);
         std::fs::write(d.join("junk.cert"), b"not a certificate").unwrap();
-        let err = load_certificate(&d.join("junk.cert")).unwrap_err().to_string();
-        assert!(err.contains("junk.cert") && err.contains("certificate"), "{err}");
+        let err = load_certificate(&d.join("junk.cert"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("junk.cert") && err.contains("certificate"),
+            "{err}"
+        );
         // The root's certificate with a key that is not its own.
         std::fs::write(d.join("other.key"), format!("{}\n", "07".repeat(32))).unwrap();
-        std::fs::set_permissions(d.join("other.key"), std::fs::Permissions::from_mode(0o600)).unwrap();
+        std::fs::set_permissions(d.join("other.key"), std::fs::Permissions::from_mode(0o600))
+            .unwrap();
         let err = load_credential(&d.join(ROOT_CERT), &d.join("other.key"))
             .unwrap_err()
             .to_string();

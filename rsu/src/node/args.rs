@@ -142,11 +142,11 @@ pub(super) fn ticket(a: &Args) -> Result<Option<v2x::security::Credential>> {
     let Some(cert) = &a.v2x_ticket else {
         return Ok(None);
     };
-    let key = a.v2x_ticket_key.clone().unwrap_or_else(|| {
-        cert.with_file_name(crate::auth::pki::TICKET_KEY)
-    });
+    let key = a
+        .v2x_ticket_key
+        .clone()
+        .unwrap_or_else(|| cert.with_file_name(crate::auth::pki::TICKET_KEY));
     crate::auth::pki::load_credential(cert, &key)
         .map(Some)
         .context("--v2x-ticket")
 }
-

@@ -6,8 +6,8 @@
 use std::time::Duration;
 
 use rsu::{Controller, Mode, SignalPlan};
-use v2x::spatem::Layout;
 use v2x::security::seal::{seal, Naming};
+use v2x::spatem::Layout;
 use v2x::{wire, Message, Station};
 
 fn main() {
@@ -50,7 +50,11 @@ fn spatem_packet(b: divan::Bencher) {
 }
 
 /// The lot's root and ticket (fixed keys), and the SPATEM's packet.
-fn secured_setup() -> (v2x::security::Credential, v2x::security::Credential, Vec<u8>) {
+fn secured_setup() -> (
+    v2x::security::Credential,
+    v2x::security::Credential,
+    Vec<u8>,
+) {
     let (spat, layout, station) = setup();
     let key = |b| v2x::security::key_from_bytes(&[b; 32]).expect("key");
     let root = v2x::security::Credential::root("lot-root.bench", key(1), AT - 86_400.0, 8760)
@@ -60,7 +64,9 @@ fn secured_setup() -> (v2x::security::Credential, v2x::security::Credential, Vec
         intersections: vec![1],
         psids: vec![137, 138],
     };
-    let ticket = root.issue(&subject, key(2), AT - 3600.0, 24).expect("ticket");
+    let ticket = root
+        .issue(&subject, key(2), AT - 3600.0, 24)
+        .expect("ticket");
     let m = v2x::spatem::from_snapshot(&spat.v2x(), AT, &layout).expect("spatem");
     let p = wire::packet(&Message::Spatem(Box::new(m)), &station, AT).expect("packet");
     (root, ticket, p)
@@ -96,7 +102,10 @@ fn spatem_verify_cached_chain(b: divan::Bencher) {
         Ok((r.message, stations, ids))
     };
     let (_, s) = wire::split(&first).expect("split");
-    trust.admit(&s.expect("secured"), AT, read).expect("the first").expect("admitted");
+    trust
+        .admit(&s.expect("secured"), AT, read)
+        .expect("the first")
+        .expect("admitted");
     // Each a new generation time (a replay is refused before the signature).
     let many: Vec<Vec<u8>> = (1..=20_000)
         .map(|i| seal(&p, 137, g + i, &ticket, Naming::Digest).expect("sealed"))

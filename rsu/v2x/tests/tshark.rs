@@ -35,7 +35,11 @@ fn capture(mode: Mode, times: &[f64]) -> (Vec<u8>, Vec<rsu::Spat>) {
     let mut spats = Vec::new();
     for &t in times {
         let (_, p) = lot.spatem(t);
-        let naming = if t == times[0] { Naming::Certificate } else { Naming::Digest };
+        let naming = if t == times[0] {
+            Naming::Certificate
+        } else {
+            Naming::Digest
+        };
         let sealed = lot.seal(&p, "SPATEM", AT + t, naming);
         file.extend(pcap::record(AT + t, lot.station.mac(), &sealed));
         spats.push(lot.spat(t));

@@ -75,7 +75,10 @@ fn a_secured_packet_carries_the_packet_and_is_trusted_once() {
     assert_eq!(verdict(&mut trust, &first, AT + 0.05), Ok(Some(1)));
     // The same packet again is a replay; the next one, named by its
     // digest only, is known now.
-    assert_eq!(verdict(&mut trust, &first, AT + 0.06), Err(Refusal::Replayed));
+    assert_eq!(
+        verdict(&mut trust, &first, AT + 0.06),
+        Err(Refusal::Replayed)
+    );
     let (_, p) = lot.spatem(0.1);
     let next = lot.seal(&p, "SPATEM", AT + 0.1, Naming::Digest);
     assert!(next.len() < first.len());
@@ -92,7 +95,10 @@ fn what_a_car_must_not_believe_is_refused_and_counted() {
     // Never seen the ticket: its digest alone says nothing.
     let mut trust = trust_in(&lot);
     let by_digest = lot.seal(&p, "SPATEM", AT, Naming::Digest);
-    assert_eq!(verdict(&mut trust, &by_digest, now), Err(Refusal::UnknownSigner));
+    assert_eq!(
+        verdict(&mut trust, &by_digest, now),
+        Err(Refusal::UnknownSigner)
+    );
     // A rogue RSU with its own root and a ticket of its own.
     let rogue_root = common::root("lot-root.test", 9);
     let mut rogue = Lot::new(Mode::Crosswalk, 25.0, 25.0);
@@ -177,7 +183,10 @@ fn the_geonetworking_crate_decodes_the_secured_packets() {
         let d = lot.seal(&p, "SPATEM", AT + 3.0, naming);
         let g = c_its_parser::gn::Packet::decode(&d[..]).expect("decodes");
         assert_eq!(g.bytes_consumed, d.len());
-        assert!(matches!(g.decoded, c_its_parser::gn::Packet::Secured { .. }));
+        assert!(matches!(
+            g.decoded,
+            c_its_parser::gn::Packet::Secured { .. }
+        ));
         let its = c_its_parser::de::decode(&d, Headers::GnBtp).expect("the message");
         let ItsMessage::Spatem { etsi, .. } = its else {
             panic!("not a SPATEM");

@@ -407,12 +407,24 @@ pub fn set_plan(tx: &Sender<Action>, mode: rsu::Mode, green_s: f64, red_s: f64) 
 
 /// The RSU's standard broadcast on `group`, each datagram decoded into the
 /// V2X screen's text (at most five a second of each kind: the screen
-/// shows the last), on a thread of its own until the console's channel
-/// closes.
-pub fn listen_to_broadcast(group: std::net::SocketAddrV4, tx: &Sender<Action>) {
+/// shows the last) and judged against the lot's root certificate `root`
+/// if the broadcast is secured, on a thread of its own until the
+/// console's channel closes.
+pub fn listen_to_broadcast(
+    group: std::net::SocketAddrV4,
+    root: Option<std::path::PathBuf>,
+    tx: &Sender<Action>,
+) {
     use super::V2xAction;
     let tx = tx.clone();
     std::thread::spawn(move || {
+        let mut trust = match root.as_deref().map(crate::v2x_cmd::trust).transpose() {
+            Ok(t) => t,
+            Err(e) => {
+                let _ = tx.send(Action::Notice(format!("V2X: {e:#}")));
+                None
+            }
+        };
         let interface = v2x::net::default_interface();
         let rx = match v2x::net::Receiver::join(group, interface) {
             Ok(r) => r,
@@ -439,12 +451,16 @@ pub fn listen_to_broadcast(group: std::net::SocketAddrV4, tx: &Sender<Action>) {
                     let spatem = matches!(r.message, v2x::Message::Spatem(_));
                     let k = usize::from(spatem);
                     if last[k].is_some_and(|t| t.elapsed() < Duration::from_millis(200)) {
+                        // Judged all the same: the replay state moves on.
+                        if let Some(t) = trust.as_mut() {
+                            crate::v2x_cmd::verdict(t, &buf[..n], wall);
+                        }
                         continue;
                     }
                     last[k] = Some(std::time::Instant::now());
                     V2xAction::Heard {
                         spatem,
-                        text: v2x::describe::describe(&r, wall),
+                        text: crate::v2x_cmd::describe_judged(&r, &buf[..n], wall, trust.as_mut()),
                     }
                 }
                 Err(e) => V2xAction::Refused(e.to_string()),

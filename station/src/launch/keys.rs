@@ -143,8 +143,13 @@ impl Launch {
         let now = wall_s();
         let root = dir.join(pki::ROOT_CERT);
         if !root.exists() {
-            let r = pki::make_root(dir, &format!("lot-root.{}", self.file.name), now - 60.0, ROOT_HOURS)
-                .map_err(|e| anyhow!("{}: making the lot's root: {e}", self.source))?;
+            let r = pki::make_root(
+                dir,
+                &format!("lot-root.{}", self.file.name),
+                now - 60.0,
+                ROOT_HOURS,
+            )
+            .map_err(|e| anyhow!("{}: making the lot's root: {e}", self.source))?;
             said.push(format!(
                 "made the lot's root certificate {} ({}): each car of the broadcast needs it",
                 root.display(),
@@ -152,13 +157,16 @@ impl Launch {
             ));
         }
         let subject = self.ticket_subject();
-        let current = pki::load_credential(&dir.join(pki::TICKET_CERT), &dir.join(pki::TICKET_KEY)).ok();
+        let current =
+            pki::load_credential(&dir.join(pki::TICKET_CERT), &dir.join(pki::TICKET_KEY)).ok();
         let fit = current.as_ref().is_some_and(|t| {
             let f = t.facts();
-            f.valid_at(now) && f.end_s - now > RENEW_WITHIN_S
+            f.valid_at(now)
+                && f.end_s - now > RENEW_WITHIN_S
                 && f.speaks_for() == Some((subject.station_id, subject.intersections.clone()))
                 && f.psids == subject.psids
-                && pki::load_certificate(&root).is_ok_and(|r| f.issuer == Some(v2x::security::hashed_id8(&r)))
+                && pki::load_certificate(&root)
+                    .is_ok_and(|r| f.issuer == Some(v2x::security::hashed_id8(&r)))
         });
         if !fit {
             let t = pki::issue_ticket(dir, &subject, now - 60.0, TICKET_HOURS)

@@ -548,6 +548,60 @@ fn a_lot_launch_signs_by_default_with_a_pair_made_on_first_start() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A lot launch with a broadcast makes the lot's PKI beside its SPaT
+/// pair on its first start, takes it from there after, and renews a
+/// ticket that is about to run out; the root is never replaced.
+#[test]
+fn a_lot_launch_makes_its_pki_and_renews_the_ticket() {
+    use rsu::auth::pki;
+    let dir = std::env::temp_dir().join(format!("launch-pki-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("lot.yaml");
+    let text = crate::launch::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "real-lot")
+        .map(|(_, t)| *t)
+        .unwrap()
+        .replace(
+            "green_s: 25, red_s: 25",
+            "green_s: 25, red_s: 25, v2x: \"239.20.20.20:5004\"",
+        );
+    assert!(
+        text.contains("v2x:"),
+        "the real lot's light line changed:\n{text}"
+    );
+    std::fs::write(&file, text).unwrap();
+    let mut l = Launch::load(&file.display().to_string()).unwrap();
+    let said = l.ensure_keys().unwrap().expect("said");
+    assert!(
+        said.contains("made the lot's root certificate")
+            && said.contains("issued the RSU's ticket"),
+        "{said}"
+    );
+    let keys = dir.join("real-lot-keys");
+    assert_eq!(l.pki.as_deref(), Some(keys.as_path()));
+    let root = pki::load_certificate(&keys.join(pki::ROOT_CERT)).unwrap();
+    // The next start says nothing; a ticket about to run out is renewed.
+    let mut again = Launch::load(&file.display().to_string()).unwrap();
+    assert_eq!(again.ensure_keys().unwrap(), None);
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs_f64();
+    pki::issue_ticket(&keys, &again.ticket_subject(), now - 30.0, 2).unwrap();
+    let said = again.ensure_keys().unwrap().expect("renewed");
+    assert!(
+        said.contains("issued the RSU's ticket") && !said.contains("root"),
+        "{said}"
+    );
+    assert_eq!(
+        pki::load_certificate(&keys.join(pki::ROOT_CERT)).unwrap(),
+        root
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn the_broadcast_and_the_cars_that_take_it_reach_their_nodes() {
     let l = builtin("sim-v2x");
@@ -565,6 +619,25 @@ fn the_broadcast_and_the_cars_that_take_it_reach_their_nodes() {
             car.args
                 .windows(2)
                 .any(|w| w == ["--spat-source", "v2x:239.20.20.20:5004"]),
+            "{:?}",
+            car.args
+        );
+    }
+    // Secured: the RSU signs with the ticket, each car checks against the
+    // root, both in the sim's own PKI folder.
+    let pki = l.pki.clone().expect("the sim's PKI");
+    let has = |args: &[String], flag: &str, file: &str| {
+        args.windows(2)
+            .any(|w| w[0] == flag && w[1] == pki.join(file).display().to_string())
+    };
+    assert!(
+        has(&rsu.args, "--v2x-ticket", "rsu-ticket.cert"),
+        "{:?}",
+        rsu.args
+    );
+    for car in procs.iter().filter(|p| p.name.starts_with("car")) {
+        assert!(
+            has(&car.args, "--v2x-root", "lot-root.cert"),
             "{:?}",
             car.args
         );

@@ -57,7 +57,8 @@ fn rogue_ticket() -> v2x::security::Credential {
         intersections: vec![1],
         psids: vec![v2x::security::PSID_SPATEM],
     };
-    root.issue(&subject, key(67), now - 60.0, 2).expect("rogue ticket")
+    root.issue(&subject, key(67), now - 60.0, 2)
+        .expect("rogue ticket")
 }
 
 /// An all-green SPATEM for the lot, unsigned, stamped as `like` is.

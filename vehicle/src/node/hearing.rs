@@ -85,7 +85,10 @@ impl Gate {
             }
             Self::Verified(v) => (v.check(claim, unsigned, now_s), v.counts()),
             // The broadcast's own gate takes no ed25519 claim.
-            Self::Trusted(..) => (Err(rsu::auth::Rejection::UnknownKey), rsu::auth::Counts::default()),
+            Self::Trusted(..) => (
+                Err(rsu::auth::Rejection::UnknownKey),
+                rsu::auth::Counts::default(),
+            ),
         };
         match verdict {
             Ok(()) => true,
@@ -108,10 +111,7 @@ impl Gate {
                 c.refused_total(),
             ),
             Self::Verified(v) => (v.counts().to_string(), v.counts().refused_total()),
-            Self::Trusted(t, _) => (
-                format!("1609.2 {}", t.counts()),
-                t.counts().refused_total(),
-            ),
+            Self::Trusted(t, _) => (format!("1609.2 {}", t.counts()), t.counts().refused_total()),
         }
     }
 }
@@ -126,7 +126,10 @@ fn trusted(a: &Args, root: &Path) -> Result<Gate> {
     };
     let mut trust = v2x::security::Trust::new(&coer, &[v2x::security::PSID_SPATEM], window)
         .map_err(|e| anyhow!("--v2x-root {}: {e}", root.display()))?;
-    let file = a.v2x_replay_state.clone().unwrap_or_else(|| replay_file(&a.name));
+    let file = a
+        .v2x_replay_state
+        .clone()
+        .unwrap_or_else(|| replay_file(&a.name));
     trust.restore(&replay::load(&file)?);
     tracing::info!(root = %trust.root().summary(), replay_state = %file.display(), "the broadcast is checked as IEEE 1609.2");
     Ok(Gate::Trusted(Box::new(trust), file))
@@ -136,12 +139,15 @@ fn trusted(a: &Args, root: &Path) -> Result<Gate> {
 /// `~/.ros`), a file per car.
 fn replay_file(name: &str) -> PathBuf {
     let home = std::env::var_os("ROS_HOME").map_or_else(
-        || std::env::var_os("HOME").map_or_else(|| PathBuf::from("."), PathBuf::from).join(".ros"),
+        || {
+            std::env::var_os("HOME")
+                .map_or_else(|| PathBuf::from("."), PathBuf::from)
+                .join(".ros")
+        },
         PathBuf::from,
     );
     home.join(format!("v2x-replay-{name}.txt"))
 }
-
 
 /// `/spat` through the gate into the onboard logic; re-subscribed after
 /// [`SPAT_QUIET`] without one, so a link that dropped and came back is
@@ -269,7 +275,9 @@ fn trusted_hear(
             let (stations, ids) = r.speaks_as();
             match r.message {
                 v2x::Message::Spatem(m) => Ok((v2x::spatem::read(&m, now_s)?, stations, ids)),
-                v2x::Message::Mapem(_) => Err(v2x::V2xError::Content("a MAPEM under SPATEM's PSID".into())),
+                v2x::Message::Mapem(_) => {
+                    Err(v2x::V2xError::Content("a MAPEM under SPATEM's PSID".into()))
+                }
             }
         }),
     };
@@ -300,7 +308,11 @@ pub(super) enum Hearing {
 }
 
 impl Hearing {
-    pub(super) fn start(a: &Args, gate: &Arc<Mutex<Gate>>, onboard: &Arc<Mutex<Onboard>>) -> Result<Self> {
+    pub(super) fn start(
+        a: &Args,
+        gate: &Arc<Mutex<Gate>>,
+        onboard: &Arc<Mutex<Onboard>>,
+    ) -> Result<Self> {
         Ok(match a.spat_source {
             SpatSource::Ros => Self::Ros(listen_to_spat(a, gate, onboard)?),
             SpatSource::V2x(group) => {
@@ -317,7 +329,6 @@ impl Hearing {
         }
     }
 }
-
 
 /// The replay state's file: one line per signer, its HashedId8 in hex and
 /// the last generation time (Time64) taken from it.

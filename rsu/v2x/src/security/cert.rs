@@ -103,7 +103,11 @@ impl Ticket {
             } else {
                 format!(", may sign {}", psids.join(", "))
             },
-            if self.issues { ", may issue certificates" } else { "" },
+            if self.issues {
+                ", may issue certificates"
+            } else {
+                ""
+            },
         )
     }
 }
@@ -208,8 +212,8 @@ fn sign_certificate(
     issuer_key: &SigningKey,
     issuer_coer: &[u8],
 ) -> Result<d2::Certificate, V2xError> {
-    let tbs_coer = rasn::coer::encode(&tbs)
-        .map_err(|e| asn("IEEE 1609.2 certificate")(e.to_string()))?;
+    let tbs_coer =
+        rasn::coer::encode(&tbs).map_err(|e| asn("IEEE 1609.2 certificate")(e.to_string()))?;
     let signature = super::sign(issuer_key, &tbs_coer, issuer_coer);
     let base = d2::CertificateBase::builder()
         .r#type(d2::CertificateType::Explicit)
@@ -226,7 +230,13 @@ impl Credential {
     /// A lot's root: `key`'s self-signed certificate named `name`, valid
     /// `hours` from `start_s` (Unix seconds), that may issue tickets.
     pub fn root(name: &str, key: SigningKey, start_s: f64, hours: u16) -> Result<Self, V2xError> {
-        let tbs = to_be_signed(name, validity(start_s, hours), &[], true, key.verifying_key())?;
+        let tbs = to_be_signed(
+            name,
+            validity(start_s, hours),
+            &[],
+            true,
+            key.verifying_key(),
+        )?;
         let cert = sign_certificate(
             tbs,
             d2::IssuerIdentifier::VSelf(bt::HashAlgorithm::Sha256),
@@ -468,7 +478,10 @@ mod tests {
         let long = root.issue(&s, k(), START, u16::MAX).unwrap_err();
         assert!(long.to_string().contains("outside its root's"), "{long}");
         let by_ticket = ticket.issue(&s, k(), START, 1).unwrap_err();
-        assert!(by_ticket.to_string().contains("may not issue"), "{by_ticket}");
+        assert!(
+            by_ticket.to_string().contains("may not issue"),
+            "{by_ticket}"
+        );
         let wrong_key = Credential::new(k(), ticket.certificate().clone()).unwrap_err();
         assert!(wrong_key.to_string().contains("not the one"), "{wrong_key}");
     }

@@ -35,7 +35,11 @@ fn asn(e: impl std::fmt::Display) -> V2xError {
 
 /// The signed data's `tbsData`: the payload as unsecured data, and the
 /// header info (PSID, generation time).
-fn to_be_signed(payload: &[u8], psid: u64, generation_us: u64) -> Result<d2::ToBeSignedData, V2xError> {
+fn to_be_signed(
+    payload: &[u8],
+    psid: u64,
+    generation_us: u64,
+) -> Result<d2::ToBeSignedData, V2xError> {
     let inner = d2::Ieee1609Dot2Data::builder()
         .content(d2::Ieee1609Dot2Content::UnsecuredData(bt::Opaque(
             payload.to_vec().into(),
@@ -75,12 +79,14 @@ pub fn seal(
     let tbs_coer = rasn::coer::encode(&tbs).map_err(asn)?;
     let signature = super::sign(ticket.key(), &tbs_coer, ticket.coer());
     let signer = match naming {
-        Naming::Digest => d2::SignerIdentifier::Digest(bt::HashedId8(FixedOctetString::new(
-            ticket.facts().id,
-        ))),
-        Naming::Certificate => d2::SignerIdentifier::Certificate(d2::SequenceOfCertificate(
-            vec![ticket.certificate().clone()],
-        )),
+        Naming::Digest => {
+            d2::SignerIdentifier::Digest(bt::HashedId8(FixedOctetString::new(ticket.facts().id)))
+        }
+        Naming::Certificate => {
+            d2::SignerIdentifier::Certificate(d2::SequenceOfCertificate(vec![ticket
+                .certificate()
+                .clone()]))
+        }
     };
     let signed = d2::SignedData::builder()
         .hash_id(bt::HashAlgorithm::Sha256)

@@ -277,7 +277,11 @@ impl Trust {
         let generation_s = super::unix_s_of_time64(generation_us);
         self.timely(generation_s, now_s)?;
         let id = s.signer.id().ok_or(Refusal::Untrusted)?;
-        if self.last.get(&id).is_some_and(|last| generation_us <= *last) {
+        if self
+            .last
+            .get(&id)
+            .is_some_and(|last| generation_us <= *last)
+        {
             return Err(Refusal::Replayed);
         }
         let (ticket, signer_coer) = self.ticket(&s.signer)?;

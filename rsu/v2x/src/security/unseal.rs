@@ -69,7 +69,13 @@ impl Sealed {
         );
         let time = self.generation_s().map_or_else(
             || "no generation time".to_owned(),
-            |t| format!("generated {} ({:.3} s)", crate::time::utc(t), t.rem_euclid(60.0)),
+            |t| {
+                format!(
+                    "generated {} ({:.3} s)",
+                    crate::time::utc(t),
+                    t.rem_euclid(60.0)
+                )
+            },
         );
         let signer = match &self.signer {
             SignerId::Digest(id) => format!("signer digest {}", super::hex(id)),
@@ -122,16 +128,22 @@ pub fn unseal(datagram: &[u8]) -> Result<Sealed, V2xError> {
             "not a secured GeoNetworking version 1 packet".into(),
         ));
     }
-    let (data, rest): (d2::Ieee1609Dot2Data, _) =
-        rasn::coer::decode_with_remainder(&datagram[4..]).map_err(|e| V2xError::Asn {
+    let (data, rest): (d2::Ieee1609Dot2Data, _) = rasn::coer::decode_with_remainder(&datagram[4..])
+        .map_err(|e| V2xError::Asn {
             what: "IEEE 1609.2 data",
             why: e.to_string(),
         })?;
     if !rest.is_empty() {
-        return Err(malformed(format!("{} bytes after the signed data", rest.len())));
+        return Err(malformed(format!(
+            "{} bytes after the signed data",
+            rest.len()
+        )));
     }
     if data.protocol_version != d2::Ieee1609Dot2Data::VERSION {
-        return Err(malformed(format!("protocol version {}", data.protocol_version)));
+        return Err(malformed(format!(
+            "protocol version {}",
+            data.protocol_version
+        )));
     }
     let d2::Ieee1609Dot2Content::SignedData(signed) = data.content else {
         return Err(malformed("content that is not signed data"));

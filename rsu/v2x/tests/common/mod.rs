@@ -5,9 +5,9 @@
 use std::time::Duration;
 
 use rsu::{Controller, Mode, SignalPlan};
-use v2x::spatem::Layout;
 use v2x::security::seal::{seal, Naming};
 use v2x::security::{Credential, Subject};
+use v2x::spatem::Layout;
 use v2x::{wire, Message, Station};
 
 /// 2026-12-18 14:42:07.25 UTC: the controller's time 0 on the RSU's clock.
@@ -44,7 +44,8 @@ pub fn ticket(root: &Credential, seed: u8, psids: &[u64], start_s: f64, hours: u
         intersections: vec![1],
         psids: psids.to_vec(),
     };
-    root.issue(&subject, key(seed), start_s, hours).expect("ticket")
+    root.issue(&subject, key(seed), start_s, hours)
+        .expect("ticket")
 }
 
 impl Lot {
