@@ -92,15 +92,17 @@ fn all_green(like: &v2x::spatem::Reading) -> Vec<u8> {
 
 /// On the group until `stop`: for every fifth genuine SPATEM (the RSU's:
 /// not one this attacker sent), one forged (a byte of the message changed
-/// under its signature), the same one again (a replay), one from 40
-/// messages before (stale), an unsecured all-green one, and one all-green
-/// from a rogue RSU with a root of its own.
+/// under its signature), the same one again (a replay), one heard more
+/// than 2.5 s before (stale: its generation time is the wall clock's), an
+/// unsecured all-green one, and one all-green from a rogue RSU with a root
+/// of its own.
 fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
     let lo = Ipv4Addr::LOCALHOST;
     let rx = v2x::net::Receiver::join(group, lo).expect("join");
     let tx = v2x::net::Sender::new(group, lo).expect("sender");
     let rogue = rogue_ticket();
-    let mut history: Vec<Vec<u8>> = Vec::new();
+    let mut history: std::collections::VecDeque<(std::time::Instant, Vec<u8>)> =
+        std::collections::VecDeque::new();
     let mut sent = Sent::default();
     let mut buf = vec![0u8; 2048];
     let mut genuine = 0u64;
@@ -121,13 +123,19 @@ fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
             continue;
         };
         genuine += 1;
-        history.push(d.clone());
+        history.push_back((std::time::Instant::now(), d.clone()));
         // Its echo (the replay below) is not news either.
         own.insert(d.clone());
         if !genuine.is_multiple_of(5) {
             continue;
         }
-        let old = history.len().checked_sub(41).map(|i| history[i].clone());
+        let mut old = None;
+        while history
+            .front()
+            .is_some_and(|(t, _)| t.elapsed() > Duration::from_millis(2_500))
+        {
+            old = history.pop_front().map(|(_, d)| d);
+        }
         let mut send = |b: &[u8]| {
             own.insert(b.to_vec());
             tx.send(b).expect("send");
@@ -326,6 +334,9 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
     let _serial = serial();
     let port = free_port();
     let g = group(port);
+    let keys = std::env::temp_dir().join(format!("v2x-capture-pki-{port}"));
+    let ticket = lot_pki(&keys);
+    let root = keys.join(rsu::auth::pki::ROOT_CERT);
     let epoch_s = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .expect("clock")
@@ -335,7 +346,8 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
         ros_env(&mut Command::new(bin("rsu")), port)
             .args(["--embedded-master", "--epoch-s", &epoch_s.to_string()])
             .args(["--mode", "crosswalk", "--green-s", "4", "--red-s", "2"])
-            .args(["--v2x", &g.to_string()]),
+            .args(["--v2x", &g.to_string(), "--v2x-ticket"])
+            .arg(keys.join(rsu::auth::pki::TICKET_CERT)),
     );
     let pcap = std::env::temp_dir().join(format!("v2x-capture-{port}.pcap"));
     let cap = ros_env(&mut Command::new(bin("station")), port)
@@ -349,6 +361,8 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
             "--out",
         ])
         .arg(&pcap)
+        .arg("--root")
+        .arg(&root)
         .output()
         .expect("station v2x capture");
     let said = String::from_utf8_lossy(&cap.stdout);
@@ -358,7 +372,19 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
         String::from_utf8_lossy(&cap.stderr)
     );
     assert!(said.contains("0 unreadable"), "{said}");
+    assert!(
+        said.contains("against the root: verified") && !said.contains("refused"),
+        "{said}"
+    );
     let text = tshark(&pcap, &["-V"]);
+    let frames = text.matches("[Protocols in frame: ").count();
+    assert_eq!(
+        text.matches("[Protocols in frame: eth:ethertype:gnw:ieee1609dot2:btpb:its]")
+            .count(),
+        frames,
+        "every frame secured GeoNetworking, IEEE 1609.2, BTP-B, ITS"
+    );
+    check_security_fields(&pcap, ticket, epoch_s);
     assert!(
         !text.contains("Malformed") && !text.contains("Expert Info (Error"),
         "{text}"
@@ -370,6 +396,8 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
     let decoded = Command::new(bin("station"))
         .args(["v2x", "decode"])
         .arg(&pcap)
+        .arg("--root")
+        .arg(&root)
         .output()
         .expect("station v2x decode");
     let decoded = String::from_utf8_lossy(&decoded.stdout);
@@ -381,8 +409,64 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
         decoded.contains("lane 1 \"northbound in\": ingress"),
         "{decoded}"
     );
-    assert!(decoded.contains(", 0 refused"), "{decoded}");
+    assert!(decoded.contains(", 0 unreadable"), "{decoded}");
+    assert!(
+        decoded.contains("verdict: verified: signed by") && !decoded.contains("verdict: refused"),
+        "{decoded}"
+    );
     let _ = std::fs::remove_file(&pcap);
+    let _ = std::fs::remove_dir_all(&keys);
+}
+
+/// Each frame's security as Wireshark's IEEE 1609.2 dissector reads it:
+/// the SPATEM's PSID 137 and the MAPEM's 138 (the header's, first), a
+/// generation time within the capture, and the signer the ticket (its
+/// digest, or the whole certificate at least once a second and on every
+/// MAPEM).
+fn check_security_fields(pcap: &std::path::Path, ticket: [u8; 8], epoch_s: f64) {
+    let rows = tshark(
+        pcap,
+        &[
+            "-T",
+            "fields",
+            "-E",
+            "occurrence=f",
+            "-e",
+            "its.messageID",
+            "-e",
+            "ieee1609dot2.psid",
+            "-e",
+            "ieee1609dot2.generationTime",
+            "-e",
+            "ieee1609dot2.signer",
+            "-e",
+            "ieee1609dot2.digest",
+            "-e",
+            "frame.time_epoch",
+        ],
+    );
+    let (start, end) = (
+        v2x::security::time64(epoch_s - 1.0),
+        v2x::security::time64(epoch_s + 60.0),
+    );
+    let mut last_certificate = None;
+    for row in rows.lines() {
+        let f: Vec<&str> = row.split('\t').collect();
+        let psid = if f[0] == "4" { "137" } else { "138" };
+        assert_eq!(f[1], psid, "{row}");
+        let g: u64 = f[2].parse().expect("generationTime");
+        assert!(start < g && g < end, "{row}");
+        let at: f64 = f[5].parse().expect("frame time");
+        if f[3] == "1" {
+            last_certificate = Some(at);
+        } else {
+            assert_eq!(f[3], "0", "digest or certificate: {row}");
+            assert_eq!(f[4].replace(':', ""), v2x::security::hex(&ticket), "{row}");
+            assert_eq!(f[0], "4", "a MAPEM carries the certificate: {row}");
+            let since = at - last_certificate.expect("the certificate first");
+            assert!(since < 1.2, "{since} s without the certificate: {row}");
+        }
+    }
 }
 
 /// Each SPATEM of `pcap` as tshark reads it against the light the rsu ran
