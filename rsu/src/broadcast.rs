@@ -36,7 +36,7 @@ pub struct Broadcast {
 #[derive(Debug)]
 struct Signing {
     ticket: Credential,
-    /// The last generation time (Time64).
+    /// The last generation time (`Time64`).
     last_us: u64,
     /// Wall-clock µs of the last SPATEM that carried the whole ticket.
     last_certificate_us: Option<u64>,

@@ -98,6 +98,7 @@ pub fn verdict(trust: &mut v2x::security::Trust, d: &[u8], at_s: f64) -> String 
 
 /// `r` (datagram `d`, received at `at_s`) field by field, with the
 /// verdict of `trust` after its first line if there is one.
+#[must_use]
 pub fn describe_judged(
     r: &v2x::Received,
     d: &[u8],

@@ -168,7 +168,7 @@ pub fn packet(msg: &Message, station: &Station, at_s: f64) -> Result<Vec<u8>, V2
 
 /// The secured packet of `msg` sent at `at_s`: [`packet`], signed by
 /// `ticket` under the message's PSID, generated at `generation_us`
-/// (Time64; strictly after the signer's last), the signer named as
+/// (`Time64`; strictly after the signer's last), the signer named as
 /// `naming` says.
 pub fn secured(
     msg: &Message,

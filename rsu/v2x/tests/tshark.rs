@@ -124,7 +124,7 @@ fn tshark_decodes_spatem_and_mapem_with_no_malformed_packet() {
 }
 
 /// The security's fields as Wireshark's IEEE 1609.2 dissector reads them
-/// are the ones sent: the PSID, the generation time (Time64), the signer
+/// are the ones sent: the PSID, the generation time (`Time64`), the signer
 /// (the whole ticket first and on the MAPEM, its digest after), the
 /// ticket's name and digest.
 #[test]

@@ -393,11 +393,19 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
     assert!(spatems >= 30, "{spatems} SPATEMs in 4 s\n{said}");
     assert!(text.matches("messageID: mapem (5)").count() >= 3, "{said}");
     check_against_the_light(&pcap, epoch_s);
+    station_decodes(&pcap, &root);
+    let _ = std::fs::remove_file(&pcap);
+    let _ = std::fs::remove_dir_all(&keys);
+}
+
+/// `station v2x decode --root` reads the capture, field by field, every
+/// frame verified against the lot's root.
+fn station_decodes(pcap: &std::path::Path, root: &std::path::Path) {
     let decoded = Command::new(bin("station"))
         .args(["v2x", "decode"])
-        .arg(&pcap)
+        .arg(pcap)
         .arg("--root")
-        .arg(&root)
+        .arg(root)
         .output()
         .expect("station v2x decode");
     let decoded = String::from_utf8_lossy(&decoded.stdout);
@@ -414,8 +422,6 @@ fn a_running_rsus_capture_reads_in_tshark_as_the_light_was() {
         decoded.contains("verdict: verified: signed by") && !decoded.contains("verdict: refused"),
         "{decoded}"
     );
-    let _ = std::fs::remove_file(&pcap);
-    let _ = std::fs::remove_dir_all(&keys);
 }
 
 /// Each frame's security as Wireshark's IEEE 1609.2 dissector reads it:

@@ -330,8 +330,8 @@ impl Hearing {
     }
 }
 
-/// The replay state's file: one line per signer, its HashedId8 in hex and
-/// the last generation time (Time64) taken from it.
+/// The replay state's file: one line per signer, its `HashedId8` in hex and
+/// the last generation time (`Time64`) taken from it.
 mod replay {
     use std::path::Path;
 
@@ -369,10 +369,11 @@ mod replay {
     /// `state` into `file`, whole or not at all (written beside it, then
     /// renamed over it).
     pub(super) fn save(file: &Path, state: &[([u8; 8], u64)]) -> Result<()> {
-        let text: String = state
-            .iter()
-            .map(|(id, t)| format!("{} {t}\n", rsu::auth::hex(id)))
-            .collect();
+        let text = state.iter().fold(String::new(), |mut text, (id, t)| {
+            use std::fmt::Write as _;
+            let _ = writeln!(text, "{} {t}", rsu::auth::hex(id));
+            text
+        });
         if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).with_context(|| format!("{}", dir.display()))?;
         }

@@ -11,6 +11,8 @@
 //! `intersection-N` label per intersection). A ticket without them is not
 //! a lot ticket, and is refused.
 
+use std::fmt::Write as _;
+
 use p256::ecdsa::{SigningKey, VerifyingKey};
 use rasn::types::FixedOctetString;
 use rasn_its::ieee1609dot2 as d2;
@@ -33,7 +35,7 @@ impl Subject {
     pub fn name(&self) -> String {
         let mut n = format!("station-{}", self.station_id);
         for i in &self.intersections {
-            n.push_str(&format!(".intersection-{i}"));
+            let _ = write!(n, ".intersection-{i}");
         }
         n
     }
@@ -54,7 +56,7 @@ impl Subject {
 /// A certificate's facts, read and checked for form (not yet for trust).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ticket {
-    /// Its HashedId8.
+    /// Its `HashedId8`.
     pub id: [u8; 8],
     /// The digest of its issuer; `None` if it signs itself.
     pub issuer: Option<[u8; 8]>,

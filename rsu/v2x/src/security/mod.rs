@@ -14,7 +14,7 @@
 //!   cheap checks first; each refusal counted by kind.
 //!
 //! Types and COER are `rasn-its`'s; ECDSA over NIST P-256 with SHA-256 is
-//! RustCrypto's `p256`. Pure logic: keys, certificates and times are
+//! `RustCrypto`'s `p256`. Pure logic: keys, certificates and times are
 //! parameters; the files are read and written by the nodes.
 
 pub mod cert;
@@ -37,7 +37,7 @@ pub const PSID_MAPEM: u64 = 138;
 
 /// Unix seconds at the ITS epoch, 2004-01-01 00:00:00 UTC.
 pub const ITS_EPOCH_UNIX_S: f64 = 1_072_915_200.0;
-/// The leap seconds TAI has gained on UTC since 2004 (Time32 and Time64
+/// The leap seconds TAI has gained on UTC since 2004 (`Time32` and `Time64`
 /// count TAI).
 pub const LEAP_SINCE_2004_S: f64 = 5.0;
 
@@ -61,19 +61,19 @@ pub fn psid_name(psid: u64) -> &'static str {
     }
 }
 
-/// A 1609.2 Time64 (TAI microseconds since 2004) from Unix seconds.
+/// A 1609.2 `Time64` (TAI microseconds since 2004) from Unix seconds.
 #[must_use]
 pub fn time64(unix_s: f64) -> u64 {
     ((unix_s - ITS_EPOCH_UNIX_S + LEAP_SINCE_2004_S).max(0.0) * 1e6).round() as u64
 }
 
-/// Unix seconds from a Time64.
+/// Unix seconds from a `Time64`.
 #[must_use]
 pub fn unix_s_of_time64(us: u64) -> f64 {
     us as f64 / 1e6 + ITS_EPOCH_UNIX_S - LEAP_SINCE_2004_S
 }
 
-/// A 1609.2 Time32 (TAI seconds since 2004) from Unix seconds.
+/// A 1609.2 `Time32` (TAI seconds since 2004) from Unix seconds.
 #[must_use]
 pub fn time32(unix_s: f64) -> u32 {
     (unix_s - ITS_EPOCH_UNIX_S + LEAP_SINCE_2004_S)
@@ -81,7 +81,7 @@ pub fn time32(unix_s: f64) -> u32 {
         .clamp(0.0, f64::from(u32::MAX)) as u32
 }
 
-/// Unix seconds from a Time32.
+/// Unix seconds from a `Time32`.
 #[must_use]
 pub fn unix_s_of_time32(s: u32) -> f64 {
     f64::from(s) + ITS_EPOCH_UNIX_S - LEAP_SINCE_2004_S
@@ -91,7 +91,7 @@ fn sha256(bytes: &[u8]) -> [u8; 32] {
     Sha256::digest(bytes).into()
 }
 
-/// A HashedId8: the low-order 8 bytes of the SHA-256 of `coer`.
+/// A `HashedId8`: the low-order 8 bytes of the SHA-256 of `coer`.
 #[must_use]
 pub fn hashed_id8(coer: &[u8]) -> [u8; 8] {
     let h = sha256(coer);

@@ -20,7 +20,7 @@ pub const NEXT_COMMON: u8 = 1;
 /// How the signer is named in a signed packet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Naming {
-    /// Its HashedId8 only (8 bytes): a receiver that has its certificate.
+    /// Its `HashedId8` only (8 bytes): a receiver that has its certificate.
     Digest,
     /// The whole certificate, for a receiver that has not seen it yet.
     Certificate,
@@ -60,7 +60,7 @@ fn to_be_signed(
 }
 
 /// `packet` (an unsecured GeoNetworking packet, as [`crate::wire::packet`]
-/// makes it) secured under `psid`, generated at `generation_us` (Time64),
+/// makes it) secured under `psid`, generated at `generation_us` (`Time64`),
 /// signed by `ticket`, named as `naming` says. Refused if the packet is no
 /// GeoNetworking packet or the result is more than a datagram holds.
 pub fn seal(

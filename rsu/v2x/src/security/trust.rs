@@ -214,7 +214,7 @@ impl Trust {
         self.counts
     }
 
-    /// The last generation time (Time64) taken from each signer.
+    /// The last generation time (`Time64`) taken from each signer.
     #[must_use]
     pub fn replay_state(&self) -> Vec<([u8; 8], u64)> {
         let mut v: Vec<_> = self.last.iter().map(|(k, t)| (*k, *t)).collect();

@@ -12,10 +12,10 @@ use crate::V2xError;
 /// Who a signed packet says signed it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SignerId {
-    /// A certificate's HashedId8.
+    /// A certificate's `HashedId8`.
     Digest([u8; 8]),
     /// A whole certificate (the first of the sequence), its COER and its
-    /// HashedId8.
+    /// `HashedId8`.
     Certificate {
         cert: Box<d2::Certificate>,
         coer: Vec<u8>,
@@ -40,7 +40,7 @@ impl SignerId {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sealed {
     pub psid: Option<u64>,
-    /// Time64 (TAI µs since 2004).
+    /// `Time64` (TAI µs since 2004).
     pub generation_us: Option<u64>,
     pub signer: SignerId,
     /// The GeoNetworking packet it carries, as an unsecured one: the basic
