@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex};
 use anyhow::{anyhow, bail, Context as _, Result};
 use ros_glue::msg::intersection_msgs;
 
-use super::car::{wall_now_s, Args, SpatSource};
+use super::car_args::{wall_now_s, Args, SpatSource};
 use crate::onboard::Onboard;
 
 /// Without a SPaT for this long (wall time), the subscription starts again.

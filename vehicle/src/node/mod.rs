@@ -5,6 +5,7 @@
 //! - [`sim`]: the simulator (the `sim` binary), around [`crate::plant`].
 
 pub mod car;
+mod car_args;
 pub mod gps;
 mod hearing;
 pub mod nmea_pty;
