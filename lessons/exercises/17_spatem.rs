@@ -36,9 +36,34 @@
 //! a name is `m.movement_name` (`Option<DescriptiveName>`, its text
 //! `n.0.to_string()`).
 //!
-//! Fill in `made_at_ms` and `read_approach`, then `station lesson run 17`.
+//! **Secured.** A car believes a SPATEM only when its RSU signed it:
+//! IEEE 1609.2 signed data (ETSI TS 103 097) inside a secured
+//! GeoNetworking packet. `tshark -V` shows the layer above the SPATEM:
+//!
+//! ```text
+//! Ieee1609Dot2Data
+//!   content: signedData
+//!     hashId: sha256
+//!     tbsData                       what the signature covers
+//!       payload.data: unsecuredData the SPATEM (and its GN and BTP headers)
+//!       headerInfo
+//!         psid: 137                 the SPATEM's application (MAPEM: 138)
+//!         generationTime: ...       µs since 2004 (TAI), the RSU's clock
+//!     signer: digest 9cd48ab00499e320   its ticket, by HashedId8
+//!             (or certificate: the whole ticket, once a second)
+//!     signature: ecdsaNistP256Signature
+//! ```
+//!
+//! Checking a signature costs a car hundreds of microseconds; a forger
+//! can send thousands a second. So a car reads the header first and
+//! refuses what it can for free: not signed, not a SPATEM, too old or
+//! from the future, a replay, a signer it cannot know. `first_check`
+//! decides what comes next.
+//!
+//! Fill in `made_at_ms`, `read_approach` and `first_check`, then `station
+//! lesson run 17`.
 
-use lessons::spatem::{MovementPhaseState, SPATEM};
+use lessons::spatem::{Ieee1609Dot2Content, Ieee1609Dot2Data, MovementPhaseState, SPATEM};
 
 /// A light as a car must treat it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,6 +76,47 @@ pub enum Light {
 
 /// Milliseconds in an hour.
 pub const HOUR_MS: u64 = 3_600_000;
+
+/// PSIDs (ITS-AIDs): the SPATEM's, which a car reads, and the MAPEM's.
+pub const PSID_SPATEM: u64 = 137;
+pub const PSID_MAPEM: u64 = 138;
+/// Generated longer ago than this is stale, µs (as `rsu::auth::MAX_AGE_S`).
+pub const MAX_AGE_US: u64 = 2_000_000;
+/// Generated further ahead of the car's clock than this is from the
+/// future, µs.
+pub const MAX_AHEAD_US: u64 = 250_000;
+
+/// What a car does with a secured SPATEM once it has read its header.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Next {
+    /// Check the signature, with the ticket it knows by the signer's digest.
+    VerifySignature,
+    /// Check the certificate the packet carries against the root first.
+    CheckCertificate,
+    /// Not a SPATEM (a MAPEM): not for a car's light, no work at all.
+    PassOver,
+    /// Refused before any signature work.
+    Refuse(Cheap),
+}
+
+/// The refusals that cost no curve arithmetic, in the order a car checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cheap {
+    /// Its content is not signed data.
+    NotSigned,
+    /// A PSID that is neither the SPATEM's nor the MAPEM's.
+    OtherPsid,
+    /// No generation time in its header.
+    NoTime,
+    /// Generated more than `MAX_AGE_US` before the car's clock.
+    Stale,
+    /// Generated more than `MAX_AHEAD_US` after it.
+    Future,
+    /// Generated no later than the last the car took from this signer.
+    Replayed,
+    /// Signed by a digest it does not know, or by no certificate ("self").
+    UnknownSigner,
+}
 
 // ANCHOR: exercise
 /// When `msg` was made, in milliseconds within the hour: from its first
@@ -78,6 +144,31 @@ pub fn read_approach(msg: &SPATEM, approach: &str) -> Option<(Light, f64)> {
     let _ = (msg, approach, MovementPhaseState::dark, HOUR_MS);
     todo!()
 }
+/// What a car does next with the secured SPATEM `data` (its IEEE 1609.2
+/// data), at `now_us` on its clock (Time64: µs), knowing the tickets
+/// `known` (their digests) and the last generation time it took from this
+/// signer, `last_us`. In order: signed data at all, its PSID, its
+/// generation time (present, not stale, not future), not a replay, then
+/// its signer: a known digest, or a certificate (known or to be checked).
+#[must_use]
+pub fn first_check(
+    data: &Ieee1609Dot2Data,
+    now_us: u64,
+    known: &[[u8; 8]],
+    last_us: Option<u64>,
+) -> Next {
+    // TODO: `data.content` is an `Ieee1609Dot2Content`: only its
+    //   `SignedData(signed)` is signed. What its signature covers is
+    //   `signed.tbs_data`: the payload (the SPATEM) and the header info
+    //   (`.header_info.psid`, an Integer: `u64::try_from(&psid.0)`, and
+    //   `.header_info.generation_time`, an `Option<Time64>`: `.0` is µs).
+    //   The signer is `signed.signer`, a `lessons::spatem::SignerIdentifier`:
+    //   `Digest(d)` (its 8
+    //   bytes `*d.0`) or `Certificate(certs)` (the first one's digest:
+    //   `lessons::spatem::digest(&certs.0[0])`).
+    let _ = (data, now_us, known, last_us, Next::PassOver, Cheap::NotSigned);
+    todo!()
+}
 // ANCHOR_END: exercise
 
 fn main() {
@@ -90,6 +181,16 @@ fn main() {
             lessons::spatem::decode(&msg)
                 .map(|m| read_approach(&m, &approach).map(|(l, s)| (format!("{l:?}"), s)))
         }),
+        "first_check" => call.answer(
+            |(d, now_us, known, last): (Vec<u8>, u64, Vec<Vec<u8>>, Option<u64>)| {
+                let known: Vec<[u8; 8]> = known
+                    .iter()
+                    .filter_map(|k| <[u8; 8]>::try_from(k.as_slice()).ok())
+                    .collect();
+                lessons::spatem::secured(&d)
+                    .map(|data| format!("{:?}", first_check(&data, now_us, &known, last)))
+            },
+        ),
         _ => call.unknown(),
     });
 }
@@ -181,5 +282,62 @@ mod tests {
                 assert_eq!(got, None, "{name} ends at mark {mark}, which is not a time: expected None, got {got:?}");
             }
         }
+    }
+    /// The capture, secured: its first SPATEM carries the ticket, the
+    /// others its digest. `t` µs after the first was generated.
+    fn secured_at(k: usize) -> (Ieee1609Dot2Data, u64) {
+        let d = &lessons::spatem::secured_spatems()[k];
+        let data = lessons::spatem::secured(d).expect("a secured SPATEM");
+        let g = ((START_S + 1.3 * k as f64 + 5.0 - 1_072_915_200.0) * 1e6).round() as u64;
+        (data, g)
+    }
+
+    #[test]
+    fn a_fresh_spatem_from_a_known_ticket_goes_on_to_its_signature() {
+        let ticket = lessons::spatem::ticket_digest();
+        let (first, g) = secured_at(0);
+        let got = first_check(&first, g + 40_000, &[], None);
+        assert_eq!(got, Next::CheckCertificate, "the first carries the ticket itself, not known yet: check it against the root");
+        let got = first_check(&first, g + 40_000, &[ticket], None);
+        assert_eq!(got, Next::VerifySignature, "a carried certificate whose digest it knows: straight to the signature");
+        let (next, g) = secured_at(1);
+        let got = first_check(&next, g + 40_000, &[ticket], Some(g - 1_300_000));
+        assert_eq!(got, Next::VerifySignature, "a known digest, fresh, after the last: its signature next");
+        let got = first_check(&next, g + 40_000, &[], None);
+        assert_eq!(got, Next::Refuse(Cheap::UnknownSigner), "a digest it has never seen names nobody it can check");
+    }
+
+    #[test]
+    fn old_future_and_replayed_ones_are_refused_before_any_signature() {
+        let ticket = [lessons::spatem::ticket_digest()];
+        let (data, g) = secured_at(1);
+        let cases = [
+            (g + MAX_AGE_US, None, Next::VerifySignature, "exactly MAX_AGE_US old is still news"),
+            (g + MAX_AGE_US + 1, None, Next::Refuse(Cheap::Stale), "a microsecond older is stale"),
+            (g - MAX_AHEAD_US, None, Next::VerifySignature, "exactly MAX_AHEAD_US ahead is still taken"),
+            (g - MAX_AHEAD_US - 1, None, Next::Refuse(Cheap::Future), "further ahead is from the future"),
+            (g, Some(g), Next::Refuse(Cheap::Replayed), "the same generation time again is a replay"),
+            (g, Some(g - 1), Next::VerifySignature, "a microsecond after the last is new"),
+        ];
+        for (now, last, want, why) in cases {
+            let got = first_check(&data, now, &ticket, last);
+            assert_eq!(got, want, "now {now}, last {last:?}: {why}");
+        }
+    }
+
+    #[test]
+    fn a_mapem_is_passed_over_and_unsigned_data_refused() {
+        let (mut data, g) = secured_at(1);
+        if let Ieee1609Dot2Content::SignedData(s) = &mut data.content {
+            s.tbs_data.header_info.psid = lessons::spatem::Psid(PSID_MAPEM.into());
+        }
+        let got = first_check(&data, g, &[lessons::spatem::ticket_digest()], None);
+        assert_eq!(got, Next::PassOver, "PSID 138 is a MAPEM: not a car's light");
+        let unsigned = Ieee1609Dot2Data {
+            protocol_version: 3,
+            content: Ieee1609Dot2Content::UnsecuredData(lessons::spatem::Opaque(vec![1, 2].into())),
+        };
+        let got = first_check(&unsigned, g, &[], None);
+        assert_eq!(got, Next::Refuse(Cheap::NotSigned), "unsecured data is nobody's word");
     }
 }

@@ -345,17 +345,18 @@ pub const LESSONS: [Lesson; 17] = [
         17,
         files!("17_spatem.rs"),
         "Reading a SPATEM, the standard's SPaT",
-        35,
+        45,
         Kind::Unit,
         "lessons/17-spatem.md",
         &[
             "find an approach's movement state in a captured SPATEM",
             "turn a time mark (tenths within the hour) into time left, across the top of the hour",
             "read the safe side: a green's earliest end, a red's latest",
+            "read a secured SPATEM's IEEE 1609.2 header, and refuse what costs no signature check",
         ],
         &[
             "The message's own time is moy % 60 minutes and timeStamp ms; a mark is tenths of a second within the same hour.",
-            "left = (mark·100 + 3 600 000 − made_ms) mod 3 600 000 ms; the mark is minEndTime for a green, maxEndTime (else minEndTime) for anything else.",
+            "left = (mark·100 + 3 600 000 − made_ms) mod 3 600 000 ms; the mark is minEndTime for a green, maxEndTime (else minEndTime) for anything else. first_check: signed data, PSID 137 (138 passes over), a generation time within the window, after the last, then the signer.",
         ],
     ),
 ];
@@ -447,7 +448,7 @@ mod tests {
             );
         }
         let total: u32 = LESSONS.iter().map(|l| l.minutes).sum();
-        assert_eq!(total, 725, "the book says twelve hours (12 h 05)");
+        assert_eq!(total, 735, "the book says twelve hours (12 h 15)");
         // The tables' titles are the catalogue's (a `|` escaped in a table).
         for (file, text) in [("lessons/index.md", &index), ("instructor.md", &guide)] {
             for l in &LESSONS {

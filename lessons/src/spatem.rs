@@ -6,6 +6,12 @@ pub use c_its_parser::standards::dsrc_2_2_1::etsi_its_dsrc::{
     MovementEvent, MovementPhaseState, MovementState, TimeChangeDetails,
 };
 pub use c_its_parser::standards::spatem_2_2_1::spatem_pdu_descriptions::SPATEM;
+pub use rasn::types::FixedOctetString;
+pub use rasn_its::ieee1609dot2::base_types::{HashedId8, Opaque, Psid, Time64};
+pub use rasn_its::ieee1609dot2::{
+    Certificate, HeaderInfo, Ieee1609Dot2Content, Ieee1609Dot2Data, SequenceOfCertificate,
+    SignedData, SignerIdentifier, ToBeSignedData,
+};
 
 use std::time::Duration;
 
@@ -114,4 +120,63 @@ pub fn encode(msg: &SPATEM) -> Option<Vec<u8>> {
 #[must_use]
 pub fn decode(bytes: &[u8]) -> Option<SPATEM> {
     c_its_parser::de::decode_from_uper(bytes).ok()
+}
+
+/// The IEEE 1609.2 data of a secured GeoNetworking packet (what follows
+/// its 4-byte basic header), decoded (COER); `None` for anything else.
+#[must_use]
+pub fn secured(datagram: &[u8]) -> Option<Ieee1609Dot2Data> {
+    if !v2x::security::unseal::is_secured(datagram) || datagram.len() < 4 {
+        return None;
+    }
+    rasn::coer::decode(&datagram[4..]).ok()
+}
+
+/// `data` as the datagram of a secured packet with `datagram`'s basic
+/// header (for the judge's cases).
+#[must_use]
+pub fn with_security(datagram: &[u8], data: &Ieee1609Dot2Data) -> Option<Vec<u8>> {
+    let mut out = datagram.get(..4)?.to_vec();
+    out.extend(rasn::coer::encode(data).ok()?);
+    Some(out)
+}
+
+/// A certificate's digest (`HashedId8`): the last 8 bytes of the SHA-256
+/// of its COER, as a signer's `digest` names it.
+#[must_use]
+pub fn digest(cert: &Certificate) -> Option<[u8; 8]> {
+    v2x::security::cert::encode(cert)
+        .ok()
+        .map(|c| v2x::security::hashed_id8(&c))
+}
+
+/// The capture's SPATEMs secured as the RSU sends them (the examples'
+/// lot: [`v2x::security::cert::example_lot`]): the whole ticket in the
+/// first, its digest in the others; each generated at its own instant.
+#[must_use]
+pub fn secured_spatems() -> Vec<Vec<u8>> {
+    let (_, ticket) = v2x::security::cert::example_lot();
+    let (_, layout, station) = lot();
+    let mut light = controller(&layout);
+    (0..46)
+        .filter_map(|k| {
+            let t = f64::from(k) * 1.3;
+            let spat = light.snapshot(Duration::from_secs_f64(t));
+            let m = v2x::spatem::from_snapshot(&spat.v2x(), START_S + t, &layout).ok()?;
+            let naming = if k == 0 {
+                v2x::security::seal::Naming::Certificate
+            } else {
+                v2x::security::seal::Naming::Digest
+            };
+            let g = v2x::security::time64(START_S + t);
+            let msg = v2x::Message::Spatem(Box::new(m));
+            v2x::wire::secured(&msg, &station, START_S + t, g, &ticket, naming).ok()
+        })
+        .collect()
+}
+
+/// The digest of the examples' lot's ticket (the one the RSU signs with).
+#[must_use]
+pub fn ticket_digest() -> [u8; 8] {
+    v2x::security::cert::example_lot().1.facts().id
 }

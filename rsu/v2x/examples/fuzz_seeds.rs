@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &layout,
     )?));
     let unsigned = wire::packet(&spatem, &station, at)?;
-    let (_, ticket) = v2x::security::cert::fuzz_lot();
+    let (_, ticket) = v2x::security::cert::example_lot();
     let secure = |naming| {
         v2x::security::seal::seal(&unsigned, 137, v2x::security::time64(at), &ticket, naming)
     };

@@ -390,14 +390,14 @@ pub fn signed_by(cert: &d2::Certificate, issuer_key: &VerifyingKey, issuer_coer:
         .is_ok_and(|tbs| super::verify(issuer_key, &sig, &tbs, issuer_coer))
 }
 
-/// The fuzz targets' lot: a root and a ticket of fixed keys (station 1,
+/// The examples' lot: a root and a ticket of fixed keys (station 1,
 /// intersection 1, SPATEM and MAPEM), valid 2026 to 2027. Its keys are
-/// public: it is for seeds and fuzzing, never for a lot.
+/// public: it is for lessons, seeds and fuzzing, never for a lot.
 #[must_use]
-pub fn fuzz_lot() -> (Credential, Credential) {
+pub fn example_lot() -> (Credential, Credential) {
     const START: f64 = 1_767_225_600.0; // 2026-01-01
     let key = |b| super::key_from_bytes(&[b; 32]).unwrap_or_else(|| unreachable!());
-    let root = Credential::root("lot-root.fuzz", key(1), START, 24 * 730)
+    let root = Credential::root("lot-root.example", key(1), START, 24 * 730)
         .unwrap_or_else(|e| unreachable!("{e}"));
     let subject = Subject {
         station_id: 1,

@@ -10,6 +10,7 @@ mod car;
 mod geo;
 mod light;
 mod radio;
+mod secured;
 
 use lessons::subject::Value;
 use rand::{RngExt, SeedableRng};
@@ -50,7 +51,11 @@ fn draw(n: u8, d: &mut Draw) -> Option<(Vec<Case>, Tolerance)> {
         13 => (light::signal_plan(d), Tolerance::TIGHT),
         14 => (radio::signed_spat(d), Tolerance::TIGHT),
         15 => (car::following(d), Tolerance::TIGHT),
-        17 => (radio::spatem(d), radio::SPATEM_TOL),
+        17 => {
+            let mut cases = radio::spatem(d);
+            cases.extend(secured::first_check(d));
+            (cases, radio::SPATEM_TOL)
+        }
         _ => return None,
     };
     Some((cases, tol))
