@@ -1,6 +1,8 @@
 # The simulated lot with the standard's broadcast: the RSU sends SPATEM
-# and MAPEM on a multicast group beside /spat, and both glide cars take
-# their light from it alone (`v` in the console shows the last of each).
+# and MAPEM on a multicast group beside /spat, secured as IEEE 1609.2
+# with a ticket from the sim's own root (made once in the temporary
+# folder), and both glide cars take their light from it alone, checked
+# against that root (`v` in the console shows the last of each, judged).
 name: sim-v2x
 master: embedded
 course: builtin:campus-lot
