@@ -186,10 +186,10 @@ pub fn first_check(
     let Some(g) = h.generation_time.as_ref().map(|t| t.0) else {
         return Next::Refuse(Cheap::NoTime);
     };
-    if now_us > g && now_us - g > MAX_AGE_US {
+    if now_us.saturating_sub(g) > MAX_AGE_US {
         return Next::Refuse(Cheap::Stale);
     }
-    if g > now_us && g - now_us > MAX_AHEAD_US {
+    if g.saturating_sub(now_us) > MAX_AHEAD_US {
         return Next::Refuse(Cheap::Future);
     }
     if last_us.is_some_and(|last| g <= last) {

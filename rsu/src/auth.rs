@@ -136,17 +136,6 @@ impl Signer {
         s
     }
 
-    /// The key id as 8 bytes (the broadcast's envelope carries them so).
-    #[must_use]
-    pub fn key_id_bytes(&self) -> [u8; 8] {
-        let mut id = [0; 8];
-        if let Some(raw) = unhex(&self.id) {
-            let n = raw.len().min(8);
-            id[..n].copy_from_slice(&raw[..n]);
-        }
-        id
-    }
-
     /// The signature of a message whose bytes, signature left empty, are
     /// `unsigned`.
     #[must_use]

@@ -26,6 +26,9 @@ struct Sent {
     stale: u64,
     unsigned: u64,
     rogue: u64,
+    expired: u64,
+    no_psid: u64,
+    future: u64,
     flood: u64,
 }
 
@@ -34,7 +37,7 @@ struct Sent {
 fn lot_pki(dir: &std::path::Path) -> [u8; 8] {
     let _ = std::fs::remove_dir_all(dir);
     let now = vehicle::node::car::wall_now_s();
-    rsu::auth::pki::make_root(dir, "lot-root.test", now - 60.0, 24).expect("root");
+    rsu::auth::pki::make_root(dir, "lot-root.test", now - 3.0 * 86_400.0, 24 * 7).expect("root");
     let subject = v2x::security::Subject {
         station_id: 1,
         intersections: vec![1],
@@ -44,6 +47,30 @@ fn lot_pki(dir: &std::path::Path) -> [u8; 8] {
         .expect("ticket")
         .facts()
         .id
+}
+
+/// Tickets the lot's root in `dir` issued that must not be believed: one
+/// that ran out a day ago, one without PSID 137; and the RSU's own ticket.
+fn other_tickets(dir: &std::path::Path) -> [v2x::security::Credential; 3] {
+    use rsu::auth::pki;
+    let root =
+        pki::load_credential(&dir.join(pki::ROOT_CERT), &dir.join(pki::ROOT_KEY)).expect("root");
+    let genuine = pki::load_credential(&dir.join(pki::TICKET_CERT), &dir.join(pki::TICKET_KEY))
+        .expect("ticket");
+    let now = vehicle::node::car::wall_now_s();
+    let key = |b| v2x::security::key_from_bytes(&[b; 32]).expect("key");
+    let subject = |psids: Vec<u64>| v2x::security::Subject {
+        station_id: 1,
+        intersections: vec![1],
+        psids,
+    };
+    let expired = root
+        .issue(&subject(vec![137]), key(70), now - 2.0 * 86_400.0, 1)
+        .expect("expired");
+    let no_psid = root
+        .issue(&subject(vec![138]), key(71), now - 60.0, 2)
+        .expect("no 137");
+    [expired, no_psid, genuine]
 }
 
 /// A rogue RSU's ticket: its own root, the lot's station and intersection.
@@ -94,13 +121,16 @@ fn all_green(like: &v2x::spatem::Reading) -> Vec<u8> {
 /// not one this attacker sent), one forged (a byte of the message changed
 /// under its signature), the same one again (a replay), one heard more
 /// than 2.5 s before (stale: its generation time is the wall clock's), an
-/// unsecured all-green one, and one all-green from a rogue RSU with a root
-/// of its own.
-fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
+/// unsecured all-green one, one all-green from a rogue RSU with a root
+/// of its own, one signed by an expired ticket of the lot's root, one by
+/// its ticket without PSID 137, and one signed with the RSU's own ticket
+/// (a stolen key, or a clock gone wrong) generated 5 s in the future.
+fn attack(group: std::net::SocketAddrV4, keys: &std::path::Path, stop: &AtomicBool) -> Sent {
     let lo = Ipv4Addr::LOCALHOST;
     let rx = v2x::net::Receiver::join(group, lo).expect("join");
     let tx = v2x::net::Sender::new(group, lo).expect("sender");
     let rogue = rogue_ticket();
+    let [expired, no_psid, genuine_key] = other_tickets(keys);
     let mut history: std::collections::VecDeque<(std::time::Instant, Vec<u8>)> =
         std::collections::VecDeque::new();
     let mut sent = Sent::default();
@@ -153,8 +183,17 @@ fn attack(group: std::net::SocketAddrV4, stop: &AtomicBool) -> Sent {
         sent.unsigned += 1;
         let g = v2x::security::time64(vehicle::node::car::wall_now_s());
         let naming = v2x::security::seal::Naming::Certificate;
-        send(&v2x::security::seal::seal(&green, 137, g, &rogue, naming).expect("rogue"));
+        let seal = |t: &v2x::security::Credential, g: u64| {
+            v2x::security::seal::seal(&green, 137, g, t, naming).expect("sealed")
+        };
+        send(&seal(&rogue, g));
         sent.rogue += 1;
+        send(&seal(&expired, g));
+        sent.expired += 1;
+        send(&seal(&no_psid, g));
+        sent.no_psid += 1;
+        send(&seal(&genuine_key, g + 5_000_000));
+        sent.future += 1;
     }
     sent
 }
@@ -204,8 +243,9 @@ fn flood(group: std::net::SocketAddrV4, lot: [u8; 8], stop: &AtomicBool) -> u64 
 
 /// Two glide cars hear the light only from the secured broadcast (no
 /// `/spat` subscriber), at ×5, while an attacker on the group forges,
-/// replays, resends old messages, sends an unsecured all-green light and
-/// a rogue RSU's, and floods the group with 2,000 forgeries a second that
+/// replays, resends old messages, sends an unsecured all-green light, a
+/// rogue RSU's, an expired ticket's, a ticket's without PSID 137 and a
+/// future-dated one, and floods the group with 2,000 forgeries a second that
 /// pass every cheap check: both finish their laps with no red crossing
 /// (the simulator judges by its own light), drive as they do unattacked
 /// (at most the one stop car2 makes anyway), and each kind of refusal is
@@ -248,8 +288,8 @@ fn cars_driven_by_the_secured_broadcast_finish_with_no_red_crossing_under_attack
         .collect();
     let stop = Arc::new(AtomicBool::new(false));
     let attacker = {
-        let stop = Arc::clone(&stop);
-        std::thread::spawn(move || attack(g, &stop))
+        let (stop, keys) = (Arc::clone(&stop), keys.clone());
+        std::thread::spawn(move || attack(g, &keys, &stop))
     };
     let flooder = {
         let stop = Arc::clone(&stop);
@@ -279,6 +319,9 @@ fn cars_driven_by_the_secured_broadcast_finish_with_no_red_crossing_under_attack
         ("generated too long ago", sent.stale),
         ("not secured", sent.unsigned),
         ("a certificate not issued by its root", sent.rogue),
+        ("a ticket not valid at the generation time", sent.expired),
+        ("a ticket without the PSID", sent.no_psid),
+        ("generated in the future", sent.future),
     ] {
         for log in &logs {
             assert!(
