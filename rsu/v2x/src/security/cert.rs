@@ -118,7 +118,7 @@ impl Ticket {
 /// ticket (which signs the broadcast).
 #[derive(Clone)]
 pub struct Credential {
-    key: SigningKey,
+    key: super::Key,
     cert: d2::Certificate,
     coer: Vec<u8>,
     facts: Ticket,
@@ -211,12 +211,12 @@ fn to_be_signed(
 fn sign_certificate(
     tbs: d2::ToBeSignedCertificate,
     issuer: d2::IssuerIdentifier,
-    issuer_key: &SigningKey,
+    issuer_key: &super::Key,
     issuer_coer: &[u8],
 ) -> Result<d2::Certificate, V2xError> {
     let tbs_coer =
         rasn::coer::encode(&tbs).map_err(|e| asn("IEEE 1609.2 certificate")(e.to_string()))?;
-    let signature = super::sign(issuer_key, &tbs_coer, issuer_coer);
+    let signature = issuer_key.sign_deterministic(&tbs_coer, issuer_coer);
     let base = d2::CertificateBase::builder()
         .r#type(d2::CertificateType::Explicit)
         .issuer(issuer)
@@ -232,6 +232,7 @@ impl Credential {
     /// A lot's root: `key`'s self-signed certificate named `name`, valid
     /// `hours` from `start_s` (Unix seconds), that may issue tickets.
     pub fn root(name: &str, key: SigningKey, start_s: f64, hours: u16) -> Result<Self, V2xError> {
+        let key = super::Key::new(key)?;
         let tbs = to_be_signed(
             name,
             validity(start_s, hours),
@@ -245,7 +246,7 @@ impl Credential {
             &key,
             &[],
         )?;
-        Self::new(key, cert)
+        Self::with_key(key, cert)
     }
 
     /// An authorization ticket for `subject`, held by `key`, issued by
@@ -292,6 +293,10 @@ impl Credential {
     /// A key and the certificate it belongs to (as read from files):
     /// refused if the certificate's key is another.
     pub fn new(key: SigningKey, cert: d2::Certificate) -> Result<Self, V2xError> {
+        Self::with_key(super::Key::new(key)?, cert)
+    }
+
+    fn with_key(key: super::Key, cert: d2::Certificate) -> Result<Self, V2xError> {
         let coer = encode(&cert)?;
         let facts = read(&cert, &coer)?;
         if facts.key != *key.verifying_key() {
@@ -327,10 +332,10 @@ impl Credential {
     /// Its secret scalar, for its key file only.
     #[must_use]
     pub fn secret_bytes(&self) -> [u8; 32] {
-        self.key.to_bytes().into()
+        self.key.secret_bytes()
     }
 
-    pub(super) fn key(&self) -> &SigningKey {
+    pub(super) fn key(&self) -> &super::Key {
         &self.key
     }
 }

@@ -13,8 +13,9 @@
 //! - [`trust`]: what a car believes, checked in the standard's order,
 //!   cheap checks first; each refusal counted by kind.
 //!
-//! Types and COER are `rasn-its`'s; ECDSA over NIST P-256 with SHA-256 is
-//! `RustCrypto`'s `p256`. Pure logic: keys, certificates and times are
+//! Types and COER are `rasn-its`'s; keys, points and signatures' form are
+//! `RustCrypto`'s `p256`, and the ECDSA arithmetic (P-256, SHA-256) is
+//! `ring`'s, several times faster. Pure logic: keys, certificates and times are
 //! parameters; the files are read and written by the nodes.
 
 pub mod cert;
@@ -22,9 +23,12 @@ pub mod seal;
 pub mod trust;
 pub mod unseal;
 
-use p256::ecdsa::signature::{Signer as _, Verifier as _};
+use std::sync::Arc;
+
+use p256::ecdsa::signature::Signer as _;
 use p256::ecdsa::{Signature, SigningKey, VerifyingKey};
 use rasn_its::ieee1609dot2::base_types as bt;
+use ring::signature::{EcdsaKeyPair, UnparsedPublicKey, ECDSA_P256_SHA256_FIXED};
 use sha2::{Digest as _, Sha256};
 
 pub use cert::{Credential, Subject, Ticket};
@@ -120,14 +124,87 @@ fn signed_input(data: &[u8], signer: &[u8]) -> [u8; 64] {
     m
 }
 
-/// The 1609.2 signature of `data` by `key`, whose certificate's COER is
-/// `signer` (empty for a self-signed certificate): r as x-only.
-fn sign(key: &SigningKey, data: &[u8], signer: &[u8]) -> bt::Signature {
-    let sig: Signature = key.sign(&signed_input(data, signer));
-    let (r, s) = sig.split_bytes();
+/// A P-256 key that signs: `RustCrypto`'s key (its public half, its bytes
+/// for the key file) and `ring`'s key pair made from it once.
+#[derive(Clone)]
+pub struct Key {
+    key: SigningKey,
+    pair: Arc<EcdsaKeyPair>,
+}
+
+impl std::fmt::Debug for Key {
+    /// Its public half only: a key is never printed with its secret.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let p = self.key.verifying_key().to_encoded_point(true);
+        f.debug_struct("Key")
+            .field("public", &hex(p.as_bytes()))
+            .finish_non_exhaustive()
+    }
+}
+
+impl Key {
+    /// `key`, ready to sign.
+    pub fn new(key: SigningKey) -> Result<Self, crate::V2xError> {
+        let public = key.verifying_key().to_encoded_point(false);
+        let pair = EcdsaKeyPair::from_private_key_and_public_key(
+            &ring::signature::ECDSA_P256_SHA256_FIXED_SIGNING,
+            &key.to_bytes(),
+            public.as_bytes(),
+            &ring::rand::SystemRandom::new(),
+        )
+        .map_err(|e| crate::V2xError::Content(format!("a P-256 key: {e}")))?;
+        Ok(Self {
+            key,
+            pair: Arc::new(pair),
+        })
+    }
+
+    #[must_use]
+    pub fn verifying_key(&self) -> &VerifyingKey {
+        self.key.verifying_key()
+    }
+
+    /// Its secret scalar, for its key file only.
+    #[must_use]
+    pub fn secret_bytes(&self) -> [u8; 32] {
+        self.key.to_bytes().into()
+    }
+
+    /// The 1609.2 signature of `data` by this key, whose certificate's
+    /// COER is `signer` (empty for a self-signed certificate): r as
+    /// x-only. `ring`'s: the nonce is random (the OS's), hedged with the
+    /// message. For packets, many a second.
+    pub fn sign(&self, data: &[u8], signer: &[u8]) -> Result<bt::Signature, crate::V2xError> {
+        let sig = self
+            .pair
+            .sign(
+                &ring::rand::SystemRandom::new(),
+                &signed_input(data, signer),
+            )
+            .map_err(|e| crate::V2xError::Content(format!("signing: {e}")))?;
+        let rs = sig.as_ref();
+        let mut r = [0; 32];
+        let mut s = [0; 32];
+        r.copy_from_slice(&rs[..32]);
+        s.copy_from_slice(&rs[32..64]);
+        Ok(signature_of(r, s))
+    }
+
+    /// The same signature made deterministically (RFC 6979, `p256`): for
+    /// certificates, so the same keys and content make the same
+    /// certificate (and digest) every time.
+    #[must_use]
+    pub fn sign_deterministic(&self, data: &[u8], signer: &[u8]) -> bt::Signature {
+        let sig: Signature = self.key.sign(&signed_input(data, signer));
+        let (r, s) = sig.split_bytes();
+        signature_of(r.into(), s.into())
+    }
+}
+
+fn signature_of(r: [u8; 32], s: [u8; 32]) -> bt::Signature {
     bt::Signature::EcdsaNistP256(bt::EcdsaP256Signature {
-        r_sig: bt::EccP256CurvePoint::XOnly(rasn::types::FixedOctetString::new(r.into())),
-        s_sig: rasn::types::FixedOctetString::new(s.into()),
+        r_sig: bt::EccP256CurvePoint::XOnly(rasn::types::FixedOctetString::new(r)),
+        s_sig: rasn::types::FixedOctetString::new(s),
     })
 }
 
@@ -150,7 +227,14 @@ fn p256_signature(sig: &bt::Signature) -> Option<Signature> {
 /// Whether `sig` is `key`'s over `data`, signed by the holder of the
 /// certificate whose COER is `signer`.
 fn verify(key: &VerifyingKey, sig: &Signature, data: &[u8], signer: &[u8]) -> bool {
-    key.verify(&signed_input(data, signer), sig).is_ok()
+    let public = key.to_encoded_point(false);
+    let (r, s) = sig.split_bytes();
+    let mut rs = [0; 64];
+    rs[..32].copy_from_slice(&r);
+    rs[32..].copy_from_slice(&s);
+    UnparsedPublicKey::new(&ECDSA_P256_SHA256_FIXED, public.as_bytes())
+        .verify(&signed_input(data, signer), &rs)
+        .is_ok()
 }
 
 /// A public key as a certificate carries it: compressed.
@@ -208,9 +292,17 @@ mod tests {
 
     #[test]
     fn a_signature_verifies_and_nothing_else_does() {
-        let key = key_from_bytes(&[7; 32]).unwrap();
-        let sig = sign(&key, b"tbs", b"cert");
-        let sig = p256_signature(&sig).unwrap();
+        let key = Key::new(key_from_bytes(&[7; 32]).unwrap()).unwrap();
+        let fast = key.sign(b"tbs", b"cert").unwrap();
+        let once = key.sign_deterministic(b"tbs", b"cert");
+        assert_eq!(once, key.sign_deterministic(b"tbs", b"cert"));
+        assert!(verify(
+            key.verifying_key(),
+            &p256_signature(&once).unwrap(),
+            b"tbs",
+            b"cert"
+        ));
+        let sig = p256_signature(&fast).unwrap();
         assert!(verify(key.verifying_key(), &sig, b"tbs", b"cert"));
         assert!(!verify(key.verifying_key(), &sig, b"tbs!", b"cert"));
         assert!(!verify(key.verifying_key(), &sig, b"tbs", b""));

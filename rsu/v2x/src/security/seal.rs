@@ -77,7 +77,7 @@ pub fn seal(
     }
     let tbs = to_be_signed(&packet[4..], psid, generation_us)?;
     let tbs_coer = rasn::coer::encode(&tbs).map_err(asn)?;
-    let signature = super::sign(ticket.key(), &tbs_coer, ticket.coer());
+    let signature = ticket.key().sign(&tbs_coer, ticket.coer())?;
     let signer = match naming {
         Naming::Digest => {
             d2::SignerIdentifier::Digest(bt::HashedId8(FixedOctetString::new(ticket.facts().id)))

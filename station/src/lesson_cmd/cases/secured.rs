@@ -51,7 +51,7 @@ fn forgeries(datagram: &[u8], d: &mut Draw) -> Vec<(String, Vec<u8>)> {
             &format!("a packet under PSID {psid}"),
             |x| {
                 signed(x, |s| {
-                    s.tbs_data.header_info.psid = lessons::spatem::Psid(psid.into())
+                    s.tbs_data.header_info.psid = lessons::spatem::Psid(psid.into());
                 });
             },
         ));
