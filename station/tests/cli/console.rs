@@ -814,3 +814,40 @@ fn a_car_whose_clock_is_behind_is_shown_with_its_refusals_and_the_cause() {
     }
     assert_eq!(left_behind(&uri), Vec::<String>::new());
 }
+
+/// The console on the simulated lot with the secured broadcast: `v`
+/// opens the V2X screen, and the SPATEM and MAPEM it shows are secured
+/// (IEEE 1609.2: PSID, generation time, signer) and verified against the
+/// sim's root; quitting leaves nothing behind.
+#[test]
+fn the_v2x_screen_shows_the_broadcast_secured_and_verified() {
+    let _serial = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let port = system_tests::free_port();
+    let uri = format!("http://127.0.0.1:{port}/");
+    let session = format!("station{port}");
+    let dir = crate::scratch("console-v2x");
+    if start_station(&session, &uri, &dir, (180, 60), "console builtin:sim-v2x").is_none() {
+        return;
+    }
+    wait_for(&session, "car1 moving", Duration::from_secs(60), |s| {
+        speed_of(s, "car1").is_some_and(|v| v > 0.3)
+    });
+    tmux(&["send-keys", "-t", &session, "v"]);
+    let screen = wait_for(
+        &session,
+        "a verified SPATEM and MAPEM on the V2X screen",
+        Duration::from_secs(20),
+        |s| {
+            s.contains("secured: IEEE 1609.2 signed data, PSID 137 (SPATEM)")
+                && s.contains("PSID 138 (MAPEM)")
+                && s.matches("verdict: verified: signed by").count() >= 2
+        },
+    );
+    assert!(!screen.contains("verdict: refused"), "{screen}");
+    tmux(&["send-keys", "-t", &session, "v"]);
+    quit_and_wait(&session);
+    let left = left_behind(&uri);
+    assert!(left.is_empty(), "left running: {left:?}");
+}
