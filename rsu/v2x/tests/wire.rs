@@ -172,6 +172,28 @@ fn a_mapem_is_passed_over_by_a_car_before_any_signature_work() {
     assert_eq!(trust.counts().passed_over, 1);
 }
 
+/// A secured packet whose signer claims 2^62 certificates is refused with
+/// a reason: the COER decoder once reserved room for them all, and the
+/// allocator ended the process (found by the `v2x_datagram` fuzz target;
+/// fixed in the vendored rasn, rsu/v2x/vendor/rasn/PATCHED.md).
+#[test]
+fn a_crafted_count_of_certificates_is_refused_not_an_abort() {
+    let mut lot = Lot::new(Mode::Crosswalk, 25.0, 25.0);
+    let (_, p) = lot.spatem(0.0);
+    let d = lot.seal(&p, "SPATEM", AT, Naming::Certificate);
+    // The signer: the `certificate` choice (0x81), a quantity of one
+    // (length 1, value 1), then a certificate (signature present, v3).
+    let at = d
+        .windows(5)
+        .position(|w| w == [0x81, 0x01, 0x01, 0x80, 0x03])
+        .expect("the signer's certificate");
+    let mut crafted = d[..at + 1].to_vec();
+    crafted.extend([0x08, 0x40, 0, 0, 0, 0, 0, 0, 0]);
+    crafted.extend(&d[at + 3..]);
+    let why = open(&crafted).expect_err("refused").to_string();
+    assert!(why.contains("IEEE 1609.2"), "{why}");
+}
+
 /// The `geonetworking` crate (c-its-parser's decoder, written by others)
 /// reads our secured packets as secured packets that carry the message.
 #[test]
