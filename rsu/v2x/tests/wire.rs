@@ -187,7 +187,7 @@ fn a_crafted_count_of_certificates_is_refused_not_an_abort() {
         .windows(5)
         .position(|w| w == [0x81, 0x01, 0x01, 0x80, 0x03])
         .expect("the signer's certificate");
-    let mut crafted = d[..at + 1].to_vec();
+    let mut crafted = d[..=at].to_vec();
     crafted.extend([0x08, 0x40, 0, 0, 0, 0, 0, 0, 0]);
     crafted.extend(&d[at + 3..]);
     let why = open(&crafted).expect_err("refused").to_string();
