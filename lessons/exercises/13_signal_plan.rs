@@ -74,17 +74,18 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// The lot's crossing zone and a car of the paper's size at its 5 mph.
+    /// The lot's crossing zone and the paper's car (a GEM e2, 2.63 m
+    /// bumper to bumper: `vehicle::params::GEM_E2`) at its 5 mph.
     const ZONE_M: f64 = 8.3;
-    const CAR_M: f64 = 0.6;
+    const CAR_M: f64 = 2.63;
     const SPEED: f64 = 2.24;
 
     #[test]
     fn the_clearance_follows_from_the_zone_the_car_and_its_speed() {
         let c = clearance_s(ZONE_M, CAR_M, SPEED);
         assert!(
-            (c - 8.9 / 2.24).abs() < 1e-9,
-            "(8.3 m zone + 0.6 m car) at 2.24 m/s: expected 3.973 s, got {c}: the car's back must leave the zone, so count its length"
+            (c - 10.93 / 2.24).abs() < 1e-9,
+            "(8.3 m zone + 2.63 m car) at 2.24 m/s: expected 4.879 s, got {c}: the car's back must leave the zone, so count its length"
         );
         let slow = clearance_s(ZONE_M, 4.5, 1.0);
         assert!((slow - 12.8).abs() < 1e-9, "a 4.5 m car at 1 m/s: expected 12.8 s, got {slow}");

@@ -218,22 +218,11 @@ pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
     let mut findings = Vec::new();
     for s in &scores {
         let y = &s.runs[0];
-        if y.red_light_crossings > 0 {
-            findings.push(format!(
-                "{}: your car crossed on red {} time(s)",
-                s.scenario.name, y.red_light_crossings
-            ));
-        }
+        crate::drive::crossed_or_unfinished(s, "", " (two each)", &mut findings);
         if y.collisions > 0 {
             findings.push(format!(
                 "{}: your car collided {} time(s)",
                 s.scenario.name, y.collisions
-            ));
-        }
-        if y.time_lost_s.is_none() {
-            findings.push(format!(
-                "{}: your car did not finish its two laps",
-                s.scenario.name
             ));
         }
     }

@@ -529,7 +529,12 @@ pub fn fallback_lesson(trusted: TrustFn) -> Driver {
 /// The findings every driving lesson shares about the student's run of a
 /// scenario: red-light crossings and unfinished laps, each with the
 /// lesson's own explanation appended (`": …"`, or nothing).
-fn crossed_or_unfinished(s: &ScenarioScore, red: &str, unfinished: &str, out: &mut Vec<String>) {
+pub(crate) fn crossed_or_unfinished(
+    s: &ScenarioScore,
+    red: &str,
+    unfinished: &str,
+    out: &mut Vec<String>,
+) {
     let y = &s.runs[0];
     if y.red_light_crossings > 0 {
         out.push(format!(

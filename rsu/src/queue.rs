@@ -300,6 +300,93 @@ pub fn schedule(
         .collect()
 }
 
+/// A car before a stop line, as an RSU knows it: its approach (the lane
+/// and which of its stop lines), how far it has to go and how fast it
+/// goes, the reservation it holds, and `car`, the caller's index for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waiting {
+    pub lane: usize,
+    pub stop: usize,
+    pub distance_m: f64,
+    pub v_mps: f64,
+    pub held: Held,
+    pub car: usize,
+}
+
+/// One car as its approach's queue placed it: the car as it was given,
+/// its slot (times on the RSU's clock) and reservation from now on, the
+/// speed it crosses at if the slot says at speed, and how many cars of its
+/// queue are ahead of it and behind it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placed {
+    pub car: Waiting,
+    pub slot: Option<Slot>,
+    pub held: Held,
+    pub launch_mps: f64,
+    pub ahead: usize,
+    pub behind: usize,
+}
+
+/// What every approach of an intersection is scheduled with: the slots'
+/// spacing, the cars' length (a car clears the zone bumper to bumper),
+/// whether some approaches' greens exclude others' (then a car must clear
+/// the zone before its green ends), and the RSU's clock, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scheduling<'a> {
+    pub params: &'a QueueParams,
+    pub car_length_m: f64,
+    pub conflicting: bool,
+    pub t_s: f64,
+}
+
+/// Every approach's queue at once, the one rule the rsu node and the
+/// simulator's RSU both follow: `cars` sorted into approaches (lane, then
+/// stop line), each nearest its line first, and each approach's cars given
+/// their slots by [`schedule`]. `approach` tells an approach (by its
+/// first car) its crossing zone's length, m, and fills its greens; `None`:
+/// no light is known for it, and its cars are placed nowhere. The result
+/// is approach by approach, each nearest the line first.
+pub fn schedule_approaches(
+    cars: &mut [Waiting],
+    s: &Scheduling<'_>,
+    mut approach: impl FnMut(&Waiting, &mut Vec<Green>) -> Option<f64>,
+) -> Vec<Placed> {
+    cars.sort_by(|a, b| {
+        (a.lane, a.stop)
+            .cmp(&(b.lane, b.stop))
+            .then(a.distance_m.total_cmp(&b.distance_m))
+    });
+    let mut placed = Vec::with_capacity(cars.len());
+    let mut greens = Vec::with_capacity(MAX_GREENS);
+    for run in cars.chunk_by(|a, b| (a.lane, a.stop) == (b.lane, b.stop)) {
+        greens.clear();
+        let Some(zone_m) = approach(&run[0], &mut greens) else {
+            continue;
+        };
+        let p = s.params.at_zone(zone_m, s.car_length_m, s.conflicting);
+        let queue: Vec<(f64, f64, Held)> = run
+            .iter()
+            .map(|w| (w.distance_m, w.v_mps, w.held))
+            .collect();
+        let given = schedule(&queue, &greens, &p, s.t_s);
+        let n = run.len();
+        placed.extend(
+            run.iter()
+                .zip(given)
+                .enumerate()
+                .map(|(k, (w, (slot, held)))| Placed {
+                    car: *w,
+                    slot,
+                    held,
+                    launch_mps: p.launch_mps,
+                    ahead: k,
+                    behind: n - 1 - k,
+                }),
+        );
+    }
+    placed
+}
+
 /// One car's slot in the first of `greens` it can make behind a car
 /// whose slot is `ahead` (s from now), and that green's index.
 fn slot_of(
@@ -400,6 +487,69 @@ mod tests {
                 held_at_s: None,
             })
             .collect()
+    }
+
+    /// Cars given in any order are queued by approach, nearest first, each
+    /// approach scheduled as [`schedule`] schedules it alone; an approach
+    /// with no light known places no car.
+    #[test]
+    fn every_approach_is_scheduled_alone_nearest_first() {
+        let green = [Green {
+            open_s: 5.0,
+            close_s: 15.0,
+        }];
+        let car = |car: usize, lane: usize, distance_m: f64| Waiting {
+            lane,
+            stop: 0,
+            distance_m,
+            v_mps: 0.0,
+            held: Held::default(),
+            car,
+        };
+        let mut cars = [
+            car(0, 0, 13.0),
+            car(1, 1, 1.0),
+            car(2, 0, 1.0),
+            car(3, 2, 2.0),
+            car(4, 0, 7.0),
+        ];
+        let p = lot();
+        let s = Scheduling {
+            params: &p,
+            car_length_m: CAR_LENGTH_M,
+            conflicting: true,
+            t_s: 100.0,
+        };
+        let placed = schedule_approaches(&mut cars, &s, |first, greens| {
+            greens.extend_from_slice(&green);
+            (first.lane != 1).then_some(8.3 + f64::from(u8::try_from(first.lane).unwrap()))
+        });
+        let order: Vec<(usize, usize, usize)> = placed
+            .iter()
+            .map(|q| (q.car.car, q.ahead, q.behind))
+            .collect();
+        assert_eq!(order, [(2, 0, 2), (4, 1, 1), (0, 2, 0), (3, 0, 0)]);
+        let alone = schedule(
+            &[
+                (1.0, 0.0, Held::default()),
+                (7.0, 0.0, Held::default()),
+                (13.0, 0.0, Held::default()),
+            ],
+            &green,
+            &p.at_zone(8.3, CAR_LENGTH_M, true),
+            100.0,
+        );
+        for (q, (slot, held)) in placed.iter().zip(&alone) {
+            assert_eq!((q.slot, q.held), (*slot, *held));
+        }
+        assert!(
+            placed[0].slot.is_some_and(|x| x.at_s >= 105.0),
+            "{placed:?}"
+        );
+        assert_eq!(
+            placed[3].launch_mps,
+            p.at_zone(10.3, CAR_LENGTH_M, true).launch_mps
+        );
     }
 
     #[test]

@@ -15,7 +15,9 @@ use std::collections::BTreeMap;
 
 use waypoints::{Enu, Route, Tracker};
 
-use crate::queue::{Green, Held, QueueParams, MAX_GREENS};
+use crate::queue::{
+    schedule_approaches, Green, Held, QueueParams, Scheduling, Waiting, MAX_GREENS,
+};
 
 /// The most cars the RSU follows at once.
 pub const MAX_CARS: usize = 128;
@@ -168,8 +170,11 @@ impl Watch {
         t_s: f64,
     ) -> Vec<Queue> {
         self.cars.retain(|_, s| t_s - s.at_s <= STALE_S);
-        // (group, lane, stop, distance, name) of every car before a line.
-        let mut order: Vec<(usize, usize, usize, f64, &str)> = Vec::new();
+        // Every car before a line whose group has greens; `car` indexes
+        // `names`.
+        let mut names: Vec<&str> = Vec::new();
+        let mut groups: Vec<usize> = Vec::new();
+        let mut waiting: Vec<Waiting> = Vec::new();
         for (name, s) in &self.cars {
             let lane = &route.lanes()[s.lane];
             let ahead = s.v_mps * (t_s - s.at_s).clamp(0.0, STALE_S);
@@ -178,13 +183,27 @@ impl Watch {
             };
             let group = &lane.stops()[stop].signal_group;
             if let Some(g) = greens.iter().position(|(n, _)| n == group) {
-                order.push((g, s.lane, stop, d, name));
+                waiting.push(Waiting {
+                    lane: s.lane,
+                    stop,
+                    distance_m: d,
+                    v_mps: s.v_mps,
+                    held: s.held,
+                    car: names.len(),
+                });
+                names.push(name);
+                groups.push(g);
             }
         }
-        order.sort_by(|a, b| {
-            (a.0, a.1, a.2)
-                .cmp(&(b.0, b.1, b.2))
-                .then(a.3.total_cmp(&b.3))
+        let scheduling = Scheduling {
+            params: p,
+            car_length_m: crate::queue::CAR_LENGTH_M,
+            conflicting,
+            t_s,
+        };
+        let placed = schedule_approaches(&mut waiting, &scheduling, |first, out| {
+            out.extend_from_slice(&greens[groups[first.car]].1);
+            Some(route.lanes()[first.lane].stops()[first.stop].zone_m)
         });
         let mut out: Vec<Queue> = greens
             .iter()
@@ -194,32 +213,18 @@ impl Watch {
             })
             .collect();
         let mut updates: Vec<(String, Held)> = Vec::new();
-        for run in order.chunk_by(|a, b| (a.0, a.1, a.2) == (b.0, b.1, b.2)) {
-            let (g, lane_i, stop, _, _) = run[0];
-            let lane = &route.lanes()[lane_i];
-            let pz = p.at_zone(
-                lane.stops()[stop].zone_m,
-                crate::queue::CAR_LENGTH_M,
-                conflicting,
-            );
-            let cars: Vec<(f64, f64, Held)> = run
-                .iter()
-                .map(|&(_, _, _, d, name)| {
-                    let s = &self.cars[name];
-                    (d, s.v_mps, s.held)
-                })
-                .collect();
-            let given = crate::queue::schedule(&cars, &greens[g].1, &pz, t_s);
-            for (&(_, _, _, d, name), (slot, held)) in run.iter().zip(given) {
-                out[g].cars.push(Queued {
-                    vehicle: name.to_owned(),
-                    lane: lane.name.clone(),
-                    distance_m: d,
-                    v_mps: self.cars[name].v_mps,
-                    slot: slot.map(|s| (s.at_s, if s.at_speed { pz.launch_mps } else { 0.0 })),
-                });
-                updates.push((name.to_owned(), held));
-            }
+        for q in placed {
+            let name = names[q.car.car];
+            out[groups[q.car.car]].cars.push(Queued {
+                vehicle: name.to_owned(),
+                lane: route.lanes()[q.car.lane].name.clone(),
+                distance_m: q.car.distance_m,
+                v_mps: self.cars[name].v_mps,
+                slot: q
+                    .slot
+                    .map(|s| (s.at_s, if s.at_speed { q.launch_mps } else { 0.0 })),
+            });
+            updates.push((name.to_owned(), q.held));
         }
         for (name, held) in updates {
             if let Some(s) = self.cars.get_mut(&name) {

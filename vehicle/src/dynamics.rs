@@ -111,12 +111,6 @@ impl Pose {
         Enu::new(self.x_m, self.y_m)
     }
 
-    /// Heading in degrees clockwise from north.
-    #[must_use]
-    pub fn heading_deg(&self) -> f64 {
-        self.cos.atan2(self.sin).to_degrees().rem_euclid(360.0)
-    }
-
     /// Kinematic bicycle step: travel `v·dt` along an arc of curvature
     /// `kappa` (= tan(steer) / wheelbase), midpoint heading.
     pub fn step(&mut self, v: f64, kappa: f64, dt_s: f64) {

@@ -18,7 +18,7 @@ use rsu::LightState;
 use crate::dynamics::speed_keeping;
 use crate::params::Limits;
 use crate::perception::{lost_light, stop_line_guard, Advisory, Command, Perception};
-use crate::signal::{LightMode, Window, MAX_WINDOWS};
+use crate::signal::{Green, LightMode, MAX_GREENS};
 
 // The platoon's plan: a car that keeps the queue's slot.
 #[path = "glide_platoon.rs"]
@@ -169,7 +169,7 @@ pub const LAUNCH_MARGIN_S: f64 = 0.6;
 const AT_LINE_M: f64 = 1.5;
 
 /// Speed intervals `[lo, hi]`, one per reachable green window.
-type Intervals = ([(f64, f64); MAX_WINDOWS], usize);
+type Intervals = ([(f64, f64); MAX_GREENS], usize);
 
 impl Glide {
     /// Speeds that arrive `dist` ahead inside a green of `windows` and
@@ -179,7 +179,7 @@ impl Glide {
         &self,
         dist: f64,
         v0: f64,
-        windows: &[Window],
+        windows: &[Green],
         vmax: f64,
         clear_m: f64,
         queue_s: f64,
@@ -187,7 +187,7 @@ impl Glide {
     ) -> Intervals {
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let fastest = arrival_s(dist, v0, vmax, up, down);
-        let mut out = ([(0.0, 0.0); MAX_WINDOWS], 0);
+        let mut out = ([(0.0, 0.0); MAX_GREENS], 0);
         for w in windows {
             // A green that is already open sets no earliest arrival; a
             // queue ahead must leave first.
@@ -261,10 +261,10 @@ impl Glide {
         // it follows.
         let (cap, queue_s) = Self::behind(p, d, vmax, self.params.min_mps, lim);
         let floor_cap = cap.max(self.params.min_mps);
-        let mut windows = [Window {
+        let mut windows = [Green {
             open_s: 0.0,
             close_s: 0.0,
-        }; MAX_WINDOWS];
+        }; MAX_GREENS];
         let n = sig.green_windows(&mut windows);
         let windows = &windows[..n];
         let first = self.intervals(d, v0, windows, vmax, clear_m, queue_s, lim);
@@ -402,10 +402,10 @@ impl Glide {
             0.5 * up,
             down,
         );
-        let mut windows = [Window {
+        let mut windows = [Green {
             open_s: 0.0,
             close_s: 0.0,
-        }; MAX_WINDOWS];
+        }; MAX_GREENS];
         let n = sig.green_windows(&mut windows);
         let w = windows[..n].iter().find(|w| w.close_s > arrive)?;
         let open_ok = w.open_s <= 0.0 || arrive >= w.open_s + LAUNCH_MARGIN_S;

@@ -7,7 +7,7 @@ use rsu::LightState;
 use super::{arrival_s, speed_for, Glide, Plan, DISCHARGE_HEADWAY_S};
 use crate::params::Limits;
 use crate::perception::Perception;
-use crate::signal::{LightMode, Window, MAX_WINDOWS};
+use crate::signal::{Green, LightMode, MAX_GREENS};
 
 /// In a platoon, a car moving slower than this to keep its slot holds
 /// this crawl instead (it arrives a little early, and the queue's car
@@ -42,10 +42,10 @@ pub const SLOT_LATE_S: f64 = 1.0;
 
 /// When the green open at (or next after) `at_s` from now closes, s.
 fn window_close(sig: &crate::signal::Signal, at_s: f64) -> Option<f64> {
-    let mut windows = [Window {
+    let mut windows = [Green {
         open_s: 0.0,
         close_s: 0.0,
-    }; MAX_WINDOWS];
+    }; MAX_GREENS];
     let n = sig.green_windows(&mut windows);
     windows[..n]
         .iter()
@@ -242,10 +242,10 @@ impl Glide {
         // at the line can let it: the green's start, and a discharge
         // headway for each car standing between it and the line.
         let queued = (ahead_d / (lim.length_m + crate::following::QUEUE_GAP_M)).floor();
-        let mut windows = [Window {
+        let mut windows = [Green {
             open_s: 0.0,
             close_s: 0.0,
-        }; MAX_WINDOWS];
+        }; MAX_GREENS];
         let n = sig.green_windows(&mut windows);
         let green_s = windows[..n]
             .first()

@@ -15,11 +15,9 @@ pub struct Signal {
     pub cycle_s: Option<f64>,
 }
 
-/// A green window, seconds from now: the light is green on `[open, close)`.
-pub use rsu::queue::Green as Window;
-
-/// At most this many windows are looked at (a planner's horizon).
-pub const MAX_WINDOWS: usize = rsu::queue::MAX_GREENS;
+/// A green window, seconds from now (the light is green on `[open, close)`),
+/// and how many a planner looks at: the RSU's queue's own.
+pub use rsu::queue::{Green, MAX_GREENS};
 
 impl Signal {
     #[must_use]
@@ -79,7 +77,7 @@ impl Signal {
 
     /// Green windows from now on, earliest first, into `out`; returns how
     /// many. A held green is one endless window, a held red none.
-    pub fn green_windows(&self, out: &mut [Window; MAX_WINDOWS]) -> usize {
+    pub fn green_windows(&self, out: &mut [Green; MAX_GREENS]) -> usize {
         rsu::queue::greens(
             self.state,
             self.time_left_s,
@@ -267,28 +265,28 @@ mod tests {
 
     #[test]
     fn windows_of_a_green_light() {
-        let mut w = [Window {
+        let mut w = [Green {
             open_s: 0.0,
             close_s: 0.0,
-        }; MAX_WINDOWS];
-        assert_eq!(green(5.0, 40.0, 50.0).green_windows(&mut w), MAX_WINDOWS);
+        }; MAX_GREENS];
+        assert_eq!(green(5.0, 40.0, 50.0).green_windows(&mut w), MAX_GREENS);
         assert_eq!(
             w[0],
-            Window {
+            Green {
                 open_s: 0.0,
                 close_s: 5.0
             }
         );
         assert_eq!(
             w[1],
-            Window {
+            Green {
                 open_s: 45.0,
                 close_s: 55.0
             }
         );
         assert_eq!(
             w[2],
-            Window {
+            Green {
                 open_s: 95.0,
                 close_s: 105.0
             }
@@ -367,14 +365,14 @@ mod tests {
             cycle_s: Some(20.0),
         };
         let c = red.conservative(0.5, false);
-        let mut w = [Window {
+        let mut w = [Green {
             open_s: 0.0,
             close_s: 0.0,
-        }; MAX_WINDOWS];
+        }; MAX_GREENS];
         assert_eq!(c.green_windows(&mut w), 1);
         assert_eq!(
             w[0],
-            Window {
+            Green {
                 open_s: 3.5,
                 close_s: 12.5
             }

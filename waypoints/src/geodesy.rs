@@ -2,8 +2,10 @@
 //! local tangent plane (east/north metres) around an origin.
 //!
 //! The paper's cars measure distance with the haversine formula on a sphere,
-//! so we do too: over a parking lot (~100 m) the sphere is within 0.5 % of the
-//! WGS-84 ellipsoid, far below GPS noise, and the formulas stay teachable.
+//! so we do too: at the lot's 42.47° N the sphere's distances are 0.10 % longer
+//! than the WGS-84 ellipsoid's north-south and 0.26 % shorter east-west
+//! (under a centimetre between two waypoints 3 m apart), far below GPS
+//! noise, and the formulas stay teachable.
 
 use serde::{Deserialize, Serialize};
 

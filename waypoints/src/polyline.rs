@@ -132,12 +132,6 @@ impl Polyline {
         self.cum_m[i]
     }
 
-    /// Length of segment `i`, metres.
-    #[must_use]
-    pub fn segment_length_m(&self, i: usize) -> f64 {
-        self.cum_m[i + 1] - self.cum_m[i]
-    }
-
     /// The nearest point on the whole polyline (linear in its length).
     #[must_use]
     pub fn project(&self, p: Enu) -> Projection {

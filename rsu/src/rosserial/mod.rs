@@ -20,8 +20,6 @@ pub use board::Board;
 pub use frame::{Decoder, Frame, Reject};
 pub use host::{Event, Host, LinkState, Status};
 
-/// The TCP port `rosserial_python`'s tcp mode listens on, and boards connect to.
-pub const TCP_PORT: u16 = 11411;
 /// The usual serial speed of a rosserial link.
 pub const DEFAULT_BAUD: u32 = 57_600;
 

@@ -27,27 +27,44 @@ pub(super) fn target_dir() -> PathBuf {
 pub(super) const RELEASE: bool = !cfg!(debug_assertions);
 pub(super) const PROFILE_DIR: &str = if RELEASE { "release" } else { "debug" };
 
-/// The `[profile.*]` tables of the checkout's `Cargo.toml`, as they are
-/// (less those of [`REBUILT`]): a registry crate built with the same
-/// profile, features and lock has the same hash, so the lesson build finds
-/// it built.
-pub(super) fn workspace_profiles(manifest: &str) -> String {
-    let mut out = String::new();
-    let mut inside = false;
-    for line in manifest.lines() {
-        let t = line.trim_start();
-        if t.starts_with('[') {
-            inside = t.starts_with("[profile.")
-                && !REBUILT
-                    .iter()
-                    .any(|(name, _)| t == format!("[profile.release.package.{name}]"));
+/// The tables of the checkout's `Cargo.toml` a lesson's package takes as
+/// they are: its profiles (less those of [`REBUILT`]), so that a registry
+/// crate built with the same profile, features and lock has the same hash
+/// and the lesson build finds it built; and its `[patch]`es (the vendored
+/// crates: their PATCHED.md), their paths made the checkout's, so that the
+/// lesson builds what the project builds, never the registry's.
+pub(super) fn workspace_tables(manifest: &str, root: &Path) -> Result<toml::Table> {
+    let workspace: toml::Table =
+        toml::from_str(manifest).context("reading the checkout's Cargo.toml")?;
+    let mut kept = toml::Table::new();
+    if let Some(toml::Value::Table(mut profile)) = workspace.get("profile").cloned() {
+        if let Some(packages) = profile
+            .get_mut("release")
+            .and_then(|r| r.get_mut("package"))
+            .and_then(toml::Value::as_table_mut)
+        {
+            packages.retain(|name, _| !REBUILT.iter().any(|(rebuilt, _)| *rebuilt == name));
         }
-        if inside && !t.starts_with('#') {
-            out.push_str(line);
-            out.push('\n');
-        }
+        kept.insert("profile".into(), profile.into());
     }
-    out
+    if let Some(toml::Value::Table(mut patch)) = workspace.get("patch").cloned() {
+        for (_, source) in &mut patch {
+            let Some(source) = source.as_table_mut() else {
+                continue;
+            };
+            for (_, spec) in source {
+                let Some(spec) = spec.as_table_mut() else {
+                    continue;
+                };
+                if let Some(relative) = spec.get("path").and_then(toml::Value::as_str) {
+                    let absolute = root.join(relative).display().to_string().replace('\\', "/");
+                    spec.insert("path".into(), absolute.into());
+                }
+            }
+        }
+        kept.insert("patch".into(), patch.into());
+    }
+    Ok(kept)
 }
 
 /// The crates a lesson's release build compiles again whatever the
@@ -74,17 +91,14 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
     let root = lessons::checkout();
     let path = |p: &str| root.join(p).display().to_string().replace('\\', "/");
     let workspace = root.join("Cargo.toml");
-    let profiles = workspace_profiles(
+    let mut tables = workspace_tables(
         &std::fs::read_to_string(&workspace)
             .with_context(|| format!("reading {}", workspace.display()))?,
-    );
-    let mut rebuilt = String::new();
-    for (crate_name, opt) in REBUILT {
-        let _ = write!(
-            rebuilt,
-            "[profile.release.package.{crate_name}]\nopt-level = {opt}\ndebug = false\n\n"
-        );
-    }
+        &root,
+    )
+    .with_context(|| format!("reading {}", workspace.display()))?;
+    add_package_profiles(&mut tables, name);
+    let tables = toml::to_string(&tables).context("writing the lesson package's profiles")?;
     // `station` is a dependency only so that cargo resolves every shared
     // crate with the station's features (and so finds them built); an
     // exercise may not name it (`lessons::verdict`).
@@ -96,22 +110,15 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
          lessons = {{ path = \"{}\" }}\nros-glue = {{ path = \"{}\" }}\nrosrust = \"0.9.12\"\n\
          station = {{ path = \"{}\" }}\n\n\
          [dev-dependencies]\nproptest = {{ version = \"1.6\", default-features = false, features = [\"std\"] }}\n\n\
-         # The project's profiles (its Cargo.toml), then the student's code\n\
-         # unoptimised and checked in either.\n\
-         {profiles}\n\
-         [profile.release.package.{name}]\nopt-level = 0\ndebug = \"line-tables-only\"\ndebug-assertions = true\noverflow-checks = true\n\n\
-         {rebuilt}\
-         [patch.crates-io]\nxml-rpc = {{ path = \"{}\" }}\nrosrust = {{ path = \"{}\" }}\n",
+         # The project's profiles and patches (its Cargo.toml), the student's\n\
+         # code unoptimised and checked, and the project's crates rebuilt.\n\
+         {tables}",
         path("waypoints"),
         path("rsu"),
         path("vehicle"),
         path("lessons"),
         path("rsu/ros"),
         path("station"),
-        // The project's patched XML-RPC server and rosrust (their PATCHED.md):
-        // the crates the project itself builds, never the registry's.
-        path("rsu/ros/vendor/xml-rpc"),
-        path("rsu/ros/vendor/rosrust"),
     );
     for (bin, file) in bins {
         let _ = write!(
@@ -139,6 +146,49 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
             .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
     }
     Ok(())
+}
+
+/// The lesson package's own release profiles: the student's code
+/// unoptimised with debug assertions and overflow checks, and each of
+/// [`REBUILT`] at its level.
+fn add_package_profiles(tables: &mut toml::Table, name: &str) {
+    let table = |entries: &[(&str, toml::Value)]| {
+        entries
+            .iter()
+            .map(|(k, v)| ((*k).to_owned(), v.clone()))
+            .collect::<toml::Table>()
+    };
+    let packages = ["profile", "release", "package"]
+        .iter()
+        .fold(tables, |t, key| {
+            let entry = t
+                .entry((*key).to_owned())
+                .or_insert_with(|| toml::Table::new().into());
+            if !entry.is_table() {
+                *entry = toml::Table::new().into();
+            }
+            entry.as_table_mut().expect("made a table above")
+        });
+    packages.insert(
+        name.to_owned(),
+        table(&[
+            ("opt-level", 0.into()),
+            ("debug", "line-tables-only".into()),
+            ("debug-assertions", true.into()),
+            ("overflow-checks", true.into()),
+        ])
+        .into(),
+    );
+    for (crate_name, opt) in REBUILT {
+        packages.insert(
+            crate_name.to_owned(),
+            table(&[
+                ("opt-level", i64::from(opt).into()),
+                ("debug", false.into()),
+            ])
+            .into(),
+        );
+    }
 }
 
 /// Whether lock file `ours` is `project`'s, trimmed: the same header,
@@ -376,8 +426,40 @@ pub(super) fn build(
 
 #[cfg(test)]
 mod tests {
-    use super::{is_ours, lock_is_projects, Built};
+    use super::{add_package_profiles, is_ours, lock_is_projects, workspace_tables, Built};
     use std::path::Path;
+
+    /// The lesson package builds what the project builds: every vendored
+    /// crate the checkout patches in, by a path that exists from anywhere,
+    /// and the checkout's profiles but its own for the crates it rebuilds.
+    #[test]
+    fn a_lesson_package_takes_the_checkouts_patches_and_profiles() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+        let mut tables = workspace_tables(&manifest, root).unwrap();
+        let patches = tables["patch"]["crates-io"].as_table().unwrap();
+        for name in ["xml-rpc", "rosrust", "rasn"] {
+            let path = Path::new(patches[name]["path"].as_str().unwrap());
+            assert!(
+                path.is_absolute() && path.join("Cargo.toml").is_file(),
+                "{name}: {path:?}"
+            );
+        }
+        let release = &tables["profile"]["release"];
+        assert!(release["package"].get("ros-glue").is_none(), "{release:?}");
+        assert_eq!(
+            tables["profile"]["dev"]["package"]["p256"]["opt-level"].as_integer(),
+            Some(2)
+        );
+        add_package_profiles(&mut tables, "r01");
+        let written = toml::to_string(&tables).unwrap();
+        let back: toml::Table = toml::from_str(&written).unwrap();
+        let packages = &back["profile"]["release"]["package"];
+        assert_eq!(packages["r01"]["overflow-checks"].as_bool(), Some(true));
+        assert_eq!(packages["ros-glue"]["opt-level"].as_integer(), Some(0));
+        assert_eq!(packages["vehicle"]["opt-level"].as_integer(), Some(3));
+        assert!(workspace_tables("[profile", root).is_err());
+    }
 
     #[test]
     fn an_error_in_a_dependency_is_told_apart_from_the_packages_own() {

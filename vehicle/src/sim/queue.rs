@@ -1,9 +1,9 @@
 //! The RSU's view of its approaches in the simulator: each stop line's
 //! cars in arrival order, from the world's true motion (the rsu node has
-//! them from the cars' odometry), and the slot [`rsu::queue::slots`] gives
-//! each, sent with the SPaT.
+//! them from the cars' odometry), and the slot the RSU's rule
+//! ([`rsu::queue::schedule_approaches`]) gives each, sent with the SPaT.
 
-use rsu::queue::{Green, Held, QueueParams};
+use rsu::queue::{schedule_approaches, Green, Held, QueueParams, Scheduling, Waiting};
 use waypoints::Route;
 
 use super::car::Vehicle;
@@ -11,7 +11,7 @@ use crate::following::{MIN_GAP_M, TIME_GAP_S};
 use crate::glide::GlideParams;
 use crate::params::Limits;
 use crate::perception::LineSlot;
-use crate::signal::{Signal, Window, MAX_WINDOWS};
+use crate::signal::{Signal, MAX_GREENS};
 
 /// Slack on the following headway between slots, s: a car behind settles
 /// on its time gap from above.
@@ -49,16 +49,15 @@ pub(super) fn params(vmax_mps: f64, lim: &Limits) -> QueueParams {
 pub(super) struct Queues {
     slots: Vec<Option<LineSlot>>,
     held: Vec<Held>,
-    /// Scratch: (lane, stop, distance, car) of every running car.
-    order: Vec<(usize, usize, f64, usize)>,
-    cars: Vec<(f64, f64, Held)>,
+    /// Scratch: every running car before a stop line.
+    waiting: Vec<Waiting>,
 }
 
 impl Queues {
     /// Every car's slot at its next stop line, s on the clock at `t_s`
     /// (the lamps then; `conflicting`: some approaches' greens exclude
     /// others'); `None`: no stop ahead, its run over, or no green in the
-    /// horizon takes it.
+    /// horizon takes it. The rsu node's rule: [`rsu::queue::schedule_approaches`].
     pub(super) fn update(
         &mut self,
         route: &Route,
@@ -70,83 +69,52 @@ impl Queues {
         self.slots.clear();
         self.slots.resize(vehicles.len(), None);
         self.held.resize(vehicles.len(), Held::default());
-        self.order.clear();
-        self.order
+        self.waiting.clear();
+        let held = &self.held;
+        self.waiting
             .extend(vehicles.iter().enumerate().filter_map(|(i, v)| {
                 if v.progress.done() {
                     return None;
                 }
                 let (stop, d) = v.progress.to_stop()?;
-                Some((v.lane, stop, d, i))
+                Some(Waiting {
+                    lane: v.lane,
+                    stop,
+                    distance_m: d,
+                    v_mps: v.lon.v_mps,
+                    held: held[i],
+                    car: i,
+                })
             }));
-        self.order
-            .sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)).then(a.2.total_cmp(&b.2)));
-        let mut start = 0;
-        while start < self.order.len() {
-            let key = (self.order[start].0, self.order[start].1);
-            let end = start
-                + self.order[start..]
-                    .iter()
-                    .take_while(|a| (a.0, a.1) == key)
-                    .count();
-            self.approach(
-                route,
-                vehicles,
-                lamps,
-                (p, length_m, conflicting),
-                t_s,
-                start..end,
-            );
-            start = end;
+        let scheduling = Scheduling {
+            params: p,
+            car_length_m: length_m,
+            conflicting,
+            t_s,
+        };
+        let placed = schedule_approaches(&mut self.waiting, &scheduling, |first, greens| {
+            let lamp = vehicles[first.car]
+                .groups
+                .get(first.stop)
+                .and_then(|&g| lamps.get(g))?;
+            let mut windows = [Green {
+                open_s: 0.0,
+                close_s: 0.0,
+            }; MAX_GREENS];
+            let n = lamp.green_windows(&mut windows);
+            greens.extend_from_slice(&windows[..n]);
+            Some(route.lanes()[first.lane].stops()[first.stop].zone_m)
+        });
+        for q in placed {
+            self.slots[q.car.car] = q.slot.map(|s| LineSlot {
+                at_s: s.at_s,
+                min_speed_mps: if s.at_speed { q.launch_mps } else { 0.0 },
+                ahead: u32::try_from(q.ahead).unwrap_or(u32::MAX),
+                behind: u32::try_from(q.behind).unwrap_or(u32::MAX),
+            });
+            self.held[q.car.car] = q.held;
         }
         &self.slots
-    }
-
-    /// The slots of one approach: the cars `order[range]`, nearest first.
-    fn approach(
-        &mut self,
-        route: &Route,
-        vehicles: &[Vehicle],
-        lamps: &[Signal],
-        (p, length_m, conflicting): (&QueueParams, f64, bool),
-        t_s: f64,
-        range: std::ops::Range<usize>,
-    ) {
-        let (lane, stop, _, first) = self.order[range.start];
-        let Some(lamp) = vehicles[first].groups.get(stop).and_then(|&g| lamps.get(g)) else {
-            return;
-        };
-        let mut windows = [Window {
-            open_s: 0.0,
-            close_s: 0.0,
-        }; MAX_WINDOWS];
-        let n = lamp.green_windows(&mut windows);
-        let greens: Vec<Green> = windows[..n]
-            .iter()
-            .map(|w| Green {
-                open_s: w.open_s,
-                close_s: w.close_s,
-            })
-            .collect();
-        let zone = route.lanes()[lane].stops()[stop].zone_m;
-        let p = p.at_zone(zone, length_m, conflicting);
-        self.cars.clear();
-        self.cars.extend(
-            self.order[range.clone()]
-                .iter()
-                .map(|&(_, _, d, i)| (d, vehicles[i].lon.v_mps, self.held[i])),
-        );
-        let given = rsu::queue::schedule(&self.cars, &greens, &p, t_s);
-        let n = range.len();
-        for (k, (&(_, _, _, i), (s, held))) in self.order[range].iter().zip(given).enumerate() {
-            self.slots[i] = s.map(|s| LineSlot {
-                at_s: s.at_s,
-                min_speed_mps: if s.at_speed { p.launch_mps } else { 0.0 },
-                ahead: u32::try_from(k).unwrap_or(u32::MAX),
-                behind: u32::try_from(n - 1 - k).unwrap_or(u32::MAX),
-            });
-            self.held[i] = held;
-        }
     }
 }
 
