@@ -12,9 +12,17 @@
 //! - [`timing`]: when the node sends what, told the time.
 //! - [`auth`]: signed SPaT; [`all_stop`]: the operator's order that every
 //!   car holds and the light shows all-red, signed the same way.
-//! - `ros` and `node` (feature `ros`): SPaT and the paper's topics as ROS
-//!   messages, and the `rsu` node, a thin shell around [`light`];
-//!   `broadcast`, its SPATEM and MAPEM on a multicast group.
+//! - [`queue`]: each approach's cars in arrival order and the slot each is
+//!   given at the line ([`queue::schedule_approaches`], the one rule the
+//!   rsu node and the simulator's RSU follow); [`watch`]: the cars as the
+//!   RSU hears them (odometry placed on its lane) and their queues.
+//! - [`rosserial`]: the light board's protocol (frames, the board's
+//!   messages, the host's link state), with no ROS needed.
+//! - Feature `ros`: `ros`, SPaT and the paper's topics as ROS messages;
+//!   `node`, the `rsu` node, a thin shell around [`light`]; `cars`, its
+//!   subscriptions to every car's odometry; `light_link`, its link to a
+//!   board over TCP or serial; `state_file`, where the light is across a
+//!   restart; `broadcast`, its SPATEM and MAPEM on a multicast group.
 
 pub mod all_stop;
 pub mod auth;

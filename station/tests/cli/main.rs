@@ -3,6 +3,7 @@
 
 mod console;
 mod course;
+mod docs;
 mod experiment;
 mod faults;
 mod help;
