@@ -50,16 +50,14 @@ pub struct Parts<L, T, A, F> {
 struct Composed<L, T, A, F> {
     parts: Parts<L, T, A, F>,
     noise_m: f64,
-    draw: u64,
+    draw: Draw,
 }
 
 impl<L: Localise, T: Trust, A: Advisor, F: Follow> Composed<L, T, A, F> {
     /// A normal draw (Box–Muller on two uniform ones).
     fn gauss(&mut self) -> f64 {
-        let mut d = Draw(self.draw);
         let u = |x: u64| (f64::from(u32::try_from(x >> 32).unwrap_or(0)) + 0.5) / 4_294_967_296.0;
-        let (a, b) = (u(d.next()), u(d.next()));
-        self.draw = d.0;
+        let (a, b) = (u(self.draw.next()), u(self.draw.next()));
         (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
     }
 }
@@ -108,7 +106,7 @@ pub fn driver<L: Localise, T: Trust, A: Advisor, F: Follow>(parts: Parts<L, T, A
     Driver::Custom(Custom(Box::new(Composed {
         parts,
         noise_m: 0.0,
-        draw: 1,
+        draw: Draw::new(1),
     })))
 }
 
@@ -130,7 +128,7 @@ pub fn scenarios() -> Vec<Scenario> {
 /// (either mode), its phase, GPS noise, maybe an outage, maybe a leader.
 #[must_use]
 pub fn hidden_scenarios(seed: u64) -> Vec<Scenario> {
-    let mut d = Draw(seed ^ 0xca95_7011e);
+    let mut d = Draw::new(seed ^ 0xca95_7011e);
     (1..=6)
         .map(|k| {
             let four_way = d.next().is_multiple_of(2);
@@ -203,7 +201,7 @@ pub fn score<L: Localise, T: Trust, A: Advisor, F: Follow>(
             let yours = Driver::Custom(Custom(Box::new(Composed {
                 parts: parts.clone(),
                 noise_m: s.gps_noise_m,
-                draw: 0x5eed + k as u64,
+                draw: Draw::new(0x5eed + k as u64),
             })));
             ScenarioScore {
                 scenario: s.clone(),

@@ -109,17 +109,19 @@ const HIDDEN_PLANS: [(f64, f64); 5] = [
     (20.0, 30.0),
 ];
 
-/// `SplitMix64`: the hidden scenarios' numbers, the same for the same seed
-/// on every machine.
-pub(crate) struct Draw(pub(crate) u64);
+/// The hidden scenarios' numbers, the same for the same seed on every
+/// machine (`SplitMix64`, seeded with the seed itself).
+#[derive(Debug, Clone)]
+pub(crate) struct Draw(rand_xoshiro::SplitMix64);
 
 impl Draw {
+    pub(crate) fn new(seed: u64) -> Self {
+        use rand_xoshiro::rand_core::SeedableRng as _;
+        Self(rand_xoshiro::SplitMix64::seed_from_u64(seed))
+    }
+
     pub(crate) fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        rand_xoshiro::rand_core::Rng::next_u64(&mut self.0)
     }
 
     /// In [lo, hi), in half seconds.
@@ -137,7 +139,7 @@ impl Draw {
 /// student sees them before grading (`station lesson grade`).
 #[must_use]
 pub fn hidden_advisor_scenarios(seed: u64) -> Vec<Scenario> {
-    let mut d = Draw(seed);
+    let mut d = Draw::new(seed);
     (1..=4)
         .map(|k| {
             let (g, r) = d.plan();
@@ -150,7 +152,7 @@ pub fn hidden_advisor_scenarios(seed: u64) -> Vec<Scenario> {
 /// The grader's scenarios for the lost-SPaT lesson, drawn from `seed`.
 #[must_use]
 pub fn hidden_outage_scenarios(seed: u64) -> Vec<Scenario> {
-    let mut d = Draw(seed ^ 0x5eed);
+    let mut d = Draw::new(seed ^ 0x5eed);
     let (g, r) = d.plan();
     let mut edited = Scenario::crosswalk(
         &format!("hidden outage, plan edited, {g}/{r}"),
@@ -647,6 +649,22 @@ pub fn score_fallback(trusted: &TrustFn, hidden: Option<u64>) -> LessonScore {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The hidden scenarios stay the ones every seed always drew: the
+    /// draw is SplitMix64 seeded with the seed itself (its published
+    /// first outputs for seed 0).
+    #[test]
+    fn the_draw_is_splitmix64_from_the_seed() {
+        let mut d = Draw::new(0);
+        assert_eq!(
+            [d.next(), d.next(), d.next()],
+            [
+                0xe220_a839_7b1d_cdaf,
+                0x6e78_9e6a_a1b9_65f4,
+                0x06c4_5d18_8009_454f
+            ]
+        );
+    }
 
     #[test]
     fn the_published_rule_through_the_lesson_harness_is_the_paper_driver() {

@@ -34,6 +34,11 @@ pub mod wire;
 
 pub use wire::{Message, Received, Station};
 
+/// The largest datagram sent or read: one Ethernet frame's payload (here,
+/// not in [`wire`], so that sealing a packet does not reach back into the
+/// wire that calls it).
+pub const MAX_DATAGRAM: usize = 1500;
+
 /// Why bytes or content were refused, or a message could not be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum V2xError {

@@ -17,8 +17,7 @@ use crate::V2xError;
 /// BTP-B destination ports (ETSI TS 103 248).
 pub const BTP_PORT_MAPEM: u16 = 2003;
 pub const BTP_PORT_SPATEM: u16 = 2004;
-/// The largest datagram sent or read: one Ethernet frame's payload.
-pub const MAX_DATAGRAM: usize = 1500;
+pub use crate::MAX_DATAGRAM;
 /// Room kept in a datagram for the security around a packet: the signed
 /// data's header, the signature and a whole certificate (about 230 bytes
 /// for the lot's tickets).

@@ -430,41 +430,50 @@ fn judge(
     Ok(())
 }
 
-/// The rows as CSV, a header first.
+/// The rows as CSV, a header first (quoted where a field needs it; a
+/// newline in a reason becomes a space, so each row is one line).
 #[must_use]
 pub fn csv(rows: &[GradeRow]) -> String {
-    let quote = |s: &str| {
-        if s.contains([',', '"', '\n']) {
-            format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
-        } else {
-            s.to_owned()
-        }
-    };
     let opt =
         |x: Option<f64>, digits: usize| x.map_or_else(String::new, |v| format!("{v:.digits$}"));
-    let mut s = String::from(
-        "student,lesson,title,passed,tests_passed,tests_total,scenarios,red_crossings,stops,abs_accel_mps,time_lost_s,composite,reason\n",
-    );
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let header = [
+        "student",
+        "lesson",
+        "title",
+        "passed",
+        "tests_passed",
+        "tests_total",
+        "scenarios",
+        "red_crossings",
+        "stops",
+        "abs_accel_mps",
+        "time_lost_s",
+        "composite",
+        "reason",
+    ];
+    // Writing to memory cannot fail.
+    let _ = w.write_record(header);
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            quote(&r.student),
-            r.lesson,
-            quote(&r.title),
-            r.passed,
-            r.tests_passed,
-            r.tests_total,
-            r.scenarios,
-            r.red_crossings,
-            r.stops,
+        let _ = w.write_record([
+            r.student.replace('\n', " "),
+            r.lesson.to_string(),
+            r.title.replace('\n', " "),
+            r.passed.to_string(),
+            r.tests_passed.to_string(),
+            r.tests_total.to_string(),
+            r.scenarios.to_string(),
+            r.red_crossings.to_string(),
+            r.stops.to_string(),
             opt(r.abs_accel_mps, 2),
             opt(r.time_lost_s, 1),
             opt(r.composite, 2),
-            quote(&r.reason)
-        );
+            r.reason.replace('\n', " "),
+        ]);
     }
-    s
+    w.into_inner()
+        .map(|bytes| String::from_utf8_lossy(&bytes).into_owned())
+        .unwrap_or_default()
 }
 
 /// The capstone's lesson number.

@@ -8,10 +8,11 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Each crate's source root (where `lib.rs` or `main.rs` is).
-const CRATES: [&str; 7] = [
+const CRATES: [&str; 8] = [
     "waypoints/src",
     "rsu/src",
     "rsu/ros/src",
+    "rsu/v2x/src",
     "vehicle/src",
     "lessons/src",
     "station/src",
@@ -287,6 +288,26 @@ fn the_reader_sees_paths_groups_and_parents() {
     ]
     .into();
     assert_eq!(circles(&graph).len(), 1, "a -> c -> d -> a is a circle");
+}
+
+/// Every member of the workspace is in [`CRATES`]: a new crate is checked
+/// the day it is added.
+#[test]
+fn every_workspace_member_is_checked() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let manifest: toml::Table =
+        toml::from_str(&std::fs::read_to_string(repo.join("Cargo.toml")).unwrap()).unwrap();
+    let members: BTreeSet<String> = manifest["workspace"]["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| format!("{}/src", m.as_str().unwrap()))
+        .collect();
+    let checked: BTreeSet<String> = CRATES.iter().map(|c| (*c).to_owned()).collect();
+    assert_eq!(
+        members, checked,
+        "the workspace's members and the crates the circle check reads"
+    );
 }
 
 #[test]

@@ -323,8 +323,7 @@ fn log_judged(fleet: &Fleet, judged: &[crate::sim::Judged]) {
 /// Set when Ctrl-C (SIGINT) asks the run to end.
 fn stop_on_ctrl_c() -> Result<Arc<std::sync::atomic::AtomicBool>> {
     let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let asked = Arc::clone(&stop);
-    ctrlc::set_handler(move || asked.store(true, std::sync::atomic::Ordering::Relaxed))
+    signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&stop))
         .context("listening for Ctrl-C")?;
     Ok(stop)
 }

@@ -100,11 +100,11 @@ pub fn seal(
     let mut out = packet[..4].to_vec();
     out[0] = (out[0] & 0xf0) | NEXT_SECURED;
     out.extend(rasn::coer::encode(&data).map_err(asn)?);
-    if out.len() > crate::wire::MAX_DATAGRAM {
+    if out.len() > crate::MAX_DATAGRAM {
         return Err(V2xError::TooLarge(format!(
             "a secured packet of {} bytes (a datagram holds {})",
             out.len(),
-            crate::wire::MAX_DATAGRAM
+            crate::MAX_DATAGRAM
         )));
     }
     Ok(out)
