@@ -651,7 +651,7 @@ mod tests {
     use super::*;
 
     /// The hidden scenarios stay the ones every seed always drew: the
-    /// draw is SplitMix64 seeded with the seed itself (its published
+    /// draw is `SplitMix64` seeded with the seed itself (its published
     /// first outputs for seed 0).
     #[test]
     fn the_draw_is_splitmix64_from_the_seed() {
