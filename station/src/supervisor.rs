@@ -250,9 +250,32 @@ impl std::fmt::Display for State {
     }
 }
 
-/// Time the first process of a session gets to open the (embedded) master
-/// before the others start and look for it.
-pub const MASTER_HEAD_START: Duration = Duration::from_millis(800);
+/// The longest the rest of a session waits for its master to answer once
+/// the first process (which may host it) started; then they start anyway,
+/// and each says what it cannot reach.
+pub const MASTER_WAIT: Duration = Duration::from_secs(10);
+
+/// Wait until the master at `uri` accepts connections, or `within` has
+/// passed: whether it answered.
+pub async fn master_answers(uri: &str, within: Duration) -> bool {
+    let Ok(addr) = ros_glue::master::socket_addr(uri) else {
+        return false;
+    };
+    let deadline = tokio::time::Instant::now() + within;
+    loop {
+        let probe = tokio::net::TcpStream::connect(addr);
+        if matches!(
+            tokio::time::timeout(Duration::from_millis(300), probe).await,
+            Ok(Ok(_))
+        ) {
+            return true;
+        }
+        if tokio::time::Instant::now() >= deadline {
+            return false;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
 
 /// What a child did.
 #[derive(Debug, Clone, PartialEq)]
@@ -324,13 +347,23 @@ impl Supervisor {
     }
 
     /// Start a session's processes: the first (which may host the master),
-    /// then after [`MASTER_HEAD_START`] the rest.
+    /// then, once the master answers (at most [`MASTER_WAIT`]), the rest.
     pub async fn start_in_order(&mut self, specs: Vec<Spec>) {
         let mut specs = specs.into_iter();
         if let Some(first) = specs.next() {
+            let uri = first
+                .env
+                .iter()
+                .find(|(k, _)| k == "ROS_MASTER_URI")
+                .map_or_else(ros_glue::master::master_uri, |(_, v)| v.clone());
             self.start(first);
+            if !master_answers(&uri, MASTER_WAIT).await {
+                tracing::warn!(
+                    uri,
+                    "the session's master does not answer: starting the others anyway"
+                );
+            }
         }
-        tokio::time::sleep(MASTER_HEAD_START).await;
         for s in specs {
             self.start(s);
         }

@@ -140,12 +140,31 @@ fn state_name(state: u8) -> &'static str {
     }
 }
 
+/// The variable naming the file the judge creates once it is ready: the
+/// master answers, and the first SPaT from the RSU has reached it. The
+/// student's node starts only then.
+pub const READY_FILE: &str = "STATION_JUDGE_READY";
+
+/// The longest the judge waits for the master, and then for the RSU's
+/// first SPaT.
+const READY_WITHIN: std::time::Duration = std::time::Duration::from_secs(15);
+
 /// `station node judge`: print what `/spat` and [`TOPIC`] carry, a line per
 /// message, until ended.
 pub fn run() -> Result<()> {
     ros_glue::master::default_to_loopback();
+    let uri = ros_glue::master::master_uri();
+    let addr = ros_glue::master::socket_addr(&uri)?;
+    let waited = Instant::now();
+    while !ros_glue::master::answers(&addr) {
+        if waited.elapsed() > READY_WITHIN {
+            anyhow::bail!("no ROS master answers at {uri}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
     rosrust::try_init_with_options("lesson_judge", false)
         .map_err(|e| anyhow::anyhow!("joining ROS: {e}"))?;
+    let ready = std::env::var_os(READY_FILE).map(std::path::PathBuf::from);
     let start = Instant::now();
     let out = Arc::new(Mutex::new(std::io::stdout()));
     let print = move |out: &Mutex<std::io::Stdout>, line: String| {
@@ -156,6 +175,14 @@ pub fn run() -> Result<()> {
     };
     let o = Arc::clone(&out);
     let _spat = rosrust::subscribe("/spat", 100, move |m: Spat| {
+        if let Some(file) = &ready {
+            if !file.exists() {
+                if let Some(dir) = file.parent() {
+                    let _ = std::fs::create_dir_all(dir);
+                }
+                let _ = std::fs::write(file, b"ready\n");
+            }
+        }
         if let Some(g) = m.groups.iter().find(|g| g.name == GROUP) {
             print(
                 &o,

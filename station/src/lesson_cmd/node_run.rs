@@ -124,8 +124,11 @@ pub(super) fn start_with_rsu(
     } else {
         dir.join("ros-home")
     };
+    // The judge creates it once it hears the RSU: then the node starts.
+    let ready = ros_home.join("judge-ready");
     let env = |c: &mut Command| {
         c.env("ROS_MASTER_URI", uri)
+            .env(super::judge::READY_FILE, &ready)
             .env("ROS_IP", "127.0.0.1")
             .env("ROS_HOME", &ros_home)
             .env("RUST_LOG", "warn")
@@ -151,16 +154,20 @@ pub(super) fn start_with_rsu(
         let mut c = jail.command("/bin/sh");
         c.arg("-c")
             .arg(format!(
-                "\"$1\" {} >/dev/null 2>&1 & sleep 0.8; \"$1\" node judge >&2 2>/dev/null & sleep 0.3; exec \"$2\" \"$3\" \"$4\" 2>&1",
-                rsu_args.join(" ")
+                "\"$1\" {} >/dev/null 2>&1 & \"$1\" node judge >&2 2>/dev/null & \
+                 i=0; while [ ! -e \"$5\" ] && [ $i -lt {} ]; do sleep 0.05; i=$((i+1)); done; \
+                 exec \"$2\" \"$3\" \"$4\" 2>&1",
+                rsu_args.join(" "),
+                READY_POLLS,
             ))
             .arg("sh")
             .arg(&station)
             .arg(exe)
-            .args(&params);
+            .args(&params)
+            .arg(&ready);
         (None, None, c)
     } else {
-        start_here(&station, exe, &rsu_args, &params, &env)?
+        start_here(&station, exe, &rsu_args, &params, (&env, &ready))?
     };
     env(&mut node_cmd);
     let node = Killed(
@@ -177,6 +184,11 @@ pub(super) fn start_with_rsu(
     })
 }
 
+/// How many times (50 ms apart) the node's start looks whether the judge
+/// is ready: 15 s. Past that the node starts anyway, and a judge that
+/// heard nothing fails the run with its reason.
+const READY_POLLS: u32 = 300;
+
 /// Outside a sandbox: the RSU (which hosts the master), then the judge,
 /// each a process of its own; and the student's node's command.
 fn start_here(
@@ -184,8 +196,9 @@ fn start_here(
     exe: &Path,
     rsu_args: &[&str],
     params: &[String],
-    env: &dyn Fn(&mut Command),
+    (env, ready): (&dyn Fn(&mut Command), &Path),
 ) -> Result<(Option<Killed>, Option<Killed>, Command)> {
+    let _ = std::fs::remove_file(ready);
     let mut rsu_cmd = Command::new(station);
     rsu_cmd.args(rsu_args);
     env(&mut rsu_cmd);
@@ -196,7 +209,6 @@ fn start_here(
             .spawn()
             .context("starting the RSU")?,
     );
-    std::thread::sleep(Duration::from_millis(800));
     let mut judge_cmd = Command::new(station);
     judge_cmd.args(["node", "judge"]);
     env(&mut judge_cmd);
@@ -207,7 +219,12 @@ fn start_here(
             .spawn()
             .context("starting the lesson's judge")?,
     );
-    std::thread::sleep(Duration::from_millis(300));
+    for _ in 0..READY_POLLS {
+        if ready.exists() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
     let mut c = Command::new(exe);
     c.args(params);
     Ok((Some(rsu), Some(judge), c))

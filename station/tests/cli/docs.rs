@@ -74,44 +74,39 @@ const NUMBERS: [&str; 21] = [
 ];
 
 /// Every count the docs give of `noun` (`"lessons"`: "Seventeen lessons",
-/// "17 lessons"), as (file, line, count).
+/// "17 lessons", across a line break too), as (file, line, count).
 fn counts_of(noun: &str) -> Vec<(String, usize, usize)> {
+    let nouns: Vec<&str> = noun.split(' ').collect();
     let mut out = Vec::new();
     for (file, text) in docs() {
-        for (i, line) in text.lines().enumerate() {
-            // Words as written, leading punctuation off ("**Seventeen"); a
-            // count is a word with nothing after it ("3.0 % (targets",
-            // "2 h 30)**: lessons" count nothing).
-            let words: Vec<String> = line
-                .split_whitespace()
-                .map(|w| {
-                    let w = w.trim_start_matches(|c: char| !c.is_alphanumeric());
-                    if w.chars().all(char::is_alphanumeric) {
-                        w.to_lowercase()
-                    } else {
-                        w.trim_end_matches(|c: char| !c.is_alphanumeric())
-                            .to_lowercase()
-                            + "."
-                    }
-                })
-                .collect();
-            let nouns: Vec<&str> = noun.split(' ').collect();
-            for k in 1..words.len() {
-                if words.len() >= k + nouns.len()
-                    && words[k..k + nouns.len()]
-                        .iter()
-                        .zip(&nouns)
-                        .all(|(w, n)| w.trim_end_matches('.') == *n)
-                {
-                    let w = words[k - 1].as_str();
-                    let n = NUMBERS
-                        .iter()
-                        .position(|x| *x == w)
-                        .or_else(|| w.parse().ok());
-                    if let Some(n) = n {
-                        out.push((file.clone(), i + 1, n));
-                    }
-                }
+        // Words as written with their line, leading punctuation off
+        // ("**Seventeen"); a count is a word with nothing after it ("3.0 %
+        // (targets" and "2 h 30)**: lessons" count nothing).
+        let words: Vec<(usize, String, bool)> = text
+            .lines()
+            .enumerate()
+            .flat_map(|(i, line)| line.split_whitespace().map(move |w| (i + 1, w)))
+            .map(|(line, w)| {
+                let w = w.trim_start_matches(|c: char| !c.is_alphanumeric());
+                let bare = w.trim_end_matches(|c: char| !c.is_alphanumeric());
+                (line, bare.to_lowercase(), bare.len() == w.len())
+            })
+            .collect();
+        for k in 1..words.len().saturating_sub(nouns.len() - 1) {
+            let said = words[k..k + nouns.len()]
+                .iter()
+                .zip(&nouns)
+                .all(|((_, w, _), n)| w == n);
+            let (line, count, bare) = &words[k - 1];
+            if !said || !bare {
+                continue;
+            }
+            let n = NUMBERS
+                .iter()
+                .position(|x| x == count)
+                .or_else(|| count.parse().ok());
+            if let Some(n) = n {
+                out.push((file.clone(), *line, n));
             }
         }
     }
@@ -195,8 +190,11 @@ fn the_fuzz_targets_the_docs_count_are_the_ones_the_gate_runs() {
         targets.len(),
         "the gate's fuzz step names {named}: {title}"
     );
-    let said = counts_of("targets");
-    assert!(!said.is_empty(), "no doc counts the fuzz targets");
+    let said: Vec<_> = ["targets", "fuzz targets", "cargo-fuzz targets"]
+        .iter()
+        .flat_map(|noun| counts_of(noun))
+        .collect();
+    assert!(said.len() >= 2, "the docs count the fuzz targets: {said:?}");
     for (file, line, count) in said {
         assert_eq!(
             count,
