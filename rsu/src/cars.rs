@@ -1,8 +1,8 @@
 //! The rsu node's view of the cars on the bus: a thread asks the master
 //! for every `/<car>/odom` topic (`nav_msgs/Odometry`, the course's plane)
 //! once a second and subscribes each new one; each message goes into a
-//! [`Watch`], and every SPaT carries the queues it gives
-//! ([`crate::watch`]). The master may hang behind a dead link: the asking
+//! [`Sightings`], and every SPaT carries the queues it gives
+//! ([`crate::sightings`]). The master may hang behind a dead link: the asking
 //! runs on its own thread, never on the light's loop.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -13,7 +13,7 @@ use ros_glue::msg::nav_msgs::Odometry;
 use waypoints::{Enu, Route};
 
 use crate::queue::QueueParams;
-use crate::watch::{Queue, Watch, MAX_CARS};
+use crate::sightings::{Queue, Sightings, MAX_CARS};
 
 /// How often the master is asked for new cars.
 const FIND_EVERY: Duration = Duration::from_secs(1);
@@ -22,7 +22,7 @@ const FIND_EVERY: Duration = Duration::from_secs(1);
 #[derive(Debug)]
 pub struct Cars {
     route: Arc<Route>,
-    watch: Arc<Mutex<Watch>>,
+    watch: Arc<Mutex<Sightings>>,
     params: QueueParams,
 }
 
@@ -67,7 +67,7 @@ impl Cars {
     /// manual mode has no green that ends.)
     #[must_use]
     pub fn queues(&self, spat: &crate::Spat, now_s: f64) -> Vec<Queue> {
-        let greens = crate::watch::greens_of(spat);
+        let greens = crate::sightings::greens_of(spat);
         let conflicting = spat.mode == crate::Mode::FourWay;
         self.watch.lock().map_or_else(
             |_| Vec::new(),
@@ -79,7 +79,7 @@ impl Cars {
 /// Ask the master for odometry topics and subscribe each new one (of
 /// `only`, if it names any), until ROS shuts down. A topic no longer on
 /// the master's list is let go: its room is another car's.
-fn find(route: &Arc<Route>, watch: &Arc<Mutex<Watch>>, only: &[String]) {
+fn find(route: &Arc<Route>, watch: &Arc<Mutex<Sightings>>, only: &[String]) {
     let mut subs: BTreeMap<String, rosrust::Subscriber> = BTreeMap::new();
     let refused: Arc<Mutex<BTreeSet<String>>> = Arc::default();
     while rosrust::is_ok() {
@@ -120,7 +120,7 @@ fn find(route: &Arc<Route>, watch: &Arc<Mutex<Watch>>, only: &[String]) {
 /// is logged (a car off the lanes sends twenty a second).
 fn on_odometry(
     route: &Route,
-    watch: &Mutex<Watch>,
+    watch: &Mutex<Sightings>,
     refused: &Mutex<BTreeSet<String>>,
     vehicle: &str,
     o: &Odometry,

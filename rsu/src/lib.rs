@@ -14,7 +14,7 @@
 //!   car holds and the light shows all-red, signed the same way.
 //! - [`queue`]: each approach's cars in arrival order and the slot each is
 //!   given at the line ([`queue::schedule_approaches`], the one rule the
-//!   rsu node and the simulator's RSU follow); [`watch`]: the cars as the
+//!   rsu node and the simulator's RSU follow); [`sightings`]: the cars as the
 //!   RSU hears them (odometry placed on its lane) and their queues.
 //! - [`rosserial`]: the light board's protocol (frames, the board's
 //!   messages, the host's link state), with no ROS needed.
@@ -31,12 +31,12 @@ pub mod light;
 pub mod plan;
 pub mod queue;
 pub mod rosserial;
+pub mod sightings;
 pub mod spat;
 pub mod timing;
-pub mod watch;
 
 pub use controller::Controller;
-pub use light::{Edit, Light, ParamValue, Params, Reconciled, Refused};
+pub use light::{Edit, EditRefused, Light, ParamValue, Params, Reconciled};
 pub use plan::{
     Hold, LightState, Mode, Phase, PlanConfig, PlanError, SignalPlan, UnknownMode, MAX_PHASE_S,
     MIN_CLEARANCE_S, MIN_GREEN_S,

@@ -20,7 +20,7 @@ pub struct Edit {
 
 impl Edit {
     /// An edit as the `SetPlan` service carries it (the mode by name).
-    pub fn from_request(mode: &str, green_s: f64, red_s: f64) -> Result<Self, Refused> {
+    pub fn from_request(mode: &str, green_s: f64, red_s: f64) -> Result<Self, EditRefused> {
         Ok(Self {
             mode: mode.parse()?,
             green_s,
@@ -53,7 +53,7 @@ impl Accepted {
 
 /// Why an edit was refused; a refused edit changes nothing.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Refused {
+pub enum EditRefused {
     #[error(transparent)]
     Plan(#[from] PlanError),
     #[error("mode: {0}")]
@@ -91,10 +91,10 @@ impl ParamValue {
         }
     }
 
-    fn number(&self, param: &'static str) -> Result<f64, Refused> {
+    fn number(&self, param: &'static str) -> Result<f64, EditRefused> {
         match self {
             Self::Number(x) => Ok(*x),
-            other => Err(Refused::Param {
+            other => Err(EditRefused::Param {
                 param,
                 value: other.describe(),
                 expected: "a number of seconds",
@@ -102,10 +102,10 @@ impl ParamValue {
         }
     }
 
-    fn mode(&self, param: &'static str) -> Result<Mode, Refused> {
+    fn mode(&self, param: &'static str) -> Result<Mode, EditRefused> {
         match self {
             Self::Text(s) => Ok(s.parse()?),
-            other => Err(Refused::Param {
+            other => Err(EditRefused::Param {
                 param,
                 value: other.describe(),
                 expected: "a mode name (crosswalk, four-way or manual)",
@@ -148,7 +148,10 @@ pub enum Reconciled {
     /// show it.
     Accepted(Accepted),
     /// They asked for something refused: put them back to `restore`.
-    Refused { why: Refused, restore: PlanConfig },
+    Refused {
+        why: EditRefused,
+        restore: PlanConfig,
+    },
 }
 
 /// The RSU's light with its edits.
@@ -210,7 +213,7 @@ impl Light {
 
     /// Ask for `edit` at `now`: the latest plan with its mode and
     /// durations replaced, validated, at the next phase boundary.
-    pub fn edit(&mut self, edit: Edit, now: Duration) -> Result<Accepted, Refused> {
+    pub fn edit(&mut self, edit: Edit, now: Duration) -> Result<Accepted, EditRefused> {
         let mut cfg = self.latest().clone();
         cfg.mode = edit.mode;
         cfg.green_s = edit.green_s;
@@ -235,7 +238,7 @@ impl Light {
         }
         if show_only {
             return Reconciled::Refused {
-                why: Refused::ShowOnly,
+                why: EditRefused::ShowOnly,
                 restore: self.latest().clone(),
             };
         }
@@ -437,7 +440,7 @@ mod tests {
         let Reconciled::Refused { why, restore } = l.reconcile(&valid, S, true) else {
             panic!("a valid change is put back too")
         };
-        assert_eq!(why, Refused::ShowOnly);
+        assert_eq!(why, EditRefused::ShowOnly);
         assert_eq!(restore.green_s, 25.0);
         assert_eq!((l.current().green_s, l.pending()), (25.0, None));
         assert_eq!(

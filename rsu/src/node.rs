@@ -499,7 +499,7 @@ impl SpatOut {
         })
     }
 
-    fn send(&mut self, spat: &crate::Spat, now: Duration, queues: &[crate::watch::Queue]) {
+    fn send(&mut self, spat: &crate::Spat, now: Duration, queues: &[crate::sightings::Queue]) {
         let mut msg = spat_msg(spat, "intersection", self.epoch, queues);
         if let Some(s) = &mut self.signer {
             sign(&mut msg, s);

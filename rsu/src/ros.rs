@@ -32,7 +32,7 @@ fn ros_time_s(s: f64) -> rosrust::Time {
 
 /// One group's queue as the message carries it (slots in ROS seconds).
 #[must_use]
-pub fn queue_msg(q: &crate::watch::Queue) -> Vec<QueuedVehicle> {
+pub fn queue_msg(q: &crate::sightings::Queue) -> Vec<QueuedVehicle> {
     q.cars
         .iter()
         .map(|c| QueuedVehicle {
@@ -50,13 +50,13 @@ pub fn queue_msg(q: &crate::watch::Queue) -> Vec<QueuedVehicle> {
 
 /// The SPaT message; controller times are offsets from `epoch` (ROS time
 /// of the controller's start). `queues`: each group's queue, where the RSU
-/// sees cars ([`crate::watch`]).
+/// sees cars ([`crate::sightings`]).
 #[must_use]
 pub fn spat_msg(
     spat: &Spat,
     intersection: &str,
     epoch: rosrust::Time,
-    queues: &[crate::watch::Queue],
+    queues: &[crate::sightings::Queue],
 ) -> SpatMsg {
     SpatMsg {
         header: std_msgs::Header {
@@ -175,14 +175,14 @@ mod tests {
             SignalPlan::fixed(&["northbound", "southbound"], Mode::Crosswalk, 25.0, 25.0).unwrap();
         let spat = Controller::new(plan, std::time::Duration::ZERO)
             .snapshot(std::time::Duration::from_secs(3));
-        let car = |vehicle: &str, slot| crate::watch::Queued {
+        let car = |vehicle: &str, slot| crate::sightings::Queued {
             vehicle: vehicle.into(),
             lane: "northbound".into(),
             distance_m: 12.5,
             v_mps: 1.5,
             slot,
         };
-        let queues = [crate::watch::Queue {
+        let queues = [crate::sightings::Queue {
             group: "southbound".into(),
             cars: vec![car("car1", Some((1003.25, 2.1))), car("car2", None)],
         }];

@@ -5,28 +5,28 @@
 /// The receiver's condition, printed when it changes.
 #[must_use]
 pub fn condition(
-    v: &waypoints::nmea::Verdict,
+    v: &waypoints::nmea::LineRead,
     cfg: &waypoints::nmea::GateConfig,
 ) -> Option<String> {
-    use waypoints::nmea::Verdict;
+    use waypoints::nmea::LineRead;
     match v {
-        Verdict::Fix {
+        LineRead::Fix {
             satellites, hdop, ..
         } => Some(format!(
             "gps: fix ({} satellites, HDOP {}): recording",
             satellites.map_or_else(|| "?".into(), |n| n.to_string()),
             hdop.map_or_else(|| "?".into(), |h| format!("{h:.1}"))
         )),
-        Verdict::NoFix => Some("gps: no fix: not recording".into()),
-        Verdict::PoorHdop(h) => Some(format!(
+        LineRead::NoFix => Some("gps: no fix: not recording".into()),
+        LineRead::PoorHdop(h) => Some(format!(
             "gps: HDOP {h:.1} is over {:.1}: not recording",
             cfg.max_hdop
         )),
-        Verdict::FewSatellites(n) => Some(format!(
+        LineRead::FewSatellites(n) => Some(format!(
             "gps: {n} satellites, under {}: not recording",
             cfg.min_satellites
         )),
-        Verdict::Bad(_) | Verdict::OutOfOrder { .. } | Verdict::Ignored => None,
+        LineRead::Bad(_) | LineRead::OutOfOrder { .. } | LineRead::Ignored => None,
     }
 }
 
@@ -88,7 +88,7 @@ pub fn feed_console(
     tx: &std::sync::mpsc::Sender<crate::console::Action>,
 ) {
     use crate::console::{Action, USB_GPS};
-    use waypoints::nmea::{Gate, GateConfig, Verdict};
+    use waypoints::nmea::{Gate, GateConfig, LineRead};
     let tx = tx.clone();
     std::thread::spawn(move || {
         let mut lines = Lines::new(port);
@@ -106,7 +106,7 @@ pub fn feed_console(
             if let Some(c) = condition(&v, &gate.config) {
                 state = c;
             }
-            if let Verdict::Fix { t_s, fix, .. } = v {
+            if let LineRead::Fix { t_s, fix, .. } = v {
                 let p = frame.to_local(fix);
                 position = Some((p.east_m, p.north_m));
                 let _ = tx.send(Action::from(crate::console::RecordAction::Gps {
@@ -116,8 +116,8 @@ pub fn feed_console(
                 }));
             }
             match v {
-                Verdict::Ignored => continue,
-                Verdict::Bad(_) | Verdict::OutOfOrder { .. } => bad += 1,
+                LineRead::Ignored => continue,
+                LineRead::Bad(_) | LineRead::OutOfOrder { .. } => bad += 1,
                 _ => {}
             }
             let advisory = if bad > 0 {

@@ -287,7 +287,7 @@ struct Tally {
 /// Record a lane from NMEA sentences on a serial port until the port
 /// closes, `q` is typed (`b`/`e` mark the zone), or `for_s` passes.
 pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
-    use waypoints::nmea::{Gate, Verdict};
+    use waypoints::nmea::{Gate, LineRead};
     let port = crate::gps::open(r.port, r.baud, "--port")?;
     let mut session = Session::new(r.lane, r.journal, r.spacing_m, r.begin_at_s, r.end_at_s)?;
     let keys = keys_from_stdin();
@@ -322,26 +322,26 @@ pub fn serial(r: &SerialRecording<'_>) -> Result<String> {
             shown = now;
         }
         match verdict {
-            Verdict::Fix { t_s, fix, .. } => {
+            LineRead::Fix { t_s, fix, .. } => {
                 tally.fixes += 1;
                 last_t = t_s;
                 session.fix(t_s, fix, &mut stdout)?;
             }
-            Verdict::NoFix => tally.no_fix += 1,
-            Verdict::PoorHdop(_) => tally.poor_hdop += 1,
-            Verdict::FewSatellites(_) => tally.few_satellites += 1,
-            Verdict::Bad(e) => {
+            LineRead::NoFix => tally.no_fix += 1,
+            LineRead::PoorHdop(_) => tally.poor_hdop += 1,
+            LineRead::FewSatellites(_) => tally.few_satellites += 1,
+            LineRead::Bad(e) => {
                 tally.bad += 1;
                 let _ = writeln!(stdout, "gps: skipped: {e}");
             }
-            Verdict::OutOfOrder { t_s, last_s } => {
+            LineRead::OutOfOrder { t_s, last_s } => {
                 tally.bad += 1;
                 let _ = writeln!(
                     stdout,
                     "gps: skipped: a fix at {t_s:.2} s is not after the last one ({last_s:.2} s)"
                 );
             }
-            Verdict::Ignored => {}
+            LineRead::Ignored => {}
         }
         if r.for_s.is_some_and(|s| last_t >= s) {
             break;

@@ -123,7 +123,7 @@ impl Follower {
         let group_of = &self.group_of;
         let judged = self
             .progress
-            .judge(lane, &self.tracker, before, t_s, 0.0, |stop| {
+            .advance(lane, &self.tracker, before, t_s, 0.0, |stop| {
                 group_of.get(stop).copied().flatten().is_some_and(&green)
             });
         let next = self.progress.to_stop();

@@ -24,14 +24,14 @@ fn wall_s() -> f64 {
 
 /// What a capture heard.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
-pub struct Heard {
+pub struct CaptureCounts {
     pub spatem: u64,
     pub mapem: u64,
     pub secured: u64,
     pub unreadable: u64,
 }
 
-impl Heard {
+impl CaptureCounts {
     /// `12 SPATEM, 2 MAPEM (14 secured), 0 unreadable`.
     fn summary(&self) -> String {
         format!(
@@ -67,7 +67,7 @@ impl Heard {
 /// reads the MAPEM too), from the root certificate at `root`.
 pub fn trust(root: &Path) -> Result<v2x::security::Trust> {
     let coer = rsu::auth::pki::load_certificate(root).context("--root")?;
-    let window = v2x::security::Window {
+    let window = v2x::security::Freshness {
         max_age_s: rsu::auth::MAX_AGE_S,
         max_ahead_s: rsu::auth::MAX_AHEAD_S,
     };
@@ -99,7 +99,7 @@ pub fn verdict(trust: &mut v2x::security::Trust, d: &[u8], at_s: f64) -> String 
 /// `r` (datagram `d`, received at `at_s`) field by field, with the
 /// verdict of `trust` after its first line if there is one.
 #[must_use]
-pub fn describe_judged(
+pub fn describe_with_verdict(
     r: &v2x::Received,
     d: &[u8],
     at_s: f64,
@@ -122,14 +122,14 @@ pub fn capture(
     seconds: f64,
     out: &Path,
     mut trust: Option<&mut v2x::security::Trust>,
-) -> Result<(Heard, u64)> {
+) -> Result<(CaptureCounts, u64)> {
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= MAX_SECONDS) {
         bail!("--seconds {seconds}: expected a time in (0, {MAX_SECONDS}] s");
     }
     let rx = v2x::net::Receiver::join(group, interface)
         .with_context(|| format!("--listen {group}: joining on {interface}"))?;
     let mut file = v2x::pcap::file_header().to_vec();
-    let mut heard = Heard::default();
+    let mut heard = CaptureCounts::default();
     let mut frames = 0u64;
     let mut buf = vec![0u8; 65_536];
     let end = Instant::now() + Duration::from_secs_f64(seconds);
@@ -162,7 +162,7 @@ pub fn decode(
     let bytes = std::fs::read(path).with_context(|| format!("{}: reading", path.display()))?;
     let frames = v2x::pcap::frames(&bytes).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let mut out = String::new();
-    let mut heard = Heard::default();
+    let mut heard = CaptureCounts::default();
     let t0 = frames.first().map_or(0.0, |f| f.t_s);
     for (i, f) in frames.iter().take(first.unwrap_or(usize::MAX)).enumerate() {
         let _ = write!(
@@ -184,7 +184,7 @@ pub fn decode(
         heard.count(f.payload);
         match v2x::wire::open(f.payload) {
             Ok(r) => {
-                let text = describe_judged(&r, f.payload, f.t_s, trust.as_deref_mut());
+                let text = describe_with_verdict(&r, f.payload, f.t_s, trust.as_deref_mut());
                 let _ = writeln!(out, "{text}");
             }
             Err(e) => {

@@ -20,8 +20,7 @@ use crate::params::Limits;
 use crate::perception::{lost_light, stop_line_guard, Advisory, Command, Perception};
 use crate::signal::{Green, LightMode, MAX_GREENS};
 
-// The platoon's plan: a car that keeps the queue's slot.
-#[path = "glide_platoon.rs"]
+// The platoon's plan: a car that keeps the queue's slot (glide/platoon.rs).
 mod platoon;
 pub use platoon::{
     at_speed_s, CREEP_MPS, LAUNCH_SHARE, SLOT_CLOSE_MARGIN_S, SLOT_EARLY_S, SLOT_LATE_S,

@@ -13,7 +13,7 @@ use waypoints::{LaneRoute, Route, Tracker};
 use crate::dynamics::{Longitudinal, Pose};
 use crate::metrics::figures;
 use crate::params::Limits;
-use crate::sim::{lane_of, Judged, Progress, SimError};
+use crate::sim::{lane_of, Progress, SimError, Stepped};
 
 /// How quickly the drive-by-wire closes a speed error, s (a first-order
 /// response, then the car's acceleration and jerk limits).
@@ -193,7 +193,10 @@ impl Fleet {
     }
 
     /// An edit of the world's light (as the RSU's, at the next boundary).
-    pub fn edit_light(&mut self, edit: rsu::Edit) -> Result<rsu::light::Accepted, rsu::Refused> {
+    pub fn edit_light(
+        &mut self,
+        edit: rsu::Edit,
+    ) -> Result<rsu::light::Accepted, rsu::EditRefused> {
         let now = self.light_time();
         self.light.edit(edit, now)
     }
@@ -232,7 +235,7 @@ impl Fleet {
     /// Advance every car by `dt_s` under its held command, judged by the
     /// lamps at the step's start. A car whose run has ended is held at rest.
     /// Returns what each car did (same order as [`cars`](Self::cars)).
-    pub fn step(&mut self, dt_s: f64) -> Vec<Judged> {
+    pub fn step(&mut self, dt_s: f64) -> Vec<Stepped> {
         let lamps = self.lamps();
         let lamps = &lamps;
         let t_end = self.t_s + dt_s;
@@ -251,7 +254,7 @@ impl Fleet {
                 let before = c.plant.tracker.odometer_m(lane);
                 c.plant.step(lane, dt_s, &lim);
                 let groups = &c.groups;
-                let judged = c.progress.judge(
+                let judged = c.progress.advance(
                     lane,
                     &c.plant.tracker,
                     before,
@@ -271,14 +274,14 @@ impl Fleet {
             })
             .collect();
         self.t_s = t_end;
-        self.judge_contact();
+        self.detect_contact();
         out
     }
 
     /// Count each car that runs into the car ahead on its lane (bumper to
     /// bumper below zero; on a loop the first car's is the last one, a lap
     /// on). A car whose run has ended has left the lot.
-    fn judge_contact(&mut self) {
+    fn detect_contact(&mut self) {
         let length = self.limits.length_m;
         for (k, lane) in self.route.lanes().iter().enumerate() {
             let mut on: Vec<(f64, usize)> = self

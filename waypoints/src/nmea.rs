@@ -262,7 +262,7 @@ impl Default for GateConfig {
 
 /// What became of a line.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Verdict {
+pub enum LineRead {
     /// A fix to record, at `t_s` seconds since the first line with a time.
     Fix {
         t_s: f64,
@@ -332,20 +332,20 @@ impl Gate {
     }
 
     /// What `line` means for a recording.
-    pub fn line(&mut self, line: &str) -> Verdict {
-        let v = self.judge(line);
-        if let Verdict::Fix { t_s, .. } = v {
+    pub fn line(&mut self, line: &str) -> LineRead {
+        let v = self.read_line(line);
+        if let LineRead::Fix { t_s, .. } = v {
             if let Some(last_s) = self.last_fix_s.filter(|l| t_s <= *l) {
-                return Verdict::OutOfOrder { t_s, last_s };
+                return LineRead::OutOfOrder { t_s, last_s };
             }
             self.last_fix_s = Some(t_s);
         }
         v
     }
 
-    fn judge(&mut self, line: &str) -> Verdict {
+    fn read_line(&mut self, line: &str) -> LineRead {
         match parse(line) {
-            Err(e) => Verdict::Bad(e),
+            Err(e) => LineRead::Bad(e),
             Ok(Sentence::Gga(g)) => {
                 self.seen_gga = true;
                 self.quality = Some(FixQuality {
@@ -354,16 +354,16 @@ impl Gate {
                     satellites: g.satellites,
                 });
                 let (Some(p), Some(tod)) = (g.position.filter(|_| g.quality > 0), g.time_s) else {
-                    return Verdict::NoFix;
+                    return LineRead::NoFix;
                 };
                 if let Some(h) = g.hdop.filter(|h| *h > self.config.max_hdop) {
-                    return Verdict::PoorHdop(h);
+                    return LineRead::PoorHdop(h);
                 }
                 if let Some(n) = g.satellites.filter(|n| *n < self.config.min_satellites) {
-                    return Verdict::FewSatellites(n);
+                    return LineRead::FewSatellites(n);
                 }
                 let t_s = self.elapsed(tod);
-                Verdict::Fix {
+                LineRead::Fix {
                     t_s,
                     fix: p,
                     satellites: g.satellites,
@@ -374,25 +374,25 @@ impl Gate {
                 self.speed_mps = r.speed_mps.filter(|_| r.valid);
                 if self.seen_gga {
                     return if r.valid {
-                        Verdict::Ignored
+                        LineRead::Ignored
                     } else {
-                        Verdict::NoFix
+                        LineRead::NoFix
                     };
                 }
                 match (r.position.filter(|_| r.valid), r.time_s) {
                     (Some(p), Some(tod)) => {
                         let t_s = self.elapsed(tod);
-                        Verdict::Fix {
+                        LineRead::Fix {
                             t_s,
                             fix: p,
                             satellites: None,
                             hdop: None,
                         }
                     }
-                    _ => Verdict::NoFix,
+                    _ => LineRead::NoFix,
                 }
             }
-            Ok(Sentence::Other(_)) => Verdict::Ignored,
+            Ok(Sentence::Other(_)) => LineRead::Ignored,
         }
     }
 }
@@ -472,27 +472,27 @@ mod tests {
             ))
         };
         assert!(
-            matches!(g.line(&gga("235959.0", 1, 8, 0.9)), Verdict::Fix { t_s, .. } if t_s == 0.0)
+            matches!(g.line(&gga("235959.0", 1, 8, 0.9)), LineRead::Fix { t_s, .. } if t_s == 0.0)
         );
-        assert_eq!(g.line(&gga("000000.0", 0, 0, 99.9)), Verdict::NoFix);
-        assert_eq!(g.line(&gga("000000.5", 1, 8, 7.5)), Verdict::PoorHdop(7.5));
+        assert_eq!(g.line(&gga("000000.0", 0, 0, 99.9)), LineRead::NoFix);
+        assert_eq!(g.line(&gga("000000.5", 1, 8, 7.5)), LineRead::PoorHdop(7.5));
         assert_eq!(
             g.line(&gga("000000.7", 1, 3, 1.0)),
-            Verdict::FewSatellites(3)
+            LineRead::FewSatellites(3)
         );
         assert!(
-            matches!(g.line(&gga("000001.0", 1, 9, 1.0)), Verdict::Fix { t_s, .. } if (t_s - 2.0).abs() < 1e-9)
+            matches!(g.line(&gga("000001.0", 1, 9, 1.0)), LineRead::Fix { t_s, .. } if (t_s - 2.0).abs() < 1e-9)
         );
-        assert!(matches!(g.line("$GPGGA,garbage*00"), Verdict::Bad(_)));
+        assert!(matches!(g.line("$GPGGA,garbage*00"), LineRead::Bad(_)));
         // A repeat or an older time is skipped: times only increase.
         assert!(matches!(
             g.line(&gga("000000.8", 1, 9, 1.0)),
-            Verdict::OutOfOrder { .. }
+            LineRead::OutOfOrder { .. }
         ));
         assert!(matches!(
             g.line(&gga("000001.0", 1, 9, 1.0)),
-            Verdict::OutOfOrder { .. }
+            LineRead::OutOfOrder { .. }
         ));
-        assert_eq!(g.line(&sentence("GPGSV,3,1,11")), Verdict::Ignored);
+        assert_eq!(g.line(&sentence("GPGSV,3,1,11")), LineRead::Ignored);
     }
 }

@@ -89,7 +89,7 @@ fn spatem_sign(b: divan::Bencher) {
 #[divan::bench(sample_count = 200, sample_size = 10)]
 fn spatem_verify_cached_chain(b: divan::Bencher) {
     let (root, ticket, p) = secured_setup();
-    let window = v2x::security::Window {
+    let window = v2x::security::Freshness {
         max_age_s: 1e9,
         max_ahead_s: 1e9,
     };

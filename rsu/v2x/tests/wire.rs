@@ -8,7 +8,7 @@ use c_its_parser::{Headers, ItsMessage};
 use common::{Lot, AT};
 use rsu::Mode;
 use v2x::security::seal::Naming;
-use v2x::security::{Refusal, Trust, Window, PSID_SPATEM};
+use v2x::security::{Freshness, Refusal, Trust, PSID_SPATEM};
 use v2x::wire::open;
 
 #[test]
@@ -35,7 +35,7 @@ fn every_message_we_send_round_trips_through_the_parser() {
     }
 }
 
-const WINDOW: Window = Window {
+const WINDOW: Freshness = Freshness {
     max_age_s: 2.0,
     max_ahead_s: 0.25,
 };

@@ -451,7 +451,7 @@ pub fn listen_to_broadcast(
                     let spatem = matches!(r.message, v2x::Message::Spatem(_));
                     let k = usize::from(spatem);
                     if last[k].is_some_and(|t| t.elapsed() < Duration::from_millis(200)) {
-                        // Judged all the same: the replay state moves on.
+                        // Stepped all the same: the replay state moves on.
                         if let Some(t) = trust.as_mut() {
                             crate::v2x_cmd::verdict(t, &buf[..n], wall);
                         }
@@ -460,7 +460,12 @@ pub fn listen_to_broadcast(
                     last[k] = Some(std::time::Instant::now());
                     V2xAction::Heard {
                         spatem,
-                        text: crate::v2x_cmd::describe_judged(&r, &buf[..n], wall, trust.as_mut()),
+                        text: crate::v2x_cmd::describe_with_verdict(
+                            &r,
+                            &buf[..n],
+                            wall,
+                            trust.as_mut(),
+                        ),
                     }
                 }
                 Err(e) => V2xAction::Refused(e.to_string()),

@@ -96,7 +96,7 @@ fn check_lesson_driver(at: &str, n: u8, simulated: bool) -> Result<()> {
         // A real car: the station judges the copy again, now, with its own
         // tests and scenarios; progress.json is the student's file and
         // decides nothing here.
-        let (passed, report) = crate::lesson_cmd::judge(n)?;
+        let (passed, report) = crate::lesson_cmd::lesson_verdict(n)?;
         if !passed {
             bail!(
                 "{at}.driver: lesson-{n} does not pass the station's verdict now, so it drives no real car:\n{}",

@@ -359,7 +359,7 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
     for l in judged {
         let mut r = row(name, l, "");
         let mut report = String::new();
-        judge(&jail, pkg, l, opts, &mut r, &mut report)?;
+        grade_lesson(&jail, pkg, l, opts, &mut r, &mut report)?;
         if !r.passed && r.reason.is_empty() {
             r.reason = report
                 .trim()
@@ -376,7 +376,7 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
 
 /// Judge lesson `l` of the package into `r`: the station's verdict
 /// ([`decide`]); the shipped tests only fill in the row's test counts.
-fn judge(
+fn grade_lesson(
     jail: &Jail,
     pkg: &Path,
     l: &Lesson,

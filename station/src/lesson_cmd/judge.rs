@@ -30,14 +30,14 @@ pub const ADVICE_WANTED: usize = 10;
 
 /// One line the judge printed.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Heard {
+pub enum JudgeLine {
     /// `/spat` for [`GROUP`]: its state code and time left.
     Spat { at_s: f64, state: u8, left_s: f64 },
     /// `/advised_speed`.
     Advice { at_s: f64, mps: f64 },
 }
 
-impl Heard {
+impl JudgeLine {
     /// A line as [`run`] prints it; `None` for anything else.
     #[must_use]
     pub fn parse(line: &str) -> Option<Self> {
@@ -75,21 +75,25 @@ pub fn advice(state: u8, left_s: f64, distance_m: f64, limit_mps: f64) -> f64 {
 /// is the rule's for a SPaT heard within [`WINDOW_S`] of it, at least
 /// [`ADVICE_WANTED`] of them, on a red (below the limit) and on a green.
 /// The count matched, or what was wrong, in the student's terms.
-pub fn advice_follows(heard: &[Heard], distance_m: f64, limit_mps: f64) -> Result<usize, String> {
+pub fn advice_follows(
+    heard: &[JudgeLine],
+    distance_m: f64,
+    limit_mps: f64,
+) -> Result<usize, String> {
     let spats: Vec<(f64, u8, f64)> = heard
         .iter()
         .filter_map(|h| match *h {
-            Heard::Spat {
+            JudgeLine::Spat {
                 at_s,
                 state,
                 left_s,
             } => Some((at_s, state, left_s)),
-            Heard::Advice { .. } => None,
+            JudgeLine::Advice { .. } => None,
         })
         .collect();
     let (mut matched, mut on_red, mut on_green) = (0, false, false);
     for h in heard {
-        let Heard::Advice { at_s, mps } = *h else {
+        let JudgeLine::Advice { at_s, mps } = *h else {
             continue;
         };
         let near: Vec<&(f64, u8, f64)> = spats
@@ -215,7 +219,7 @@ mod tests {
 
     /// A light 5 s green then 7 s red heard at 10 Hz, and a node that
     /// answers each SPaT `lag_s` later with `rule`.
-    fn heard(lag_s: f64, rule: impl Fn(u8, f64) -> f64) -> Vec<Heard> {
+    fn heard(lag_s: f64, rule: impl Fn(u8, f64) -> f64) -> Vec<JudgeLine> {
         let mut out = Vec::new();
         for k in 0..150 {
             let at_s = f64::from(k) / 10.0;
@@ -225,12 +229,12 @@ mod tests {
             } else {
                 (SignalGroup::RED, 12.0 - t)
             };
-            out.push(Heard::Spat {
+            out.push(JudgeLine::Spat {
                 at_s,
                 state,
                 left_s,
             });
-            out.push(Heard::Advice {
+            out.push(JudgeLine::Advice {
                 at_s: at_s + lag_s,
                 mps: rule(state, left_s),
             });
@@ -270,20 +274,20 @@ mod tests {
         );
         assert!(uncapped.is_err());
         // Green only.
-        let greens: Vec<Heard> = heard(0.0, |s, l| advice(s, l, d, 4.0))
+        let greens: Vec<JudgeLine> = heard(0.0, |s, l| advice(s, l, d, 4.0))
             .into_iter()
             .filter(|h| match h {
-                Heard::Advice { mps, .. } => *mps == 4.0,
-                Heard::Spat { .. } => true,
+                JudgeLine::Advice { mps, .. } => *mps == 4.0,
+                JudgeLine::Spat { .. } => true,
             })
             .collect();
         assert!(advice_follows(&greens, d, 4.0)
             .unwrap_err()
             .contains("only on green"));
         // Nothing published.
-        let none: Vec<Heard> = heard(0.0, |_, _| 0.0)
+        let none: Vec<JudgeLine> = heard(0.0, |_, _| 0.0)
             .into_iter()
-            .filter(|h| matches!(h, Heard::Spat { .. }))
+            .filter(|h| matches!(h, JudgeLine::Spat { .. }))
             .collect();
         assert!(advice_follows(&none, d, 4.0)
             .unwrap_err()
@@ -295,16 +299,16 @@ mod tests {
     #[test]
     fn lines_parse_as_printed_and_nothing_else() {
         assert_eq!(
-            Heard::parse("spat 1.250 1 4.5"),
-            Some(Heard::Spat {
+            JudgeLine::parse("spat 1.250 1 4.5"),
+            Some(JudgeLine::Spat {
                 at_s: 1.25,
                 state: 1,
                 left_s: 4.5
             })
         );
         assert_eq!(
-            Heard::parse("advice 2 3.5"),
-            Some(Heard::Advice {
+            JudgeLine::parse("advice 2 3.5"),
+            Some(JudgeLine::Advice {
                 at_s: 2.0,
                 mps: 3.5
             })
@@ -316,7 +320,7 @@ mod tests {
             "advice 1",
             "northbound green 3.0 s",
         ] {
-            assert_eq!(Heard::parse(bad), None, "{bad:?}");
+            assert_eq!(JudgeLine::parse(bad), None, "{bad:?}");
         }
     }
 }

@@ -47,7 +47,7 @@ pub mod work;
 pub use check::check;
 pub use jail::Jail;
 pub use node_run::{NODE_FIRST_LINE, NODE_LISTEN_EXTRA};
-pub use run::{judge, run};
+pub use run::{lesson_verdict, run};
 pub use student::{default_student, hint, list, report, reset, solution};
 pub use watch::{watch, WATCH_POLL};
 pub use work::{default_dir, lesson_exe, Work};

@@ -21,7 +21,7 @@ pub(super) const NODE_LINES: usize = 5;
 
 /// One countdown line of the northbound approach as heard.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Heard {
+pub(super) struct Countdown {
     /// Its arrival, s after the first line.
     pub(super) at_s: f64,
     pub(super) green: bool,
@@ -34,12 +34,12 @@ pub(super) struct Heard {
 /// state's full duration, and the phase between them as long on the clock
 /// as it is. What a node that prints without listening cannot fake.
 pub(super) fn follows_light(
-    lines: &[Heard],
+    lines: &[Countdown],
     green_s: f64,
     red_s: f64,
 ) -> std::result::Result<(), String> {
-    let name = |h: &Heard| if h.green { "green" } else { "red" };
-    let dur = |h: &Heard| if h.green { green_s } else { red_s };
+    let name = |h: &Countdown| if h.green { "green" } else { "red" };
+    let dur = |h: &Countdown| if h.green { green_s } else { red_s };
     for h in lines {
         if !(0.0..=dur(h) + 0.3).contains(&h.left_s) {
             return Err(format!(
@@ -299,9 +299,9 @@ pub(super) fn node(jail: &Jail, dir: &Path, exe: &Path, report: &mut String) -> 
     let lines = read_lines(&mut run.node.0, NODE_FIRST_LINE, listen);
     let stderr = run.node.0.stderr.take();
     drop(run);
-    let heard: Vec<super::judge::Heard> = drain(&judged, Duration::from_millis(500))
+    let heard: Vec<super::judge::JudgeLine> = drain(&judged, Duration::from_millis(500))
         .iter()
-        .filter_map(|l| super::judge::Heard::parse(l))
+        .filter_map(|l| super::judge::JudgeLine::parse(l))
         .collect();
     Ok(node_verdict(
         &lines,
@@ -314,13 +314,13 @@ pub(super) fn node(jail: &Jail, dir: &Path, exe: &Path, report: &mut String) -> 
 }
 
 /// A line `northbound green|red <s> s` the node printed at `at_s`.
-fn countdown(at_s: f64, line: &str) -> Option<Heard> {
+fn countdown(at_s: f64, line: &str) -> Option<Countdown> {
     let mut w = line.split_whitespace();
     let (g, state, t, unit) = (w.next()?, w.next()?, w.next()?, w.next()?);
     if g != "northbound" || !matches!(state, "green" | "red") || unit != "s" {
         return None;
     }
-    Some(Heard {
+    Some(Countdown {
         at_s,
         green: state == "green",
         left_s: t.parse().ok()?,
@@ -332,12 +332,12 @@ fn countdown(at_s: f64, line: &str) -> Option<Heard> {
 pub(super) fn node_verdict(
     lines: &[(f64, String)],
     stderr: Option<std::process::ChildStderr>,
-    heard: &[super::judge::Heard],
+    heard: &[super::judge::JudgeLine],
     (green_s, red_s): (f64, f64),
     (distance_m, limit_mps): (f64, f64),
     report: &mut String,
 ) -> bool {
-    let good: Vec<Heard> = lines
+    let good: Vec<Countdown> = lines
         .iter()
         .filter_map(|(at_s, line)| countdown(*at_s, line))
         .collect();
@@ -417,11 +417,11 @@ mod tests {
                 (false, 12.0 - t)
             }
         };
-        let heard: Vec<Heard> = (0..100)
+        let heard: Vec<Countdown> = (0..100)
             .map(|k| {
                 let at_s = f64::from(k) / 10.0 + 0.05;
                 let (green, left_s) = light(at_s);
-                Heard {
+                Countdown {
                     at_s,
                     green,
                     left_s,
@@ -436,8 +436,8 @@ mod tests {
             .unwrap_err()
             .contains("1 change(s)"));
         // Printed without listening: 6 s phases, guessed.
-        let guessed: Vec<Heard> = (0..150)
-            .map(|k| Heard {
+        let guessed: Vec<Countdown> = (0..150)
+            .map(|k| Countdown {
                 at_s: f64::from(k) / 10.0,
                 green: (k / 60) % 2 == 0,
                 left_s: 6.0 - f64::from(k % 60) / 10.0,
@@ -451,12 +451,12 @@ mod tests {
             .unwrap_err()
             .contains("outside the green's 5.5 s"));
         let up = [
-            Heard {
+            Countdown {
                 at_s: 0.0,
                 green: false,
                 left_s: 3.0,
             },
-            Heard {
+            Countdown {
                 at_s: 0.1,
                 green: false,
                 left_s: 4.0,

@@ -117,7 +117,7 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
         path("rsu"),
         path("vehicle"),
         path("lessons"),
-        path("rsu/ros"),
+        path("rsu/ros-glue"),
         path("station"),
     );
     for (bin, file) in bins {

@@ -25,7 +25,7 @@ pub struct Outcome {
 /// Judge the copy of lesson `n` in the default work folder as `run` does
 /// (the shipped tests, the station's scenarios), recording nothing:
 /// whether it passes, and the report. What unlocks a real car.
-pub fn judge(n: u8) -> Result<(bool, String)> {
+pub fn lesson_verdict(n: u8) -> Result<(bool, String)> {
     let l = lesson(n)?;
     let work = Work::open(&default_dir())?;
     let mut report = String::new();

@@ -6,7 +6,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use v2x::security::{Trust, Window, PSID_SPATEM};
+use v2x::security::{Trust, Freshness, PSID_SPATEM};
 
 /// The example lot, made once (its root's COER and its ticket's digest).
 fn lot() -> &'static (Vec<u8>, [u8; 8]) {
@@ -19,7 +19,7 @@ fn lot() -> &'static (Vec<u8>, [u8; 8]) {
 
 fuzz_target!(|data: &[u8]| {
     let (root, ticket) = lot();
-    let window = Window {
+    let window = Freshness {
         max_age_s: 1e9,
         max_ahead_s: 1e9,
     };

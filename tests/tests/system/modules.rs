@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 const CRATES: [&str; 8] = [
     "waypoints/src",
     "rsu/src",
-    "rsu/ros/src",
+    "rsu/ros-glue/src",
     "rsu/v2x/src",
     "vehicle/src",
     "lessons/src",

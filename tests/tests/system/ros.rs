@@ -226,8 +226,8 @@ fn embedded_master_four_way_two_laps_without_a_red_crossing() {
 
 /// Generate rospy classes for our messages, as catkin would.
 pub(crate) fn python_msgs(dir: &std::path::Path) -> std::path::PathBuf {
-    let src =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../rsu/ros/msg/intersection_msgs");
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../rsu/ros-glue/msg/intersection_msgs");
     let out = dir.join("py");
     let pkg = out.join("intersection_msgs");
     std::fs::create_dir_all(&pkg).expect("generating rospy classes");

@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 
 use anyhow::{anyhow, Result};
 use ros_glue::msg::sensor_msgs;
-use waypoints::nmea::{FixQuality, Gate, GateConfig, Verdict};
+use waypoints::nmea::{FixQuality, Gate, GateConfig, LineRead};
 
 /// The latest quality, shared with the node's loop.
 pub type Quality = Arc<Mutex<Option<FixQuality>>>;
@@ -83,7 +83,7 @@ fn read(
             if let Ok(mut q) = q.lock() {
                 *q = gate.quality;
             }
-            if let Verdict::Fix { fix, .. } = v {
+            if let LineRead::Fix { fix, .. } = v {
                 let _ = publisher.send(nav_sat_fix(fix, rosrust::now()));
             }
         }

@@ -57,7 +57,7 @@ impl Gate {
             stamp_s: msg.header.stamp.seconds(),
             signature: &msg.signature,
         };
-        self.judge(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s)
+        self.admit_claim(&claim, &ros_glue::spat_unsigned_bytes(msg), now_s)
     }
 
     /// Whether to act on an unsecured broadcast packet stamped `stamp_s`
@@ -70,13 +70,13 @@ impl Gate {
             stamp_s,
             signature: &[],
         };
-        self.judge(&claim, packet, now_s)
+        self.admit_claim(&claim, packet, now_s)
     }
 
     /// The verdict on a message that claims `claim` over `unsigned`,
     /// counted; a refusal is logged the 1st, 2nd, 4th, 8th... time of its
     /// kind.
-    fn judge(&mut self, claim: &rsu::auth::Claim<'_>, unsigned: &[u8], now_s: f64) -> bool {
+    fn admit_claim(&mut self, claim: &rsu::auth::Claim<'_>, unsigned: &[u8], now_s: f64) -> bool {
         let (verdict, counts) = match self {
             Self::Open(counts) => {
                 let v = rsu::auth::timely(claim.stamp_s, now_s);
@@ -120,7 +120,7 @@ impl Gate {
 /// the car's last run.
 fn trusted(a: &Args, root: &Path) -> Result<Gate> {
     let coer = rsu::auth::pki::load_certificate(root).context("--v2x-root")?;
-    let window = v2x::security::Window {
+    let window = v2x::security::Freshness {
         max_age_s: rsu::auth::MAX_AGE_S,
         max_ahead_s: rsu::auth::MAX_AHEAD_S,
     };

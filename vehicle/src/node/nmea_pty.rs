@@ -146,7 +146,7 @@ mod tests {
         let mut gate = waypoints::nmea::Gate::new(waypoints::nmea::GateConfig::default());
         let fixes = got
             .lines()
-            .filter(|l| matches!(gate.line(l), waypoints::nmea::Verdict::Fix { .. }))
+            .filter(|l| matches!(gate.line(l), waypoints::nmea::LineRead::Fix { .. }))
             .count();
         assert_eq!(fixes, 5, "{got}");
         drop(r);

@@ -308,7 +308,7 @@ fn fleet(a: &Args) -> Result<Fleet> {
 }
 
 /// Say which cars entered on red or finished in the last step.
-fn log_judged(fleet: &Fleet, judged: &[crate::sim::Judged]) {
+fn log_stepped(fleet: &Fleet, judged: &[crate::sim::Stepped]) {
     let t_s = fleet.t_s();
     for (c, j) in fleet.cars().iter().zip(judged) {
         if j.entered_on_red {
@@ -506,7 +506,7 @@ pub fn run(a: &Args) -> Result<()> {
         hold_for_lagging(&fleet, &wires, &mut commands);
         apply_commands(&wires, &commands, &mut fleet);
         let judged = fleet.step(dt_s);
-        log_judged(&fleet, &judged);
+        log_stepped(&fleet, &judged);
         k += 1;
         let t_next = T0_S + fleet.t_s();
         send_clock(clock, t_next);

@@ -23,5 +23,5 @@ pub mod world;
 pub(crate) use car::lane_of;
 pub use car::{Estimate, GpsFix, Sample, Vehicle};
 pub use config::{GpsConfig, LinkFaults, SimConfig, SimError, VehicleSpec, PARALLEL_MIN_CARS};
-pub use progress::{Judged, Progress, FAIR_END_REACH_M};
+pub use progress::{Progress, Stepped, FAIR_END_REACH_M};
 pub use world::World;

@@ -24,7 +24,7 @@ pub struct Progress {
     /// line, before any wait there).
     pub finished_at_s: Option<f64>,
     /// Odometer past which the run ends after the laps: out of the crossing
-    /// zone it was in, or of the one just ahead (see [`Progress::judge`]).
+    /// zone it was in, or of the one just ahead (see [`Progress::advance`]).
     clear_odometer_m: Option<f64>,
     /// When it had cleared that zone, s: the fair end of run (a car that
     /// waits at a red after its last lap pays for the wait).
@@ -41,9 +41,9 @@ pub const FAIR_END_REACH_M: f64 = 60.0;
 /// A car this close to an open lane's last waypoint has reached it, m.
 pub const END_REACHED_M: f64 = 1e-6;
 
-/// What one step did, as [`Progress::judge`] saw it.
+/// What one step did, as [`Progress::advance`] saw it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Judged {
+pub struct Stepped {
     /// It entered a crossing zone while the lamp was not green.
     pub entered_on_red: bool,
     /// It finished its last lap in this step.
@@ -111,7 +111,7 @@ impl Progress {
     /// a stop line); the run ends when the car, `length_m` long, has then
     /// cleared the crossing zone it is in, or the one whose stop point is
     /// within [`FAIR_END_REACH_M`] ahead (else at once).
-    pub fn judge(
+    pub fn advance(
         &mut self,
         lane: &LaneRoute,
         tracker: &Tracker,
@@ -119,9 +119,9 @@ impl Progress {
         t_end_s: f64,
         length_m: f64,
         green: impl Fn(usize) -> bool,
-    ) -> Judged {
+    ) -> Stepped {
         let after = tracker.odometer_m(lane);
-        let mut out = Judged::default();
+        let mut out = Stepped::default();
         if let Some((stop, d)) = self.to_stop {
             if d >= 0.0 && after - before_m >= d && !green(stop) {
                 self.red_light_violations += 1;
@@ -237,14 +237,14 @@ mod tests {
         (step_m, steps): (f64, usize),
         t0: f64,
         green: &dyn Fn(f64) -> bool,
-    ) -> Vec<(f64, Judged)> {
+    ) -> Vec<(f64, Stepped)> {
         (1..=steps)
             .map(|k| {
                 let before = tracker.odometer_m(lane);
                 let s = lane.line.wrap_s(tracker.progress_m() + step_m);
                 tracker.update(lane, lane.line.pose_at(s).0);
                 let t = t0 + k as f64 * 0.1;
-                (t, p.judge(lane, tracker, before, t, CAR_M, |_| green(t)))
+                (t, p.advance(lane, tracker, before, t, CAR_M, |_| green(t)))
             })
             .collect()
     }

@@ -32,7 +32,7 @@ pub(super) struct Message {
 
 /// What the cars last heard from the RSU.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct Heard {
+pub(super) struct LastMessage {
     /// The message's stamp.
     pub(super) t_s: f64,
     pub(super) signals: Vec<Signal>,
@@ -43,7 +43,7 @@ pub(super) struct Heard {
 /// The air between the RSU and the cars, and what the cars last heard.
 #[derive(Debug)]
 pub(super) struct Radio {
-    heard: Option<Heard>,
+    heard: Option<LastMessage>,
     /// The heard message changed content (phase or plan), not just time,
     /// at the last delivery.
     changed: bool,
@@ -126,7 +126,7 @@ impl Radio {
             }
             self.changed |= self.key != Some(m.key);
             self.key = Some(m.key);
-            self.heard = Some(Heard {
+            self.heard = Some(LastMessage {
                 t_s: m.sent_s,
                 signals: m.signals,
                 plan_pending: m.plan_pending,

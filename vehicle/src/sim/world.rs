@@ -62,7 +62,7 @@ pub struct World {
 
 /// What the radio says at a step, read once for every car.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct Heard {
+pub(super) struct RadioView {
     /// Per signal group, the light as the cars read it.
     views: Vec<LightView>,
     /// Per signal group, how long until a crossing approach turns green.
@@ -296,9 +296,9 @@ impl World {
     }
 
     /// What the radio says at `t`, read once for every car.
-    fn hear(&self, t: f64) -> Heard {
+    fn hear(&self, t: f64) -> RadioView {
         let views = self.radio.views(t, self.cfg.spat_timeout.as_secs_f64());
-        Heard {
+        RadioView {
             conflicts: self.traffic.conflicts_heard(&views),
             views,
             age_s: self.radio.age_s(t),
@@ -310,13 +310,13 @@ impl World {
     /// Phase 2, **perceive**: what car `i` knows at `t`, and the true lamp
     /// of its next stop's approach.
     #[cfg(test)]
-    fn perceive(&self, i: usize, t: f64, heard: &Heard) -> (Perception, Signal) {
+    fn perceive(&self, i: usize, t: f64, heard: &RadioView) -> (Perception, Signal) {
         self.context(t, heard, false).perceive(i, &self.vehicles[i])
     }
 
     /// What every car's step reads: the world at the step's start.
     #[cfg(test)]
-    fn context<'a>(&'a self, t: f64, heard: &'a Heard, gps_due: bool) -> StepCtx<'a> {
+    fn context<'a>(&'a self, t: f64, heard: &'a RadioView, gps_due: bool) -> StepCtx<'a> {
         step_ctx(
             (&self.cfg, &self.route, &self.traffic, &self.lamps),
             heard,
@@ -398,7 +398,7 @@ struct StepCtx<'a> {
     route: &'a Route,
     traffic: &'a Traffic,
     lamps: &'a [Signal],
-    heard: &'a Heard,
+    heard: &'a RadioView,
     t: f64,
     dt: f64,
     speed_limit_mps: f64,
@@ -410,7 +410,7 @@ struct StepCtx<'a> {
 
 fn step_ctx<'a>(
     (cfg, route, traffic, lamps): (&'a SimConfig, &'a Route, &'a Traffic, &'a [Signal]),
-    heard: &'a Heard,
+    heard: &'a RadioView,
     (t, speed_limit_mps): (f64, f64),
     gps_due: bool,
 ) -> StepCtx<'a> {
@@ -439,7 +439,7 @@ impl StepCtx<'_> {
         let lane = &self.route.lanes()[veh.lane];
         let cmd = veh.decide(&perception, leader, dt, lim);
         let before = veh.drive(lane, cmd.a_mps2, (t, dt), lim, self.k_max);
-        veh.judge(lane, before, t + dt, lim.length_m, self.lamps);
+        veh.advance(lane, before, t + dt, lim.length_m, self.lamps);
         self.sense(veh, t + dt, lamp, &cmd);
     }
 
@@ -548,7 +548,7 @@ impl Vehicle {
     /// Phase 5, **judge**: the step from odometer `before_m` to here, ending
     /// at `t_end_s`, by the true `lamps` (red-light entries, its laps), and
     /// the crossing zone it is in now.
-    pub(super) fn judge(
+    pub(super) fn advance(
         &mut self,
         lane: &LaneRoute,
         before_m: f64,
@@ -558,7 +558,7 @@ impl Vehicle {
     ) {
         let groups = &self.groups;
         self.progress
-            .judge(lane, &self.tracker, before_m, t_end_s, length_m, |stop| {
+            .advance(lane, &self.tracker, before_m, t_end_s, length_m, |stop| {
                 lamps[groups[stop]].state == LightState::Green
             });
         self.zone = zone_behind(lane, &self.progress, self.tracker.progress_m(), length_m);

@@ -32,7 +32,7 @@ use ring::signature::{EcdsaKeyPair, UnparsedPublicKey, ECDSA_P256_SHA256_FIXED};
 use sha2::{Digest as _, Sha256};
 
 pub use cert::{Credential, Subject, Ticket};
-pub use trust::{Counts, Refusal, Trust, Window};
+pub use trust::{Counts, Freshness, Refusal, Trust};
 pub use unseal::{Sealed, SignerId};
 
 /// The ITS-AIDs (PSIDs, ETSI TS 102 965) of the two messages.

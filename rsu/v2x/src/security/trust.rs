@@ -26,7 +26,7 @@ use crate::V2xError;
 
 /// How far a generation time may lie from the receiver's clock, s.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Window {
+pub struct Freshness {
     /// Older than this is stale.
     pub max_age_s: f64,
     /// Further ahead than this is future-dated.
@@ -161,7 +161,7 @@ pub struct Trust {
     root: Ticket,
     root_coer: Vec<u8>,
     wanted: Vec<u64>,
-    window: Window,
+    window: Freshness,
     /// Checked tickets by digest, with their COER.
     tickets: HashMap<[u8; 8], (Ticket, Vec<u8>)>,
     last: HashMap<[u8; 8], u64>,
@@ -184,7 +184,7 @@ impl Trust {
     /// Trust in `root_coer` (a root certificate's COER), for packets under
     /// the PSIDs `wanted`, generated within `window`. Refused if it is not
     /// a self-signed root that may issue certificates.
-    pub fn new(root_coer: &[u8], wanted: &[u64], window: Window) -> Result<Self, V2xError> {
+    pub fn new(root_coer: &[u8], wanted: &[u64], window: Freshness) -> Result<Self, V2xError> {
         let c = cert::decode(root_coer)?;
         let root = cert::read(&c, root_coer)?;
         if root.issuer.is_some() || !root.issues || !cert::signed_by(&c, &root.key, &[]) {
@@ -246,7 +246,7 @@ impl Trust {
         now_s: f64,
         read: impl FnOnce(&[u8]) -> Result<(T, Vec<u32>, Vec<u16>), V2xError>,
     ) -> Result<Option<Accepted<T>>, Refusal> {
-        let r = self.judge(sealed, now_s, read);
+        let r = self.examine(sealed, now_s, read);
         match &r {
             Ok(Some(_)) => self.counts.accepted += 1,
             Ok(None) => self.counts.passed_over += 1,
@@ -257,7 +257,7 @@ impl Trust {
         r
     }
 
-    fn judge<T>(
+    fn examine<T>(
         &mut self,
         s: &Sealed,
         now_s: f64,

@@ -32,7 +32,7 @@ const MAX_SPEED_MPS: f64 = 60.0;
 
 /// Why an odometry message was not taken.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Refused {
+pub enum OdometryRefused {
     #[error("odometry of {vehicle:?}: {field} is {value} (not finite, or out of range)")]
     Bad {
         vehicle: String,
@@ -79,11 +79,11 @@ pub struct Queue {
 
 /// The RSU's view of the cars.
 #[derive(Debug, Clone, Default)]
-pub struct Watch {
+pub struct Sightings {
     cars: BTreeMap<String, Seen>,
 }
 
-impl Watch {
+impl Sightings {
     /// Cars followed now.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -105,8 +105,8 @@ impl Watch {
         (position, heading_rad): (Enu, f64),
         v_mps: f64,
         at_s: f64,
-    ) -> Result<(), Refused> {
-        let bad = |field, value| Refused::Bad {
+    ) -> Result<(), OdometryRefused> {
+        let bad = |field, value| OdometryRefused::Bad {
             vehicle: vehicle.to_owned(),
             field,
             value,
@@ -125,7 +125,7 @@ impl Watch {
             return Err(bad("twist.linear.x", v_mps));
         }
         if !self.cars.contains_key(vehicle) && self.cars.len() >= MAX_CARS {
-            return Err(Refused::Full {
+            return Err(OdometryRefused::Full {
                 vehicle: vehicle.to_owned(),
             });
         }
@@ -140,7 +140,7 @@ impl Watch {
         let Some((lane, tracker)) = kept.or_else(|| place(route, position, heading)) else {
             let offset_m = nearest_offset(route, position);
             self.cars.remove(vehicle);
-            return Err(Refused::OffLanes {
+            return Err(OdometryRefused::OffLanes {
                 vehicle: vehicle.to_owned(),
                 offset_m,
             });
@@ -312,7 +312,7 @@ mod tests {
     #[test]
     fn three_cars_on_a_lane_queue_in_arrival_order_with_slots_a_headway_apart() {
         let route = lot();
-        let mut w = Watch::default();
+        let mut w = Sightings::default();
         for (name, before) in [("car2", 20.0), ("car1", 6.0), ("car3", 34.0)] {
             w.odometry(&route, name, at(&route, 0, before), 0.0, 10.0)
                 .expect("on its lane");
@@ -351,7 +351,7 @@ mod tests {
     #[test]
     fn bad_odometry_is_refused_by_name_and_a_silent_car_leaves_the_queue() {
         let route = lot();
-        let mut w = Watch::default();
+        let mut w = Sightings::default();
         let e = w
             .odometry(&route, "car1", (Enu::new(f64::NAN, 0.0), 0.0), 1.0, 1.0)
             .expect_err("NaN");
@@ -363,7 +363,7 @@ mod tests {
         let e = w
             .odometry(&route, "car1", (Enu::new(5000.0, 5000.0), 0.0), 1.0, 1.0)
             .expect_err("far away");
-        assert!(matches!(e, Refused::OffLanes { .. }), "{e}");
+        assert!(matches!(e, OdometryRefused::OffLanes { .. }), "{e}");
         w.odometry(&route, "car1", at(&route, 0, 10.0), 1.0, 1.0)
             .expect("on its lane");
         assert_eq!(w.len(), 1);
@@ -376,6 +376,6 @@ mod tests {
         let e = w
             .odometry(&route, "one-more", at(&route, 0, 10.0), 1.0, 4.0)
             .expect_err("full");
-        assert!(matches!(e, Refused::Full { .. }), "{e}");
+        assert!(matches!(e, OdometryRefused::Full { .. }), "{e}");
     }
 }
