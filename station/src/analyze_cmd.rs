@@ -127,19 +127,25 @@ fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {
             .unwrap_or_default();
         rows.push((stem.clone(), drive_name(&stem), clean(&raw)));
     }
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<26} {:>6} {:>5} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>8}",
-        "drive", "kept", "drop", "start", "window", "run", "cruise", "v", "stops", "Wh", "-human.w"
-    );
+    use vehicle::report::{Column, Table};
+    let mut t = Table::new(&[
+        Column::left("drive", 26).gap(0),
+        Column::right("kept", 6),
+        Column::right("drop", 5),
+        Column::right("start", 6),
+        Column::right("window", 6),
+        Column::right("run", 6),
+        Column::right("cruise", 6),
+        Column::right("v", 5),
+        Column::right("stops", 5),
+        Column::right("Wh", 6),
+        Column::right("-human.w", 8),
+    ]);
     for (stem, name, d) in &rows {
         let Some(f) = d.figures() else {
-            let _ = writeln!(
-                s,
-                "{stem:<26} {:>6} {:>5}  (the car never leaves)",
-                d.t_s.len(),
-                d.dropped
+            t.row_ending(
+                &[stem.clone(), d.t_s.len().to_string(), d.dropped.to_string()],
+                "  (the car never leaves)",
             );
             continue;
         };
@@ -152,21 +158,21 @@ fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {
                 .and_then(|(_, _, h)| h.figures())
         });
         let red = human.and_then(|h| reduction_pct(h.abs_accel_window, f.abs_accel_window));
-        let _ = writeln!(
-            s,
-            "{stem:<26} {:>6} {:>5} {:>6.1} {:>6.2} {:>6.2} {:>6.2} {:>5.2} {:>5} {:>6.2} {:>8}",
-            d.t_s.len(),
-            d.dropped,
-            f.start_s,
-            f.abs_accel_window,
-            f.abs_accel_run,
-            f.abs_accel_cruise,
-            f.avg_velocity_mps,
-            f.stops,
-            f.energy_wh,
-            red.map_or_else(|| "-".into(), |r| format!("{r:.1}"))
-        );
+        t.row(&[
+            stem.clone(),
+            d.t_s.len().to_string(),
+            d.dropped.to_string(),
+            format!("{:.1}", f.start_s),
+            format!("{:.2}", f.abs_accel_window),
+            format!("{:.2}", f.abs_accel_run),
+            format!("{:.2}", f.abs_accel_cruise),
+            format!("{:.2}", f.avg_velocity_mps),
+            f.stops.to_string(),
+            format!("{:.2}", f.energy_wh),
+            red.map_or_else(|| "-".into(), |r| format!("{r:.1}")),
+        ]);
     }
+    let mut s = t.finish();
     for n in &notes {
         let _ = writeln!(s, "{n}");
     }

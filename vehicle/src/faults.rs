@@ -6,7 +6,6 @@
 //! `station faults` prints [`sweep`]'s table; pure and seeded.
 
 use std::fmt;
-use std::fmt::Write as _;
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -386,26 +385,33 @@ pub fn unsafe_runs(rows: &[Row]) -> u32 {
 /// The sweep as a table.
 #[must_use]
 pub fn table(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "fault               runs  red crossings  collisions  unfinished  stops/car clean→fault  ∫|a|dt/car clean→fault (m/s)\n",
-    );
+    use crate::report::{Column, Table};
+    let mut t = Table::new(&[
+        Column::left("fault", 18).gap(0),
+        Column::right("runs", 5),
+        Column::right("red crossings", 13).gap(2),
+        Column::right("collisions", 10).gap(2),
+        Column::right("unfinished", 10).gap(2),
+        Column::left("stops/car clean→fault", 21).gap(2),
+        Column::left("∫|a|dt/car clean→fault (m/s)", 0).gap(2),
+    ]);
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{:<18} {:>5}  {:>13}  {:>10}  {:>10}  {:>9.2} → {:<9.2}  {:>8.2} → {:<8.2} ({:+.0} %)",
-            r.kind.name(),
-            r.runs,
-            r.red_light_crossings,
-            r.collisions,
-            r.unfinished,
-            r.stops_clean,
-            r.stops_fault,
-            r.abs_accel_clean,
-            r.abs_accel_fault,
-            (r.abs_accel_fault / r.abs_accel_clean.max(1e-9) - 1.0) * 100.0,
-        );
+        t.row(&[
+            r.kind.name().to_owned(),
+            r.runs.to_string(),
+            r.red_light_crossings.to_string(),
+            r.collisions.to_string(),
+            r.unfinished.to_string(),
+            format!("{:>9.2} → {:<9.2}", r.stops_clean, r.stops_fault),
+            format!(
+                "{:>8.2} → {:<8.2} ({:+.0} %)",
+                r.abs_accel_clean,
+                r.abs_accel_fault,
+                (r.abs_accel_fault / r.abs_accel_clean.max(1e-9) - 1.0) * 100.0
+            ),
+        ]);
     }
-    s
+    t.finish()
 }
 
 /// Glide under a fixed SPaT loss against the human, per paper config.
@@ -467,21 +473,26 @@ pub fn loss_target(course: &Course, loss: f64, seeds: u32) -> Result<Vec<LossTar
 /// The loss target as a table.
 #[must_use]
 pub fn loss_table(loss: f64, rows: &[LossTarget]) -> String {
-    let mut s = format!(
-        "glide under {:.0} % SPaT loss vs the human (∫|a|dt over the run)\nlight   reduction clean  under loss  kept   stops/car clean → loss\n",
-        loss * 100.0
-    );
+    use crate::report::{Column, Table};
+    let mut t = Table::new(&[
+        Column::left("light", 7).gap(0),
+        Column::right("reduction clean", 16),
+        Column::right("under loss", 10).gap(2),
+        Column::right("kept", 6).gap(2),
+        Column::left("stops/car clean → loss", 0).gap(2),
+    ]);
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{:<7} {:>14.1} %  {:>8.1} %  {:>4.0} %  {:>9.2} → {:.2}",
+        t.row(&[
             r.config.to_string(),
-            r.reduction_clean_pct,
-            r.reduction_loss_pct,
-            r.kept() * 100.0,
-            r.stops_clean,
-            r.stops_loss
-        );
+            format!("{:.1} %", r.reduction_clean_pct),
+            format!("{:.1} %", r.reduction_loss_pct),
+            format!("{:.0} %", r.kept() * 100.0),
+            format!("{:>9.2} → {:.2}", r.stops_clean, r.stops_loss),
+        ]);
     }
-    s
+    format!(
+        "glide under {:.0} % SPaT loss vs the human (∫|a|dt over the run)\n{}",
+        loss * 100.0,
+        t.finish()
+    )
 }

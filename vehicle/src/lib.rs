@@ -44,6 +44,7 @@ pub mod paper;
 pub mod params;
 pub mod perception;
 pub mod plant;
+pub mod report;
 pub mod signal;
 pub mod sim;
 

@@ -106,7 +106,7 @@ pub enum DriverChoice {
 /// A driver name that is neither.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown driver {0:?}: expected one of human, non-adaptive, paper, glide, or lesson-N of a driving lesson ({1})")]
-pub struct UnknownDriver(String, String);
+pub struct UnknownDriverChoice(String, String);
 
 fn driving_lessons() -> String {
     lessons::LESSONS
@@ -118,7 +118,7 @@ fn driving_lessons() -> String {
 }
 
 impl TryFrom<String> for DriverChoice {
-    type Error = UnknownDriver;
+    type Error = UnknownDriverChoice;
     fn try_from(s: String) -> Result<Self, Self::Error> {
         if let Some(n) = s.strip_prefix("lesson-") {
             return n
@@ -129,11 +129,11 @@ impl TryFrom<String> for DriverChoice {
                         .is_some_and(|l| l.kind == lessons::Kind::Driving)
                 })
                 .map(Self::Lesson)
-                .ok_or_else(|| UnknownDriver(s.clone(), driving_lessons()));
+                .ok_or_else(|| UnknownDriverChoice(s.clone(), driving_lessons()));
         }
         s.parse()
             .map(Self::Kind)
-            .map_err(|_| UnknownDriver(s.clone(), driving_lessons()))
+            .map_err(|_| UnknownDriverChoice(s.clone(), driving_lessons()))
     }
 }
 

@@ -31,7 +31,7 @@ use rsu::PlanConfig;
 
 pub use file::{
     BoardLink, DriverChoice, LaunchFile, Light, MasterMode, RestartEntry, Security, Sim,
-    UnknownDriver, VehicleEntry,
+    UnknownDriverChoice, VehicleEntry,
 };
 pub use processes::{Node, Programs, SessionDir, SessionFiles};
 
