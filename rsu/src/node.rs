@@ -17,6 +17,15 @@
 
 mod all_stop;
 mod args;
+mod boards;
+mod clock;
+mod params;
+mod topics;
+
+use boards::Boards;
+use clock::{known_now, wait_for};
+use params::{read_params, write_params};
+use topics::PaperTopics;
 
 use args::{keygen, signer, ticket};
 pub use args::{Args, Command};
@@ -27,146 +36,15 @@ use std::time::Duration;
 
 use anyhow::{anyhow, Context, Result};
 use ros_glue::msg::intersection_msgs::{
-    LightLink as LightLinkMsg, RsuStatus, SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg,
+    RsuStatus, SetPlan, SetPlanReq, SetPlanRes, Spat as SpatMsg,
 };
 use ros_glue::msg::std_msgs;
-use ros_glue::node::{publish_latched, set_param};
-use ros_glue::xml_rpc::Value;
+use ros_glue::node::publish_latched;
 
-use crate::light::{
-    Edit, Light, ParamValue, Params, Reconciled, GREEN_PARAM, MODE_PARAM, RED_PARAM,
-};
-use crate::light_link::{LightLink, RosNow, Transport};
-use crate::ros::{paper_msgs, sign, spat_msg};
-use crate::rosserial::LinkState;
+use crate::light::{Edit, Light, Reconciled};
+use crate::ros::{sign, spat_msg};
 use crate::timing::{Timing, SPAT_PERIOD};
 use crate::{PlanConfig, SignalPlan};
-
-/// The light boards the node serves, and their status topic.
-struct Boards {
-    links: Vec<LightLink>,
-    publisher: Option<rosrust::Publisher<LightLinkMsg>>,
-    last: Vec<Option<(LinkState, Vec<String>)>>,
-    last_sent: Option<Duration>,
-}
-
-/// The board links' status goes out this often, and at every change.
-const LINK_STATUS_EVERY: Duration = Duration::from_secs(1);
-
-impl Boards {
-    /// The links the arguments ask for (checked before any ROS traffic).
-    fn transports(a: &Args) -> Result<Vec<Transport>> {
-        let mut t: Vec<Transport> = a.rosserial_tcp.map(Transport::Tcp).into_iter().collect();
-        if let Some(spec) = &a.rosserial_serial {
-            t.push(Transport::serial(spec)?);
-        }
-        Ok(t)
-    }
-
-    fn start(transports: Vec<Transport>, groups: &[String]) -> Result<Self> {
-        let ros_now: RosNow =
-            Arc::new(|| Duration::from_nanos(u64::try_from(rosrust::now().nanos()).unwrap_or(0)));
-        let links = transports
-            .into_iter()
-            .map(|t| LightLink::start(&t, groups, Arc::clone(&ros_now)))
-            .collect::<Result<Vec<_>>>()?;
-        let publisher = if links.is_empty() {
-            None
-        } else {
-            Some(publish_latched::<LightLinkMsg>("~light_link", 10)?)
-        };
-        Ok(Self {
-            last: vec![None; links.len()],
-            links,
-            publisher,
-            last_sent: None,
-        })
-    }
-
-    fn set_lights(&self, spat: &crate::Spat) {
-        for l in &self.links {
-            l.set_lights(
-                spat.groups
-                    .iter()
-                    .map(|g| (g.name.as_str(), g.state.is_green())),
-            );
-        }
-    }
-
-    fn report(&mut self, now: Duration) {
-        let Some(publisher) = &self.publisher else {
-            return;
-        };
-        let due = self
-            .last_sent
-            .is_none_or(|t| now.saturating_sub(t) >= LINK_STATUS_EVERY);
-        for (link, last) in self.links.iter().zip(&mut self.last) {
-            let st = link.status();
-            let key = Some((st.state, st.serving.clone()));
-            if !due && *last == key {
-                continue;
-            }
-            if last.as_ref().map(|k| k.0) != Some(st.state) {
-                tracing::info!(transport = %link.transport(), state = st.state.name(), "light board link");
-            }
-            *last = key;
-            let msg = LightLinkMsg {
-                header: std_msgs::Header {
-                    stamp: rosrust::now(),
-                    ..Default::default()
-                },
-                transport: link.transport().to_string(),
-                state: st.state.name().to_owned(),
-                last_frame_age_s: st.last_frame_age.map_or(-1.0, |d| d.as_secs_f64()),
-                fallback: st.fallback(),
-                serving: st.serving.join(","),
-                rejected: u32::try_from(st.rejected).unwrap_or(u32::MAX),
-                last_log: st.last_log.unwrap_or_default(),
-            };
-            if publisher.send(msg).is_err() {
-                tracing::warn!("could not publish ~light_link");
-            }
-        }
-        if due {
-            self.last_sent = Some(now);
-        }
-    }
-}
-
-/// The paper's three topics per approach, latched.
-struct PaperTopics(
-    Vec<(
-        rosrust::Publisher<std_msgs::Bool>,
-        rosrust::Publisher<std_msgs::Time>,
-        rosrust::Publisher<std_msgs::Int32>,
-    )>,
-);
-
-impl PaperTopics {
-    fn advertise(groups: &[String]) -> Result<Self> {
-        let mut pubs = Vec::new();
-        for g in groups {
-            let topic = |leaf: &str| format!("/light/{g}/{leaf}");
-            pubs.push((
-                publish_latched::<std_msgs::Bool>(&topic("state"), 10)?,
-                publish_latched::<std_msgs::Time>(&topic("time_to_next_state"), 10)?,
-                publish_latched::<std_msgs::Int32>(&topic("duration_of_next_state"), 10)?,
-            ));
-        }
-        Ok(Self(pubs))
-    }
-
-    fn send(&self, spat: &crate::Spat) {
-        for (g, (st, left, next)) in spat.groups.iter().zip(&self.0) {
-            if let Some((state_msg, left_msg, next_msg)) = paper_msgs(g) {
-                let sent = [st.send(state_msg), left.send(left_msg), next.send(next_msg)];
-                if sent.iter().any(Result::is_err) {
-                    tracing::warn!(group = %g.name, "could not publish /light/{}/*", g.name);
-                }
-            }
-        }
-    }
-}
 
 /// The plan the arguments ask for, checked before any ROS traffic.
 pub fn plan_config(a: &Args) -> Result<PlanConfig> {
@@ -264,78 +142,9 @@ impl Node {
     }
 }
 
-/// ROS time, once it is known: under `/clock` it reads 0 until the first
-/// tick. `None` if ROS shut down first.
-fn known_now() -> Option<rosrust::Time> {
-    let mut told = false;
-    while rosrust::is_ok() {
-        let now = rosrust::now();
-        if now.nanos() > 0 {
-            return Some(now);
-        }
-        if !told {
-            tracing::info!("waiting for /clock before the first SPaT");
-            told = true;
-        }
-        std::thread::sleep(CLOCK_POLL);
-    }
-    None
-}
-
-/// Wait until ROS time reaches `epoch` (a simulation holds its clock at
-/// the light's start while the nodes connect, so this is at once there).
-fn wait_for(epoch: rosrust::Time) -> bool {
-    while rosrust::is_ok() {
-        if rosrust::now() >= epoch {
-            return true;
-        }
-        std::thread::sleep(CLOCK_POLL);
-    }
-    false
-}
-
-/// How often the clock is looked at while the node waits for it.
-const CLOCK_POLL: Duration = Duration::from_millis(5);
-
 fn lock(s: &Mutex<Node>) -> Result<MutexGuard<'_, Node>> {
     s.lock()
         .map_err(|_| anyhow!("the RSU state lock is poisoned"))
-}
-
-/// A parameter as the server holds it, whatever its type.
-fn read_param(name: &str) -> ParamValue {
-    let Some(p) = rosrust::param(name) else {
-        return ParamValue::Missing;
-    };
-    // A parameter that is not set answers with an error.
-    match p.get_raw() {
-        Ok(Value::Int(i)) => ParamValue::Number(f64::from(i)),
-        Ok(Value::Double(x)) => ParamValue::Number(x),
-        Ok(Value::String(s)) => ParamValue::Text(s),
-        Ok(Value::Bool(b)) => ParamValue::Other(format!("{b} (a bool)")),
-        Ok(other) => ParamValue::Other(format!("{other:?}")),
-        Err(_) => ParamValue::Missing,
-    }
-}
-
-fn read_params() -> Params {
-    Params {
-        green_s: read_param(GREEN_PARAM),
-        red_s: read_param(RED_PARAM),
-        mode: read_param(MODE_PARAM),
-    }
-}
-
-/// Show `cfg` in the parameters.
-fn write_params(cfg: &PlanConfig) {
-    let results = [
-        set_param(GREEN_PARAM, &cfg.green_s),
-        set_param(RED_PARAM, &cfg.red_s),
-        set_param(MODE_PARAM, &cfg.mode.name()),
-    ];
-    for e in results.into_iter().filter_map(Result::err) {
-        tracing::warn!("{e:#}");
-    }
 }
 
 fn log_accepted(a: &crate::light::Accepted, via: &str) {
