@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use vehicle::drives::{clean, drive_name, parse_csv, CleanDrive};
 use vehicle::metrics::reduction_pct;
+use vehicle::report::{Column, Table};
 
 /// Analyze the files (drive CSVs and session bags); returns the tables.
 /// With `plots`, each bag's speed plot and time-space diagram go there.
@@ -127,7 +128,6 @@ fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {
             .unwrap_or_default();
         rows.push((stem.clone(), drive_name(&stem), clean(&raw)));
     }
-    use vehicle::report::{Column, Table};
     let mut t = Table::new(&[
         Column::left("drive", 26).gap(0),
         Column::right("kept", 6),
