@@ -3,22 +3,26 @@
 //! and stops it in steps (ask, then SIGTERM, then SIGKILL) so nothing is
 //! left behind.
 //!
-//! Each child has a task; the console reads one channel of [`Event`]s.
+//! Each child has a task (`child`); the console reads one channel of
+//! [`Event`]s. The restart rule is `restart`, a child over ssh `remote`,
+//! and `table` folds the events into the process table.
 
 use std::collections::HashMap;
-use std::os::unix::process::ExitStatusExt;
 use std::path::PathBuf;
-use std::process::Stdio;
-use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use nix::sys::signal::{killpg, Signal};
 use nix::unistd::Pid;
-use tokio::io::{AsyncBufReadExt, BufReader};
-use tokio::process::Command;
 use tokio::sync::{mpsc, watch};
 
+use child::supervise;
+
+mod child;
+mod remote;
+mod restart;
 pub mod table;
+pub use remote::{shell_quote, Remote};
+pub use restart::{Decision, Restart, RestartPolicy, FIRST_BACKOFF, MAX_BACKOFF, STABLE_RUN};
 pub use table::{Row, Table};
 
 /// After asking a child to stop (SIGINT, as Ctrl-C would), how long it has
@@ -34,95 +38,6 @@ pub const OUTPUT_DRAIN: Duration = Duration::from_secs(1);
 /// How long an ssh that signals a remote child may take before it is
 /// given up: a LAN answers in well under a second.
 pub const REMOTE_SIGNAL_TIMEOUT: Duration = Duration::from_secs(5);
-/// First back-off after a failure: a child killed with -9 is back within
-/// a second.
-pub const FIRST_BACKOFF: Duration = Duration::from_millis(200);
-/// The back-off doubles up to this.
-pub const MAX_BACKOFF: Duration = Duration::from_secs(10);
-/// A child that ran this long before it failed was not crash-looping: the
-/// count of restarts in a row starts again (a node that fails once an hour
-/// is restarted for ever, one that fails at once is given up).
-pub const STABLE_RUN: Duration = Duration::from_secs(60);
-
-/// When and how often to restart a child.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Restart {
-    /// Restart after a failure (non-zero exit or a signal).
-    pub on_failure: bool,
-    /// At most this many restarts in a row.
-    pub max_restarts: u32,
-    /// First back-off; it doubles after each restart.
-    pub backoff: Duration,
-    pub backoff_max: Duration,
-    /// A run at least this long resets the count and the back-off.
-    pub stable_after: Duration,
-}
-
-impl Default for Restart {
-    fn default() -> Self {
-        Self {
-            on_failure: true,
-            max_restarts: 5,
-            backoff: FIRST_BACKOFF,
-            backoff_max: MAX_BACKOFF,
-            stable_after: STABLE_RUN,
-        }
-    }
-}
-
-/// What to do after a child ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Decision {
-    /// Leave it ended (it succeeded, or restarts are off).
-    Done,
-    /// It failed too often in a row.
-    GiveUp,
-    /// Start it again after `after`; this is restart number `attempt` in
-    /// a row.
-    RestartAfter { attempt: u32, after: Duration },
-}
-
-/// The restart rule as a pure type: fed each exit and how long the run
-/// lasted, it says what to do. No processes, no clock.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RestartPolicy {
-    rule: Restart,
-    in_a_row: u32,
-    backoff: Duration,
-}
-
-impl RestartPolicy {
-    #[must_use]
-    pub fn new(rule: Restart) -> Self {
-        Self {
-            rule,
-            in_a_row: 0,
-            backoff: rule.backoff,
-        }
-    }
-
-    /// A run of `ran_for` ended; `failed`: a non-zero exit or a signal.
-    pub fn on_exit(&mut self, failed: bool, ran_for: Duration) -> Decision {
-        if !(failed && self.rule.on_failure) {
-            return Decision::Done;
-        }
-        if ran_for >= self.rule.stable_after {
-            self.in_a_row = 0;
-            self.backoff = self.rule.backoff;
-        }
-        if self.in_a_row >= self.rule.max_restarts {
-            return Decision::GiveUp;
-        }
-        self.in_a_row += 1;
-        let after = self.backoff;
-        self.backoff = (self.backoff * 2).min(self.rule.backoff_max);
-        Decision::RestartAfter {
-            attempt: self.in_a_row,
-            after,
-        }
-    }
-}
-
 /// One process to supervise.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spec {
@@ -133,78 +48,6 @@ pub struct Spec {
     pub restart: Restart,
     /// Run it on another machine over ssh (key-based, never a password).
     pub remote: Option<Remote>,
-}
-
-/// An ssh destination and the options to reach it.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Remote {
-    /// `user@host` as ssh takes it.
-    pub destination: String,
-    /// Extra ssh options (`-p`, `-i`, `-o ...`), as separate arguments.
-    pub options: Vec<String>,
-}
-
-/// The first line a remote child prints: its pid on the remote machine and
-/// that machine's clock (Unix seconds), so the station knows the offset
-/// before the node says anything.
-const REMOTE_PID_TAG: &str = "__station_remote_pid__";
-
-/// `s` quoted for a POSIX shell.
-#[must_use]
-pub fn shell_quote(s: &str) -> String {
-    format!("'{}'", s.replace('\'', "'\\''"))
-}
-
-impl Remote {
-    /// ssh arguments that run `program args` with `env` there, first
-    /// printing the remote pid and clock, then replacing the shell with the
-    /// program.
-    fn ssh_args(
-        &self,
-        program: &std::path::Path,
-        args: &[String],
-        env: &[(String, String)],
-    ) -> Vec<String> {
-        let mut cmd = format!("echo {REMOTE_PID_TAG} $$ $(date +%s.%N); exec env");
-        for (k, v) in env {
-            cmd.push(' ');
-            cmd.push_str(&shell_quote(&format!("{k}={v}")));
-        }
-        cmd.push(' ');
-        cmd.push_str(&shell_quote(&program.to_string_lossy()));
-        for a in args {
-            cmd.push(' ');
-            cmd.push_str(&shell_quote(a));
-        }
-        let mut out = self.options.clone();
-        out.extend([
-            "-o".into(),
-            "BatchMode=yes".into(),
-            self.destination.clone(),
-            "--".into(),
-            cmd,
-        ]);
-        out
-    }
-
-    /// Send `sig` to the remote pid (best effort, bounded in time).
-    async fn signal(&self, pid: u32, sig: &str) {
-        let mut cmd = Command::new("ssh");
-        cmd.args(&self.options)
-            .args([
-                "-o",
-                "BatchMode=yes",
-                &self.destination,
-                "--",
-                &format!("kill -{sig} {pid}"),
-            ])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null());
-        if let Ok(mut c) = cmd.spawn() {
-            let _ = tokio::time::timeout(REMOTE_SIGNAL_TIMEOUT, c.wait()).await;
-        }
-    }
 }
 
 /// A child's state, as the console shows it.
@@ -380,25 +223,6 @@ impl Supervisor {
     }
 }
 
-fn send(events: &mpsc::UnboundedSender<Event>, name: &str, kind: EventKind) {
-    let _ = events.send(Event {
-        name: name.to_owned(),
-        kind,
-    });
-}
-
-/// Resolves once a stop is asked for (or the supervisor is gone).
-async fn stopped(rx: &mut watch::Receiver<bool>) {
-    loop {
-        if *rx.borrow_and_update() {
-            return;
-        }
-        if rx.changed().await.is_err() {
-            return;
-        }
-    }
-}
-
 /// Signal a child's whole process group; a group already gone is fine.
 /// Never group 0 or 1: `killpg(0)` is our own group, and a pid we do not
 /// know must not become one.
@@ -410,338 +234,11 @@ fn signal_group(pid: u32, sig: Signal) {
     }
 }
 
-/// Forward a child's stdout and stderr lines as events; the handles end
-/// at the pipes' end.
-/// A remote child's first line after its tag: its pid and, where the
-/// remote `date` gave one, its clock in Unix seconds.
-fn remote_hello(rest: &str) -> Option<(u32, Option<f64>)> {
-    let mut words = rest.split_whitespace();
-    let pid = words.next()?.parse().ok()?;
-    let clock = words.next().and_then(|c| c.parse::<f64>().ok());
-    Some((pid, clock.filter(|c| c.is_finite() && *c > 0.0)))
-}
-
-/// This machine's clock, Unix seconds.
-fn unix_now() -> f64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0.0, |d| d.as_secs_f64())
-}
-
-/// A remote clock `remote_s` less this station's `now_s`; none where this
-/// station's own clock is unknown.
-fn clock_offset(remote_s: f64, now_s: f64) -> Option<f64> {
-    (now_s > 0.0).then_some(remote_s - now_s)
-}
-
-fn stream_output(
-    child: &mut tokio::process::Child,
-    events: &mpsc::UnboundedSender<Event>,
-    name: &str,
-    remote_pid: &Arc<Mutex<Option<u32>>>,
-) -> Vec<tokio::task::JoinHandle<()>> {
-    let streams = [
-        child
-            .stdout
-            .take()
-            .map(|s| Box::new(s) as Box<dyn tokio::io::AsyncRead + Unpin + Send>),
-        child.stderr.take().map(|s| Box::new(s) as Box<_>),
-    ];
-    streams
-        .into_iter()
-        .flatten()
-        .map(|stream| {
-            let (events, name, remote_pid) =
-                (events.clone(), name.to_owned(), Arc::clone(remote_pid));
-            tokio::spawn(async move {
-                let mut lines = BufReader::new(stream).lines();
-                while let Ok(Some(line)) = lines.next_line().await {
-                    if let Some((pid, clock)) =
-                        line.strip_prefix(REMOTE_PID_TAG).and_then(remote_hello)
-                    {
-                        if let Ok(mut p) = remote_pid.lock() {
-                            *p = Some(pid);
-                        }
-                        if let Some(offset_s) = clock.and_then(|c| clock_offset(c, unix_now())) {
-                            send(&events, &name, EventKind::Clock { offset_s });
-                        }
-                        continue;
-                    }
-                    send(&events, &name, EventKind::Line(line));
-                }
-            })
-        })
-        .collect()
-}
-
-/// Ask, then insist, then end it: SIGINT, SIGTERM, SIGKILL to the whole
-/// group, each after its grace.
-async fn stop_in_steps(
-    child: &mut tokio::process::Child,
-    pid: u32,
-    ask_grace: Duration,
-    term_grace: Duration,
-) {
-    for (sig, grace) in [(Signal::SIGINT, ask_grace), (Signal::SIGTERM, term_grace)] {
-        signal_group(pid, sig);
-        if tokio::time::timeout(grace, child.wait()).await.is_ok() {
-            break;
-        }
-    }
-    signal_group(pid, Signal::SIGKILL);
-    let _ = child.wait().await;
-    // Whatever the leader left in its group goes too.
-    signal_group(pid, Signal::SIGKILL);
-}
-
-/// The same steps for a child on another machine: the signals go to its
-/// remote pid over ssh; the local ssh ends with it (and is killed if not).
-async fn stop_remote_in_steps(
-    child: &mut tokio::process::Child,
-    pid: u32,
-    remote: &Remote,
-    remote_pid: Option<u32>,
-    ask_grace: Duration,
-    term_grace: Duration,
-) {
-    if let Some(rpid) = remote_pid {
-        for (sig, grace) in [("INT", ask_grace), ("TERM", term_grace)] {
-            remote.signal(rpid, sig).await;
-            if tokio::time::timeout(grace, child.wait()).await.is_ok() {
-                signal_group(pid, Signal::SIGKILL);
-                return;
-            }
-        }
-        remote.signal(rpid, "KILL").await;
-    }
-    signal_group(pid, Signal::SIGKILL);
-    let _ = child.wait().await;
-}
-
-/// How `spec` is started: here, or over ssh; its output piped, in a
-/// process group of its own, killed if dropped.
-fn command(spec: &Spec) -> Command {
-    let mut cmd = match &spec.remote {
-        None => {
-            let mut c = Command::new(&spec.program);
-            c.args(&spec.args)
-                .envs(spec.env.iter().cloned())
-                // The node stops when this station is gone.
-                .env(
-                    ros_glue::node::SUPERVISOR_PID,
-                    std::process::id().to_string(),
-                );
-            c
-        }
-        Some(r) => {
-            // The remote node stops when this ssh's input ends: when
-            // this station is gone, however it ended.
-            let mut env = spec.env.clone();
-            env.push((ros_glue::node::WATCH_STDIN.to_owned(), "1".to_owned()));
-            let mut c = Command::new("ssh");
-            c.args(r.ssh_args(&spec.program, &spec.args, &env));
-            c
-        }
-    };
-    cmd.stdin(if spec.remote.is_some() {
-        Stdio::piped()
-    } else {
-        Stdio::null()
-    })
-    .stdout(Stdio::piped())
-    .stderr(Stdio::piped())
-    .process_group(0)
-    .kill_on_drop(true);
-    cmd
-}
-
-/// Say that `spec`'s program could not be started, and why.
-fn failed_to_start(events: &mpsc::UnboundedSender<Event>, spec: &Spec, e: &std::io::Error) {
-    let reason = format!("{}: {e}", spec.program.display());
-    send(
-        events,
-        &spec.name,
-        EventKind::State(State::FailedToStart { reason }),
-    );
-}
-
-async fn supervise(
-    spec: Spec,
-    events: mpsc::UnboundedSender<Event>,
-    mut stop: watch::Receiver<bool>,
-    ask_grace: Duration,
-    term_grace: Duration,
-) {
-    let name = spec.name.as_str();
-    let mut policy = RestartPolicy::new(spec.restart);
-    loop {
-        send(&events, name, EventKind::State(State::Starting));
-        let mut cmd = command(&spec);
-        let Ok(mut child) = cmd.spawn().map_err(|e| failed_to_start(&events, &spec, &e)) else {
-            return;
-        };
-        let pid = child.id().unwrap_or(0);
-        // Held, never written, for as long as the child runs (a remote
-        // child's lifeline: see above).
-        let _lifeline = child.stdin.take();
-        let started = tokio::time::Instant::now();
-        send(&events, name, EventKind::State(State::Running { pid }));
-        let remote_pid: Arc<Mutex<Option<u32>>> = Arc::default();
-        let readers = stream_output(&mut child, &events, &spec.name, &remote_pid);
-        let status = tokio::select! {
-            status = child.wait() => status.ok(),
-            () = stopped(&mut stop) => {
-                send(&events, name, EventKind::State(State::Stopping));
-                match &spec.remote {
-                    None => stop_in_steps(&mut child, pid, ask_grace, term_grace).await,
-                    Some(r) => {
-                        let rpid = remote_pid.lock().ok().and_then(|p| *p);
-                        stop_remote_in_steps(&mut child, pid, r, rpid, ask_grace, term_grace).await;
-                    }
-                }
-                send(&events, name, EventKind::State(State::Stopped));
-                return;
-            }
-        };
-        let (code, signal) = status.map_or((None, None), |s| (s.code(), s.signal()));
-        // Its group may hold children of its own: they end with it (and
-        // close the pipes they share).
-        signal_group(pid, Signal::SIGKILL);
-        // Its last lines come before its exit.
-        for r in readers {
-            let _ = tokio::time::timeout(OUTPUT_DRAIN, r).await;
-        }
-        send(
-            &events,
-            name,
-            EventKind::State(State::Exited { code, signal }),
-        );
-        let (attempt, after) = match policy.on_exit(code != Some(0), started.elapsed()) {
-            Decision::Done => return,
-            Decision::GiveUp => {
-                send(&events, name, EventKind::State(State::GaveUp));
-                return;
-            }
-            Decision::RestartAfter { attempt, after } => (attempt, after),
-        };
-        send(
-            &events,
-            name,
-            EventKind::State(State::Restarting { attempt, after }),
-        );
-        tokio::select! {
-            () = tokio::time::sleep(after) => {}
-            () = stopped(&mut stop) => {
-                send(&events, name, EventKind::State(State::Stopped));
-                return;
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const MIN: Duration = Duration::from_secs(60);
-
-    #[test]
-    fn a_remote_hello_gives_the_pid_and_the_clock_where_date_gave_one() {
-        assert_eq!(
-            remote_hello(" 4242 1797589845.849011602"),
-            Some((4242, Some(1_797_589_845.849_011_6)))
-        );
-        // An older station's hello, or a date without %N (busybox prints
-        // it as is): the pid alone, no clock (a whole second is too coarse).
-        assert_eq!(remote_hello(" 4242"), Some((4242, None)));
-        assert_eq!(remote_hello(" 4242 1797589845.N"), Some((4242, None)));
-        assert_eq!(remote_hello(" 4242 inf"), Some((4242, None)));
-        assert_eq!(remote_hello(" x 1797589845.8"), None);
-        assert_eq!(clock_offset(100.0, 103.25), Some(-3.25));
-        assert_eq!(clock_offset(100.0, 0.0), None);
-    }
-
-    #[test]
-    fn a_crash_loop_backs_off_doubling_and_is_given_up() {
-        let mut p = RestartPolicy::new(Restart {
-            max_restarts: 3,
-            ..Restart::default()
-        });
-        let quick = Duration::from_millis(50);
-        let decisions: Vec<Decision> = (0..5).map(|_| p.on_exit(true, quick)).collect();
-        let ms = Duration::from_millis;
-        assert_eq!(
-            decisions,
-            [
-                Decision::RestartAfter {
-                    attempt: 1,
-                    after: ms(200)
-                },
-                Decision::RestartAfter {
-                    attempt: 2,
-                    after: ms(400)
-                },
-                Decision::RestartAfter {
-                    attempt: 3,
-                    after: ms(800)
-                },
-                Decision::GiveUp,
-                Decision::GiveUp,
-            ]
-        );
-    }
-
-    #[test]
-    fn a_node_that_fails_once_an_hour_is_restarted_for_ever() {
-        let mut p = RestartPolicy::new(Restart::default());
-        for _ in 0..24 {
-            assert_eq!(
-                p.on_exit(true, 60 * MIN),
-                Decision::RestartAfter {
-                    attempt: 1,
-                    after: FIRST_BACKOFF
-                }
-            );
-        }
-    }
-
-    #[test]
-    fn the_back_off_is_capped_and_a_stable_run_resets_it() {
-        let mut p = RestartPolicy::new(Restart {
-            max_restarts: 100,
-            ..Restart::default()
-        });
-        let mut last = Duration::ZERO;
-        for _ in 0..20 {
-            if let Decision::RestartAfter { after, .. } = p.on_exit(true, Duration::ZERO) {
-                last = after;
-            }
-        }
-        assert_eq!(last, MAX_BACKOFF);
-        // Just short of stable: still counting.
-        assert!(matches!(
-            p.on_exit(true, STABLE_RUN.saturating_sub(Duration::from_millis(1))),
-            Decision::RestartAfter { attempt: 21, .. }
-        ));
-        assert_eq!(
-            p.on_exit(true, STABLE_RUN),
-            Decision::RestartAfter {
-                attempt: 1,
-                after: FIRST_BACKOFF
-            }
-        );
-    }
-
-    #[test]
-    fn success_or_restarts_off_ends_it() {
-        let mut p = RestartPolicy::new(Restart::default());
-        assert_eq!(p.on_exit(false, Duration::ZERO), Decision::Done);
-        let mut off = RestartPolicy::new(Restart {
-            on_failure: false,
-            ..Restart::default()
-        });
-        assert_eq!(off.on_exit(true, Duration::ZERO), Decision::Done);
-    }
+    use nix::sys::signal::Signal;
+    use nix::unistd::Pid;
 
     fn sh(name: &str, script: &str, restart: Restart) -> Spec {
         Spec {

@@ -305,33 +305,63 @@ pub fn stop_line_guard(
     let clear_m = stop.zone_m + lim.length_m;
     let conflict_s = p.conflict_green_s.unwrap_or(f64::INFINITY);
     if near - STOP_MARGIN_M <= 0.1 && v < 0.5 {
-        // At the line: stay unless it is green, with time to spare for
-        // the pull-away across the line (and out of the zone before a
-        // conflicting green).
-        let across_s = (2.0 * (d.max(STOP_MARGIN_M) + clear_m) / lim.comfort_accel_mps2).sqrt();
-        let go = match (sig.state, sig.time_left_s) {
-            (LightState::Green, None) => true,
-            (LightState::Green, Some(left)) => {
-                let line_s = (2.0 * d.max(STOP_MARGIN_M) / lim.comfort_accel_mps2).sqrt();
-                line_s + START_SPARE_S < left && across_s + START_SPARE_S < conflict_s
-            }
-            _ => false,
-        };
+        let go = may_pull_away(sig, d, clear_m, conflict_s, lim);
         return (!go).then_some(-lim.max_brake_mps2);
     }
-    // A moving car keeps its speed; a standing one pulls away gently.
+    if !red_at_arrival(sig, (d, v), (clear_m, conflict_s), wait_for_green, lim) {
+        return None;
+    }
+    // Committed only if it could not stop before the line itself (not its
+    // stopping point, half a metre short) even were the line as far as it
+    // could be; otherwise it stops before the nearest place.
+    if v * v / (2.0 * far.max(1e-3)) > lim.max_brake_mps2 {
+        None
+    } else if braking_needed(v, near) >= BRAKE_ONSET * brake_mps2 || near < 3.0 {
+        Some(stopping(v, near, lim).max(-lim.max_brake_mps2))
+    } else {
+        None
+    }
+}
+
+/// A car standing at its line (`d` m before it) may pull away: the light
+/// is green with time to spare for the pull-away across the line, and out
+/// of the zone (`clear_m`) before a conflicting green (in `conflict_s`).
+fn may_pull_away(sig: &Signal, d: f64, clear_m: f64, conflict_s: f64, lim: &Limits) -> bool {
+    let across_s = (2.0 * (d.max(STOP_MARGIN_M) + clear_m) / lim.comfort_accel_mps2).sqrt();
+    match (sig.state, sig.time_left_s) {
+        (LightState::Green, None) => true,
+        (LightState::Green, Some(left)) => {
+            let line_s = (2.0 * d.max(STOP_MARGIN_M) / lim.comfort_accel_mps2).sqrt();
+            line_s + START_SPARE_S < left && across_s + START_SPARE_S < conflict_s
+        }
+        _ => false,
+    }
+}
+
+/// Whether a car `d` m before its line at `v` would find it red on
+/// arrival: a moving car keeps its speed, a standing one pulls away
+/// gently, and then it crosses the zone (`clear_m`), no slower than the
+/// clearing speed, before a conflicting green (in `conflict_s`). A car
+/// told to wait for green (`wait_for_green`) is not stopped for a red it
+/// will reach only once it has turned green again.
+fn red_at_arrival(
+    sig: &Signal,
+    (d, v): (f64, f64),
+    (clear_m, conflict_s): (f64, f64),
+    wait_for_green: bool,
+    lim: &Limits,
+) -> bool {
     let arrive_s = if v < MOVING {
         (2.0 * d / lim.comfort_accel_mps2).sqrt()
     } else {
         d / v
     };
-    // And then crosses the zone, no slower than the clearing speed.
     let out_s = if v < MOVING {
         (2.0 * (d + clear_m) / lim.comfort_accel_mps2).sqrt()
     } else {
         arrive_s + clear_m / v.max(CLEARING_MPS)
     };
-    let red_at_arrival = match (sig.state, sig.time_left_s) {
+    match (sig.state, sig.time_left_s) {
         (LightState::Green, None) => false,
         (LightState::Green, Some(left)) => {
             let spare = if v < MOVING {
@@ -348,18 +378,5 @@ pub fn stop_line_guard(
             }
         }
         _ => !wait_for_green || before_green(sig, arrive_s, d, v),
-    };
-    if !red_at_arrival {
-        return None;
-    }
-    // Committed only if it could not stop before the line itself (not its
-    // stopping point, half a metre short) even were the line as far as it
-    // could be; otherwise it stops before the nearest place.
-    if v * v / (2.0 * far.max(1e-3)) > lim.max_brake_mps2 {
-        None
-    } else if braking_needed(v, near) >= BRAKE_ONSET * brake_mps2 || near < 3.0 {
-        Some(stopping(v, near, lim).max(-lim.max_brake_mps2))
-    } else {
-        None
     }
 }

@@ -99,6 +99,7 @@ impl Lot {
     /// # Errors
     /// A namespace, link, key or sshd that cannot be made.
     pub fn build(dir: &Path, net: u8, plan: &[Plan]) -> Result<Self> {
+        sweep_stale_faketime(Path::new("/dev/shm"));
         let tag = format!("rh{net}");
         let wifi = format!("{tag}-wifi");
         let _ = ip(&["netns", "del", &wifi]);
@@ -188,6 +189,7 @@ impl Lot {
     /// `program` on `machine`.
     #[must_use]
     pub fn command(machine: &Machine, program: impl AsRef<std::ffi::OsStr>) -> Command {
+        sweep_stale_faketime(Path::new("/dev/shm"));
         let mut c = Command::new("ip");
         c.args(["netns", "exec", &machine.ns]).arg(program);
         c
@@ -208,6 +210,32 @@ impl Lot {
         ]
         .map(str::to_owned)
         .to_vec()
+    }
+}
+
+/// libfaketime names its semaphore and shared memory by the pid of the
+/// process that made them (`/faketime_sem_<pid>`, `/faketime_shm_<pid>`),
+/// and a process that `exec`s (every remote command does) never removes
+/// them. With pids recycled (32,768 of them), a new process whose pid a
+/// dead one's leftovers hold could not make its own ("`sem_open` failed
+/// and recreation attempts failed"), and the car's program said that instead
+/// of its version. The leftovers of processes that are gone are removed;
+/// a process still running keeps its own.
+pub fn sweep_stale_faketime(shm: &Path) {
+    let Ok(entries) = std::fs::read_dir(shm) else {
+        return;
+    };
+    for e in entries.filter_map(Result::ok) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let pid = name
+            .strip_prefix("sem.faketime_sem_")
+            .or_else(|| name.strip_prefix("faketime_shm_"))
+            .and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid {
+            if !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
     }
 }
 
@@ -313,5 +341,31 @@ pub fn wait_listening(m: &Machine, port: u16, within: Duration) -> Result<()> {
             );
         }
         std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn only_the_leftovers_of_processes_that_are_gone_are_swept() {
+        let dir = std::env::temp_dir().join(format!("faketime-sweep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let me = std::process::id();
+        // Above the kernel's pid_max: never a live process.
+        let gone = 99_999_999_u32;
+        let names = [
+            format!("sem.faketime_sem_{me}"),
+            format!("faketime_shm_{me}"),
+            format!("sem.faketime_sem_{gone}"),
+            format!("faketime_shm_{gone}"),
+            "sem.other_9".to_owned(),
+        ];
+        for n in &names {
+            std::fs::write(dir.join(n), b"").unwrap();
+        }
+        super::sweep_stale_faketime(&dir);
+        let left: Vec<bool> = names.iter().map(|n| dir.join(n).exists()).collect();
+        assert_eq!(left, [true, true, false, false, true]);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
