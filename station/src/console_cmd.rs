@@ -126,6 +126,67 @@ pub fn from_cli(scenario: &str, options: crate::cli::ConsoleArgs) -> Result<()> 
     )
 }
 
+/// The supervisor's task, and the sender that tells it to stop.
+type Supervised = (
+    tokio::sync::oneshot::Sender<()>,
+    tokio::task::JoinHandle<()>,
+);
+
+/// The session's processes, started: every remote machine made ready
+/// first, the real lot's master here (it outlives a restarted RSU), then
+/// the nodes under the supervisor. The session's folder (the RSU's state
+/// file, so a restarted RSU goes on from it) and the master live as long
+/// as what is returned.
+fn start_processes(
+    rt: &tokio::runtime::Runtime,
+    launch: &Launch,
+    programs: &Programs,
+    start: &crate::cli::Start,
+    tx: &mpsc::Sender<Action>,
+) -> Result<(
+    crate::launch::SessionDir,
+    Option<ros_glue::master::EmbeddedMaster>,
+    Supervised,
+)> {
+    let session_dir = crate::launch::SessionDir::new()?;
+    let files = crate::launch::SessionFiles {
+        summary: None,
+        ..session_dir.files()
+    };
+    let specs = launch.processes(programs, &files);
+    crate::launch::ready::ready(&specs, start.copy_to_remotes)?;
+    let master = if launch.station_hosts_master() {
+        ros_glue::master::start(true)?
+    } else {
+        None
+    };
+    Ok((session_dir, master, supervise(rt, specs, tx.clone())))
+}
+
+/// The console's inputs beside ROS: a USB GPS, the keyboard, the V2X
+/// broadcast (judged against the launch's root), and a recording's journal
+/// left from last time.
+fn start_inputs(
+    tx: &mpsc::Sender<Action>,
+    launch: &Launch,
+    app: &App,
+    gps: Option<Box<dyn serialport::SerialPort>>,
+    journal_dir: &Path,
+) {
+    if let Some(port) = gps {
+        crate::gps::feed_console(port, *launch.route.frame(), tx);
+    }
+    spawn_input(tx);
+    if let Some(group) = app.v2x.group {
+        let root = launch.pki_files().map(|(_, _, root)| root);
+        console::link::listen_to_broadcast(group, root, tx);
+    }
+    if let Some(found) = find_journal(journal_dir) {
+        let found = found.display().to_string();
+        let _ = tx.send(console::RecordAction::JournalFound(found).into());
+    }
+}
+
 /// Run the console until the operator quits; everything started is
 /// stopped on the way out.
 pub fn console(
@@ -148,22 +209,8 @@ pub fn console(
         .enable_all()
         .build()
         .context("starting the runtime")?;
-    // The RSU's state file (a restarted RSU goes on from it), removed at the end.
-    let session_dir = crate::launch::SessionDir::new()?;
-    let files = crate::launch::SessionFiles {
-        summary: None,
-        ..session_dir.files()
-    };
-    // Every machine a node starts on over ssh, made ready first.
-    let specs = launch.processes(programs, &files);
-    crate::launch::ready::ready(&specs, start.copy_to_remotes)?;
-    // The real lot's master, here: it outlives a restarted RSU.
-    let _master = if launch.station_hosts_master() {
-        ros_glue::master::start(true)?
-    } else {
-        None
-    };
-    let (stop_tx, supervisor) = supervise(&rt, specs, tx.clone());
+    let (_session_dir, _master, (stop_tx, supervisor)) =
+        start_processes(&rt, &launch, programs, start, &tx)?;
 
     // Join ROS once the master is up.
     let cars = cars_of(&launch);
@@ -185,19 +232,7 @@ pub fn console(
         Err(_) => (None, None),
     };
     on_sigterm(&rt, &tx);
-
-    if let Some(port) = gps {
-        crate::gps::feed_console(port, *launch.route.frame(), &tx);
-    }
-    spawn_input(&tx);
-    if let Some(group) = app.v2x.group {
-        let root = launch.pki_files().map(|(_, _, root)| root);
-        console::link::listen_to_broadcast(group, root, &tx);
-    }
-    if let Some(found) = find_journal(journal_dir) {
-        let found = found.display().to_string();
-        let _ = tx.send(console::RecordAction::JournalFound(found).into());
-    }
+    start_inputs(&tx, &launch, &app, gps, journal_dir);
     app.message = keys_made
         .or(all_stop_said)
         .or_else(|| first_words(&link, bag.as_ref()));
@@ -271,10 +306,7 @@ fn supervise(
     rt: &tokio::runtime::Runtime,
     specs: Vec<crate::supervisor::Spec>,
     tx: mpsc::Sender<Action>,
-) -> (
-    tokio::sync::oneshot::Sender<()>,
-    tokio::task::JoinHandle<()>,
-) {
+) -> Supervised {
     let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
     let sup_tx = tx;
     let task = rt.spawn(async move {
