@@ -254,6 +254,22 @@ fn write_the_drive(
     }
 }
 
+/// `out`'s lines (each with its newline) as they come, read on a thread.
+fn read_lines(out: impl Read + Send + 'static) -> std::sync::mpsc::Receiver<String> {
+    use std::io::BufRead;
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut reader = std::io::BufReader::new(out);
+        let mut line = String::new();
+        while reader.read_line(&mut line).is_ok_and(|n| n > 0) {
+            if tx.send(std::mem::take(&mut line)).is_err() {
+                break;
+            }
+        }
+    });
+    rx
+}
+
 #[test]
 fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts() {
     use serialport::SerialPort as _;
@@ -296,21 +312,41 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
             .stderr(Stdio::piped()),
     );
     drop(slave);
-    std::thread::sleep(Duration::from_millis(300));
+    let mut child = child;
+    // Its output read as it comes, so a full pipe never stops the recorder
+    // reading the port; the drive starts once the recorder has the port open.
+    let lines = read_lines(child.0.stdout.take().expect("piped"));
+    let mut stdout = String::new();
+    while !stdout.contains("recording lane") {
+        match lines.recv_timeout(Duration::from_secs(30)) {
+            Ok(line) => stdout.push_str(&line),
+            Err(e) => panic!("the recorder never opened the port ({e}): {stdout}"),
+        }
+    }
+    // A loaded machine may leave the port unread for a while: wait, never fail.
+    master
+        .set_timeout(Duration::from_secs(60))
+        .expect("a write timeout");
     // Far from the lot: recorded, it would wreck the lane.
     let far = waypoints::LatLon::new(lap[0].1.lat_deg + 0.01, lap[0].1.lon_deg);
     write_the_drive(&mut master, &lap, far);
     master.flush().expect("flush");
-    std::thread::sleep(Duration::from_millis(500));
-    // The receiver unplugged: the recorder saves.
+    // Everything written has been read once the recorder says the last
+    // sentences' skip; then the receiver is unplugged and the recorder saves.
+    let skips = lap.len().div_ceil(40);
+    let deadline = std::time::Instant::now() + Duration::from_secs(60);
+    while stdout.matches("gps: skipped:").count() < skips && std::time::Instant::now() < deadline {
+        if let Ok(line) = lines.recv_timeout(Duration::from_millis(200)) {
+            stdout.push_str(&line);
+        }
+    }
+    std::thread::sleep(Duration::from_millis(300));
     drop(master);
     let output = child
-        .wait_timeout(Duration::from_secs(20))
+        .wait_timeout(Duration::from_secs(30))
         .expect("the recorder ends");
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&output.stdout).into_owned(),
-        String::from_utf8_lossy(&output.stderr).into_owned(),
-    );
+    stdout.extend(lines.iter());
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
     assert!(output.status.success(), "{stdout}{stderr}");
     assert!(stdout.contains("gps: no fix: not recording"), "{stdout}");
     assert!(
