@@ -152,21 +152,11 @@ async fn session(
                 let Some(ev) = ev else { break Ok(()) };
                 let c = children.fold(&ev);
                 match &ev.kind {
-                    EventKind::Line(_) => {}
                     EventKind::Clock { offset_s } => bar.suspend(|| eprintln!("{}", clock_said(&ev.name, *offset_s))),
-                    EventKind::State(s) => {
-                        let sim_done = ev.name == "sim" && matches!(s, State::Exited { .. } | State::GaveUp | State::FailedToStart { .. });
-                        let failed = matches!(s, State::GaveUp | State::FailedToStart { .. });
-                        if sim_done {
-                            break match s {
-                                State::Exited { code: Some(0), .. } => Ok(()),
-                                other => Err(anyhow!("the simulator ended: {other}; last line: {}", c.last_line)),
-                            };
-                        }
-                        if failed {
-                            break Err(anyhow!("{}: {s}; last line: {}", ev.name, c.last_line));
-                        }
-                    }
+                    EventKind::State(s) => if let Some(end) = ended_by(&ev.name, s, &c.last_line) {
+                        break end;
+                    },
+                    EventKind::Line(_) => {}
                 }
                 let line: Vec<String> = children.rows().iter().map(|r| format!("{}: {}", r.name, r.state_name())).collect();
                 bar.set_message(line.join(" | "));
@@ -178,15 +168,7 @@ async fn session(
     };
     // Everything the run sent is in: the bag is finished before the nodes stop.
     let kept = match recorder {
-        Some(r) => match r.await.ok().flatten().map(SessionBag::close) {
-            Some(Ok(w)) => Some(format!(
-                "session kept in {} ({} messages)",
-                w.path.display(),
-                w.messages
-            )),
-            Some(Err(e)) => Some(format!("the session's bag: {e:#}")),
-            None => None,
-        },
+        Some(r) => close_bag(r).await,
         None => None,
     };
     bar.finish_and_clear();
@@ -197,6 +179,34 @@ async fn session(
     }
     let out = report(launch, &children, files, kept.as_deref())?;
     outcome.map(|()| out)
+}
+
+/// Whether child `name` entering state `s` ends the run, and how: the
+/// simulator's end ends it (well, if it exited 0), any child given up on
+/// or never started fails it.
+fn ended_by(name: &str, s: &State, last_line: &str) -> Option<Result<()>> {
+    let failed = matches!(s, State::GaveUp | State::FailedToStart { .. });
+    if name == "sim" && (failed || matches!(s, State::Exited { .. })) {
+        return Some(match s {
+            State::Exited { code: Some(0), .. } => Ok(()),
+            other => Err(anyhow!(
+                "the simulator ended: {other}; last line: {last_line}"
+            )),
+        });
+    }
+    failed.then(|| Err(anyhow!("{name}: {s}; last line: {last_line}")))
+}
+
+/// The session's bag finished, and what to say of it.
+async fn close_bag(recorder: tokio::task::JoinHandle<Option<SessionBag>>) -> Option<String> {
+    match recorder.await.ok().flatten().map(SessionBag::close)? {
+        Ok(w) => Some(format!(
+            "session kept in {} ({} messages)",
+            w.path.display(),
+            w.messages
+        )),
+        Err(e) => Some(format!("the session's bag: {e:#}")),
+    }
 }
 
 /// What `station run` says of a remote node's clock as it starts.

@@ -270,78 +270,83 @@ impl Session {
         groups: &[String],
         light: &LightTrace,
     ) -> Result<Option<CarTrack>> {
-        let (status_topic, odom_topic) = (format!("/{name}/status"), format!("/{name}/odom"));
-        check_type::<Odometry>(bag, &odom_topic)?;
-        let lane_name = if check_type::<VehicleStatus>(bag, &status_topic)? {
-            bag.on(&status_topic)
-                .next()
-                .map(|m| decode::<VehicleStatus>(m, &status_topic))
-                .transpose()?
-                .map(|s| s.lane)
-        } else {
-            None
-        };
-        let mut odom: Vec<(f64, Enu, f64)> = Vec::new();
-        for m in bag.on(&odom_topic) {
-            let o: Odometry = decode(m, &odom_topic)?;
-            let p = &o.pose.pose.position;
-            odom.push((stamp(&o.header), Enu::new(p.x, p.y), o.twist.twist.linear.x));
-        }
+        let odom = Self::odometry(bag, &format!("/{name}/odom"))?;
+        let reported = Self::reported_lane(bag, name)?;
         let Some(&(_, first, _)) = odom.first() else {
             return Ok(None);
         };
-        // The lane it reported, or the one it starts on.
-        let lane = lane_name
-            .as_deref()
-            .and_then(|n| route.lane(n))
-            .or_else(|| {
-                route.lanes().iter().min_by(|a, b| {
-                    a.line
-                        .project(first)
-                        .offset_m
-                        .total_cmp(&b.line.project(first).offset_m)
-                })
-            })
+        let lane_index = lane_of(route, reported.as_deref(), first)
             .ok_or_else(|| anyhow!("{name}: the course has no lane"))?;
-        let lane_index = route
-            .lanes()
-            .iter()
-            .position(|l| l.name == lane.name)
-            .unwrap_or(0);
         let mut follow = Follower::new(route, lane_index, groups, first);
-        let mut samples = Vec::with_capacity(odom.len());
-        let mut dropped = 0;
-        let mut red_crossings = 0;
-        let mut red_entries = Vec::new();
+        let mut track = CarTrack {
+            name: name.to_owned(),
+            lane: route.lanes()[lane_index].name.clone(),
+            samples: Vec::with_capacity(odom.len()),
+            red_crossings: 0,
+            red_entries: Vec::new(),
+            dropped: 0,
+        };
         for (t, p, v) in odom {
-            if samples.last().is_some_and(|s: &Sample| t <= s.t_s) {
-                dropped += 1;
+            if track.samples.last().is_some_and(|s| t <= s.t_s) {
+                track.dropped += 1;
                 continue;
             }
             // Before the bag's first SPaT the light is unknown: not judged.
             let step = follow.step(route, p, t, |g| {
                 light.state(g, t).is_none_or(|s| s == LightState::Green)
             });
-            red_crossings += u32::from(step.entered_on_red);
             if step.entered_on_red {
-                red_entries.push((t, v));
+                track.red_crossings += 1;
+                track.red_entries.push((t, v));
             }
-            samples.push(Sample {
+            track.samples.push(Sample {
                 t_s: t,
                 v_mps: v,
                 to_stop_m: step.to_stop_m,
                 group: step.group,
             });
         }
-        Ok(Some(CarTrack {
-            name: name.to_owned(),
-            lane: lane.name.clone(),
-            samples,
-            red_crossings,
-            red_entries,
-            dropped,
-        }))
+        Ok(Some(track))
     }
+
+    /// The lane car `name` said it drives, in its first status (if the
+    /// bag has its status topic).
+    fn reported_lane(bag: &Bag, name: &str) -> Result<Option<String>> {
+        let topic = format!("/{name}/status");
+        if !check_type::<VehicleStatus>(bag, &topic)? {
+            return Ok(None);
+        }
+        let first = bag.on(&topic).next();
+        first
+            .map(|m| decode::<VehicleStatus>(m, &topic).map(|s| s.lane))
+            .transpose()
+    }
+
+    /// Every odometry message on `topic`: stamp, position, speed.
+    fn odometry(bag: &Bag, topic: &str) -> Result<Vec<(f64, Enu, f64)>> {
+        check_type::<Odometry>(bag, topic)?;
+        bag.on(topic)
+            .map(|m| {
+                let o: Odometry = decode(m, topic)?;
+                let p = &o.pose.pose.position;
+                Ok((stamp(&o.header), Enu::new(p.x, p.y), o.twist.twist.linear.x))
+            })
+            .collect()
+    }
+}
+
+/// The index of the lane a car reported, or else of the one nearest where
+/// it starts; `None` only for a course with no lane.
+fn lane_of(route: &Route, reported: Option<&str>, first: Enu) -> Option<usize> {
+    let lanes = route.lanes();
+    reported
+        .and_then(|n| lanes.iter().position(|l| l.name == n))
+        .or_else(|| {
+            (0..lanes.len()).min_by(|&a, &b| {
+                let offset = |i: usize| lanes[i].line.project(first).offset_m;
+                offset(a).total_cmp(&offset(b))
+            })
+        })
 }
 
 #[cfg(test)]

@@ -185,68 +185,97 @@ pub fn connect(
     let positions: Poses = Arc::default();
     let start = std::time::Instant::now();
     for (name, lane, driver) in cars {
-        let (t, n) = (tx.clone(), name.clone());
-        topics.add(&format!("/{name}/gps"), tap, move |f: NavSatFix| {
-            // The fix's own stamp (the simulator's clock in a simulated
-            // lot, however fast it runs): the recorder judges speeds from
-            // it. A fix without one takes the console's clock.
-            let stamp = crate::session::stamp(&f.header);
-            let _ = t.send(Action::from(super::RecordAction::Gps {
-                car: n.clone(),
-                t_s: if stamp > 0.0 {
-                    stamp
-                } else {
-                    start.elapsed().as_secs_f64()
-                },
-                fix: waypoints::LatLon::new(f.latitude, f.longitude),
-            }));
-        });
-        let p = Arc::clone(&positions);
-        let n = name.clone();
-        let t = tx.clone();
-        topics.add(&format!("/{name}/odom"), tap, move |o: Odometry| {
-            let _ = t.send(Action::SimClock(crate::session::stamp(&o.header)));
-            let q = &o.pose.pose.orientation;
-            let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-            if let Ok(mut p) = p.lock() {
-                p.insert(
-                    n.clone(),
-                    ((o.pose.pose.position.x, o.pose.pose.position.y), yaw),
-                );
-            }
-        });
-        let (t, p, n, lane, driver) = (
-            tx.clone(),
-            Arc::clone(&positions),
-            name.clone(),
-            lane.clone(),
-            driver.clone(),
-        );
-        topics.add(&format!("/{name}/status"), tap, move |s: VehicleStatus| {
-            let position = p.lock().ok().and_then(|p| p.get(&n).copied());
-            let car = Car {
-                lane: lane.clone(),
-                driver: driver.clone(),
-                speed_mps: s.speed_mps,
-                target_mps: s.target_mps,
-                to_stop_m: (s.distance_to_stop_m >= 0.0).then_some(s.distance_to_stop_m),
-                advisory: s.advisory.clone(),
-                spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
-                position: position.map(|(p, _)| p),
-                heading_rad: position.map(|(_, h)| h),
-                clock_offset_s: clock_offset(&s.header),
-                spat_refused: s.spat_refused,
-                all_stop: Some(s.all_stop),
-                gps: (s.gps_hdop >= 0.0).then_some((s.gps_hdop, s.gps_satellites)),
-                ..Car::default()
-            };
-            let _ = t.send(Action::Status {
-                car: n.clone(),
-                car_state: Box::new(car),
-            });
-        });
+        car_gps(&mut topics, tx, tap, name, start);
+        car_odometry(&mut topics, tx, tap, name, &positions);
+        let about = (lane.clone(), driver.clone());
+        car_status(&mut topics, tx, tap, name, about, &positions);
     }
     topics.listen()
+}
+
+/// Car `name`'s GPS fixes, for the recorder.
+fn car_gps(
+    topics: &mut Topics,
+    tx: &Sender<Action>,
+    tap: Option<&Tap>,
+    name: &str,
+    start: std::time::Instant,
+) {
+    let (t, n) = (tx.clone(), name.to_owned());
+    topics.add(&format!("/{name}/gps"), tap, move |f: NavSatFix| {
+        // The fix's own stamp (the simulator's clock in a simulated
+        // lot, however fast it runs): the recorder judges speeds from
+        // it. A fix without one takes the console's clock.
+        let stamp = crate::session::stamp(&f.header);
+        let _ = t.send(Action::from(super::RecordAction::Gps {
+            car: n.clone(),
+            t_s: if stamp > 0.0 {
+                stamp
+            } else {
+                start.elapsed().as_secs_f64()
+            },
+            fix: waypoints::LatLon::new(f.latitude, f.longitude),
+        }));
+    });
+}
+
+/// Car `name`'s odometry: the simulator's clock, and its position and
+/// heading kept in `positions` for its next status.
+fn car_odometry(
+    topics: &mut Topics,
+    tx: &Sender<Action>,
+    tap: Option<&Tap>,
+    name: &str,
+    positions: &Poses,
+) {
+    let (t, n, p) = (tx.clone(), name.to_owned(), Arc::clone(positions));
+    topics.add(&format!("/{name}/odom"), tap, move |o: Odometry| {
+        let _ = t.send(Action::SimClock(crate::session::stamp(&o.header)));
+        let q = &o.pose.pose.orientation;
+        let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+        if let Ok(mut p) = p.lock() {
+            p.insert(
+                n.clone(),
+                ((o.pose.pose.position.x, o.pose.pose.position.y), yaw),
+            );
+        }
+    });
+}
+
+/// Car `name`'s status (`about`: its lane and driver), with the last
+/// position its odometry gave: a row of the cars' panel.
+fn car_status(
+    topics: &mut Topics,
+    tx: &Sender<Action>,
+    tap: Option<&Tap>,
+    name: &str,
+    (lane, driver): (String, String),
+    positions: &Poses,
+) {
+    let (t, n, p) = (tx.clone(), name.to_owned(), Arc::clone(positions));
+    topics.add(&format!("/{name}/status"), tap, move |s: VehicleStatus| {
+        let position = p.lock().ok().and_then(|p| p.get(&n).copied());
+        let car = Car {
+            lane: lane.clone(),
+            driver: driver.clone(),
+            speed_mps: s.speed_mps,
+            target_mps: s.target_mps,
+            to_stop_m: (s.distance_to_stop_m >= 0.0).then_some(s.distance_to_stop_m),
+            advisory: s.advisory.clone(),
+            spat_age_s: (s.spat_age_s >= 0.0).then_some(s.spat_age_s),
+            position: position.map(|(p, _)| p),
+            heading_rad: position.map(|(_, h)| h),
+            clock_offset_s: clock_offset(&s.header),
+            spat_refused: s.spat_refused,
+            all_stop: Some(s.all_stop),
+            gps: (s.gps_hdop >= 0.0).then_some((s.gps_hdop, s.gps_satellites)),
+            ..Car::default()
+        };
+        let _ = t.send(Action::Status {
+            car: n.clone(),
+            car_state: Box::new(car),
+        });
+    });
 }
 
 /// A status's stamp (its car's clock) less this laptop's clock now, s;

@@ -154,81 +154,129 @@ impl Map {
         let block = Block::bordered().title(" time-space: m to the line, -60 s…+30 s ");
         let inner = block.inner(area);
         frame.render_widget(block, area);
-        let groups = &s.light.groups;
-        // One strip per approach when there is room, else the selected
-        // car's approach.
-        let per = 5;
-        let shown: Vec<usize> = if usize::from(inner.height) >= per * groups.len() {
-            (0..groups.len()).collect()
-        } else {
-            let g = s.selected.and_then(|n| s.cars[n].group).unwrap_or(0);
-            vec![g.min(groups.len().saturating_sub(1))]
-        };
+        let shown = strips_shown(s, inner.height);
         if shown.is_empty() || inner.height < 3 {
             return;
         }
         let strips = Layout::vertical(vec![Constraint::Ratio(1, shown.len() as u32); shown.len()])
             .split(inner);
+        let axes = Axes::new(s, inner.width);
+        for (&g, strip) in shown.iter().zip(strips.iter()) {
+            frame.render_widget(time_space_strip(s, g, &axes), *strip);
+        }
+    }
+}
+
+/// The approaches drawn: one strip each when `height` rows give each
+/// room, else the selected car's approach.
+fn strips_shown(s: Scene<'_>, height: u16) -> Vec<usize> {
+    const ROWS_PER_STRIP: usize = 5;
+    let groups = &s.light.groups;
+    if usize::from(height) >= ROWS_PER_STRIP * groups.len() {
+        (0..groups.len()).collect()
+    } else {
+        let g = s.selected.and_then(|n| s.cars[n].group).unwrap_or(0);
+        vec![g.min(groups.len().saturating_sub(1))]
+    }
+}
+
+/// A time-space strip's axes, the same for every approach: the time
+/// span, the distance drawn, and how finely each is sampled.
+struct Axes {
+    t0: f64,
+    t1: f64,
+    d_max: f64,
+    /// Seconds per half braille cell: points closer than that overlap.
+    step_s: f64,
+    /// Columns, each two braille dots wide.
+    width: usize,
+}
+
+impl Axes {
+    fn new(s: Scene<'_>, width: u16) -> Self {
+        let width = usize::from(width.max(1));
         let (t0, t1) = (s.now_s - HISTORY_S, s.now_s + AHEAD_S);
-        // Every car's samples, thinned to about two per braille column (a
-        // frame draws a hundred cars' minutes).
-        let stride = |c: &Car| (c.history.len() / (2 * usize::from(inner.width.max(1)))).max(1);
-        let d_max = s
+        let mut axes = Self {
+            t0,
+            t1,
+            d_max: 0.0,
+            step_s: (t1 - t0) / (width as f64 * 2.0),
+            width,
+        };
+        // The farthest sample, between 20 m and 150 m.
+        axes.d_max = s
             .cars
             .values()
             .flat_map(|c| {
                 c.history
                     .iter()
-                    .step_by(stride(c))
+                    .step_by(axes.stride(c))
                     .filter_map(|p| p.to_stop_m)
             })
             .fold(20.0, f64::max)
             .min(150.0);
-        // A braille cell is two dots wide: points closer than that overlap.
-        let step_s = (t1 - t0) / (f64::from(inner.width.max(1)) * 2.0);
-        for (&g, strip) in shown.iter().zip(strips.iter()) {
-            let bands = s.light.band_segments(g, (t0, t1), step_s, s.now_s);
-            let (queue, slots) = queue_marks(s, g, d_max, t1);
-            let canvas = Canvas::default()
-                .marker(Marker::Braille)
-                .x_bounds([t0, t1])
-                .y_bounds([-0.12 * d_max, d_max])
-                .paint(|ctx| {
-                    for &(a, b, colour) in &bands {
-                        for y in [-0.03 * d_max, -0.07 * d_max] {
-                            ctx.draw(&CanvasLine::new(a, y, b, y, colour));
-                        }
-                    }
-                    let now = s.now_s;
-                    ctx.draw(&CanvasLine::new(now, 0.0, now, d_max, Color::DarkGray));
-                    for (i, (name, c)) in s.cars.iter().enumerate() {
-                        let chosen = s.selected == Some(name);
-                        let colour = if chosen {
-                            Color::White
-                        } else {
-                            CAR_COLOURS[i % CAR_COLOURS.len()]
-                        };
-                        let label = chosen.then_some(name);
-                        track(ctx, c, g, d_max, (step_s, stride(c)), colour, label);
-                    }
-                    paint_slots(ctx, &slots);
-                    ctx.print(
-                        t0,
-                        d_max,
-                        Span::styled(
-                            format!("{} {:.0} m{queue}", groups[g], d_max),
-                            Style::new().fg(Color::Gray),
-                        ),
-                    );
-                    ctx.print(
-                        t1 - 0.18 * (t1 - t0),
-                        d_max,
-                        Span::styled("now +30 s", Style::new().fg(Color::DarkGray)),
-                    );
-                });
-            frame.render_widget(canvas, *strip);
-        }
+        axes
     }
+
+    /// Every car's samples, thinned to about two per braille column (a
+    /// frame draws a hundred cars' minutes).
+    fn stride(&self, c: &Car) -> usize {
+        (c.history.len() / (2 * self.width)).max(1)
+    }
+}
+
+/// Approach `g`'s strip: its light as a band on the line, now, every
+/// car's track (the selected one bold, white and named), the queue's
+/// slots, its name and scale.
+fn time_space_strip<'a>(
+    s: Scene<'a>,
+    g: usize,
+    axes: &'a Axes,
+) -> Canvas<'a, impl Fn(&mut Context<'_>) + 'a> {
+    let Axes {
+        t0,
+        t1,
+        d_max,
+        step_s,
+        ..
+    } = *axes;
+    let bands = s.light.band_segments(g, (t0, t1), step_s, s.now_s);
+    let (queue, slots) = queue_marks(s, g, d_max, t1);
+    let title = format!("{} {:.0} m{queue}", s.light.groups[g], d_max);
+    Canvas::default()
+        .marker(Marker::Braille)
+        .x_bounds([t0, t1])
+        .y_bounds([-0.12 * d_max, d_max])
+        .paint(move |ctx| {
+            for &(a, b, colour) in &bands {
+                for y in [-0.03 * d_max, -0.07 * d_max] {
+                    ctx.draw(&CanvasLine::new(a, y, b, y, colour));
+                }
+            }
+            let now = s.now_s;
+            ctx.draw(&CanvasLine::new(now, 0.0, now, d_max, Color::DarkGray));
+            for (i, (name, c)) in s.cars.iter().enumerate() {
+                let chosen = s.selected == Some(name);
+                let colour = if chosen {
+                    Color::White
+                } else {
+                    CAR_COLOURS[i % CAR_COLOURS.len()]
+                };
+                let label = chosen.then_some(name);
+                track(ctx, c, g, d_max, (step_s, axes.stride(c)), colour, label);
+            }
+            paint_slots(ctx, &slots);
+            ctx.print(
+                t0,
+                d_max,
+                Span::styled(title.clone(), Style::new().fg(Color::Gray)),
+            );
+            ctx.print(
+                t1 - 0.18 * (t1 - t0),
+                d_max,
+                Span::styled("now +30 s", Style::new().fg(Color::DarkGray)),
+            );
+        })
 }
 
 /// A queued car's slot in a time-space strip: when it is due at the

@@ -28,27 +28,8 @@ pub fn watch(work: &Work, n: Option<u8>, out: &mut dyn std::io::Write) -> Result
             .map_or(1, |l| l.number),
     };
     let (tx, inputs) = std::sync::mpsc::channel::<Input>();
-    let keys_tx = tx.clone();
-    std::thread::spawn(move || {
-        for line in std::io::stdin().lock().lines().map_while(Result::ok) {
-            if keys_tx.send(Input::Key(line.trim().to_owned())).is_err() {
-                return;
-            }
-        }
-    });
-    // File events where the file system gives them (a save is seen at
-    // once); the poll below catches a save where they do not arrive.
-    let events = tx.clone();
-    let watcher = notify::recommended_watcher(move |e: notify::Result<notify::Event>| {
-        if e.is_ok() {
-            let _ = events.send(Input::Changed);
-        }
-    })
-    .and_then(|mut w| {
-        notify::Watcher::watch(&mut w, &work.dir, notify::RecursiveMode::NonRecursive)?;
-        Ok(w)
-    });
-    let _watcher = match watcher {
+    keys(tx.clone());
+    let _watcher = match file_events(&work.dir, tx) {
         Ok(w) => Some(w),
         Err(e) => {
             writeln!(
@@ -59,7 +40,6 @@ pub fn watch(work: &Work, n: Option<u8>, out: &mut dyn std::io::Write) -> Result
             None
         }
     };
-    drop(tx);
     let mtime = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
     let mut seen = None;
     loop {
@@ -94,6 +74,33 @@ pub fn watch(work: &Work, n: Option<u8>, out: &mut dyn std::io::Write) -> Result
             }
         }
     }
+}
+
+/// The lines typed, as [`Input::Key`], read on a thread.
+fn keys(tx: std::sync::mpsc::Sender<Input>) {
+    std::thread::spawn(move || {
+        for line in std::io::stdin().lock().lines().map_while(Result::ok) {
+            if tx.send(Input::Key(line.trim().to_owned())).is_err() {
+                return;
+            }
+        }
+    });
+}
+
+/// File events in `dir` as [`Input::Changed`], where the file system gives
+/// them (a save is seen at once); `watch`'s poll catches a save where they
+/// do not arrive. Events come while the watcher is kept.
+fn file_events(
+    dir: &Path,
+    tx: std::sync::mpsc::Sender<Input>,
+) -> notify::Result<notify::RecommendedWatcher> {
+    let mut w = notify::recommended_watcher(move |e: notify::Result<notify::Event>| {
+        if e.is_ok() {
+            let _ = tx.send(Input::Changed);
+        }
+    })?;
+    notify::Watcher::watch(&mut w, dir, notify::RecursiveMode::NonRecursive)?;
+    Ok(w)
 }
 
 /// What `watch` waits for.

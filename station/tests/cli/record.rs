@@ -254,20 +254,72 @@ fn write_the_drive(
     }
 }
 
-/// `out`'s lines (each with its newline) as they come, read on a thread.
-fn read_lines(out: impl Read + Send + 'static) -> std::sync::mpsc::Receiver<String> {
-    use std::io::BufRead;
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let mut reader = std::io::BufReader::new(out);
-        let mut line = String::new();
-        while reader.read_line(&mut line).is_ok_and(|n| n > 0) {
-            if tx.send(std::mem::take(&mut line)).is_err() {
-                break;
+/// `station record serial` on `port`, its output read as it comes (so a
+/// full pipe never stops it reading the port).
+struct SerialRecorder {
+    child: system_tests::Child,
+    lines: std::sync::mpsc::Receiver<String>,
+    stdout: String,
+}
+
+impl SerialRecorder {
+    fn start(port: &str, out: &std::path::Path) -> Self {
+        let mut child = system_tests::Child::spawn(
+            Command::new(env!("CARGO_BIN_EXE_station"))
+                .args(["record", "serial", "--port", port, "--baud", "9600"])
+                .args(["--lane", "eastbound", "--out", out.to_str().unwrap()])
+                .args(["--closed", "--begin-at-s", "0", "--end-at-s", "1.5"])
+                .stdin(Stdio::null())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped()),
+        );
+        let stdout = child.0.stdout.take().expect("piped");
+        let (tx, lines) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            use std::io::BufRead;
+            for line in std::io::BufReader::new(stdout)
+                .lines()
+                .map_while(Result::ok)
+            {
+                if tx.send(line + "\n").is_err() {
+                    break;
+                }
+            }
+        });
+        Self {
+            child,
+            lines,
+            stdout: String::new(),
+        }
+    }
+
+    /// Wait up to `within` until what it said satisfies `done`.
+    fn until(&mut self, within: Duration, done: impl Fn(&str) -> bool) -> bool {
+        let deadline = std::time::Instant::now() + within;
+        while !done(&self.stdout) {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self
+                .lines
+                .recv_timeout(left.min(Duration::from_millis(200)))
+            {
+                Ok(line) => self.stdout.push_str(&line),
+                Err(_) if left.is_zero() => return false,
+                Err(_) => {}
             }
         }
-    });
-    rx
+        true
+    }
+
+    /// Its end, and all it said.
+    fn end(self) -> (std::process::Output, String) {
+        let output = self
+            .child
+            .wait_timeout(Duration::from_secs(30))
+            .expect("the recorder ends");
+        let mut stdout = self.stdout;
+        stdout.extend(self.lines.iter());
+        (output, stdout)
+    }
 }
 
 #[test]
@@ -284,45 +336,16 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
     // exec clone, so the recorder sees the end when this test closes it.
     let mut master = opened.try_clone_native().expect("clone");
     drop(opened);
-    let port = slave.name().expect("pty name");
     let out = dir.join("east.yaml");
-    let child = system_tests::Child::spawn(
-        Command::new(env!("CARGO_BIN_EXE_station"))
-            .args([
-                "record",
-                "serial",
-                "--port",
-                &port,
-                "--baud",
-                "9600",
-                "--lane",
-                "eastbound",
-            ])
-            .args([
-                "--out",
-                out.to_str().unwrap(),
-                "--closed",
-                "--begin-at-s",
-                "0",
-                "--end-at-s",
-                "1.5",
-            ])
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped()),
-    );
+    let mut recorder = SerialRecorder::start(&slave.name().expect("pty name"), &out);
     drop(slave);
-    let mut child = child;
-    // Its output read as it comes, so a full pipe never stops the recorder
-    // reading the port; the drive starts once the recorder has the port open.
-    let lines = read_lines(child.0.stdout.take().expect("piped"));
-    let mut stdout = String::new();
-    while !stdout.contains("recording lane") {
-        match lines.recv_timeout(Duration::from_secs(30)) {
-            Ok(line) => stdout.push_str(&line),
-            Err(e) => panic!("the recorder never opened the port ({e}): {stdout}"),
-        }
-    }
+    // The drive starts once the recorder has the port open.
+    let opened = recorder.until(Duration::from_secs(30), |s| s.contains("recording lane"));
+    assert!(
+        opened,
+        "the recorder never opened the port: {}",
+        recorder.stdout
+    );
     // A loaded machine may leave the port unread for a while: wait, never fail.
     master
         .set_timeout(Duration::from_secs(60))
@@ -331,21 +354,14 @@ fn a_usb_gps_on_a_pty_replaying_a_real_drive_records_a_lane_course_check_accepts
     let far = waypoints::LatLon::new(lap[0].1.lat_deg + 0.01, lap[0].1.lon_deg);
     write_the_drive(&mut master, &lap, far);
     master.flush().expect("flush");
-    // Everything written has been read once the recorder says the last
-    // sentences' skip; then the receiver is unplugged and the recorder saves.
+    // The last corrupted sentence read, the receiver is unplugged: it saves.
     let skips = lap.len().div_ceil(40);
-    let deadline = std::time::Instant::now() + Duration::from_secs(60);
-    while stdout.matches("gps: skipped:").count() < skips && std::time::Instant::now() < deadline {
-        if let Ok(line) = lines.recv_timeout(Duration::from_millis(200)) {
-            stdout.push_str(&line);
-        }
-    }
+    recorder.until(Duration::from_secs(60), |s| {
+        s.matches("gps: skipped:").count() >= skips
+    });
     std::thread::sleep(Duration::from_millis(300));
     drop(master);
-    let output = child
-        .wait_timeout(Duration::from_secs(30))
-        .expect("the recorder ends");
-    stdout.extend(lines.iter());
+    let (output, stdout) = recorder.end();
     let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
     assert!(output.status.success(), "{stdout}{stderr}");
     assert!(stdout.contains("gps: no fix: not recording"), "{stdout}");
