@@ -82,9 +82,10 @@ const CAPSTONE_ANSWERS: &[&str] = &[
 /// Per lesson, the project's own implementations of what it asks for: the
 /// crate they live in (a region needs none of its paths: the shipped `use`
 /// lines bring the types it works with), and their names.
-fn answers(lesson: u8) -> &'static [&'static str] {
-    match lesson {
-        1 | 2 => &[
+const ANSWERS: &[(&[u8], &[&str])] = &[
+    (
+        &[1, 2],
+        &[
             "waypoints",
             "geodesy",
             "initial_bearing_deg",
@@ -94,7 +95,10 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Route",
             "Polyline",
         ],
-        3 => &[
+    ),
+    (
+        &[3],
+        &[
             "waypoints",
             "route",
             "Route",
@@ -104,7 +108,10 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "next_stop_index",
             "project_onto",
         ],
-        4 => &[
+    ),
+    (
+        &[4],
+        &[
             "waypoints",
             "record",
             "Recorder",
@@ -112,7 +119,10 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "kalman",
             "journal",
         ],
-        5..=7 => &[
+    ),
+    (
+        &[5, 6, 7],
+        &[
             "rsu",
             "Controller",
             "controller",
@@ -122,7 +132,16 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "PlanConfig",
             "fixed",
         ],
-        10 | 11 => &[
+    ),
+    (
+        &[9],
+        &[
+            "vehicle", "lessons", "metrics", "drives", "Running", "figures", "energy",
+        ],
+    ),
+    (
+        &[10, 11],
+        &[
             "vehicle",
             "lessons",
             "paper",
@@ -132,7 +151,10 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Driver",
             "DriverKind",
         ],
-        12 => &[
+    ),
+    (
+        &[12],
+        &[
             "vehicle",
             "lessons",
             "LightInput",
@@ -141,14 +163,14 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "Driver",
             "DriverKind",
         ],
-        9 => &[
-            "vehicle", "lessons", "metrics", "drives", "Running", "figures", "energy",
-        ],
-        13 => &["rsu", "SignalPlan", "PlanConfig", "PlanError"],
-        14 => &["rsu", "auth", "Verifier", "timely", "Rejection"],
-        15 => &["vehicle", "following", "Leader"],
-        16 => CAPSTONE_ANSWERS,
-        17 => &[
+    ),
+    (&[13], &["rsu", "SignalPlan", "PlanConfig", "PlanError"]),
+    (&[14], &["rsu", "auth", "Verifier", "timely", "Rejection"]),
+    (&[15], &["vehicle", "following", "Leader"]),
+    (&[16], CAPSTONE_ANSWERS),
+    (
+        &[17],
+        &[
             "v2x",
             "rsu",
             "Reading",
@@ -159,8 +181,15 @@ fn answers(lesson: u8) -> &'static [&'static str] {
             "capture_file",
             "Frame",
         ],
-        _ => &[],
-    }
+    ),
+];
+
+/// Lesson `lesson`'s entry of [`ANSWERS`] (none for a lesson with none).
+fn answers(lesson: u8) -> &'static [&'static str] {
+    ANSWERS
+        .iter()
+        .find(|(lessons, _)| lessons.contains(&lesson))
+        .map_or(&[], |(_, names)| names)
 }
 const ANSWER_WHY: &str =
     "it names the project's own answer to this lesson (or the crate it lives in): write yours";
@@ -321,7 +350,7 @@ mod tests {
     fn every_solution_is_its_own_verdict_and_every_exercise_too() {
         for l in &LESSONS {
             // The ROS lesson's: its node renamed, the station's main after.
-            let judged = |t: &str| {
+            let as_built = |t: &str| {
                 if l.kind == Kind::Node {
                     format!(
                         "{}{NODE_MAIN}",
@@ -333,13 +362,13 @@ mod tests {
             };
             assert_eq!(
                 source(l, l.solution),
-                Ok(judged(l.solution)),
+                Ok(as_built(l.solution)),
                 "lesson {}",
                 l.number
             );
             assert_eq!(
                 source(l, l.exercise),
-                Ok(judged(l.exercise)),
+                Ok(as_built(l.exercise)),
                 "lesson {}",
                 l.number
             );

@@ -348,7 +348,7 @@ pub fn run(a: &Args) -> Result<()> {
     };
     let cfg = node.light.latest().clone();
     let state = Arc::new(Mutex::new(node));
-    let mut boards = Boards::start(transports, &groups)?;
+    let boards = Boards::start(transports, &groups)?;
     write_params(&cfg);
     let service_state = Arc::clone(&state);
     let _service =
@@ -364,42 +364,76 @@ pub fn run(a: &Args) -> Result<()> {
         signer.as_ref().map(crate::auth::Signer::verifying_key),
     )));
     let _all_stop = all_stop::listen_to_all_stop(&hold)?;
-    let mut held = false;
-    let mut out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
+    let out = SpatOut::new(a, spat_pub, signer, lock(&state)?.epoch)?;
     let cars = crate::cars::Cars::follow(&a.course, &a.cars)?;
+    serve(
+        a,
+        &state,
+        Outputs {
+            out,
+            paper,
+            status_pub,
+            boards,
+        },
+        (&hold, &cars),
+    )?;
+    ros_glue::node::check_not_displaced()
+}
+
+/// Where the node's loop sends: the SPaT, the paper's topics, its status
+/// and the light boards.
+struct Outputs {
+    out: SpatOut,
+    paper: PaperTopics,
+    status_pub: rosrust::Publisher<RsuStatus>,
+    boards: Boards,
+}
+
+/// The node's loop, until ROS shuts down (or `--run-for-s`): at each tick
+/// the light looked at, the all-stop `hold` applied, the SPaT sent (with
+/// the `cars`' queues), and at each boundary the boards, the paper's
+/// topics, the saved state and the parameters.
+fn serve(
+    a: &Args,
+    state: &Arc<Mutex<Node>>,
+    mut o: Outputs,
+    (hold, cars): (&Arc<Mutex<crate::all_stop::Hold>>, &crate::cars::Cars),
+) -> Result<()> {
+    let mut held = false;
     let mut timing = Timing::new();
     let mut last_status = None;
     while rosrust::is_ok() {
-        let (now, spat, to_boundary, status) = lock(&state)?.look();
+        let (now, spat, to_boundary, status) = lock(state)?.look();
         if a.run_for_s > 0.0 && now.as_secs_f64() >= a.run_for_s {
             break;
         }
         let due = timing.tick(now, spat.seq, to_boundary);
-        publish_status(&status_pub, &mut timing, &mut last_status, now, status);
-        let spat = all_stop::all_stop_applied(spat, &hold, &mut held, &mut boards);
-        out.send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
+        publish_status(&o.status_pub, &mut timing, &mut last_status, now, status);
+        let spat = all_stop::all_stop_applied(spat, hold, &mut held, &mut o.boards);
+        o.out
+            .send(&spat, now, &cars.queues(&spat, rosrust::now().seconds()));
         if due.phase_news() {
             // The board first: its heads change with the phase.
-            boards.set_lights(&spat);
+            o.boards.set_lights(&spat);
             log_phase(&spat);
         }
-        boards.report(now);
+        o.boards.report(now);
         if due.paper {
-            paper.send(&spat);
+            o.paper.send(&spat);
         }
         if due.save_state() {
             // After the boundary's messages went out: a slow disk must not
             // delay them.
-            lock(&state)?.save();
+            lock(state)?.save();
         }
         if due.params {
             // Read, decide and put back under the lock: a service edit in
             // between would otherwise be undone by parameters read before it.
-            lock(&state)?.reconcile_params(now, a.params_show_only);
+            lock(state)?.reconcile_params(now, a.params_show_only);
         }
         rosrust::sleep(rosrust::Duration::from_nanos(
             i64::try_from(due.sleep.as_nanos()).unwrap_or(i64::MAX),
         ));
     }
-    ros_glue::node::check_not_displaced()
+    Ok(())
 }

@@ -121,7 +121,7 @@ impl Follower {
         let before = self.tracker.odometer_m(lane);
         self.tracker.update(lane, p);
         let group_of = &self.group_of;
-        let judged = self
+        let entry = self
             .progress
             .advance(lane, &self.tracker, before, t_s, 0.0, |stop| {
                 group_of.get(stop).copied().flatten().is_some_and(&green)
@@ -130,7 +130,7 @@ impl Follower {
         Step {
             to_stop_m: next.map(|(_, d)| d),
             group: next.and_then(|(i, _)| self.group_of.get(i).copied().flatten()),
-            entered_on_red: judged.entered_on_red,
+            entered_on_red: entry.entered_on_red,
         }
     }
 }

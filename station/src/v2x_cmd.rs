@@ -218,11 +218,11 @@ pub fn from_cli(cmd: V2xCmd) -> Result<bool> {
             let interface = interface.unwrap_or_else(v2x::net::default_interface);
             let mut trust = root.as_deref().map(trust).transpose()?;
             let (h, frames) = capture(listen, interface, seconds, &out, trust.as_mut())?;
-            let judged = trust.map_or_else(String::new, |t| {
+            let verdicts = trust.map_or_else(String::new, |t| {
                 format!("; against the root: {}", t.counts())
             });
             crate::emit(&format!(
-                "{frames} frames from {listen} in {seconds} s: {}{judged}; written to {}\n",
+                "{frames} frames from {listen} in {seconds} s: {}{verdicts}; written to {}\n",
                 h.summary(),
                 out.display()
             ));

@@ -171,14 +171,14 @@ const AT_LINE_M: f64 = 1.5;
 type Intervals = ([(f64, f64); MAX_GREENS], usize);
 
 impl Glide {
-    /// Speeds that arrive `dist` ahead inside a green of `windows` and
+    /// Speeds that arrive `dist` ahead inside one of `greens` and
     /// leave the zone before it closes.
     #[allow(clippy::too_many_arguments)]
     fn intervals(
         &self,
         dist: f64,
         v0: f64,
-        windows: &[Green],
+        greens: &[Green],
         vmax: f64,
         clear_m: f64,
         queue_s: f64,
@@ -187,7 +187,7 @@ impl Glide {
         let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         let fastest = arrival_s(dist, v0, vmax, up, down);
         let mut out = ([(0.0, 0.0); MAX_GREENS], 0);
-        for w in windows {
+        for w in greens {
             // A green that is already open sets no earliest arrival; a
             // queue ahead must leave first.
             let earliest = if w.open_s <= 0.0 {
@@ -260,13 +260,13 @@ impl Glide {
         // it follows.
         let (cap, queue_s) = Self::behind(p, d, vmax, self.params.min_mps, lim);
         let floor_cap = cap.max(self.params.min_mps);
-        let mut windows = [Green {
+        let mut found = [Green {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_GREENS];
-        let n = sig.green_windows(&mut windows);
-        let windows = &windows[..n];
-        let first = self.intervals(d, v0, windows, vmax, clear_m, queue_s, lim);
+        let n = sig.greens_ahead(&mut found);
+        let found = &found[..n];
+        let first = self.intervals(d, v0, found, vmax, clear_m, queue_s, lim);
         let mut set: Vec<(f64, f64)> = first.0[..first.1].to_vec();
         if let Some(lap) = p.lap_m {
             // Stops beyond the end of its route need no green.
@@ -277,7 +277,7 @@ impl Glide {
                 let mut all = set.clone();
                 for j in 1..=k {
                     let next =
-                        self.intervals(d + j as f64 * lap, v0, windows, vmax, clear_m, 0.0, lim);
+                        self.intervals(d + j as f64 * lap, v0, found, vmax, clear_m, 0.0, lim);
                     all = all
                         .iter()
                         .flat_map(|&(a, b)| {
@@ -401,12 +401,12 @@ impl Glide {
             0.5 * up,
             down,
         );
-        let mut windows = [Green {
+        let mut found = [Green {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_GREENS];
-        let n = sig.green_windows(&mut windows);
-        let w = windows[..n].iter().find(|w| w.close_s > arrive)?;
+        let n = sig.greens_ahead(&mut found);
+        let w = found[..n].iter().find(|w| w.close_s > arrive)?;
         let open_ok = w.open_s <= 0.0 || arrive >= w.open_s + LAUNCH_MARGIN_S;
         let close_ok = leave <= w.close_s - self.params.close_margin_s;
         (open_ok && close_ok).then_some(vmax)

@@ -254,7 +254,7 @@ impl Fleet {
                 let before = c.plant.tracker.odometer_m(lane);
                 c.plant.step(lane, dt_s, &lim);
                 let groups = &c.groups;
-                let judged = c.progress.advance(
+                let stepped = c.progress.advance(
                     lane,
                     &c.plant.tracker,
                     before,
@@ -270,7 +270,7 @@ impl Fleet {
                     c.trace_t.push(t_end);
                     c.trace_v.push(c.plant.lon.v_mps);
                 }
-                judged
+                stepped
             })
             .collect();
         self.t_s = t_end;

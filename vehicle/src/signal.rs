@@ -75,9 +75,9 @@ impl Signal {
         }
     }
 
-    /// Green windows from now on, earliest first, into `out`; returns how
-    /// many. A held green is one endless window, a held red none.
-    pub fn green_windows(&self, out: &mut [Green; MAX_GREENS]) -> usize {
+    /// The greens from now on, earliest first, into `out`; returns how
+    /// many. A held green is one endless green, a held red none.
+    pub fn greens_ahead(&self, out: &mut [Green; MAX_GREENS]) -> usize {
         rsu::queue::greens(
             self.state,
             self.time_left_s,
@@ -269,7 +269,7 @@ mod tests {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_GREENS];
-        assert_eq!(green(5.0, 40.0, 50.0).green_windows(&mut w), MAX_GREENS);
+        assert_eq!(green(5.0, 40.0, 50.0).greens_ahead(&mut w), MAX_GREENS);
         assert_eq!(
             w[0],
             Green {
@@ -369,7 +369,7 @@ mod tests {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_GREENS];
-        assert_eq!(c.green_windows(&mut w), 1);
+        assert_eq!(c.greens_ahead(&mut w), 1);
         assert_eq!(
             w[0],
             Green {

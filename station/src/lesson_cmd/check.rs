@@ -9,13 +9,13 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lessons::catalogue::{Lesson, LESSONS};
+use lessons::catalogue::{Kind, Lesson, LESSONS};
 
-use super::decide::{decide, judged, reference_exe};
+use super::decide::{as_built, decide, reference_exe};
 use super::grade::fresh_seed;
 use super::jail::Jail;
 use super::mutants::{mutants, Mutant};
-use super::package::{build, build_bins, cargo_sub, write_package, Built};
+use super::package::{build_bins, cargo_sub, write_package, Built};
 use super::work::write_if_changed;
 
 /// The station's verdict on program `exe` of lesson `l`: whether it
@@ -50,7 +50,7 @@ pub fn check(dir: &Path, mutate: bool, only: &[u8]) -> Result<(String, bool)> {
             (format!("s{:02}", l.number), l.solution),
         ] {
             let file = src.join(format!("{bin}.rs"));
-            write_if_changed(&file, &judged(l, text))?;
+            write_if_changed(&file, &as_built(l, text))?;
             bins.push((bin, file));
         }
     }
@@ -205,43 +205,256 @@ struct Tally {
     seconds: f64,
 }
 
-/// Every solution's mutants judged as the station judges a student's
-/// copy: a table, and whether none survived.
-fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
-    std::fs::create_dir_all(dir.join("src"))
-        .with_context(|| format!("creating {}", dir.display()))?;
-    let root = lessons::checkout().join("lessons").join("solutions");
-    let bins: Vec<(String, std::path::PathBuf)> = LESSONS
-        .iter()
-        .map(|l| {
-            let bin = format!("m{:02}", l.number);
-            let file = Path::new("src").join(format!("{bin}.rs"));
-            (bin, file)
+/// One lesson's mutants, each a program of its own in the mutation
+/// package (`mNNkKKK`, beside the solution's `mNN`).
+struct Plan {
+    l: &'static Lesson,
+    source: String,
+    mutants: Vec<(Mutant, String)>,
+    /// A lesson of the student's own design (the advisor, the capstone)
+    /// has no answer to compare with: a mutant that still drives as well
+    /// is an advisor too, unless the lesson's tests (its stated rules)
+    /// tell it apart.
+    by_tests: bool,
+}
+
+impl Plan {
+    fn new(l: &'static Lesson) -> Result<Self> {
+        let path = lessons::checkout()
+            .join("lessons")
+            .join("solutions")
+            .join(l.file);
+        let source = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let mutants = mutants(&source)
+            .map_err(anyhow::Error::msg)
+            .with_context(|| format!("mutating {}", path.display()))?
+            .into_iter()
+            .enumerate()
+            .map(|(k, m)| (m, format!("m{:02}k{k:03}", l.number)))
+            .collect();
+        Ok(Self {
+            l,
+            source,
+            mutants,
+            by_tests: super::cases::for_lesson(l.number, 0).is_none(),
         })
-        .collect();
+    }
+
+    fn solution_bin(&self) -> String {
+        format!("m{:02}", self.l.number)
+    }
+
+    /// Its programs' sources, in `src` of the package: the solution's and
+    /// each mutant's, as the station builds a student's copy.
+    fn write(&self, src: &Path) -> Result<Vec<(String, std::path::PathBuf)>> {
+        let mut bins = Vec::new();
+        let solution = std::iter::once((self.solution_bin(), self.source.clone()));
+        let wrong = self
+            .mutants
+            .iter()
+            .map(|(m, bin)| (bin.clone(), m.apply(&self.source)));
+        for (bin, text) in solution.chain(wrong) {
+            let file = src.join(format!("{bin}.rs"));
+            write_if_changed(&file, &as_built(self.l, &text))?;
+            bins.push((bin, file));
+        }
+        Ok(bins)
+    }
+
+    /// The solution and every mutant built in one cargo run: cargo takes
+    /// a second and more to find the project's crates fresh, once a
+    /// lesson instead of once a mutant, and compiles two mutants at once.
+    fn build(&self, dir: &Path) -> Result<Built> {
+        let mut bins = vec![self.solution_bin()];
+        bins.extend(self.mutants.iter().map(|(_, bin)| bin.clone()));
+        let bins: Vec<&str> = bins.iter().map(String::as_str).collect();
+        build_bins(&Jail::none(), dir, &bins, false)
+    }
+
+    /// Every mutant judged, one after another (the next lesson is built
+    /// meanwhile); those that pass asked their tests where the verdict has
+    /// no answer to compare with; tallied. The programs are removed after.
+    fn judge(&self, dir: &Path, mut built: Built) -> Result<Tally> {
+        let start = Instant::now();
+        let (l, jail) = (self.l, Jail::none());
+        let reference = reference_exe(l, None)?;
+        let solution = built
+            .take(&self.solution_bin())
+            .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
+        let mut t = Tally {
+            mutants: self.mutants.len(),
+            ..Tally::default()
+        };
+        let mut exes = vec![solution];
+        let mut viable = Vec::new();
+        for (m, bin) in &self.mutants {
+            match built.take(bin) {
+                Ok(exe) => viable.push((m, bin.as_str(), exe)),
+                Err(_) => t.unviable += 1,
+            }
+        }
+        // A verdict mostly waits on the subject's answers: several at once
+        // (the ROS lesson's one at a time: its nodes share a folder).
+        let workers = if l.kind == Kind::Node {
+            1
+        } else {
+            VERDICTS_AT_ONCE
+        };
+        let viable_exes: Vec<&Path> = viable.iter().map(|(_, _, exe)| exe.as_path()).collect();
+        let passes = each_in_parallel(&viable_exes, workers, |exe| {
+            verdict_of(l, exe, &reference).map(|(p, _)| p)
+        })?;
+        let mut passing = Vec::new();
+        for ((m, bin, exe), passes) in viable.into_iter().zip(passes) {
+            if passes {
+                passing.push((m, bin));
+            } else {
+                t.by_run += 1;
+            }
+            exes.push(exe);
+        }
+        if self.by_tests && !passing.is_empty() {
+            let bins: Vec<&str> = passing.iter().map(|(_, bin)| *bin).collect();
+            let mut tests = build_bins(&jail, dir, &bins, true)?;
+            let mut told_apart = Vec::new();
+            for (k, (_, bin)) in passing.iter().enumerate() {
+                if let Ok(harness) = tests.take(bin) {
+                    if super::exec::run_tests(&jail, &harness)?.failed > 0 {
+                        told_apart.push(k);
+                    }
+                    exes.push(harness);
+                }
+            }
+            t.by_run += told_apart.len();
+            passing = passing
+                .into_iter()
+                .enumerate()
+                .filter(|(k, _)| !told_apart.contains(k))
+                .map(|(_, p)| p)
+                .collect();
+        }
+        t.survivors = passing.into_iter().map(|(m, _)| m.clone()).collect();
+        for exe in exes {
+            forget(&exe);
+        }
+        t.seconds = start.elapsed().as_secs_f64();
+        Ok(t)
+    }
+}
+
+/// How many mutants' verdicts run at once: a driving lesson's verdict
+/// waits on its subject's answers more than it computes (about 0.6 of a
+/// core each, measured on lesson 16).
+const VERDICTS_AT_ONCE: usize = 3;
+
+/// `f` of every item, in order, by `workers` threads taking the next
+/// item in turn; the first error, if any.
+fn each_in_parallel<T: Sync, R: Send>(
+    items: &[T],
+    workers: usize,
+    f: impl Fn(&T) -> Result<R> + Sync,
+) -> Result<Vec<R>> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done: std::sync::Mutex<Vec<Option<Result<R>>>> =
+        std::sync::Mutex::new((0..items.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..workers.max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(item) = items.get(i) else { break };
+                let r = f(item);
+                if let Ok(mut done) = done.lock() {
+                    done[i] = Some(r);
+                }
+            });
+        }
+    });
+    done.into_inner()
+        .map_err(|_| anyhow::anyhow!("a verdict panicked"))?
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(anyhow::anyhow!("a verdict panicked"))))
+        .collect()
+}
+
+/// Remove a built program, and cargo's copy of it in `deps/` (a mutation
+/// pass builds hundreds, each rebuilt at the next pass anyway).
+fn forget(exe: &Path) {
+    let _ = std::fs::remove_file(exe);
+    let (Some(name), Some(folder)) = (exe.file_name(), exe.parent()) else {
+        return;
+    };
+    let prefix = format!("{}-", name.to_string_lossy());
+    for deps in [folder.join("deps"), folder.to_path_buf()] {
+        let Ok(entries) = std::fs::read_dir(&deps) else {
+            continue;
+        };
+        for e in entries.filter_map(Result::ok) {
+            let file = e.file_name().to_string_lossy().into_owned();
+            if file.starts_with(&prefix) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
+/// Every solution's mutants judged as the station judges a student's
+/// copy: a table, and whether none survived. One package holds every
+/// mutant; lesson N+1's are built while lesson N's are judged.
+fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).with_context(|| format!("creating {}", src.display()))?;
+    let plans = LESSONS
+        .iter()
+        .filter(|l| only.is_empty() || only.contains(&l.number))
+        .map(Plan::new)
+        .collect::<Result<Vec<_>>>()?;
+    let mut bins = Vec::new();
+    for p in &plans {
+        bins.extend(p.write(&src)?);
+    }
     write_package(dir, "lesson-mutants", &bins)?;
+    let tallies = std::thread::scope(|scope| -> Result<Vec<Tally>> {
+        let mut tallies = Vec::new();
+        let mut building = plans.first().map(|p| scope.spawn(|| p.build(dir)));
+        for (i, p) in plans.iter().enumerate() {
+            let built = building
+                .take()
+                .map(|b| {
+                    b.join()
+                        .map_err(|_| anyhow::anyhow!("a mutants' build panicked"))
+                })
+                .transpose()?
+                .transpose()?
+                .unwrap_or_default();
+            building = plans.get(i + 1).map(|next| scope.spawn(|| next.build(dir)));
+            let t = p
+                .judge(dir, built)
+                .with_context(|| format!("mutating lessons/solutions/{}", p.l.file))?;
+            eprintln!(
+                "lesson checker: lesson {:>2}: {} mutants, {} survived ({:.0} s)",
+                p.l.number,
+                t.mutants,
+                t.survivors.len(),
+                t.seconds
+            );
+            tallies.push(t);
+        }
+        Ok(tallies)
+    })?;
+    Ok(mutation_table(&plans, tallies))
+}
+
+/// The mutation pass's table, its survivors named; whether none survived.
+fn mutation_table(plans: &[Plan], tallies: Vec<Tally>) -> (String, bool) {
     let mut s = format!(
         "\nmutants of the solutions' exercise regions (each must fail the station's verdict):\n{:>2} {:<36} {:>7} {:>8} {:>8} {:>9} {:>6}\n",
         "", "lesson", "mutants", "unviable", "by judge", "survivors", "s"
     );
     let mut total = Tally::default();
     let mut survivors = String::new();
-    for l in LESSONS
-        .iter()
-        .filter(|l| only.is_empty() || only.contains(&l.number))
-    {
-        let path = root.join(l.file);
-        let source = std::fs::read_to_string(&path)
-            .with_context(|| format!("reading {}", path.display()))?;
-        let t = mutate_lesson(dir, l, &source)
-            .with_context(|| format!("mutating {}", path.display()))?;
-        eprintln!(
-            "lesson checker: lesson {:>2}: {} mutants, {} survived ({:.0} s)",
-            l.number,
-            t.mutants,
-            t.survivors.len(),
-            t.seconds
-        );
+    for (p, t) in plans.iter().zip(tallies) {
+        let l = p.l;
         let _ = writeln!(
             s,
             "{:>2} {:<36} {:>7} {:>8} {:>8} {:>9} {:>6.0}",
@@ -277,104 +490,9 @@ fn mutation_pass(dir: &Path, only: &[u8]) -> Result<(String, bool)> {
         total.survivors.len(),
         total.seconds
     );
-    Ok((s, total.survivors.is_empty()))
+    (s, total.survivors.is_empty())
 }
 
 fn truncate(s: &str, n: usize) -> String {
     s.chars().take(n).collect()
-}
-
-/// One lesson's mutation pass: its package, its solution, what it is
-/// held to.
-struct Mutating<'a> {
-    dir: &'a Path,
-    l: &'static Lesson,
-    source: &'a str,
-    file: std::path::PathBuf,
-    bin: String,
-    jail: Jail,
-    /// A lesson of the student's own design (the advisor, the capstone)
-    /// has no answer to compare with: a mutant that still drives as well
-    /// is an advisor too, unless the lesson's tests (its stated rules)
-    /// tell it apart.
-    by_tests: bool,
-}
-
-/// A mutant being judged on its own thread.
-type Judging = (Mutant, std::thread::JoinHandle<Result<bool>>);
-
-impl Mutating<'_> {
-    /// The verdict on `m` (judged on its thread), its tests asked where
-    /// the verdict has no answer to compare with; tallied.
-    fn settle(&self, t: &mut Tally, (m, verdict): Judging) -> Result<()> {
-        let mut passes = verdict
-            .join()
-            .map_err(|_| anyhow::anyhow!("a mutant's verdict panicked"))??;
-        if passes && self.by_tests {
-            write_if_changed(&self.file, &judged(self.l, &m.apply(self.source)))?;
-            if let Ok(tests) = build(&self.jail, self.dir, &self.bin, true)? {
-                passes = super::exec::run_tests(&self.jail, &tests)?.failed == 0;
-            }
-        }
-        if passes {
-            t.survivors.push(m);
-        } else {
-            t.by_run += 1;
-        }
-        Ok(())
-    }
-}
-
-/// Build and judge every mutant of lesson `l`'s solution `source`. Each
-/// mutant is built while the one before it is judged: the compiler on
-/// one core, the verdict's runs on the other.
-fn mutate_lesson(dir: &Path, l: &'static Lesson, source: &str) -> Result<Tally> {
-    let start = Instant::now();
-    let bin = format!("m{:02}", l.number);
-    let pass = Mutating {
-        dir,
-        l,
-        source,
-        file: dir.join("src").join(format!("{bin}.rs")),
-        bin,
-        jail: Jail::none(),
-        by_tests: super::cases::for_lesson(l.number, 0).is_none(),
-    };
-    let all = mutants(source).map_err(anyhow::Error::msg)?;
-    // The solution itself first: what a mutant's run is held to.
-    write_if_changed(&pass.file, &judged(l, source))?;
-    let reference = reference_exe(l, None)?;
-    build(&pass.jail, dir, &pass.bin, false)?
-        .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;
-    let mut t = Tally {
-        mutants: all.len(),
-        ..Tally::default()
-    };
-    let mut judging: Option<Judging> = None;
-    for (k, m) in all.into_iter().enumerate() {
-        write_if_changed(&pass.file, &judged(l, &m.apply(source)))?;
-        let built = build(&pass.jail, dir, &pass.bin, false)?;
-        if let Some(j) = judging.take() {
-            pass.settle(&mut t, j)?;
-        }
-        let Ok(exe) = built else {
-            t.unviable += 1;
-            continue;
-        };
-        // Its own copy: the next build replaces the package's program.
-        let copy = dir.join(format!("{}-judged-{}", pass.bin, k % 2));
-        std::fs::copy(&exe, &copy).with_context(|| format!("copying {}", exe.display()))?;
-        let reference = reference.clone();
-        judging = Some((
-            m,
-            std::thread::spawn(move || verdict_of(l, &copy, &reference).map(|(p, _)| p)),
-        ));
-    }
-    if let Some(j) = judging.take() {
-        pass.settle(&mut t, j)?;
-    }
-    // Leave the solution in place: the next check starts from it.
-    write_if_changed(&pass.file, &judged(l, source))?;
-    t.seconds = start.elapsed().as_secs_f64();
-    Ok(t)
 }

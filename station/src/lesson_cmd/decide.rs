@@ -39,7 +39,7 @@ pub struct Decision {
 /// `text` as the station builds a student's copy of `l` (as it is, if the
 /// station would refuse it: then the build or the verdict says why).
 #[must_use]
-pub fn judged(l: &Lesson, text: &str) -> String {
+pub fn as_built(l: &Lesson, text: &str) -> String {
     lessons::verdict::source(l, text).unwrap_or_else(|_| text.to_owned())
 }
 

@@ -3,7 +3,7 @@
 //! compared. The cases come from [`super::cases`]: edge classes first,
 //! then random ones from a seed drawn for the run. Calls the project's
 //! own answer refuses (it panics: outside the lesson's domain) are not
-//! judged. A failure shows the smallest failing case, the expected answer
+//! decided. A failure shows the smallest failing case, the expected answer
 //! and the student's, in the lesson's terms.
 
 use std::fmt::Write as _;
@@ -173,8 +173,8 @@ pub struct Mismatch {
 /// What the differential run found.
 #[derive(Debug, Clone)]
 pub struct Differential {
-    /// Cases judged (those the project's answer refuses are not).
-    pub judged: usize,
+    /// Cases decided (those the project's answer refuses are not).
+    pub decided: usize,
     pub failed: usize,
     /// The smallest failing case.
     pub smallest: Option<Mismatch>,
@@ -185,7 +185,7 @@ pub struct Differential {
 impl Differential {
     #[must_use]
     pub fn passed(&self) -> bool {
-        self.failed == 0 && self.fault.is_none() && self.judged > 0
+        self.failed == 0 && self.fault.is_none() && self.decided > 0
     }
 
     /// The verdict as the report says it.
@@ -193,8 +193,8 @@ impl Differential {
     pub fn report(&self, seed: u64) -> String {
         let mut r = format!(
             "the station's cases (seed {seed}): {} of {} agree with the project's answers\n",
-            self.judged - self.failed.min(self.judged),
-            self.judged
+            self.decided - self.failed.min(self.decided),
+            self.decided
         );
         if let Some(f) = &self.fault {
             let _ = writeln!(r, "  {f}");
@@ -232,7 +232,7 @@ pub fn run(
         Err(f) => (Vec::new(), Some(f)),
     };
     let mut out = Differential {
-        judged: 0,
+        decided: 0,
         failed: 0,
         smallest: None,
         fault,
@@ -241,16 +241,16 @@ pub fn run(
         let want = &theirs[k];
         // Outside the lesson's domain where the project's answer panics.
         let Some(cut) = want.iter().position(|a| !matches!(a, Answer::Value(_))) else {
-            out.judged += 1;
+            out.decided += 1;
             if let Some(got) = yours.get(k) {
-                judge_case(case, want, got, tol, &mut out);
+                verdict_on_case(case, want, got, tol, &mut out);
             }
             continue;
         };
         if cut > 0 {
-            out.judged += 1;
+            out.decided += 1;
             if let Some(got) = yours.get(k) {
-                judge_case(
+                verdict_on_case(
                     case,
                     &want[..cut],
                     &got[..cut.min(got.len())],
@@ -261,12 +261,12 @@ pub fn run(
         }
     }
     if out.fault.is_some() {
-        out.failed = out.judged;
+        out.failed = out.decided;
     }
     Ok(out)
 }
 
-fn judge_case(
+fn verdict_on_case(
     case: &Case,
     want: &[Answer],
     got: &[Answer],

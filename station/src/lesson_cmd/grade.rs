@@ -324,14 +324,14 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
     std::fs::create_dir_all(&verdicts)
         .with_context(|| format!("creating {}", verdicts.display()))?;
     let mut rows = Vec::new();
-    let mut judged = Vec::new();
+    let mut to_grade = Vec::new();
     for l in opts.lessons() {
         let source = read_copy(&root.join(l.file))
             .and_then(|text| lessons::verdict::source(l, &text).map_err(|e| e.to_string()));
         match source {
             Ok(src) => {
                 write_if_changed(&verdicts.join(l.file), &src)?;
-                judged.push(l);
+                to_grade.push(l);
             }
             Err(why) => rows.push(row(name, l, &why)),
         }
@@ -356,7 +356,7 @@ fn grade_one(name: &str, root: &Path, pkg: &Path, opts: &GradeOptions) -> Result
         Jail::none()
     };
     jail.target = Some(opts.target.clone());
-    for l in judged {
+    for l in to_grade {
         let mut r = row(name, l, "");
         let mut report = String::new();
         grade_lesson(&jail, pkg, l, opts, &mut r, &mut report)?;

@@ -108,7 +108,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<(String, PathBuf, Mistake)>> {
         }
         let bin = format!("k{:02}-{k:02}", m.lesson);
         let file = dir.join(format!("{bin}.rs"));
-        let text = super::decide::judged(l, &l.solution.replacen(m.find, m.replace, 1));
+        let text = super::decide::as_built(l, &l.solution.replacen(m.find, m.replace, 1));
         super::work::write_if_changed(&file, &text)
             .with_context(|| format!("writing {}", file.display()))?;
         out.push((bin, file, *m));

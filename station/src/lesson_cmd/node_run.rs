@@ -290,7 +290,7 @@ pub(super) fn node(jail: &Jail, dir: &Path, exe: &Path, report: &mut String) -> 
         (green_s, red_s),
         (distance_m, limit_mps),
     )?;
-    let judged = match run.judge.as_mut() {
+    let judge_out = match run.judge.as_mut() {
         Some(j) => collect_lines(j.0.stdout.take()),
         None => collect_lines(run.node.0.stderr.take()),
     };
@@ -299,7 +299,7 @@ pub(super) fn node(jail: &Jail, dir: &Path, exe: &Path, report: &mut String) -> 
     let lines = read_lines(&mut run.node.0, NODE_FIRST_LINE, listen);
     let stderr = run.node.0.stderr.take();
     drop(run);
-    let heard: Vec<super::judge::JudgeLine> = drain(&judged, Duration::from_millis(500))
+    let heard: Vec<super::judge::JudgeLine> = drain(&judge_out, Duration::from_millis(500))
         .iter()
         .filter_map(|l| super::judge::JudgeLine::parse(l))
         .collect();

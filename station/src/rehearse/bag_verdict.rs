@@ -8,7 +8,7 @@ use std::process::Command;
 
 /// A session's bag: readable by `rosbag info`, no red crossing, no
 /// collision, and on the day, the all-stop kept.
-pub(super) fn judge_bag(
+pub(super) fn check_bag(
     day: &mut Day,
     bag: &std::path::Path,
     drive: bool,

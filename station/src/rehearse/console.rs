@@ -565,7 +565,7 @@ impl Session {
             .iter()
             .map(|v| (v.name.clone(), v.lane.clone()))
             .collect();
-        super::bag_verdict::judge_bag(day, bag, self.purpose == Purpose::Drive, &lanes);
+        super::bag_verdict::check_bag(day, bag, self.purpose == Purpose::Drive, &lanes);
     }
 }
 

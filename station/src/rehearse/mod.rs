@@ -20,6 +20,7 @@ mod checks;
 mod console;
 pub mod day;
 mod lot;
+pub use lot::sweep_stale_faketime;
 pub mod page;
 mod record;
 pub mod screen;
@@ -31,27 +32,11 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Context, Result};
 
+use crate::cli::RehearseArgs as Args;
 use crate::launch::file::LaunchFile;
 use checks::Check;
 use day::Day;
 use lot::Lot;
-
-/// `station rehearse`'s options.
-#[derive(Debug, Clone, clap::Args)]
-pub struct Args {
-    /// The lot-day page whose commands are run (default: the checkout's
-    /// book/src/lot-day.md); its launch file is the one it includes.
-    #[arg(long)]
-    pub page: Option<PathBuf>,
-    /// The day's folder: the laptop's working folder, each machine's logs
-    /// (default: a new folder in the system's temporary folder). It must
-    /// be empty or an earlier rehearsal's.
-    #[arg(long)]
-    pub dir: Option<PathBuf>,
-    /// The lot's network is 10.N.0.0/24.
-    #[arg(long, default_value_t = 77)]
-    pub net: u8,
-}
 
 /// What marks a folder as a rehearsal's (so it may be emptied again).
 const MARK: &str = ".station-rehearsal";

@@ -711,6 +711,9 @@ fn sim_and_a_car_3_s_behind(
     ]);
     env(&mut sim);
     let sim = sim.spawn().expect("the simulator");
+    // A killed faketime leaves its semaphore behind, named by its pid: a
+    // new one given that pid again could not start.
+    station::rehearse::sweep_stale_faketime(std::path::Path::new("/dev/shm"));
     let mut car = Command::new("faketime");
     car.args(["-f", "-3s"])
         .arg(env!("CARGO_BIN_EXE_station"))

@@ -267,7 +267,8 @@ impl SerialRecorder {
         let mut child = system_tests::Child::spawn(
             Command::new(env!("CARGO_BIN_EXE_station"))
                 .args(["record", "serial", "--port", port, "--baud", "9600"])
-                .args(["--lane", "eastbound", "--out", out.to_str().unwrap()])
+                .args(["--lane", "eastbound", "--out"])
+                .arg(out)
                 .args(["--closed", "--begin-at-s", "0", "--end-at-s", "1.5"])
                 .stdin(Stdio::null())
                 .stdout(Stdio::piped())

@@ -41,13 +41,13 @@ pub const SLOT_EARLY_S: f64 = 0.5;
 pub const SLOT_LATE_S: f64 = 1.0;
 
 /// When the green open at (or next after) `at_s` from now closes, s.
-fn window_close(sig: &crate::signal::Signal, at_s: f64) -> Option<f64> {
-    let mut windows = [Green {
+fn green_close(sig: &crate::signal::Signal, at_s: f64) -> Option<f64> {
+    let mut found = [Green {
         open_s: 0.0,
         close_s: 0.0,
     }; MAX_GREENS];
-    let n = sig.green_windows(&mut windows);
-    windows[..n]
+    let n = sig.greens_ahead(&mut found);
+    found[..n]
         .iter()
         .find(|w| w.close_s > at_s.max(0.0))
         .map(|w| w.close_s)
@@ -86,31 +86,14 @@ impl Glide {
         vmax: f64,
         lim: &Limits,
     ) -> Option<f64> {
-        // Alone on its approach, its own plan over the next greens is better.
-        let slot = p.line_slot.filter(crate::perception::LineSlot::shared)?;
-        if !matches!(p.light_mode, LightMode::Fresh | LightMode::Predicted) {
-            return None;
-        }
-        let stop = p.stop?;
-        let d = stop.distance_m;
-        if d > p.route_left_m.unwrap_or(f64::INFINITY) {
-            return None;
-        }
-        let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
+        let (slot, d) = Self::slot_to_keep(p)?;
         let (v0, left) = (p.v_mps, slot.at_s - p.t_s);
-        // Cross at speed where a car follows in the same green, and before
-        // a conflicting approach's green (a slow crossing would still be in
-        // the zone); a standing car launches to that speed in any case.
-        let vx = if v0 < 0.1 || p.conflict_green_s.is_some() {
-            LAUNCH_SHARE * vmax
-        } else {
-            slot.min_speed_mps.min(vmax)
-        };
+        let (up, down) = (lim.comfort_accel_mps2, lim.comfort_brake_mps2);
+        let vx = Self::crossing_speed(p, &slot, vmax);
         // Behind a car standing in the queue: at its place no sooner than
         // it leaves.
         let cap = Self::behind_standing(p, sig, left, vmax, lim).max(CREEP_MPS);
-        let latest = window_close(sig, left).map_or(f64::INFINITY, |c| c - SLOT_CLOSE_MARGIN_S);
-        let on_time = |at: f64| at >= left - SLOT_EARLY_S && at <= (left + SLOT_LATE_S).min(latest);
+        let latest = green_close(sig, left).map_or(f64::INFINITY, |c| c - SLOT_CLOSE_MARGIN_S);
         if arrival_s(d, v0, vmax, up, down) >= left - 1e-9 {
             // Due or late.
             return Some(vmax.min(cap));
@@ -134,29 +117,66 @@ impl Glide {
             // Standing: it waits where it is.
             return Some(0.0);
         }
+        Some(self.glide_to_slot(p, (d, left, latest), (vx, cap, vmax), lim))
+    }
+
+    /// The RSU's slot for this car at its next line and the distance
+    /// there, if it has one to keep: a slot shared with cars of its
+    /// approach (alone, its own plan over the next greens is better), a
+    /// fresh or predicted light, and a stop inside its route.
+    fn slot_to_keep(p: &Perception) -> Option<(crate::perception::LineSlot, f64)> {
+        let slot = p.line_slot.filter(crate::perception::LineSlot::shared)?;
+        if !matches!(p.light_mode, LightMode::Fresh | LightMode::Predicted) {
+            return None;
+        }
+        let d = p.stop?.distance_m;
+        (d <= p.route_left_m.unwrap_or(f64::INFINITY)).then_some((slot, d))
+    }
+
+    /// The speed to cross the line at: where a car follows in the same
+    /// green, and before a conflicting approach's green (a slow crossing
+    /// would still be in the zone), a standing car launches to that speed
+    /// in any case; else no slower than the slot asks.
+    fn crossing_speed(p: &Perception, slot: &crate::perception::LineSlot, vmax: f64) -> f64 {
+        if p.v_mps < 0.1 || p.conflict_green_s.is_some() {
+            LAUNCH_SHARE * vmax
+        } else {
+            slot.min_speed_mps.min(vmax)
+        }
+    }
+
+    /// A moving car too early for its slot: the speed it glides at to
+    /// arrive on time (`d` m to the line, due in `left` s, no later than
+    /// `latest`; crossing at `vx`, no faster than `cap`), the one it holds
+    /// if that still does.
+    fn glide_to_slot(
+        &self,
+        p: &Perception,
+        (d, left, latest): (f64, f64, f64),
+        (vx, cap, vmax): (f64, f64, f64),
+        lim: &Limits,
+    ) -> f64 {
+        let (v0, up, down) = (p.v_mps, lim.comfort_accel_mps2, lim.comfort_brake_mps2);
         // Just past a crossing (a loop's last line is a lap less this
         // stop ahead), it leaves the zone behind at the clearing speed at
         // least: the car behind may still be in it.
+        let zone_m = p.stop.map_or(0.0, |s| s.zone_m);
         let floor = match p.lap_m {
-            Some(lap) if lap - d < stop.zone_m + 3.0 * lim.length_m => {
+            Some(lap) if lap - d < zone_m + 3.0 * lim.length_m => {
                 crate::perception::CLEARING_MPS.min(vmax)
             }
             _ => CREEP_MPS,
         };
         let cap = cap.max(floor);
         let at = |v1: f64| at_speed_s(d, v0, v1, vx, up, down);
+        let on_time = |at: f64| at >= left - SLOT_EARLY_S && at <= (left + SLOT_LATE_S).min(latest);
         // Smoothness first: the speed it holds, if it still arrives on time.
         if let Some(Plan::Speed(cur)) = self.plan {
             if (floor..=cap).contains(&cur) && on_time(at(cur)) {
-                return Some(cur);
+                return cur;
             }
         }
-        Some(Self::glide_or_crawl(
-            (d, v0, left),
-            (floor, cap, vmax),
-            at,
-            lim,
-        ))
+        Self::glide_or_crawl((d, v0, left), (floor, cap, vmax), at, lim)
     }
 
     /// The cruise `v1` whose glide `at(v1)` reaches the line at `left` s
@@ -242,12 +262,12 @@ impl Glide {
         // at the line can let it: the green's start, and a discharge
         // headway for each car standing between it and the line.
         let queued = (ahead_d / (lim.length_m + crate::following::QUEUE_GAP_M)).floor();
-        let mut windows = [Green {
+        let mut found = [Green {
             open_s: 0.0,
             close_s: 0.0,
         }; MAX_GREENS];
-        let n = sig.green_windows(&mut windows);
-        let green_s = windows[..n]
+        let n = sig.greens_ahead(&mut found);
+        let green_s = found[..n]
             .first()
             .map_or(f64::INFINITY, |w| w.open_s.max(0.0));
         let its_launch =

@@ -308,9 +308,9 @@ fn fleet(a: &Args) -> Result<Fleet> {
 }
 
 /// Say which cars entered on red or finished in the last step.
-fn log_stepped(fleet: &Fleet, judged: &[crate::sim::Stepped]) {
+fn log_stepped(fleet: &Fleet, stepped: &[crate::sim::Stepped]) {
     let t_s = fleet.t_s();
-    for (c, j) in fleet.cars().iter().zip(judged) {
+    for (c, j) in fleet.cars().iter().zip(stepped) {
         if j.entered_on_red {
             tracing::warn!(car = %c.name, t_s, "entered the crossing zone on red");
         }
@@ -505,8 +505,8 @@ pub fn run(a: &Args) -> Result<()> {
         watch.check(&said, &shown, fleet.t_s());
         hold_for_lagging(&fleet, &wires, &mut commands);
         apply_commands(&wires, &commands, &mut fleet);
-        let judged = fleet.step(dt_s);
-        log_stepped(&fleet, &judged);
+        let stepped = fleet.step(dt_s);
+        log_stepped(&fleet, &stepped);
         k += 1;
         let t_next = T0_S + fleet.t_s();
         send_clock(clock, t_next);

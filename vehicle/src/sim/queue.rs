@@ -97,12 +97,12 @@ impl Queues {
                 .groups
                 .get(first.stop)
                 .and_then(|&g| lamps.get(g))?;
-            let mut windows = [Green {
+            let mut found = [Green {
                 open_s: 0.0,
                 close_s: 0.0,
             }; MAX_GREENS];
-            let n = lamp.green_windows(&mut windows);
-            greens.extend_from_slice(&windows[..n]);
+            let n = lamp.greens_ahead(&mut found);
+            greens.extend_from_slice(&found[..n]);
             Some(route.lanes()[first.lane].stops()[first.stop].zone_m)
         });
         for q in placed {
