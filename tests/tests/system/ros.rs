@@ -1118,14 +1118,18 @@ fn a_second_node_named_rsu_is_refused_or_reported() {
 
 /// rospy hears `/spat` from `rosbag play` and decodes it.
 const SPAT_LISTENER_PY: &str = r#"
-import sys, rospy
+import sys, time, rospy
 from intersection_msgs.msg import Spat
 rospy.init_node("spat_listener")
 heard = []
 rospy.Subscriber("/spat", Spat, lambda m: heard.append(m))
-deadline = rospy.get_time() + 40
-while not rospy.is_shutdown() and len(heard) < 30 and rospy.get_time() < deadline:
-    rospy.sleep(0.1)
+print("ready")
+sys.stdout.flush()
+# Wall time: the replayed clock runs ten times faster than a loaded
+# machine's connections are made.
+deadline = time.time() + 60
+while not rospy.is_shutdown() and len(heard) < 30 and time.time() < deadline:
+    time.sleep(0.1)
 names = sorted({g.name for m in heard for g in m.groups})
 print("heard %d %s %s" % (len(heard), ",".join(names), heard[-1].mode if heard else "-"))
 sys.stdout.flush()
@@ -1185,29 +1189,37 @@ fn a_sessions_bag_is_read_by_rosbag_info_and_replayed_to_rospy() {
     }
     let script = dir.join("listen.py");
     std::fs::write(&script, SPAT_LISTENER_PY).expect("script");
-    let listener = Child::spawn(
+    let mut listener = Child::spawn(
         ros_env(&mut Command::new("/usr/bin/python3"), port)
             .arg(&script)
             .env("PYTHONPATH", &py)
             .stdout(Stdio::piped())
             .stderr(Stdio::null()),
     );
+    // The replay starts once the listener has subscribed.
+    let mut said = std::io::BufReader::new(listener.0.stdout.take().expect("piped"));
+    let mut ready = String::new();
+    std::io::BufRead::read_line(&mut said, &mut ready).expect("the listener's first line");
+    assert_eq!(ready.trim(), "ready");
     let _play = quiet(
         ros_env(&mut Command::new("rosbag"), port)
             // The session ran on simulated time (the sim set /use_sim_time):
             // the replay gives the clock too.
             .args([
-                "play", "--clock", "-d", "2", "-r", "10", "--topics", "/spat", "/clock", "--bags",
+                "play", "--clock", "-d", "3", "-r", "10", "--topics", "/spat", "/clock", "--bags",
             ])
             .arg(&bag)
             .env("PYTHONPATH", &py),
     );
-    let heard = listener
-        .wait_timeout(Duration::from_secs(60))
-        .expect("the listener ends");
-    let heard = String::from_utf8_lossy(&heard.stdout).into_owned();
+    let mut heard = String::new();
+    std::io::Read::read_to_string(&mut said, &mut heard).expect("the listener's verdict");
+    let _ = listener.wait_timeout(Duration::from_secs(10));
+    // At least 30, of both groups, in crosswalk mode (a replay at ten
+    // times may bring a few more before the listener looks again).
+    let words: Vec<&str> = heard.split_whitespace().collect();
     assert!(
-        heard.starts_with("heard 30 northbound,southbound crosswalk"),
+        matches!(words.as_slice(), ["heard", n, "northbound,southbound", "crosswalk"]
+            if n.parse::<u32>().is_ok_and(|n| n >= 30)),
         "{heard}"
     );
 }
