@@ -317,22 +317,20 @@ impl Plan {
         if self.by_tests && !passing.is_empty() {
             let bins: Vec<&str> = passing.iter().map(|(_, bin)| *bin).collect();
             let mut tests = build_bins(&jail, dir, &bins, true)?;
-            let mut told_apart = Vec::new();
-            for (k, (_, bin)) in passing.iter().enumerate() {
+            let mut still = Vec::new();
+            for (m, bin) in passing {
+                let mut passes = true;
                 if let Ok(harness) = tests.take(bin) {
-                    if super::exec::run_tests(&jail, &harness)?.failed > 0 {
-                        told_apart.push(k);
-                    }
+                    passes = super::exec::run_tests(&jail, &harness)?.failed == 0;
                     exes.push(harness);
                 }
+                if passes {
+                    still.push((m, bin));
+                } else {
+                    t.by_run += 1;
+                }
             }
-            t.by_run += told_apart.len();
-            passing = passing
-                .into_iter()
-                .enumerate()
-                .filter(|(k, _)| !told_apart.contains(k))
-                .map(|(_, p)| p)
-                .collect();
+            passing = still;
         }
         t.survivors = passing.into_iter().map(|(m, _)| m.clone()).collect();
         for exe in exes {
