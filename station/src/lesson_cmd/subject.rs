@@ -9,7 +9,7 @@ use std::io::{BufReader, Write as _};
 use std::os::unix::process::ExitStatusExt as _;
 use std::path::Path;
 use std::process::{ChildStdin, Stdio};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -36,7 +36,10 @@ pub enum Fault {
 /// A running subject.
 pub struct Subject {
     child: Killed,
-    stdin: Option<ChildStdin>,
+    /// The calls' frames, to the thread that writes them to its stdin
+    /// (one blocked on a subject that stopped reading never holds up the
+    /// judge, which waits for answers with a deadline).
+    calls: Option<Sender<Vec<u8>>>,
     replies: Receiver<Result<Reply, String>>,
     stderr: Arc<Mutex<Vec<u8>>>,
     next_id: u64,
@@ -75,7 +78,7 @@ impl Subject {
             .process_group(0)
             .spawn()
             .with_context(|| format!("starting {}", exe.display()))?;
-        let stdin = child.stdin.take();
+        let calls = child.stdin.take().map(writer);
         let (tx, replies) = mpsc::channel();
         if let Some(out) = child.stdout.take() {
             std::thread::spawn(move || {
@@ -115,7 +118,7 @@ impl Subject {
         }
         Ok(Self {
             child: Killed(child),
-            stdin,
+            calls,
             replies,
             stderr,
             next_id: 1,
@@ -165,36 +168,27 @@ impl Subject {
         let first = self.next_id;
         self.next_id += calls.len() as u64;
         let n = calls.len();
-        let mut stdin = self.stdin.take();
-        let result = std::thread::scope(|scope| {
-            let stdin = stdin.as_mut();
-            let writer = scope.spawn(move || -> std::io::Result<()> {
-                let Some(stdin) = stdin else {
-                    return Err(std::io::ErrorKind::BrokenPipe.into());
-                };
-                let mut w = std::io::BufWriter::new(stdin);
-                for (k, (call, args)) in calls.into_iter().enumerate() {
-                    let id = first + k as u64;
-                    write_frame(&mut w, &Request { id, call, args })?;
-                }
-                w.flush()
-            });
-            let answers = self.receive(first, n, deadline);
-            // A subject that failed is killed before the writer is waited
-            // for: one that loops reads no more, and the writer would wait
-            // on the full pipe for as long as it loops.
-            if answers.is_err() {
-                self.kill();
+        let mut frames = Vec::with_capacity(128 * n);
+        for (k, (call, args)) in calls.into_iter().enumerate() {
+            let id = first + k as u64;
+            // Into a vector: only an argument serde cannot encode fails.
+            if let Err(e) = write_frame(&mut frames, &Request { id, call, args }) {
+                return Err(Fault::Garbage(format!("a call the judge cannot encode: {e}")));
             }
-            // A subject that stopped reading is reported by its answers.
-            let _ = writer.join();
-            answers
-        });
-        self.stdin = stdin;
+        }
+        // A writer that ended (the subject closed its stdin) is reported
+        // by the answers: the subject ended, or it is late.
+        if let Some(calls) = &self.calls {
+            let _ = calls.send(frames);
+        }
+        let result = self.receive(first, n, deadline);
         if let Err(f) = &result {
+            // Killed: one that loops reads no more, and its writer would
+            // wait on the full pipe for as long as it loops.
+            self.kill();
             self.fault = Some(f.clone());
-            // Nothing more from it.
-            drop(self.stdin.take());
+            // Nothing more to it.
+            drop(self.calls.take());
         }
         result
     }
@@ -266,6 +260,20 @@ impl Subject {
             format!("{how}; it said: {}", clip(last, 200))
         }
     }
+}
+
+/// The thread that writes the calls' frames to `stdin` as they come, one
+/// write each, until the subject is dropped or its stdin closes.
+fn writer(mut stdin: ChildStdin) -> Sender<Vec<u8>> {
+    let (tx, frames) = mpsc::channel::<Vec<u8>>();
+    std::thread::spawn(move || {
+        while let Ok(bytes) = frames.recv() {
+            if stdin.write_all(&bytes).is_err() {
+                return;
+            }
+        }
+    });
+    tx
 }
 
 /// What a signal says about a limit the subject met.
