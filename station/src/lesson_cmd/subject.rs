@@ -5,16 +5,15 @@
 //! say why it ended. A subject that ends, answers late, answers what is
 //! not the protocol or breaks a limit is a [`Fault`], and stays one.
 
-use std::io::{BufReader, Write as _};
+use std::io::Write as _;
 use std::os::unix::process::ExitStatusExt as _;
 use std::path::Path;
-use std::process::{ChildStdin, Stdio};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::process::{ChildStdin, ChildStdout, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use lessons::subject::{decode, read_frame, write_frame, Answer, Reply, Request, Value};
+use lessons::subject::{decode, write_frame, Answer, Reply, Request, Value, MAX_FRAME};
 
 use super::exec::Killed;
 use super::jail::Jail;
@@ -36,11 +35,12 @@ pub enum Fault {
 /// A running subject.
 pub struct Subject {
     child: Killed,
-    /// The calls' frames, to the thread that writes them to its stdin
-    /// (one blocked on a subject that stopped reading never holds up the
-    /// judge, which waits for answers with a deadline).
-    calls: Option<Sender<Vec<u8>>>,
-    replies: Receiver<Result<Reply, String>>,
+    /// Its stdin and stdout, both non-blocking: the calls are written
+    /// while the answers are read, in one thread, until the deadline.
+    stdin: Option<ChildStdin>,
+    stdout: ChildStdout,
+    /// What it wrote that is not yet a whole answer.
+    inbox: Vec<u8>,
     stderr: Arc<Mutex<Vec<u8>>>,
     next_id: u64,
     fault: Option<Fault>,
@@ -78,24 +78,12 @@ impl Subject {
             .process_group(0)
             .spawn()
             .with_context(|| format!("starting {}", exe.display()))?;
-        let calls = child.stdin.take().map(writer);
-        let (tx, replies) = mpsc::channel();
-        if let Some(out) = child.stdout.take() {
-            std::thread::spawn(move || {
-                let mut r = BufReader::new(out);
-                loop {
-                    let msg = match read_frame(&mut r) {
-                        Ok(Some(bytes)) => decode::<Reply>(&bytes),
-                        Ok(None) => return,
-                        Err(e) => Err(e.to_string()),
-                    };
-                    let bad = msg.is_err();
-                    if tx.send(msg).is_err() || bad {
-                        return;
-                    }
-                }
-            });
-        }
+        // Both ends without blocking: the judge waits on them with poll
+        // and its deadline, in its own thread.
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            anyhow::bail!("starting {}: no pipes to it", exe.display());
+        };
+        nonblocking(&stdin).and_then(|()| nonblocking(&stdout))?;
         let stderr = Arc::new(Mutex::new(Vec::new()));
         if let Some(mut err) = child.stderr.take() {
             let kept = Arc::clone(&stderr);
@@ -118,8 +106,9 @@ impl Subject {
         }
         Ok(Self {
             child: Killed(child),
-            calls,
-            replies,
+            stdin: Some(stdin),
+            stdout,
+            inbox: Vec::new(),
             stderr,
             next_id: 1,
             fault: None,
@@ -173,22 +162,17 @@ impl Subject {
             let id = first + k as u64;
             // Into a vector: only an argument serde cannot encode fails.
             if let Err(e) = write_frame(&mut frames, &Request { id, call, args }) {
-                return Err(Fault::Garbage(format!("a call the judge cannot encode: {e}")));
+                return Err(Fault::Garbage(format!(
+                    "a call the judge cannot encode: {e}"
+                )));
             }
         }
-        // A writer that ended (the subject closed its stdin) is reported
-        // by the answers: the subject ended, or it is late.
-        if let Some(calls) = &self.calls {
-            let _ = calls.send(frames);
-        }
-        let result = self.receive(first, n, deadline);
+        let result = self.exchange(&frames, first, n, deadline);
         if let Err(f) = &result {
-            // Killed: one that loops reads no more, and its writer would
-            // wait on the full pipe for as long as it loops.
+            // Killed: nothing more is asked of it.
             self.kill();
             self.fault = Some(f.clone());
-            // Nothing more to it.
-            drop(self.calls.take());
+            drop(self.stdin.take());
         }
         result
     }
@@ -205,26 +189,83 @@ impl Subject {
         }
     }
 
-    fn receive(&mut self, first: u64, n: usize, deadline: Duration) -> Result<Vec<Answer>, Fault> {
+    /// Write `frames` while reading the `n` answers from `first` on,
+    /// all within `deadline`: a subject that stops reading its calls
+    /// while it answers never holds the judge past it.
+    fn exchange(
+        &mut self,
+        frames: &[u8],
+        first: u64,
+        n: usize,
+        deadline: Duration,
+    ) -> Result<Vec<Answer>, Fault> {
         let end = Instant::now() + deadline;
+        let mut written = 0;
         let mut answers = Vec::with_capacity(n);
-        for k in 0..n as u64 {
-            let left = end.saturating_duration_since(Instant::now());
-            match self.replies.recv_timeout(left) {
-                Ok(Ok(r)) if r.id == first + k => answers.push(r.answer),
-                Ok(Ok(r)) => {
-                    return Err(Fault::Garbage(format!(
-                        "the answer to call {} where call {} was next",
-                        r.id,
-                        first + k
-                    )))
+        let mut buf = [0_u8; 16 << 10];
+        loop {
+            // A subject that closed its stdin is judged by its answers.
+            if let Some(stdin) = self.stdin.as_mut().filter(|_| written < frames.len()) {
+                match stdin.write(&frames[written..]) {
+                    Ok(k) => written += k,
+                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                    Err(_) => written = frames.len(),
                 }
-                Ok(Err(e)) => return Err(Fault::Garbage(e)),
-                Err(RecvTimeoutError::Timeout) => return Err(Fault::Late(deadline.as_millis())),
-                Err(RecvTimeoutError::Disconnected) => return Err(Fault::Ended(self.why_ended())),
             }
+            // What it already wrote first: more is read only when
+            // needed, so a subject that answers ahead is not stored.
+            while answers.len() < n {
+                let Some(bytes) = take_frame(&mut self.inbox).map_err(Fault::Garbage)? else {
+                    break;
+                };
+                let r = decode::<Reply>(&bytes).map_err(Fault::Garbage)?;
+                let want = first + answers.len() as u64;
+                if r.id != want {
+                    return Err(Fault::Garbage(format!(
+                        "the answer to call {} where call {want} was next",
+                        r.id
+                    )));
+                }
+                answers.push(r.answer);
+            }
+            if answers.len() == n {
+                return Ok(answers);
+            }
+            match std::io::Read::read(&mut self.stdout, &mut buf) {
+                Ok(0) if self.inbox.is_empty() => return Err(Fault::Ended(self.why_ended())),
+                Ok(0) => return Err(Fault::Garbage("an answer cut short".into())),
+                Ok(k) => {
+                    self.inbox.extend_from_slice(&buf[..k]);
+                    continue;
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(Fault::Ended(e.to_string())),
+            }
+            let left = end.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Err(Fault::Late(deadline.as_millis()));
+            }
+            self.wait(written < frames.len(), left);
         }
-        Ok(answers)
+    }
+
+    /// Until it has written something, or (`writing`) can take more of
+    /// the calls, or `left` has passed.
+    fn wait(&self, writing: bool, left: Duration) {
+        use nix::poll::{poll, PollFd, PollFlags, PollTimeout};
+        use std::os::fd::AsFd as _;
+        let mut fds = vec![PollFd::new(self.stdout.as_fd(), PollFlags::POLLIN)];
+        if let Some(stdin) = self.stdin.as_ref().filter(|_| writing) {
+            fds.push(PollFd::new(stdin.as_fd(), PollFlags::POLLOUT));
+        }
+        // Rounded up: a poll of 0 ms would spin.
+        let ms = u32::try_from(left.as_micros().div_ceil(1000)).unwrap_or(u32::MAX);
+        let _ = poll(
+            &mut fds,
+            PollTimeout::try_from(ms).unwrap_or(PollTimeout::MAX),
+        );
     }
 
     /// How it ended, from its exit status and the end of its stderr.
@@ -262,18 +303,34 @@ impl Subject {
     }
 }
 
-/// The thread that writes the calls' frames to `stdin` as they come, one
-/// write each, until the subject is dropped or its stdin closes.
-fn writer(mut stdin: ChildStdin) -> Sender<Vec<u8>> {
-    let (tx, frames) = mpsc::channel::<Vec<u8>>();
-    std::thread::spawn(move || {
-        while let Ok(bytes) = frames.recv() {
-            if stdin.write_all(&bytes).is_err() {
-                return;
-            }
-        }
-    });
-    tx
+/// Set `fd` not to block.
+fn nonblocking(fd: &impl std::os::fd::AsFd) -> Result<()> {
+    use nix::fcntl::{fcntl, FcntlArg, OFlag};
+    let flags = fcntl(fd.as_fd(), FcntlArg::F_GETFL).context("a subject's pipe")?;
+    fcntl(
+        fd.as_fd(),
+        FcntlArg::F_SETFL(OFlag::from_bits_retain(flags) | OFlag::O_NONBLOCK),
+    )
+    .context("a subject's pipe")?;
+    Ok(())
+}
+
+/// The first whole frame of `inbox`, taken from it; `None` until one is
+/// whole; an error for one longer than [`MAX_FRAME`].
+fn take_frame(inbox: &mut Vec<u8>) -> Result<Option<Vec<u8>>, String> {
+    let Some(len) = inbox.get(..4) else {
+        return Ok(None);
+    };
+    let n = u32::from_le_bytes([len[0], len[1], len[2], len[3]]) as usize;
+    if n > MAX_FRAME {
+        return Err(format!("a frame of {n} bytes, more than {MAX_FRAME}"));
+    }
+    if inbox.len() < 4 + n {
+        return Ok(None);
+    }
+    let frame = inbox[4..4 + n].to_vec();
+    inbox.drain(..4 + n);
+    Ok(Some(frame))
 }
 
 /// What a signal says about a limit the subject met.
