@@ -149,6 +149,19 @@ impl<T> Objects<T> {
     }
 }
 
+/// The length a frame's header `len` gives, or why it is refused (more
+/// than [`MAX_FRAME`]).
+///
+/// # Errors
+/// A length over [`MAX_FRAME`], said.
+pub fn frame_len(len: [u8; 4]) -> Result<usize, String> {
+    let n = u32::from_le_bytes(len) as usize;
+    if n > MAX_FRAME {
+        return Err(format!("a frame of {n} bytes, more than {MAX_FRAME}"));
+    }
+    Ok(n)
+}
+
 /// Read one frame from `r`: `None` at a clean end of input.
 ///
 /// # Errors
@@ -160,13 +173,7 @@ pub fn read_frame(r: &mut impl Read) -> std::io::Result<Option<Vec<u8>>> {
         Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
         Err(e) => return Err(e),
     }
-    let n = u32::from_le_bytes(len) as usize;
-    if n > MAX_FRAME {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("a frame of {n} bytes, more than {MAX_FRAME}"),
-        ));
-    }
+    let n = frame_len(len).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
     let mut buf = vec![0_u8; n];
     r.read_exact(&mut buf)?;
     Ok(Some(buf))

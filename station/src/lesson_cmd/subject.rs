@@ -13,7 +13,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use lessons::subject::{decode, write_frame, Answer, Reply, Request, Value, MAX_FRAME};
+use lessons::subject::{decode, frame_len, write_frame, Answer, Reply, Request, Value};
 
 use super::exec::Killed;
 use super::jail::Jail;
@@ -316,15 +316,12 @@ fn nonblocking(fd: &impl std::os::fd::AsFd) -> Result<()> {
 }
 
 /// The first whole frame of `inbox`, taken from it; `None` until one is
-/// whole; an error for one longer than [`MAX_FRAME`].
+/// whole; an error for one longer than [`lessons::subject::MAX_FRAME`].
 fn take_frame(inbox: &mut Vec<u8>) -> Result<Option<Vec<u8>>, String> {
     let Some(len) = inbox.get(..4) else {
         return Ok(None);
     };
-    let n = u32::from_le_bytes([len[0], len[1], len[2], len[3]]) as usize;
-    if n > MAX_FRAME {
-        return Err(format!("a frame of {n} bytes, more than {MAX_FRAME}"));
-    }
+    let n = frame_len([len[0], len[1], len[2], len[3]])?;
     if inbox.len() < 4 + n {
         return Ok(None);
     }
