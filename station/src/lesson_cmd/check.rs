@@ -102,7 +102,7 @@ fn check_lesson(
     built: &mut Built,
     mistakes: &[(String, std::path::PathBuf, super::mistakes::Mistake)],
 ) -> Result<(String, bool)> {
-    let reference = reference_exe(l, None)?;
+    let reference = reference_exe(l)?;
     let mut ok = true;
     let mut line = format!("{:>2} {:<44}", l.number, l.title);
     for (bin, want_pass) in [
@@ -278,7 +278,7 @@ impl Plan {
     fn judge(&self, dir: &Path, mut built: Built) -> Result<Tally> {
         let start = Instant::now();
         let (l, jail) = (self.l, Jail::none());
-        let reference = reference_exe(l, None)?;
+        let reference = reference_exe(l)?;
         let solution = built
             .take(&self.solution_bin())
             .map_err(|e| anyhow::anyhow!("the solution does not compile: {e}"))?;

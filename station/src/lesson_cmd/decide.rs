@@ -45,24 +45,23 @@ pub fn as_built(l: &Lesson, text: &str) -> String {
 
 /// The project's answers to lesson `l`: its solution built as a subject
 /// in a package of the station's own (never in a student's folder), in
-/// `lesson-reference/` of the build folder `target` (default: the
-/// lessons'). The first call of a process builds every lesson's in one
-/// cargo run; the others find them built.
+/// `lesson-reference/` of the lessons' build folder ([`reference_dir`]),
+/// whatever folder a grading builds students' work in: that one is
+/// writable to their builds, this one never is. The first call of a
+/// process builds every lesson's in one cargo run; the others find them
+/// built.
 ///
 /// # Errors
 /// If it does not build: a fault of the station's.
-pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
-    static BUILT: Mutex<BTreeMap<(Option<PathBuf>, u8), PathBuf>> = Mutex::new(BTreeMap::new());
-    let key = |n: u8| (target.map(Path::to_path_buf), n);
+pub fn reference_exe(l: &Lesson) -> Result<PathBuf> {
+    static BUILT: Mutex<BTreeMap<u8, PathBuf>> = Mutex::new(BTreeMap::new());
     let mut built = BUILT
         .lock()
         .map_err(|_| anyhow::anyhow!("the project's answers: a build panicked"))?;
-    if let Some(exe) = built.get(&key(l.number)) {
+    if let Some(exe) = built.get(&l.number) {
         return Ok(exe.clone());
     }
-    let dir = target
-        .map_or_else(super::package::target_dir, Path::to_path_buf)
-        .join("lesson-reference");
+    let dir = reference_dir();
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let bin = |n: u8| format!("r{n:02}");
     // Each solution as the station builds a student's copy (the ROS
@@ -82,9 +81,9 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
     // one costs a second of a one-line edit, beside the student's build).
     if let Some(exes) = built_before(&dir, &bins) {
         for (other, exe) in lessons::LESSONS.iter().zip(exes) {
-            built.insert(key(other.number), exe);
+            built.insert(other.number, exe);
         }
-        if let Some(exe) = built.get(&key(l.number)) {
+        if let Some(exe) = built.get(&l.number) {
             return Ok(exe.clone());
         }
     }
@@ -98,18 +97,25 @@ pub fn reference_exe(l: &Lesson, target: Option<&Path>) -> Result<PathBuf> {
     for other in &lessons::LESSONS {
         match all.take(&bin(other.number)) {
             Ok(exe) => {
-                built.insert(key(other.number), exe);
+                built.insert(other.number, exe);
             }
             Err(e) if other.number == l.number => why = e,
             Err(_) => {}
         }
     }
-    built.get(&key(l.number)).cloned().ok_or_else(|| {
+    built.get(&l.number).cloned().ok_or_else(|| {
         anyhow::anyhow!(
             "the project's answers to lesson {} do not build:\n{why}",
             l.number
         )
     })
+}
+
+/// The folder of the project's answers' package: `lesson-reference/` of
+/// the lessons' build folder.
+#[must_use]
+pub fn reference_dir() -> PathBuf {
+    super::package::target_dir().join("lesson-reference")
 }
 
 /// The reference package `dir`'s programs for `bins`, when each is newer

@@ -98,6 +98,18 @@ pub fn grade(paths: &[PathBuf], opts: &GradeOptions) -> Result<Vec<GradeRow>> {
         target: absolute(&opts.target),
         ..opts.clone()
     };
+    // The project's answers the verdicts compare with stay out of every
+    // folder a submission's build may write.
+    let reference = absolute(&super::decide::reference_dir());
+    for (flag, p) in [("--scratch", &opts.scratch), ("--target-dir", &opts.target)] {
+        if reference.starts_with(p) || p.starts_with(&reference) {
+            anyhow::bail!(
+                "{flag} {}: it would hold the project's answers ({}), and a submission's build may write there; choose a folder apart",
+                p.display(),
+                reference.display()
+            );
+        }
+    }
     let mut rows = Vec::new();
     for path in paths {
         let path = &absolute(path);
@@ -402,7 +414,7 @@ fn grade_lesson(
         let t = run_tests(jail, &tests)?;
         (r.tests_passed, r.tests_total) = (t.passed, t.passed + t.failed);
     }
-    let reference = reference_exe(l, Some(&opts.target))?;
+    let reference = reference_exe(l)?;
     let d = decide(
         jail,
         l,

@@ -110,7 +110,7 @@ pub(super) fn check_copy(
     let builder = Jail::none();
     // The project's answers build (once) while the student's program does.
     let reference = std::thread::scope(|s| {
-        let reference = s.spawn(|| reference_exe(l, None));
+        let reference = s.spawn(|| reference_exe(l));
         let exe = build(&builder, &work.dir, &bin, false);
         (reference.join(), exe)
     });

@@ -697,6 +697,31 @@ fn a_subject_that_forges_or_misbehaves_fails_with_its_reason() {
     assert!(!state.contains("\"passed\": true"), "{state}");
 }
 
+/// A grading whose build folder would hold the project's answers (the
+/// reference the verdicts compare with) is refused before anything is
+/// built: a submission's build may write its build folder.
+#[test]
+fn grade_refuses_a_build_folder_that_holds_the_answers() {
+    let dir = scratch("lesson-grade-folder");
+    let target = lessons::checkout().join("target");
+    let (s, t) = (dir.display().to_string(), target.display().to_string());
+    let (ok, _, err) = station(&[
+        "lesson",
+        "grade",
+        "--no-sandbox",
+        "--scratch",
+        &s,
+        "--target-dir",
+        &t,
+        &s,
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("--target-dir") && err.contains("lesson-reference"),
+        "{err}"
+    );
+}
+
 /// Two work folders on one checkout build and run programs of their own.
 #[test]
 fn two_work_folders_never_share_a_program() {
