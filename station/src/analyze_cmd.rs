@@ -57,39 +57,7 @@ pub fn analyze_bag(file: &Path, plots: Option<&Path>) -> Result<String> {
             ""
         }
     );
-    let _ = writeln!(
-        s,
-        "{:<10} {:<12} {:>6} {:>6} {:>6} {:>6} {:>5} {:>5} {:>5}",
-        "car", "lane", "samples", "start", "window", "run", "v", "stops", "red"
-    );
-    for c in &session.cars {
-        match c.figures() {
-            Some(f) => {
-                let _ = writeln!(
-                    s,
-                    "{:<10} {:<12} {:>7} {:>6.1} {:>6.2} {:>6.2} {:>5.2} {:>5} {:>5}",
-                    c.name,
-                    c.lane,
-                    c.samples.len(),
-                    f.start_s,
-                    f.abs_accel_window,
-                    f.abs_accel_run,
-                    f.avg_velocity_mps,
-                    f.stops,
-                    c.red_crossings
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    s,
-                    "{:<10} {:<12} {:>7}  (the car never leaves)",
-                    c.name,
-                    c.lane,
-                    c.samples.len()
-                );
-            }
-        }
-    }
+    s.push_str(&car_table(&session.cars));
     let _ = writeln!(
         s,
         "Speeds from each car's odometry; times from the messages' stamps; window and run ∫|a|dt (m/s) \
@@ -107,6 +75,40 @@ pub fn analyze_bag(file: &Path, plots: Option<&Path>) -> Result<String> {
     }
     s.push('\n');
     Ok(s)
+}
+
+/// A session's cars, a row each: its figures, or that it never leaves.
+fn car_table(cars: &[crate::session::CarTrack]) -> String {
+    let mut t = Table::new(&[
+        Column::left("car", 10).gap(0),
+        Column::left("lane", 12),
+        Column::right("samples", 7),
+        Column::right("start", 6),
+        Column::right("window", 6),
+        Column::right("run", 6),
+        Column::right("v", 5),
+        Column::right("stops", 5),
+        Column::right("red", 5),
+    ]);
+    for c in cars {
+        let (name, lane, samples) = (c.name.clone(), c.lane.clone(), c.samples.len().to_string());
+        let Some(f) = c.figures() else {
+            t.row_ending(&[name, lane, samples], "  (the car never leaves)");
+            continue;
+        };
+        t.row(&[
+            name,
+            lane,
+            samples,
+            format!("{:.1}", f.start_s),
+            format!("{:.2}", f.abs_accel_window),
+            format!("{:.2}", f.abs_accel_run),
+            format!("{:.2}", f.avg_velocity_mps),
+            f.stops.to_string(),
+            c.red_crossings.to_string(),
+        ]);
+    }
+    t.finish()
 }
 
 fn analyze_csvs(files: &[&PathBuf]) -> Result<String> {

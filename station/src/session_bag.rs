@@ -184,6 +184,59 @@ pub fn utc_stamp(secs: u64) -> String {
     format!("{y:04}{m:02}{d:02}-{h:02}{mi:02}{s:02}")
 }
 
+/// The bag at `path` created (its folder made), with a connection for
+/// each of `conns` and the course (`conns[0]`) written first; the
+/// connections' ids.
+fn create(
+    path: &Path,
+    course_yaml: &str,
+    conns: &[Connection],
+) -> Result<(Writer<BufWriter<File>>, Vec<u32>)> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("making the bag's folder {}", dir.display()))?;
+    }
+    let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    let mut writer =
+        Writer::new(BufWriter::new(file)).with_context(|| format!("writing {}", path.display()))?;
+    let ids: Vec<u32> = conns.iter().map(|c| writer.connect(c.clone())).collect();
+    let course = std_msgs::String {
+        data: course_yaml.to_owned(),
+    };
+    let mut bytes = Vec::new();
+    rosrust::RosMsg::encode(&course, &mut bytes).context("encoding the course")?;
+    writer
+        .write(ids[0], now(), &bytes)
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok((writer, ids))
+}
+
+/// The topics the bag's own listener subscribes, with their connections'
+/// ids: all of `conns` (with `ids`) but the course and those `tapped`.
+fn listened(
+    conns: &[Connection],
+    ids: &[u32],
+    tapped: &[String],
+) -> (Vec<crate::tcpros::Topic>, Vec<u32>) {
+    conns
+        .iter()
+        .zip(ids)
+        .skip(1)
+        .filter(|(c, _)| !tapped.contains(&c.topic))
+        .map(|(c, &id)| {
+            (
+                crate::tcpros::Topic {
+                    name: c.topic.clone(),
+                    msg_type: c.msg_type.clone(),
+                    md5sum: c.md5sum.clone(),
+                    definition: c.definition.clone(),
+                },
+                id,
+            )
+        })
+        .unzip()
+}
+
 impl SessionBag {
     /// Start recording into `path` (its folder is made): the node must
     /// have joined ROS already. The topics in `tapped` are not subscribed:
@@ -195,23 +248,8 @@ impl SessionBag {
         cars: &[String],
         tapped: &[String],
     ) -> Result<Self> {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("making the bag's folder {}", dir.display()))?;
-        }
-        let file = File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        let mut writer = Writer::new(BufWriter::new(file))
-            .with_context(|| format!("writing {}", path.display()))?;
         let conns = topics(groups, cars);
-        let ids: Vec<u32> = conns.iter().map(|c| writer.connect(c.clone())).collect();
-        let course = std_msgs::String {
-            data: course_yaml.to_owned(),
-        };
-        let mut bytes = Vec::new();
-        rosrust::RosMsg::encode(&course, &mut bytes).context("encoding the course")?;
-        writer
-            .write(ids[0], now(), &bytes)
-            .with_context(|| format!("writing {}", path.display()))?;
+        let (writer, ids) = create(path, course_yaml, &conns)?;
         let (tx, rx) = mpsc::channel::<Item>();
         let writer = std::thread::Builder::new()
             .name("bag".into())
@@ -228,24 +266,7 @@ impl SessionBag {
             ),
         };
         // The rest, on one listener thread.
-        let mine: Vec<(crate::tcpros::Topic, u32)> = conns
-            .iter()
-            .zip(&ids)
-            .skip(1)
-            .filter(|(c, _)| !tapped.contains(&c.topic))
-            .map(|(c, &id)| {
-                (
-                    crate::tcpros::Topic {
-                        name: c.topic.clone(),
-                        msg_type: c.msg_type.clone(),
-                        md5sum: c.md5sum.clone(),
-                        definition: c.definition.clone(),
-                    },
-                    id,
-                )
-            })
-            .collect();
-        let (topics, ids): (Vec<_>, Vec<_>) = mine.into_iter().unzip();
+        let (topics, ids) = listened(&conns, &ids, tapped);
         let to_writer = tx.clone();
         let listener = crate::tcpros::listen(
             topics,

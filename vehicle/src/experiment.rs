@@ -330,6 +330,11 @@ fn platoon_fits(route: &waypoints::Route, n: usize, slot_m: f64) -> Result<(), E
     Ok(())
 }
 
+/// Standing this close before the line counts as queued, m.
+const QUEUE_REACH_M: f64 = 40.0;
+/// A car that stood within this long before it crossed was queued, s.
+const QUEUED_WITHIN_S: f64 = 10.0;
+
 /// Each lane's queue: cars standing before its stop line, and how the
 /// queue discharged (from the cars' trajectories and the lamps they saw).
 fn lane_queues(
@@ -339,75 +344,89 @@ fn lane_queues(
     cars_per_lane: usize,
     light_offset_s: f64,
 ) -> Vec<LaneQueue> {
-    /// Standing this close before the line counts as queued, m.
-    const QUEUE_REACH_M: f64 = 40.0;
-    /// A car that stood within this long before it crossed was queued, s.
-    const QUEUED_WITHIN_S: f64 = 10.0;
     let mut out = Vec::new();
     for lane in world.route().lanes() {
-        let cars: Vec<&crate::sim::Vehicle> = world
+        let cars: Vec<&[Sample]> = world
             .vehicles
             .iter()
             .filter(|v| v.spec.lane == lane.name)
+            .map(|v| v.trajectory.as_slice())
             .collect();
         if cars.is_empty() {
             continue;
         }
-        let steps = cars.iter().map(|v| v.trajectory.len()).max().unwrap_or(0);
-        let max_queue = (0..steps)
-            .map(|k| {
-                cars.iter()
-                    .filter_map(|v| v.trajectory.get(k))
-                    .filter(|s| s.v_mps < 0.1 && s.to_stop_m >= 0.0 && s.to_stop_m < QUEUE_REACH_M)
-                    .count()
-            })
-            .max()
-            .unwrap_or(0);
-        // Crossings of a stop line by cars that had queued: (t, green since).
-        let mut crossings: Vec<(f64, f64)> = Vec::new();
-        for v in &cars {
-            let tr = &v.trajectory;
-            let mut stood_at = f64::NEG_INFINITY;
-            // A run that starts on green starts with it.
-            let mut green_since = match tr.first() {
-                Some(first) if first.lamp == LightState::Green => 0.0,
-                _ => f64::NAN,
-            };
-            for w in tr.windows(2) {
-                if w[1].lamp == LightState::Green && w[0].lamp != LightState::Green {
-                    green_since = w[1].t_s;
-                }
-                if w[1].v_mps < 0.1 {
-                    stood_at = w[1].t_s;
-                }
-                // The distance to the next stop jumps up as the line is passed.
-                let passed = w[1].to_stop_m > w[0].to_stop_m + 1.0 && w[0].to_stop_m < 2.0;
-                if passed && w[1].t_s - stood_at < QUEUED_WITHIN_S && green_since.is_finite() {
-                    crossings.push((w[1].t_s, green_since));
-                }
-            }
-        }
+        let mut crossings: Vec<(f64, f64)> =
+            cars.iter().flat_map(|tr| queued_crossings(tr)).collect();
         crossings.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut headways = Vec::new();
-        let mut firsts = Vec::new();
-        for (k, c) in crossings.iter().enumerate() {
-            match k.checked_sub(1).map(|j| crossings[j]) {
-                Some(prev) if (prev.1 - c.1).abs() < 1e-9 => headways.push(c.0 - prev.0),
-                _ => firsts.push(c.0 - c.1),
-            }
-        }
+        let (mut headways, mut firsts) = discharge(&crossings);
         out.push(LaneQueue {
             config,
             driver,
             lane: lane.name.clone(),
             cars_per_lane,
             light_offset_s,
-            max_queue,
+            max_queue: longest_queue(&cars),
             discharge_headway_s: median(&mut headways),
             first_crossing_s: median(&mut firsts),
         });
     }
     out
+}
+
+/// The most of `cars` (their trajectories, on one lane) standing before
+/// the stop line at one step.
+fn longest_queue(cars: &[&[Sample]]) -> usize {
+    let steps = cars.iter().map(|tr| tr.len()).max().unwrap_or(0);
+    (0..steps)
+        .map(|k| {
+            cars.iter()
+                .filter_map(|tr| tr.get(k))
+                .filter(|s| s.v_mps < 0.1 && s.to_stop_m >= 0.0 && s.to_stop_m < QUEUE_REACH_M)
+                .count()
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// A car's crossings of a stop line after it had queued: (the time, the
+/// time its lamp turned green).
+fn queued_crossings(tr: &[Sample]) -> Vec<(f64, f64)> {
+    let mut crossings = Vec::new();
+    let mut stood_at = f64::NEG_INFINITY;
+    // A run that starts on green starts with it.
+    let mut green_since = match tr.first() {
+        Some(first) if first.lamp == LightState::Green => 0.0,
+        _ => f64::NAN,
+    };
+    for w in tr.windows(2) {
+        if w[1].lamp == LightState::Green && w[0].lamp != LightState::Green {
+            green_since = w[1].t_s;
+        }
+        if w[1].v_mps < 0.1 {
+            stood_at = w[1].t_s;
+        }
+        // The distance to the next stop jumps up as the line is passed.
+        let passed = w[1].to_stop_m > w[0].to_stop_m + 1.0 && w[0].to_stop_m < 2.0;
+        if passed && w[1].t_s - stood_at < QUEUED_WITHIN_S && green_since.is_finite() {
+            crossings.push((w[1].t_s, green_since));
+        }
+    }
+    crossings
+}
+
+/// A lane's queued crossings in time order, split by green: the headways
+/// between crossings on one green, and each green's first crossing after
+/// the lamp turned.
+fn discharge(crossings: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+    let mut headways = Vec::new();
+    let mut firsts = Vec::new();
+    for (k, c) in crossings.iter().enumerate() {
+        match k.checked_sub(1).map(|j| crossings[j]) {
+            Some(prev) if (prev.1 - c.1).abs() < 1e-9 => headways.push(c.0 - prev.0),
+            _ => firsts.push(c.0 - c.1),
+        }
+    }
+    (headways, firsts)
 }
 
 /// A run's reductions against the human and non-adaptive runs of the same

@@ -266,48 +266,17 @@ impl Glide {
         }; MAX_GREENS];
         let n = sig.greens_ahead(&mut found);
         let found = &found[..n];
-        let first = self.intervals(d, v0, found, vmax, clear_m, queue_s, lim);
+        let at =
+            |dist: f64, queue_s: f64| self.intervals(dist, v0, found, vmax, clear_m, queue_s, lim);
+        let first = at(d, queue_s);
         let mut set: Vec<(f64, f64)> = first.0[..first.1].to_vec();
         if let Some(lap) = p.lap_m {
-            // Stops beyond the end of its route need no green.
-            let on_route = (1..self.params.arrivals.max(1))
-                .take_while(|&j| d + j as f64 * lap <= route_left)
-                .count();
-            for k in (1..=on_route).rev() {
-                let mut all = set.clone();
-                for j in 1..=k {
-                    let next =
-                        self.intervals(d + j as f64 * lap, v0, found, vmax, clear_m, 0.0, lim);
-                    all = all
-                        .iter()
-                        .flat_map(|&(a, b)| {
-                            next.0[..next.1]
-                                .iter()
-                                .map(move |&(c, e)| (a.max(c), b.min(e)))
-                        })
-                        .filter(|(lo, hi)| lo <= hi)
-                        .collect();
-                }
-                if !all.is_empty() {
-                    set = all;
-                    break;
-                }
-            }
+            set = self.on_later_laps(set, d, lap, route_left, |dist| at(dist, 0.0));
         }
-        // Smoothness first: a cruise speed that still works is kept (every
-        // change of speed costs ∫|a|dt), unless the car ahead set it;
-        // otherwise the highest that works.
-        if let Some(Plan::Speed(cur)) = self.plan {
-            if !self.held_back
-                && cur <= floor_cap + KEEP_TOLERANCE_MPS
-                && p.v_mps >= self.params.min_mps
-                && set.iter().any(|&(lo, hi)| {
-                    lo - KEEP_TOLERANCE_MPS <= cur && cur <= hi + KEEP_TOLERANCE_MPS
-                })
-            {
-                return (Plan::Speed(cur), false);
-            }
+        if let Some(cur) = self.cruise_kept(p, floor_cap, &set) {
+            return (Plan::Speed(cur), false);
         }
+        // Otherwise the highest speed that works.
         match self.pick(&set, v0, vmax) {
             Some(v) => (
                 Plan::Speed(v.min(floor_cap)),
@@ -315,6 +284,60 @@ impl Glide {
             ),
             None => (Plan::StopAtLine, false),
         }
+    }
+
+    /// `set` narrowed to the speeds that also make the stops of the laps
+    /// after this one on its route (`arrivals` stops in all; `at` gives a
+    /// stop's speeds by its distance): as many laps as some speed makes,
+    /// the most first; `set` itself if none does. Stops beyond the end of
+    /// its route need no green.
+    fn on_later_laps(
+        &self,
+        set: Vec<(f64, f64)>,
+        d: f64,
+        lap: f64,
+        route_left: f64,
+        at: impl Fn(f64) -> Intervals,
+    ) -> Vec<(f64, f64)> {
+        let on_route = (1..self.params.arrivals.max(1))
+            .take_while(|&j| d + j as f64 * lap <= route_left)
+            .count();
+        for k in (1..=on_route).rev() {
+            let mut all = set.clone();
+            for j in 1..=k {
+                let next = at(d + j as f64 * lap);
+                all = all
+                    .iter()
+                    .flat_map(|&(a, b)| {
+                        next.0[..next.1]
+                            .iter()
+                            .map(move |&(c, e)| (a.max(c), b.min(e)))
+                    })
+                    .filter(|(lo, hi)| lo <= hi)
+                    .collect();
+            }
+            if !all.is_empty() {
+                return all;
+            }
+        }
+        set
+    }
+
+    /// Smoothness first: the cruise speed it holds, if that still makes
+    /// `set` (every change of speed costs ∫|a|dt); not if the car ahead
+    /// set it, if it is over `floor_cap` (the car ahead's pace), or if the
+    /// car is below its own minimum speed.
+    fn cruise_kept(&self, p: &Perception, floor_cap: f64, set: &[(f64, f64)]) -> Option<f64> {
+        let Some(Plan::Speed(cur)) = self.plan else {
+            return None;
+        };
+        (!self.held_back
+            && cur <= floor_cap + KEEP_TOLERANCE_MPS
+            && p.v_mps >= self.params.min_mps
+            && set
+                .iter()
+                .any(|&(lo, hi)| lo - KEEP_TOLERANCE_MPS <= cur && cur <= hi + KEEP_TOLERANCE_MPS))
+        .then_some(cur)
     }
 
     /// The car ahead, for planning: the highest speed worth planning
@@ -412,18 +435,9 @@ impl Glide {
         (open_ok && close_ok).then_some(vmax)
     }
 
-    pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
-        let vmax = self
-            .params
-            .max_mps
-            .unwrap_or(p.speed_limit_mps)
-            .min(lim.max_speed_mps);
-        let Some(sig) = p.signal else {
-            // Lost beyond prediction, or never heard: stop at the line, as
-            // for a red, until the light is heard again.
-            self.plan = None;
-            return lost_light(p, vmax, lim);
-        };
+    /// A new plan when one is due (fresh news, a phase change, a period
+    /// passed while stopped on a prediction), or the platoon's slot.
+    fn replan(&mut self, p: &Perception, sig: &crate::signal::Signal, vmax: f64, lim: &Limits) {
         // A prediction keeps the plan made from the last fresh message
         // (the stop-line rule, which treats a predicted red as red, keeps
         // the car able to stop); it re-plans on news of a phase change, or
@@ -433,23 +447,34 @@ impl Glide {
             LightMode::Fresh => p.updated || due,
             _ => p.updated || (due && self.plan == Some(Plan::StopAtLine)),
         };
-        if let Some(v) = self.slot_speed(p, &sig, vmax, lim) {
+        if let Some(v) = self.slot_speed(p, sig, vmax, lim) {
             // The platoon's plan, from the queue's slot: every step.
             self.plan = Some(Plan::Speed(v));
             self.held_back = false;
             self.planned_at_s = p.t_s;
         } else if self.plan.is_none() || replan {
-            let (plan, held_back) = self.decide(p, &sig, lim);
+            let (plan, held_back) = self.decide(p, sig, lim);
             self.held_back = held_back;
             self.plan = Some(plan);
             self.planned_at_s = p.t_s;
         }
+    }
+
+    /// The plan driven: the acceleration, the target speed and the advice
+    /// (before the stop-line rule has its say).
+    fn follow_plan(
+        &self,
+        p: &Perception,
+        sig: &crate::signal::Signal,
+        vmax: f64,
+        lim: &Limits,
+    ) -> (f64, f64, Advisory) {
         let slotted = p.line_slot.is_some_and(|s| s.shared());
-        let (mut a, target, mut advisory) = if let Some(Plan::Speed(planned)) = self.plan {
+        if let Some(Plan::Speed(planned)) = self.plan {
             let v = if slotted {
                 planned
             } else {
-                self.launch(p, &sig, planned, vmax, lim).unwrap_or(planned)
+                self.launch(p, sig, planned, vmax, lim).unwrap_or(planned)
             };
             let adv = if (v - vmax).abs() < 1e-9 {
                 Advisory::Cruise
@@ -473,7 +498,25 @@ impl Glide {
                 vmax.min((lim.comfort_brake_mps2 * room).sqrt())
             };
             (speed_keeping(p.v_mps, v, lim), v, Advisory::Stop)
+        }
+    }
+
+    /// This step's command: the plan (made again when due) driven, the
+    /// stop-line rule over it.
+    pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
+        let vmax = self
+            .params
+            .max_mps
+            .unwrap_or(p.speed_limit_mps)
+            .min(lim.max_speed_mps);
+        let Some(sig) = p.signal else {
+            // Lost beyond prediction, or never heard: stop at the line, as
+            // for a red, until the light is heard again.
+            self.plan = None;
+            return lost_light(p, vmax, lim);
         };
+        self.replan(p, &sig, vmax, lim);
+        let (mut a, target, mut advisory) = self.follow_plan(p, &sig, vmax, lim);
         let must_stop =
             matches!(self.plan, Some(Plan::StopAtLine)) && sig.state != LightState::Green;
         let wait_for_green = !must_stop;

@@ -270,52 +270,16 @@ impl Onboard {
         // Where the car is now: on from its last odometry at its speed.
         let progress_m = tracker.progress_m() + self.speed_mps * age;
         let next = lane.next_stop_index(progress_m);
-        let group = next.map(|(i, _)| lane.stops()[i].signal_group.as_str());
-        let (view, conflict_green_s) = self.light_for(group, t_s);
-        // A car has no lamp of its own to look at: it sees what it heard
-        // (a human in the real lot would look at the lamp).
-        let lamp = view.map_or(HELD_RED, |v| v.predicted);
-        let (line_slot, leader) = self.in_queue(lane, next, t_s);
-        let light_mode = view.map_or(LightMode::Unheard, |v| v.mode);
-        let perception = Perception {
-            t_s,
-            v_mps: self.speed_mps,
-            stop: next.map(|(i, d)| StopAhead {
-                distance_m: d,
-                zone_m: lane.stops()[i].zone_m,
-            }),
-            clearing: crate::perception::clearing(lane, progress_m, self.limits.length_m),
-            position_sd_m: 0.0,
-            signal: view.and_then(|v| v.signal),
-            light_mode,
-            predicted: view.map(|v| v.predicted),
-            heard_age_s: self.spat.as_ref().map(|h| t_s - h.stamp_s),
-            updated: std::mem::take(&mut self.spat_changed),
-            lap_m: lane.line.closed().then(|| lane.length_m()),
-            lamp,
-            speed_limit_mps: self.speed_limit_mps,
-            leader,
-            route_left_m: None,
-            conflict_green_s,
-            line_slot,
-        };
+        let perception = self.perceive(lane, next, progress_m, t_s);
+        let light_mode = perception.light_mode;
         let mut command = self.driver.command(&perception, dt_s, &self.limits);
         // Behind the car ahead in the queue, whatever the driver wants.
-        if let Some(l) = &leader {
+        if let Some(l) = &perception.leader {
             let idm = crate::following::Idm::automated(&self.limits);
             let follow = idm.following(self.speed_mps, l, self.limits.max_brake_mps2);
             command.a_mps2 = command.a_mps2.min(follow);
         }
-        // Integrate the acceleration into the commanded speed (commanding
-        // "measured + a·dt" would brake only dt/τ as hard as asked).
-        let base = self.commanded_mps.unwrap_or(self.speed_mps);
-        let speed = (base + command.a_mps2 * dt_s)
-            .clamp(
-                self.speed_mps - COMMAND_LEAD_MPS,
-                self.speed_mps + COMMAND_LEAD_MPS,
-            )
-            .max(0.0);
-        self.commanded_mps = Some(speed);
+        let speed = self.commanded_speed(command.a_mps2, dt_s);
         let k_max = self.limits.max_curvature();
         let kappa = pure_pursuit(
             lane,
@@ -336,6 +300,62 @@ impl Onboard {
             spat_age_s: self.spat.as_ref().map(|s| t_s - s.stamp_s),
             light_mode,
         })
+    }
+
+    /// What the car knows at `t_s`, `progress_m` along `lane`, the stop
+    /// `next` (index, distance) ahead: the light it heard for that stop,
+    /// its place in the queue, the clearing ahead.
+    fn perceive(
+        &mut self,
+        lane: &LaneRoute,
+        next: Option<(usize, f64)>,
+        progress_m: f64,
+        t_s: f64,
+    ) -> Perception {
+        let group = next.map(|(i, _)| lane.stops()[i].signal_group.as_str());
+        let (view, conflict_green_s) = self.light_for(group, t_s);
+        // A car has no lamp of its own to look at: it sees what it heard
+        // (a human in the real lot would look at the lamp).
+        let lamp = view.map_or(HELD_RED, |v| v.predicted);
+        let (line_slot, leader) = self.in_queue(lane, next, t_s);
+        let light_mode = view.map_or(LightMode::Unheard, |v| v.mode);
+        Perception {
+            t_s,
+            v_mps: self.speed_mps,
+            stop: next.map(|(i, d)| StopAhead {
+                distance_m: d,
+                zone_m: lane.stops()[i].zone_m,
+            }),
+            clearing: crate::perception::clearing(lane, progress_m, self.limits.length_m),
+            position_sd_m: 0.0,
+            signal: view.and_then(|v| v.signal),
+            light_mode,
+            predicted: view.map(|v| v.predicted),
+            heard_age_s: self.spat.as_ref().map(|h| t_s - h.stamp_s),
+            updated: std::mem::take(&mut self.spat_changed),
+            lap_m: lane.line.closed().then(|| lane.length_m()),
+            lamp,
+            speed_limit_mps: self.speed_limit_mps,
+            leader,
+            route_left_m: None,
+            conflict_green_s,
+            line_slot,
+        }
+    }
+
+    /// The speed to command after `a_mps2` for `dt_s`: the acceleration
+    /// integrated into the commanded speed (commanding "measured + a·dt"
+    /// would brake only dt/τ as hard as asked), kept near the measured.
+    fn commanded_speed(&mut self, a_mps2: f64, dt_s: f64) -> f64 {
+        let base = self.commanded_mps.unwrap_or(self.speed_mps);
+        let speed = (base + a_mps2 * dt_s)
+            .clamp(
+                self.speed_mps - COMMAND_LEAD_MPS,
+                self.speed_mps + COMMAND_LEAD_MPS,
+            )
+            .max(0.0);
+        self.commanded_mps = Some(speed);
+        speed
     }
 }
 

@@ -93,6 +93,16 @@ pub fn median(values: &[f64]) -> Option<f64> {
 #[must_use]
 pub fn validate(course: &Course) -> Vec<Problem> {
     let mut out = Vec::new();
+    let origin_ok = check_header(course, &mut out);
+    let frame = LocalFrame::new(course.origin_deg);
+    let lines = check_lanes(course, origin_ok, &frame, &mut out);
+    check_intersections(course, &lines, &frame, &mut out);
+    out
+}
+
+/// The course's own fields: its name, origin, speed limit and that it has
+/// lanes. Whether the origin is usable (the geometry checks need it).
+fn check_header(course: &Course, out: &mut Vec<Problem>) -> bool {
     if course.name.trim().is_empty() {
         out.push(Problem::new("name", "is empty"));
     }
@@ -113,9 +123,19 @@ pub fn validate(course: &Course) -> Vec<Problem> {
     if course.lanes.is_empty() {
         out.push(Problem::new("lanes", "the course has no lane"));
     }
-    let frame = LocalFrame::new(course.origin_deg);
+    origin_ok
+}
+
+/// Every lane: its name, its points, its distance from the origin. Each
+/// lane's line, where its points and the origin make one.
+fn check_lanes(
+    course: &Course,
+    origin_ok: bool,
+    frame: &LocalFrame,
+    out: &mut Vec<Problem>,
+) -> Vec<Option<Polyline>> {
     let mut names = HashSet::new();
-    let mut lines: Vec<Option<Polyline>> = Vec::new();
+    let mut lines = Vec::new();
     for (li, lane) in course.lanes.iter().enumerate() {
         let at = format!("lane {:?} (lanes[{li}])", lane.name);
         if lane.name.trim().is_empty() {
@@ -123,7 +143,7 @@ pub fn validate(course: &Course) -> Vec<Problem> {
         } else if !names.insert(lane.name.as_str()) {
             out.push(Problem::new(&at, "another lane has the same name"));
         }
-        let usable = check_points(&at, &lane.points_deg, lane.closed, &mut out);
+        let usable = check_points(&at, &lane.points_deg, lane.closed, out);
         if origin_ok && usable {
             if let Some(far) = lane
                 .points_deg
@@ -139,10 +159,21 @@ pub fn validate(course: &Course) -> Vec<Problem> {
         // Geometry checks below need finite points in range.
         lines.push(
             (origin_ok && usable)
-                .then(|| Polyline::new(&frame, &lane.points_deg, lane.closed))
+                .then(|| Polyline::new(frame, &lane.points_deg, lane.closed))
                 .flatten(),
         );
     }
+    lines
+}
+
+/// Every intersection: its id, and each approach against its lane's
+/// `lines` (as [`check_lanes`] gave them, in the course's lane order).
+fn check_intersections(
+    course: &Course,
+    lines: &[Option<Polyline>],
+    frame: &LocalFrame,
+    out: &mut Vec<Problem>,
+) {
     let mut ids = HashSet::new();
     for (ii, inter) in course.intersections.iter().enumerate() {
         let at = format!("intersection {:?} (intersections[{ii}])", inter.id);
@@ -162,10 +193,9 @@ pub fn validate(course: &Course) -> Vec<Problem> {
                     .as_ref()
                     .map_or(LaneGeometry::Unusable, LaneGeometry::Line),
             };
-            check_approach(&at, a, line, &frame, &mut out);
+            check_approach(&at, a, line, frame, out);
         }
     }
-    out
 }
 
 /// What an approach's lane offers for geometry checks.

@@ -289,26 +289,11 @@ pub fn draw_chart(
     selected: Option<&String>,
     now_s: f64,
 ) {
-    // A braille column holds two dots: more points per column than that
-    // cannot show, so each series is thinned to fit before drawing.
-    let columns = usize::from(area.width.saturating_sub(10)).max(1) * 2;
-    let step = |c: &Car| c.history.len().div_ceil(columns).max(1);
-    let thin = |c: &Car, f: fn(&Point) -> f64| -> Vec<(f64, f64)> {
-        c.history
-            .iter()
-            .step_by(step(c))
-            .map(|p| (p.t_s, f(p)))
-            .collect()
-    };
-    let measured: Vec<Vec<(f64, f64)>> = cars
-        .values()
-        .take(CHART_CARS)
-        .map(|c| thin(c, |p| p.v_mps))
-        .collect();
-    let target: Vec<(f64, f64)> = selected
-        .and_then(|n| cars.get(n))
-        .map(|c| thin(c, |p| p.target_mps))
-        .unwrap_or_default();
+    let Series {
+        measured,
+        target,
+        v_max,
+    } = series(cars, selected, area.width);
     let mut datasets: Vec<Dataset<'_>> = measured
         .iter()
         .enumerate()
@@ -327,16 +312,6 @@ pub fn draw_chart(
             .style(Style::new().fg(Color::Gray))
             .data(&target),
     );
-    let v_max = cars
-        .values()
-        .flat_map(|c| {
-            c.history
-                .iter()
-                .step_by(step(c))
-                .map(|p| p.v_mps.max(p.target_mps))
-        })
-        .fold(3.0, f64::max)
-        .ceil();
     let mut title = legend(cars, selected);
     let t1 = now_s.max(HISTORY_S);
     let x_axis = Axis::default().bounds([t1 - HISTORY_S, t1]);
@@ -357,6 +332,53 @@ pub fn draw_chart(
                 .labels(["0".to_owned(), format!("{v_max:.0}")]),
         );
     frame.render_widget(chart, area);
+}
+
+/// The chart's points: each of the first cars' measured speeds, the
+/// selected car's target, and the top of the speed axis.
+struct Series {
+    measured: Vec<Vec<(f64, f64)>>,
+    target: Vec<(f64, f64)>,
+    v_max: f64,
+}
+
+/// [`Series`] for a chart `width` cells wide.
+fn series(cars: &BTreeMap<String, Car>, selected: Option<&String>, width: u16) -> Series {
+    // A braille column holds two dots: more points per column than that
+    // cannot show, so each series is thinned to fit before drawing.
+    let columns = usize::from(width.saturating_sub(10)).max(1) * 2;
+    let step = |c: &Car| c.history.len().div_ceil(columns).max(1);
+    let thin = |c: &Car, f: fn(&Point) -> f64| -> Vec<(f64, f64)> {
+        c.history
+            .iter()
+            .step_by(step(c))
+            .map(|p| (p.t_s, f(p)))
+            .collect()
+    };
+    let measured: Vec<Vec<(f64, f64)>> = cars
+        .values()
+        .take(CHART_CARS)
+        .map(|c| thin(c, |p| p.v_mps))
+        .collect();
+    let target: Vec<(f64, f64)> = selected
+        .and_then(|n| cars.get(n))
+        .map(|c| thin(c, |p| p.target_mps))
+        .unwrap_or_default();
+    let v_max = cars
+        .values()
+        .flat_map(|c| {
+            c.history
+                .iter()
+                .step_by(step(c))
+                .map(|p| p.v_mps.max(p.target_mps))
+        })
+        .fold(3.0, f64::max)
+        .ceil();
+    Series {
+        measured,
+        target,
+        v_max,
+    }
 }
 
 /// The chart's legend, as its title: it never hides for want of room.

@@ -216,11 +216,8 @@ pub fn run(a: &Args) -> Result<()> {
     run_with(a, Driver::new(a.driver, a.seed))
 }
 
-/// Run the node with `driver` (a lesson's, say) instead of `--driver`'s.
-pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
-    let name = driver
-        .kind()
-        .map_or_else(|| "custom".to_owned(), |k| k.to_string());
+/// The arguments no parser checks: the rate, the GPS's serial port.
+fn check_args(a: &Args) -> Result<()> {
     if !(a.rate_hz.is_finite() && a.rate_hz > 0.0 && a.rate_hz <= 1000.0) {
         return Err(anyhow!(
             "--rate-hz {}: expected a rate in (0, 1000] Hz",
@@ -230,6 +227,27 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
     if let Some(spec) = &a.gps_serial {
         super::gps::check(spec)?;
     }
+    Ok(())
+}
+
+/// The operator's all-stop as this car holds it, with `--spat-pubkey`'s
+/// key to check it by when one is given.
+fn all_stop_hold(a: &Args) -> Result<rsu::all_stop::Hold> {
+    let key = match &a.spat_pubkey {
+        Some(p) => {
+            Some(rsu::auth::keyfile::load_public(p).map_err(|e| anyhow!("--spat-pubkey: {e}"))?)
+        }
+        None => None,
+    };
+    Ok(rsu::all_stop::Hold::new(key))
+}
+
+/// Run the node with `driver` (a lesson's, say) instead of `--driver`'s.
+pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
+    let name = driver
+        .kind()
+        .map_or_else(|| "custom".to_owned(), |k| k.to_string());
+    check_args(a)?;
     let gate = Arc::new(Mutex::new(Gate::new(a)?));
     let (course, route, lane_index) = course_and_lane(a)?;
     let route = Arc::new(route);
@@ -241,12 +259,7 @@ pub fn run_with(a: &Args, driver: Driver) -> Result<()> {
         course.speed_limit_mps,
     )));
     let _odom = listen_to_odometry(a, &onboard, &route, lane_index)?;
-    let hold = Arc::new(Mutex::new(rsu::all_stop::Hold::new(match &a.spat_pubkey {
-        Some(p) => {
-            Some(rsu::auth::keyfile::load_public(p).map_err(|e| anyhow!("--spat-pubkey: {e}"))?)
-        }
-        None => None,
-    })));
+    let hold = Arc::new(Mutex::new(all_stop_hold(a)?));
     let _all_stop = listen_to_all_stop(a, &hold, &onboard)?;
     let told = Told {
         gps: a
