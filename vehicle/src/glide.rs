@@ -237,14 +237,19 @@ impl Glide {
         self.decide(p, sig, lim).0
     }
 
+    /// The fastest it drives: its own maximum or the road's limit, no
+    /// faster than the car can.
+    fn top_speed(&self, p: &Perception, lim: &Limits) -> f64 {
+        self.params
+            .max_mps
+            .unwrap_or(p.speed_limit_mps)
+            .min(lim.max_speed_mps)
+    }
+
     /// As [`plan`](Self::plan), and whether the car ahead held the speed
     /// down (such a speed is not kept for its smoothness next time).
     fn decide(&self, p: &Perception, sig: &crate::signal::Signal, lim: &Limits) -> (Plan, bool) {
-        let vmax = self
-            .params
-            .max_mps
-            .unwrap_or(p.speed_limit_mps)
-            .min(lim.max_speed_mps);
+        let vmax = self.top_speed(p, lim);
         let Some(stop) = p.stop else {
             return (Plan::Speed(vmax), false);
         };
@@ -504,11 +509,7 @@ impl Glide {
     /// This step's command: the plan (made again when due) driven, the
     /// stop-line rule over it.
     pub fn command(&mut self, p: &Perception, lim: &Limits) -> Command {
-        let vmax = self
-            .params
-            .max_mps
-            .unwrap_or(p.speed_limit_mps)
-            .min(lim.max_speed_mps);
+        let vmax = self.top_speed(p, lim);
         let Some(sig) = p.signal else {
             // Lost beyond prediction, or never heard: stop at the line, as
             // for a red, until the light is heard again.
