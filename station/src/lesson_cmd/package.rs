@@ -129,8 +129,7 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
     }
     let manifest = dir.join("Cargo.toml");
     if std::fs::read_to_string(&manifest).ok().as_deref() != Some(toml.as_str()) {
-        std::fs::write(&manifest, toml)
-            .with_context(|| format!("writing {}", manifest.display()))?;
+        super::work::write_whole(&manifest, &toml)?;
     }
     // The project's own lock (cargo trims it to what the package uses):
     // the same versions as the project, nothing to fetch. Copied again
@@ -142,7 +141,7 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
         .with_context(|| format!("reading {}", root.join("Cargo.lock").display()))?;
     let ours = std::fs::read_to_string(&lock).unwrap_or_default();
     if !lock_is_projects(&ours, &project) {
-        std::fs::write(&lock, project)
+        super::work::write_whole(&lock, &project)
             .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
     }
     Ok(())
@@ -234,6 +233,14 @@ pub(super) fn cargo(jail: &Jail, dir: &Path) -> Command {
             jail.target.clone().unwrap_or_else(target_dir),
         )
         .stdin(Stdio::null());
+    // The same build whoever calls: cargo fingerprints both, and a build
+    // under another value rebuilds the project's crates in place (a
+    // caller's `CARGO_INCREMENTAL=0` cost a lesson build 80 s, and as
+    // much again on switching back). No incremental state, since the
+    // project's crates do not change between a student's builds; and no
+    // unstable switch of the stable compiler for a student's code.
+    c.env("CARGO_INCREMENTAL", "0")
+        .env_remove("RUSTC_BOOTSTRAP");
     if jail.is_sandbox() {
         // Nothing to fetch: the project's lock, the registry as it is.
         c.arg("--offline");

@@ -1,17 +1,22 @@
 //! The `station` binary from the outside, one module per subcommand.
 #![allow(clippy::must_use_candidate)]
 
-mod console;
-mod course;
-mod docs;
-mod experiment;
-mod faults;
-mod help;
-mod lesson;
-mod light;
-mod record;
-mod remote;
-mod run;
+/// Every test of this binary is named `outside::...`: the gate runs them
+/// beside the workspace's others (`--skip outside::` there, `--test cli`
+/// here), and no other test's name has the word.
+mod outside {
+    mod console;
+    mod course;
+    mod docs;
+    mod experiment;
+    mod faults;
+    mod help;
+    mod lesson;
+    mod light;
+    mod record;
+    mod remote;
+    mod run;
+}
 
 use std::process::{Command, Output};
 

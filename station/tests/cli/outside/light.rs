@@ -247,9 +247,9 @@ fn a_board_over_tcp_reconnects_to_a_restarted_rsu() {
 
 #[test]
 fn the_emulator_says_how_to_reach_the_rsu() {
-    let (ok, _, err) = super::station(&["light", "emulate", "--plain"]);
+    let (ok, _, err) = crate::station(&["light", "emulate", "--plain"]);
     assert!(!ok);
     assert!(err.contains("--tcp") && err.contains("--pty"), "{err}");
-    let (ok, _, err) = super::station(&["light", "emulate", "--serial", "/dev/ttyUSB9:fast"]);
+    let (ok, _, err) = crate::station(&["light", "emulate", "--serial", "/dev/ttyUSB9:fast"]);
     assert!(!ok && err.contains("\"fast\""), "{err}");
 }
