@@ -114,6 +114,7 @@ pub fn run(
         car_restarts: 0,
         last_end: None,
         crossings: Vec::new(),
+        sim_said: String::new(),
         log: match log {
             Some(path) => Some(std::io::BufWriter::new(
                 std::fs::OpenOptions::new()
@@ -191,6 +192,8 @@ struct Sweep {
     /// The last node ended: its name, how, and when.
     last_end: Option<(String, How, Instant)>,
     crossings: Vec<String>,
+    /// The simulator's last line: what an error of it says it ended on.
+    sim_said: String,
     /// Every node's lines and states, with wall time (`--log`).
     log: Option<std::io::BufWriter<std::fs::File>>,
     t0: Instant,
@@ -248,7 +251,12 @@ impl Sweep {
                 ev = rx.recv() => {
                     let Some(ev) = ev else { break Ok(()) };
                     match &ev.kind {
-                        EventKind::Line(l) => self.note(&ev.name, l),
+                        EventKind::Line(l) => {
+                            self.note(&ev.name, l);
+                            if ev.name == "sim" {
+                                l.trim().clone_into(&mut self.sim_said);
+                            }
+                        }
                         EventKind::State(st) => self.note(&ev.name, st),
                         EventKind::Clock { offset_s } => self.note(&ev.name, &format!("clock offset {offset_s:+.3} s")),
                     }
@@ -262,7 +270,7 @@ impl Sweep {
                         EventKind::State(s) if ev.name == "sim" && matches!(s, State::Exited { .. } | State::GaveUp | State::FailedToStart { .. }) => {
                             break match s {
                                 State::Exited { code: Some(0), .. } => Ok(()),
-                                other => Err(anyhow!("the simulator ended: {other}")),
+                                other => Err(anyhow!("the simulator ended: {other}; its last line: {}", self.sim_said)),
                             };
                         }
                         EventKind::State(State::GaveUp | State::FailedToStart { .. }) => {

@@ -129,7 +129,7 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
     }
     let manifest = dir.join("Cargo.toml");
     if std::fs::read_to_string(&manifest).ok().as_deref() != Some(toml.as_str()) {
-        super::work::write_whole(&manifest, &toml)?;
+        write_whole(&manifest, &toml)?;
     }
     // The project's own lock (cargo trims it to what the package uses):
     // the same versions as the project, nothing to fetch. Copied again
@@ -141,10 +141,26 @@ pub(super) fn write_package(dir: &Path, name: &str, bins: &[(String, PathBuf)]) 
         .with_context(|| format!("reading {}", root.join("Cargo.lock").display()))?;
     let ours = std::fs::read_to_string(&lock).unwrap_or_default();
     if !lock_is_projects(&ours, &project) {
-        super::work::write_whole(&lock, &project)
+        write_whole(&lock, &project)
             .with_context(|| format!("copying the project's Cargo.lock to {}", lock.display()))?;
     }
     Ok(())
+}
+
+/// Write `text` to `path` whole or not at all: a cargo of another station
+/// building from the same folder (a student's run beside the console's
+/// lesson car, two gradings) reads the old file or the new, never half.
+pub(super) fn write_whole(path: &Path, text: &str) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let part = path.with_file_name(format!(".{name}.{}.part", std::process::id()));
+    let written = std::fs::write(&part, text).and_then(|()| std::fs::rename(&part, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&part);
+    }
+    written.with_context(|| format!("writing {}", path.display()))
 }
 
 /// The lesson package's own release profiles: the student's code

@@ -162,25 +162,9 @@ pub(super) const VERDICT_DIR: &str = ".verdict";
 /// file's time).
 pub(super) fn write_if_changed(path: &Path, text: &str) -> Result<()> {
     if std::fs::read_to_string(path).ok().as_deref() != Some(text) {
-        write_whole(path, text)?;
+        super::package::write_whole(path, text)?;
     }
     Ok(())
-}
-
-/// Write `text` to `path` whole or not at all: a cargo of another station
-/// building from the same folder (a student's run beside the console's
-/// lesson car, two gradings) reads the old file or the new, never half.
-pub(super) fn write_whole(path: &Path, text: &str) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let part = path.with_file_name(format!(".{name}.{}.part", std::process::id()));
-    let written = std::fs::write(&part, text).and_then(|()| std::fs::rename(&part, path));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&part);
-    }
-    written.with_context(|| format!("writing {}", path.display()))
 }
 
 /// A copy saved under an older number (`08_paper_rule.rs`) takes its
