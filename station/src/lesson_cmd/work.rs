@@ -245,11 +245,8 @@ impl Work {
 
     pub(super) fn save(&self, state: &State) -> Result<()> {
         let path = self.state_path();
-        let tmp = path.with_extension("json.tmp");
         let text = serde_json::to_string_pretty(state).context("encoding the progress")?;
-        std::fs::write(&tmp, text)
-            .and_then(|()| std::fs::rename(&tmp, &path))
-            .with_context(|| format!("writing {}", path.display()))
+        super::package::write_whole(&path, &text)
     }
 
     /// Every lesson with its progress (none yet: the default), in order.
